@@ -1,0 +1,465 @@
+//! The course assignment: a room made of simple solids, lit by a point light
+//! (a bulb), a directional light (sunlight through the window) and a spot
+//! light (a desk lamp), with glowing objects and a camera you move.
+//!
+//! ```text
+//! cargo run --release --example room
+//! ```
+//!
+//! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
+//! `6` specular, `7` emissive. Move with `W A S D`, `E`/`Space` up,
+//! `Q`/`Shift` down; hold a mouse button and drag to look around.
+//!
+//! For CI and pictures: `--frames N` exits after `N` frames, and
+//! `--screenshot FILE.png` saves a screenshot at that frame, then exits.
+
+use bevy::{
+    core_pipeline::tonemapping::Tonemapping,
+    input::mouse::AccumulatedMouseMotion,
+    prelude::*,
+    render::view::screenshot::{Capturing, Screenshot, save_to_disk},
+    window::WindowResolution,
+};
+use bevy_phong::prelude::*;
+
+fn main() {
+    let options = match Options::from_args(std::env::args().skip(1)) {
+        Ok(options) => options,
+        Err(message) => {
+            eprintln!("room: {message}");
+            eprintln!("usage: room [--frames N] [--screenshot FILE.png]");
+            std::process::exit(2);
+        }
+    };
+    App::new()
+        .add_plugins((
+            DefaultPlugins.set(WindowPlugin {
+                primary_window: Some(Window {
+                    title: "bevy_phong — the room".into(),
+                    resolution: WindowResolution::new(1280, 720),
+                    ..default()
+                }),
+                ..default()
+            }),
+            PhongPlugin::default(),
+        ))
+        .insert_resource(PhongGlobalLighting {
+            ambient: Color::srgb(0.25, 0.25, 0.28),
+            ..default()
+        })
+        .insert_resource(options)
+        .add_systems(Startup, (spawn_room, spawn_lights, spawn_camera, spawn_overlay))
+        .add_systems(
+            Update,
+            (
+                fly_camera,
+                update_overlay.after(PhongSystems::Input),
+                run_for_frames,
+            ),
+        )
+        .run();
+}
+
+/// Command-line options (for CI and for pictures).
+#[derive(Resource, Debug, Default)]
+struct Options {
+    /// Exit after this many frames.
+    frames: Option<u32>,
+    /// Save a screenshot here at the last frame, then exit.
+    screenshot: Option<String>,
+}
+
+impl Options {
+    fn from_args(mut args: impl Iterator<Item = String>) -> Result<Self, String> {
+        let mut options = Self::default();
+        while let Some(arg) = args.next() {
+            match arg.as_str() {
+                "--frames" => {
+                    let value = args.next().ok_or("--frames needs a number")?;
+                    let frames = value
+                        .parse()
+                        .map_err(|_| format!("--frames: `{value}` is not a number"))?;
+                    options.frames = Some(frames);
+                }
+                "--screenshot" => {
+                    options.screenshot = Some(args.next().ok_or("--screenshot needs a path")?);
+                }
+                other => return Err(format!("unknown argument `{other}`")),
+            }
+        }
+        if options.screenshot.is_some() && options.frames.is_none() {
+            options.frames = Some(120);
+        }
+        Ok(options)
+    }
+}
+
+/// Counts frames; takes the screenshot and exits when asked to.
+fn run_for_frames(
+    mut commands: Commands,
+    options: Res<Options>,
+    mut frame: Local<u32>,
+    mut requested: Local<bool>,
+    capturing: Query<(), With<Capturing>>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(frames) = options.frames else {
+        return;
+    };
+    *frame += 1;
+    if *frame < frames {
+        return;
+    }
+    match &options.screenshot {
+        Some(path) if !*requested => {
+            *requested = true;
+            commands
+                .spawn(Screenshot::primary_window())
+                .observe(save_to_disk(path.clone()));
+        }
+        // Wait until the screenshot is written.
+        Some(_) if !capturing.is_empty() => {}
+        _ => {
+            exit.write(AppExit::Success);
+        }
+    }
+}
+
+/// Room size: x and z in [-HALF, HALF], y in [0, HEIGHT].
+const HALF: f32 = 5.0;
+const HEIGHT: f32 = 4.0;
+const WALL: f32 = 0.1;
+
+/// The window in the left wall (x = -HALF): z and y ranges of the opening.
+const WINDOW_Z: (f32, f32) = (-1.6, 1.6);
+const WINDOW_Y: (f32, f32) = (1.2, 3.0);
+
+fn spawn_room(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+) {
+    let floor = materials.add(
+        PhongMaterial::from(Color::srgb(0.55, 0.42, 0.30))
+            .with_specular(Color::srgb(0.2, 0.2, 0.2), 16.0),
+    );
+    let wall = materials.add(
+        PhongMaterial::from(Color::srgb(0.80, 0.78, 0.72))
+            .with_specular(Color::srgb(0.05, 0.05, 0.05), 4.0),
+    );
+    let ceiling = materials.add(PhongMaterial::from(Color::srgb(0.9, 0.9, 0.9)).with_specular(Color::BLACK, 1.0));
+    let wood = materials.add(
+        PhongMaterial::from(Color::srgb(0.45, 0.28, 0.15))
+            .with_specular(Color::srgb(0.3, 0.3, 0.3), 32.0),
+    );
+    let chair_wood = materials.add(
+        PhongMaterial::from(Color::srgb(0.30, 0.45, 0.55))
+            .with_specular(Color::srgb(0.2, 0.2, 0.2), 8.0),
+    );
+    let metal = materials.add(
+        PhongMaterial::from(Color::srgb(0.25, 0.25, 0.27))
+            .with_specular(Color::srgb(0.9, 0.9, 0.9), 96.0),
+    );
+
+    let mut cuboid = |commands: &mut Commands, material: &Handle<PhongMaterial>, size: Vec3, center: Vec3| {
+        commands.spawn((
+            Mesh3d(meshes.add(Cuboid::from_size(size))),
+            MeshMaterial3d(material.clone()),
+            Transform::from_translation(center),
+        ));
+    };
+
+    // Floor and ceiling (thin boxes, so both sides have proper normals).
+    cuboid(&mut commands, &floor, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, -WALL / 2.0, 0.0));
+    cuboid(&mut commands, &ceiling, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, HEIGHT + WALL / 2.0, 0.0));
+    // Back, front and right walls.
+    for z in [-HALF - WALL / 2.0, HALF + WALL / 2.0] {
+        cuboid(&mut commands, &wall, Vec3::new(2.0 * HALF, HEIGHT, WALL), Vec3::new(0.0, HEIGHT / 2.0, z));
+    }
+    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, 2.0 * HALF), Vec3::new(HALF + WALL / 2.0, HEIGHT / 2.0, 0.0));
+    // Left wall, in four pieces around the window.
+    let x = -HALF - WALL / 2.0;
+    let (z0, z1) = WINDOW_Z;
+    let (y0, y1) = WINDOW_Y;
+    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, z0 + HALF), Vec3::new(x, HEIGHT / 2.0, (-HALF + z0) / 2.0));
+    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, HALF - z1), Vec3::new(x, HEIGHT / 2.0, (z1 + HALF) / 2.0));
+    cuboid(&mut commands, &wall, Vec3::new(WALL, y0, z1 - z0), Vec3::new(x, y0 / 2.0, 0.0));
+    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT - y1, z1 - z0), Vec3::new(x, (y1 + HEIGHT) / 2.0, 0.0));
+    // The sky seen through the window: an emissive panel outside.
+    let sky = materials.add(PhongMaterial {
+        ambient: Color::BLACK,
+        diffuse: Color::BLACK,
+        specular: Color::BLACK,
+        emissive: Color::srgb(0.55, 0.75, 1.0),
+        ..default()
+    });
+    cuboid(&mut commands, &sky, Vec3::new(WALL, 4.0, 6.0), Vec3::new(-HALF - 1.5, 2.0, 0.0));
+
+    // The table: a top and four legs.
+    let table_center = Vec3::new(0.0, 0.0, -1.5);
+    let (top_w, top_d, top_y) = (2.4, 1.4, 0.75);
+    cuboid(&mut commands, &wood, Vec3::new(top_w, 0.08, top_d), table_center + Vec3::new(0.0, top_y, 0.0));
+    for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+        let leg = Vec3::new(sx * (top_w / 2.0 - 0.1), (top_y - 0.04) / 2.0, sz * (top_d / 2.0 - 0.1));
+        cuboid(&mut commands, &wood, Vec3::new(0.08, top_y - 0.04, 0.08), table_center + leg);
+    }
+
+    // Two chairs: a seat, four legs, a backrest.
+    for (center, facing) in [(Vec3::new(-0.6, 0.0, -0.35), 1.0), (Vec3::new(0.7, 0.0, -0.3), 1.0)] {
+        let seat_y = 0.45;
+        cuboid(&mut commands, &chair_wood, Vec3::new(0.5, 0.05, 0.5), center + Vec3::new(0.0, seat_y, 0.0));
+        for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+            let leg = Vec3::new(sx * 0.21, seat_y / 2.0, sz * 0.21);
+            cuboid(&mut commands, &chair_wood, Vec3::new(0.05, seat_y, 0.05), center + leg);
+        }
+        cuboid(
+            &mut commands,
+            &chair_wood,
+            Vec3::new(0.5, 0.55, 0.05),
+            center + Vec3::new(0.0, seat_y + 0.3, facing * 0.23),
+        );
+    }
+
+    // A shelf against the right wall, with spheres of rising shininess.
+    let shelf_x = HALF - 0.3;
+    for z in [-3.5, -1.3] {
+        cuboid(&mut commands, &wood, Vec3::new(0.5, 2.2, 0.06), Vec3::new(shelf_x, 1.1, z));
+    }
+    let sphere_mesh = meshes.add(Sphere::new(0.22).mesh().uv(48, 24));
+    let sphere_colors = [
+        Color::srgb(0.8, 0.15, 0.15),
+        Color::srgb(0.15, 0.7, 0.2),
+        Color::srgb(0.2, 0.3, 0.85),
+        Color::srgb(0.85, 0.75, 0.2),
+    ];
+    for (row, y) in [0.4, 1.1, 1.8].into_iter().enumerate() {
+        cuboid(&mut commands, &wood, Vec3::new(0.5, 0.05, 2.2), Vec3::new(shelf_x, y, -2.4));
+        if row == 2 {
+            continue;
+        }
+        for (i, color) in sphere_colors.iter().enumerate() {
+            // Shininess 4, 16, 64, 256 along the bottom shelf; 8 .. 512 above.
+            let shininess = 4.0 * 4f32.powi(i as i32) * if row == 0 { 1.0 } else { 2.0 };
+            let material = materials.add(
+                PhongMaterial::from(*color).with_specular(Color::srgb(0.8, 0.8, 0.8), shininess),
+            );
+            commands.spawn((
+                Mesh3d(sphere_mesh.clone()),
+                MeshMaterial3d(material),
+                Transform::from_xyz(shelf_x - 0.02, y + 0.245, -3.2 + 0.53 * i as f32),
+            ));
+        }
+    }
+
+    // Tori of different shininess on the table, and a big sphere on the floor.
+    let torus_mesh = meshes.add(Torus::new(0.09, 0.22).mesh().minor_resolution(24).major_resolution(48));
+    for (i, (color, shininess)) in [(Color::srgb(0.85, 0.45, 0.1), 8.0), (Color::srgb(0.6, 0.2, 0.7), 128.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let material = materials.add(PhongMaterial::from(color).with_specular(Color::WHITE, shininess));
+        commands.spawn((
+            Mesh3d(torus_mesh.clone()),
+            MeshMaterial3d(material),
+            Transform::from_translation(table_center + Vec3::new(-0.7 + 0.6 * i as f32, top_y + 0.13, 0.2))
+                .with_rotation(Quat::from_rotation_x(0.4 + 0.8 * i as f32)),
+        ));
+    }
+    let ball = materials.add(
+        PhongMaterial::from(Color::srgb(0.9, 0.9, 0.92)).with_specular(Color::WHITE, 64.0),
+    );
+    commands.spawn((
+        Mesh3d(meshes.add(Sphere::new(0.5).mesh().uv(64, 32))),
+        MeshMaterial3d(ball),
+        Transform::from_xyz(-2.8, 0.5, 1.5),
+    ));
+
+    // The desk lamp's body (its light is spawned in `spawn_lights`).
+    let lamp_base = LAMP + Vec3::new(0.0, -LAMP.y + table_center.y + top_y + 0.04, 0.0);
+    cuboid(&mut commands, &metal, Vec3::new(0.3, 0.04, 0.3), lamp_base + Vec3::new(0.0, 0.02, 0.0));
+    cuboid(&mut commands, &metal, Vec3::new(0.04, LAMP.y - lamp_base.y, 0.04), (lamp_base + LAMP) / 2.0);
+    commands.spawn((
+        Mesh3d(meshes.add(Cone::new(0.16, 0.2).mesh().resolution(32))),
+        MeshMaterial3d(metal.clone()),
+        Transform::from_translation(LAMP + Vec3::new(0.0, 0.05, 0.0)),
+    ));
+}
+
+/// Where the desk lamp's bulb hangs.
+const LAMP: Vec3 = Vec3::new(0.75, 1.45, -1.75);
+/// Where the ceiling bulb hangs.
+const BULB: Vec3 = Vec3::new(0.0, 3.3, 0.0);
+
+fn spawn_lights(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+) {
+    let glow = |color: Color| PhongMaterial {
+        ambient: Color::BLACK,
+        diffuse: Color::BLACK,
+        specular: Color::BLACK,
+        emissive: color,
+        ..default()
+    };
+
+    // The ceiling bulb: a point light inside an emissive sphere, on a cord.
+    let bulb_color = Color::srgb(1.0, 0.92, 0.75);
+    commands.spawn((
+        PhongPointLight {
+            color: bulb_color,
+            intensity: 1.3,
+            attenuation: Attenuation::new(1.0, 0.14, 0.07),
+            ..default()
+        },
+        Transform::from_translation(BULB),
+        Mesh3d(meshes.add(Sphere::new(0.12).mesh().uv(24, 12))),
+        MeshMaterial3d(materials.add(glow(bulb_color))),
+    ));
+    commands.spawn((
+        Mesh3d(meshes.add(Cylinder::new(0.01, HEIGHT - BULB.y))),
+        MeshMaterial3d(materials.add(glow(Color::srgb(0.05, 0.05, 0.05)))),
+        Transform::from_translation(Vec3::new(BULB.x, (BULB.y + HEIGHT) / 2.0, BULB.z)),
+    ));
+
+    // Sunlight through the window in the left wall, falling into the room.
+    commands.spawn((
+        PhongDirectionalLight {
+            color: Color::srgb(1.0, 0.93, 0.78),
+            intensity: 0.7,
+            ..default()
+        },
+        Transform::default().looking_to(Vec3::new(1.0, -0.75, 0.25), Vec3::Y),
+    ));
+
+    // The desk lamp: a spot pointing down at the table, with a glowing bulb.
+    let lamp_color = Color::srgb(1.0, 0.85, 0.6);
+    commands.spawn((
+        PhongSpotLight {
+            color: lamp_color,
+            intensity: 2.0,
+            attenuation: Attenuation::new(1.0, 0.35, 0.45),
+            exponent: 6.0,
+            cutoff_angle: 50f32.to_radians(),
+            ..default()
+        },
+        Transform::from_translation(LAMP).looking_to(Vec3::new(-0.35, -1.0, 0.15), Vec3::X),
+        Mesh3d(meshes.add(Sphere::new(0.05).mesh().uv(16, 8))),
+        MeshMaterial3d(materials.add(glow(lamp_color))),
+    ));
+
+    // A glowing crystal on the floor, lit only by itself.
+    commands.spawn((
+        Mesh3d(meshes.add(Tetrahedron::default().mesh())),
+        MeshMaterial3d(materials.add(glow(Color::srgb(0.2, 0.95, 0.6)))),
+        Transform::from_xyz(2.2, 0.35, 1.8).with_scale(Vec3::splat(0.6)),
+    ));
+}
+
+/// A camera flown with the keyboard and the mouse.
+#[derive(Component)]
+struct FlyCamera {
+    yaw: f32,
+    pitch: f32,
+}
+
+fn spawn_camera(mut commands: Commands) {
+    let transform = Transform::from_xyz(-1.8, 2.2, 4.3).looking_at(Vec3::new(0.6, 0.9, -1.6), Vec3::Y);
+    let (yaw, pitch, _) = transform.rotation.to_euler(EulerRot::YXZ);
+    commands.spawn((
+        Camera3d::default(),
+        // The material writes the clamped equation; no tonemapping on top.
+        Tonemapping::None,
+        transform,
+        FlyCamera { yaw, pitch },
+    ));
+}
+
+fn fly_camera(
+    time: Res<Time>,
+    keys: Res<ButtonInput<KeyCode>>,
+    buttons: Res<ButtonInput<MouseButton>>,
+    motion: Res<AccumulatedMouseMotion>,
+    mut cameras: Query<(&mut Transform, &mut FlyCamera)>,
+) {
+    const SPEED: f32 = 2.5;
+    const SENSITIVITY: f32 = 0.003;
+    for (mut transform, mut camera) in &mut cameras {
+        if buttons.any_pressed([MouseButton::Left, MouseButton::Right]) && motion.delta != Vec2::ZERO {
+            camera.yaw -= motion.delta.x * SENSITIVITY;
+            camera.pitch = (camera.pitch - motion.delta.y * SENSITIVITY).clamp(-1.5, 1.5);
+            transform.rotation = Quat::from_euler(EulerRot::YXZ, camera.yaw, camera.pitch, 0.0);
+        }
+        let forward = Vec3::new(-camera.yaw.sin(), 0.0, -camera.yaw.cos());
+        let right = Vec3::new(camera.yaw.cos(), 0.0, -camera.yaw.sin());
+        let mut step = Vec3::ZERO;
+        for (key, direction) in [
+            (KeyCode::KeyW, forward),
+            (KeyCode::KeyS, -forward),
+            (KeyCode::KeyD, right),
+            (KeyCode::KeyA, -right),
+            (KeyCode::KeyE, Vec3::Y),
+            (KeyCode::Space, Vec3::Y),
+            (KeyCode::KeyQ, -Vec3::Y),
+            (KeyCode::ShiftLeft, -Vec3::Y),
+        ] {
+            if keys.pressed(key) {
+                step += direction;
+            }
+        }
+        if step != Vec3::ZERO {
+            transform.translation += step.normalize() * SPEED * time.delta_secs();
+        }
+    }
+}
+
+/// The help and status text.
+#[derive(Component)]
+struct Overlay;
+
+fn spawn_overlay(mut commands: Commands) {
+    commands.spawn((
+        Overlay,
+        Text::default(),
+        TextFont {
+            font_size: 16.0,
+            ..default()
+        },
+        TextColor(Color::WHITE),
+        Node {
+            position_type: PositionType::Absolute,
+            top: px(10),
+            left: px(10),
+            padding: UiRect::all(px(8)),
+            ..default()
+        },
+        BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.6)),
+    ));
+}
+
+fn update_overlay(
+    toggles: Res<LightingToggles>,
+    bindings: Res<PhongKeyBindings>,
+    mut overlay: Query<&mut Text, With<Overlay>>,
+) {
+    if !toggles.is_changed() && !bindings.is_changed() {
+        return;
+    }
+    let mut text = String::from("bevy_phong: the room\n");
+    for toggle in LightingToggle::ALL {
+        let keys: Vec<String> = bindings.keys_for(PhongAction::Toggle(toggle)).map(key_label).collect();
+        let keys = if keys.is_empty() { "-".to_string() } else { keys.join("/") };
+        let state = if toggles.get(toggle) { "on" } else { "off" };
+        text.push_str(&format!("[{keys}] {:<18} {state}\n", toggle.label()));
+    }
+    text.push_str("\nW A S D, E/Q: move   drag mouse: look");
+    for mut overlay in &mut overlay {
+        overlay.0.clone_from(&text);
+    }
+}
+
+/// `Digit1` → `1`, other keys by their name.
+fn key_label(key: KeyCode) -> String {
+    let name = format!("{key:?}");
+    name.strip_prefix("Digit").map(str::to_string).unwrap_or(name)
+}

@@ -1,0 +1,121 @@
+//! Key bindings: keys that flip [`LightingToggles`].
+
+use bevy::prelude::*;
+
+use crate::toggles::{LightingToggle, LightingToggles};
+
+/// What a bound key does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Hash)]
+pub enum PhongAction {
+    /// Flip one of the [`LightingToggles`].
+    Toggle(LightingToggle),
+}
+
+/// One key and the action it triggers when it is pressed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Reflect)]
+#[reflect(Debug, Clone, PartialEq)]
+pub struct KeyBinding {
+    /// The key, by its physical position.
+    pub key: KeyCode,
+    /// What pressing it does.
+    pub action: PhongAction,
+}
+
+/// The keys the plugin listens to.
+///
+/// Defaults, as in the course assignment: `1` directional, `2` point, `3` spot,
+/// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive. Insert your own
+/// resource, or use [`bind`](Self::bind), [`unbind_key`](Self::unbind_key)
+/// and [`clear`](Self::clear), to change them. Several keys may trigger the
+/// same action.
+#[derive(Resource, Debug, Clone, PartialEq, Reflect)]
+#[reflect(Resource, Default, Debug, Clone, PartialEq)]
+pub struct PhongKeyBindings {
+    /// The bindings, checked in order every frame.
+    pub bindings: Vec<KeyBinding>,
+}
+
+impl Default for PhongKeyBindings {
+    fn default() -> Self {
+        let keys = [
+            KeyCode::Digit1,
+            KeyCode::Digit2,
+            KeyCode::Digit3,
+            KeyCode::Digit4,
+            KeyCode::Digit5,
+            KeyCode::Digit6,
+            KeyCode::Digit7,
+        ];
+        Self {
+            bindings: keys
+                .into_iter()
+                .zip(LightingToggle::ALL)
+                .map(|(key, toggle)| KeyBinding {
+                    key,
+                    action: PhongAction::Toggle(toggle),
+                })
+                .collect(),
+        }
+    }
+}
+
+impl PhongKeyBindings {
+    /// No key bound: the plugin reads no input.
+    pub fn empty() -> Self {
+        Self {
+            bindings: Vec::new(),
+        }
+    }
+
+    /// Binds `key` to `action`, replacing what `key` did before.
+    pub fn bind(&mut self, key: KeyCode, action: PhongAction) -> &mut Self {
+        self.unbind_key(key);
+        self.bindings.push(KeyBinding { key, action });
+        self
+    }
+
+    /// Removes every binding of `key`.
+    pub fn unbind_key(&mut self, key: KeyCode) -> &mut Self {
+        self.bindings.retain(|binding| binding.key != key);
+        self
+    }
+
+    /// Removes every binding that triggers `action`.
+    pub fn unbind_action(&mut self, action: PhongAction) -> &mut Self {
+        self.bindings.retain(|binding| binding.action != action);
+        self
+    }
+
+    /// Removes every binding.
+    pub fn clear(&mut self) -> &mut Self {
+        self.bindings.clear();
+        self
+    }
+
+    /// The keys bound to `action`, in binding order.
+    pub fn keys_for(&self, action: PhongAction) -> impl Iterator<Item = KeyCode> + '_ {
+        self.bindings
+            .iter()
+            .filter(move |binding| binding.action == action)
+            .map(|binding| binding.key)
+    }
+}
+
+/// Turns key presses (`just_pressed`) into toggle flips; the next frame shows them.
+///
+/// Runs in `Update`, in [`PhongSystems::Input`](crate::PhongSystems::Input),
+/// only where a `ButtonInput<KeyCode>` resource exists.
+pub fn apply_key_bindings(
+    keys: Res<ButtonInput<KeyCode>>,
+    bindings: Res<PhongKeyBindings>,
+    mut toggles: ResMut<LightingToggles>,
+) {
+    for binding in &bindings.bindings {
+        if keys.just_pressed(binding.key) {
+            match binding.action {
+                PhongAction::Toggle(toggle) => toggles.toggle(toggle),
+            }
+        }
+    }
+}

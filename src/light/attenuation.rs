@@ -1,0 +1,39 @@
+use bevy::prelude::*;
+
+/// Distance attenuation `1 / (kc + kl*d + kq*d^2)` of a point or spot light.
+///
+/// Each factor must be finite and `>= 0`, and not all may be zero; see
+/// [`crate::sanitize`] for the fallbacks.
+#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Default)]
+pub struct Attenuation {
+    /// `kc`, the constant factor. Default 1.
+    pub constant: f32,
+    /// `kl`, the factor of the distance `d` (per world unit). Default 0.
+    pub linear: f32,
+    /// `kq`, the factor of `d^2` (per square world unit). Default 0.
+    pub quadratic: f32,
+}
+
+impl Attenuation {
+    /// No attenuation: `kc = 1, kl = kq = 0`, OpenGL's default.
+    pub const NONE: Self = Self::new(1.0, 0.0, 0.0);
+
+    /// Attenuation with the factors `kc, kl, kq`.
+    pub const fn new(constant: f32, linear: f32, quadratic: f32) -> Self {
+        Self {
+            constant,
+            linear,
+            quadratic,
+        }
+    }
+
+    /// Physically-motivated inverse-square falloff: `kq = 1` only.
+    pub const INVERSE_SQUARE: Self = Self::new(0.0, 0.0, 1.0);
+}
+
+impl Default for Attenuation {
+    fn default() -> Self {
+        Self::NONE
+    }
+}

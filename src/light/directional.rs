@@ -1,0 +1,70 @@
+use bevy::prelude::*;
+
+use super::{DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors};
+use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+
+/// A directional light (the sun, a light at infinity): intensity `I0` along
+/// the entity's forward direction (`-Z` of its `GlobalTransform`), `I_L = I0`,
+/// no attenuation.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component, Default, Debug, Clone, PartialEq)]
+#[require(Transform, Visibility)]
+pub struct PhongDirectionalLight {
+    /// Colour of `I0`. Default white.
+    pub color: Color,
+    /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
+    pub intensity: f32,
+    /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
+    /// `K_A` and `intensity`. Default black.
+    pub ambient_color: Color,
+    /// Colour used by the diffuse term instead of `color`. Default `None`.
+    pub diffuse_color: Option<Color>,
+    /// Colour used by the specular term instead of `color`. Default `None`.
+    pub specular_color: Option<Color>,
+}
+
+impl Default for PhongDirectionalLight {
+    fn default() -> Self {
+        Self {
+            color: DEFAULT_LIGHT_COLOR,
+            intensity: DEFAULT_LIGHT_INTENSITY,
+            ambient_color: DEFAULT_LIGHT_AMBIENT,
+            diffuse_color: None,
+            specular_color: None,
+        }
+    }
+}
+
+impl PhongDirectionalLight {
+    /// The sanitized light at `transform`, as the reference and the GPU use it.
+    pub fn to_reference(
+        &self,
+        transform: &GlobalTransform,
+        space: PhongColorSpace,
+        s: &mut Sanitizer,
+    ) -> Option<reference::Light> {
+        let (ambient, diffuse, specular) = LightColors {
+            color: self.color,
+            intensity: self.intensity,
+            ambient_color: self.ambient_color,
+            diffuse_color: self.diffuse_color,
+            specular_color: self.specular_color,
+        }
+        .resolve(space, s);
+        let (_, direction) = super::light_pose(transform, s);
+        super::finish_light(
+            reference::Light {
+                kind: reference::LightKind::Directional,
+                position: Vec3::ZERO,
+                direction,
+                ambient,
+                diffuse,
+                specular,
+                attenuation: Vec3::X,
+                spot_exponent: 0.0,
+                spot_cos_cutoff: -1.0,
+            },
+            s,
+        )
+    }
+}

@@ -1,0 +1,76 @@
+use bevy::prelude::*;
+
+use super::{
+    Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors,
+};
+use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+
+/// A point light (a bulb): intensity `I0` at the entity's position, shining in
+/// every direction, `I_L = I0 / (kc + kl*d + kq*d^2)`.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component, Default, Debug, Clone, PartialEq)]
+#[require(Transform, Visibility)]
+pub struct PhongPointLight {
+    /// Colour of `I0`. Default white.
+    pub color: Color,
+    /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
+    pub intensity: f32,
+    /// Attenuation factors `kc, kl, kq`. Default none (`1, 0, 0`).
+    pub attenuation: Attenuation,
+    /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
+    /// `K_A`, attenuation and `intensity`. Default black.
+    pub ambient_color: Color,
+    /// Colour used by the diffuse term instead of `color` (`GL_DIFFUSE`).
+    /// Default `None`: `color`.
+    pub diffuse_color: Option<Color>,
+    /// Colour used by the specular term instead of `color` (`GL_SPECULAR`).
+    /// Default `None`: `color`.
+    pub specular_color: Option<Color>,
+}
+
+impl Default for PhongPointLight {
+    fn default() -> Self {
+        Self {
+            color: DEFAULT_LIGHT_COLOR,
+            intensity: DEFAULT_LIGHT_INTENSITY,
+            attenuation: Attenuation::NONE,
+            ambient_color: DEFAULT_LIGHT_AMBIENT,
+            diffuse_color: None,
+            specular_color: None,
+        }
+    }
+}
+
+impl PhongPointLight {
+    /// The sanitized light at `transform`, as the reference and the GPU use it.
+    pub fn to_reference(
+        &self,
+        transform: &GlobalTransform,
+        space: PhongColorSpace,
+        s: &mut Sanitizer,
+    ) -> Option<reference::Light> {
+        let (ambient, diffuse, specular) = LightColors {
+            color: self.color,
+            intensity: self.intensity,
+            ambient_color: self.ambient_color,
+            diffuse_color: self.diffuse_color,
+            specular_color: self.specular_color,
+        }
+        .resolve(space, s);
+        let a = self.attenuation;
+        super::finish_light(
+            reference::Light {
+                kind: reference::LightKind::Point,
+                position: transform.translation(),
+                direction: Vec3::NEG_Y,
+                ambient,
+                diffuse,
+                specular,
+                attenuation: s.attenuation("attenuation", a.constant, a.linear, a.quadratic),
+                spot_exponent: 0.0,
+                spot_cos_cutoff: -1.0,
+            },
+            s,
+        )
+    }
+}

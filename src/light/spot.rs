@@ -1,0 +1,87 @@
+use bevy::prelude::*;
+
+use super::{
+    Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY,
+    DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT, LightColors,
+};
+use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+
+/// A spot light (a desk lamp): intensity `I0` at the entity's position,
+/// pointing along its forward direction `D` (`-Z` of its `GlobalTransform`),
+/// `I_L = I0 * (D . L')^e / (kc + kl*d + kq*d^2)` inside the cut-off cone and 0
+/// outside, with `L'` the unit vector from the light to the lit point.
+///
+/// The defaults (`e = 1`, cut-off 90°) are the course's spot.
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component, Default, Debug, Clone, PartialEq)]
+#[require(Transform, Visibility)]
+pub struct PhongSpotLight {
+    /// Colour of `I0`. Default white.
+    pub color: Color,
+    /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
+    pub intensity: f32,
+    /// Attenuation factors `kc, kl, kq`. Default none (`1, 0, 0`).
+    pub attenuation: Attenuation,
+    /// Spot exponent `e` (`GL_SPOT_EXPONENT`), `>= 0`. Default 1.
+    pub exponent: f32,
+    /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`.
+    /// Default `π/2` (90°).
+    pub cutoff_angle: f32,
+    /// OpenGL-style per-light ambient colour, multiplied by `K_A`,
+    /// attenuation, spot factor and `intensity`. Default black.
+    pub ambient_color: Color,
+    /// Colour used by the diffuse term instead of `color`. Default `None`.
+    pub diffuse_color: Option<Color>,
+    /// Colour used by the specular term instead of `color`. Default `None`.
+    pub specular_color: Option<Color>,
+}
+
+impl Default for PhongSpotLight {
+    fn default() -> Self {
+        Self {
+            color: DEFAULT_LIGHT_COLOR,
+            intensity: DEFAULT_LIGHT_INTENSITY,
+            attenuation: Attenuation::NONE,
+            exponent: DEFAULT_SPOT_EXPONENT,
+            cutoff_angle: DEFAULT_SPOT_CUTOFF,
+            ambient_color: DEFAULT_LIGHT_AMBIENT,
+            diffuse_color: None,
+            specular_color: None,
+        }
+    }
+}
+
+impl PhongSpotLight {
+    /// The sanitized light at `transform`, as the reference and the GPU use it.
+    pub fn to_reference(
+        &self,
+        transform: &GlobalTransform,
+        space: PhongColorSpace,
+        s: &mut Sanitizer,
+    ) -> Option<reference::Light> {
+        let (ambient, diffuse, specular) = LightColors {
+            color: self.color,
+            intensity: self.intensity,
+            ambient_color: self.ambient_color,
+            diffuse_color: self.diffuse_color,
+            specular_color: self.specular_color,
+        }
+        .resolve(space, s);
+        let (position, direction) = super::light_pose(transform, s);
+        let a = self.attenuation;
+        super::finish_light(
+            reference::Light {
+                kind: reference::LightKind::Spot,
+                position,
+                direction,
+                ambient,
+                diffuse,
+                specular,
+                attenuation: s.attenuation("attenuation", a.constant, a.linear, a.quadratic),
+                spot_exponent: s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT),
+                spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
+            },
+            s,
+        )
+    }
+}

@@ -1,0 +1,407 @@
+//! The illumination equation on the CPU, with [`glam`] only.
+//!
+//! This module is the source of truth of the crate: the WGSL in
+//! `src/render/shaders/phong_lighting.wgsl` mirrors it term for term, the tests
+//! compare against it, and it can be used on its own (by a CPU ray tracer, for
+//! instance). It takes the same inputs as the shader, *after* sanitizing (see
+//! [`crate::sanitize`]): finite colours, unit directions, valid attenuation.
+//!
+//! For one light, at a surface point with unit normal `N`, unit vector `L`
+//! towards the light, unit vector `V` towards the viewer and `R = 2(N.L)N - L`:
+//!
+//! ```text
+//! I = I_E + K_A * I_AL + K_D * (N.L) * I_L + K_S * (V.R)^n * I_L
+//! ```
+//!
+//! summed over the lights, with each light's own ambient term (OpenGL style,
+//! scaled by attenuation and spot factor) added to `I_AL`. `N.L` and `V.R` are
+//! clamped at 0, the specular term is 0 where `N.L <= 0`, and the result is
+//! clamped to `[0, 1]` per channel.
+
+use glam::Vec3;
+
+/// Distances (world units) below which a direction is treated as undefined.
+///
+/// A light closer than this to the surface point gives nothing at that point
+/// (its direction `L` is undefined there); a normal or view vector shorter than
+/// this falls back to a documented replacement.
+pub const MIN_DISTANCE: f32 = 1.0e-6;
+
+/// Smallest attenuation denominator `kc + kl*d + kq*d^2` used.
+///
+/// With `kc = 0` the denominator reaches 0 at the light's position; flooring it
+/// keeps the intensity finite (it is clamped to 1 on output anyway).
+pub const MIN_ATTENUATION_DENOMINATOR: f32 = 1.0e-6;
+
+/// How the specular term is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SpecularModel {
+    /// The textbook model: `(V . R)^n` with `R = 2(N.L)N - L`.
+    #[default]
+    Phong,
+    /// OpenGL fixed-function's model: `(N . H)^n` with `H = normalize(L + V)`.
+    Blinn,
+}
+
+/// The kind of a [`Light`] and the geometry that goes with it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum LightKind {
+    /// A bulb at `position`, shining in every direction, attenuated with distance.
+    #[default]
+    Point,
+    /// A light at infinity shining along `direction`, not attenuated.
+    Directional,
+    /// A bulb at `position` shining along `direction`, attenuated, with a cone.
+    Spot,
+}
+
+/// One light, sanitized and in the working colour space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Point, directional or spot.
+    pub kind: LightKind,
+    /// World position (point and spot lights).
+    pub position: Vec3,
+    /// Unit direction the light travels along, `D` (directional and spot lights).
+    pub direction: Vec3,
+    /// Per-light ambient intensity (OpenGL's `GL_AMBIENT` of a light), RGB.
+    pub ambient: Vec3,
+    /// Intensity `I_L` used by the diffuse term, RGB.
+    pub diffuse: Vec3,
+    /// Intensity `I_L` used by the specular term, RGB.
+    pub specular: Vec3,
+    /// Attenuation factors `(kc, kl, kq)`: `1 / (kc + kl*d + kq*d^2)`. Ignored
+    /// for directional lights.
+    pub attenuation: Vec3,
+    /// Spot exponent `e` in `(D . L')^e`.
+    pub spot_exponent: f32,
+    /// Cosine of the spot cut-off angle: outside the cone the spot gives nothing.
+    pub spot_cos_cutoff: f32,
+}
+
+impl Default for Light {
+    /// A white point light at the origin without attenuation, no ambient.
+    fn default() -> Self {
+        Self {
+            kind: LightKind::Point,
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Y,
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::ONE,
+            specular: Vec3::ONE,
+            attenuation: Vec3::X,
+            spot_exponent: 1.0,
+            spot_cos_cutoff: 0.0,
+        }
+    }
+}
+
+/// Surface reflectivities of a material, in the working colour space.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// `K_A`, ambient reflectivity.
+    pub ambient: Vec3,
+    /// `K_D`, diffuse reflectivity.
+    pub diffuse: Vec3,
+    /// `K_S`, specular reflectivity.
+    pub specular: Vec3,
+    /// `I_E`, emitted light.
+    pub emissive: Vec3,
+    /// Shininess exponent `n`, `>= 0`.
+    pub shininess: f32,
+    /// Phong `(V.R)^n` or Blinn `(N.H)^n`.
+    pub specular_model: SpecularModel,
+}
+
+impl Default for Material {
+    /// Grey, matte-ish: `K_A = K_D = 0.8`, `K_S = 0.5`, `n = 32`, no emission.
+    fn default() -> Self {
+        Self {
+            ambient: Vec3::splat(0.8),
+            diffuse: Vec3::splat(0.8),
+            specular: Vec3::splat(0.5),
+            emissive: Vec3::ZERO,
+            shininess: 32.0,
+            specular_model: SpecularModel::Phong,
+        }
+    }
+}
+
+/// Which parts of the equation are on (keys 1 to 7 of the course assignment).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Toggles {
+    /// Directional lights contribute.
+    pub directional: bool,
+    /// Point lights contribute.
+    pub point: bool,
+    /// Spot lights contribute.
+    pub spot: bool,
+    /// The ambient terms (global and per-light) are added.
+    pub ambient: bool,
+    /// The diffuse terms are added.
+    pub diffuse: bool,
+    /// The specular terms are added.
+    pub specular: bool,
+    /// The emissive term is added.
+    pub emissive: bool,
+}
+
+impl Default for Toggles {
+    /// Everything on.
+    fn default() -> Self {
+        Self::ALL_ON
+    }
+}
+
+impl Toggles {
+    /// Every light type and every term on.
+    pub const ALL_ON: Self = Self {
+        directional: true,
+        point: true,
+        spot: true,
+        ambient: true,
+        diffuse: true,
+        specular: true,
+        emissive: true,
+    };
+
+    /// Whether lights of `kind` contribute.
+    pub fn light_kind_enabled(&self, kind: LightKind) -> bool {
+        match kind {
+            LightKind::Point => self.point,
+            LightKind::Directional => self.directional,
+            LightKind::Spot => self.spot,
+        }
+    }
+}
+
+/// Scene-wide lighting parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Lighting {
+    /// `I_AL`, the global ambient light.
+    pub global_ambient: Vec3,
+    /// Back faces are lit with the normal reversed.
+    pub two_sided: bool,
+    /// Which light types and terms are on.
+    pub toggles: Toggles,
+}
+
+/// A point on a surface, as the fragment (or vertex) stage sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfacePoint {
+    /// World position.
+    pub position: Vec3,
+    /// Normal of the front face (need not be unit length; it is normalized).
+    pub normal: Vec3,
+    /// Whether the front face is the one seen.
+    pub front_facing: bool,
+}
+
+/// What one light brings to a surface point, before the material's
+/// reflectivities multiply it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LightContribution {
+    /// Per-light ambient, scaled by attenuation and spot factor (multiplies `K_A`).
+    pub ambient: Vec3,
+    /// `(N.L) * I_L` (multiplies `K_D`).
+    pub diffuse: Vec3,
+    /// `(V.R)^n * I_L` or `(N.H)^n * I_L` (multiplies `K_S`).
+    pub specular: Vec3,
+}
+
+/// `x^n` with the conventions of the equation: `x` is clamped at 0, and
+/// `x^0 = 1` even for `x = 0` (WGSL's `pow(0, 0)` is undefined, so both sides
+/// spell it out).
+pub fn clamped_pow(x: f32, n: f32) -> f32 {
+    if n == 0.0 {
+        1.0
+    } else if x <= 0.0 {
+        0.0
+    } else {
+        x.powf(n)
+    }
+}
+
+/// `v / |v|`, or `fallback` when `|v| < MIN_DISTANCE`.
+pub fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {
+    let length = v.length();
+    if length < MIN_DISTANCE || !length.is_finite() {
+        fallback
+    } else {
+        v / length
+    }
+}
+
+/// The attenuation factor `1 / (kc + kl*d + kq*d^2)`, denominator floored at
+/// [`MIN_ATTENUATION_DENOMINATOR`].
+pub fn attenuation_factor(attenuation: Vec3, distance: f32) -> f32 {
+    let denominator = attenuation.x + attenuation.y * distance + attenuation.z * distance * distance;
+    1.0 / denominator.max(MIN_ATTENUATION_DENOMINATOR)
+}
+
+/// The spot factor `(D . L')^e` for the unit direction `to_point` from the
+/// light to the surface point: 0 outside the cut-off cone.
+pub fn spot_factor(light: &Light, to_point: Vec3) -> f32 {
+    let cos_angle = light.direction.dot(to_point);
+    if cos_angle < light.spot_cos_cutoff {
+        0.0
+    } else {
+        clamped_pow(cos_angle, light.spot_exponent)
+    }
+}
+
+/// The specular factor `(V.R)^n` or `(N.H)^n` for unit `n`, `l`, `v`, where
+/// `N.L > 0`.
+pub fn specular_factor(model: SpecularModel, n: Vec3, l: Vec3, v: Vec3, shininess: f32) -> f32 {
+    match model {
+        SpecularModel::Phong => {
+            let r = 2.0 * n.dot(l) * n - l;
+            clamped_pow(v.dot(r), shininess)
+        }
+        SpecularModel::Blinn => {
+            // L + V is zero only when the viewer is exactly opposite the light,
+            // where N.L > 0 makes the highlight impossible anyway.
+            let h = normalize_or(l + v, n);
+            clamped_pow(n.dot(h), shininess)
+        }
+    }
+}
+
+/// What `light` brings to the point `position` with unit normal `n`, seen
+/// along the unit vector `v` (towards the viewer).
+pub fn light_contribution(
+    light: &Light,
+    position: Vec3,
+    n: Vec3,
+    v: Vec3,
+    shininess: f32,
+    specular_model: SpecularModel,
+) -> LightContribution {
+    let (l, factor) = match light.kind {
+        LightKind::Directional => (-light.direction, 1.0),
+        LightKind::Point | LightKind::Spot => {
+            let to_light = light.position - position;
+            let distance = to_light.length();
+            if distance < MIN_DISTANCE {
+                return LightContribution::default();
+            }
+            let l = to_light / distance;
+            let mut factor = attenuation_factor(light.attenuation, distance);
+            if light.kind == LightKind::Spot {
+                factor *= spot_factor(light, -l);
+            }
+            (l, factor)
+        }
+    };
+    let mut contribution = LightContribution {
+        ambient: light.ambient * factor,
+        ..Default::default()
+    };
+    let n_dot_l = n.dot(l);
+    if n_dot_l > 0.0 {
+        contribution.diffuse = light.diffuse * (n_dot_l * factor);
+        contribution.specular =
+            light.specular * (specular_factor(specular_model, n, l, v, shininess) * factor);
+    }
+    contribution
+}
+
+/// The shading normal at `point`: normalized, reversed on a back face when
+/// two-sided lighting is on. A zero normal falls back to the view vector.
+pub fn shading_normal(point: &SurfacePoint, v: Vec3, two_sided: bool) -> Vec3 {
+    let n = normalize_or(point.normal, v);
+    if two_sided && !point.front_facing {
+        -n
+    } else {
+        n
+    }
+}
+
+/// The illumination equation at `point`, seen from `eye`, clamped to `[0, 1]`.
+///
+/// `texel` multiplies `K_A` and `K_D` (pass `Vec3::ONE` for an untextured material).
+pub fn shade(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: Vec3,
+    texel: Vec3,
+) -> Vec3 {
+    shade_unclamped(material, lights, lighting, point, eye, texel).clamp(Vec3::ZERO, Vec3::ONE)
+}
+
+/// [`shade`] before the final clamp to `[0, 1]`.
+pub fn shade_unclamped(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: Vec3,
+    texel: Vec3,
+) -> Vec3 {
+    let v = normalize_or(eye - point.position, point.normal);
+    let n = shading_normal(point, v, lighting.two_sided);
+    let toggles = &lighting.toggles;
+
+    let mut ambient = lighting.global_ambient;
+    let mut diffuse = Vec3::ZERO;
+    let mut specular = Vec3::ZERO;
+    for light in lights
+        .iter()
+        .filter(|light| toggles.light_kind_enabled(light.kind))
+    {
+        let c = light_contribution(
+            light,
+            point.position,
+            n,
+            v,
+            material.shininess,
+            material.specular_model,
+        );
+        ambient += c.ambient;
+        diffuse += c.diffuse;
+        specular += c.specular;
+    }
+
+    let mut color = Vec3::ZERO;
+    if toggles.emissive {
+        color += material.emissive;
+    }
+    if toggles.ambient {
+        color += material.ambient * texel * ambient;
+    }
+    if toggles.diffuse {
+        color += material.diffuse * texel * diffuse;
+    }
+    if toggles.specular {
+        color += material.specular * specular;
+    }
+    color
+}
+
+/// The sRGB transfer function, linear → encoded, per channel (IEC 61966-2-1).
+pub fn linear_to_srgb(linear: f32) -> f32 {
+    if linear <= 0.003_130_8 {
+        linear * 12.92
+    } else {
+        1.055 * linear.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// The sRGB transfer function, encoded → linear, per channel (IEC 61966-2-1).
+pub fn srgb_to_linear(encoded: f32) -> f32 {
+    if encoded <= 0.040_45 {
+        encoded / 12.92
+    } else {
+        ((encoded + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The 8-bit value written for a channel intensity `i` (already clamped to
+/// `[0, 1]`) on an sRGB target: `round(255 * i)` when the equation works on
+/// display values, `round(255 * srgb(i))` when it works on linear values.
+pub fn output_byte(i: f32, display_space: bool) -> u8 {
+    let encoded = if display_space { i } else { linear_to_srgb(i) };
+    (encoded.clamp(0.0, 1.0) * 255.0).round() as u8
+}

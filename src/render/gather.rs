@@ -1,0 +1,219 @@
+//! Gathering light components into [`PhongGatheredLights`] and the GPU buffer.
+
+use bevy::{ecs::entity::EntityHashSet, prelude::*, render::storage::ShaderBuffer};
+
+use super::gpu_types::{GpuPhongLight, GpuPhongLights, flags};
+use crate::{
+    PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
+    material::PHONG_LIGHTS_BUFFER,
+    reference::{self, Light},
+    sanitize::Sanitizer,
+    settings::PhongColorSpace,
+    toggles::LightingToggles,
+};
+
+/// The lights of this frame, sanitized and in the working colour space,
+/// exactly as the shader sees them (also usable with [`reference::shade`]).
+///
+/// Left out: hidden lights (`InheritedVisibility`), light types switched off
+/// in [`LightingToggles`], lights with a non-finite position, and lights past
+/// [`capacity`](Self::capacity): those beyond it are dropped in query order
+/// (point, then directional, then spot lights) and a warning is logged once.
+#[derive(Resource, Debug, Clone, PartialEq)]
+pub struct PhongGatheredLights {
+    /// The lights, point lights first, then directional, then spot lights.
+    pub lights: Vec<Light>,
+    /// The entity each of `lights` comes from.
+    pub entities: Vec<Entity>,
+    /// The scene-wide parameters in the working colour space.
+    pub lighting: reference::Lighting,
+    /// The working colour space.
+    pub color_space: PhongColorSpace,
+    /// How many lights the GPU buffer holds.
+    pub capacity: usize,
+    /// How many visible, enabled lights did not fit this frame.
+    pub dropped: usize,
+}
+
+impl PhongGatheredLights {
+    /// An empty set of lights for a buffer of `capacity` lights.
+    pub fn with_capacity(capacity: usize) -> Self {
+        Self {
+            lights: Vec::with_capacity(capacity),
+            entities: Vec::with_capacity(capacity),
+            lighting: reference::Lighting::default(),
+            color_space: PhongColorSpace::default(),
+            capacity,
+            dropped: 0,
+        }
+    }
+
+    /// The buffer contents the shader reads.
+    pub fn to_gpu(&self) -> GpuPhongLights {
+        let t = &self.lighting.toggles;
+        let mut bits = 0;
+        for (on, bit) in [
+            (t.ambient, flags::AMBIENT),
+            (t.diffuse, flags::DIFFUSE),
+            (t.specular, flags::SPECULAR),
+            (t.emissive, flags::EMISSIVE),
+            (self.lighting.two_sided, flags::TWO_SIDED),
+            (self.color_space == PhongColorSpace::Display, flags::DISPLAY_SPACE),
+        ] {
+            if on {
+                bits |= bit;
+            }
+        }
+        let mut lights: Vec<GpuPhongLight> = self.lights.iter().map(GpuPhongLight::from).collect();
+        lights.resize(self.capacity.max(1), GpuPhongLight::default());
+        GpuPhongLights {
+            ambient: self.lighting.global_ambient,
+            count: self.lights.len() as u32,
+            flags: bits,
+            lights,
+        }
+    }
+}
+
+/// Scratch space reused from frame to frame, so that gathering allocates
+/// nothing in steady state.
+#[derive(Default)]
+pub struct GatherScratch {
+    lights: Vec<Light>,
+    entities: Vec<Entity>,
+    warned: EntityHashSet,
+    warned_capacity: bool,
+}
+
+impl GatherScratch {
+    fn push(
+        &mut self,
+        entity: Entity,
+        changed: bool,
+        what: &str,
+        light: impl FnOnce(&mut Sanitizer) -> Option<Light>,
+    ) {
+        let mut s = Sanitizer::new();
+        let light = light(&mut s);
+        if changed {
+            self.warned.remove(&entity);
+        }
+        if !s.is_clean() && self.warned.insert(entity) {
+            s.warn(&format!("{what} on {entity}"));
+        }
+        if let Some(light) = light {
+            self.lights.push(light);
+            self.entities.push(entity);
+        }
+    }
+}
+
+type LightQuery<'w, 's, L> =
+    Query<'w, 's, (Entity, Ref<'static, L>, &'static GlobalTransform, &'static InheritedVisibility)>;
+
+/// Collects every visible, enabled light into [`PhongGatheredLights`].
+///
+/// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
+/// after transform propagation and visibility propagation.
+pub fn gather_phong_lights(
+    settings: Res<PhongGlobalLighting>,
+    toggles: Res<LightingToggles>,
+    points: LightQuery<PhongPointLight>,
+    directionals: LightQuery<PhongDirectionalLight>,
+    spots: LightQuery<PhongSpotLight>,
+    mut gathered: ResMut<PhongGatheredLights>,
+    mut scratch: Local<GatherScratch>,
+) {
+    let space = settings.color_space;
+    scratch.lights.clear();
+    scratch.entities.clear();
+
+    if toggles.point {
+        for (entity, light, transform, visibility) in &points {
+            if visibility.get() {
+                scratch.push(entity, light.is_changed(), "PhongPointLight", |s| {
+                    light.to_reference(transform, space, s)
+                });
+            }
+        }
+    }
+    if toggles.directional {
+        for (entity, light, transform, visibility) in &directionals {
+            if visibility.get() {
+                scratch.push(entity, light.is_changed(), "PhongDirectionalLight", |s| {
+                    light.to_reference(transform, space, s)
+                });
+            }
+        }
+    }
+    if toggles.spot {
+        for (entity, light, transform, visibility) in &spots {
+            if visibility.get() {
+                scratch.push(entity, light.is_changed(), "PhongSpotLight", |s| {
+                    light.to_reference(transform, space, s)
+                });
+            }
+        }
+    }
+
+    let capacity = gathered.capacity;
+    let dropped = scratch.lights.len().saturating_sub(capacity);
+    if dropped > 0 {
+        scratch.lights.truncate(capacity);
+        scratch.entities.truncate(capacity);
+        if !scratch.warned_capacity {
+            scratch.warned_capacity = true;
+            warn!(
+                "bevy_phong: {} lights are visible but the light buffer holds {capacity}; \
+                 the last {dropped} (in point, directional, spot order) are left out. \
+                 Raise `PhongPlugin::max_lights` to fit them. (Warned once.)",
+                capacity + dropped
+            );
+        }
+    }
+
+    let mut s = Sanitizer::new();
+    let lighting = reference::Lighting {
+        global_ambient: s.color("ambient", space.rgb(settings.ambient)),
+        two_sided: settings.two_sided,
+        toggles: toggles.to_reference(),
+    };
+    if settings.is_changed() {
+        s.warn("PhongGlobalLighting");
+    }
+
+    // Only a real difference marks the resource changed (and re-uploads it).
+    let differs = {
+        let current = gathered.bypass_change_detection();
+        current.lights != scratch.lights
+            || current.entities != scratch.entities
+            || current.lighting != lighting
+            || current.color_space != space
+            || current.dropped != dropped
+    };
+    if differs {
+        let gathered = gathered.into_inner();
+        let scratch = &mut *scratch;
+        core::mem::swap(&mut gathered.lights, &mut scratch.lights);
+        core::mem::swap(&mut gathered.entities, &mut scratch.entities);
+        gathered.lighting = lighting;
+        gathered.color_space = space;
+        gathered.dropped = dropped;
+    }
+}
+
+/// Writes [`PhongGatheredLights`] into the shared light buffer when it changed.
+///
+/// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
+/// after [`gather_phong_lights`].
+pub fn upload_phong_lights(
+    gathered: Res<PhongGatheredLights>,
+    mut buffers: ResMut<Assets<ShaderBuffer>>,
+) {
+    if !gathered.is_changed() {
+        return;
+    }
+    if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHTS_BUFFER) {
+        buffer.set_data(gathered.to_gpu());
+    }
+}

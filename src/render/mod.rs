@@ -1,0 +1,33 @@
+//! The GPU side: lights gathered once per frame into one storage buffer that
+//! every [`PhongMaterial`](crate::PhongMaterial) shares, and the embedded WGSL.
+//!
+//! The buffer has a fixed capacity, set by
+//! [`PhongPlugin::max_lights`](crate::PhongPlugin::max_lights), so its GPU
+//! allocation never changes and the material bind groups that point at it
+//! stay valid; it is rewritten in place only when the gathered data changes.
+
+mod gather;
+mod gpu_types;
+
+pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
+pub use gpu_types::{GpuPhongLight, GpuPhongLights, flags};
+
+use bevy::{app::App, asset::embedded_asset, shader::load_shader_library};
+
+/// The import paths of the WGSL modules, for users writing their own shaders
+/// on top of the crate's.
+pub const SHADER_IMPORT_PATHS: [&str; 4] = [
+    "bevy_phong::types",
+    "bevy_phong::bindings",
+    "bevy_phong::lighting",
+    "bevy_phong::shading",
+];
+
+/// Embeds the WGSL in the binary: a user needs no files in their `assets/`.
+pub(crate) fn embed_shaders(app: &mut App) {
+    load_shader_library!(app, "shaders/phong_types.wgsl");
+    load_shader_library!(app, "shaders/phong_bindings.wgsl");
+    load_shader_library!(app, "shaders/phong_lighting.wgsl");
+    load_shader_library!(app, "shaders/phong_shading.wgsl");
+    embedded_asset!(app, "shaders/phong_material.wgsl");
+}

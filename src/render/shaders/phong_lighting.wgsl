@@ -1,0 +1,112 @@
+#define_import_path bevy_phong::lighting
+
+// The equation for one light, term for term as in `src/reference.rs`.
+
+#import bevy_phong::types::{
+    PhongLight, KIND_DIRECTIONAL, KIND_SPOT, MIN_DISTANCE, MIN_ATTENUATION_DENOMINATOR,
+}
+
+struct LightContribution {
+    // Per-light ambient, scaled by attenuation and spot factor (times K_A).
+    ambient: vec3<f32>,
+    // (N.L) I_L (times K_D).
+    diffuse: vec3<f32>,
+    // (V.R)^n I_L or (N.H)^n I_L (times K_S).
+    specular: vec3<f32>,
+}
+
+// x^n with x clamped at 0 and x^0 = 1 (WGSL's pow(0, 0) is undefined).
+fn clamped_pow(x: f32, n: f32) -> f32 {
+    if n == 0.0 {
+        return 1.0;
+    }
+    if x <= 0.0 {
+        return 0.0;
+    }
+    return pow(x, n);
+}
+
+fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    let len = length(v);
+    if len < MIN_DISTANCE {
+        return fallback;
+    }
+    return v / len;
+}
+
+fn attenuation_factor(light: PhongLight, distance: f32) -> f32 {
+    let denominator = light.constant + light.linear * distance + light.quadratic * distance * distance;
+    return 1.0 / max(denominator, MIN_ATTENUATION_DENOMINATOR);
+}
+
+// (D . L')^e inside the cut-off cone, 0 outside; `to_point` is L'.
+fn spot_factor(light: PhongLight, to_point: vec3<f32>) -> f32 {
+    let cos_angle = dot(light.direction, to_point);
+    if cos_angle < light.spot_cos_cutoff {
+        return 0.0;
+    }
+    return clamped_pow(cos_angle, light.spot_exponent);
+}
+
+// (V.R)^n (Phong, the default) or (N.H)^n (Blinn), for N.L > 0.
+fn specular_factor(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> f32 {
+#ifdef PHONG_SPECULAR_BLINN
+    let h = normalize_or(l + v, n);
+    return clamped_pow(dot(n, h), shininess);
+#else
+    let r = 2.0 * dot(n, l) * n - l;
+    return clamped_pow(dot(v, r), shininess);
+#endif
+}
+
+fn light_contribution(
+    light: PhongLight,
+    position: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+) -> LightContribution {
+    var out: LightContribution;
+    out.ambient = vec3(0.0);
+    out.diffuse = vec3(0.0);
+    out.specular = vec3(0.0);
+
+    var l: vec3<f32>;
+    var factor = 1.0;
+    if light.kind == KIND_DIRECTIONAL {
+        l = -light.direction;
+    } else {
+        let to_light = light.position - position;
+        let distance = length(to_light);
+        if distance < MIN_DISTANCE {
+            return out;
+        }
+        l = to_light / distance;
+        factor = attenuation_factor(light, distance);
+        if light.kind == KIND_SPOT {
+            factor *= spot_factor(light, -l);
+        }
+    }
+
+    out.ambient = light.ambient * factor;
+    let n_dot_l = dot(n, l);
+    if n_dot_l > 0.0 {
+        out.diffuse = light.diffuse * (n_dot_l * factor);
+        out.specular = light.specular * (specular_factor(n, l, v, shininess) * factor);
+    }
+    return out;
+}
+
+// The sRGB transfer function (IEC 61966-2-1), as `reference::linear_to_srgb`.
+fn linear_to_srgb(linear: vec3<f32>) -> vec3<f32> {
+    let low = linear * 12.92;
+    let high = 1.055 * pow(max(linear, vec3(0.0)), vec3(1.0 / 2.4)) - 0.055;
+    return select(high, low, linear <= vec3(0.0031308));
+}
+
+// The inverse sRGB transfer function, as `reference::srgb_to_linear`.
+fn srgb_to_linear(encoded: vec3<f32>) -> vec3<f32> {
+    let low = encoded / 12.92;
+    let high = pow((max(encoded, vec3(0.0)) + 0.055) / 1.055, vec3(2.4));
+    return select(high, low, encoded <= vec3(0.04045));
+}

@@ -1,0 +1,94 @@
+#define_import_path bevy_phong::shading
+
+// The whole equation at one surface point: all lights, all terms, all toggles.
+// The fragment stage calls it for Phong shading; a vertex stage can call it too.
+
+#import bevy_phong::types::{
+    Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
+    FLAG_DISPLAY_SPACE,
+}
+#import bevy_phong::bindings::{material, lights}
+#import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
+
+fn has_flag(flag: u32) -> bool {
+    return (lights.flags & flag) != 0u;
+}
+
+// The material's reflectivities in the working colour space; `texel` (the
+// diffuse texture's colour as sampled, linear) multiplies K_A and K_D.
+fn reflectivities(texel: vec3<f32>) -> Reflectivities {
+    var r: Reflectivities;
+    if has_flag(FLAG_DISPLAY_SPACE) {
+        let display_texel = linear_to_srgb(texel);
+        r.ambient = material.display_ambient * display_texel;
+        r.diffuse = material.display_diffuse * display_texel;
+        r.specular = material.display_specular;
+        r.emissive = material.display_emissive;
+    } else {
+        r.ambient = material.linear_ambient * texel;
+        r.diffuse = material.linear_diffuse * texel;
+        r.specular = material.linear_specular;
+        r.emissive = material.linear_emissive;
+    }
+    r.shininess = material.shininess;
+    return r;
+}
+
+// Normalized, reversed on a back face under two-sided lighting; a zero normal
+// falls back to the view vector.
+fn shading_normal(normal: vec3<f32>, v: vec3<f32>, front_facing: bool) -> vec3<f32> {
+    let n = normalize_or(normal, v);
+    if has_flag(FLAG_TWO_SIDED) && !front_facing {
+        return -n;
+    }
+    return n;
+}
+
+// The equation at `position` (world), front-face normal `normal`, seen from
+// `eye`, clamped to [0, 1].
+fn shade(
+    r: Reflectivities,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    eye: vec3<f32>,
+) -> vec3<f32> {
+    let v = normalize_or(eye - position, normal);
+    let n = shading_normal(normal, v, front_facing);
+
+    var ambient = lights.ambient;
+    var diffuse = vec3(0.0);
+    var specular = vec3(0.0);
+    let count = min(lights.count, arrayLength(&lights.lights));
+    for (var i = 0u; i < count; i += 1u) {
+        let c = light_contribution(lights.lights[i], position, n, v, r.shininess);
+        ambient += c.ambient;
+        diffuse += c.diffuse;
+        specular += c.specular;
+    }
+
+    var color = vec3(0.0);
+    if has_flag(FLAG_EMISSIVE) {
+        color += r.emissive;
+    }
+    if has_flag(FLAG_AMBIENT) {
+        color += r.ambient * ambient;
+    }
+    if has_flag(FLAG_DIFFUSE) {
+        color += r.diffuse * diffuse;
+    }
+    if has_flag(FLAG_SPECULAR) {
+        color += r.specular * specular;
+    }
+    return clamp(color, vec3(0.0), vec3(1.0));
+}
+
+// What to write to an sRGB target so that it stores the intended byte: the
+// linear intensity as is, or, in display space, the value decoded so that the
+// target's encoding gives back `round(255 * I)`.
+fn encode_output(color: vec3<f32>) -> vec4<f32> {
+    if has_flag(FLAG_DISPLAY_SPACE) {
+        return vec4(srgb_to_linear(color), 1.0);
+    }
+    return vec4(color, 1.0);
+}

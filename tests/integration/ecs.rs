@@ -1,0 +1,344 @@
+//! The plugin the Bevy way: an `App`, key presses, `app.update()`, resources.
+
+use bevy::{
+    asset::AssetPlugin, camera::visibility::VisibilityPlugin, prelude::*,
+    render::storage::ShaderBuffer,
+};
+use bevy_phong::{
+    material::PHONG_LIGHTS_BUFFER,
+    prelude::*,
+    reference::LightKind,
+    render::{flags, upload_phong_lights},
+    PhongGatheredLights,
+};
+
+use crate::{assert_close, assert_close3};
+
+/// An app with the CPU side of the plugin, transform and visibility
+/// propagation, and keyboard input driven by hand.
+fn app_with(plugin: PhongLightingPlugin) -> App {
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        VisibilityPlugin,
+        plugin,
+    ))
+    .init_asset::<Mesh>()
+    .init_resource::<ButtonInput<KeyCode>>();
+    app
+}
+
+fn app() -> App {
+    app_with(PhongLightingPlugin::default())
+}
+
+/// Presses `key` for one frame (what `InputPlugin` would do), then releases it.
+fn tap(app: &mut App, key: KeyCode) {
+    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(key);
+    app.update();
+    let mut keys = app.world_mut().resource_mut::<ButtonInput<KeyCode>>();
+    keys.release(key);
+    keys.clear();
+}
+
+#[test]
+fn each_default_key_flips_its_toggle_and_nothing_else() {
+    let keys = [
+        (KeyCode::Digit1, LightingToggle::Directional),
+        (KeyCode::Digit2, LightingToggle::Point),
+        (KeyCode::Digit3, LightingToggle::Spot),
+        (KeyCode::Digit4, LightingToggle::Ambient),
+        (KeyCode::Digit5, LightingToggle::Diffuse),
+        (KeyCode::Digit6, LightingToggle::Specular),
+        (KeyCode::Digit7, LightingToggle::Emissive),
+    ];
+    for (key, toggle) in keys {
+        let mut app = app();
+        app.update();
+        tap(&mut app, key);
+        let toggles = *app.world().resource::<LightingToggles>();
+        for other in LightingToggle::ALL {
+            assert_eq!(
+                toggles.get(other),
+                other != toggle,
+                "after pressing {key:?}, {other:?} should be {}",
+                if other == toggle { "off" } else { "on" }
+            );
+        }
+        // Pressing again switches it back on.
+        tap(&mut app, key);
+        assert_eq!(*app.world().resource::<LightingToggles>(), LightingToggles::default());
+    }
+}
+
+#[test]
+fn holding_a_key_flips_once() {
+    let mut app = app();
+    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(KeyCode::Digit4);
+    app.update();
+    // Still held (no longer "just pressed") for two more frames.
+    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().clear();
+    app.update();
+    app.update();
+    assert!(!app.world().resource::<LightingToggles>().ambient);
+}
+
+#[test]
+fn keys_can_be_rebound_and_cleared() {
+    let mut app = app();
+    app.world_mut()
+        .resource_mut::<PhongKeyBindings>()
+        .bind(KeyCode::KeyL, PhongAction::Toggle(LightingToggle::Specular))
+        .unbind_key(KeyCode::Digit6);
+    tap(&mut app, KeyCode::Digit6);
+    assert!(app.world().resource::<LightingToggles>().specular, "6 is unbound");
+    tap(&mut app, KeyCode::KeyL);
+    assert!(!app.world().resource::<LightingToggles>().specular, "L flips specular");
+
+    app.world_mut().resource_mut::<PhongKeyBindings>().clear();
+    for key in [KeyCode::Digit1, KeyCode::Digit2, KeyCode::KeyL] {
+        tap(&mut app, key);
+    }
+    let toggles = app.world().resource::<LightingToggles>();
+    assert!(toggles.directional && toggles.point && !toggles.specular);
+}
+
+#[test]
+fn a_user_resource_replaces_the_default_bindings() {
+    let mut app = App::new();
+    app.insert_resource(PhongKeyBindings::empty());
+    app.add_plugins((MinimalPlugins, PhongLightingPlugin::default()))
+        .init_resource::<ButtonInput<KeyCode>>();
+    tap(&mut app, KeyCode::Digit1);
+    assert!(app.world().resource::<LightingToggles>().directional);
+}
+
+fn gathered(app: &App) -> &PhongGatheredLights {
+    app.world().resource::<PhongGatheredLights>()
+}
+
+#[test]
+fn gathered_lights_hold_what_the_components_say() {
+    let mut app = app();
+    let point = app
+        .world_mut()
+        .spawn((
+            PhongPointLight {
+                color: Color::linear_rgb(1.0, 0.5, 0.25),
+                intensity: 2.0,
+                attenuation: Attenuation::new(1.0, 0.1, 0.01),
+                ..default()
+            },
+            Transform::from_xyz(1.0, 2.0, 3.0),
+        ))
+        .id();
+    // A parent that moves and scales the spot light: the gathered position
+    // and direction come from the GlobalTransform, the direction normalized.
+    let parent = app
+        .world_mut()
+        .spawn(Transform::from_xyz(0.0, 1.0, 0.0).with_scale(Vec3::splat(3.0)))
+        .id();
+    let spot = app
+        .world_mut()
+        .spawn((
+            PhongSpotLight {
+                exponent: 4.0,
+                cutoff_angle: 60f32.to_radians(),
+                ambient_color: Color::linear_rgb(0.1, 0.1, 0.1),
+                specular_color: Some(Color::linear_rgb(0.0, 1.0, 0.0)),
+                ..default()
+            },
+            Transform::from_xyz(1.0, 0.0, 0.0).looking_to(Vec3::new(0.0, -1.0, -1.0), Vec3::Y),
+            ChildOf(parent),
+        ))
+        .id();
+    app.update();
+
+    let g = gathered(&app);
+    assert_eq!(g.entities, vec![point, spot]);
+    let p = &g.lights[0];
+    assert_eq!(p.kind, LightKind::Point);
+    assert_close3(p.position, Vec3::new(1.0, 2.0, 3.0), 1e-6);
+    // I0 = colour * intensity = (2, 1, 0.5) for both terms.
+    assert_close3(p.diffuse, Vec3::new(2.0, 1.0, 0.5), 1e-6);
+    assert_close3(p.specular, Vec3::new(2.0, 1.0, 0.5), 1e-6);
+    assert_eq!(p.attenuation, Vec3::new(1.0, 0.1, 0.01));
+
+    let s = &g.lights[1];
+    assert_eq!(s.kind, LightKind::Spot);
+    // Parent at (0,1,0) scaled by 3: child (1,0,0) -> (3,1,0).
+    assert_close3(s.position, Vec3::new(3.0, 1.0, 0.0), 1e-5);
+    // (0,-1,-1)/sqrt 2, unit length despite the scale of 3.
+    assert_close3(s.direction, Vec3::new(0.0, -1.0, -1.0) / 2f32.sqrt(), 1e-5);
+    assert_close(s.spot_cos_cutoff, 0.5, 1e-6);
+    assert_eq!(s.spot_exponent, 4.0);
+    assert_close3(s.ambient, Vec3::splat(0.1), 1e-6);
+    assert_close3(s.diffuse, Vec3::ONE, 1e-6);
+    assert_close3(s.specular, Vec3::new(0.0, 1.0, 0.0), 1e-6);
+}
+
+#[test]
+fn hidden_lights_and_disabled_types_are_left_out() {
+    let mut app = app();
+    let visible = app
+        .world_mut()
+        .spawn((PhongDirectionalLight::default(), Transform::default()))
+        .id();
+    app.world_mut()
+        .spawn((PhongDirectionalLight::default(), Visibility::Hidden));
+    // A light under a hidden parent is hidden too.
+    let hidden_parent = app.world_mut().spawn((Transform::default(), Visibility::Hidden)).id();
+    app.world_mut()
+        .spawn((PhongPointLight::default(), ChildOf(hidden_parent)));
+    let spot = app.world_mut().spawn(PhongSpotLight::default()).id();
+    app.update();
+    assert_eq!(gathered(&app).entities, vec![visible, spot]);
+
+    tap(&mut app, KeyCode::Digit3);
+    app.update();
+    assert_eq!(gathered(&app).entities, vec![visible], "spot lights are off");
+    tap(&mut app, KeyCode::Digit1);
+    app.update();
+    assert!(gathered(&app).lights.is_empty(), "directional lights are off too");
+}
+
+#[test]
+fn lights_past_capacity_are_dropped() {
+    let mut app = app_with(PhongLightingPlugin { max_lights: 2 });
+    for x in 0..3 {
+        app.world_mut()
+            .spawn((PhongPointLight::default(), Transform::from_xyz(x as f32, 0.0, 0.0)));
+    }
+    app.update();
+    let g = gathered(&app);
+    assert_eq!(g.lights.len(), 2);
+    assert_eq!(g.dropped, 1);
+    assert_eq!(g.capacity, 2);
+}
+
+#[test]
+fn gathered_values_are_sanitized() {
+    let mut app = app();
+    app.world_mut().spawn((
+        PhongSpotLight {
+            intensity: f32::NAN,
+            attenuation: Attenuation::new(0.0, 0.0, 0.0),
+            cutoff_angle: 3.0,
+            ..default()
+        },
+        Transform::default().with_scale(Vec3::ZERO),
+    ));
+    app.update();
+    let l = &gathered(&app).lights[0];
+    assert_eq!(l.diffuse, Vec3::ZERO);
+    assert_eq!(l.attenuation, Vec3::X);
+    assert_eq!(l.spot_cos_cutoff, 0.0);
+    assert_eq!(l.direction, Vec3::NEG_Y);
+}
+
+#[test]
+fn settings_and_toggles_reach_the_gathered_lighting() {
+    let mut app = app();
+    app.insert_resource(PhongGlobalLighting {
+        ambient: Color::srgb(0.5, 0.5, 0.5),
+        two_sided: true,
+        color_space: PhongColorSpace::Display,
+    });
+    tap(&mut app, KeyCode::Digit6);
+    app.update();
+    let g = gathered(&app);
+    // Display space: srgb(0.5) is used as written.
+    assert_eq!(g.lighting.global_ambient, Vec3::splat(0.5));
+    assert!(g.lighting.two_sided);
+    assert!(!g.lighting.toggles.specular);
+    let gpu = g.to_gpu();
+    assert_eq!(
+        gpu.flags,
+        flags::AMBIENT | flags::DIFFUSE | flags::EMISSIVE | flags::TWO_SIDED | flags::DISPLAY_SPACE
+    );
+
+    // Linear space: ((0.5 + 0.055) / 1.055)^2.4 = 0.214041.
+    app.world_mut().resource_mut::<PhongGlobalLighting>().color_space = PhongColorSpace::Linear;
+    app.update();
+    assert_close3(gathered(&app).lighting.global_ambient, Vec3::splat(0.214_041), 1e-5);
+}
+
+#[test]
+fn unchanged_lights_do_not_mark_the_resource_changed() {
+    let mut app = app();
+    app.world_mut().spawn(PhongPointLight::default());
+    app.update();
+    app.update();
+    let tick = app
+        .world()
+        .resource_ref::<PhongGatheredLights>()
+        .last_changed();
+    app.update();
+    assert_eq!(app.world().resource_ref::<PhongGatheredLights>().last_changed(), tick);
+}
+
+fn read_f32(bytes: &[u8], offset: usize) -> f32 {
+    f32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+fn read_u32(bytes: &[u8], offset: usize) -> u32 {
+    u32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
+}
+
+#[test]
+fn upload_writes_the_wgsl_layout() {
+    // The buffer the shader reads, decoded with the WGSL (std430) layout worked
+    // out by hand from `phong_types.wgsl`:
+    // PhongLights: ambient vec3 @0, count u32 @12, flags u32 @16, lights @32
+    // (array of a 16-aligned struct). PhongLight, stride 96: position @0,
+    // kind @12, direction @16, spot_exponent @28, ambient @32,
+    // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
+    // linear @76, quadratic @80 (size 84, rounded up to 96).
+    let mut app = app_with(PhongLightingPlugin { max_lights: 4 });
+    app.init_asset::<ShaderBuffer>()
+        .add_systems(PostUpdate, upload_phong_lights.after(PhongSystems::GatherLights));
+    let initial = app.world().resource::<PhongGatheredLights>().to_gpu();
+    app.world_mut()
+        .resource_mut::<Assets<ShaderBuffer>>()
+        .insert(&PHONG_LIGHTS_BUFFER, ShaderBuffer::from(initial))
+        .unwrap();
+    app.world_mut().spawn((
+        PhongSpotLight {
+            color: Color::linear_rgb(0.25, 0.5, 0.75),
+            attenuation: Attenuation::new(1.0, 0.5, 0.25),
+            exponent: 2.0,
+            ..default()
+        },
+        Transform::from_xyz(1.0, 2.0, 3.0).looking_to(Vec3::NEG_Y, Vec3::X),
+    ));
+    app.update();
+
+    let buffers = app.world().resource::<Assets<ShaderBuffer>>();
+    let bytes = buffers.get(&PHONG_LIGHTS_BUFFER).unwrap().data.clone().unwrap();
+    assert_eq!(bytes.len(), 32 + 4 * 96, "header plus capacity 4 lights");
+    assert_eq!(read_u32(&bytes, 12), 1, "count");
+    assert_eq!(read_u32(&bytes, 16), 0b1111, "ambient|diffuse|specular|emissive");
+    // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
+    assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
+    let light = 32;
+    assert_eq!(
+        [read_f32(&bytes, light), read_f32(&bytes, light + 4), read_f32(&bytes, light + 8)],
+        [1.0, 2.0, 3.0]
+    );
+    assert_eq!(read_u32(&bytes, light + 12), 2, "kind spot");
+    assert_close(read_f32(&bytes, light + 20), -1.0, 1e-6);
+    assert_eq!(read_f32(&bytes, light + 28), 2.0, "exponent");
+    assert_eq!(read_f32(&bytes, light + 44), 0.0, "cos 90 degrees");
+    assert_eq!(
+        [read_f32(&bytes, light + 48), read_f32(&bytes, light + 52), read_f32(&bytes, light + 56)],
+        [0.25, 0.5, 0.75]
+    );
+    assert_eq!(read_f32(&bytes, light + 60), 1.0, "kc");
+    assert_eq!(read_f32(&bytes, light + 64), 0.25, "specular r");
+    assert_eq!(read_f32(&bytes, light + 76), 0.5, "kl");
+    assert_eq!(read_f32(&bytes, light + 80), 0.25, "kq");
+    // The second slot is unused padding.
+    assert_eq!(read_f32(&bytes, light + 96), 0.0);
+}

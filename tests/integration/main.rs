@@ -1,0 +1,30 @@
+//! The one integration test binary (every test binary links all of Bevy).
+//!
+//! - `reference`: the CPU equation against values worked out by hand.
+//! - `sanitize`: bad input becomes the documented fallback, never NaN.
+//! - `ecs`: key bindings, light gathering and the GPU buffer layout.
+//! - `shaders`: the WGSL composed with naga_oil and validated by naga.
+
+mod ecs;
+mod reference;
+mod sanitize;
+mod shaders;
+
+/// Asserts that two floats are within `eps`.
+#[track_caller]
+pub fn assert_close(actual: f32, expected: f32, eps: f32) {
+    assert!(
+        (actual - expected).abs() <= eps,
+        "expected {expected}, got {actual} (difference {})",
+        (actual - expected).abs()
+    );
+}
+
+/// Asserts that two colours are within `eps` per channel.
+#[track_caller]
+pub fn assert_close3(actual: glam::Vec3, expected: glam::Vec3, eps: f32) {
+    assert!(
+        (actual - expected).abs().max_element() <= eps,
+        "expected {expected}, got {actual}"
+    );
+}
