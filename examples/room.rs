@@ -161,30 +161,23 @@ fn spawn_room(
             .with_specular(Color::srgb(0.9, 0.9, 0.9), 96.0),
     );
 
-    let mut cuboid = |commands: &mut Commands, material: &Handle<PhongMaterial>, size: Vec3, center: Vec3| {
-        commands.spawn((
-            Mesh3d(meshes.add(Cuboid::from_size(size))),
-            MeshMaterial3d(material.clone()),
-            Transform::from_translation(center),
-        ));
-    };
 
     // Floor and ceiling (thin boxes, so both sides have proper normals).
-    cuboid(&mut commands, &floor, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, -WALL / 2.0, 0.0));
-    cuboid(&mut commands, &ceiling, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, HEIGHT + WALL / 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &floor, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, -WALL / 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &ceiling, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, HEIGHT + WALL / 2.0, 0.0));
     // Back, front and right walls.
     for z in [-HALF - WALL / 2.0, HALF + WALL / 2.0] {
-        cuboid(&mut commands, &wall, Vec3::new(2.0 * HALF, HEIGHT, WALL), Vec3::new(0.0, HEIGHT / 2.0, z));
+        spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(2.0 * HALF, HEIGHT, WALL), Vec3::new(0.0, HEIGHT / 2.0, z));
     }
-    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, 2.0 * HALF), Vec3::new(HALF + WALL / 2.0, HEIGHT / 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, 2.0 * HALF), Vec3::new(HALF + WALL / 2.0, HEIGHT / 2.0, 0.0));
     // Left wall, in four pieces around the window.
     let x = -HALF - WALL / 2.0;
     let (z0, z1) = WINDOW_Z;
     let (y0, y1) = WINDOW_Y;
-    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, z0 + HALF), Vec3::new(x, HEIGHT / 2.0, (-HALF + z0) / 2.0));
-    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT, HALF - z1), Vec3::new(x, HEIGHT / 2.0, (z1 + HALF) / 2.0));
-    cuboid(&mut commands, &wall, Vec3::new(WALL, y0, z1 - z0), Vec3::new(x, y0 / 2.0, 0.0));
-    cuboid(&mut commands, &wall, Vec3::new(WALL, HEIGHT - y1, z1 - z0), Vec3::new(x, (y1 + HEIGHT) / 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, z0 + HALF), Vec3::new(x, HEIGHT / 2.0, (-HALF + z0) / 2.0));
+    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, HALF - z1), Vec3::new(x, HEIGHT / 2.0, (z1 + HALF) / 2.0));
+    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, y0, z1 - z0), Vec3::new(x, y0 / 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT - y1, z1 - z0), Vec3::new(x, (y1 + HEIGHT) / 2.0, 0.0));
     // The sky seen through the window: an emissive panel outside.
     let sky = materials.add(PhongMaterial {
         ambient: Color::BLACK,
@@ -193,27 +186,28 @@ fn spawn_room(
         emissive: Color::srgb(0.55, 0.75, 1.0),
         ..default()
     });
-    cuboid(&mut commands, &sky, Vec3::new(WALL, 4.0, 6.0), Vec3::new(-HALF - 1.5, 2.0, 0.0));
+    spawn_box(&mut commands, &mut meshes, &sky, Vec3::new(WALL, 4.0, 6.0), Vec3::new(-HALF - 1.5, 2.0, 0.0));
 
     // The table: a top and four legs.
     let table_center = Vec3::new(0.0, 0.0, -1.5);
     let (top_w, top_d, top_y) = (2.4, 1.4, 0.75);
-    cuboid(&mut commands, &wood, Vec3::new(top_w, 0.08, top_d), table_center + Vec3::new(0.0, top_y, 0.0));
+    spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(top_w, 0.08, top_d), table_center + Vec3::new(0.0, top_y, 0.0));
     for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
         let leg = Vec3::new(sx * (top_w / 2.0 - 0.1), (top_y - 0.04) / 2.0, sz * (top_d / 2.0 - 0.1));
-        cuboid(&mut commands, &wood, Vec3::new(0.08, top_y - 0.04, 0.08), table_center + leg);
+        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.08, top_y - 0.04, 0.08), table_center + leg);
     }
 
     // Two chairs: a seat, four legs, a backrest.
     for (center, facing) in [(Vec3::new(-0.6, 0.0, -0.35), 1.0), (Vec3::new(0.7, 0.0, -0.3), 1.0)] {
         let seat_y = 0.45;
-        cuboid(&mut commands, &chair_wood, Vec3::new(0.5, 0.05, 0.5), center + Vec3::new(0.0, seat_y, 0.0));
+        spawn_box(&mut commands, &mut meshes, &chair_wood, Vec3::new(0.5, 0.05, 0.5), center + Vec3::new(0.0, seat_y, 0.0));
         for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
             let leg = Vec3::new(sx * 0.21, seat_y / 2.0, sz * 0.21);
-            cuboid(&mut commands, &chair_wood, Vec3::new(0.05, seat_y, 0.05), center + leg);
+            spawn_box(&mut commands, &mut meshes, &chair_wood, Vec3::new(0.05, seat_y, 0.05), center + leg);
         }
-        cuboid(
+        spawn_box(
             &mut commands,
+            &mut meshes,
             &chair_wood,
             Vec3::new(0.5, 0.55, 0.05),
             center + Vec3::new(0.0, seat_y + 0.3, facing * 0.23),
@@ -223,7 +217,7 @@ fn spawn_room(
     // A shelf against the right wall, with spheres of rising shininess.
     let shelf_x = HALF - 0.3;
     for z in [-3.5, -1.3] {
-        cuboid(&mut commands, &wood, Vec3::new(0.5, 2.2, 0.06), Vec3::new(shelf_x, 1.1, z));
+        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.5, 2.2, 0.06), Vec3::new(shelf_x, 1.1, z));
     }
     let sphere_mesh = meshes.add(Sphere::new(0.22).mesh().uv(48, 24));
     let sphere_colors = [
@@ -233,7 +227,7 @@ fn spawn_room(
         Color::srgb(0.85, 0.75, 0.2),
     ];
     for (row, y) in [0.4, 1.1, 1.8].into_iter().enumerate() {
-        cuboid(&mut commands, &wood, Vec3::new(0.5, 0.05, 2.2), Vec3::new(shelf_x, y, -2.4));
+        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.5, 0.05, 2.2), Vec3::new(shelf_x, y, -2.4));
         if row == 2 {
             continue;
         }
@@ -276,12 +270,27 @@ fn spawn_room(
 
     // The desk lamp's body (its light is spawned in `spawn_lights`).
     let lamp_base = LAMP + Vec3::new(0.0, -LAMP.y + table_center.y + top_y + 0.04, 0.0);
-    cuboid(&mut commands, &metal, Vec3::new(0.3, 0.04, 0.3), lamp_base + Vec3::new(0.0, 0.02, 0.0));
-    cuboid(&mut commands, &metal, Vec3::new(0.04, LAMP.y - lamp_base.y, 0.04), (lamp_base + LAMP) / 2.0);
+    spawn_box(&mut commands, &mut meshes, &metal, Vec3::new(0.3, 0.04, 0.3), lamp_base + Vec3::new(0.0, 0.02, 0.0));
+    spawn_box(&mut commands, &mut meshes, &metal, Vec3::new(0.04, LAMP.y - lamp_base.y, 0.04), (lamp_base + LAMP) / 2.0);
     commands.spawn((
         Mesh3d(meshes.add(Cone::new(0.16, 0.2).mesh().resolution(32))),
         MeshMaterial3d(metal.clone()),
         Transform::from_translation(LAMP + Vec3::new(0.0, 0.05, 0.0)),
+    ));
+}
+
+/// An axis-aligned box of `size` centred at `center`.
+fn spawn_box(
+    commands: &mut Commands,
+    meshes: &mut Assets<Mesh>,
+    material: &Handle<PhongMaterial>,
+    size: Vec3,
+    center: Vec3,
+) {
+    commands.spawn((
+        Mesh3d(meshes.add(Cuboid::from_size(size))),
+        MeshMaterial3d(material.clone()),
+        Transform::from_translation(center),
     ));
 }
 
@@ -422,7 +431,7 @@ fn spawn_overlay(mut commands: Commands) {
         Overlay,
         Text::default(),
         TextFont {
-            font_size: 16.0,
+            font_size: FontSize::Px(16.0),
             ..default()
         },
         TextColor(Color::WHITE),

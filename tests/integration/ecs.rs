@@ -26,6 +26,7 @@ fn app_with(plugin: PhongLightingPlugin) -> App {
         plugin,
     ))
     .init_asset::<Mesh>()
+    .init_asset::<bevy::mesh::skinning::SkinnedMeshInverseBindposes>()
     .init_resource::<ButtonInput<KeyCode>>();
     app
 }

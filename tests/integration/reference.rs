@@ -233,7 +233,8 @@ fn specular_phong_vs_blinn() {
 
 #[test]
 fn specular_peak_in_the_mirror_direction() {
-    // Eye along R = (-1,1,0)/sqrt 2: V.R = 1 whatever n; K_S = (0.2, 0.4, 0.6).
+    // D = (1,-1,0)/sqrt 2, so L = (-1,1,0)/sqrt 2 and R = 2(N.L)N - L = (1,1,0)/sqrt 2.
+    // Eye along R: V.R = 1 whatever n; K_S = (0.2, 0.4, 0.6).
     let light = directional(Vec3::new(1.0, -1.0, 0.0), 1.0);
     let material = Material {
         specular: Vec3::new(0.2, 0.4, 0.6),
@@ -245,7 +246,7 @@ fn specular_peak_in_the_mirror_direction() {
         &[light],
         &lighting(only(&["specular"])),
         &up_facing_origin(),
-        Vec3::new(-5.0, 5.0, 0.0),
+        Vec3::new(5.0, 5.0, 0.0),
         Vec3::ONE,
     );
     assert_close3(c, Vec3::new(0.2, 0.4, 0.6), 1e-5);
