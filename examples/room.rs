@@ -48,7 +48,10 @@ fn main() {
             ..default()
         })
         .insert_resource(options)
-        .add_systems(Startup, (spawn_room, spawn_lights, spawn_camera, spawn_overlay))
+        .add_systems(
+            Startup,
+            (spawn_room, spawn_lights, spawn_camera, spawn_overlay),
+        )
         .add_systems(
             Update,
             (
@@ -147,7 +150,8 @@ fn spawn_room(
         PhongMaterial::from(Color::srgb(0.80, 0.78, 0.72))
             .with_specular(Color::srgb(0.05, 0.05, 0.05), 4.0),
     );
-    let ceiling = materials.add(PhongMaterial::from(Color::srgb(0.9, 0.9, 0.9)).with_specular(Color::BLACK, 1.0));
+    let ceiling = materials
+        .add(PhongMaterial::from(Color::srgb(0.9, 0.9, 0.9)).with_specular(Color::BLACK, 1.0));
     let wood = materials.add(
         PhongMaterial::from(Color::srgb(0.45, 0.28, 0.15))
             .with_specular(Color::srgb(0.3, 0.3, 0.3), 32.0),
@@ -161,23 +165,70 @@ fn spawn_room(
             .with_specular(Color::srgb(0.9, 0.9, 0.9), 96.0),
     );
 
-
     // Floor and ceiling (thin boxes, so both sides have proper normals).
-    spawn_box(&mut commands, &mut meshes, &floor, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, -WALL / 2.0, 0.0));
-    spawn_box(&mut commands, &mut meshes, &ceiling, Vec3::new(2.0 * HALF, WALL, 2.0 * HALF), Vec3::new(0.0, HEIGHT + WALL / 2.0, 0.0));
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &floor,
+        Vec3::new(2.0 * HALF, WALL, 2.0 * HALF),
+        Vec3::new(0.0, -WALL / 2.0, 0.0),
+    );
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &ceiling,
+        Vec3::new(2.0 * HALF, WALL, 2.0 * HALF),
+        Vec3::new(0.0, HEIGHT + WALL / 2.0, 0.0),
+    );
     // Back, front and right walls.
     for z in [-HALF - WALL / 2.0, HALF + WALL / 2.0] {
-        spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(2.0 * HALF, HEIGHT, WALL), Vec3::new(0.0, HEIGHT / 2.0, z));
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &wall,
+            Vec3::new(2.0 * HALF, HEIGHT, WALL),
+            Vec3::new(0.0, HEIGHT / 2.0, z),
+        );
     }
-    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, 2.0 * HALF), Vec3::new(HALF + WALL / 2.0, HEIGHT / 2.0, 0.0));
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wall,
+        Vec3::new(WALL, HEIGHT, 2.0 * HALF),
+        Vec3::new(HALF + WALL / 2.0, HEIGHT / 2.0, 0.0),
+    );
     // Left wall, in four pieces around the window.
     let x = -HALF - WALL / 2.0;
     let (z0, z1) = WINDOW_Z;
     let (y0, y1) = WINDOW_Y;
-    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, z0 + HALF), Vec3::new(x, HEIGHT / 2.0, (-HALF + z0) / 2.0));
-    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT, HALF - z1), Vec3::new(x, HEIGHT / 2.0, (z1 + HALF) / 2.0));
-    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, y0, z1 - z0), Vec3::new(x, y0 / 2.0, 0.0));
-    spawn_box(&mut commands, &mut meshes, &wall, Vec3::new(WALL, HEIGHT - y1, z1 - z0), Vec3::new(x, (y1 + HEIGHT) / 2.0, 0.0));
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wall,
+        Vec3::new(WALL, HEIGHT, z0 + HALF),
+        Vec3::new(x, HEIGHT / 2.0, (-HALF + z0) / 2.0),
+    );
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wall,
+        Vec3::new(WALL, HEIGHT, HALF - z1),
+        Vec3::new(x, HEIGHT / 2.0, (z1 + HALF) / 2.0),
+    );
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wall,
+        Vec3::new(WALL, y0, z1 - z0),
+        Vec3::new(x, y0 / 2.0, 0.0),
+    );
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wall,
+        Vec3::new(WALL, HEIGHT - y1, z1 - z0),
+        Vec3::new(x, (y1 + HEIGHT) / 2.0, 0.0),
+    );
     // The sky seen through the window: an emissive panel outside.
     let sky = materials.add(PhongMaterial {
         ambient: Color::BLACK,
@@ -186,24 +237,61 @@ fn spawn_room(
         emissive: Color::srgb(0.55, 0.75, 1.0),
         ..default()
     });
-    spawn_box(&mut commands, &mut meshes, &sky, Vec3::new(WALL, 4.0, 6.0), Vec3::new(-HALF - 1.5, 2.0, 0.0));
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &sky,
+        Vec3::new(WALL, 4.0, 6.0),
+        Vec3::new(-HALF - 1.5, 2.0, 0.0),
+    );
 
     // The table: a top and four legs.
     let table_center = Vec3::new(0.0, 0.0, -1.5);
     let (top_w, top_d, top_y) = (2.4, 1.4, 0.75);
-    spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(top_w, 0.08, top_d), table_center + Vec3::new(0.0, top_y, 0.0));
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &wood,
+        Vec3::new(top_w, 0.08, top_d),
+        table_center + Vec3::new(0.0, top_y, 0.0),
+    );
     for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
-        let leg = Vec3::new(sx * (top_w / 2.0 - 0.1), (top_y - 0.04) / 2.0, sz * (top_d / 2.0 - 0.1));
-        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.08, top_y - 0.04, 0.08), table_center + leg);
+        let leg = Vec3::new(
+            sx * (top_w / 2.0 - 0.1),
+            (top_y - 0.04) / 2.0,
+            sz * (top_d / 2.0 - 0.1),
+        );
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &wood,
+            Vec3::new(0.08, top_y - 0.04, 0.08),
+            table_center + leg,
+        );
     }
 
     // Two chairs: a seat, four legs, a backrest.
-    for (center, facing) in [(Vec3::new(-0.6, 0.0, -0.35), 1.0), (Vec3::new(0.7, 0.0, -0.3), 1.0)] {
+    for (center, facing) in [
+        (Vec3::new(-0.6, 0.0, -0.35), 1.0),
+        (Vec3::new(0.7, 0.0, -0.3), 1.0),
+    ] {
         let seat_y = 0.45;
-        spawn_box(&mut commands, &mut meshes, &chair_wood, Vec3::new(0.5, 0.05, 0.5), center + Vec3::new(0.0, seat_y, 0.0));
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &chair_wood,
+            Vec3::new(0.5, 0.05, 0.5),
+            center + Vec3::new(0.0, seat_y, 0.0),
+        );
         for (sx, sz) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
             let leg = Vec3::new(sx * 0.21, seat_y / 2.0, sz * 0.21);
-            spawn_box(&mut commands, &mut meshes, &chair_wood, Vec3::new(0.05, seat_y, 0.05), center + leg);
+            spawn_box(
+                &mut commands,
+                &mut meshes,
+                &chair_wood,
+                Vec3::new(0.05, seat_y, 0.05),
+                center + leg,
+            );
         }
         spawn_box(
             &mut commands,
@@ -214,10 +302,17 @@ fn spawn_room(
         );
     }
 
-    // A shelf against the right wall, with spheres of rising shininess.
-    let shelf_x = HALF - 0.3;
-    for z in [-3.5, -1.3] {
-        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.5, 2.2, 0.06), Vec3::new(shelf_x, 1.1, z));
+    // A shelf against the back wall, with spheres of rising shininess.
+    let shelf_z = -HALF + 0.3;
+    let shelf_x = 2.9;
+    for x in [shelf_x - 1.1, shelf_x + 1.1] {
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &wood,
+            Vec3::new(0.06, 2.2, 0.5),
+            Vec3::new(x, 1.1, shelf_z),
+        );
     }
     let sphere_mesh = meshes.add(Sphere::new(0.22).mesh().uv(48, 24));
     let sphere_colors = [
@@ -227,7 +322,13 @@ fn spawn_room(
         Color::srgb(0.85, 0.75, 0.2),
     ];
     for (row, y) in [0.4, 1.1, 1.8].into_iter().enumerate() {
-        spawn_box(&mut commands, &mut meshes, &wood, Vec3::new(0.5, 0.05, 2.2), Vec3::new(shelf_x, y, -2.4));
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &wood,
+            Vec3::new(2.2, 0.05, 0.5),
+            Vec3::new(shelf_x, y, shelf_z),
+        );
         if row == 2 {
             continue;
         }
@@ -240,38 +341,60 @@ fn spawn_room(
             commands.spawn((
                 Mesh3d(sphere_mesh.clone()),
                 MeshMaterial3d(material),
-                Transform::from_xyz(shelf_x - 0.02, y + 0.245, -3.2 + 0.53 * i as f32),
+                Transform::from_xyz(shelf_x - 0.8 + 0.53 * i as f32, y + 0.245, shelf_z + 0.02),
             ));
         }
     }
 
     // Tori of different shininess on the table, and a big sphere on the floor.
-    let torus_mesh = meshes.add(Torus::new(0.09, 0.22).mesh().minor_resolution(24).major_resolution(48));
-    for (i, (color, shininess)) in [(Color::srgb(0.85, 0.45, 0.1), 8.0), (Color::srgb(0.6, 0.2, 0.7), 128.0)]
-        .into_iter()
-        .enumerate()
+    let torus_mesh = meshes.add(
+        Torus::new(0.09, 0.22)
+            .mesh()
+            .minor_resolution(24)
+            .major_resolution(48),
+    );
+    for (i, (color, shininess)) in [
+        (Color::srgb(0.85, 0.45, 0.1), 8.0),
+        (Color::srgb(0.6, 0.2, 0.7), 128.0),
+    ]
+    .into_iter()
+    .enumerate()
     {
-        let material = materials.add(PhongMaterial::from(color).with_specular(Color::WHITE, shininess));
+        let material =
+            materials.add(PhongMaterial::from(color).with_specular(Color::WHITE, shininess));
         commands.spawn((
             Mesh3d(torus_mesh.clone()),
             MeshMaterial3d(material),
-            Transform::from_translation(table_center + Vec3::new(-0.7 + 0.6 * i as f32, top_y + 0.13, 0.2))
-                .with_rotation(Quat::from_rotation_x(0.4 + 0.8 * i as f32)),
+            Transform::from_translation(
+                table_center + Vec3::new(-0.7 + 0.6 * i as f32, top_y + 0.13, 0.2),
+            )
+            .with_rotation(Quat::from_rotation_x(0.4 + 0.8 * i as f32)),
         ));
     }
-    let ball = materials.add(
-        PhongMaterial::from(Color::srgb(0.9, 0.9, 0.92)).with_specular(Color::WHITE, 64.0),
-    );
+    let ball = materials
+        .add(PhongMaterial::from(Color::srgb(0.9, 0.9, 0.92)).with_specular(Color::WHITE, 64.0));
     commands.spawn((
         Mesh3d(meshes.add(Sphere::new(0.5).mesh().uv(64, 32))),
         MeshMaterial3d(ball),
-        Transform::from_xyz(-2.8, 0.5, 1.5),
+        Transform::from_xyz(-2.6, 0.5, 1.2),
     ));
 
     // The desk lamp's body (its light is spawned in `spawn_lights`).
     let lamp_base = LAMP + Vec3::new(0.0, -LAMP.y + table_center.y + top_y + 0.04, 0.0);
-    spawn_box(&mut commands, &mut meshes, &metal, Vec3::new(0.3, 0.04, 0.3), lamp_base + Vec3::new(0.0, 0.02, 0.0));
-    spawn_box(&mut commands, &mut meshes, &metal, Vec3::new(0.04, LAMP.y - lamp_base.y, 0.04), (lamp_base + LAMP) / 2.0);
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &metal,
+        Vec3::new(0.3, 0.04, 0.3),
+        lamp_base + Vec3::new(0.0, 0.02, 0.0),
+    );
+    spawn_box(
+        &mut commands,
+        &mut meshes,
+        &metal,
+        Vec3::new(0.04, LAMP.y - lamp_base.y, 0.04),
+        (lamp_base + LAMP) / 2.0,
+    );
     commands.spawn((
         Mesh3d(meshes.add(Cone::new(0.16, 0.2).mesh().resolution(32))),
         MeshMaterial3d(metal.clone()),
@@ -346,10 +469,10 @@ fn spawn_lights(
     commands.spawn((
         PhongSpotLight {
             color: lamp_color,
-            intensity: 2.0,
+            intensity: 3.0,
             attenuation: Attenuation::new(1.0, 0.35, 0.45),
-            exponent: 6.0,
-            cutoff_angle: 50f32.to_radians(),
+            exponent: 10.0,
+            cutoff_angle: 40f32.to_radians(),
             ..default()
         },
         Transform::from_translation(LAMP).looking_to(Vec3::new(-0.35, -1.0, 0.15), Vec3::X),
@@ -361,7 +484,7 @@ fn spawn_lights(
     commands.spawn((
         Mesh3d(meshes.add(Tetrahedron::default().mesh())),
         MeshMaterial3d(materials.add(glow(Color::srgb(0.2, 0.95, 0.6)))),
-        Transform::from_xyz(2.2, 0.35, 1.8).with_scale(Vec3::splat(0.6)),
+        Transform::from_xyz(-0.9, 0.25, 1.9).with_scale(Vec3::splat(0.35)),
     ));
 }
 
@@ -373,7 +496,8 @@ struct FlyCamera {
 }
 
 fn spawn_camera(mut commands: Commands) {
-    let transform = Transform::from_xyz(-1.8, 2.2, 4.3).looking_at(Vec3::new(0.6, 0.9, -1.6), Vec3::Y);
+    let transform =
+        Transform::from_xyz(3.6, 2.5, 4.4).looking_at(Vec3::new(-1.2, 1.3, -1.6), Vec3::Y);
     let (yaw, pitch, _) = transform.rotation.to_euler(EulerRot::YXZ);
     commands.spawn((
         Camera3d::default(),
@@ -394,7 +518,9 @@ fn fly_camera(
     const SPEED: f32 = 2.5;
     const SENSITIVITY: f32 = 0.003;
     for (mut transform, mut camera) in &mut cameras {
-        if buttons.any_pressed([MouseButton::Left, MouseButton::Right]) && motion.delta != Vec2::ZERO {
+        if buttons.any_pressed([MouseButton::Left, MouseButton::Right])
+            && motion.delta != Vec2::ZERO
+        {
             camera.yaw -= motion.delta.x * SENSITIVITY;
             camera.pitch = (camera.pitch - motion.delta.y * SENSITIVITY).clamp(-1.5, 1.5);
             transform.rotation = Quat::from_euler(EulerRot::YXZ, camera.yaw, camera.pitch, 0.0);
@@ -456,8 +582,15 @@ fn update_overlay(
     }
     let mut text = String::from("bevy_phong: the room\n");
     for toggle in LightingToggle::ALL {
-        let keys: Vec<String> = bindings.keys_for(PhongAction::Toggle(toggle)).map(key_label).collect();
-        let keys = if keys.is_empty() { "-".to_string() } else { keys.join("/") };
+        let keys: Vec<String> = bindings
+            .keys_for(PhongAction::Toggle(toggle))
+            .map(key_label)
+            .collect();
+        let keys = if keys.is_empty() {
+            "-".to_string()
+        } else {
+            keys.join("/")
+        };
         let state = if toggles.get(toggle) { "on" } else { "off" };
         text.push_str(&format!("[{keys}] {:<18} {state}\n", toggle.label()));
     }
@@ -470,5 +603,7 @@ fn update_overlay(
 /// `Digit1` → `1`, other keys by their name.
 fn key_label(key: KeyCode) -> String {
     let name = format!("{key:?}");
-    name.strip_prefix("Digit").map(str::to_string).unwrap_or(name)
+    name.strip_prefix("Digit")
+        .map(str::to_string)
+        .unwrap_or(name)
 }

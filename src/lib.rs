@@ -2,13 +2,13 @@
 //!
 //! # Crate layout
 //!
-//! - [`reference`]: the equation on the CPU (glam only), the source of truth.
-//! - [`light`]: [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`].
-//! - [`material`]: [`PhongMaterial`].
-//! - [`settings`]: [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
-//! - [`toggles`] and [`input`]: [`LightingToggles`] and the keys that flip them.
-//! - [`sanitize`]: what bad input becomes.
-//! - [`render`]: light gathering, the shared GPU light buffer, the WGSL.
+//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
+//! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`].
+//! - [`material`] — [`PhongMaterial`].
+//! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
+//! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
+//! - [`sanitize`] — what bad input becomes.
+//! - [`render`] — light gathering, the shared GPU light buffer, the WGSL.
 
 pub mod input;
 pub mod light;
@@ -37,11 +37,8 @@ pub mod prelude {
 }
 
 use bevy::{
-    camera::visibility::VisibilitySystems,
-    pbr::MaterialPlugin,
-    prelude::*,
-    render::storage::ShaderBuffer,
-    transform::TransformSystems,
+    camera::visibility::VisibilitySystems, pbr::MaterialPlugin, prelude::*,
+    render::storage::ShaderBuffer, transform::TransformSystems,
 };
 
 /// How many lights the GPU buffer holds by default.
@@ -64,7 +61,7 @@ pub enum PhongSystems {
 /// The CPU side of the lighting, without rendering: the settings and toggles
 /// resources, the key bindings and the light gathering into
 /// [`PhongGatheredLights`]. [`PhongPlugin`] adds it; add it alone to use the
-/// lights with the [`reference`] (a CPU ray tracer, tests) in an app without
+/// lights with the [`reference`](mod@reference) (a CPU ray tracer, tests) in an app without
 /// a renderer.
 ///
 /// Resources (all `init_resource`, so insert your own before or after):

@@ -235,7 +235,8 @@ pub fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {
 /// The attenuation factor `1 / (kc + kl*d + kq*d^2)`, denominator floored at
 /// [`MIN_ATTENUATION_DENOMINATOR`].
 pub fn attenuation_factor(attenuation: Vec3, distance: f32) -> f32 {
-    let denominator = attenuation.x + attenuation.y * distance + attenuation.z * distance * distance;
+    let denominator =
+        attenuation.x + attenuation.y * distance + attenuation.z * distance * distance;
     1.0 / denominator.max(MIN_ATTENUATION_DENOMINATOR)
 }
 

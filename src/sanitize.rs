@@ -37,7 +37,10 @@ impl Sanitizer {
 
     /// `rgb` with every NaN, infinite or negative channel replaced by 0.
     pub fn color(&mut self, field: &str, rgb: Vec3) -> Vec3 {
-        let clean = Vec3::from_array(rgb.to_array().map(|c| if c.is_finite() && c >= 0.0 { c } else { 0.0 }));
+        let clean = Vec3::from_array(
+            rgb.to_array()
+                .map(|c| if c.is_finite() && c >= 0.0 { c } else { 0.0 }),
+        );
         if clean != rgb {
             self.problems.push(format!(
                 "`{field}` has a NaN, infinite or negative channel {rgb}; using {clean}"

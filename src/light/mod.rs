@@ -54,22 +54,26 @@ impl LightColors {
             Some(c) => s.color("specular_color", space.rgb(c)),
             None => color,
         };
-        (ambient * intensity, diffuse * intensity, specular * intensity)
+        (
+            ambient * intensity,
+            diffuse * intensity,
+            specular * intensity,
+        )
     }
 }
 
 /// Where a light is and where it points, from its `GlobalTransform`.
 pub(crate) fn light_pose(transform: &GlobalTransform, s: &mut Sanitizer) -> (Vec3, Vec3) {
     let forward = transform.affine().matrix3 * Vec3::NEG_Z;
-    (transform.translation(), s.direction("forward direction of the transform", forward))
+    (
+        transform.translation(),
+        s.direction("forward direction of the transform", forward),
+    )
 }
 
 /// A light ready for the reference and the GPU, or `None` when its position is
 /// not finite.
-pub(crate) fn finish_light(
-    light: reference::Light,
-    s: &mut Sanitizer,
-) -> Option<reference::Light> {
+pub(crate) fn finish_light(light: reference::Light, s: &mut Sanitizer) -> Option<reference::Light> {
     if light.kind != reference::LightKind::Directional && !light.position.is_finite() {
         s.problems.push(format!(
             "the position {} is not finite; the light is left out",

@@ -58,7 +58,10 @@ impl PhongGatheredLights {
             (t.specular, flags::SPECULAR),
             (t.emissive, flags::EMISSIVE),
             (self.lighting.two_sided, flags::TWO_SIDED),
-            (self.color_space == PhongColorSpace::Display, flags::DISPLAY_SPACE),
+            (
+                self.color_space == PhongColorSpace::Display,
+                flags::DISPLAY_SPACE,
+            ),
         ] {
             if on {
                 bits |= bit;
@@ -108,8 +111,16 @@ impl GatherScratch {
     }
 }
 
-type LightQuery<'w, 's, L> =
-    Query<'w, 's, (Entity, Ref<'static, L>, &'static GlobalTransform, &'static InheritedVisibility)>;
+type LightQuery<'w, 's, L> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        Ref<'static, L>,
+        &'static GlobalTransform,
+        &'static InheritedVisibility,
+    ),
+>;
 
 /// Collects every visible, enabled light into [`PhongGatheredLights`].
 ///

@@ -5,11 +5,11 @@ use bevy::{
     render::storage::ShaderBuffer,
 };
 use bevy_phong::{
+    PhongGatheredLights,
     material::PHONG_LIGHTS_BUFFER,
     prelude::*,
     reference::LightKind,
     render::{flags, upload_phong_lights},
-    PhongGatheredLights,
 };
 
 use crate::{assert_close, assert_close3};
@@ -37,7 +37,9 @@ fn app() -> App {
 
 /// Presses `key` for one frame (what `InputPlugin` would do), then releases it.
 fn tap(app: &mut App, key: KeyCode) {
-    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(key);
+    app.world_mut()
+        .resource_mut::<ButtonInput<KeyCode>>()
+        .press(key);
     app.update();
     let mut keys = app.world_mut().resource_mut::<ButtonInput<KeyCode>>();
     keys.release(key);
@@ -70,17 +72,24 @@ fn each_default_key_flips_its_toggle_and_nothing_else() {
         }
         // Pressing again switches it back on.
         tap(&mut app, key);
-        assert_eq!(*app.world().resource::<LightingToggles>(), LightingToggles::default());
+        assert_eq!(
+            *app.world().resource::<LightingToggles>(),
+            LightingToggles::default()
+        );
     }
 }
 
 #[test]
 fn holding_a_key_flips_once() {
     let mut app = app();
-    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().press(KeyCode::Digit4);
+    app.world_mut()
+        .resource_mut::<ButtonInput<KeyCode>>()
+        .press(KeyCode::Digit4);
     app.update();
     // Still held (no longer "just pressed") for two more frames.
-    app.world_mut().resource_mut::<ButtonInput<KeyCode>>().clear();
+    app.world_mut()
+        .resource_mut::<ButtonInput<KeyCode>>()
+        .clear();
     app.update();
     app.update();
     assert!(!app.world().resource::<LightingToggles>().ambient);
@@ -94,9 +103,15 @@ fn keys_can_be_rebound_and_cleared() {
         .bind(KeyCode::KeyL, PhongAction::Toggle(LightingToggle::Specular))
         .unbind_key(KeyCode::Digit6);
     tap(&mut app, KeyCode::Digit6);
-    assert!(app.world().resource::<LightingToggles>().specular, "6 is unbound");
+    assert!(
+        app.world().resource::<LightingToggles>().specular,
+        "6 is unbound"
+    );
     tap(&mut app, KeyCode::KeyL);
-    assert!(!app.world().resource::<LightingToggles>().specular, "L flips specular");
+    assert!(
+        !app.world().resource::<LightingToggles>().specular,
+        "L flips specular"
+    );
 
     app.world_mut().resource_mut::<PhongKeyBindings>().clear();
     for key in [KeyCode::Digit1, KeyCode::Digit2, KeyCode::KeyL] {
@@ -190,7 +205,10 @@ fn hidden_lights_and_disabled_types_are_left_out() {
     app.world_mut()
         .spawn((PhongDirectionalLight::default(), Visibility::Hidden));
     // A light under a hidden parent is hidden too.
-    let hidden_parent = app.world_mut().spawn((Transform::default(), Visibility::Hidden)).id();
+    let hidden_parent = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::Hidden))
+        .id();
     app.world_mut()
         .spawn((PhongPointLight::default(), ChildOf(hidden_parent)));
     let spot = app.world_mut().spawn(PhongSpotLight::default()).id();
@@ -199,18 +217,27 @@ fn hidden_lights_and_disabled_types_are_left_out() {
 
     tap(&mut app, KeyCode::Digit3);
     app.update();
-    assert_eq!(gathered(&app).entities, vec![visible], "spot lights are off");
+    assert_eq!(
+        gathered(&app).entities,
+        vec![visible],
+        "spot lights are off"
+    );
     tap(&mut app, KeyCode::Digit1);
     app.update();
-    assert!(gathered(&app).lights.is_empty(), "directional lights are off too");
+    assert!(
+        gathered(&app).lights.is_empty(),
+        "directional lights are off too"
+    );
 }
 
 #[test]
 fn lights_past_capacity_are_dropped() {
     let mut app = app_with(PhongLightingPlugin { max_lights: 2 });
     for x in 0..3 {
-        app.world_mut()
-            .spawn((PhongPointLight::default(), Transform::from_xyz(x as f32, 0.0, 0.0)));
+        app.world_mut().spawn((
+            PhongPointLight::default(),
+            Transform::from_xyz(x as f32, 0.0, 0.0),
+        ));
     }
     app.update();
     let g = gathered(&app);
@@ -261,9 +288,15 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
     );
 
     // Linear space: ((0.5 + 0.055) / 1.055)^2.4 = 0.214041.
-    app.world_mut().resource_mut::<PhongGlobalLighting>().color_space = PhongColorSpace::Linear;
+    app.world_mut()
+        .resource_mut::<PhongGlobalLighting>()
+        .color_space = PhongColorSpace::Linear;
     app.update();
-    assert_close3(gathered(&app).lighting.global_ambient, Vec3::splat(0.214_041), 1e-5);
+    assert_close3(
+        gathered(&app).lighting.global_ambient,
+        Vec3::splat(0.214_041),
+        1e-5,
+    );
 }
 
 #[test]
@@ -277,7 +310,12 @@ fn unchanged_lights_do_not_mark_the_resource_changed() {
         .resource_ref::<PhongGatheredLights>()
         .last_changed();
     app.update();
-    assert_eq!(app.world().resource_ref::<PhongGatheredLights>().last_changed(), tick);
+    assert_eq!(
+        app.world()
+            .resource_ref::<PhongGatheredLights>()
+            .last_changed(),
+        tick
+    );
 }
 
 fn read_f32(bytes: &[u8], offset: usize) -> f32 {
@@ -298,8 +336,10 @@ fn upload_writes_the_wgsl_layout() {
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
     // linear @76, quadratic @80 (size 84, rounded up to 96).
     let mut app = app_with(PhongLightingPlugin { max_lights: 4 });
-    app.init_asset::<ShaderBuffer>()
-        .add_systems(PostUpdate, upload_phong_lights.after(PhongSystems::GatherLights));
+    app.init_asset::<ShaderBuffer>().add_systems(
+        PostUpdate,
+        upload_phong_lights.after(PhongSystems::GatherLights),
+    );
     let initial = app.world().resource::<PhongGatheredLights>().to_gpu();
     app.world_mut()
         .resource_mut::<Assets<ShaderBuffer>>()
@@ -317,15 +357,28 @@ fn upload_writes_the_wgsl_layout() {
     app.update();
 
     let buffers = app.world().resource::<Assets<ShaderBuffer>>();
-    let bytes = buffers.get(&PHONG_LIGHTS_BUFFER).unwrap().data.clone().unwrap();
+    let bytes = buffers
+        .get(&PHONG_LIGHTS_BUFFER)
+        .unwrap()
+        .data
+        .clone()
+        .unwrap();
     assert_eq!(bytes.len(), 32 + 4 * 96, "header plus capacity 4 lights");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
-    assert_eq!(read_u32(&bytes, 16), 0b1111, "ambient|diffuse|specular|emissive");
+    assert_eq!(
+        read_u32(&bytes, 16),
+        0b1111,
+        "ambient|diffuse|specular|emissive"
+    );
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
     let light = 32;
     assert_eq!(
-        [read_f32(&bytes, light), read_f32(&bytes, light + 4), read_f32(&bytes, light + 8)],
+        [
+            read_f32(&bytes, light),
+            read_f32(&bytes, light + 4),
+            read_f32(&bytes, light + 8)
+        ],
         [1.0, 2.0, 3.0]
     );
     assert_eq!(read_u32(&bytes, light + 12), 2, "kind spot");
@@ -333,7 +386,11 @@ fn upload_writes_the_wgsl_layout() {
     assert_eq!(read_f32(&bytes, light + 28), 2.0, "exponent");
     assert_eq!(read_f32(&bytes, light + 44), 0.0, "cos 90 degrees");
     assert_eq!(
-        [read_f32(&bytes, light + 48), read_f32(&bytes, light + 52), read_f32(&bytes, light + 56)],
+        [
+            read_f32(&bytes, light + 48),
+            read_f32(&bytes, light + 52),
+            read_f32(&bytes, light + 56)
+        ],
         [0.25, 0.5, 0.75]
     );
     assert_eq!(read_f32(&bytes, light + 60), 1.0, "kc");

@@ -97,7 +97,11 @@ fn directional_diffuse_head_on() {
         diffuse: Vec3::new(0.5, 0.25, 1.0),
         ..white_material()
     };
-    let c = diffuse_only(&material, directional(Vec3::NEG_Y, 0.8), &up_facing_origin());
+    let c = diffuse_only(
+        &material,
+        directional(Vec3::NEG_Y, 0.8),
+        &up_facing_origin(),
+    );
     assert_close3(c, Vec3::new(0.4, 0.2, 0.8), EPS);
 }
 
@@ -109,7 +113,8 @@ fn directional_diffuse_at_45_degrees() {
         directional(Vec3::new(0.0, -1.0, -1.0), 1.0),
         &up_facing_origin(),
     );
-    assert_close3(c, Vec3::splat(0.707_106_78), EPS);
+    // 1/sqrt 2 = 0.70710678 (std's FRAC_1_SQRT_2).
+    assert_close3(c, Vec3::splat(core::f32::consts::FRAC_1_SQRT_2), EPS);
 }
 
 #[test]
@@ -138,7 +143,11 @@ fn point_light_attenuation_far_and_oblique() {
         position: Vec3::new(4.0, 0.0, 0.0),
         ..up_facing_origin()
     };
-    assert_close3(diffuse_only(&white_material(), light, &p), Vec3::splat(0.3), EPS);
+    assert_close3(
+        diffuse_only(&white_material(), light, &p),
+        Vec3::splat(0.3),
+        EPS,
+    );
 }
 
 #[test]
@@ -158,7 +167,11 @@ fn spot_light_course_default_cone() {
         position: Vec3::new(3.0, 0.0, 0.0),
         ..up_facing_origin()
     };
-    assert_close3(diffuse_only(&white_material(), light, &p), Vec3::splat(0.64), EPS);
+    assert_close3(
+        diffuse_only(&white_material(), light, &p),
+        Vec3::splat(0.64),
+        EPS,
+    );
 }
 
 #[test]
@@ -169,7 +182,11 @@ fn spot_light_exponent() {
         position: Vec3::new(3.0, 0.0, 0.0),
         ..up_facing_origin()
     };
-    assert_close3(diffuse_only(&white_material(), light, &p), Vec3::splat(0.512), EPS);
+    assert_close3(
+        diffuse_only(&white_material(), light, &p),
+        Vec3::splat(0.512),
+        EPS,
+    );
 }
 
 #[test]
@@ -182,8 +199,16 @@ fn spot_light_cone_edge() {
     };
     let inside = spot(Vec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, 1.0, 40.0);
     let outside = spot(Vec3::new(0.0, 4.0, 0.0), Vec3::NEG_Y, 1.0, 35.0);
-    assert_close3(diffuse_only(&white_material(), inside, &p), Vec3::splat(0.64), EPS);
-    assert_close3(diffuse_only(&white_material(), outside, &p), Vec3::ZERO, 0.0);
+    assert_close3(
+        diffuse_only(&white_material(), inside, &p),
+        Vec3::splat(0.64),
+        EPS,
+    );
+    assert_close3(
+        diffuse_only(&white_material(), outside, &p),
+        Vec3::ZERO,
+        0.0,
+    );
 }
 
 #[test]
@@ -224,7 +249,14 @@ fn specular_phong_vs_blinn() {
         ..white_material()
     };
     let spec = |m: &Material| {
-        shade(m, &[light], &lighting(only(&["specular"])), &up_facing_origin(), eye, Vec3::ONE)
+        shade(
+            m,
+            &[light],
+            &lighting(only(&["specular"])),
+            &up_facing_origin(),
+            eye,
+            Vec3::ONE,
+        )
     };
     assert_close3(spec(&material), Vec3::splat(0.5), EPS);
     material.specular_model = SpecularModel::Blinn;
@@ -329,7 +361,14 @@ fn each_toggle_scene(toggles: Toggles) -> f32 {
         two_sided: false,
         toggles,
     };
-    let c = shade(&material, &lights, &l, &up_facing_origin(), Vec3::new(0.0, 10.0, 0.0), Vec3::ONE);
+    let c = shade(
+        &material,
+        &lights,
+        &l,
+        &up_facing_origin(),
+        Vec3::new(0.0, 10.0, 0.0),
+        Vec3::ONE,
+    );
     assert!(c.x == c.y && c.y == c.z, "grey in, grey out: {c}");
     c.x
 }
@@ -337,7 +376,8 @@ fn each_toggle_scene(toggles: Toggles) -> f32 {
 #[test]
 fn each_toggle_removes_exactly_its_part() {
     assert_close(each_toggle_scene(Toggles::ALL_ON), 0.565, EPS);
-    let cases: [(fn(&mut Toggles), f32); 7] = [
+    type SwitchOff = fn(&mut Toggles);
+    let cases: [(SwitchOff, f32); 7] = [
         // 0.565 - 0.01
         (|t| t.emissive = false, 0.555),
         // 0.565 - 0.03
@@ -368,7 +408,11 @@ fn final_colour_is_clamped() {
     let eye = Vec3::new(0.0, 10.0, 0.0);
     let p = up_facing_origin();
     let m = white_material();
-    assert_close3(shade_unclamped(&m, &lights, &l, &p, eye, Vec3::ONE), Vec3::splat(1.6), EPS);
+    assert_close3(
+        shade_unclamped(&m, &lights, &l, &p, eye, Vec3::ONE),
+        Vec3::splat(1.6),
+        EPS,
+    );
     assert_eq!(shade(&m, &lights, &l, &p, eye, Vec3::ONE), Vec3::ONE);
 }
 
@@ -385,12 +429,19 @@ fn two_sided_lighting_reverses_back_face_normals() {
     let mut l = lighting(only(&["diffuse"]));
     l.two_sided = true;
     let m = white_material();
-    assert_close3(shade(&m, &[light], &l, &back, eye, Vec3::ONE), Vec3::ONE, EPS);
+    assert_close3(
+        shade(&m, &[light], &l, &back, eye, Vec3::ONE),
+        Vec3::ONE,
+        EPS,
+    );
     l.two_sided = false;
     assert_eq!(shade(&m, &[light], &l, &back, eye, Vec3::ONE), Vec3::ZERO);
     // A front face is never reversed.
     l.two_sided = true;
-    assert_eq!(shade(&m, &[light], &l, &up_facing_origin(), eye, Vec3::ONE), Vec3::ZERO);
+    assert_eq!(
+        shade(&m, &[light], &l, &up_facing_origin(), eye, Vec3::ONE),
+        Vec3::ZERO
+    );
 }
 
 #[test]
@@ -406,7 +457,11 @@ fn texture_multiplies_ambient_and_diffuse_only() {
     let c = shade(&m, &[light], &l, &p, eye, Vec3::splat(0.5));
     assert_close3(c, Vec3::splat(0.6), EPS);
     l.toggles = only(&["specular"]);
-    assert_close3(shade(&m, &[light], &l, &p, eye, Vec3::splat(0.5)), Vec3::ONE, EPS);
+    assert_close3(
+        shade(&m, &[light], &l, &p, eye, Vec3::splat(0.5)),
+        Vec3::ONE,
+        EPS,
+    );
 }
 
 #[test]

@@ -22,7 +22,10 @@ fn bad_colour_channels_become_zero() {
     assert_eq!(c, Vec3::ZERO);
     assert_eq!(s.problems.len(), 1);
     let mut s = Sanitizer::new();
-    assert_eq!(s.color("c", Vec3::new(0.5, 2.0, 0.0)), Vec3::new(0.5, 2.0, 0.0));
+    assert_eq!(
+        s.color("c", Vec3::new(0.5, 2.0, 0.0)),
+        Vec3::new(0.5, 2.0, 0.0)
+    );
     assert!(s.is_clean(), "values above 1 are allowed: {:?}", s.problems);
 }
 
@@ -35,7 +38,10 @@ fn bad_intensity_switches_the_light_off() {
         };
         let mut s = Sanitizer::new();
         let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
-        assert_eq!((l.ambient, l.diffuse, l.specular), (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO));
+        assert_eq!(
+            (l.ambient, l.diffuse, l.specular),
+            (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO)
+        );
         assert!(!s.is_clean());
     }
 }
@@ -126,7 +132,9 @@ fn spot_cutoff_outside_range_becomes_90_degrees() {
     }
     // 90 degrees exactly is valid, and 60 degrees gives cos 60 = 0.5.
     let mut s = Sanitizer::new();
-    let l = PhongSpotLight::default().to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
+    let l = PhongSpotLight::default()
+        .to_reference(&at(Vec3::Y), SPACE, &mut s)
+        .unwrap();
     assert_eq!(l.spot_cos_cutoff, 0.0);
     let l = PhongSpotLight {
         cutoff_angle: 60f32.to_radians(),
@@ -153,7 +161,8 @@ fn negative_spot_exponent_becomes_one() {
 #[test]
 fn zero_length_direction_points_down() {
     // A zero scale collapses the forward direction to zero length.
-    let transform = GlobalTransform::from(Transform::from_xyz(0.0, 2.0, 0.0).with_scale(Vec3::ZERO));
+    let transform =
+        GlobalTransform::from(Transform::from_xyz(0.0, 2.0, 0.0).with_scale(Vec3::ZERO));
     let mut s = Sanitizer::new();
     let l = PhongDirectionalLight::default()
         .to_reference(&transform, SPACE, &mut s)
@@ -161,7 +170,9 @@ fn zero_length_direction_points_down() {
     assert_eq!(l.direction, Vec3::NEG_Y);
     assert_eq!(s.problems.len(), 1);
     let mut s = Sanitizer::new();
-    let l = PhongSpotLight::default().to_reference(&transform, SPACE, &mut s).unwrap();
+    let l = PhongSpotLight::default()
+        .to_reference(&transform, SPACE, &mut s)
+        .unwrap();
     assert_eq!(l.direction, Vec3::NEG_Y);
     assert_eq!(s.problems.len(), 1);
 }
@@ -169,7 +180,8 @@ fn zero_length_direction_points_down() {
 #[test]
 fn non_finite_position_leaves_the_light_out() {
     let mut s = Sanitizer::new();
-    let light = PhongPointLight::default().to_reference(&at(Vec3::new(f32::NAN, 0.0, 0.0)), SPACE, &mut s);
+    let light =
+        PhongPointLight::default().to_reference(&at(Vec3::new(f32::NAN, 0.0, 0.0)), SPACE, &mut s);
     assert!(light.is_none());
     assert_eq!(s.problems.len(), 1);
 }
@@ -178,7 +190,8 @@ fn non_finite_position_leaves_the_light_out() {
 fn sanitized_bad_input_never_shades_to_nan() {
     // Every bad light and material above, together, through the reference.
     let mut s = Sanitizer::new();
-    let bad_transform = GlobalTransform::from(Transform::from_xyz(0.0, 1.0, 0.0).with_scale(Vec3::ZERO));
+    let bad_transform =
+        GlobalTransform::from(Transform::from_xyz(0.0, 1.0, 0.0).with_scale(Vec3::ZERO));
     let lights: Vec<reference::Light> = [
         PhongPointLight {
             intensity: f32::NAN,
@@ -223,7 +236,14 @@ fn sanitized_bad_input_never_shades_to_nan() {
                 normal,
                 front_facing: normal != Vec3::X,
             };
-            let c = reference::shade(&material, &lights, &lighting, &point, Vec3::new(0.0, 5.0, 5.0), Vec3::ONE);
+            let c = reference::shade(
+                &material,
+                &lights,
+                &lighting,
+                &point,
+                Vec3::new(0.0, 5.0, 5.0),
+                Vec3::ONE,
+            );
             assert!(c.is_finite(), "NaN at {position} {normal}: {c}");
         }
     }

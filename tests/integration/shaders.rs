@@ -45,7 +45,10 @@ fn crate_modules() -> BTreeMap<String, Module> {
             let file = format!("{SHADER_DIR}/{name}");
             let source = read(Path::new(&file));
             let (import_path, _, _) = get_preprocessor_data(&source);
-            (import_path.expect("every crate module has an import path"), Module { source, file })
+            (
+                import_path.expect("every crate module has an import path"),
+                Module { source, file },
+            )
         })
         .collect()
 }
@@ -54,24 +57,43 @@ fn crate_modules() -> BTreeMap<String, Module> {
 fn bevy_crate_dirs() -> Vec<PathBuf> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let output = Command::new(cargo)
-        .args(["metadata", "--format-version", "1", "--offline", "--manifest-path"])
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--offline",
+            "--manifest-path",
+        ])
         .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"))
         .output()
         .expect("cargo metadata runs");
-    assert!(output.status.success(), "cargo metadata failed: {}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "cargo metadata failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let json = String::from_utf8(output.stdout).unwrap();
     let dirs: Vec<PathBuf> = json
         .split("\"manifest_path\":\"")
         .skip(1)
         .filter_map(|rest| rest.split('"').next())
         .filter(|manifest| {
-            ["bevy_pbr-", "bevy_render-", "bevy_core_pipeline-", "bevy_light-", "bevy_shader-"]
-                .iter()
-                .any(|name| manifest.contains(name))
+            [
+                "bevy_pbr-",
+                "bevy_render-",
+                "bevy_core_pipeline-",
+                "bevy_light-",
+                "bevy_shader-",
+            ]
+            .iter()
+            .any(|name| manifest.contains(name))
         })
         .map(|manifest| Path::new(manifest).parent().unwrap().join("src"))
         .collect();
-    assert!(dirs.len() >= 3, "Bevy's crate sources not found via cargo metadata: {dirs:?}");
+    assert!(
+        dirs.len() >= 3,
+        "Bevy's crate sources not found via cargo metadata: {dirs:?}"
+    );
     dirs
 }
 
@@ -97,7 +119,15 @@ fn bevy_modules() -> BTreeMap<String, Module> {
         .filter_map(|path| {
             let source = read(&path);
             let (import_path, _, _) = get_preprocessor_data(&source);
-            import_path.map(|p| (p, Module { source, file: path.display().to_string() }))
+            import_path.map(|p| {
+                (
+                    p,
+                    Module {
+                        source,
+                        file: path.display().to_string(),
+                    },
+                )
+            })
         })
         .collect()
 }
@@ -168,9 +198,12 @@ fn compose_and_validate(
             ..Default::default()
         })
         .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(&composer)));
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
     module
 }
 
@@ -178,7 +211,11 @@ fn defs(names: &[&str], values: &[(&str, u32)]) -> HashMap<String, ShaderDefValu
     names
         .iter()
         .map(|n| (n.to_string(), ShaderDefValue::Bool(true)))
-        .chain(values.iter().map(|(n, v)| (n.to_string(), ShaderDefValue::UInt(*v))))
+        .chain(
+            values
+                .iter()
+                .map(|(n, v)| (n.to_string(), ShaderDefValue::UInt(*v))),
+        )
         .collect()
 }
 
@@ -251,14 +288,22 @@ fn crate_modules_compose_and_validate_for_every_key() {
 fn blinn_def_changes_the_shader() {
     // The specular model is chosen by specialization: the two variants differ.
     let modules = crate_modules();
-    let phong = compose_and_validate(&modules, CRATE_ENTRY, "e.wgsl", defs(&[], &[("MATERIAL_BIND_GROUP", 3)]));
+    let phong = compose_and_validate(
+        &modules,
+        CRATE_ENTRY,
+        "e.wgsl",
+        defs(&[], &[("MATERIAL_BIND_GROUP", 3)]),
+    );
     let blinn = compose_and_validate(
         &modules,
         CRATE_ENTRY,
         "e.wgsl",
         defs(&["PHONG_SPECULAR_BLINN"], &[("MATERIAL_BIND_GROUP", 3)]),
     );
-    assert_ne!(format!("{:?}", phong.functions), format!("{:?}", blinn.functions));
+    assert_ne!(
+        format!("{:?}", phong.functions),
+        format!("{:?}", blinn.functions)
+    );
 }
 
 #[test]
@@ -273,7 +318,12 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
         &["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"],
         &["VERTEX_POSITIONS", "VERTEX_NORMALS"],
         &["VERTEX_POSITIONS"],
-        &["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A", "SKINNED"],
+        &[
+            "VERTEX_POSITIONS",
+            "VERTEX_NORMALS",
+            "VERTEX_UVS_A",
+            "SKINNED",
+        ],
     ];
     let values = [
         ("MATERIAL_BIND_GROUP", 3),
@@ -289,7 +339,10 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
             let module = compose_and_validate(&modules, &source, &file, defs(&names, &values));
             let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
-            assert_eq!(stages, [naga::ShaderStage::Vertex, naga::ShaderStage::Fragment]);
+            assert_eq!(
+                stages,
+                [naga::ShaderStage::Vertex, naga::ShaderStage::Fragment]
+            );
         }
     }
 }
