@@ -1,8 +1,11 @@
-//! Key bindings: keys that flip [`LightingToggles`].
+//! Key bindings: keys that flip [`LightingToggles`] and cycle the shading mode.
 
 use bevy::prelude::*;
 
-use crate::toggles::{LightingToggle, LightingToggles};
+use crate::{
+    shading::PhongShading,
+    toggles::{LightingToggle, LightingToggles},
+};
 
 /// What a bound key does.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Reflect)]
@@ -10,6 +13,9 @@ use crate::toggles::{LightingToggle, LightingToggles};
 pub enum PhongAction {
     /// Flip one of the [`LightingToggles`].
     Toggle(LightingToggle),
+    /// Cycle the scene-wide shading override: per material → flat →
+    /// Gouraud → Phong → per material ([`PhongShading::cycle_override`]).
+    CycleShadingMode,
 }
 
 /// One key and the action it triggers when it is pressed.
@@ -25,7 +31,8 @@ pub struct KeyBinding {
 /// The keys the plugin listens to.
 ///
 /// Defaults, as in the course assignment: `1` directional, `2` point, `3` spot,
-/// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive. Insert your own
+/// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive and `G` to cycle
+/// the shading mode ([`PhongAction::CycleShadingMode`]). Insert your own
 /// resource, or use [`bind`](Self::bind), [`unbind_key`](Self::unbind_key)
 /// and [`clear`](Self::clear), to change them. Several keys may trigger the
 /// same action.
@@ -47,16 +54,19 @@ impl Default for PhongKeyBindings {
             KeyCode::Digit6,
             KeyCode::Digit7,
         ];
-        Self {
-            bindings: keys
-                .into_iter()
-                .zip(LightingToggle::ALL)
-                .map(|(key, toggle)| KeyBinding {
-                    key,
-                    action: PhongAction::Toggle(toggle),
-                })
-                .collect(),
-        }
+        let mut bindings: Vec<KeyBinding> = keys
+            .into_iter()
+            .zip(LightingToggle::ALL)
+            .map(|(key, toggle)| KeyBinding {
+                key,
+                action: PhongAction::Toggle(toggle),
+            })
+            .collect();
+        bindings.push(KeyBinding {
+            key: KeyCode::KeyG,
+            action: PhongAction::CycleShadingMode,
+        });
+        Self { bindings }
     }
 }
 
@@ -102,7 +112,8 @@ impl PhongKeyBindings {
     }
 }
 
-/// Turns key presses (`just_pressed`) into toggle flips; the next frame shows them.
+/// Turns key presses (`just_pressed`) into toggle flips and shading-mode
+/// changes; the next frame shows them.
 ///
 /// Runs in `Update`, in [`PhongSystems::Input`](crate::PhongSystems::Input),
 /// only where a `ButtonInput<KeyCode>` resource exists.
@@ -110,11 +121,13 @@ pub fn apply_key_bindings(
     keys: Res<ButtonInput<KeyCode>>,
     bindings: Res<PhongKeyBindings>,
     mut toggles: ResMut<LightingToggles>,
+    mut shading: ResMut<PhongShading>,
 ) {
     for binding in &bindings.bindings {
         if keys.just_pressed(binding.key) {
             match binding.action {
                 PhongAction::Toggle(toggle) => toggles.toggle(toggle),
+                PhongAction::CycleShadingMode => shading.cycle_override(),
             }
         }
     }

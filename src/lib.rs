@@ -6,6 +6,8 @@
 //! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`].
 //! - [`material`] — [`PhongMaterial`].
 //! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
+//! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
+//! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
 //! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
 //! - [`sanitize`] — what bad input becomes.
 //! - [`render`] — light gathering, the shared GPU light buffer, the WGSL.
@@ -13,10 +15,12 @@
 pub mod input;
 pub mod light;
 pub mod material;
+pub mod normals;
 pub mod reference;
 pub mod render;
 pub mod sanitize;
 pub mod settings;
+pub mod shading;
 pub mod toggles;
 
 pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
@@ -24,6 +28,7 @@ pub use light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLi
 pub use material::{PhongMaterial, PhongMaterialKey, SpecularModel};
 pub use render::PhongGatheredLights;
 pub use settings::{PhongColorSpace, PhongGlobalLighting};
+pub use shading::{PhongInterpolation, PhongShading, ShadingMode};
 pub use toggles::{LightingToggle, LightingToggles};
 
 /// `use bevy_phong::prelude::*;` brings the plugin, the lights, the material
@@ -31,8 +36,9 @@ pub use toggles::{LightingToggle, LightingToggles};
 pub mod prelude {
     pub use crate::{
         Attenuation, LightingToggle, LightingToggles, PhongAction, PhongColorSpace,
-        PhongDirectionalLight, PhongGlobalLighting, PhongKeyBindings, PhongLightingPlugin,
-        PhongMaterial, PhongPlugin, PhongPointLight, PhongSpotLight, PhongSystems, SpecularModel,
+        PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation, PhongKeyBindings,
+        PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongShading,
+        PhongSpotLight, PhongSystems, ShadingMode, SpecularModel,
     };
 }
 
@@ -47,14 +53,16 @@ pub const DEFAULT_MAX_LIGHTS: usize = 1024;
 /// The system sets of the plugin, for ordering your systems against them.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PhongSystems {
-    /// `Update`: key presses flip [`LightingToggles`] ([`input::apply_key_bindings`]).
+    /// `Update`: key presses flip [`LightingToggles`] and cycle
+    /// [`PhongShading`] ([`input::apply_key_bindings`]).
     Input,
     /// `PostUpdate`, after transform and visibility propagation: lights are
     /// gathered ([`render::gather_phong_lights`]) and, with [`PhongPlugin`],
     /// written to the GPU buffer ([`render::upload_phong_lights`]).
     GatherLights,
-    /// `PostUpdate`: invalid materials are reported, failed textures dropped
-    /// ([`material::warn_invalid_phong_materials`], [`material::drop_failed_textures`]).
+    /// `PostUpdate`: invalid materials are reported, failed textures dropped,
+    /// a changed [`PhongShading`] applied ([`material::warn_invalid_phong_materials`],
+    /// [`material::drop_failed_textures`], [`shading::apply_phong_shading`]).
     ValidateMaterials,
 }
 
@@ -66,7 +74,7 @@ pub enum PhongSystems {
 ///
 /// Resources (all `init_resource`, so insert your own before or after):
 /// [`PhongGlobalLighting`], [`LightingToggles`], [`PhongKeyBindings`],
-/// [`PhongGatheredLights`].
+/// [`PhongShading`], [`PhongGatheredLights`].
 ///
 /// Systems:
 /// - `Update`, [`PhongSystems::Input`]: [`input::apply_key_bindings`] (only
@@ -91,6 +99,7 @@ impl Plugin for PhongLightingPlugin {
         app.init_resource::<PhongGlobalLighting>()
             .init_resource::<LightingToggles>()
             .init_resource::<PhongKeyBindings>()
+            .init_resource::<PhongShading>()
             .insert_resource(PhongGatheredLights::with_capacity(self.max_lights))
             .register_type::<PhongPointLight>()
             .register_type::<PhongDirectionalLight>()
@@ -98,6 +107,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<PhongGlobalLighting>()
             .register_type::<LightingToggles>()
             .register_type::<PhongKeyBindings>()
+            .register_type::<PhongShading>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::GatherLights
@@ -126,8 +136,9 @@ impl Plugin for PhongLightingPlugin {
 ///   [`render::upload_phong_lights`] (rewrites the light buffer when lights,
 ///   toggles or settings changed).
 /// - `PostUpdate`, [`PhongSystems::ValidateMaterials`]:
-///   [`material::warn_invalid_phong_materials`] and
-///   [`material::drop_failed_textures`].
+///   [`material::warn_invalid_phong_materials`],
+///   [`material::drop_failed_textures`] and [`shading::apply_phong_shading`]
+///   (re-specializes every material when [`PhongShading`] changed).
 ///
 /// ```no_run
 /// use bevy::prelude::*;
@@ -173,6 +184,7 @@ impl Plugin for PhongPlugin {
             (
                 material::warn_invalid_phong_materials,
                 material::drop_failed_textures,
+                shading::apply_phong_shading,
             )
                 .in_set(PhongSystems::ValidateMaterials),
         );

@@ -17,7 +17,11 @@ use bevy::{
     shader::{ShaderDefVal, ShaderRef},
 };
 
-use crate::{reference, sanitize::Sanitizer};
+use crate::{
+    reference,
+    sanitize::Sanitizer,
+    shading::{PhongInterpolation, ShadingMode},
+};
 
 pub use crate::reference::SpecularModel;
 
@@ -61,6 +65,10 @@ pub struct PhongMaterial {
     /// Draw back faces too (no culling). Default `false`. How back faces are
     /// lit is set by [`PhongGlobalLighting::two_sided`](crate::PhongGlobalLighting::two_sided).
     pub double_sided: bool,
+    /// Where the equation is evaluated: flat, Gouraud or Phong (the default).
+    /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
+    /// replaces it for the whole scene.
+    pub shading: ShadingMode,
 }
 
 impl Default for PhongMaterial {
@@ -74,6 +82,7 @@ impl Default for PhongMaterial {
             diffuse_texture: None,
             specular_model: SpecularModel::Phong,
             double_sided: false,
+            shading: ShadingMode::Phong,
         }
     }
 }
@@ -119,12 +128,22 @@ impl PhongMaterial {
         }
     }
 
-    /// The pipeline key: what is chosen by shader specialization.
+    /// Sets the shading mode.
+    pub fn with_shading(mut self, shading: ShadingMode) -> Self {
+        self.shading = shading;
+        self
+    }
+
+    /// The pipeline key: what is chosen by shader specialization, with the
+    /// scene-wide [`PhongShading`](crate::PhongShading) applied.
     pub fn key(&self) -> PhongMaterialKey {
+        let scene = crate::shading::current_shading();
         PhongMaterialKey {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
             textured: self.diffuse_texture.is_some(),
+            shading: scene.effective_mode(self.shading),
+            interpolation: scene.interpolation,
         }
     }
 
@@ -162,6 +181,10 @@ pub struct PhongMaterialKey {
     pub double_sided: bool,
     /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
     pub textured: bool,
+    /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
+    pub shading: ShadingMode,
+    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
+    pub interpolation: PhongInterpolation,
 }
 
 impl PhongMaterialKey {
@@ -173,6 +196,14 @@ impl PhongMaterialKey {
         }
         if self.textured {
             defs.push("PHONG_DIFFUSE_TEXTURE".into());
+        }
+        match self.shading {
+            ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
+            ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
+            ShadingMode::Phong => {}
+        }
+        if self.interpolation == PhongInterpolation::Perspective {
+            defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
         }
         defs
     }

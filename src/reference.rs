@@ -18,7 +18,7 @@
 //! clamped at 0, the specular term is 0 where `N.L <= 0`, and the result is
 //! clamped to `[0, 1]` per channel.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 /// Distances (world units) below which a direction is treated as undefined.
 ///
@@ -405,4 +405,169 @@ pub fn srgb_to_linear(encoded: f32) -> f32 {
 pub fn output_byte(i: f32, display_space: bool) -> u8 {
     let encoded = if display_space { i } else { linear_to_srgb(i) };
     (encoded.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// A triangle vertex as Gouraud and flat shading see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleVertex {
+    /// World position.
+    pub position: Vec3,
+    /// Vertex normal (need not be unit length).
+    pub normal: Vec3,
+    /// Position on screen, in pixels.
+    pub screen: Vec2,
+}
+
+/// Gouraud shading, step one: the equation at each vertex with its own normal
+/// (clamped, as the vertex stage computes it).
+pub fn gouraud_vertex_colors(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    eye: Vec3,
+    front_facing: bool,
+) -> [Vec3; 3] {
+    vertices.map(|v| {
+        let point = SurfacePoint {
+            position: v.position,
+            normal: v.normal,
+            front_facing,
+        };
+        shade(material, lights, lighting, &point, eye, Vec3::ONE)
+    })
+}
+
+/// The face normal of a counter-clockwise triangle, `(p1 - p0) x (p2 - p0)`
+/// normalized (zero for a degenerate triangle).
+pub fn face_normal(vertices: &[TriangleVertex; 3]) -> Vec3 {
+    let [a, b, c] = vertices.map(|v| v.position);
+    normalize_or((b - a).cross(c - a), Vec3::ZERO)
+}
+
+/// Flat shading: the equation once for the face, with the face normal, at
+/// the first (provoking) vertex, as the shader does.
+pub fn flat_color(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    eye: Vec3,
+    front_facing: bool,
+) -> Vec3 {
+    let point = SurfacePoint {
+        position: vertices[0].position,
+        normal: face_normal(vertices),
+        front_facing,
+    };
+    shade(material, lights, lighting, &point, eye, Vec3::ONE)
+}
+
+/// The course's scan-line interpolation of the per-vertex `values` at the
+/// pixel `p` of the triangle `screen`, or `None` outside it.
+///
+/// With vertex 2 the one shared by the two edges the scan line `y = p.y`
+/// crosses, and 1 and 3 the others:
+///
+/// ```text
+/// I4 = (y4-y2)/(y1-y2) I1 + (y1-y4)/(y1-y2) I2      (on edge 1-2)
+/// I5 = (y5-y2)/(y3-y2) I3 + (y3-y5)/(y3-y2) I2      (on edge 3-2)
+/// Ip = (x5-xp)/(x5-x4) I4 + (xp-x4)/(x5-x4) I5
+/// ```
+///
+/// This is linear interpolation in screen space (WGSL's `@interpolate(linear)`).
+pub fn scanline_interpolate(screen: [Vec2; 3], values: [Vec3; 3], p: Vec2) -> Option<Vec3> {
+    let y = p.y;
+    // Vertex 2: its two edges both cross the scan line. Prefer a vertex off the
+    // scan line (one through a vertex also crosses the opposite edge); only an
+    // apex exactly on it is its own vertex 2.
+    let crosses = |k: usize, strict: bool| {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let yk = screen[k].y;
+        screen[i].y != yk
+            && screen[j].y != yk
+            && (!strict || yk != y)
+            && (screen[i].y - y) * (yk - y) <= 0.0
+            && (screen[j].y - y) * (yk - y) <= 0.0
+    };
+    let k = (0..3)
+        .find(|&k| crosses(k, true))
+        .or_else(|| (0..3).find(|&k| crosses(k, false)))?;
+    let (i1, i3) = ((k + 1) % 3, (k + 2) % 3);
+    let (v1, v2, v3) = (screen[i1], screen[k], screen[i3]);
+    let (c1, c2, c3) = (values[i1], values[k], values[i3]);
+
+    let w4 = (y - v2.y) / (v1.y - v2.y);
+    let x4 = w4 * v1.x + (1.0 - w4) * v2.x;
+    let i4 = w4 * c1 + (v1.y - y) / (v1.y - v2.y) * c2;
+    let w5 = (y - v2.y) / (v3.y - v2.y);
+    let x5 = w5 * v3.x + (1.0 - w5) * v2.x;
+    let i5 = w5 * c3 + (v3.y - y) / (v3.y - v2.y) * c2;
+
+    let span = x5 - x4;
+    let tolerance = 1.0e-4 * (1.0 + span.abs());
+    if (p.x - x4) * (p.x - x5) > tolerance {
+        return None;
+    }
+    if span.abs() < 1.0e-6 {
+        return Some(i4);
+    }
+    Some((x5 - p.x) / span * i4 + (p.x - x4) / span * i5)
+}
+
+/// The barycentric weights of `p` in the screen triangle, or `None` when the
+/// triangle is degenerate.
+pub fn screen_barycentric(screen: [Vec2; 3], p: Vec2) -> Option<Vec3> {
+    let [a, b, c] = screen;
+    let area = (b - a).perp_dot(c - a);
+    if area.abs() < 1.0e-12 {
+        return None;
+    }
+    let wa = (b - p).perp_dot(c - p) / area;
+    let wb = (c - p).perp_dot(a - p) / area;
+    Some(Vec3::new(wa, wb, 1.0 - wa - wb))
+}
+
+/// Screen-space barycentric interpolation of `values` at `p` (inside or not).
+pub fn barycentric_interpolate(screen: [Vec2; 3], values: [Vec3; 3], p: Vec2) -> Option<Vec3> {
+    let w = screen_barycentric(screen, p)?;
+    Some(w.x * values[0] + w.y * values[1] + w.z * values[2])
+}
+
+/// Gouraud shading of the pixel `p`: the vertex colours, interpolated along
+/// the scan line.
+pub fn gouraud_pixel(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    eye: Vec3,
+    front_facing: bool,
+    p: Vec2,
+) -> Option<Vec3> {
+    let colors = gouraud_vertex_colors(material, lights, lighting, vertices, eye, front_facing);
+    scanline_interpolate(vertices.map(|v| v.screen), colors, p)
+}
+
+/// Phong shading of the pixel `p`: the normal interpolated along the scan
+/// line and renormalized; the world position (given, e.g. by the
+/// perspective-correct interpolation the GPU uses for it) shaded with it.
+#[allow(clippy::too_many_arguments)]
+pub fn phong_pixel(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    world_position: Vec3,
+    eye: Vec3,
+    front_facing: bool,
+    p: Vec2,
+) -> Option<Vec3> {
+    let normal = scanline_interpolate(vertices.map(|v| v.screen), vertices.map(|v| v.normal), p)?;
+    let point = SurfacePoint {
+        position: world_position,
+        normal,
+        front_facing,
+    };
+    Some(shade(material, lights, lighting, &point, eye, Vec3::ONE))
 }

@@ -4,11 +4,15 @@
 //! - `sanitize`: bad input becomes the documented fallback, never NaN.
 //! - `ecs`: key bindings, light gathering and the GPU buffer layout.
 //! - `shaders`: the WGSL composed with naga_oil and validated by naga.
+//! - `normals`: vertex normals worked out by hand.
+//! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 
 mod ecs;
+mod normals;
 mod reference;
 mod sanitize;
 mod shaders;
+mod shading;
 
 /// Asserts that two floats are within `eps`.
 #[track_caller]

@@ -13,7 +13,7 @@ use std::{
     process::Command,
 };
 
-use bevy_phong::{PhongMaterialKey, SpecularModel};
+use bevy_phong::{PhongInterpolation, PhongMaterialKey, ShadingMode, SpecularModel};
 use naga_oil::compose::{
     ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderDefValue, ShaderLanguage,
     ShaderType, get_preprocessor_data,
@@ -225,11 +225,20 @@ fn all_keys() -> Vec<PhongMaterialKey> {
     for specular_model in [SpecularModel::Phong, SpecularModel::Blinn] {
         for double_sided in [false, true] {
             for textured in [false, true] {
-                keys.push(PhongMaterialKey {
-                    specular_model,
-                    double_sided,
-                    textured,
-                });
+                for shading in ShadingMode::ALL {
+                    for interpolation in [
+                        PhongInterpolation::ScreenLinear,
+                        PhongInterpolation::Perspective,
+                    ] {
+                        keys.push(PhongMaterialKey {
+                            specular_model,
+                            double_sided,
+                            textured,
+                            shading,
+                            interpolation,
+                        });
+                    }
+                }
             }
         }
     }

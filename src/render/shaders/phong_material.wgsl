@@ -1,5 +1,14 @@
-// PhongMaterial: the vertex stage places the mesh, the fragment stage evaluates
-// the illumination equation per pixel (Phong shading).
+// PhongMaterial: flat, Gouraud or Phong shading, chosen by shader defs.
+//
+// - Phong (no def): the vertex stage places the mesh, the fragment stage
+//   interpolates the normal, renormalizes it and evaluates the equation.
+// - PHONG_SHADING_GOURAUD: the vertex stage evaluates the whole equation (both
+//   faces under two-sided lighting); the fragment stage only picks the face's
+//   interpolated colour.
+// - PHONG_SHADING_FLAT: the equation with the face normal at the face's first
+//   (provoking) vertex, constant across the face.
+// - PHONG_INTERPOLATE_PERSPECTIVE: perspective-correct interpolation of
+//   colours and normals instead of the course's screen-linear interpolation.
 
 #import bevy_pbr::{
     forward_io::Vertex,
@@ -15,10 +24,35 @@
 
 struct PhongVertexOutput {
     @builtin(position) position: vec4<f32>,
+    // World positions are always interpolated perspective-correctly.
     @location(0) world_position: vec3<f32>,
+#ifdef PHONG_INTERPOLATE_PERSPECTIVE
     @location(1) world_normal: vec3<f32>,
+#else
+    @location(1) @interpolate(linear) world_normal: vec3<f32>,
+#endif
 #ifdef VERTEX_UVS_A
     @location(2) uv: vec2<f32>,
+#endif
+#ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_INTERPOLATE_PERSPECTIVE
+    @location(3) front_color: vec3<f32>,
+    @location(4) back_color: vec3<f32>,
+#ifdef PHONG_DIFFUSE_TEXTURE
+    @location(5) front_specular: vec3<f32>,
+    @location(6) back_specular: vec3<f32>,
+#endif
+#else
+    @location(3) @interpolate(linear) front_color: vec3<f32>,
+    @location(4) @interpolate(linear) back_color: vec3<f32>,
+#ifdef PHONG_DIFFUSE_TEXTURE
+    @location(5) @interpolate(linear) front_specular: vec3<f32>,
+    @location(6) @interpolate(linear) back_specular: vec3<f32>,
+#endif
+#endif
+#endif
+#ifdef PHONG_SHADING_FLAT
+    @location(7) @interpolate(flat) flat_position: vec3<f32>,
 #endif
 }
 
@@ -47,25 +81,56 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     out.world_normal = mesh_functions::mesh_normal_local_to_world(vertex.normal, vertex.instance_index);
 #endif
 #else
+    // No vertex normals: Phong and flat shading use the face normal; Gouraud
+    // falls back to the view vector.
     out.world_normal = vec3(0.0);
 #endif
 #ifdef VERTEX_UVS_A
     out.uv = vertex.uv;
 #endif
+
+#ifdef PHONG_SHADING_GOURAUD
+    // The whole equation at the vertex, with the vertex normal.
+    let eye = view.world_position;
+    let r = shading::reflectivities(vec3(1.0));
+#ifdef PHONG_DIFFUSE_TEXTURE
+    // Textured: keep the terms the texel multiplies apart, so that the
+    // fragment stage can apply the texel (emissive rides with specular).
+    let front = shading::shade_terms(r, out.world_position, out.world_normal, true, eye);
+    out.front_color = front.ambient_diffuse;
+    out.front_specular = front.emissive + front.specular;
+    out.back_color = out.front_color;
+    out.back_specular = out.front_specular;
+    if shading::two_sided() {
+        let back = shading::shade_terms(r, out.world_position, out.world_normal, false, eye);
+        out.back_color = back.ambient_diffuse;
+        out.back_specular = back.emissive + back.specular;
+    }
+#else
+    out.front_color = shading::shade(r, out.world_position, out.world_normal, true, eye);
+    out.back_color = out.front_color;
+    if shading::two_sided() {
+        out.back_color = shading::shade(r, out.world_position, out.world_normal, false, eye);
+    }
+#endif
+#endif
+
+#ifdef PHONG_SHADING_FLAT
+    out.flat_position = out.world_position;
+#endif
     return out;
+}
+
+// The front normal of the face, from screen-space derivatives of the world
+// position. The derivative normal faces the viewer, so on a back face the front
+// normal is its opposite.
+fn face_normal(world_position: vec3<f32>, is_front: bool) -> vec3<f32> {
+    let towards_viewer = cross(dpdy(world_position), dpdx(world_position));
+    return select(-towards_viewer, towards_viewer, is_front);
 }
 
 @fragment
 fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
-#ifdef VERTEX_NORMALS
-    let normal = in.world_normal;
-#else
-    // No vertex normals: the face normal from screen-space derivatives. It
-    // faces the viewer, so on a back face the front normal is its opposite.
-    let towards_viewer = cross(dpdy(in.world_position), dpdx(in.world_position));
-    let normal = select(-towards_viewer, towards_viewer, is_front);
-#endif
-
     var texel = vec3(1.0);
 #ifdef PHONG_DIFFUSE_TEXTURE
 #ifdef VERTEX_UVS_A
@@ -73,12 +138,37 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 #endif
 
+#ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_DIFFUSE_TEXTURE
+    let ambient_diffuse = select(in.back_color, in.front_color, is_front);
+    let emissive_specular = select(in.back_specular, in.front_specular, is_front);
+    let color = clamp(
+        ambient_diffuse * shading::working_texel(texel) + emissive_specular,
+        vec3(0.0),
+        vec3(1.0),
+    );
+#else
+    let color = select(in.back_color, in.front_color, is_front);
+#endif
+#else
+#ifdef PHONG_SHADING_FLAT
+    let normal = face_normal(in.world_position, is_front);
+    let position = in.flat_position;
+#else
+#ifdef VERTEX_NORMALS
+    let normal = in.world_normal;
+#else
+    let normal = face_normal(in.world_position, is_front);
+#endif
+    let position = in.world_position;
+#endif
     let color = shading::shade(
         shading::reflectivities(texel),
-        in.world_position,
+        position,
         normal,
         is_front,
         view.world_position,
     );
+#endif
     return shading::encode_output(color);
 }

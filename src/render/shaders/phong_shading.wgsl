@@ -18,15 +18,15 @@ fn has_flag(flag: u32) -> bool {
 // diffuse texture's colour as sampled, linear) multiplies K_A and K_D.
 fn reflectivities(texel: vec3<f32>) -> Reflectivities {
     var r: Reflectivities;
+    let t = working_texel(texel);
     if has_flag(FLAG_DISPLAY_SPACE) {
-        let display_texel = linear_to_srgb(texel);
-        r.ambient = material.display_ambient * display_texel;
-        r.diffuse = material.display_diffuse * display_texel;
+        r.ambient = material.display_ambient * t;
+        r.diffuse = material.display_diffuse * t;
         r.specular = material.display_specular;
         r.emissive = material.display_emissive;
     } else {
-        r.ambient = material.linear_ambient * texel;
-        r.diffuse = material.linear_diffuse * texel;
+        r.ambient = material.linear_ambient * t;
+        r.diffuse = material.linear_diffuse * t;
         r.specular = material.linear_specular;
         r.emissive = material.linear_emissive;
     }
@@ -44,15 +44,24 @@ fn shading_normal(normal: vec3<f32>, v: vec3<f32>, front_facing: bool) -> vec3<f
     return n;
 }
 
-// The equation at `position` (world), front-face normal `normal`, seen from
-// `eye`, clamped to [0, 1].
-fn shade(
+// The equation's terms at one point, each multiplied by its reflectivity and
+// gated by its toggle, before the final clamp.
+struct ShadedTerms {
+    emissive: vec3<f32>,
+    // K_A (I_AL + sum of per-light ambients) + K_D sum (N.L) I_L
+    ambient_diffuse: vec3<f32>,
+    // K_S sum (V.R)^n I_L
+    specular: vec3<f32>,
+}
+
+// The terms at `position` (world), front-face normal `normal`, seen from `eye`.
+fn shade_terms(
     r: Reflectivities,
     position: vec3<f32>,
     normal: vec3<f32>,
     front_facing: bool,
     eye: vec3<f32>,
-) -> vec3<f32> {
+) -> ShadedTerms {
     let v = normalize_or(eye - position, normal);
     let n = shading_normal(normal, v, front_facing);
 
@@ -67,20 +76,50 @@ fn shade(
         specular += c.specular;
     }
 
-    var color = vec3(0.0);
-    if has_flag(FLAG_EMISSIVE) {
-        color += r.emissive;
-    }
+    var out: ShadedTerms;
+    out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
+    out.ambient_diffuse = vec3(0.0);
     if has_flag(FLAG_AMBIENT) {
-        color += r.ambient * ambient;
+        out.ambient_diffuse += r.ambient * ambient;
     }
     if has_flag(FLAG_DIFFUSE) {
-        color += r.diffuse * diffuse;
+        out.ambient_diffuse += r.diffuse * diffuse;
     }
-    if has_flag(FLAG_SPECULAR) {
-        color += r.specular * specular;
+    out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
+    return out;
+}
+
+// The sum of the terms, clamped to [0, 1]. `texel` multiplies the ambient and
+// diffuse terms where they were computed with a texel of 1 (Gouraud shading
+// of a textured material); pass vec3(1.0) otherwise.
+fn combine(terms: ShadedTerms, texel: vec3<f32>) -> vec3<f32> {
+    return clamp(terms.emissive + terms.ambient_diffuse * texel + terms.specular, vec3(0.0), vec3(1.0));
+}
+
+// The equation at `position` (world), front-face normal `normal`, seen from
+// `eye`, clamped to [0, 1].
+fn shade(
+    r: Reflectivities,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    eye: vec3<f32>,
+) -> vec3<f32> {
+    return combine(shade_terms(r, position, normal, front_facing, eye), vec3(1.0));
+}
+
+// A texel as the equation uses it: as sampled (linear), or in display space
+// its sRGB-encoded value.
+fn working_texel(texel: vec3<f32>) -> vec3<f32> {
+    if has_flag(FLAG_DISPLAY_SPACE) {
+        return linear_to_srgb(texel);
     }
-    return clamp(color, vec3(0.0), vec3(1.0));
+    return texel;
+}
+
+// Whether back faces are lit with the normal reversed.
+fn two_sided() -> bool {
+    return has_flag(FLAG_TWO_SIDED);
 }
 
 // What to write to an sRGB target so that it stores the intended byte: the

@@ -1,0 +1,346 @@
+//! Flat, Gouraud and Phong shading: the scan-line formulas by hand, the
+//! reference's modes, and the scene-wide override.
+
+use bevy::{asset::AssetPlugin, prelude::*};
+use bevy_phong::{
+    prelude::*,
+    reference::{self, *},
+    shading::apply_phong_shading,
+};
+
+use crate::assert_close3;
+
+/// The course's configuration: V1 = (0, 4), V2 = (2, 0), V3 = (4, 4), vertex 2
+/// shared by the two edges every scan line between y = 0 and 4 crosses.
+const SCREEN: [Vec2; 3] = [
+    Vec2::new(0.0, 4.0),
+    Vec2::new(2.0, 0.0),
+    Vec2::new(4.0, 4.0),
+];
+
+#[test]
+fn scanline_formulas_on_a_hand_worked_triangle() {
+    // I1 = 1, I2 = 0, I3 = 0.4; pixel p = (1.5, 2) on the scan line y = 2.
+    // Edge 1-2 at y = 2: (y4-y2)/(y1-y2) = 2/4 = 0.5, x4 = 1, I4 = 0.5*1 + 0.5*0 = 0.5.
+    // Edge 3-2: (y5-y2)/(y3-y2) = 0.5, x5 = 3, I5 = 0.5*0.4 + 0.5*0 = 0.2.
+    // Ip = (x5-xp)/(x5-x4) I4 + (xp-x4)/(x5-x4) I5 = 0.75*0.5 + 0.25*0.2 = 0.425.
+    let values = [Vec3::splat(1.0), Vec3::splat(0.0), Vec3::splat(0.4)];
+    let i = scanline_interpolate(SCREEN, values, Vec2::new(1.5, 2.0)).unwrap();
+    assert_close3(i, Vec3::splat(0.425), 1e-6);
+    // Barycentric check by hand: p = a V1 + b V2 + c V3 with a + c = 0.5 (y),
+    // 2b + 4c = 1.5 (x), b = 0.5: c = 0.125, a = 0.375; 0.375 + 0.125*0.4 = 0.425.
+    let w = screen_barycentric(SCREEN, Vec2::new(1.5, 2.0)).unwrap();
+    assert_close3(w, Vec3::new(0.375, 0.5, 0.125), 1e-6);
+    // Outside the triangle: nothing.
+    assert!(scanline_interpolate(SCREEN, values, Vec2::new(0.2, 1.0)).is_none());
+    assert!(scanline_interpolate(SCREEN, values, Vec2::new(1.0, 5.0)).is_none());
+}
+
+#[test]
+fn scanline_equals_screen_space_barycentric() {
+    // An independent method: the scan-line form against barycentric weights,
+    // on triangles of every orientation and pixels spread over them.
+    let triangles = [
+        SCREEN,
+        [
+            Vec2::new(10.0, 3.0),
+            Vec2::new(-4.0, 8.0),
+            Vec2::new(2.5, -6.0),
+        ],
+        [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(100.0, 0.5),
+            Vec2::new(30.0, 70.0),
+        ],
+        [
+            Vec2::new(5.0, 5.0),
+            Vec2::new(5.5, 40.0),
+            Vec2::new(-20.0, 22.0),
+        ],
+    ];
+    let values = [
+        Vec3::new(1.0, 0.0, 0.2),
+        Vec3::new(0.0, 1.0, 0.5),
+        Vec3::new(0.3, 0.3, 1.0),
+    ];
+    let mut checked = 0;
+    for tri in triangles {
+        for i in 1..20 {
+            for j in 1..(20 - i) {
+                // A point with barycentric weights (i, j, 20 - i - j) / 20.
+                let (a, b) = (i as f32 / 20.0, j as f32 / 20.0);
+                let p = a * tri[0] + b * tri[1] + (1.0 - a - b) * tri[2];
+                let scan = scanline_interpolate(tri, values, p)
+                    .unwrap_or_else(|| panic!("{p} is inside {tri:?}"));
+                let bary = barycentric_interpolate(tri, values, p).unwrap();
+                assert_close3(scan, bary, 1e-4);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 4 * 171);
+}
+
+fn diffuse_lighting() -> Lighting {
+    let mut toggles = Toggles::ALL_ON;
+    toggles.ambient = false;
+    toggles.specular = false;
+    toggles.emissive = false;
+    Lighting {
+        global_ambient: Vec3::ZERO,
+        two_sided: false,
+        toggles,
+    }
+}
+
+fn white() -> reference::Material {
+    reference::Material {
+        ambient: Vec3::ONE,
+        diffuse: Vec3::ONE,
+        specular: Vec3::ONE,
+        emissive: Vec3::ZERO,
+        shininess: 1.0,
+        specular_model: SpecularModel::Phong,
+    }
+}
+
+fn sun_from_above() -> reference::Light {
+    reference::Light {
+        kind: LightKind::Directional,
+        direction: Vec3::NEG_Y,
+        ..Default::default()
+    }
+}
+
+/// A triangle whose vertex normals are N1 = +Y, N2 = (1,1,0)/sqrt 2, N3 = +X.
+fn bent_triangle() -> [TriangleVertex; 3] {
+    let n2 = Vec3::new(1.0, 1.0, 0.0).normalize();
+    [
+        TriangleVertex {
+            position: Vec3::new(0.0, 0.0, 0.0),
+            normal: Vec3::Y,
+            screen: SCREEN[0],
+        },
+        TriangleVertex {
+            position: Vec3::new(1.0, 0.0, 0.0),
+            normal: n2,
+            screen: SCREEN[1],
+        },
+        TriangleVertex {
+            position: Vec3::new(0.0, 0.0, -1.0),
+            normal: Vec3::X,
+            screen: SCREEN[2],
+        },
+    ]
+}
+
+#[test]
+fn gouraud_interpolates_colours_phong_interpolates_normals() {
+    // Light along +Y, K_D = 1, diffuse only: vertex intensities N.L =
+    // 1, 1/sqrt 2 = 0.70711, 0. At p = (1.5, 2), weights (0.375, 0.5, 0.125):
+    // Gouraud: 0.375*1 + 0.5*0.70711 + 0.125*0 = 0.72855.
+    // Phong: N = 0.375 (0,1,0) + 0.5 (0.70711, 0.70711, 0) + 0.125 (1,0,0)
+    //          = (0.47855, 0.72855, 0), |N| = sqrt(0.22901 + 0.53079) = 0.87167,
+    //        N.L = 0.72855 / 0.87167 = 0.83581.
+    let tri = bent_triangle();
+    let light = [sun_from_above()];
+    let eye = Vec3::new(0.0, 10.0, 0.0);
+    let p = Vec2::new(1.5, 2.0);
+    let colors = gouraud_vertex_colors(&white(), &light, &diffuse_lighting(), &tri, eye, true);
+    assert_close3(colors[0], Vec3::ONE, 1e-6);
+    assert_close3(colors[1], Vec3::splat(0.707_106_8), 1e-6);
+    assert_close3(colors[2], Vec3::ZERO, 1e-6);
+    let gouraud = gouraud_pixel(&white(), &light, &diffuse_lighting(), &tri, eye, true, p).unwrap();
+    assert_close3(gouraud, Vec3::splat(0.728_553), 1e-5);
+    let world = Vec3::ZERO; // a directional light does not depend on the position
+    let phong = phong_pixel(
+        &white(),
+        &light,
+        &diffuse_lighting(),
+        &tri,
+        world,
+        eye,
+        true,
+        p,
+    )
+    .unwrap();
+    assert_close3(phong, Vec3::splat(0.835_81), 1e-4);
+}
+
+#[test]
+fn gouraud_misses_a_highlight_between_vertices() {
+    // Specular only, n = 100, mirror direction: sun from straight above, eye
+    // straight above. Vertex normals tilt 30 degrees either way, N = (+-sin 30,
+    // cos 30, 0): V.R = cos 60 = 0.5 at both vertices, 0.5^100 ~ 8e-31, so
+    // Gouraud is ~0 everywhere between them. Phong's interpolated normal
+    // halfway is +Y: V.R = 1, the full highlight K_S I_L = 1.
+    let (s, c) = (30f32.to_radians().sin(), 30f32.to_radians().cos());
+    let screen = [
+        Vec2::new(0.0, 0.0),
+        Vec2::new(10.0, 0.0),
+        Vec2::new(5.0, 10.0),
+    ];
+    let tri = [
+        TriangleVertex {
+            position: Vec3::ZERO,
+            normal: Vec3::new(-s, c, 0.0),
+            screen: screen[0],
+        },
+        TriangleVertex {
+            position: Vec3::X,
+            normal: Vec3::new(s, c, 0.0),
+            screen: screen[1],
+        },
+        TriangleVertex {
+            position: Vec3::Z,
+            normal: Vec3::new(0.0, c, s),
+            screen: screen[2],
+        },
+    ];
+    let mut lighting = diffuse_lighting();
+    lighting.toggles.diffuse = false;
+    lighting.toggles.specular = true;
+    let material = reference::Material {
+        shininess: 100.0,
+        ..white()
+    };
+    let light = [sun_from_above()];
+    let eye = Vec3::new(0.5, 1.0e6, 0.0);
+    // Halfway along the bottom edge, just inside.
+    let p = Vec2::new(5.0, 1.0e-3);
+    let gouraud = gouraud_pixel(&material, &light, &lighting, &tri, eye, true, p).unwrap();
+    assert!(gouraud.max_element() < 1e-6, "{gouraud}");
+    let phong = phong_pixel(
+        &material,
+        &light,
+        &lighting,
+        &tri,
+        Vec3::new(0.5, 0.0, 0.0),
+        eye,
+        true,
+        p,
+    )
+    .unwrap();
+    assert!(phong.min_element() > 0.99, "{phong}");
+}
+
+#[test]
+fn flat_uses_the_face_normal_at_the_first_vertex() {
+    // The triangle (0,0,0), (1,0,0), (0,0,-1) lies in y = 0, counter-clockwise
+    // from above: face normal (1,0,0) x (0,0,-1) = (0, 1, 0), whatever the
+    // vertex normals. A point light at (0, 2, 0), kq = 0.25: at the first vertex
+    // d = 2, N.L = 1, 1 / (1 + 0.25*4) = 0.5, the same across the face.
+    let tri = bent_triangle();
+    assert_close3(face_normal(&tri), Vec3::Y, 1e-6);
+    let light = [reference::Light {
+        kind: LightKind::Point,
+        position: Vec3::new(0.0, 2.0, 0.0),
+        attenuation: Vec3::new(1.0, 0.0, 0.25),
+        ..Default::default()
+    }];
+    let color = flat_color(
+        &white(),
+        &light,
+        &diffuse_lighting(),
+        &tri,
+        Vec3::new(0.0, 5.0, 0.0),
+        true,
+    );
+    assert_close3(color, Vec3::splat(0.5), 1e-6);
+}
+
+#[test]
+fn the_cycle_key_steps_through_the_modes() {
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, PhongLightingPlugin::default()))
+        .init_resource::<ButtonInput<KeyCode>>();
+    let expected = [
+        Some(ShadingMode::Flat),
+        Some(ShadingMode::Gouraud),
+        Some(ShadingMode::Phong),
+        None,
+        Some(ShadingMode::Flat),
+    ];
+    for mode in expected {
+        app.world_mut()
+            .resource_mut::<ButtonInput<KeyCode>>()
+            .press(KeyCode::KeyG);
+        app.update();
+        let mut keys = app.world_mut().resource_mut::<ButtonInput<KeyCode>>();
+        keys.release(KeyCode::KeyG);
+        keys.clear();
+        assert_eq!(app.world().resource::<PhongShading>().override_mode, mode);
+        // Nothing else changes.
+        assert_eq!(
+            *app.world().resource::<LightingToggles>(),
+            LightingToggles::default()
+        );
+        assert_eq!(
+            app.world().resource::<PhongShading>().interpolation,
+            PhongInterpolation::ScreenLinear
+        );
+    }
+}
+
+#[test]
+fn the_override_respecializes_every_material() {
+    // The only test that writes the process-wide mirror of `PhongShading`.
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+        .init_asset::<PhongMaterial>()
+        .init_resource::<PhongShading>()
+        .add_systems(Update, apply_phong_shading);
+    let flat = app
+        .world_mut()
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial::default().with_shading(ShadingMode::Flat));
+    let phong = app
+        .world_mut()
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial::default());
+    app.update();
+    let key = |app: &App, h: &Handle<PhongMaterial>| {
+        app.world()
+            .resource::<Assets<PhongMaterial>>()
+            .get(h)
+            .unwrap()
+            .key()
+    };
+    assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
+    assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
+
+    *app.world_mut().resource_mut::<PhongShading>() = PhongShading {
+        override_mode: Some(ShadingMode::Gouraud),
+        interpolation: PhongInterpolation::Perspective,
+    };
+    app.update();
+    for h in [&flat, &phong] {
+        let k = key(&app, h);
+        assert_eq!(k.shading, ShadingMode::Gouraud);
+        assert_eq!(k.interpolation, PhongInterpolation::Perspective);
+        let defs: Vec<String> = k.shader_defs().iter().map(|d| format!("{d:?}")).collect();
+        assert!(
+            defs.iter().any(|d| d.contains("PHONG_SHADING_GOURAUD")),
+            "{defs:?}"
+        );
+        assert!(
+            defs.iter()
+                .any(|d| d.contains("PHONG_INTERPOLATE_PERSPECTIVE")),
+            "{defs:?}"
+        );
+    }
+    // Both materials were marked modified so Bevy specializes them again.
+    let modified = app
+        .world_mut()
+        .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
+        .drain()
+        .filter(|e| matches!(e, AssetEvent::Modified { .. }))
+        .count();
+    assert_eq!(modified, 2);
+
+    app.world_mut().resource_mut::<PhongShading>().override_mode = None;
+    app.world_mut().resource_mut::<PhongShading>().interpolation = PhongInterpolation::ScreenLinear;
+    app.update();
+    assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
+    assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
+}
