@@ -8,7 +8,8 @@
 // - PHONG_SHADING_FLAT: the equation with the face normal at the face's first
 //   (provoking) vertex, constant across the face.
 // - PHONG_INTERPOLATE_PERSPECTIVE: perspective-correct interpolation of
-//   colours and normals instead of the course's screen-linear interpolation.
+//   colours and normals instead of the course's screen-linear interpolation
+//   (see `PhongVertexOutput`).
 
 #import bevy_pbr::{
     forward_io::Vertex,
@@ -22,37 +23,36 @@
 #import bevy_phong::shading
 #import bevy_phong::bindings::{diffuse_texture, diffuse_sampler}
 
+// Screen-linear interpolation (the course's scan lines, no def) is computed
+// from the rasterizer's perspective-correct interpolation: a vertex value I is
+// sent as I * w (w: the vertex's clip-space w) next to w itself, and
+// interpolated(I * w) / interpolated(w) = sum(b_i I_i) with b_i the
+// screen-space barycentric weights, exactly `@interpolate(linear)`. Unlike
+// `@interpolate(linear)`, it stays defined for triangles the near plane clips,
+// whose vertices behind the camera have no screen position.
 struct PhongVertexOutput {
     @builtin(position) position: vec4<f32>,
     // World positions are always interpolated perspective-correctly.
     @location(0) world_position: vec3<f32>,
-#ifdef PHONG_INTERPOLATE_PERSPECTIVE
+    // Times w in screen-linear mode (direction only matters: it is normalized).
     @location(1) world_normal: vec3<f32>,
-#else
-    @location(1) @interpolate(linear) world_normal: vec3<f32>,
-#endif
 #ifdef VERTEX_UVS_A
     @location(2) uv: vec2<f32>,
 #endif
 #ifdef PHONG_SHADING_GOURAUD
-#ifdef PHONG_INTERPOLATE_PERSPECTIVE
+    // Times w in screen-linear mode.
     @location(3) front_color: vec3<f32>,
     @location(4) back_color: vec3<f32>,
 #ifdef PHONG_DIFFUSE_TEXTURE
     @location(5) front_specular: vec3<f32>,
     @location(6) back_specular: vec3<f32>,
 #endif
-#else
-    @location(3) @interpolate(linear) front_color: vec3<f32>,
-    @location(4) @interpolate(linear) back_color: vec3<f32>,
-#ifdef PHONG_DIFFUSE_TEXTURE
-    @location(5) @interpolate(linear) front_specular: vec3<f32>,
-    @location(6) @interpolate(linear) back_specular: vec3<f32>,
-#endif
-#endif
 #endif
 #ifdef PHONG_SHADING_FLAT
     @location(7) @interpolate(flat) flat_position: vec3<f32>,
+#endif
+#ifndef PHONG_INTERPOLATE_PERSPECTIVE
+    @location(8) clip_w: f32,
 #endif
 }
 
@@ -118,6 +118,20 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #ifdef PHONG_SHADING_FLAT
     out.flat_position = out.world_position;
 #endif
+
+#ifndef PHONG_INTERPOLATE_PERSPECTIVE
+    let w = out.position.w;
+    out.clip_w = w;
+    out.world_normal *= w;
+#ifdef PHONG_SHADING_GOURAUD
+    out.front_color *= w;
+    out.back_color *= w;
+#ifdef PHONG_DIFFUSE_TEXTURE
+    out.front_specular *= w;
+    out.back_specular *= w;
+#endif
+#endif
+#endif
     return out;
 }
 
@@ -139,16 +153,21 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 
 #ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_INTERPOLATE_PERSPECTIVE
+    let unscale = 1.0;
+#else
+    let unscale = 1.0 / in.clip_w;
+#endif
 #ifdef PHONG_DIFFUSE_TEXTURE
-    let ambient_diffuse = select(in.back_color, in.front_color, is_front);
-    let emissive_specular = select(in.back_specular, in.front_specular, is_front);
+    let ambient_diffuse = select(in.back_color, in.front_color, is_front) * unscale;
+    let emissive_specular = select(in.back_specular, in.front_specular, is_front) * unscale;
     let color = clamp(
         ambient_diffuse * shading::working_texel(texel) + emissive_specular,
         vec3(0.0),
         vec3(1.0),
     );
 #else
-    let color = select(in.back_color, in.front_color, is_front);
+    let color = select(in.back_color, in.front_color, is_front) * unscale;
 #endif
 #else
 #ifdef PHONG_SHADING_FLAT

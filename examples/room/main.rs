@@ -7,40 +7,52 @@
 //! ```
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
-//! `6` specular, `7` emissive. Move with `W A S D`, `E`/`Space` up,
+//! `6` specular, `7` emissive, `G` shading mode. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
-//! For CI and pictures: `--frames N` exits after `N` frames, and
-//! `--screenshot FILE.png` saves a screenshot at that frame, then exits.
+//! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
+//! Phong. The three spheres on pedestals are, left to right, flat, Gouraud and
+//! Phong shaded.
+//!
+//! For CI, pictures and timing: `--frames N` exits after `N` frames,
+//! `--screenshot FILE.png` saves a screenshot at that frame, `--view
+//! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
+//! `--interpolation linear|perspective` set the scene-wide shading, and
+//! `--benchmark N` prints each mode's median frame time over `N` frames.
 
-use bevy::{
-    core_pipeline::tonemapping::Tonemapping,
-    input::mouse::AccumulatedMouseMotion,
-    prelude::*,
-    render::view::screenshot::{Capturing, Screenshot, save_to_disk},
-    window::WindowResolution,
-};
+mod camera;
+mod cli;
+mod overlay;
+
+use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
 use bevy_phong::prelude::*;
 
 fn main() {
-    let options = match Options::from_args(std::env::args().skip(1)) {
+    let options = match cli::Options::from_args(std::env::args().skip(1)) {
         Ok(options) => options,
         Err(message) => {
             eprintln!("room: {message}");
-            eprintln!("usage: room [--frames N] [--screenshot FILE.png]");
+            eprintln!("{}", cli::USAGE);
             std::process::exit(2);
         }
     };
     App::new()
         .add_plugins((
-            DefaultPlugins.set(WindowPlugin {
-                primary_window: Some(Window {
-                    title: "bevy_phong — the room".into(),
-                    resolution: WindowResolution::new(1280, 720),
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: Some(Window {
+                        title: "bevy_phong — the room".into(),
+                        resolution: WindowResolution::new(1280, 720),
+                        ..default()
+                    }),
+                    ..default()
+                })
+                .set(RenderPlugin {
+                    // Automated runs (CI, pictures, timing) show every mesh
+                    // from the first frame on.
+                    synchronous_pipeline_compilation: options.automated(),
                     ..default()
                 }),
-                ..default()
-            }),
             PhongPlugin::default(),
         ))
         .insert_resource(PhongGlobalLighting {
@@ -50,82 +62,26 @@ fn main() {
         .insert_resource(options)
         .add_systems(
             Startup,
-            (spawn_room, spawn_lights, spawn_camera, spawn_overlay),
+            (
+                spawn_room,
+                spawn_shading_stand,
+                spawn_rug,
+                spawn_lights,
+                camera::spawn_camera,
+                overlay::spawn_overlay,
+                cli::apply_start_options,
+            ),
         )
         .add_systems(
             Update,
             (
-                fly_camera,
-                update_overlay.after(PhongSystems::Input),
-                run_for_frames,
+                camera::fly_camera,
+                overlay::update_overlay.after(PhongSystems::Input),
+                cli::run_for_frames,
+                cli::benchmark_modes.before(PhongSystems::Input),
             ),
         )
         .run();
-}
-
-/// Command-line options (for CI and for pictures).
-#[derive(Resource, Debug, Default)]
-struct Options {
-    /// Exit after this many frames.
-    frames: Option<u32>,
-    /// Save a screenshot here at the last frame, then exit.
-    screenshot: Option<String>,
-}
-
-impl Options {
-    fn from_args(mut args: impl Iterator<Item = String>) -> Result<Self, String> {
-        let mut options = Self::default();
-        while let Some(arg) = args.next() {
-            match arg.as_str() {
-                "--frames" => {
-                    let value = args.next().ok_or("--frames needs a number")?;
-                    let frames = value
-                        .parse()
-                        .map_err(|_| format!("--frames: `{value}` is not a number"))?;
-                    options.frames = Some(frames);
-                }
-                "--screenshot" => {
-                    options.screenshot = Some(args.next().ok_or("--screenshot needs a path")?);
-                }
-                other => return Err(format!("unknown argument `{other}`")),
-            }
-        }
-        if options.screenshot.is_some() && options.frames.is_none() {
-            options.frames = Some(120);
-        }
-        Ok(options)
-    }
-}
-
-/// Counts frames; takes the screenshot and exits when asked to.
-fn run_for_frames(
-    mut commands: Commands,
-    options: Res<Options>,
-    mut frame: Local<u32>,
-    mut requested: Local<bool>,
-    capturing: Query<(), With<Capturing>>,
-    mut exit: MessageWriter<AppExit>,
-) {
-    let Some(frames) = options.frames else {
-        return;
-    };
-    *frame += 1;
-    if *frame < frames {
-        return;
-    }
-    match &options.screenshot {
-        Some(path) if !*requested => {
-            *requested = true;
-            commands
-                .spawn(Screenshot::primary_window())
-                .observe(save_to_disk(path.clone()));
-        }
-        // Wait until the screenshot is written.
-        Some(_) if !capturing.is_empty() => {}
-        _ => {
-            exit.write(AppExit::Success);
-        }
-    }
 }
 
 /// Room size: x and z in [-HALF, HALF], y in [0, HEIGHT].
@@ -304,7 +260,7 @@ fn spawn_room(
 
     // A shelf against the back wall, with spheres of rising shininess.
     let shelf_z = -HALF + 0.3;
-    let shelf_x = 2.9;
+    let shelf_x = 2.4;
     for x in [shelf_x - 1.1, shelf_x + 1.1] {
         spawn_box(
             &mut commands,
@@ -376,7 +332,7 @@ fn spawn_room(
     commands.spawn((
         Mesh3d(meshes.add(Sphere::new(0.5).mesh().uv(64, 32))),
         MeshMaterial3d(ball),
-        Transform::from_xyz(-2.6, 0.5, 1.2),
+        Transform::from_xyz(-3.0, 0.5, -2.6),
     ));
 
     // The desk lamp's body (its light is spawned in `spawn_lights`).
@@ -399,6 +355,55 @@ fn spawn_room(
         Mesh3d(meshes.add(Cone::new(0.16, 0.2).mesh().resolution(32))),
         MeshMaterial3d(metal.clone()),
         Transform::from_translation(LAMP + Vec3::new(0.0, 0.05, 0.0)),
+    ));
+}
+
+/// Three low-poly spheres on pedestals, left to right flat, Gouraud and Phong
+/// shaded: the facets of flat shading, and highlights that fall between
+/// vertices, missed by Gouraud and caught by Phong.
+fn spawn_shading_stand(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+) {
+    let pedestal = materials
+        .add(PhongMaterial::from(Color::srgb(0.7, 0.7, 0.72)).with_specular(Color::BLACK, 1.0));
+    let sphere = meshes.add(Sphere::new(0.3).mesh().uv(12, 8));
+    for (i, mode) in ShadingMode::ALL.into_iter().enumerate() {
+        let x = -2.4 + 0.8 * i as f32;
+        spawn_box(
+            &mut commands,
+            &mut meshes,
+            &pedestal,
+            Vec3::new(0.4, 0.6, 0.4),
+            Vec3::new(x, 0.3, 2.1),
+        );
+        let material = PhongMaterial::from(Color::srgb(0.2, 0.45, 0.85))
+            .with_specular(Color::WHITE, 80.0)
+            .with_shading(mode);
+        commands.spawn((
+            Mesh3d(sphere.clone()),
+            MeshMaterial3d(materials.add(material)),
+            Transform::from_xyz(x, 0.9, 2.1),
+        ));
+    }
+}
+
+/// The rug's centre line.
+const RUG_X: f32 = 3.7;
+
+/// A rug along the right wall: one quad, two triangles.
+fn spawn_rug(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+) {
+    commands.spawn((
+        Mesh3d(meshes.add(Plane3d::default().mesh().size(1.2, 8.6))),
+        MeshMaterial3d(materials.add(
+            PhongMaterial::from(Color::srgb(0.85, 0.82, 0.75)).with_specular(Color::BLACK, 1.0),
+        )),
+        Transform::from_xyz(RUG_X, 0.005, 0.0),
     ));
 }
 
@@ -480,130 +485,26 @@ fn spawn_lights(
         MeshMaterial3d(materials.add(glow(lamp_color))),
     ));
 
-    // A glowing crystal on the floor, lit only by itself.
+    // A small floor lamp at the far end of the rug: the rug is two long
+    // triangles, so it shows how Gouraud colours are interpolated
+    // (`--view floor`, screen-linear or perspective-correct).
+    let floor_lamp = Vec3::new(RUG_X, 0.35, -3.9);
+    commands.spawn((
+        PhongPointLight {
+            color: Color::srgb(1.0, 0.6, 0.3),
+            intensity: 1.2,
+            attenuation: Attenuation::new(0.2, 0.8, 1.5),
+            ..default()
+        },
+        Transform::from_translation(floor_lamp),
+        Mesh3d(meshes.add(Sphere::new(0.06).mesh().uv(16, 8))),
+        MeshMaterial3d(materials.add(glow(Color::srgb(1.0, 0.6, 0.3)))),
+    ));
+
+    // A glowing crystal on the table, lit only by itself.
     commands.spawn((
         Mesh3d(meshes.add(Tetrahedron::default().mesh())),
         MeshMaterial3d(materials.add(glow(Color::srgb(0.2, 0.95, 0.6)))),
-        Transform::from_xyz(-0.9, 0.25, 1.9).with_scale(Vec3::splat(0.35)),
+        Transform::from_xyz(-0.95, 0.95, -1.05).with_scale(Vec3::splat(0.2)),
     ));
-}
-
-/// A camera flown with the keyboard and the mouse.
-#[derive(Component)]
-struct FlyCamera {
-    yaw: f32,
-    pitch: f32,
-}
-
-fn spawn_camera(mut commands: Commands) {
-    let transform =
-        Transform::from_xyz(3.6, 2.5, 4.4).looking_at(Vec3::new(-1.2, 1.3, -1.6), Vec3::Y);
-    let (yaw, pitch, _) = transform.rotation.to_euler(EulerRot::YXZ);
-    commands.spawn((
-        Camera3d::default(),
-        // The material writes the clamped equation; no tonemapping on top.
-        Tonemapping::None,
-        transform,
-        FlyCamera { yaw, pitch },
-    ));
-}
-
-fn fly_camera(
-    time: Res<Time>,
-    keys: Res<ButtonInput<KeyCode>>,
-    buttons: Res<ButtonInput<MouseButton>>,
-    motion: Res<AccumulatedMouseMotion>,
-    mut cameras: Query<(&mut Transform, &mut FlyCamera)>,
-) {
-    const SPEED: f32 = 2.5;
-    const SENSITIVITY: f32 = 0.003;
-    for (mut transform, mut camera) in &mut cameras {
-        if buttons.any_pressed([MouseButton::Left, MouseButton::Right])
-            && motion.delta != Vec2::ZERO
-        {
-            camera.yaw -= motion.delta.x * SENSITIVITY;
-            camera.pitch = (camera.pitch - motion.delta.y * SENSITIVITY).clamp(-1.5, 1.5);
-            transform.rotation = Quat::from_euler(EulerRot::YXZ, camera.yaw, camera.pitch, 0.0);
-        }
-        let forward = Vec3::new(-camera.yaw.sin(), 0.0, -camera.yaw.cos());
-        let right = Vec3::new(camera.yaw.cos(), 0.0, -camera.yaw.sin());
-        let mut step = Vec3::ZERO;
-        for (key, direction) in [
-            (KeyCode::KeyW, forward),
-            (KeyCode::KeyS, -forward),
-            (KeyCode::KeyD, right),
-            (KeyCode::KeyA, -right),
-            (KeyCode::KeyE, Vec3::Y),
-            (KeyCode::Space, Vec3::Y),
-            (KeyCode::KeyQ, -Vec3::Y),
-            (KeyCode::ShiftLeft, -Vec3::Y),
-        ] {
-            if keys.pressed(key) {
-                step += direction;
-            }
-        }
-        if step != Vec3::ZERO {
-            transform.translation += step.normalize() * SPEED * time.delta_secs();
-        }
-    }
-}
-
-/// The help and status text.
-#[derive(Component)]
-struct Overlay;
-
-fn spawn_overlay(mut commands: Commands) {
-    commands.spawn((
-        Overlay,
-        Text::default(),
-        TextFont {
-            font_size: FontSize::Px(16.0),
-            ..default()
-        },
-        TextColor(Color::WHITE),
-        Node {
-            position_type: PositionType::Absolute,
-            top: px(10),
-            left: px(10),
-            padding: UiRect::all(px(8)),
-            ..default()
-        },
-        BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.6)),
-    ));
-}
-
-fn update_overlay(
-    toggles: Res<LightingToggles>,
-    bindings: Res<PhongKeyBindings>,
-    mut overlay: Query<&mut Text, With<Overlay>>,
-) {
-    if !toggles.is_changed() && !bindings.is_changed() {
-        return;
-    }
-    let mut text = String::from("bevy_phong: the room\n");
-    for toggle in LightingToggle::ALL {
-        let keys: Vec<String> = bindings
-            .keys_for(PhongAction::Toggle(toggle))
-            .map(key_label)
-            .collect();
-        let keys = if keys.is_empty() {
-            "-".to_string()
-        } else {
-            keys.join("/")
-        };
-        let state = if toggles.get(toggle) { "on" } else { "off" };
-        text.push_str(&format!("[{keys}] {:<18} {state}\n", toggle.label()));
-    }
-    text.push_str("\nW A S D, E/Q: move   drag mouse: look");
-    for mut overlay in &mut overlay {
-        overlay.0.clone_from(&text);
-    }
-}
-
-/// `Digit1` → `1`, other keys by their name.
-fn key_label(key: KeyCode) -> String {
-    let name = format!("{key:?}");
-    name.strip_prefix("Digit")
-        .map(str::to_string)
-        .unwrap_or(name)
 }

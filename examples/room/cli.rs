@@ -1,0 +1,185 @@
+//! Command-line options for CI, pictures and timing, and the systems that
+//! carry them out.
+
+use bevy::{
+    prelude::*,
+    render::view::screenshot::{Capturing, Screenshot, save_to_disk},
+};
+use bevy_phong::prelude::*;
+
+pub const USAGE: &str =
+    "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
+            [--shading flat|gouraud|phong] [--interpolation linear|perspective]
+            [--benchmark FRAMES]";
+
+/// Where the camera starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum View {
+    /// The whole room.
+    #[default]
+    Room,
+    /// A close-up of the three low-poly spheres (flat, Gouraud, Phong).
+    Spheres,
+    /// Across the floor at a grazing angle (interpolation differences).
+    Floor,
+}
+
+/// Command-line options.
+#[derive(Resource, Debug, Default)]
+pub struct Options {
+    /// Exit after this many frames.
+    pub frames: Option<u32>,
+    /// Save a screenshot here at the last frame, then exit.
+    pub screenshot: Option<String>,
+    /// The camera's starting view.
+    pub view: View,
+    /// The scene-wide shading override to start with.
+    pub shading: Option<ShadingMode>,
+    /// The interpolation to start with.
+    pub interpolation: PhongInterpolation,
+    /// Time each shading mode over this many frames, print the medians, exit.
+    pub benchmark: Option<u32>,
+}
+
+impl Options {
+    /// Whether the run is automated (then pipelines compile synchronously, so
+    /// that every frame shows every mesh).
+    pub fn automated(&self) -> bool {
+        self.frames.is_some() || self.benchmark.is_some()
+    }
+
+    pub fn from_args(mut args: impl Iterator<Item = String>) -> Result<Self, String> {
+        let mut options = Self::default();
+        let value = |name: &str, args: &mut dyn Iterator<Item = String>| {
+            args.next().ok_or(format!("{name} needs a value"))
+        };
+        let number = |name: &str, text: String| {
+            text.parse::<u32>()
+                .map_err(|_| format!("{name}: `{text}` is not a number"))
+        };
+        while let Some(arg) = args.next() {
+            match arg.as_str() {
+                "--frames" => {
+                    options.frames = Some(number("--frames", value("--frames", &mut args)?)?)
+                }
+                "--benchmark" => {
+                    options.benchmark =
+                        Some(number("--benchmark", value("--benchmark", &mut args)?)?)
+                }
+                "--screenshot" => options.screenshot = Some(value("--screenshot", &mut args)?),
+                "--view" => {
+                    options.view = match value("--view", &mut args)?.as_str() {
+                        "room" => View::Room,
+                        "spheres" => View::Spheres,
+                        "floor" => View::Floor,
+                        other => return Err(format!("--view: unknown view `{other}`")),
+                    }
+                }
+                "--shading" => {
+                    options.shading = Some(match value("--shading", &mut args)?.as_str() {
+                        "flat" => ShadingMode::Flat,
+                        "gouraud" => ShadingMode::Gouraud,
+                        "phong" => ShadingMode::Phong,
+                        other => return Err(format!("--shading: unknown mode `{other}`")),
+                    })
+                }
+                "--interpolation" => {
+                    options.interpolation = match value("--interpolation", &mut args)?.as_str() {
+                        "linear" => PhongInterpolation::ScreenLinear,
+                        "perspective" => PhongInterpolation::Perspective,
+                        other => return Err(format!("--interpolation: unknown `{other}`")),
+                    }
+                }
+                other => return Err(format!("unknown argument `{other}`")),
+            }
+        }
+        if options.screenshot.is_some() && options.frames.is_none() {
+            options.frames = Some(30);
+        }
+        Ok(options)
+    }
+}
+
+/// Applies the starting shading options.
+pub fn apply_start_options(options: Res<Options>, mut shading: ResMut<PhongShading>) {
+    shading.override_mode = options.shading;
+    shading.interpolation = options.interpolation;
+}
+
+/// Counts frames; takes the screenshot and exits when asked to.
+pub fn run_for_frames(
+    mut commands: Commands,
+    options: Res<Options>,
+    mut frame: Local<u32>,
+    mut requested: Local<bool>,
+    capturing: Query<(), With<Capturing>>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(frames) = options.frames else {
+        return;
+    };
+    *frame += 1;
+    if *frame < frames {
+        return;
+    }
+    match &options.screenshot {
+        Some(path) if !*requested => {
+            *requested = true;
+            commands
+                .spawn(Screenshot::primary_window())
+                .observe(save_to_disk(path.clone()));
+        }
+        // Wait until the screenshot is written.
+        Some(_) if !capturing.is_empty() => {}
+        _ => {
+            exit.write(AppExit::Success);
+        }
+    }
+}
+
+/// Frames shown before timing a mode: its pipelines compile, caches warm up.
+const WARM_UP_FRAMES: usize = 60;
+
+/// The modes timed by `--benchmark`, in order.
+const TIMED_MODES: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+
+/// `--benchmark N`: shows each shading mode for a warm-up, then records the
+/// wall time of `N` frames, prints the median and p95 per mode, and exits.
+pub fn benchmark_modes(
+    options: Res<Options>,
+    time: Res<Time<Real>>,
+    mut shading: ResMut<PhongShading>,
+    mut samples: Local<Vec<f64>>,
+    mut results: Local<Vec<(ShadingMode, f64, f64)>>,
+    mut frame: Local<usize>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(frames) = options.benchmark else {
+        return;
+    };
+    let per_mode = WARM_UP_FRAMES + frames as usize;
+    let mode_index = *frame / per_mode;
+    let in_mode = *frame % per_mode;
+    *frame += 1;
+    let Some(&mode) = TIMED_MODES.get(mode_index) else {
+        println!("mode,frames,median_ms,p95_ms");
+        for (mode, median, p95) in results.iter() {
+            println!("{},{frames},{median:.3},{p95:.3}", mode.label());
+        }
+        exit.write(AppExit::Success);
+        return;
+    };
+    if shading.override_mode != Some(mode) {
+        shading.override_mode = Some(mode);
+    }
+    if in_mode >= WARM_UP_FRAMES {
+        samples.push(time.delta_secs_f64() * 1000.0);
+    }
+    if in_mode + 1 == per_mode {
+        samples.sort_by(f64::total_cmp);
+        let median = samples[samples.len() / 2];
+        let p95 = samples[(samples.len() * 95 / 100).min(samples.len() - 1)];
+        results.push((mode, median, p95));
+        samples.clear();
+    }
+}
