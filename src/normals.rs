@@ -100,7 +100,7 @@ pub fn vertex_normals(
 ) -> Result<Vec<Vec3>, NormalsError> {
     let triangles: Vec<[usize; 3]> = match indices {
         Some(indices) => {
-            if indices.len() % 3 != 0 {
+            if !indices.len().is_multiple_of(3) {
                 return Err(NormalsError::IncompleteTriangle(indices.len()));
             }
             if let Some(&index) = indices.iter().find(|&&i| i as usize >= positions.len()) {
@@ -115,7 +115,7 @@ pub fn vertex_normals(
                 .collect()
         }
         None => {
-            if positions.len() % 3 != 0 {
+            if !positions.len().is_multiple_of(3) {
                 return Err(NormalsError::IncompleteTriangle(positions.len()));
             }
             (0..positions.len() / 3)
@@ -180,14 +180,13 @@ fn weld(positions: &[Vec3], tolerance: f32) -> Vec<usize> {
             for dy in -1..=1 {
                 for dz in -1..=1 {
                     let key = home + bevy::math::IVec3::new(dx, dy, dz);
-                    if let Some(entries) = grid.get(&key) {
-                        if let Some(&(_, group)) = entries
+                    if let Some(entries) = grid.get(&key)
+                        && let Some(&(_, group)) = entries
                             .iter()
                             .find(|(q, _)| (*q - p).abs().max_element() <= tolerance)
-                        {
-                            found = Some(group);
-                            break 'search;
-                        }
+                    {
+                        found = Some(group);
+                        break 'search;
                     }
                 }
             }

@@ -148,7 +148,11 @@ fn gouraud_interpolates_colours_phong_interpolates_normals() {
     let p = Vec2::new(1.5, 2.0);
     let colors = gouraud_vertex_colors(&white(), &light, &diffuse_lighting(), &tri, eye, true);
     assert_close3(colors[0], Vec3::ONE, 1e-6);
-    assert_close3(colors[1], Vec3::splat(0.707_106_8), 1e-6);
+    assert_close3(
+        colors[1],
+        Vec3::splat(core::f32::consts::FRAC_1_SQRT_2),
+        1e-6,
+    );
     assert_close3(colors[2], Vec3::ZERO, 1e-6);
     let gouraud = gouraud_pixel(&white(), &light, &diffuse_lighting(), &tri, eye, true, p).unwrap();
     assert_close3(gouraud, Vec3::splat(0.728_553), 1e-5);
