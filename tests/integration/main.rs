@@ -6,6 +6,7 @@
 //! - `shaders`: the WGSL composed with naga_oil and validated by naga.
 //! - `normals`: vertex normals worked out by hand.
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
+//! - `warnings`: bad input is reported once per entity or asset.
 
 mod ecs;
 mod normals;
@@ -13,6 +14,7 @@ mod reference;
 mod sanitize;
 mod shaders;
 mod shading;
+mod warnings;
 
 /// Asserts that two floats are within `eps`.
 #[track_caller]

@@ -1,0 +1,162 @@
+//! Bad input is reported once per entity or asset (again only after it
+//! changes), by counting the plugin's `warn!` events.
+
+use std::sync::{
+    Arc,
+    atomic::{AtomicUsize, Ordering},
+};
+
+use bevy::{asset::AssetPlugin, ecs::schedule::SingleThreadedExecutor, prelude::*};
+use bevy_phong::{material::warn_invalid_phong_materials, prelude::*};
+use tracing::{
+    Event, Level, Metadata, Subscriber,
+    field::{Field, Visit},
+    span::{Attributes, Id, Record},
+};
+
+/// Counts WARN events whose message mentions bevy_phong.
+#[derive(Clone, Default)]
+struct WarningCounter(Arc<AtomicUsize>);
+
+struct Message(String);
+
+impl Visit for Message {
+    fn record_debug(&mut self, field: &Field, value: &dyn core::fmt::Debug) {
+        if field.name() == "message" {
+            self.0 = format!("{value:?}");
+        }
+    }
+}
+
+impl Subscriber for WarningCounter {
+    fn enabled(&self, _: &Metadata<'_>) -> bool {
+        true
+    }
+    fn new_span(&self, _: &Attributes<'_>) -> Id {
+        Id::from_u64(1)
+    }
+    fn record(&self, _: &Id, _: &Record<'_>) {}
+    fn record_follows_from(&self, _: &Id, _: &Id) {}
+    fn event(&self, event: &Event<'_>) {
+        if *event.metadata().level() == Level::WARN {
+            let mut message = Message(String::new());
+            event.record(&mut message);
+            if message.0.contains("bevy_phong") {
+                self.0.fetch_add(1, Ordering::SeqCst);
+            }
+        }
+    }
+    fn enter(&self, _: &Id) {}
+    fn exit(&self, _: &Id) {}
+}
+
+impl WarningCounter {
+    fn count(&self) -> usize {
+        self.0.load(Ordering::SeqCst)
+    }
+}
+
+/// Runs `f` with warnings counted; the app's schedules must run on this
+/// thread (the subscriber is thread-local).
+fn counting<R>(f: impl FnOnce(&WarningCounter) -> R) -> R {
+    let counter = WarningCounter::default();
+    tracing::subscriber::with_default(counter.clone(), || f(&counter))
+}
+
+fn single_threaded(app: &mut App) {
+    app.edit_schedule(Update, |s| {
+        s.set_executor(SingleThreadedExecutor::new());
+    });
+    app.edit_schedule(PostUpdate, |s| {
+        s.set_executor(SingleThreadedExecutor::new());
+    });
+}
+
+#[test]
+fn a_bad_light_warns_once_until_it_changes() {
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((
+            MinimalPlugins,
+            TransformPlugin,
+            PhongLightingPlugin::default(),
+        ));
+        single_threaded(&mut app);
+        app.world_mut()
+            .spawn((PhongPointLight::default(), InheritedVisibility::VISIBLE));
+        let bad = app
+            .world_mut()
+            .spawn((
+                PhongSpotLight {
+                    intensity: f32::NAN,
+                    ..default()
+                },
+                InheritedVisibility::VISIBLE,
+            ))
+            .id();
+        for _ in 0..3 {
+            app.update();
+        }
+        assert_eq!(
+            warnings.count(),
+            1,
+            "one warning for the bad light, none for the good one"
+        );
+        // Changed, still bad: warned again, once.
+        app.world_mut()
+            .get_mut::<PhongSpotLight>(bad)
+            .unwrap()
+            .exponent = -1.0;
+        app.update();
+        app.update();
+        assert_eq!(warnings.count(), 2);
+    });
+}
+
+#[test]
+fn lights_past_capacity_warn_once() {
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, PhongLightingPlugin { max_lights: 1 }));
+        single_threaded(&mut app);
+        for _ in 0..3 {
+            app.world_mut().spawn((
+                PhongDirectionalLight::default(),
+                InheritedVisibility::VISIBLE,
+            ));
+        }
+        for _ in 0..4 {
+            app.update();
+        }
+        assert_eq!(warnings.count(), 1);
+    });
+}
+
+#[test]
+fn a_bad_material_warns_once_per_change() {
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+            .init_asset::<PhongMaterial>()
+            .add_systems(Update, warn_invalid_phong_materials);
+        single_threaded(&mut app);
+        let mut materials = app.world_mut().resource_mut::<Assets<PhongMaterial>>();
+        materials.add(PhongMaterial::default());
+        let bad = materials.add(PhongMaterial {
+            shininess: -3.0,
+            ..default()
+        });
+        for _ in 0..3 {
+            app.update();
+        }
+        assert_eq!(warnings.count(), 1);
+        app.world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .get_mut(&bad)
+            .unwrap()
+            .diffuse = Color::linear_rgb(f32::NAN, 0.0, 0.0);
+        app.update();
+        app.update();
+        assert_eq!(warnings.count(), 2);
+    });
+}
