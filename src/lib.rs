@@ -11,7 +11,9 @@
 //! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
 //! - [`sanitize`] — what bad input becomes.
 //! - [`render`] — light gathering, the shared GPU light buffer, the WGSL.
+//! - [`headless`] — rendering to an image without a window.
 
+pub mod headless;
 pub mod input;
 pub mod light;
 pub mod material;

@@ -7,14 +7,20 @@
 //! - `normals`: vertex normals worked out by hand.
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 //! - `warnings`: bad input is reported once per entity or asset.
+//! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 
 mod ecs;
 mod normals;
+mod parity;
 mod reference;
 mod sanitize;
 mod shaders;
 mod shading;
 mod warnings;
+
+/// Held by the tests that depend on or change the process-wide mirror of
+/// `PhongShading` (a rendering test must not see another test's override).
+pub static SHADING_STATE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Asserts that two floats are within `eps`.
 #[track_caller]

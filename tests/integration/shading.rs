@@ -289,6 +289,9 @@ fn the_cycle_key_steps_through_the_modes() {
 #[test]
 fn the_override_respecializes_every_material() {
     // The only test that writes the process-wide mirror of `PhongShading`.
+    let _guard = crate::SHADING_STATE
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, AssetPlugin::default()))
         .init_asset::<PhongMaterial>()

@@ -1,0 +1,274 @@
+//! Rendering to an image without a window: deterministic frames for tests,
+//! pictures and comparisons with the [`reference`](mod@crate::reference).
+//!
+//! [`HeadlessRenderer`] builds an app with Bevy's `DefaultPlugins` minus the
+//! windowing, [`PhongPlugin`](crate::PhongPlugin) and synchronous pipeline
+//! compilation; you spawn a scene into its world and a camera with
+//! [`HeadlessRenderer::camera_bundle`] (no MSAA, no HDR, no tonemapping, a
+//! fixed-size sRGB image target), then [`HeadlessRenderer::render`] returns the
+//! frame's pixels.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use bevy_phong::{headless::HeadlessRenderer, prelude::*};
+//!
+//! let mut renderer = HeadlessRenderer::new(320, 240).expect("a Vulkan adapter");
+//! let world = renderer.world_mut();
+//! world.spawn((PhongDirectionalLight::default(), Transform::default().looking_to(Vec3::NEG_Y, Vec3::Z)));
+//! let camera = renderer.camera_bundle(Transform::from_xyz(0.0, 0.0, 5.0));
+//! renderer.world_mut().spawn(camera);
+//! let frame = renderer.render().unwrap();
+//! frame.save_png("out.png").unwrap();
+//! ```
+
+use std::sync::{Arc, Mutex};
+
+use bevy::{
+    app::PluginsState,
+    asset::RenderAssetUsages,
+    camera::RenderTarget,
+    core_pipeline::tonemapping::{DebandDither, Tonemapping},
+    prelude::*,
+    render::{
+        RenderPlugin,
+        render_resource::{TextureFormat, TextureUsages},
+        view::screenshot::{Screenshot, ScreenshotCaptured},
+    },
+    window::ExitCondition,
+    winit::WinitPlugin,
+};
+
+use crate::PhongPlugin;
+
+/// How a headless render failed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum HeadlessError {
+    /// No GPU adapter (hardware or software) was found.
+    NoAdapter(String),
+    /// The frame was not captured within the given number of updates.
+    NotCaptured(usize),
+    /// The captured image could not be converted or written.
+    Image(String),
+}
+
+impl core::fmt::Display for HeadlessError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::NoAdapter(why) => write!(f, "{why}"),
+            Self::NotCaptured(n) => write!(f, "no frame was captured in {n} updates"),
+            Self::Image(why) => write!(f, "image: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for HeadlessError {}
+
+/// How many updates [`HeadlessRenderer::new`] waits for the shaders to load.
+const MAX_LOAD_UPDATES: usize = 1000;
+
+/// What to install when no adapter is found.
+pub const NO_ADAPTER_HELP: &str = "no GPU adapter found: install a Vulkan driver, for example \
+     Mesa's software renderer lavapipe (`apt-get install mesa-vulkan-drivers` on Debian)";
+
+/// The name of the first GPU adapter wgpu finds, or why there is none.
+pub fn find_adapter() -> Result<String, HeadlessError> {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapters = bevy::tasks::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    adapters
+        .first()
+        .map(|adapter| adapter.get_info().name)
+        .ok_or_else(|| HeadlessError::NoAdapter(NO_ADAPTER_HELP.to_string()))
+}
+
+/// A rendered frame: `width * height` RGBA pixels, rows top to bottom, as the
+/// sRGB target stores them (bytes).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Frame {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// RGBA bytes, row-major, top row first.
+    pub pixels: Vec<[u8; 4]>,
+}
+
+impl Frame {
+    /// The pixel at column `x`, row `y` (row 0 at the top).
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+
+    /// Writes the frame as a PNG file.
+    pub fn save_png(&self, path: impl AsRef<std::path::Path>) -> Result<(), HeadlessError> {
+        let bytes: Vec<u8> = self.pixels.iter().flatten().copied().collect();
+        let image = image::RgbaImage::from_raw(self.width, self.height, bytes)
+            .ok_or_else(|| HeadlessError::Image("pixel count does not match the size".into()))?;
+        image
+            .save(path)
+            .map_err(|e| HeadlessError::Image(e.to_string()))
+    }
+}
+
+/// An app that renders [`PhongPlugin`] scenes into an image, without a window.
+pub struct HeadlessRenderer {
+    app: App,
+    target: Handle<Image>,
+    width: u32,
+    height: u32,
+}
+
+impl HeadlessRenderer {
+    /// A renderer of `width` × `height` frames, with the default
+    /// [`PhongPlugin`]. Fails when no GPU adapter exists.
+    pub fn new(width: u32, height: u32) -> Result<Self, HeadlessError> {
+        Self::with_plugin(width, height, PhongPlugin::default())
+    }
+
+    /// A renderer with a configured [`PhongPlugin`].
+    pub fn with_plugin(
+        width: u32,
+        height: u32,
+        plugin: PhongPlugin,
+    ) -> Result<Self, HeadlessError> {
+        find_adapter()?;
+        let mut app = App::new();
+        app.add_plugins((
+            DefaultPlugins
+                .set(WindowPlugin {
+                    primary_window: None,
+                    exit_condition: ExitCondition::DontExit,
+                    close_when_requested: false,
+                    ..default()
+                })
+                .set(RenderPlugin {
+                    // Every mesh is drawn on the first frame its pipeline is asked for.
+                    synchronous_pipeline_compilation: true,
+                    ..default()
+                })
+                .disable::<WinitPlugin>(),
+            plugin,
+        ));
+        while app.plugins_state() == PluginsState::Adding {
+            bevy::tasks::tick_global_task_pools_on_main_thread();
+        }
+        app.finish();
+        app.cleanup();
+
+        // The material's WGSL loads asynchronously: wait for it and its imports.
+        let shader: Handle<bevy::shader::Shader> = app
+            .world()
+            .resource::<AssetServer>()
+            .load(crate::material::PHONG_MATERIAL_SHADER_PATH);
+        for _ in 0..MAX_LOAD_UPDATES {
+            if app
+                .world()
+                .resource::<AssetServer>()
+                .is_loaded_with_dependencies(&shader)
+            {
+                break;
+            }
+            app.update();
+        }
+
+        let mut image =
+            Image::new_target_texture(width, height, TextureFormat::Rgba8UnormSrgb, None);
+        image.texture_descriptor.usage |= TextureUsages::COPY_SRC;
+        image.asset_usage = RenderAssetUsages::default();
+        let target = app.world_mut().resource_mut::<Assets<Image>>().add(image);
+        Ok(Self {
+            app,
+            target,
+            width,
+            height,
+        })
+    }
+
+    /// The app's world, to spawn the scene into and change resources.
+    pub fn world_mut(&mut self) -> &mut World {
+        self.app.world_mut()
+    }
+
+    /// The app itself.
+    pub fn app_mut(&mut self) -> &mut App {
+        &mut self.app
+    }
+
+    /// A camera at `transform` rendering into the renderer's image: a
+    /// perspective projection with Bevy's default vertical field of view
+    /// (π/4), no MSAA, no HDR, no tonemapping, no dithering.
+    pub fn camera_bundle(&self, transform: Transform) -> impl Bundle {
+        self.camera_bundle_with(transform, PerspectiveProjection::default())
+    }
+
+    /// [`camera_bundle`](Self::camera_bundle) with a given projection (its
+    /// aspect ratio is set from the image size).
+    pub fn camera_bundle_with(
+        &self,
+        transform: Transform,
+        projection: PerspectiveProjection,
+    ) -> impl Bundle {
+        (
+            Camera3d::default(),
+            RenderTarget::Image(self.target.clone().into()),
+            Projection::Perspective(PerspectiveProjection {
+                aspect_ratio: self.width as f32 / self.height as f32,
+                ..projection
+            }),
+            Msaa::Off,
+            Tonemapping::None,
+            DebandDither::Disabled,
+            transform,
+        )
+    }
+
+    /// Runs frames until two captured in a row are the same (the shaders,
+    /// which load asynchronously, and the pipelines are ready), and returns it.
+    pub fn render(&mut self) -> Result<Frame, HeadlessError> {
+        const MAX_CAPTURES: usize = 20;
+        let mut previous: Option<Frame> = None;
+        for _ in 0..MAX_CAPTURES {
+            let frame = self.capture()?;
+            if previous.as_ref() == Some(&frame) {
+                return Ok(frame);
+            }
+            previous = Some(frame);
+        }
+        previous.ok_or(HeadlessError::NotCaptured(0))
+    }
+
+    /// Runs frames until one is captured, and returns it (it may be one in
+    /// which some pipeline was not ready yet: see [`render`](Self::render)).
+    pub fn capture(&mut self) -> Result<Frame, HeadlessError> {
+        const MAX_UPDATES: usize = 200;
+        let captured: Arc<Mutex<Option<Image>>> = Arc::default();
+        // A warm-up frame: transforms, lights and assets reach the GPU.
+        self.app.update();
+        let sink = captured.clone();
+        self.app
+            .world_mut()
+            .spawn(Screenshot::image(self.target.clone()))
+            .observe(move |event: On<ScreenshotCaptured>| {
+                *sink.lock().unwrap() = Some(event.image.clone());
+            });
+        for _ in 0..MAX_UPDATES {
+            self.app.update();
+            if let Some(image) = captured.lock().unwrap().take() {
+                return self.to_frame(image);
+            }
+        }
+        Err(HeadlessError::NotCaptured(MAX_UPDATES))
+    }
+
+    fn to_frame(&self, image: Image) -> Result<Frame, HeadlessError> {
+        let dynamic = image
+            .try_into_dynamic()
+            .map_err(|e| HeadlessError::Image(e.to_string()))?;
+        let rgba = dynamic.to_rgba8();
+        Ok(Frame {
+            width: rgba.width(),
+            height: rgba.height(),
+            pixels: rgba.pixels().map(|p| p.0).collect(),
+        })
+    }
+}

@@ -1,0 +1,398 @@
+//! The pixels on screen are the equation: frames rendered headless on a GPU
+//! (Mesa's lavapipe in CI) against the CPU reference, pixel by pixel.
+//!
+//! The scenes are large planar quads: a constant normal, and world positions
+//! the rasterizer interpolates exactly (perspective-correct), so the
+//! reference is exact at every pixel: the world point a pixel sees is found
+//! independently, by intersecting the ray through the pixel's centre with the
+//! quad's plane. Every pixel must be within 1/255 per channel.
+//!
+//! Needs a GPU adapter; without one the test fails with what to install,
+//! unless `BEVY_PHONG_SKIP_GPU_TESTS=1` is set.
+
+use bevy::prelude::*;
+use bevy_phong::{
+    PhongGatheredLights,
+    headless::{Frame, HeadlessRenderer},
+    prelude::*,
+    reference::{self, SurfacePoint, output_byte},
+};
+
+const WIDTH: u32 = 96;
+const HEIGHT: u32 = 72;
+
+/// The renderer, or `None` when the tests are skipped on purpose.
+fn renderer() -> Option<HeadlessRenderer> {
+    match HeadlessRenderer::new(WIDTH, HEIGHT) {
+        Ok(r) => Some(r),
+        Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
+            eprintln!("skipping the GPU parity tests (BEVY_PHONG_SKIP_GPU_TESTS is set): {e}");
+            None
+        }
+        Err(e) => panic!("{e}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1."),
+    }
+}
+
+/// Marks what a case spawned, to despawn it before the next case.
+#[derive(Component)]
+struct CaseEntity;
+
+/// A quad through `center` facing `normal`, 200 units wide (it covers the view).
+struct Quad {
+    center: Vec3,
+    normal: Vec3,
+}
+
+/// A camera at `eye` looking at `target`.
+struct Eye {
+    position: Vec3,
+    target: Vec3,
+}
+
+/// One comparison: a scene, what was expected, what was seen.
+struct Case {
+    name: String,
+    quad: Quad,
+    eye: Eye,
+    material: PhongMaterial,
+    lights: Vec<(LightSpec, Transform)>,
+    lighting: PhongGlobalLighting,
+    toggles: LightingToggles,
+}
+
+#[derive(Clone, Copy)]
+enum LightSpec {
+    Point(PhongPointLight),
+    Directional(PhongDirectionalLight),
+    Spot(PhongSpotLight),
+}
+
+struct Outcome {
+    name: String,
+    max_error: u8,
+    within_one: f64,
+    pixels: usize,
+}
+
+fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
+    let world = r.world_mut();
+    let stale: Vec<Entity> = world
+        .query_filtered::<Entity, With<CaseEntity>>()
+        .iter(world)
+        .collect();
+    for e in stale {
+        world.despawn(e);
+    }
+    world.insert_resource(case.lighting);
+    world.insert_resource(case.toggles);
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Plane3d::default().mesh().size(200.0, 200.0));
+    let material = world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(case.material.clone());
+    world.spawn((
+        CaseEntity,
+        Mesh3d(mesh),
+        MeshMaterial3d(material),
+        Transform::from_translation(case.quad.center).with_rotation(Quat::from_rotation_arc(
+            Vec3::Y,
+            case.quad.normal.normalize(),
+        )),
+    ));
+    for (light, transform) in &case.lights {
+        let mut e = world.spawn((CaseEntity, *transform));
+        match *light {
+            LightSpec::Point(l) => e.insert(l),
+            LightSpec::Directional(l) => e.insert(l),
+            LightSpec::Spot(l) => e.insert(l),
+        };
+    }
+    let camera = r.camera_bundle(
+        Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y),
+    );
+    r.world_mut().spawn((CaseEntity, camera));
+}
+
+/// The world point the centre of pixel (x, y) sees on the quad's plane, by
+/// intersecting the camera ray with the plane (Bevy's default vertical field
+/// of view, π/4).
+fn pixel_ray_hit(eye: &Eye, quad: &Quad, x: u32, y: u32) -> Option<Vec3> {
+    let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
+    let tan_half = (core::f32::consts::FRAC_PI_4 / 2.0).tan();
+    let aspect = WIDTH as f32 / HEIGHT as f32;
+    let ndc_x = 2.0 * (x as f32 + 0.5) / WIDTH as f32 - 1.0;
+    let ndc_y = 1.0 - 2.0 * (y as f32 + 0.5) / HEIGHT as f32;
+    let dir = camera.rotation * Vec3::new(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0);
+    let n = quad.normal.normalize();
+    let denom = dir.dot(n);
+    if denom.abs() < 1e-6 {
+        return None;
+    }
+    let t = (quad.center - eye.position).dot(n) / denom;
+    (t > 0.0).then(|| eye.position + t * dir)
+}
+
+fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
+    spawn_case(r, case);
+    let frame: Frame = r.render().expect("a frame");
+    let world = r.world_mut();
+    let gathered = world.resource::<PhongGatheredLights>().clone();
+    let space = case.lighting.color_space;
+    let mut s = bevy_phong::sanitize::Sanitizer::new();
+    let material = case.material.to_reference(space, &mut s);
+    let display = space == PhongColorSpace::Display;
+    let mut max_error = 0u8;
+    let mut within = 0usize;
+    let mut pixels = 0usize;
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let Some(hit) = pixel_ray_hit(&case.eye, &case.quad, x, y) else {
+                continue;
+            };
+            // The side of the quad the eye sees.
+            let front_facing = (case.eye.position - hit).dot(case.quad.normal) > 0.0;
+            let point = SurfacePoint {
+                position: hit,
+                normal: case.quad.normal.normalize(),
+                front_facing,
+            };
+            let expected = reference::shade(
+                &material,
+                &gathered.lights,
+                &gathered.lighting,
+                &point,
+                case.eye.position,
+                Vec3::ONE,
+            );
+            let seen = frame.pixel(x, y);
+            for c in 0..3 {
+                let want = output_byte(expected[c], display);
+                let error = want.abs_diff(seen[c]);
+                max_error = max_error.max(error);
+                within += usize::from(error <= 1);
+            }
+            pixels += 1;
+        }
+    }
+    Outcome {
+        name: case.name.clone(),
+        max_error,
+        within_one: within as f64 / (3 * pixels).max(1) as f64,
+        pixels,
+    }
+}
+
+fn material() -> PhongMaterial {
+    PhongMaterial {
+        ambient: Color::srgb(0.6, 0.5, 0.4),
+        diffuse: Color::srgb(0.7, 0.55, 0.3),
+        specular: Color::srgb(0.8, 0.8, 0.9),
+        shininess: 24.0,
+        emissive: Color::srgb(0.05, 0.02, 0.08),
+        ..default()
+    }
+}
+
+fn floor_quad() -> Quad {
+    Quad {
+        center: Vec3::ZERO,
+        normal: Vec3::Y,
+    }
+}
+
+fn eye_above() -> Eye {
+    Eye {
+        position: Vec3::new(0.0, 3.0, 4.0),
+        target: Vec3::new(0.0, 0.0, -1.0),
+    }
+}
+
+fn point_light(attenuation: Attenuation, at: Vec3) -> (LightSpec, Transform) {
+    (
+        LightSpec::Point(PhongPointLight {
+            color: Color::srgb(1.0, 0.9, 0.8),
+            attenuation,
+            ambient_color: Color::srgb(0.1, 0.1, 0.1),
+            ..default()
+        }),
+        Transform::from_translation(at),
+    )
+}
+
+fn sun() -> (LightSpec, Transform) {
+    (
+        LightSpec::Directional(PhongDirectionalLight {
+            color: Color::srgb(0.9, 0.9, 1.0),
+            intensity: 0.8,
+            ..default()
+        }),
+        Transform::default().looking_to(Vec3::new(0.3, -1.0, -0.4), Vec3::Y),
+    )
+}
+
+fn desk_lamp() -> (LightSpec, Transform) {
+    (
+        LightSpec::Spot(PhongSpotLight {
+            color: Color::srgb(1.0, 0.8, 0.5),
+            intensity: 1.5,
+            attenuation: Attenuation::new(1.0, 0.1, 0.05),
+            exponent: 2.0,
+            cutoff_angle: 25f32.to_radians(),
+            ..default()
+        }),
+        Transform::from_xyz(0.5, 2.0, -1.0).looking_to(Vec3::new(-0.2, -1.0, 0.1), Vec3::X),
+    )
+}
+
+fn case(name: &str) -> Case {
+    Case {
+        name: name.to_string(),
+        quad: floor_quad(),
+        eye: eye_above(),
+        material: material(),
+        lights: vec![],
+        lighting: PhongGlobalLighting {
+            ambient: Color::srgb(0.2, 0.2, 0.2),
+            ..default()
+        },
+        toggles: LightingToggles::default(),
+    }
+}
+
+fn only_terms(ambient: bool, diffuse: bool, specular: bool, emissive: bool) -> LightingToggles {
+    LightingToggles {
+        ambient,
+        diffuse,
+        specular,
+        emissive,
+        ..default()
+    }
+}
+
+fn cases() -> Vec<Case> {
+    let mut cases = Vec::new();
+    let all = || {
+        vec![
+            sun(),
+            point_light(Attenuation::new(1.0, 0.2, 0.1), Vec3::new(-1.0, 1.5, -0.5)),
+            desk_lamp(),
+        ]
+    };
+
+    let mut c = case("directional alone");
+    c.lights = vec![sun()];
+    cases.push(c);
+    let mut c = case("point alone, near (kc 1, kl 0.5, kq 0.5)");
+    c.lights = vec![point_light(
+        Attenuation::new(1.0, 0.5, 0.5),
+        Vec3::new(0.0, 0.6, -1.0),
+    )];
+    cases.push(c);
+    let mut c = case("point alone, far (kq 0.02)");
+    c.lights = vec![point_light(
+        Attenuation::new(0.0, 0.0, 0.02),
+        Vec3::new(0.0, 6.0, -8.0),
+    )];
+    cases.push(c);
+    let mut c = case("spot alone, across the cone edge");
+    c.lights = vec![desk_lamp()];
+    cases.push(c);
+    for (name, t) in [
+        ("ambient only", only_terms(true, false, false, false)),
+        ("diffuse only", only_terms(false, true, false, false)),
+        (
+            "specular only (Phong)",
+            only_terms(false, false, true, false),
+        ),
+        ("emissive only", only_terms(false, false, false, true)),
+    ] {
+        let mut c = case(name);
+        c.lights = all();
+        c.toggles = t;
+        cases.push(c);
+    }
+    let mut c = case("specular only (Blinn)");
+    c.lights = all();
+    c.toggles = only_terms(false, false, true, false);
+    c.material.specular_model = SpecularModel::Blinn;
+    cases.push(c);
+    let mut c = case("a wall at an angle, all lights");
+    c.quad = Quad {
+        center: Vec3::new(0.0, 0.0, -3.0),
+        normal: Vec3::new(0.4, 0.2, 1.0),
+    };
+    c.eye = Eye {
+        position: Vec3::new(0.5, 1.0, 3.0),
+        target: Vec3::new(0.0, 0.5, -3.0),
+    };
+    c.lights = all();
+    cases.push(c);
+    let mut c = case("two-sided back face");
+    c.material.double_sided = true;
+    c.lighting.two_sided = true;
+    // The eye below the floor, the light below too: only two-sided lighting lights it.
+    c.eye = Eye {
+        position: Vec3::new(0.0, -3.0, 4.0),
+        target: Vec3::new(0.0, 0.0, -1.0),
+    };
+    c.lights = vec![point_light(
+        Attenuation::new(1.0, 0.2, 0.1),
+        Vec3::new(0.0, -1.5, 0.0),
+    )];
+    cases.push(c);
+    let mut c = case("display colour space, all lights");
+    c.lighting.color_space = PhongColorSpace::Display;
+    c.lights = all();
+    cases.push(c);
+    // Keys 1 to 6: every combination.
+    for bits in 0..64u32 {
+        let on = |i: u32| bits & (1 << i) != 0;
+        let mut c = case(&format!("keys 1-6 = {:06b}", bits));
+        c.lights = all();
+        c.toggles = LightingToggles {
+            directional: on(0),
+            point: on(1),
+            spot: on(2),
+            ambient: on(3),
+            diffuse: on(4),
+            specular: on(5),
+            emissive: true,
+        };
+        cases.push(c);
+    }
+    cases
+}
+
+#[test]
+fn planar_quads_match_the_reference_within_one_step() {
+    let _guard = crate::SHADING_STATE
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let mut failures = Vec::new();
+    for case in cases() {
+        let outcome = run_case(&mut r, &case);
+        println!(
+            "{:<40} pixels {:>5}  largest error {:>3}/255  within 1/255: {:>7.3}%",
+            outcome.name,
+            outcome.pixels,
+            outcome.max_error,
+            100.0 * outcome.within_one
+        );
+        assert!(
+            outcome.pixels > (WIDTH * HEIGHT / 2) as usize,
+            "{}: the quad misses the view",
+            outcome.name
+        );
+        if outcome.max_error > 1 {
+            failures.push(outcome.name);
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "pixels off by more than 1/255 in: {failures:?}"
+    );
+}
