@@ -132,23 +132,26 @@ impl HeadlessRenderer {
         plugin: PhongPlugin,
     ) -> Result<Self, HeadlessError> {
         find_adapter()?;
+        let mut plugins = DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: None,
+                exit_condition: ExitCondition::DontExit,
+                close_when_requested: false,
+                ..default()
+            })
+            .set(RenderPlugin {
+                // Every mesh is drawn on the first frame its pipeline is asked for.
+                synchronous_pipeline_compilation: true,
+                ..default()
+            })
+            .disable::<WinitPlugin>();
+        // A second renderer in one process (or an app with its own logger)
+        // keeps the logger already installed.
+        if bevy::log::tracing::dispatcher::has_been_set() {
+            plugins = plugins.disable::<bevy::log::LogPlugin>();
+        }
         let mut app = App::new();
-        app.add_plugins((
-            DefaultPlugins
-                .set(WindowPlugin {
-                    primary_window: None,
-                    exit_condition: ExitCondition::DontExit,
-                    close_when_requested: false,
-                    ..default()
-                })
-                .set(RenderPlugin {
-                    // Every mesh is drawn on the first frame its pipeline is asked for.
-                    synchronous_pipeline_compilation: true,
-                    ..default()
-                })
-                .disable::<WinitPlugin>(),
-            plugin,
-        ));
+        app.add_plugins((plugins, plugin));
         while app.plugins_state() == PluginsState::Adding {
             bevy::tasks::tick_global_task_pools_on_main_thread();
         }

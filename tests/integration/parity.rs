@@ -85,6 +85,7 @@ fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
     }
     world.insert_resource(case.lighting);
     world.insert_resource(case.toggles);
+    world.insert_resource(PhongShading::default());
     let mesh = world
         .resource_mut::<Assets<Mesh>>()
         .add(Plane3d::default().mesh().size(200.0, 200.0));
@@ -395,4 +396,283 @@ fn planar_quads_match_the_reference_within_one_step() {
         failures.is_empty(),
         "pixels off by more than 1/255 in: {failures:?}"
     );
+}
+
+/// Where the world point `p` lands on screen, in pixels (the inverse of
+/// [`pixel_ray_hit`]), and its view depth.
+fn project(eye: &Eye, p: Vec3) -> (Vec2, f32) {
+    let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
+    let view = camera.rotation.inverse() * (p - eye.position);
+    let depth = -view.z;
+    let tan_half = (core::f32::consts::FRAC_PI_4 / 2.0).tan();
+    let aspect = WIDTH as f32 / HEIGHT as f32;
+    let ndc = Vec2::new(
+        view.x / (depth * tan_half * aspect),
+        view.y / (depth * tan_half),
+    );
+    (
+        Vec2::new(
+            (ndc.x + 1.0) / 2.0 * WIDTH as f32,
+            (1.0 - ndc.y) / 2.0 * HEIGHT as f32,
+        ),
+        depth,
+    )
+}
+
+/// Distance from `p` to the segment `a`-`b`.
+fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+    (a + t * (b - a)).distance(p)
+}
+
+fn spawn_mesh(r: &mut HeadlessRenderer, mesh: Mesh, material: PhongMaterial) {
+    let world = r.world_mut();
+    let mesh = world.resource_mut::<Assets<Mesh>>().add(mesh);
+    let material = world.resource_mut::<Assets<PhongMaterial>>().add(material);
+    world.spawn((
+        CaseEntity,
+        Mesh3d(mesh),
+        MeshMaterial3d(material),
+        Transform::IDENTITY,
+    ));
+}
+
+fn clear_and_light(r: &mut HeadlessRenderer, eye: &Eye, shading: PhongShading) {
+    let mut c = case("mesh");
+    c.lights = vec![
+        sun(),
+        point_light(Attenuation::new(1.0, 0.2, 0.1), Vec3::new(-1.0, 1.5, 1.5)),
+        (
+            LightSpec::Spot(PhongSpotLight {
+                exponent: 4.0,
+                cutoff_angle: 40f32.to_radians(),
+                ..default()
+            }),
+            Transform::from_xyz(1.5, 2.0, 2.0).looking_at(Vec3::ZERO, Vec3::Y),
+        ),
+    ];
+    c.eye = Eye {
+        position: eye.position,
+        target: eye.target,
+    };
+    spawn_case(r, &c);
+    // Only the lights and the camera stay: move the case's quad out of view.
+    let world = r.world_mut();
+    let quads: Vec<Entity> = world
+        .query_filtered::<Entity, (With<CaseEntity>, With<Mesh3d>)>()
+        .iter(world)
+        .collect();
+    for e in quads {
+        world.despawn(e);
+    }
+    world.insert_resource(shading);
+}
+
+#[test]
+fn gouraud_triangle_matches_the_scanline_interpolation() {
+    let _guard = crate::SHADING_STATE
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    // A triangle across a range of depths, with bent vertex normals.
+    let eye = Eye {
+        position: Vec3::new(0.0, 0.4, 3.0),
+        target: Vec3::new(0.0, 0.0, 0.0),
+    };
+    let positions = [
+        Vec3::new(-1.6, -0.9, 0.8),
+        Vec3::new(1.4, -0.6, -0.4),
+        Vec3::new(-0.2, 1.1, -2.5),
+    ];
+    let normals = [
+        Vec3::new(-0.5, 0.2, 1.0),
+        Vec3::new(0.6, -0.3, 1.0),
+        Vec3::new(0.0, 0.9, 0.6),
+    ]
+    .map(Vec3::normalize);
+    let mesh = Mesh::new(
+        bevy::mesh::PrimitiveTopology::TriangleList,
+        bevy::asset::RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(
+        Mesh::ATTRIBUTE_POSITION,
+        positions.map(|p| p.to_array()).to_vec(),
+    )
+    .with_inserted_attribute(
+        Mesh::ATTRIBUTE_NORMAL,
+        normals.map(|n| n.to_array()).to_vec(),
+    );
+    let material = material();
+    for interpolation in [
+        PhongInterpolation::ScreenLinear,
+        PhongInterpolation::Perspective,
+    ] {
+        clear_and_light(
+            &mut r,
+            &eye,
+            PhongShading {
+                override_mode: Some(ShadingMode::Gouraud),
+                interpolation,
+            },
+        );
+        spawn_mesh(&mut r, mesh.clone(), material.clone());
+        let frame = r.render().expect("a frame");
+        let world = r.world_mut();
+        let gathered = world.resource::<PhongGatheredLights>().clone();
+        let mut s = bevy_phong::sanitize::Sanitizer::new();
+        let m = material.to_reference(PhongColorSpace::Linear, &mut s);
+        let projected = positions.map(|p| project(&eye, p));
+        let screen = projected.map(|(s, _)| s);
+        let vertices = [0, 1, 2].map(|i| reference::TriangleVertex {
+            position: positions[i],
+            normal: normals[i],
+            screen: screen[i],
+        });
+        let colors = reference::gouraud_vertex_colors(
+            &m,
+            &gathered.lights,
+            &gathered.lighting,
+            &vertices,
+            eye.position,
+            true,
+        );
+        let (mut max_error, mut within, mut pixels) = (0u8, 0usize, 0usize);
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let Some(w) = reference::screen_barycentric(screen, p) else {
+                    continue;
+                };
+                // Inside, and more than a pixel from every edge.
+                let margin = (0..3)
+                    .map(|i| distance_to_segment(p, screen[i], screen[(i + 1) % 3]))
+                    .fold(f32::MAX, f32::min);
+                if w.min_element() < 0.0 || margin < 1.5 {
+                    continue;
+                }
+                let expected = match interpolation {
+                    PhongInterpolation::ScreenLinear => {
+                        reference::scanline_interpolate(screen, colors, p).unwrap()
+                    }
+                    PhongInterpolation::Perspective => {
+                        // Perspective-correct: barycentrics over depth, renormalized.
+                        let q = Vec3::new(
+                            w.x / projected[0].1,
+                            w.y / projected[1].1,
+                            w.z / projected[2].1,
+                        );
+                        let q = q / (q.x + q.y + q.z);
+                        q.x * colors[0] + q.y * colors[1] + q.z * colors[2]
+                    }
+                };
+                let seen = frame.pixel(x, y);
+                for c in 0..3 {
+                    let error = output_byte(expected[c], false).abs_diff(seen[c]);
+                    max_error = max_error.max(error);
+                    within += usize::from(error <= 1);
+                }
+                pixels += 1;
+            }
+        }
+        println!(
+            "Gouraud triangle, {interpolation:?}: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
+            100.0 * within as f64 / (3 * pixels) as f64
+        );
+        assert!(pixels > 500, "the triangle covers {pixels} pixels");
+        assert!(
+            max_error <= 1,
+            "{interpolation:?}: largest error {max_error}/255"
+        );
+    }
+    r.world_mut().insert_resource(PhongShading::default());
+    r.render().expect("a frame");
+}
+
+#[test]
+fn a_fine_sphere_matches_the_reference_within_two_steps() {
+    // The GPU shades the tessellated sphere, the reference the true one:
+    // with 192 x 96 segments (step 2 pi / 192 = 0.0327 rad) the surface is
+    // within r (1 - cos(0.0164)) = 1.3e-4 of the sphere, and the interpolated
+    // normal within about step^2 / 8 = 1.3e-4 rad of the true normal. The
+    // steepest term, specular with n = 24, changes by about n * 1.3e-4 = 0.003
+    // (0.8/255) for that angle; the sRGB encoding's steepest slope near black
+    // (12.92) can stretch a linear error of 1e-4 to 0.3/255. So at most
+    // 2/255, and silhouette pixels (within 1.5 pixels of the outline, where a
+    // pixel sees two different surfaces) are left out.
+    const MAX_ERROR: u8 = 2;
+    let _guard = crate::SHADING_STATE
+        .lock()
+        .unwrap_or_else(|e| e.into_inner());
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let eye = Eye {
+        position: Vec3::new(0.0, 0.6, 3.2),
+        target: Vec3::ZERO,
+    };
+    clear_and_light(&mut r, &eye, PhongShading::default());
+    let material = material();
+    spawn_mesh(
+        &mut r,
+        Sphere::new(1.0).mesh().uv(192, 96),
+        material.clone(),
+    );
+    let frame = r.render().expect("a frame");
+    let world = r.world_mut();
+    let gathered = world.resource::<PhongGatheredLights>().clone();
+    let mut s = bevy_phong::sanitize::Sanitizer::new();
+    let m = material.to_reference(PhongColorSpace::Linear, &mut s);
+    let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
+    let tan_half = (core::f32::consts::FRAC_PI_4 / 2.0).tan();
+    let aspect = WIDTH as f32 / HEIGHT as f32;
+    // The angular size of one pixel, for the silhouette margin.
+    let pixel_angle = 2.0 * tan_half / HEIGHT as f32;
+    let (mut max_error, mut within, mut pixels) = (0u8, 0usize, 0usize);
+    for y in 0..HEIGHT {
+        for x in 0..WIDTH {
+            let ndc_x = 2.0 * (x as f32 + 0.5) / WIDTH as f32 - 1.0;
+            let ndc_y = 1.0 - 2.0 * (y as f32 + 0.5) / HEIGHT as f32;
+            let d = (camera.rotation
+                * Vec3::new(ndc_x * tan_half * aspect, ndc_y * tan_half, -1.0))
+            .normalize();
+            // Ray-sphere: |o + t d| = 1.
+            let o = eye.position;
+            let b = o.dot(d);
+            let closest = (o - b * d).length();
+            let margin = (1.0 - closest) / (o.length() * pixel_angle);
+            if closest >= 1.0 || margin < 1.5 {
+                continue;
+            }
+            let t = -b - (1.0 - closest * closest).sqrt();
+            let hit = o + t * d;
+            let point = SurfacePoint {
+                position: hit,
+                normal: hit,
+                front_facing: true,
+            };
+            let expected = reference::shade(
+                &m,
+                &gathered.lights,
+                &gathered.lighting,
+                &point,
+                o,
+                Vec3::ONE,
+            );
+            let seen = frame.pixel(x, y);
+            for c in 0..3 {
+                let error = output_byte(expected[c], false).abs_diff(seen[c]);
+                max_error = max_error.max(error);
+                within += usize::from(error <= 1);
+            }
+            pixels += 1;
+        }
+    }
+    println!(
+        "sphere 192x96: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
+        100.0 * within as f64 / (3 * pixels) as f64
+    );
+    assert!(pixels > 1000, "the sphere covers {pixels} pixels");
+    assert!(max_error <= MAX_ERROR, "largest error {max_error}/255");
 }
