@@ -12,6 +12,7 @@
 //! - [`sanitize`] — what bad input becomes.
 //! - [`render`] — light gathering, the shared GPU light buffer, the WGSL.
 //! - [`headless`] — rendering to an image without a window.
+//! - [`scene`] — scene files in RON, loaded as assets.
 
 pub mod headless;
 pub mod input;
@@ -21,6 +22,7 @@ pub mod normals;
 pub mod reference;
 pub mod render;
 pub mod sanitize;
+pub mod scene;
 pub mod settings;
 pub mod shading;
 pub mod toggles;
@@ -62,6 +64,10 @@ pub enum PhongSystems {
     /// gathered ([`render::gather_phong_lights`]) and, with [`PhongPlugin`],
     /// written to the GPU buffer ([`render::upload_phong_lights`]).
     GatherLights,
+    /// `Update`: loaded or changed [`scene::PhongScene`] assets are spawned
+    /// under their [`scene::PhongSceneRoot`] ([`scene::collect_phong_scene_changes`],
+    /// [`scene::spawn_phong_scenes`]).
+    Scenes,
     /// `PostUpdate`: invalid materials are reported, failed textures dropped,
     /// a changed [`PhongShading`] applied ([`material::warn_invalid_phong_materials`],
     /// [`material::drop_failed_textures`], [`shading::apply_phong_shading`]).
@@ -134,6 +140,9 @@ impl Plugin for PhongLightingPlugin {
 /// Add it after `DefaultPlugins`.
 ///
 /// On top of [`PhongLightingPlugin`]'s resources and systems it adds:
+/// - the [`scene::PhongScene`] asset and its `.phong.ron` loader;
+/// - `Update`, [`PhongSystems::Scenes`]: [`scene::collect_phong_scene_changes`]
+///   and [`scene::spawn_phong_scenes`];
 /// - `PostUpdate`, [`PhongSystems::GatherLights`], after gathering:
 ///   [`render::upload_phong_lights`] (rewrites the light buffer when lights,
 ///   toggles or settings changed).
@@ -175,6 +184,18 @@ impl Plugin for PhongPlugin {
             },
             MaterialPlugin::<PhongMaterial>::default(),
         ))
+        .init_asset::<scene::PhongScene>()
+        .init_asset_loader::<scene::PhongSceneLoader>()
+        .init_resource::<scene::PendingPhongScenes>()
+        .add_systems(
+            Update,
+            (
+                scene::collect_phong_scene_changes,
+                scene::spawn_phong_scenes,
+            )
+                .chain()
+                .in_set(PhongSystems::Scenes),
+        )
         .add_systems(
             PostUpdate,
             render::upload_phong_lights

@@ -5,7 +5,7 @@ use bevy::{
     prelude::*,
     render::view::screenshot::{Capturing, Screenshot, save_to_disk},
 };
-use bevy_phong::prelude::*;
+use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
@@ -100,9 +100,19 @@ impl Options {
     }
 }
 
-/// Applies the starting shading options.
-pub fn apply_start_options(options: Res<Options>, mut shading: ResMut<PhongShading>) {
-    shading.override_mode = options.shading;
+/// Applies the starting shading options once the scene file is spawned
+/// (it sets the scene-wide shading too).
+pub fn apply_start_options(
+    options: Res<Options>,
+    spawned: Query<(), Added<PhongSceneRootSpawned>>,
+    mut shading: ResMut<PhongShading>,
+) {
+    if spawned.is_empty()
+        || (options.shading.is_none() && options.interpolation == PhongInterpolation::default())
+    {
+        return;
+    }
+    shading.override_mode = options.shading.or(shading.override_mode);
     shading.interpolation = options.interpolation;
 }
 
