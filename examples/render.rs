@@ -5,6 +5,10 @@
 //! ```
 //!
 //! Asset paths in the scene (glTF meshes, textures) are relative to `assets/`.
+//! `--terms` and `--lights` switch on only the terms and light types listed
+//! (the scene's other toggles go off), `--shading` overrides the scene-wide
+//! shading mode: `docs/pictures.sh` makes the README's pictures this way.
+//!
 //! A bad file (a syntax error, with its line and column; an unknown field; a
 //! missing mesh or texture file; an invalid value) is reported and the exit
 //! status is 1; bad arguments exit with 2. It needs a GPU adapter (Mesa's
@@ -15,20 +19,38 @@ use std::{path::PathBuf, process::ExitCode};
 use bevy::prelude::*;
 use bevy_phong::{
     headless::HeadlessRenderer,
+    prelude::*,
     scene::{PhongScene, SceneError},
 };
 
-const USAGE: &str = "usage: render SCENE.phong.ron --out OUT.png [--size WxH]";
+const USAGE: &str = "usage: render SCENE.phong.ron --out OUT.png [--size WxH]
+              [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
+              [--shading flat|gouraud|phong]";
 
 struct Args {
     scene: PathBuf,
     out: PathBuf,
     size: Option<(u32, u32)>,
+    terms: Option<Vec<String>>,
+    lights: Option<Vec<String>>,
+    shading: Option<ShadingMode>,
+}
+
+fn list(text: String, allowed: &[&str], option: &str) -> Result<Vec<String>, String> {
+    let items: Vec<String> = text.split(',').map(str::to_string).collect();
+    match items.iter().find(|i| !allowed.contains(&i.as_str())) {
+        Some(bad) => Err(format!(
+            "{option}: `{bad}` is not one of {}",
+            allowed.join(", ")
+        )),
+        None => Ok(items),
+    }
 }
 
 fn parse_args() -> Result<Args, String> {
     let mut args = std::env::args().skip(1);
     let (mut scene, mut out, mut size) = (None, None, None);
+    let (mut terms, mut lights, mut shading) = (None, None, None);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = Some(PathBuf::from(args.next().ok_or("--out needs a path")?)),
@@ -44,6 +66,28 @@ fn parse_args() -> Result<Args, String> {
                         .ok_or(format!("--size: `{text}` is not two positive numbers"))?,
                 );
             }
+            "--terms" => {
+                let text = args.next().ok_or("--terms needs a list")?;
+                terms = Some(list(
+                    text,
+                    &["ambient", "diffuse", "specular", "emissive"],
+                    "--terms",
+                )?);
+            }
+            "--lights" => {
+                let text = args.next().ok_or("--lights needs a list")?;
+                lights = Some(list(text, &["point", "directional", "spot"], "--lights")?);
+            }
+            "--shading" => {
+                shading = Some(
+                    match args.next().ok_or("--shading needs a mode")?.as_str() {
+                        "flat" => ShadingMode::Flat,
+                        "gouraud" => ShadingMode::Gouraud,
+                        "phong" => ShadingMode::Phong,
+                        other => return Err(format!("--shading: unknown mode `{other}`")),
+                    },
+                )
+            }
             other if other.starts_with("--") => return Err(format!("unknown option `{other}`")),
             path if scene.is_none() => scene = Some(PathBuf::from(path)),
             extra => return Err(format!("unexpected argument `{extra}`")),
@@ -53,6 +97,9 @@ fn parse_args() -> Result<Args, String> {
         scene: scene.ok_or("no scene file given")?,
         out: out.ok_or("no --out given")?,
         size,
+        terms,
+        lights,
+        shading,
     })
 }
 
@@ -100,6 +147,25 @@ fn run(args: &Args) -> Result<(), String> {
         .spawn((Transform::default(), Visibility::default()))
         .id();
     scene.spawn(renderer.world_mut(), root);
+    let world = renderer.world_mut();
+    let mut toggles = *world.resource::<LightingToggles>();
+    if let Some(terms) = &args.terms {
+        let on = |name: &str| terms.iter().any(|t| t == name);
+        toggles.ambient = on("ambient");
+        toggles.diffuse = on("diffuse");
+        toggles.specular = on("specular");
+        toggles.emissive = on("emissive");
+    }
+    if let Some(lights) = &args.lights {
+        let on = |name: &str| lights.iter().any(|l| l == name);
+        toggles.point = on("point");
+        toggles.directional = on("directional");
+        toggles.spot = on("spot");
+    }
+    world.insert_resource(toggles);
+    if let Some(mode) = args.shading {
+        world.resource_mut::<PhongShading>().override_mode = Some(mode);
+    }
     let camera = renderer.camera_bundle_with(scene.camera.transform(), scene.camera.projection());
     renderer.world_mut().spawn(camera);
     let frame = renderer.render().map_err(|e| e.to_string())?;

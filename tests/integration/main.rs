@@ -7,6 +7,7 @@
 //! - `normals`: vertex normals worked out by hand.
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 //! - `warnings`: bad input is reported once per entity or asset.
+//! - `scene`: scene files: parsing, errors, spawning.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 
 mod ecs;
@@ -14,6 +15,7 @@ mod normals;
 mod parity;
 mod reference;
 mod sanitize;
+mod scene;
 mod shaders;
 mod shading;
 mod warnings;

@@ -1,0 +1,189 @@
+//! Scene files: parsing, defaults, errors with line and column, validation,
+//! and what spawning one puts in the world.
+
+use bevy::{asset::AssetPlugin, prelude::*};
+use bevy_phong::{
+    prelude::*,
+    scene::{PhongScene, SceneError, SceneLight, SceneMesh},
+};
+
+use crate::assert_close3;
+
+const ROOM: &str = include_str!("../../assets/scenes/room.phong.ron");
+
+#[test]
+fn the_room_scene_parses_and_validates() {
+    let scene = PhongScene::from_ron(ROOM).expect("the committed room scene is valid");
+    let kinds = |f: fn(&SceneLight) -> bool| scene.lights.iter().filter(|l| f(l)).count();
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Point { .. })), 2);
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Directional { .. })), 1);
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Spot { .. })), 1);
+    assert!(scene.objects.len() > 40);
+    assert!(scene.materials.values().any(|m| m.emissive != [0.0; 3]));
+}
+
+#[test]
+fn an_empty_scene_takes_every_default() {
+    let scene = PhongScene::from_ron("()").unwrap();
+    assert_eq!(scene, PhongScene::default());
+    assert_eq!(scene.camera.fov_y_degrees, 45.0);
+    assert_eq!(scene.camera.size, [1280, 720]);
+    assert_eq!(scene.lighting.ambient, [0.2; 3]);
+    assert!(scene.toggles.specular && scene.toggles.emissive);
+    // A light names only its position; the rest are the documented defaults.
+    let scene = PhongScene::from_ron("(lights: [Spot(position: (0, 3, 0))])").unwrap();
+    let SceneLight::Spot {
+        direction,
+        color,
+        intensity,
+        attenuation,
+        exponent,
+        cutoff_degrees,
+        ..
+    } = &scene.lights[0]
+    else {
+        panic!("a spot");
+    };
+    assert_eq!(
+        (*direction, *color, *intensity),
+        ([0.0, -1.0, 0.0], [1.0; 3], 1.0)
+    );
+    assert_eq!(
+        (*attenuation, *exponent, *cutoff_degrees),
+        ([1.0, 0.0, 0.0], 1.0, 90.0)
+    );
+}
+
+#[test]
+fn a_syntax_error_names_its_line_and_column() {
+    // Line 3, column 32: the `]` where the third number should be.
+    let text = "(\n    lights: [\n        Point(position: (1, 2, ]),\n    ],\n)";
+    match PhongScene::from_ron(text) {
+        Err(SceneError::Syntax { line, column, .. }) => assert_eq!((line, column), (3, 32)),
+        other => panic!("expected a syntax error, got {other:?}"),
+    }
+}
+
+#[test]
+fn an_unknown_field_is_an_error() {
+    let text = "(\n  lights: [Point(position: (1, 2, 3), colour: (1, 1, 1))],\n)";
+    match PhongScene::from_ron(text) {
+        Err(SceneError::Syntax { message, line, .. }) => {
+            assert_eq!(line, 2);
+            assert!(message.contains("colour"), "{message}");
+        }
+        other => panic!("expected an unknown-field error, got {other:?}"),
+    }
+}
+
+#[test]
+fn invalid_values_are_each_reported() {
+    let text = r#"(
+        camera: (fov_y_degrees: 200.0, size: (0, 10)),
+        materials: { "m": () },
+        objects: [
+            (mesh: Sphere(radius: -1.0), material: "m"),
+            (mesh: Cube(size: (1, 1, 1)), material: "missing"),
+            (mesh: Torus(minor_radius: 0.1, major_radius: 1.0, minor_resolution: 2), material: "m"),
+        ],
+    )"#;
+    match PhongScene::from_ron(text) {
+        Err(SceneError::Invalid(problems)) => assert_eq!(problems.len(), 5, "{problems:#?}"),
+        other => panic!("expected invalid values, got {other:?}"),
+    }
+}
+
+#[test]
+fn referenced_files_are_listed() {
+    let text = r#"(
+        materials: { "t": (texture: Some("textures/wood.png")) },
+        objects: [(mesh: Gltf(path: "models/teapot.glb"), material: "t")],
+    )"#;
+    let scene = PhongScene::from_ron(text).unwrap();
+    let mut paths = scene.asset_paths();
+    paths.sort();
+    assert_eq!(paths, ["models/teapot.glb", "textures/wood.png"]);
+    assert!(matches!(scene.objects[0].mesh, SceneMesh::Gltf { .. }));
+}
+
+#[test]
+fn settings_become_the_plugin_resources() {
+    let text = "(
+        lighting: (ambient: (0.5, 0.5, 0.5), two_sided: true, color_space: Display),
+        shading: (mode: Some(Gouraud), interpolation: Perspective),
+        toggles: (spot: false, specular: false),
+    )";
+    let (lighting, shading, toggles) = PhongScene::from_ron(text).unwrap().resources();
+    assert_eq!(lighting.ambient, Color::srgb(0.5, 0.5, 0.5));
+    assert!(lighting.two_sided);
+    assert_eq!(lighting.color_space, PhongColorSpace::Display);
+    assert_eq!(shading.override_mode, Some(ShadingMode::Gouraud));
+    assert_eq!(shading.interpolation, PhongInterpolation::Perspective);
+    assert!(!toggles.spot && !toggles.specular && toggles.point && toggles.emissive);
+}
+
+#[test]
+fn spawning_puts_the_objects_and_lights_in_the_world() {
+    let text = r#"(
+        materials: { "m": (diffuse: (1, 0, 0), shading: Flat) },
+        objects: [
+            (mesh: Cube(size: (1, 2, 3)), material: "m", transform: (translation: (1, 2, 3), rotation_degrees: (0, 90, 0))),
+            (mesh: Plane(size: (4, 4)), material: "m"),
+        ],
+        lights: [
+            Point(position: (0, 3, 0), attenuation: (1, 0.5, 0.25)),
+            Spot(position: (1, 4, 0), direction: (0, -2, 0), cutoff_degrees: 30.0, exponent: 8.0),
+            Directional(direction: (1, -1, 0), intensity: 0.5),
+        ],
+    )"#;
+    let scene = PhongScene::from_ron(text).unwrap();
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+        .init_asset::<Mesh>()
+        .init_asset::<Image>()
+        .init_asset::<PhongMaterial>();
+    let root = app.world_mut().spawn_empty().id();
+    let spawned = scene.spawn(app.world_mut(), root);
+    assert_eq!(spawned.len(), 5);
+    let world = app.world_mut();
+    let cube = world.entity(spawned[0]);
+    let t = cube.get::<Transform>().unwrap();
+    assert_close3(t.translation, Vec3::new(1.0, 2.0, 3.0), 1e-6);
+    // 90 degrees about Y turns +X into -Z.
+    assert_close3(t.rotation * Vec3::X, Vec3::NEG_Z, 1e-6);
+    let material = cube
+        .get::<MeshMaterial3d<PhongMaterial>>()
+        .unwrap()
+        .0
+        .clone();
+    let material = world
+        .resource::<Assets<PhongMaterial>>()
+        .get(&material)
+        .unwrap();
+    assert_eq!(material.shading, ShadingMode::Flat);
+    assert_eq!(material.diffuse, Color::srgb(1.0, 0.0, 0.0));
+
+    let point = world.entity(spawned[2]).get::<PhongPointLight>().unwrap();
+    assert_eq!(point.attenuation, Attenuation::new(1.0, 0.5, 0.25));
+    let spot = world.entity(spawned[3]);
+    let spot_light = spot.get::<PhongSpotLight>().unwrap();
+    assert!((spot_light.cutoff_angle - 30f32.to_radians()).abs() < 1e-6);
+    assert_eq!(spot_light.exponent, 8.0);
+    // The spot points along its forward axis: (0, -2, 0) normalized.
+    assert_close3(
+        spot.get::<Transform>().unwrap().forward().as_vec3(),
+        Vec3::NEG_Y,
+        1e-6,
+    );
+    let sun = world.entity(spawned[4]);
+    assert_close3(
+        sun.get::<Transform>().unwrap().forward().as_vec3(),
+        Vec3::new(1.0, -1.0, 0.0).normalize(),
+        1e-6,
+    );
+    assert!(
+        spawned
+            .iter()
+            .all(|&e| world.entity(e).get::<ChildOf>().unwrap().parent() == root)
+    );
+}
