@@ -2,7 +2,7 @@
 //! pictures and comparisons with the [`reference`](mod@crate::reference).
 //!
 //! [`HeadlessRenderer`] builds an app with Bevy's `DefaultPlugins` minus the
-//! windowing, [`PhongPlugin`](crate::PhongPlugin) and synchronous pipeline
+//! windowing, [`PhongPlugin`] and synchronous pipeline
 //! compilation; you spawn a scene into its world and a camera with
 //! [`HeadlessRenderer::camera_bundle`] (no MSAA, no HDR, no tonemapping, a
 //! fixed-size sRGB image target), then [`HeadlessRenderer::render`] returns the
