@@ -938,7 +938,10 @@ pub fn collect_phong_scene_changes(
     mut pending: ResMut<PendingPhongScenes>,
 ) {
     for event in events.read() {
-        if let AssetEvent::LoadedWithDependencies { id } | AssetEvent::Modified { id } = event {
+        if let AssetEvent::Added { id }
+        | AssetEvent::LoadedWithDependencies { id }
+        | AssetEvent::Modified { id } = event
+        {
             pending.0.push(*id);
         }
     }
@@ -950,7 +953,8 @@ pub fn collect_phong_scene_changes(
 /// Runs in `Update`, in [`PhongSystems::Scenes`](crate::PhongSystems::Scenes),
 /// after [`collect_phong_scene_changes`].
 pub fn spawn_phong_scenes(world: &mut World) {
-    let changed = core::mem::take(&mut world.resource_mut::<PendingPhongScenes>().0);
+    let mut changed = core::mem::take(&mut world.resource_mut::<PendingPhongScenes>().0);
+    changed.dedup();
     if changed.is_empty() {
         return;
     }

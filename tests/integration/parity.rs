@@ -329,6 +329,30 @@ fn cases() -> Vec<Case> {
     };
     c.lights = all();
     cases.push(c);
+    for (name, normal, eye) in [
+        (
+            "a wall facing the eye, all lights",
+            Vec3::Z,
+            Vec3::new(0.0, 0.5, 4.0),
+        ),
+        (
+            "a quad tilted down and left, all lights",
+            Vec3::new(-0.5, -0.3, 1.0),
+            Vec3::new(-1.0, -0.5, 3.0),
+        ),
+    ] {
+        let mut c = case(name);
+        c.quad = Quad {
+            center: Vec3::new(0.0, 0.5, -2.0),
+            normal,
+        };
+        c.eye = Eye {
+            position: eye,
+            target: Vec3::new(0.0, 0.5, -2.0),
+        };
+        c.lights = all();
+        cases.push(c);
+    }
     let mut c = case("two-sided back face");
     c.material.double_sided = true;
     c.lighting.two_sided = true;

@@ -187,3 +187,68 @@ fn spawning_puts_the_objects_and_lights_in_the_world() {
             .all(|&e| world.entity(e).get::<ChildOf>().unwrap().parent() == root)
     );
 }
+
+#[test]
+fn a_scene_root_spawns_and_respawns_when_the_asset_changes() {
+    use bevy_phong::scene::{
+        PendingPhongScenes, PhongSceneRoot, PhongSceneRootSpawned, collect_phong_scene_changes,
+        spawn_phong_scenes,
+    };
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+        .init_asset::<Mesh>()
+        .init_asset::<Image>()
+        .init_asset::<PhongMaterial>()
+        .init_asset::<PhongScene>()
+        .init_resource::<PendingPhongScenes>()
+        .add_systems(
+            Update,
+            (collect_phong_scene_changes, spawn_phong_scenes).chain(),
+        );
+    let two_lights =
+        PhongScene::from_ron("(lights: [Point(position: (0, 1, 0)), Directional()])").unwrap();
+    let handle = app
+        .world_mut()
+        .resource_mut::<Assets<PhongScene>>()
+        .add(two_lights);
+    app.world_mut().spawn(PhongSceneRoot(handle.clone()));
+    app.update();
+    app.update();
+    let count = |app: &mut App| {
+        app.world_mut()
+            .query_filtered::<(), With<PhongSceneRootSpawned>>()
+            .iter(app.world())
+            .count()
+    };
+    assert_eq!(count(&mut app), 2);
+    // The file changes (a hot reload): what was spawned is replaced.
+    app.world_mut()
+        .resource_mut::<Assets<PhongScene>>()
+        .get_mut(&handle)
+        .unwrap()
+        .lights
+        .truncate(1);
+    app.update();
+    app.update();
+    assert_eq!(count(&mut app), 1);
+    let mut lights = app.world_mut().query::<&PhongPointLight>();
+    assert_eq!(lights.iter(app.world()).count(), 1);
+}
+
+#[test]
+fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
+    let text = include_str!("../../assets/scenes/every_field.phong.ron");
+    let scene = PhongScene::from_ron(text).expect("valid");
+    // The file writes out every default: they must be what the code uses.
+    let defaults = PhongScene::default();
+    assert_eq!(scene.camera, defaults.camera);
+    assert_eq!(scene.lighting, defaults.lighting);
+    assert_eq!(scene.shading, defaults.shading);
+    assert_eq!(scene.toggles, defaults.toggles);
+    assert_eq!(
+        scene.materials["default"],
+        bevy_phong::scene::SceneMaterial::default()
+    );
+    assert_eq!(scene.objects.len(), 7);
+    assert_eq!(scene.lights.len(), 3);
+}
