@@ -67,11 +67,34 @@ enum LightSpec {
     Spot(PhongSpotLight),
 }
 
+/// Per-channel differences between the expected and the rendered bytes.
+#[derive(Default)]
+struct Errors {
+    max: u8,
+    within_one: usize,
+    pixels: usize,
+}
+
+impl Errors {
+    /// Compares one pixel: the reference's intensity against the bytes seen.
+    fn add(&mut self, expected: Vec3, seen: [u8; 4], display: bool) {
+        for c in 0..3 {
+            let error = output_byte(expected[c], display).abs_diff(seen[c]);
+            self.max = self.max.max(error);
+            self.within_one += usize::from(error <= 1);
+        }
+        self.pixels += 1;
+    }
+
+    /// The share of channels within 1/255.
+    fn within_share(&self) -> f64 {
+        self.within_one as f64 / (3 * self.pixels).max(1) as f64
+    }
+}
+
 struct Outcome {
     name: String,
-    max_error: u8,
-    within_one: f64,
-    pixels: usize,
+    errors: Errors,
 }
 
 fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
@@ -143,9 +166,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let mut s = bevy_phong::sanitize::Sanitizer::new();
     let material = case.material.to_reference(space, &mut s);
     let display = space == PhongColorSpace::Display;
-    let mut max_error = 0u8;
-    let mut within = 0usize;
-    let mut pixels = 0usize;
+    let mut errors = Errors::default();
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
             let Some(hit) = pixel_ray_hit(&case.eye, &case.quad, x, y) else {
@@ -166,21 +187,12 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 case.eye.position,
                 Vec3::ONE,
             );
-            let seen = frame.pixel(x, y);
-            for c in 0..3 {
-                let want = output_byte(expected[c], display);
-                let error = want.abs_diff(seen[c]);
-                max_error = max_error.max(error);
-                within += usize::from(error <= 1);
-            }
-            pixels += 1;
+            errors.add(expected, frame.pixel(x, y), display);
         }
     }
     Outcome {
         name: case.name.clone(),
-        max_error,
-        within_one: within as f64 / (3 * pixels).max(1) as f64,
-        pixels,
+        errors,
     }
 }
 
@@ -400,19 +412,20 @@ fn planar_quads_match_the_reference_within_one_step() {
     let mut failures = Vec::new();
     for case in cases() {
         let outcome = run_case(&mut r, &case);
+        let e = &outcome.errors;
         println!(
             "{:<40} pixels {:>5}  largest error {:>3}/255  within 1/255: {:>7.3}%",
             outcome.name,
-            outcome.pixels,
-            outcome.max_error,
-            100.0 * outcome.within_one
+            e.pixels,
+            e.max,
+            100.0 * e.within_share()
         );
         assert!(
-            outcome.pixels > (WIDTH * HEIGHT / 2) as usize,
+            e.pixels > (WIDTH * HEIGHT / 2) as usize,
             "{}: the quad misses the view",
             outcome.name
         );
-        if outcome.max_error > 1 {
+        if e.max > 1 {
             failures.push(outcome.name);
         }
     }
@@ -562,7 +575,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
             eye.position,
             true,
         );
-        let (mut max_error, mut within, mut pixels) = (0u8, 0usize, 0usize);
+        let mut errors = Errors::default();
         for y in 0..HEIGHT {
             for x in 0..WIDTH {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -591,18 +604,13 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
                         q.x * colors[0] + q.y * colors[1] + q.z * colors[2]
                     }
                 };
-                let seen = frame.pixel(x, y);
-                for c in 0..3 {
-                    let error = output_byte(expected[c], false).abs_diff(seen[c]);
-                    max_error = max_error.max(error);
-                    within += usize::from(error <= 1);
-                }
-                pixels += 1;
+                errors.add(expected, frame.pixel(x, y), false);
             }
         }
+        let (pixels, max_error) = (errors.pixels, errors.max);
         println!(
             "Gouraud triangle, {interpolation:?}: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
-            100.0 * within as f64 / (3 * pixels) as f64
+            100.0 * errors.within_share()
         );
         assert!(pixels > 500, "the triangle covers {pixels} pixels");
         assert!(
@@ -653,7 +661,7 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
     let aspect = WIDTH as f32 / HEIGHT as f32;
     // The angular size of one pixel, for the silhouette margin.
     let pixel_angle = 2.0 * tan_half / HEIGHT as f32;
-    let (mut max_error, mut within, mut pixels) = (0u8, 0usize, 0usize);
+    let mut errors = Errors::default();
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
             let ndc_x = 2.0 * (x as f32 + 0.5) / WIDTH as f32 - 1.0;
@@ -684,18 +692,13 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
                 o,
                 Vec3::ONE,
             );
-            let seen = frame.pixel(x, y);
-            for c in 0..3 {
-                let error = output_byte(expected[c], false).abs_diff(seen[c]);
-                max_error = max_error.max(error);
-                within += usize::from(error <= 1);
-            }
-            pixels += 1;
+            errors.add(expected, frame.pixel(x, y), false);
         }
     }
+    let (pixels, max_error) = (errors.pixels, errors.max);
     println!(
         "sphere 192x96: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
-        100.0 * within as f64 / (3 * pixels) as f64
+        100.0 * errors.within_share()
     );
     assert!(pixels > 1000, "the sphere covers {pixels} pixels");
     assert!(max_error <= MAX_ERROR, "largest error {max_error}/255");
