@@ -61,17 +61,19 @@ impl Sanitizer {
         }
     }
 
-    /// Attenuation factors `(kc, kl, kq)`: each finite and `>= 0`, not all zero.
-    pub fn attenuation(&mut self, field: &str, kc: f32, kl: f32, kq: f32) -> Vec3 {
+    /// Attenuation factors `(kc, kl, kq)` of the field `attenuation`: each
+    /// finite and `>= 0`, not all zero.
+    pub fn attenuation(&mut self, kc: f32, kl: f32, kq: f32) -> Vec3 {
         let clean = Vec3::new(
-            self.non_negative(&format!("{field}.constant"), kc, 0.0),
-            self.non_negative(&format!("{field}.linear"), kl, 0.0),
-            self.non_negative(&format!("{field}.quadratic"), kq, 0.0),
+            self.non_negative("attenuation.constant", kc, 0.0),
+            self.non_negative("attenuation.linear", kl, 0.0),
+            self.non_negative("attenuation.quadratic", kq, 0.0),
         );
         if clean == Vec3::ZERO {
-            self.problems.push(format!(
-                "`{field}` is all zero (division by zero); using constant = 1, no attenuation"
-            ));
+            self.problems.push(
+                "`attenuation` is all zero (division by zero); using constant = 1, no attenuation"
+                    .to_string(),
+            );
             Vec3::X
         } else {
             clean

@@ -66,7 +66,7 @@ impl PhongPointLight {
                 ambient,
                 diffuse,
                 specular,
-                attenuation: s.attenuation("attenuation", a.constant, a.linear, a.quadratic),
+                attenuation: s.attenuation(a.constant, a.linear, a.quadratic),
                 spot_exponent: 0.0,
                 spot_cos_cutoff: -1.0,
             },

@@ -77,7 +77,7 @@ impl PhongSpotLight {
                 ambient,
                 diffuse,
                 specular,
-                attenuation: s.attenuation("attenuation", a.constant, a.linear, a.quadratic),
+                attenuation: s.attenuation(a.constant, a.linear, a.quadratic),
                 spot_exponent: s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT),
                 spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
             },

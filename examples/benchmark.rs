@@ -1,0 +1,338 @@
+//! Frame times of PhongMaterial (Phong, Gouraud, flat) against Bevy's own
+//! `StandardMaterial` lit by Bevy's lights at the same positions, rendered
+//! headless in one process run, one CSV line per configuration.
+//!
+//! ```text
+//! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--quick]
+//! ```
+//!
+//! Configurations vary one factor at a time around a base of 8 lights, 100
+//! objects (spheres sharing one mesh and one material) and 1280×720: the
+//! number of lights (1, 8, 64, 256, 1024, at 640×360 to keep the software
+//! renderer's run short), of objects (1, 100, 10 000), and the resolution
+//! (640×360, 1280×720, 1920×1080). Each is shown for `W` frames, then `N`
+//! frames are timed (wall time per frame: `App::update`, which waits for the
+//! previous frame's rendering). `ratio_to_standard` divides by the
+//! `StandardMaterial` time of the same configuration. `--quick` runs only the
+//! base configuration.
+//!
+//! It also measures the CPU side: the time and the heap allocations per frame
+//! of gathering 10 000 lights. `--save DIR` writes the last frame of each
+//! configuration as a PNG, to check what was timed.
+
+use std::{
+    alloc::{GlobalAlloc, Layout, System},
+    sync::atomic::{AtomicUsize, Ordering},
+    time::{Duration, Instant},
+};
+
+/// Counts heap allocations, to show that gathering lights allocates nothing
+/// per frame in steady state.
+struct CountingAllocator;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator, only counting calls.
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: the caller's contract is passed on unchanged.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: the caller's contract is passed on unchanged.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+use bevy::{light::PointLight as BevyPointLight, prelude::*};
+use bevy_phong::{PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*};
+
+/// The material of one configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Standard,
+    Phong,
+    Gouraud,
+    Flat,
+}
+
+impl Kind {
+    fn label(self) -> &'static str {
+        match self {
+            Self::Standard => "standard",
+            Self::Phong => "phong",
+            Self::Gouraud => "gouraud",
+            Self::Flat => "flat",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Config {
+    lights: usize,
+    objects: usize,
+    width: u32,
+    height: u32,
+}
+
+#[derive(Component)]
+struct BenchEntity;
+
+fn configs(quick: bool) -> Vec<Config> {
+    let base = Config {
+        lights: 8,
+        objects: 100,
+        width: 1280,
+        height: 720,
+    };
+    if quick {
+        return vec![base];
+    }
+    let mut out = vec![base];
+    for lights in [1, 64, 256, 1024] {
+        out.push(Config {
+            lights,
+            width: 640,
+            height: 360,
+            ..base
+        });
+    }
+    // The base again at 640×360, so that the lights sweep has its 8.
+    out.push(Config {
+        width: 640,
+        height: 360,
+        ..base
+    });
+    for objects in [1, 10_000] {
+        out.push(Config { objects, ..base });
+    }
+    // 640×360 is the base of the lights sweep above.
+    out.push(Config {
+        width: 1920,
+        height: 1080,
+        ..base
+    });
+    out
+}
+
+/// A point on a grid of `count` cells over a square of side `size`.
+fn grid(i: usize, count: usize, size: f32) -> Vec2 {
+    let side = (count as f32).sqrt().ceil().max(1.0) as usize;
+    let (x, z) = (i % side, i / side);
+    let step = size / side as f32;
+    Vec2::new(
+        -size / 2.0 + step * (x as f32 + 0.5),
+        -size / 2.0 + step * (z as f32 + 0.5),
+    )
+}
+
+fn spawn(world: &mut World, config: Config, kind: Kind) {
+    let stale: Vec<Entity> = world
+        .query_filtered::<Entity, With<BenchEntity>>()
+        .iter(world)
+        .collect();
+    for e in stale {
+        world.despawn(e);
+    }
+    const AREA: f32 = 20.0;
+    let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Sphere::new(radius).mesh().uv(32, 16));
+    let phong = world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial::from(Color::srgb(0.7, 0.5, 0.3)).with_specular(Color::WHITE, 32.0));
+    let standard = world
+        .resource_mut::<Assets<StandardMaterial>>()
+        .add(StandardMaterial::from(Color::srgb(0.7, 0.5, 0.3)));
+    for i in 0..config.objects {
+        let p = grid(i, config.objects, AREA);
+        let transform = Transform::from_xyz(p.x, radius, p.y);
+        if kind == Kind::Standard {
+            world.spawn((
+                BenchEntity,
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(standard.clone()),
+                transform,
+            ));
+        } else {
+            world.spawn((
+                BenchEntity,
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(phong.clone()),
+                transform,
+            ));
+        }
+    }
+    for i in 0..config.lights {
+        let p = grid(i, config.lights, AREA);
+        let transform = Transform::from_xyz(p.x, 3.0, p.y);
+        if kind == Kind::Standard {
+            world.spawn((
+                BenchEntity,
+                BevyPointLight {
+                    intensity: 200_000.0 / config.lights as f32,
+                    shadow_maps_enabled: false,
+                    ..default()
+                },
+                transform,
+            ));
+        } else {
+            world.spawn((
+                BenchEntity,
+                PhongPointLight {
+                    intensity: 4.0 / config.lights as f32,
+                    attenuation: Attenuation::new(1.0, 0.1, 0.02),
+                    ..default()
+                },
+                transform,
+            ));
+        }
+    }
+    world.resource_mut::<PhongShading>().override_mode = match kind {
+        Kind::Standard | Kind::Phong => Some(ShadingMode::Phong),
+        Kind::Gouraud => Some(ShadingMode::Gouraud),
+        Kind::Flat => Some(ShadingMode::Flat),
+    };
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() as f64 * p) as usize).min(sorted.len() - 1)]
+}
+
+/// Median and 95th percentile of `frames` frame times, in milliseconds.
+fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> (f64, f64) {
+    for _ in 0..warmup {
+        r.app_mut().update();
+    }
+    let mut times: Vec<f64> = (0..frames)
+        .map(|_| {
+            let start = Instant::now();
+            r.app_mut().update();
+            start.elapsed().as_secs_f64() * 1000.0
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    (percentile(&times, 0.5), percentile(&times, 0.95))
+}
+
+/// CPU time and heap allocations per frame of gathering `count` lights: the
+/// median of `frames` updates of an app with only the lighting plugin, minus
+/// the same app with no light (Bevy's own per-frame work).
+fn gather_cost(count: usize, frames: usize) -> (Duration, f64) {
+    let run = |lights: usize| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, PhongLightingPlugin { max_lights: count }));
+        for i in 0..lights {
+            let p = grid(i, lights, 100.0);
+            app.world_mut().spawn((
+                PhongPointLight::default(),
+                GlobalTransform::from_xyz(p.x, 3.0, p.y),
+                InheritedVisibility::VISIBLE,
+            ));
+        }
+        for _ in 0..10 {
+            app.update();
+        }
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let mut times: Vec<Duration> = (0..frames)
+            .map(|_| {
+                let start = Instant::now();
+                app.update();
+                start.elapsed()
+            })
+            .collect();
+        let allocations = (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / frames as f64;
+        times.sort();
+        (times[times.len() / 2], allocations)
+    };
+    let (with, with_allocations) = run(count);
+    let (without, without_allocations) = run(0);
+    (
+        with.saturating_sub(without),
+        with_allocations - without_allocations,
+    )
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let (mut frames, mut warmup, mut quick) = (30usize, 10usize, false);
+    let mut save: Option<std::path::PathBuf> = None;
+    while let Some(arg) = args.next() {
+        let mut number = |name: &str| -> usize {
+            args.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
+                eprintln!("benchmark: {name} needs a number");
+                std::process::exit(2)
+            })
+        };
+        match arg.as_str() {
+            "--frames" => frames = number("--frames").max(1),
+            "--warmup" => warmup = number("--warmup"),
+            "--quick" => quick = true,
+            "--save" => save = args.next().map(Into::into),
+            other => {
+                eprintln!("benchmark: unknown argument `{other}`");
+                std::process::exit(2);
+            }
+        }
+    }
+
+    println!("material,lights,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard");
+    let mut renderer: Option<(u32, u32, HeadlessRenderer)> = None;
+    for config in configs(quick) {
+        let size = (config.width, config.height);
+        if renderer.as_ref().map(|(w, h, _)| (*w, *h)) != Some(size) {
+            let r = HeadlessRenderer::with_plugin(size.0, size.1, PhongPlugin { max_lights: 1024 })
+                .unwrap_or_else(|e| {
+                    eprintln!("benchmark: {e}");
+                    std::process::exit(1)
+                });
+            renderer = Some((size.0, size.1, r));
+        }
+        let r = &mut renderer.as_mut().unwrap().2;
+        let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
+        let mut standard_median = f64::NAN;
+        for kind in [Kind::Standard, Kind::Phong, Kind::Gouraud, Kind::Flat] {
+            spawn(r.world_mut(), config, kind);
+            let camera = r.camera_bundle(eye);
+            r.world_mut().spawn((BenchEntity, camera));
+            let (median, p95) = time_frames(r, warmup, frames);
+            if let Some(dir) = &save {
+                let name = format!(
+                    "{}_{}lights_{}objects_{}x{}.png",
+                    kind.label(),
+                    config.lights,
+                    config.objects,
+                    config.width,
+                    config.height
+                );
+                let saved = r.capture().and_then(|f| f.save_png(dir.join(name)));
+                if let Err(e) = saved {
+                    eprintln!("benchmark: {e}");
+                }
+            }
+            if kind == Kind::Standard {
+                standard_median = median;
+            }
+            println!(
+                "{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3}",
+                kind.label(),
+                config.lights,
+                config.objects,
+                config.width,
+                config.height,
+                median / standard_median
+            );
+        }
+    }
+    let (time, allocations) = gather_cost(10_000, 50);
+    println!(
+        "# gathering 10000 lights: {:.3} ms of CPU per frame (median of 50), \
+         {allocations:.1} heap allocations per frame",
+        time.as_secs_f64() * 1000.0
+    );
+}
