@@ -17,6 +17,11 @@
 //! scaled by attenuation and spot factor) added to `I_AL`. `N.L` and `V.R` are
 //! clamped at 0, the specular term is 0 where `N.L <= 0`, and the result is
 //! clamped to `[0, 1]` per channel.
+//!
+//! The one difference from the shader: the shader skips a point or spot light
+//! beyond its [`cutoff_range`], where what it could still bring is below a
+//! share of [`LINEAR_CUTOFF`] (or [`DISPLAY_CUTOFF`]); the reference evaluates
+//! every light. Together the skipped lights move no output byte.
 
 use glam::{Vec2, Vec3};
 
@@ -207,6 +212,45 @@ pub struct LightContribution {
     pub diffuse: Vec3,
     /// `(V.R)^n * I_L` or `(N.H)^n * I_L` (multiplies `K_S`).
     pub specular: Vec3,
+}
+
+/// The largest contribution of the lights a renderer may leave out in total,
+/// in the working colour space, when the equation works on linear values:
+/// half an output step after the sRGB encoding at its steepest (slope 12.92
+/// near black), `1 / (2 * 255 * 12.92)`, so that no output byte moves by more
+/// than 1. (Assumes reflectivities `K <= 1`.)
+pub const LINEAR_CUTOFF: f32 = 1.0 / (2.0 * 255.0 * 12.92);
+
+/// [`LINEAR_CUTOFF`] when the equation works on display values: half an
+/// output step, `1 / 510`.
+pub const DISPLAY_CUTOFF: f32 = 1.0 / 510.0;
+
+/// The distance from a point or spot light beyond which all it can bring to a
+/// surface point (ambient, diffuse and specular, with reflectivities <= 1 and
+/// `N.L`, `V.R`, spot factor <= 1) stays below `threshold`: the largest `d`
+/// with `M / (kc + kl d + kq d^2) >= threshold`, `M` the largest channel of
+/// `ambient + diffuse + specular`. 0 for a light that brings nothing,
+/// `f32::MAX` for one that never falls below (no attenuation). A renderer
+/// that skips each of `n` lights beyond `cutoff_range(light, total / n)`
+/// changes no colour by more than `total`.
+pub fn cutoff_range(light: &Light, threshold: f32) -> f32 {
+    let m = (light.ambient + light.diffuse + light.specular).max_element();
+    if m <= 0.0 {
+        return 0.0;
+    }
+    // kc + kl d + kq d^2 = m / threshold
+    let target = m / threshold.max(f32::MIN_POSITIVE);
+    let [kc, kl, kq] = light.attenuation.to_array();
+    if kc >= target {
+        return 0.0;
+    }
+    if kq > 0.0 {
+        ((kl * kl + 4.0 * kq * (target - kc)).sqrt() - kl) / (2.0 * kq)
+    } else if kl > 0.0 {
+        (target - kc) / kl
+    } else {
+        f32::MAX
+    }
 }
 
 /// `x^n` with the conventions of the equation: `x` is clamped at 0, and

@@ -15,6 +15,11 @@ use crate::{
 /// The lights of this frame, sanitized and in the working colour space,
 /// exactly as the shader sees them (also usable with [`reference::shade`]).
 ///
+/// On the GPU, a point or spot light is skipped beyond its
+/// [`reference::cutoff_range`], with the cut-off
+/// ([`reference::LINEAR_CUTOFF`] or [`reference::DISPLAY_CUTOFF`]) shared
+/// among the lights: together, the skipped lights move no output byte.
+///
 /// Left out: hidden lights (`InheritedVisibility`), light types switched off
 /// in [`LightingToggles`], lights with a non-finite position, and lights past
 /// [`capacity`](Self::capacity): those beyond it are dropped in query order
@@ -67,7 +72,18 @@ impl PhongGatheredLights {
                 bits |= bit;
             }
         }
-        let mut lights: Vec<GpuPhongLight> = self.lights.iter().map(GpuPhongLight::from).collect();
+        // Each light may leave out at most its share of the cut-off, so that
+        // all the skipped lights together move no output byte.
+        let total = match self.color_space {
+            PhongColorSpace::Linear => reference::LINEAR_CUTOFF,
+            PhongColorSpace::Display => reference::DISPLAY_CUTOFF,
+        };
+        let share = total / self.lights.len().max(1) as f32;
+        let mut lights: Vec<GpuPhongLight> = self
+            .lights
+            .iter()
+            .map(|light| GpuPhongLight::new(light, reference::cutoff_range(light, share)))
+            .collect();
         lights.resize(self.capacity.max(1), GpuPhongLight::default());
         GpuPhongLights {
             ambient: self.lighting.global_ambient,

@@ -52,10 +52,14 @@ pub struct GpuPhongLight {
     pub linear: f32,
     /// Attenuation `kq`.
     pub quadratic: f32,
+    /// Beyond this distance the light is skipped (point and spot lights; see
+    /// [`reference::cutoff_range`](crate::reference::cutoff_range)).
+    pub range: f32,
 }
 
-impl From<&Light> for GpuPhongLight {
-    fn from(light: &Light) -> Self {
+impl GpuPhongLight {
+    /// The light as the shader reads it, skipped beyond `range`.
+    pub fn new(light: &Light, range: f32) -> Self {
         Self {
             position: light.position,
             kind: match light.kind {
@@ -72,6 +76,7 @@ impl From<&Light> for GpuPhongLight {
             specular: light.specular,
             linear: light.attenuation.y,
             quadratic: light.attenuation.z,
+            range,
         }
     }
 }

@@ -334,7 +334,7 @@ fn upload_writes_the_wgsl_layout() {
     // (array of a 16-aligned struct). PhongLight, stride 96: position @0,
     // kind @12, direction @16, spot_exponent @28, ambient @32,
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
-    // linear @76, quadratic @80 (size 84, rounded up to 96).
+    // linear @76, quadratic @80, range @84 (size 88, rounded up to 96).
     let mut app = app_with(PhongLightingPlugin { max_lights: 4 });
     app.init_asset::<ShaderBuffer>().add_systems(
         PostUpdate,
@@ -397,6 +397,10 @@ fn upload_writes_the_wgsl_layout() {
     assert_eq!(read_f32(&bytes, light + 64), 0.25, "specular r");
     assert_eq!(read_f32(&bytes, light + 76), 0.5, "kl");
     assert_eq!(read_f32(&bytes, light + 80), 0.25, "kq");
+    // range @84: one light gets the whole linear cut-off t = 1/(2*255*12.92)
+    // = 1.51763e-4; M = largest channel of diffuse + specular = 0.75 + 0.75 = 1.5;
+    // 1 + 0.5 d + 0.25 d^2 = 1.5 / t = 9883.8 -> d = 197.827.
+    crate::assert_close(read_f32(&bytes, light + 84), 197.827, 1e-2);
     // The second slot is unused padding.
     assert_eq!(read_f32(&bytes, light + 96), 0.0);
 }

@@ -365,6 +365,22 @@ fn cases() -> Vec<Case> {
         c.lights = all();
         cases.push(c);
     }
+    // 49 tiny bulbs (kq = 10 000) just above the floor. Each brings at most
+    // M = 0.1 + 2 * 1.0 = 2.1 (ambient + diffuse + specular) and may leave out
+    // LINEAR_CUTOFF / 49 = 3.1e-6: skipped beyond d = sqrt(2.1 / 3.1e-6 / 1e4)
+    // = 8.2 units, and the floor in view reaches 16 units away. The GPU skips
+    // them there, the reference does not: still within 1/255.
+    let mut c = case("49 tiny bulbs, skipped past their cut-off");
+    c.lights = (0..49)
+        .map(|i| {
+            let (x, z) = ((i % 7) as f32 - 3.0, (i / 7) as f32 - 4.0);
+            point_light(
+                Attenuation::new(1.0, 0.0, 10_000.0),
+                Vec3::new(x * 0.8, 0.05, z * 0.8),
+            )
+        })
+        .collect();
+    cases.push(c);
     let mut c = case("two-sided back face");
     c.material.double_sided = true;
     c.lighting.two_sided = true;

@@ -513,3 +513,39 @@ fn degenerate_geometry_stays_finite() {
     // With kc = 0 the attenuation denominator is floored, never 1/0.
     assert!(attenuation_factor(Vec3::new(0.0, 1.0, 0.0), 0.0).is_finite());
 }
+
+#[test]
+fn cutoff_range_by_hand() {
+    let light = |attenuation: Vec3| Light {
+        diffuse: Vec3::new(1.0, 0.5, 0.0),
+        specular: Vec3::ZERO,
+        attenuation,
+        ..Default::default()
+    };
+    // M = 1 (largest channel of ambient + diffuse + specular), threshold 0.01:
+    // 1 / (1 + d^2) = 0.01 at d^2 = 99, d = 9.9498744.
+    crate::assert_close(
+        cutoff_range(&light(Vec3::new(1.0, 0.0, 1.0)), 0.01),
+        9.949_874,
+        1e-4,
+    );
+    // Linear only: 1 / (1 + 2 d) = 0.1 at d = 4.5.
+    crate::assert_close(
+        cutoff_range(&light(Vec3::new(1.0, 2.0, 0.0)), 0.1),
+        4.5,
+        1e-5,
+    );
+    // No attenuation: never below. Already below at d = 0: range 0.
+    assert_eq!(cutoff_range(&light(Vec3::X), 0.01), f32::MAX);
+    assert_eq!(cutoff_range(&light(Vec3::new(200.0, 0.0, 1.0)), 0.01), 0.0);
+    // A light that brings nothing is always skipped.
+    let dark = Light {
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ZERO,
+        ..light(Vec3::X)
+    };
+    assert_eq!(cutoff_range(&dark, 0.01), 0.0);
+    // The cut-offs: half an output step, through sRGB's steepest slope (12.92).
+    crate::assert_close(LINEAR_CUTOFF, 1.0 / 6589.2, 1e-9);
+    crate::assert_close(DISPLAY_CUTOFF, 1.0 / 510.0, 1e-9);
+}

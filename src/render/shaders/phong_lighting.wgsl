@@ -78,7 +78,8 @@ fn light_contribution(
     } else {
         let to_light = light.position - position;
         let distance = length(to_light);
-        if distance < MIN_DISTANCE {
+        // Nothing there, or less than its share of the cut-off.
+        if distance < MIN_DISTANCE || distance > light.range {
             return out;
         }
         l = to_light / distance;

@@ -29,6 +29,8 @@ struct PhongLight {
     specular: vec3<f32>,
     linear: f32,
     quadratic: f32,
+    // Beyond this distance the light is skipped (`reference::cutoff_range`).
+    range: f32,
 }
 
 struct PhongLights {
