@@ -13,8 +13,10 @@
 //! (640×360, 1280×720, 1920×1080). Each is shown for `W` frames, then `N`
 //! frames are timed (wall time per frame: `App::update`, which waits for the
 //! previous frame's rendering). `ratio_to_standard` divides by the
-//! `StandardMaterial` time of the same configuration. `--quick` runs only the
-//! base configuration.
+//! `StandardMaterial` time of the same configuration. `batch_sets` is the
+//! number of multi-draw batch sets (draw calls) Bevy's opaque phase held in
+//! the last frame and `unbatched` the entities it drew one by one. `--quick`
+//! runs only the base configuration.
 //!
 //! It also measures the CPU side: the time and the heap allocations per frame
 //! of gathering 10 000 lights. `--save DIR` writes the last frame of each
@@ -48,7 +50,32 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
-use bevy::{light::PointLight as BevyPointLight, prelude::*};
+/// What the last frame's opaque phase held, from the render world: batch sets
+/// (one multi-draw call each) and the entities left unbatched.
+static OPAQUE_BATCH_SETS: AtomicUsize = AtomicUsize::new(0);
+static OPAQUE_UNBATCHED: AtomicUsize = AtomicUsize::new(0);
+
+/// Records how Bevy batched the opaque phase of every view.
+fn count_batches(phases: Res<ViewBinnedRenderPhases<Opaque3d>>) {
+    let (mut sets, mut unbatched) = (0, 0);
+    for phase in phases.values() {
+        sets += phase.multidrawable_meshes.len() + phase.batchable_meshes.len();
+        unbatched += phase
+            .unbatchable_meshes
+            .values()
+            .map(|bin| bin.entities.len())
+            .sum::<usize>();
+    }
+    OPAQUE_BATCH_SETS.store(sets, Ordering::Relaxed);
+    OPAQUE_UNBATCHED.store(unbatched, Ordering::Relaxed);
+}
+
+use bevy::{
+    core_pipeline::core_3d::Opaque3d,
+    light::PointLight as BevyPointLight,
+    prelude::*,
+    render::{Render, RenderApp, RenderSystems, render_phase::ViewBinnedRenderPhases},
+};
 use bevy_phong::{PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*};
 
 /// The material of one configuration.
@@ -281,16 +308,26 @@ fn main() {
         }
     }
 
-    println!("material,lights,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard");
+    println!(
+        "material,lights,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,batch_sets,unbatched"
+    );
     let mut renderer: Option<(u32, u32, HeadlessRenderer)> = None;
     for config in configs(quick) {
         let size = (config.width, config.height);
         if renderer.as_ref().map(|(w, h, _)| (*w, *h)) != Some(size) {
-            let r = HeadlessRenderer::with_plugin(size.0, size.1, PhongPlugin { max_lights: 1024 })
-                .unwrap_or_else(|e| {
-                    eprintln!("benchmark: {e}");
-                    std::process::exit(1)
-                });
+            let plugin = PhongPlugin { max_lights: 1024 };
+            let r = HeadlessRenderer::with_setup(size.0, size.1, plugin, |app| {
+                app.sub_app_mut(RenderApp).add_systems(
+                    Render,
+                    count_batches
+                        .after(RenderSystems::QueueSweep)
+                        .before(RenderSystems::PhaseSort),
+                );
+            })
+            .unwrap_or_else(|e| {
+                eprintln!("benchmark: {e}");
+                std::process::exit(1)
+            });
             renderer = Some((size.0, size.1, r));
         }
         let r = &mut renderer.as_mut().unwrap().2;
@@ -319,16 +356,20 @@ fn main() {
                 standard_median = median;
             }
             println!(
-                "{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3}",
+                "{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{},{}",
                 kind.label(),
                 config.lights,
                 config.objects,
                 config.width,
                 config.height,
-                median / standard_median
+                median / standard_median,
+                OPAQUE_BATCH_SETS.load(Ordering::Relaxed),
+                OPAQUE_UNBATCHED.load(Ordering::Relaxed),
             );
         }
     }
+    // No renderer thread running while the CPU side is measured.
+    drop(renderer);
     let (time, allocations) = gather_cost(10_000, 50);
     println!(
         "# gathering 10000 lights: {:.3} ms of CPU per frame (median of 50), \

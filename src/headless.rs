@@ -131,6 +131,18 @@ impl HeadlessRenderer {
         height: u32,
         plugin: PhongPlugin,
     ) -> Result<Self, HeadlessError> {
+        Self::with_setup(width, height, plugin, |_| {})
+    }
+
+    /// A renderer with a configured [`PhongPlugin`], and `setup` run on the
+    /// app before it is finished: the last moment to add systems to the
+    /// render sub-app, which then moves to its own thread.
+    pub fn with_setup(
+        width: u32,
+        height: u32,
+        plugin: PhongPlugin,
+        setup: impl FnOnce(&mut App),
+    ) -> Result<Self, HeadlessError> {
         find_adapter()?;
         let mut plugins = DefaultPlugins
             .set(WindowPlugin {
@@ -152,6 +164,7 @@ impl HeadlessRenderer {
         }
         let mut app = App::new();
         app.add_plugins((plugins, plugin));
+        setup(&mut app);
         while app.plugins_state() == PluginsState::Adding {
             bevy::tasks::tick_global_task_pools_on_main_thread();
         }
