@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Regenerates the README's pictures from the committed scene file, with the
-# render example (headless; needs a Vulkan adapter, e.g. mesa-vulkan-drivers).
+# Regenerates every picture of the README from the committed scene file: the
+# table with the render example (headless; needs a Vulkan adapter, e.g.
+# mesa-vulkan-drivers), the others with the room example in a window (needs a
+# display: with no X server, Xvfb is started on :99).
 #   bash docs/pictures.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --example render
+cargo build --release --example render --example room
 render="${CARGO_TARGET_DIR:-target}/release/examples/render"
+room="${CARGO_TARGET_DIR:-target}/release/examples/room"
 scene=assets/scenes/room.phong.ron
 size=640x360
 out=docs/pictures
@@ -20,3 +23,17 @@ done
 for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
+
+# The room example's views (a window; Xvfb when there is no display).
+if [ -z "${DISPLAY:-}" ]; then
+    Xvfb :99 -screen 0 1280x720x24 >/dev/null 2>&1 &
+    xvfb=$!
+    trap 'kill $xvfb 2>/dev/null || true' EXIT
+    export DISPLAY=:99
+    sleep 2
+fi
+"$room" --screenshot docs/room.png
+"$room" --view spheres --screenshot docs/shading_modes.png
+"$room" --view floor --shading gouraud --interpolation linear --screenshot "$out/floor_gouraud_linear.png"
+"$room" --view floor --shading gouraud --interpolation perspective --screenshot "$out/floor_gouraud_perspective.png"
+"$room" --view floor --shading phong --screenshot "$out/floor_phong.png"
