@@ -56,7 +56,7 @@ pub struct PhongScene {
     /// The scene-wide shading override and interpolation.
     pub shading: SceneShading,
     /// Which light types and terms are on (all by default).
-    pub toggles: SceneToggles,
+    pub toggles: LightingToggles,
     /// Materials by name, used by `objects`.
     pub materials: BTreeMap<String, SceneMaterial>,
     /// The meshes.
@@ -109,16 +109,6 @@ impl SceneCamera {
     }
 }
 
-/// The colour space, as named in a file.
-#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SceneColorSpace {
-    /// [`PhongColorSpace::Linear`].
-    #[default]
-    Linear,
-    /// [`PhongColorSpace::Display`].
-    Display,
-}
-
 /// Scene-wide lighting.
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -128,7 +118,7 @@ pub struct SceneLighting {
     /// Two-sided lighting. Default off.
     pub two_sided: bool,
     /// `Linear` (default) or `Display`.
-    pub color_space: SceneColorSpace,
+    pub color_space: PhongColorSpace,
 }
 
 impl Default for SceneLighting {
@@ -136,41 +126,9 @@ impl Default for SceneLighting {
         Self {
             ambient: [0.2; 3],
             two_sided: false,
-            color_space: SceneColorSpace::Linear,
+            color_space: PhongColorSpace::Linear,
         }
     }
-}
-
-/// A shading mode, as named in a file.
-#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SceneShadingMode {
-    /// [`ShadingMode::Flat`].
-    Flat,
-    /// [`ShadingMode::Gouraud`].
-    Gouraud,
-    /// [`ShadingMode::Phong`].
-    #[default]
-    Phong,
-}
-
-impl From<SceneShadingMode> for ShadingMode {
-    fn from(m: SceneShadingMode) -> Self {
-        match m {
-            SceneShadingMode::Flat => Self::Flat,
-            SceneShadingMode::Gouraud => Self::Gouraud,
-            SceneShadingMode::Phong => Self::Phong,
-        }
-    }
-}
-
-/// An interpolation, as named in a file.
-#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SceneInterpolation {
-    /// [`PhongInterpolation::ScreenLinear`].
-    #[default]
-    ScreenLinear,
-    /// [`PhongInterpolation::Perspective`].
-    Perspective,
 }
 
 /// Scene-wide shading.
@@ -179,43 +137,9 @@ pub enum SceneInterpolation {
 pub struct SceneShading {
     /// `Some(mode)` shades every object in `mode`; `None` (default): each
     /// material's own.
-    pub mode: Option<SceneShadingMode>,
+    pub mode: Option<ShadingMode>,
     /// `ScreenLinear` (default) or `Perspective`.
-    pub interpolation: SceneInterpolation,
-}
-
-/// The toggles of keys 1 to 7.
-#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SceneToggles {
-    /// Directional lights. Default on.
-    pub directional: bool,
-    /// Point lights. Default on.
-    pub point: bool,
-    /// Spot lights. Default on.
-    pub spot: bool,
-    /// Ambient terms. Default on.
-    pub ambient: bool,
-    /// Diffuse terms. Default on.
-    pub diffuse: bool,
-    /// Specular terms. Default on.
-    pub specular: bool,
-    /// The emissive term. Default on.
-    pub emissive: bool,
-}
-
-impl Default for SceneToggles {
-    fn default() -> Self {
-        Self {
-            directional: true,
-            point: true,
-            spot: true,
-            ambient: true,
-            diffuse: true,
-            specular: true,
-            emissive: true,
-        }
-    }
+    pub interpolation: PhongInterpolation,
 }
 
 /// A specular model, as named in a file.
@@ -247,7 +171,7 @@ pub struct SceneMaterial {
     /// No back-face culling. Default off.
     pub double_sided: bool,
     /// `Flat`, `Gouraud` or `Phong` (default).
-    pub shading: SceneShadingMode,
+    pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
 }
@@ -262,7 +186,7 @@ impl Default for SceneMaterial {
             emissive: [0.0; 3],
             specular_model: SceneSpecularModel::Phong,
             double_sided: false,
-            shading: SceneShadingMode::Phong,
+            shading: ShadingMode::Phong,
             texture: None,
         }
     }
@@ -653,32 +577,17 @@ impl PhongScene {
     /// The scene-wide settings as the plugin's resources.
     pub fn resources(&self) -> (PhongGlobalLighting, PhongShading, LightingToggles) {
         let l = &self.lighting;
-        let t = self.toggles;
         (
             PhongGlobalLighting {
                 ambient: srgb(l.ambient),
                 two_sided: l.two_sided,
-                color_space: match l.color_space {
-                    SceneColorSpace::Linear => PhongColorSpace::Linear,
-                    SceneColorSpace::Display => PhongColorSpace::Display,
-                },
+                color_space: l.color_space,
             },
             PhongShading {
-                override_mode: self.shading.mode.map(ShadingMode::from),
-                interpolation: match self.shading.interpolation {
-                    SceneInterpolation::ScreenLinear => PhongInterpolation::ScreenLinear,
-                    SceneInterpolation::Perspective => PhongInterpolation::Perspective,
-                },
+                override_mode: self.shading.mode,
+                interpolation: self.shading.interpolation,
             },
-            LightingToggles {
-                directional: t.directional,
-                point: t.point,
-                spot: t.spot,
-                ambient: t.ambient,
-                diffuse: t.diffuse,
-                specular: t.specular,
-                emissive: t.emissive,
-            },
+            self.toggles,
         )
     }
 
@@ -696,7 +605,7 @@ impl PhongScene {
                 SceneSpecularModel::Blinn => SpecularModel::Blinn,
             },
             double_sided: m.double_sided,
-            shading: m.shading.into(),
+            shading: m.shading,
         }
     }
 

@@ -4,7 +4,7 @@
 use bevy::prelude::*;
 
 /// The colour space the equation is evaluated in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub enum PhongColorSpace {
     /// Bevy's way: colours are converted to linear RGB, the equation runs on

@@ -12,7 +12,7 @@ use bevy::prelude::*;
 use crate::material::PhongMaterial;
 
 /// Where the illumination equation is evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub enum ShadingMode {
     /// Once per face, with the face normal (from the triangle's geometry), at
@@ -41,7 +41,7 @@ impl ShadingMode {
 }
 
 /// How the values of the vertices are interpolated across a triangle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub enum PhongInterpolation {
     /// The course's scan-line interpolation: linear in screen space (WGSL's

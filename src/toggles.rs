@@ -55,8 +55,9 @@ impl LightingToggle {
 /// Light types that are off are left out when lights are gathered; terms that
 /// are off are skipped by the shader. Changing this resource touches no
 /// material asset: it only rewrites the shared light buffer.
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Reflect)]
+#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Reflect, serde::Deserialize)]
 #[reflect(Resource, Default, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields, default)]
 pub struct LightingToggles {
     /// Directional lights contribute (default key `1`).
     pub directional: bool,
