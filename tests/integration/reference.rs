@@ -24,7 +24,8 @@ fn lighting(toggles: Toggles) -> Lighting {
     }
 }
 
-fn white_material() -> Material {
+/// K_A = K_D = K_S = 1, n = 1, no emission (also used by `shading`).
+pub(crate) fn white_material() -> Material {
     Material {
         ambient: Vec3::ONE,
         diffuse: Vec3::ONE,

@@ -8,7 +8,7 @@ use bevy_phong::{
     shading::apply_phong_shading,
 };
 
-use crate::assert_close3;
+use crate::{assert_close3, reference::white_material};
 
 /// The course's configuration: V1 = (0, 4), V2 = (2, 0), V3 = (4, 4), vertex 2
 /// shared by the two edges every scan line between y = 0 and 4 crosses.
@@ -93,17 +93,6 @@ fn diffuse_lighting() -> Lighting {
     }
 }
 
-fn white() -> reference::Material {
-    reference::Material {
-        ambient: Vec3::ONE,
-        diffuse: Vec3::ONE,
-        specular: Vec3::ONE,
-        emissive: Vec3::ZERO,
-        shininess: 1.0,
-        specular_model: SpecularModel::Phong,
-    }
-}
-
 fn sun_from_above() -> reference::Light {
     reference::Light {
         kind: LightKind::Directional,
@@ -146,7 +135,14 @@ fn gouraud_interpolates_colours_phong_interpolates_normals() {
     let light = [sun_from_above()];
     let eye = Vec3::new(0.0, 10.0, 0.0);
     let p = Vec2::new(1.5, 2.0);
-    let colors = gouraud_vertex_colors(&white(), &light, &diffuse_lighting(), &tri, eye, true);
+    let colors = gouraud_vertex_colors(
+        &white_material(),
+        &light,
+        &diffuse_lighting(),
+        &tri,
+        eye,
+        true,
+    );
     assert_close3(colors[0], Vec3::ONE, 1e-6);
     assert_close3(
         colors[1],
@@ -154,11 +150,20 @@ fn gouraud_interpolates_colours_phong_interpolates_normals() {
         1e-6,
     );
     assert_close3(colors[2], Vec3::ZERO, 1e-6);
-    let gouraud = gouraud_pixel(&white(), &light, &diffuse_lighting(), &tri, eye, true, p).unwrap();
+    let gouraud = gouraud_pixel(
+        &white_material(),
+        &light,
+        &diffuse_lighting(),
+        &tri,
+        eye,
+        true,
+        p,
+    )
+    .unwrap();
     assert_close3(gouraud, Vec3::splat(0.728_553), 1e-5);
     let world = Vec3::ZERO; // a directional light does not depend on the position
     let phong = phong_pixel(
-        &white(),
+        &white_material(),
         &light,
         &diffuse_lighting(),
         &tri,
@@ -206,7 +211,7 @@ fn gouraud_misses_a_highlight_between_vertices() {
     lighting.toggles.specular = true;
     let material = reference::Material {
         shininess: 100.0,
-        ..white()
+        ..white_material()
     };
     let light = [sun_from_above()];
     let eye = Vec3::new(0.5, 1.0e6, 0.0);
@@ -243,7 +248,7 @@ fn flat_uses_the_face_normal_at_the_first_vertex() {
         ..Default::default()
     }];
     let color = flat_color(
-        &white(),
+        &white_material(),
         &light,
         &diffuse_lighting(),
         &tri,
