@@ -294,6 +294,15 @@ fn crate_modules_compose_and_validate_for_every_key() {
 }
 
 #[test]
+fn the_documented_import_paths_are_the_crate_modules() {
+    let mut documented = bevy_phong::render::SHADER_IMPORT_PATHS.to_vec();
+    documented.sort();
+    let modules = crate_modules();
+    let found: Vec<&str> = modules.keys().map(String::as_str).collect();
+    assert_eq!(found, documented);
+}
+
+#[test]
 fn blinn_def_changes_the_shader() {
     // The specular model is chosen by specialization: the two variants differ.
     let modules = crate_modules();
