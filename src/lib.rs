@@ -212,10 +212,27 @@ impl Plugin for PhongPlugin {
                 .in_set(PhongSystems::ValidateMaterials),
         );
 
-        let initial = app.world().resource::<PhongGatheredLights>().to_gpu();
-        app.world_mut()
-            .resource_mut::<Assets<ShaderBuffer>>()
-            .insert(&material::PHONG_LIGHTS_BUFFER, ShaderBuffer::from(initial))
-            .expect("a UUID asset id is always valid");
+        // Both buffers at their full, fixed size from the start.
+        let gathered = app.world().resource::<PhongGatheredLights>();
+        let mut grid = render::LightGrid::default();
+        gathered.build_grid(&mut grid, &mut Vec::new());
+        let lights = ShaderBuffer::from(gathered.to_gpu(&grid));
+        let mut words = Vec::new();
+        grid.to_words(
+            render::LightGridLimits::for_lights(gathered.capacity),
+            &mut words,
+        );
+        let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
+        for (handle, buffer) in [
+            (&material::PHONG_LIGHTS_BUFFER, lights),
+            (
+                &material::PHONG_LIGHT_GRID_BUFFER,
+                ShaderBuffer::from(words.as_slice()),
+            ),
+        ] {
+            buffers
+                .insert(handle, buffer)
+                .expect("a UUID asset id is always valid");
+        }
     }
 }

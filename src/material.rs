@@ -37,6 +37,12 @@ pub const PHONG_MATERIAL_SHADER_PATH: &str =
 pub const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
     uuid_handle!("3f6b1f8e-5a0c-4d55-9a43-7f2e2b9c6d10");
 
+/// The one light-grid buffer every [`PhongMaterial`] binds (a
+/// [`LightGrid`](crate::render::LightGrid) as 32-bit words), rewritten with
+/// [`PHONG_LIGHTS_BUFFER`].
+pub const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
+    uuid_handle!("8d2c4a71-0e6b-4f39-b5d8-1a9c3e7f5b24");
+
 /// A material lit by the classic illumination model:
 /// `I = I_E + K_A I_AL + sum [K_D (N.L) I_L + K_S (V.R)^n I_L]`.
 ///
@@ -167,6 +173,7 @@ impl PhongMaterial {
             },
             diffuse_texture: self.diffuse_texture.clone(),
             lights: PHONG_LIGHTS_BUFFER,
+            light_grid: PHONG_LIGHT_GRID_BUFFER,
         }
     }
 }
@@ -236,6 +243,8 @@ pub struct PhongMaterialBindings {
     diffuse_texture: Option<Handle<Image>>,
     #[storage(3, read_only, visibility(vertex, fragment))]
     lights: Handle<ShaderBuffer>,
+    #[storage(4, read_only, visibility(vertex, fragment))]
+    light_grid: Handle<ShaderBuffer>,
 }
 
 impl AsBindGroup for PhongMaterial {

@@ -16,7 +16,8 @@
 //! summed over the lights, with each light's own ambient term (OpenGL style,
 //! scaled by attenuation and spot factor) added to `I_AL`. `N.L` and `V.R` are
 //! clamped at 0, the specular term is 0 where `N.L <= 0`, and the result is
-//! clamped to `[0, 1]` per channel.
+//! clamped to `[0, 1]` per channel. A point or spot light with a finite
+//! [`Light::range`] gives nothing farther than `range` from it.
 //!
 //! The one difference from the shader: the shader skips a point or spot light
 //! beyond its [`cutoff_range`], where what it could still bring is below a
@@ -82,6 +83,10 @@ pub struct Light {
     pub spot_exponent: f32,
     /// Cosine of the spot cut-off angle: outside the cone the spot gives nothing.
     pub spot_cos_cutoff: f32,
+    /// Reach of a point or spot light: farther than this from the light, a
+    /// surface point gets nothing from it. `f32::INFINITY` (the default and
+    /// the textbook model) for no limit. Ignored for directional lights.
+    pub range: f32,
 }
 
 impl Default for Light {
@@ -97,6 +102,7 @@ impl Default for Light {
             attenuation: Vec3::X,
             spot_exponent: 1.0,
             spot_cos_cutoff: 0.0,
+            range: f32::INFINITY,
         }
     }
 }
@@ -238,18 +244,25 @@ pub fn cutoff_range(light: &Light, threshold: f32) -> f32 {
     if m <= 0.0 {
         return 0.0;
     }
-    // kc + kl d + kq d^2 = m / threshold
-    let target = m / threshold.max(f32::MIN_POSITIVE);
-    let [kc, kl, kq] = light.attenuation.to_array();
+    let d =
+        distance_where_denominator_reaches(light.attenuation, m / threshold.max(f32::MIN_POSITIVE));
+    if d.is_finite() { d } else { f32::MAX }
+}
+
+/// The distance `d >= 0` at which the attenuation denominator
+/// `kc + kl d + kq d^2` (factors `attenuation`, each `>= 0`) reaches `target`:
+/// 0 if it is there already at `d = 0`, `f32::INFINITY` if it never gets there
+/// (`kl = kq = 0`).
+pub fn distance_where_denominator_reaches(attenuation: Vec3, target: f32) -> f32 {
+    let [kc, kl, kq] = attenuation.to_array();
     if kc >= target {
-        return 0.0;
-    }
-    if kq > 0.0 {
+        0.0
+    } else if kq > 0.0 {
         ((kl * kl + 4.0 * kq * (target - kc)).sqrt() - kl) / (2.0 * kq)
     } else if kl > 0.0 {
         (target - kc) / kl
     } else {
-        f32::MAX
+        f32::INFINITY
     }
 }
 
@@ -327,7 +340,7 @@ pub fn light_contribution(
         LightKind::Point | LightKind::Spot => {
             let to_light = light.position - position;
             let distance = to_light.length();
-            if distance < MIN_DISTANCE {
+            if distance < MIN_DISTANCE || distance > light.range {
                 return LightContribution::default();
             }
             let l = to_light / distance;

@@ -11,6 +11,7 @@
 //! | a spot cut-off outside `(0°, 90°]` or NaN | 90° (the course's spot) |
 //! | a zero-length or non-finite light direction (e.g. a zero scale) | straight down, `-Y` |
 //! | a non-finite light position | the light is left out |
+//! | a light `range` that is NaN, zero or negative | no range (the light reaches everywhere) |
 //!
 //! Each case is reported with one `warn!` per entity or asset (again only
 //! after the component or asset changes).
@@ -77,6 +78,22 @@ impl Sanitizer {
             Vec3::X
         } else {
             clean
+        }
+    }
+
+    /// The reach of a point or spot light: `range` if it is `> 0` (`+inf`
+    /// included), `f32::INFINITY` (no limit) for `None` and for a NaN, zero or
+    /// negative `range`.
+    pub fn range(&mut self, field: &str, range: Option<f32>) -> f32 {
+        match range {
+            None => f32::INFINITY,
+            Some(r) if r > 0.0 => r,
+            Some(r) => {
+                self.problems.push(format!(
+                    "`{field}` is {r}, not a number > 0; using no range (the light reaches everywhere)"
+                ));
+                f32::INFINITY
+            }
         }
     }
 

@@ -362,6 +362,10 @@ pub enum SceneLight {
         /// `(kc, kl, kq)` (default `(1, 0, 0)`).
         #[serde(default = "default_attenuation")]
         attenuation: [f32; 3],
+        /// Reach in world units (default `None`: no limit); see
+        /// [`PhongPointLight::range`].
+        #[serde(default)]
+        range: Option<f32>,
         /// Per-light ambient (default black).
         #[serde(default)]
         ambient: Rgb,
@@ -409,6 +413,10 @@ pub enum SceneLight {
         /// `(kc, kl, kq)` (default `(1, 0, 0)`).
         #[serde(default = "default_attenuation")]
         attenuation: [f32; 3],
+        /// Reach in world units (default `None`: no limit); see
+        /// [`PhongPointLight::range`].
+        #[serde(default)]
+        range: Option<f32>,
         /// Spot exponent (default 1).
         #[serde(default = "default_exponent")]
         exponent: f32,
@@ -710,6 +718,7 @@ impl PhongScene {
                     color,
                     intensity,
                     attenuation,
+                    range,
                     ambient,
                     diffuse,
                     specular,
@@ -722,6 +731,7 @@ impl PhongScene {
                             attenuation[1],
                             attenuation[2],
                         ),
+                        range: *range,
                         ambient_color: srgb(*ambient),
                         diffuse_color: diffuse.map(srgb),
                         specular_color: specular.map(srgb),
@@ -751,6 +761,7 @@ impl PhongScene {
                     color,
                     intensity,
                     attenuation,
+                    range,
                     exponent,
                     cutoff_degrees,
                     ambient,
@@ -765,6 +776,7 @@ impl PhongScene {
                             attenuation[1],
                             attenuation[2],
                         ),
+                        range: *range,
                         exponent: *exponent,
                         cutoff_angle: cutoff_degrees.to_radians(),
                         ambient_color: srgb(*ambient),

@@ -28,6 +28,21 @@ impl Attenuation {
         }
     }
 
+    /// The distance at which the attenuation factor `1 / (kc + kl d + kq d^2)`
+    /// has fallen to `fraction` (e.g. `1.0 / 256.0`): a natural
+    /// [`range`](crate::PhongPointLight::range) for the light. 0 when it is
+    /// below `fraction` already at the light, `f32::INFINITY` when it never
+    /// falls (no `kl`, no `kq`) or `fraction` is not `> 0`.
+    pub fn distance_at(&self, fraction: f32) -> f32 {
+        if !(fraction > 0.0) {
+            return f32::INFINITY;
+        }
+        crate::reference::distance_where_denominator_reaches(
+            Vec3::new(self.constant, self.linear, self.quadratic),
+            1.0 / fraction,
+        )
+    }
+
     /// Physically-motivated inverse-square falloff: `kq = 1` only.
     pub const INVERSE_SQUARE: Self = Self::new(0.0, 0.0, 1.0);
 }

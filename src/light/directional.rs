@@ -63,6 +63,7 @@ impl PhongDirectionalLight {
                 attenuation: Vec3::X,
                 spot_exponent: 0.0,
                 spot_cos_cutoff: -1.0,
+                range: f32::INFINITY,
             },
             s,
         )

@@ -17,6 +17,14 @@ pub struct PhongPointLight {
     pub intensity: f32,
     /// Attenuation factors `kc, kl, kq`. Default none (`1, 0, 0`).
     pub attenuation: Attenuation,
+    /// Reach of the light in world units: surface points farther than this
+    /// from it get nothing from it (a hard edge, part of the model: the CPU
+    /// reference applies it too). Lets the renderer consider only the lights
+    /// that reach a pixel, which is what makes many lights cheap; choose it
+    /// where the attenuated light is negligible (see
+    /// [`Attenuation::distance_at`]) or the edge shows. Default `None`: no
+    /// limit, the textbook light.
+    pub range: Option<f32>,
     /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
     /// `K_A`, attenuation and `intensity`. Default black.
     pub ambient_color: Color,
@@ -34,6 +42,7 @@ impl Default for PhongPointLight {
             color: DEFAULT_LIGHT_COLOR,
             intensity: DEFAULT_LIGHT_INTENSITY,
             attenuation: Attenuation::NONE,
+            range: None,
             ambient_color: DEFAULT_LIGHT_AMBIENT,
             diffuse_color: None,
             specular_color: None,
@@ -69,6 +78,7 @@ impl PhongPointLight {
                 attenuation: s.attenuation(a.constant, a.linear, a.quadratic),
                 spot_exponent: 0.0,
                 spot_cos_cutoff: -1.0,
+                range: s.range("range", self.range),
             },
             s,
         )

@@ -22,6 +22,14 @@ pub struct PhongSpotLight {
     pub intensity: f32,
     /// Attenuation factors `kc, kl, kq`. Default none (`1, 0, 0`).
     pub attenuation: Attenuation,
+    /// Reach of the light in world units: surface points farther than this
+    /// from it get nothing from it (a hard edge, part of the model: the CPU
+    /// reference applies it too). Lets the renderer consider only the lights
+    /// that reach a pixel, which is what makes many lights cheap; choose it
+    /// where the attenuated light is negligible (see
+    /// [`Attenuation::distance_at`]) or the edge shows. Default `None`: no
+    /// limit, the textbook light.
+    pub range: Option<f32>,
     /// Spot exponent `e` (`GL_SPOT_EXPONENT`), `>= 0`. Default 1.
     pub exponent: f32,
     /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`.
@@ -42,6 +50,7 @@ impl Default for PhongSpotLight {
             color: DEFAULT_LIGHT_COLOR,
             intensity: DEFAULT_LIGHT_INTENSITY,
             attenuation: Attenuation::NONE,
+            range: None,
             exponent: DEFAULT_SPOT_EXPONENT,
             cutoff_angle: DEFAULT_SPOT_CUTOFF,
             ambient_color: DEFAULT_LIGHT_AMBIENT,
@@ -80,6 +89,7 @@ impl PhongSpotLight {
                 attenuation: s.attenuation(a.constant, a.linear, a.quadratic),
                 spot_exponent: s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT),
                 spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
+                range: s.range("range", self.range),
             },
             s,
         )

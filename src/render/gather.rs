@@ -2,10 +2,13 @@
 
 use bevy::{ecs::entity::EntityHashSet, prelude::*, render::storage::ShaderBuffer};
 
-use super::gpu_types::{GpuPhongLight, GpuPhongLights, flags};
+use super::{
+    gpu_types::{GpuPhongLight, GpuPhongLights, flags},
+    light_grid::{LightGrid, LightGridLimits},
+};
 use crate::{
     PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
-    material::PHONG_LIGHTS_BUFFER,
+    material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
     reference::{self, Light},
     sanitize::Sanitizer,
     settings::PhongColorSpace,
@@ -53,8 +56,9 @@ impl PhongGatheredLights {
         }
     }
 
-    /// The buffer contents the shader reads.
-    pub fn to_gpu(&self) -> GpuPhongLights {
+    /// The light buffer's contents, for these lights and their `grid`
+    /// (built by [`build_grid`](Self::build_grid)).
+    pub fn to_gpu(&self, grid: &LightGrid) -> GpuPhongLights {
         let t = &self.lighting.toggles;
         let mut bits = 0;
         for (on, bit) in [
@@ -72,25 +76,48 @@ impl PhongGatheredLights {
                 bits |= bit;
             }
         }
-        // Each light may leave out at most its share of the cut-off, so that
-        // all the skipped lights together move no output byte.
-        let total = match self.color_space {
-            PhongColorSpace::Linear => reference::LINEAR_CUTOFF,
-            PhongColorSpace::Display => reference::DISPLAY_CUTOFF,
-        };
-        let share = total / self.lights.len().max(1) as f32;
         let mut lights: Vec<GpuPhongLight> = self
             .lights
             .iter()
-            .map(|light| GpuPhongLight::new(light, reference::cutoff_range(light, share)))
+            .map(|light| GpuPhongLight::new(light, self.reach(light)))
             .collect();
         lights.resize(self.capacity.max(1), GpuPhongLight::default());
         GpuPhongLights {
             ambient: self.lighting.global_ambient,
             count: self.lights.len() as u32,
+            grid_origin: grid.origin,
+            grid_inverse_cell_size: grid.inverse_cell_size,
+            grid_dims: grid.dims,
             flags: bits,
+            grid_global_offset: grid.global_offset(),
+            grid_global_count: grid.global.len() as u32,
             lights,
         }
+    }
+
+    /// How far from a light the GPU evaluates it: its
+    /// [`range`](reference::Light::range), or less where what it could still
+    /// bring drops below its share of the cut-off ([`reference::LINEAR_CUTOFF`]
+    /// or [`reference::DISPLAY_CUTOFF`] divided by the number of lights), so
+    /// that all the skipped remainders together move no output byte.
+    /// `f32::INFINITY` for a directional light.
+    pub fn reach(&self, light: &Light) -> f32 {
+        if light.kind == reference::LightKind::Directional {
+            return f32::INFINITY;
+        }
+        let total = match self.color_space {
+            PhongColorSpace::Linear => reference::LINEAR_CUTOFF,
+            PhongColorSpace::Display => reference::DISPLAY_CUTOFF,
+        };
+        let share = total / self.lights.len().max(1) as f32;
+        light.range.min(reference::cutoff_range(light, share))
+    }
+
+    /// Rebuilds `grid` for these lights and their [`reach`](Self::reach).
+    pub fn build_grid(&self, grid: &mut LightGrid, scratch: &mut Vec<(Vec3, f32)>) {
+        scratch.clear();
+        scratch.extend(self.lights.iter().map(|l| (l.position, self.reach(l))));
+        grid.rebuild(scratch, LightGridLimits::for_lights(self.capacity));
     }
 }
 
@@ -229,18 +256,36 @@ pub fn gather_phong_lights(
     }
 }
 
-/// Writes [`PhongGatheredLights`] into the shared light buffer when it changed.
+/// What [`upload_phong_lights`] keeps from frame to frame, so that a change of
+/// lights allocates only when the lights outgrow what was there.
+#[derive(Default)]
+pub struct UploadScratch {
+    grid: LightGrid,
+    spheres: Vec<(Vec3, f32)>,
+    words: Vec<u32>,
+}
+
+/// Writes [`PhongGatheredLights`] and its [`LightGrid`] into the shared light
+/// and grid buffers when the lights changed.
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
 /// after [`gather_phong_lights`].
 pub fn upload_phong_lights(
     gathered: Res<PhongGatheredLights>,
     mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut scratch: Local<UploadScratch>,
 ) {
     if !gathered.is_changed() {
         return;
     }
+    let scratch = &mut *scratch;
+    gathered.build_grid(&mut scratch.grid, &mut scratch.spheres);
+    let limits = LightGridLimits::for_lights(gathered.capacity);
+    scratch.grid.to_words(limits, &mut scratch.words);
+    if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHT_GRID_BUFFER) {
+        buffer.set_data(scratch.words.as_slice());
+    }
     if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHTS_BUFFER) {
-        buffer.set_data(gathered.to_gpu());
+        buffer.set_data(gathered.to_gpu(&scratch.grid));
     }
 }

@@ -1,6 +1,9 @@
 //! The layout of the light buffer, mirrored by `phong_types.wgsl`.
 
-use bevy::{math::Vec3, render::render_resource::ShaderType};
+use bevy::{
+    math::{UVec3, Vec3},
+    render::render_resource::ShaderType,
+};
 
 use crate::reference::{Light, LightKind};
 
@@ -81,15 +84,27 @@ impl GpuPhongLight {
     }
 }
 
-/// The whole light buffer: scene-wide values, then the lights.
+/// The whole light buffer: scene-wide values, where the
+/// [`LightGrid`](super::LightGrid) is, then the lights.
 #[derive(ShaderType, Debug, Clone, PartialEq, Default)]
 pub struct GpuPhongLights {
     /// `I_AL`, the global ambient light, in the working colour space.
     pub ambient: Vec3,
     /// How many entries of `lights` are in use.
     pub count: u32,
+    /// The grid's corner with the smallest coordinates.
+    pub grid_origin: Vec3,
+    /// One over the side of a grid cell.
+    pub grid_inverse_cell_size: f32,
+    /// Grid cells along x, y, z; zero when there is no grid (every point
+    /// considers every light).
+    pub grid_dims: UVec3,
     /// [`flags`] bits.
     pub flags: u32,
+    /// Where the global light list starts in the grid buffer.
+    pub grid_global_offset: u32,
+    /// How many lights are on the global list.
+    pub grid_global_count: u32,
     /// Always `capacity` entries long, so the buffer never changes size.
     #[shader(size(runtime))]
     pub lights: Vec<GpuPhongLight>,

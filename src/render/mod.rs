@@ -5,12 +5,17 @@
 //! [`PhongPlugin::max_lights`](crate::PhongPlugin::max_lights), so its GPU
 //! allocation never changes and the material bind groups that point at it
 //! stay valid; it is rewritten in place only when the gathered data changes.
+//! A second buffer of fixed size holds a [`LightGrid`]: world-space cells,
+//! each listing the lights that reach into it, so that a surface point loops
+//! over the lights near it instead of all of them.
 
 mod gather;
 mod gpu_types;
+mod light_grid;
 
-pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
+pub use gather::{PhongGatheredLights, UploadScratch, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{GpuPhongLight, GpuPhongLights, flags};
+pub use light_grid::{LightGrid, LightGridLimits};
 
 use bevy::{app::App, asset::embedded_asset, shader::load_shader_library};
 

@@ -9,7 +9,7 @@ use bevy_phong::{
     material::PHONG_LIGHTS_BUFFER,
     prelude::*,
     reference::LightKind,
-    render::{flags, upload_phong_lights},
+    render::{LightGrid, flags, upload_phong_lights},
 };
 
 use crate::{assert_close, assert_close3};
@@ -281,7 +281,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
     assert_eq!(g.lighting.global_ambient, Vec3::splat(0.5));
     assert!(g.lighting.two_sided);
     assert!(!g.lighting.toggles.specular);
-    let gpu = g.to_gpu();
+    let gpu = g.to_gpu(&LightGrid::default());
     assert_eq!(
         gpu.flags,
         flags::AMBIENT | flags::DIFFUSE | flags::EMISSIVE | flags::TWO_SIDED | flags::DISPLAY_SPACE
@@ -330,8 +330,10 @@ fn read_u32(bytes: &[u8], offset: usize) -> u32 {
 fn upload_writes_the_wgsl_layout() {
     // The buffer the shader reads, decoded with the WGSL (std430) layout worked
     // out by hand from `phong_types.wgsl`:
-    // PhongLights: ambient vec3 @0, count u32 @12, flags u32 @16, lights @32
-    // (array of a 16-aligned struct). PhongLight, stride 96: position @0,
+    // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
+    // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
+    // grid_global_offset @48, grid_global_count @52, lights @64 (array of a
+    // 16-aligned struct, after 56 bytes). PhongLight, stride 96: position @0,
     // kind @12, direction @16, spot_exponent @28, ambient @32,
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
     // linear @76, quadratic @80, range @84 (size 88, rounded up to 96).
@@ -340,7 +342,10 @@ fn upload_writes_the_wgsl_layout() {
         PostUpdate,
         upload_phong_lights.after(PhongSystems::GatherLights),
     );
-    let initial = app.world().resource::<PhongGatheredLights>().to_gpu();
+    let initial = app
+        .world()
+        .resource::<PhongGatheredLights>()
+        .to_gpu(&LightGrid::default());
     app.world_mut()
         .resource_mut::<Assets<ShaderBuffer>>()
         .insert(&PHONG_LIGHTS_BUFFER, ShaderBuffer::from(initial))
@@ -363,16 +368,19 @@ fn upload_writes_the_wgsl_layout() {
         .data
         .clone()
         .unwrap();
-    assert_eq!(bytes.len(), 32 + 4 * 96, "header plus capacity 4 lights");
+    assert_eq!(bytes.len(), 64 + 4 * 96, "header plus capacity 4 lights");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
     assert_eq!(
-        read_u32(&bytes, 16),
+        read_u32(&bytes, 44),
         0b1111,
         "ambient|diffuse|specular|emissive"
     );
+    // One light without a range, whose cut-off distance (below) is finite:
+    // one cell would hold it, so there is no grid.
+    assert_eq!(read_u32(&bytes, 32), 0, "no grid");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
-    let light = 32;
+    let light = 64;
     assert_eq!(
         [
             read_f32(&bytes, light),

@@ -3,6 +3,7 @@
 //! - `reference`: the CPU equation against values worked out by hand.
 //! - `sanitize`: bad input becomes the documented fallback, never NaN.
 //! - `ecs`: key bindings, light gathering and the GPU buffer layout.
+//! - `light_grid`: the cells list every light that reaches into them.
 //! - `shaders`: the WGSL composed with naga_oil and validated by naga.
 //! - `normals`: vertex normals worked out by hand.
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
@@ -11,6 +12,7 @@
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 
 mod ecs;
+mod light_grid;
 mod normals;
 mod parity;
 mod reference;

@@ -550,3 +550,67 @@ fn cutoff_range_by_hand() {
     crate::assert_close(LINEAR_CUTOFF, 1.0 / 6589.2, 1e-9);
     crate::assert_close(DISPLAY_CUTOFF, 1.0 / 510.0, 1e-9);
 }
+
+#[test]
+fn a_light_gives_nothing_beyond_its_range() {
+    // Diffuse only, a white bulb of range 2 straight above the origin, no
+    // attenuation: N.L = 1 at height h, so I = 1 while h <= 2, then 0.
+    let lighting = lighting(only(&["diffuse"]));
+    let at_height = |h: f32| {
+        let light = Light {
+            range: 2.0,
+            ..point(Vec3::new(0.0, h, 0.0), 1.0, Vec3::X)
+        };
+        shade(
+            &white_material(),
+            &[light],
+            &lighting,
+            &up_facing_origin(),
+            Vec3::new(0.0, 5.0, 0.0),
+            Vec3::ONE,
+        )
+    };
+    assert_close3(at_height(1.9), Vec3::ONE, 1e-6);
+    assert_close3(at_height(2.0), Vec3::ONE, 1e-6);
+    assert_eq!(at_height(2.1), Vec3::ZERO);
+    // A range has no effect on a directional light.
+    let sun = Light {
+        kind: LightKind::Directional,
+        direction: Vec3::NEG_Y,
+        range: 0.5,
+        ..Default::default()
+    };
+    let c = shade(
+        &white_material(),
+        &[sun],
+        &lighting,
+        &up_facing_origin(),
+        Vec3::new(0.0, 5.0, 0.0),
+        Vec3::ONE,
+    );
+    assert_close3(c, Vec3::ONE, 1e-6);
+}
+
+#[test]
+fn distance_where_the_denominator_reaches_a_target_by_hand() {
+    // 1 + 0.5 d + 0.25 d^2 = 4  ->  d^2 + 2 d - 12 = 0  ->  d = -1 + sqrt(13) = 2.6055513.
+    assert_close(
+        distance_where_denominator_reaches(Vec3::new(1.0, 0.5, 0.25), 4.0),
+        2.605_551,
+        1e-5,
+    );
+    // Linear only: 2 + 4 d = 10 at d = 2. Already there at d = 0: 0.
+    assert_close(
+        distance_where_denominator_reaches(Vec3::new(2.0, 4.0, 0.0), 10.0),
+        2.0,
+        1e-6,
+    );
+    assert_eq!(
+        distance_where_denominator_reaches(Vec3::new(5.0, 1.0, 1.0), 4.0),
+        0.0
+    );
+    assert_eq!(
+        distance_where_denominator_reaches(Vec3::X, 4.0),
+        f32::INFINITY
+    );
+}

@@ -248,3 +248,45 @@ fn sanitized_bad_input_never_shades_to_nan() {
         }
     }
 }
+
+#[test]
+fn a_bad_range_becomes_no_range() {
+    for range in [f32::NAN, 0.0, -1.0, f32::NEG_INFINITY] {
+        let light = PhongPointLight {
+            range: Some(range),
+            ..default()
+        };
+        let mut s = Sanitizer::new();
+        let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
+        assert_eq!(l.range, f32::INFINITY, "range {range}");
+        assert_eq!(s.problems.len(), 1, "range {range}: {:?}", s.problems);
+    }
+    // No range, an infinite one, a positive one: used as they are, silently.
+    for (range, expected) in [
+        (None, f32::INFINITY),
+        (Some(f32::INFINITY), f32::INFINITY),
+        (Some(2.5), 2.5),
+    ] {
+        let light = PhongSpotLight { range, ..default() };
+        let mut s = Sanitizer::new();
+        let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
+        assert_eq!(l.range, expected);
+        assert!(s.is_clean(), "{:?}", s.problems);
+    }
+}
+
+#[test]
+fn attenuation_distance_at_by_hand() {
+    // 1 / (1 + 0 d + 3 d^2) = 1/4 at 3 d^2 = 3, d = 1.
+    crate::assert_close(Attenuation::new(1.0, 0.0, 3.0).distance_at(0.25), 1.0, 1e-6);
+    // No fall-off, or a meaningless fraction: never.
+    assert_eq!(Attenuation::NONE.distance_at(0.25), f32::INFINITY);
+    assert_eq!(
+        Attenuation::new(1.0, 0.0, 3.0).distance_at(0.0),
+        f32::INFINITY
+    );
+    assert_eq!(
+        Attenuation::new(1.0, 0.0, 3.0).distance_at(f32::NAN),
+        f32::INFINITY
+    );
+}

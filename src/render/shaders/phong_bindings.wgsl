@@ -7,3 +7,6 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(1) var diffuse_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(2) var diffuse_sampler: sampler;
 @group(#{MATERIAL_BIND_GROUP}) @binding(3) var<storage, read> lights: PhongLights;
+// The light grid: per cell (offset, count) into this same array, then the
+// global list and the cells' lists of indices into `lights.lights`.
+@group(#{MATERIAL_BIND_GROUP}) @binding(4) var<storage, read> light_grid: array<u32>;

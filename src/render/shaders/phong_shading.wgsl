@@ -7,8 +7,10 @@
     Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE,
 }
-#import bevy_phong::bindings::{material, lights}
-#import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
+#import bevy_phong::bindings::{material, lights, light_grid}
+#import bevy_phong::lighting::{
+    LightContribution, light_contribution, normalize_or, linear_to_srgb, srgb_to_linear,
+}
 
 fn has_flag(flag: u32) -> bool {
     return (lights.flags & flag) != 0u;
@@ -65,16 +67,32 @@ fn shade_terms(
     let v = normalize_or(eye - position, normal);
     let n = shading_normal(normal, v, front_facing);
 
-    var ambient = lights.ambient;
-    var diffuse = vec3(0.0);
-    var specular = vec3(0.0);
+    var sum: LightContribution;
+    sum.ambient = lights.ambient;
+    sum.diffuse = vec3(0.0);
+    sum.specular = vec3(0.0);
     let count = min(lights.count, arrayLength(&lights.lights));
-    for (var i = 0u; i < count; i += 1u) {
-        let c = light_contribution(lights.lights[i], position, n, v, r.shininess);
-        ambient += c.ambient;
-        diffuse += c.diffuse;
-        specular += c.specular;
+    if lights.grid_dims.x == 0u {
+        for (var i = 0u; i < count; i += 1u) {
+            add_light(&sum, i, count, position, n, v, r.shininess);
+        }
+    } else {
+        let global = lights.grid_global_offset;
+        for (var k = 0u; k < lights.grid_global_count; k += 1u) {
+            add_light(&sum, light_index(global + k), count, position, n, v, r.shininess);
+        }
+        let cell = grid_cell(position);
+        if cell >= 0 {
+            let start = light_index(2u * u32(cell));
+            let len = light_index(2u * u32(cell) + 1u);
+            for (var k = 0u; k < len; k += 1u) {
+                add_light(&sum, light_index(start + k), count, position, n, v, r.shininess);
+            }
+        }
     }
+    let ambient = sum.ambient;
+    let diffuse = sum.diffuse;
+    let specular = sum.specular;
 
     var out: ShadedTerms;
     out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
@@ -87,6 +105,45 @@ fn shade_terms(
     }
     out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
     return out;
+}
+
+// Adds light `index` (if it is one of the `count` in use) to `sum`.
+fn add_light(
+    sum: ptr<function, LightContribution>,
+    index: u32,
+    count: u32,
+    position: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+) {
+    if index >= count {
+        return;
+    }
+    let c = light_contribution(lights.lights[index], position, n, v, shininess);
+    (*sum).ambient += c.ambient;
+    (*sum).diffuse += c.diffuse;
+    (*sum).specular += c.specular;
+}
+
+// Word `i` of the light grid, 0 past its end.
+fn light_index(i: u32) -> u32 {
+    if i >= arrayLength(&light_grid) {
+        return 0u;
+    }
+    return light_grid[i];
+}
+
+// The grid cell holding `position` (x fastest), or -1 outside the grid; the
+// same lookup as `LightGrid::cell_at`.
+fn grid_cell(position: vec3<f32>) -> i32 {
+    let f = floor((position - lights.grid_origin) * lights.grid_inverse_cell_size);
+    let dims = vec3<f32>(lights.grid_dims);
+    if !(all(f >= vec3(0.0)) && all(f < dims)) {
+        return -1;
+    }
+    let c = vec3<u32>(f);
+    return i32(c.x + lights.grid_dims.x * (c.y + lights.grid_dims.y * c.z));
 }
 
 // The sum of the terms, clamped to [0, 1]. `texel` multiplies the ambient and

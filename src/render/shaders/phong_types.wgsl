@@ -37,7 +37,15 @@ struct PhongLights {
     // I_AL in the working colour space.
     ambient: vec3<f32>,
     count: u32,
+    // The light grid (`src/render/light_grid.rs`): cubic cells from
+    // `grid_origin`, `grid_dims` of them; no grid when `grid_dims.x` is 0.
+    grid_origin: vec3<f32>,
+    grid_inverse_cell_size: f32,
+    grid_dims: vec3<u32>,
     flags: u32,
+    // Where the global list starts in `light_grid`, and its length.
+    grid_global_offset: u32,
+    grid_global_count: u32,
     lights: array<PhongLight>,
 }
 

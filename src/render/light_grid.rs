@@ -1,0 +1,272 @@
+//! A world-space grid of cells, each listing the lights that can reach into
+//! it, so that a surface point considers only the lights near it.
+//!
+//! Only an acceleration structure: a light is left out of a cell only when its
+//! reach (its [`range`](crate::reference::Light::range), or its cut-off
+//! distance) misses the whole cell, and the shader still tests the distance to
+//! each listed light, so the result is the same as looping over every light.
+//! Lights without a finite reach (directional lights, unattenuated bulbs
+//! without a range) are on the *global* list that every point considers.
+//!
+//! The grid does not depend on the view: it is rebuilt only when the lights
+//! change, in the main world, into buffers of fixed size ([`LightGridLimits`]).
+
+use bevy::math::{UVec3, Vec3};
+
+/// How big the grid may get, in cells and in light indices; the GPU buffer
+/// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct LightGridLimits {
+    /// Most cells (each an offset and a count).
+    pub max_cells: u32,
+    /// Most light indices in all the cells' lists together.
+    pub max_indices: u32,
+    /// Most lights (the global list holds at most this many).
+    pub max_lights: u32,
+    /// Fewest lights with a finite reach that get a grid: below this many,
+    /// testing the distance to each costs about what a cell lookup saves.
+    pub min_bounded_lights: u32,
+}
+
+impl LightGridLimits {
+    /// The limits used for a light buffer of `max_lights` lights: 16 384
+    /// cells, 64 indices per light (at least 65 536), a grid from 16 lights
+    /// with a finite reach.
+    pub fn for_lights(max_lights: usize) -> Self {
+        let max_lights = u32::try_from(max_lights).unwrap_or(u32::MAX / 256);
+        Self {
+            max_cells: 16_384,
+            max_indices: max_lights.saturating_mul(64).max(65_536),
+            max_lights,
+            min_bounded_lights: 16,
+        }
+    }
+
+    /// Length in 32-bit words of the GPU buffer holding a grid.
+    pub fn buffer_words(&self) -> usize {
+        2 * self.max_cells as usize + self.max_lights as usize + self.max_indices as usize
+    }
+}
+
+/// Cells are never made smaller than this fraction of the mean reach: smaller
+/// cells would list each light in many more cells for little gain.
+const MIN_CELL_PER_REACH: f32 = 0.5;
+
+/// The grid of one set of lights.
+///
+/// Cells are cubes of side `1 / inverse_cell_size` from `origin`, `dims` of
+/// them along x, y and z (x fastest). When `dims` is zero there is no grid and
+/// every point considers every light.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LightGrid {
+    /// The corner of cell `(0, 0, 0)` with the smallest coordinates.
+    pub origin: Vec3,
+    /// One over the side of a cell.
+    pub inverse_cell_size: f32,
+    /// Number of cells along each axis; zero when there is no grid.
+    pub dims: UVec3,
+    /// Indices of the lights every point considers.
+    pub global: Vec<u32>,
+    /// Per cell: where its list starts in `indices` and how long it is.
+    pub cells: Vec<[u32; 2]>,
+    /// The cells' lists of light indices, one after the other.
+    pub indices: Vec<u32>,
+}
+
+impl LightGrid {
+    /// Rebuilds the grid for lights given as `(position, reach)`: light `i`
+    /// lights nothing farther than `reach` world units from `position`
+    /// (`f32::INFINITY` or `f32::MAX`: everywhere; 0: nowhere). Reuses this
+    /// grid's storage.
+    ///
+    /// Cells are sized to `max_cells` over the box the lights reach, but no
+    /// smaller than half the mean reach, and grown until the lists fit
+    /// `max_indices`. With one cell, or fewer bounded lights than
+    /// `min_bounded_lights`, there is no grid.
+    pub fn rebuild(&mut self, lights: &[(Vec3, f32)], limits: LightGridLimits) {
+        self.global.clear();
+        self.cells.clear();
+        self.indices.clear();
+        self.dims = UVec3::ZERO;
+        self.origin = Vec3::ZERO;
+        self.inverse_cell_size = 0.0;
+
+        let (mut low, mut high) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+        let (mut bounded, mut reach_sum) = (0usize, 0.0f64);
+        for (i, &(p, r)) in lights.iter().enumerate() {
+            if is_everywhere(r) {
+                self.global.push(i as u32);
+            } else if r > 0.0 {
+                low = low.min(p - r);
+                high = high.max(p + r);
+                bounded += 1;
+                reach_sum += f64::from(r);
+            }
+            // A reach of 0 (or less) lights nothing: in no list at all.
+        }
+        if bounded == 0 || bounded < limits.min_bounded_lights as usize {
+            self.global.clear();
+            return;
+        }
+        // Float error of `p - origin` and of the cell index is covered by
+        // growing each reach and the box by this margin.
+        let magnitude = low.abs().max(high.abs()).max_element();
+        let extent = (high - low).max(Vec3::splat(f32::MIN_POSITIVE));
+        let mut cell = (extent.x * extent.y * extent.z / limits.max_cells as f32)
+            .cbrt()
+            .max(MIN_CELL_PER_REACH * (reach_sum / bounded as f64) as f32);
+        loop {
+            let margin = 1e-3 * cell + 1e-5 * magnitude;
+            let origin = low - margin;
+            let dims = ((extent + 2.0 * margin) / cell)
+                .ceil()
+                .max(Vec3::ONE)
+                .as_uvec3();
+            let cells = u64::from(dims.x) * u64::from(dims.y) * u64::from(dims.z);
+            if cells <= 1 {
+                // One cell lists every light: looping over them all is the same.
+                self.global.clear();
+                return;
+            }
+            if cells <= u64::from(limits.max_cells) {
+                // Upper bound of the lists' length: the cells of each
+                // light's bounding box.
+                let bound: u64 = lights
+                    .iter()
+                    .filter(|&&(_, r)| r > 0.0 && !is_everywhere(r))
+                    .map(|&(p, r)| {
+                        let (a, b) = cell_span(p, r + margin, origin, cell, dims);
+                        let n = b - a + UVec3::ONE;
+                        u64::from(n.x) * u64::from(n.y) * u64::from(n.z)
+                    })
+                    .sum();
+                if bound <= u64::from(limits.max_indices) {
+                    self.fill(lights, origin, cell, dims, margin);
+                    return;
+                }
+            }
+            cell *= 1.5;
+        }
+    }
+
+    fn fill(&mut self, lights: &[(Vec3, f32)], origin: Vec3, cell: f32, dims: UVec3, margin: f32) {
+        self.origin = origin;
+        self.inverse_cell_size = 1.0 / cell;
+        self.dims = dims;
+        let count = (dims.x * dims.y * dims.z) as usize;
+        // First pass: how many lights each cell lists (kept in `[1]`).
+        self.cells.resize(count, [0, 0]);
+        for_each_overlap(lights, origin, cell, dims, margin, |c, _| {
+            self.cells[c][1] += 1;
+        });
+        let mut offset = 0;
+        for entry in &mut self.cells {
+            entry[0] = offset;
+            offset += entry[1];
+            entry[1] = 0;
+        }
+        // Second pass: the indices, in light order within each cell.
+        self.indices.resize(offset as usize, 0);
+        for_each_overlap(lights, origin, cell, dims, margin, |c, light| {
+            let [start, len] = &mut self.cells[c];
+            self.indices[(*start + *len) as usize] = light;
+            *len += 1;
+        });
+    }
+
+    /// The lights a surface point at `position` considers: the global list,
+    /// then its cell's list (every light when there is no grid, as `0..count`).
+    /// The same lookup as `phong_shading.wgsl`.
+    pub fn lights_at(&self, position: Vec3, count: u32) -> Vec<u32> {
+        if self.dims == UVec3::ZERO {
+            return (0..count).collect();
+        }
+        let mut out = self.global.clone();
+        if let Some(c) = self.cell_at(position) {
+            let [start, len] = self.cells[c];
+            out.extend_from_slice(&self.indices[start as usize..(start + len) as usize]);
+        }
+        out
+    }
+
+    /// The index of the cell holding `position`, if it is inside the grid.
+    pub fn cell_at(&self, position: Vec3) -> Option<usize> {
+        let f = ((position - self.origin) * self.inverse_cell_size).floor();
+        if !(f.cmpge(Vec3::ZERO).all() && f.cmplt(self.dims.as_vec3()).all()) {
+            return None;
+        }
+        let c = f.as_uvec3();
+        Some((c.x + self.dims.x * (c.y + self.dims.y * c.z)) as usize)
+    }
+
+    /// The grid as the shader reads it: the cell table (offset, count; offsets
+    /// counted from the start of the buffer), the global list, the cells'
+    /// lists, padded with zeros to `limits.buffer_words()`.
+    pub fn to_words(&self, limits: LightGridLimits, words: &mut Vec<u32>) {
+        words.clear();
+        let table = 2 * self.cells.len() as u32;
+        let lists = table + self.global.len() as u32;
+        for [start, len] in &self.cells {
+            words.extend([lists + start, *len]);
+        }
+        words.extend_from_slice(&self.global);
+        words.extend_from_slice(&self.indices);
+        words.resize(limits.buffer_words().max(1), 0);
+    }
+
+    /// Where the global list starts in [`to_words`](Self::to_words)' output.
+    pub fn global_offset(&self) -> u32 {
+        2 * self.cells.len() as u32
+    }
+}
+
+/// Whether a reach stands for "everywhere".
+fn is_everywhere(reach: f32) -> bool {
+    !reach.is_finite() || reach == f32::MAX
+}
+
+/// The first and last cell (clamped to the grid) of the box around a sphere.
+fn cell_span(p: Vec3, r: f32, origin: Vec3, cell: f32, dims: UVec3) -> (UVec3, UVec3) {
+    let last = dims - UVec3::ONE;
+    let a = ((p - r - origin) / cell)
+        .floor()
+        .max(Vec3::ZERO)
+        .as_uvec3()
+        .min(last);
+    let b = ((p + r - origin) / cell)
+        .floor()
+        .max(Vec3::ZERO)
+        .as_uvec3()
+        .min(last);
+    (a, b)
+}
+
+/// Calls `visit(cell, light)` for every cell a bounded light's sphere (grown by
+/// `margin`) touches, lights in order.
+fn for_each_overlap(
+    lights: &[(Vec3, f32)],
+    origin: Vec3,
+    cell: f32,
+    dims: UVec3,
+    margin: f32,
+    mut visit: impl FnMut(usize, u32),
+) {
+    for (i, &(p, r)) in lights.iter().enumerate() {
+        if r <= 0.0 || is_everywhere(r) {
+            continue;
+        }
+        let r = r + margin;
+        let (a, b) = cell_span(p, r, origin, cell, dims);
+        for z in a.z..=b.z {
+            for y in a.y..=b.y {
+                for x in a.x..=b.x {
+                    let low = origin + UVec3::new(x, y, z).as_vec3() * cell;
+                    let nearest = p.clamp(low, low + cell);
+                    if nearest.distance_squared(p) <= r * r {
+                        visit((x + dims.x * (y + dims.y * z)) as usize, i as u32);
+                    }
+                }
+            }
+        }
+    }
+}

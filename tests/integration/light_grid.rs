@@ -1,0 +1,208 @@
+//! The light grid: cells list every light that can reach into them, checked
+//! against a brute-force distance test, and its buffer layout by hand.
+
+use bevy::math::{UVec3, Vec3};
+use bevy_phong::render::{LightGrid, LightGridLimits};
+
+/// A small deterministic generator (a 64-bit LCG), so the test needs no crate.
+struct Lcg(u64);
+
+impl Lcg {
+    /// Uniform in `[0, 1)`.
+    fn next(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    fn range(&mut self, low: f32, high: f32) -> f32 {
+        low + (high - low) * self.next()
+    }
+
+    fn point(&mut self, low: f32, high: f32) -> Vec3 {
+        Vec3::new(
+            self.range(low, high),
+            self.range(low, high),
+            self.range(low, high),
+        )
+    }
+}
+
+/// Checks, at `samples` random points, that the lights a point considers are
+/// all different and include every light whose sphere holds the point;
+/// returns the mean number considered.
+fn assert_complete(
+    grid: &LightGrid,
+    lights: &[(Vec3, f32)],
+    rng: &mut Lcg,
+    low: f32,
+    high: f32,
+    samples: usize,
+) -> f64 {
+    let mut considered = 0usize;
+    for _ in 0..samples {
+        let p = rng.point(low, high);
+        let mut listed = grid.lights_at(p, lights.len() as u32);
+        considered += listed.len();
+        listed.sort_unstable();
+        assert!(
+            listed.windows(2).all(|w| w[0] != w[1]),
+            "a light listed twice at {p}"
+        );
+        for (i, &(position, reach)) in lights.iter().enumerate() {
+            if position.distance(p) <= reach {
+                assert!(
+                    listed.binary_search(&(i as u32)).is_ok(),
+                    "light {i} at {position} reaches {reach} and lights {p} \
+                     (distance {}), but the grid leaves it out",
+                    position.distance(p)
+                );
+            }
+        }
+    }
+    considered as f64 / samples as f64
+}
+
+/// The default limits, but a grid for even one bounded light.
+fn small_scene_limits(lights: usize) -> LightGridLimits {
+    LightGridLimits {
+        min_bounded_lights: 1,
+        ..LightGridLimits::for_lights(lights)
+    }
+}
+
+#[test]
+fn two_bulbs_and_a_sun_by_hand() {
+    // Bulbs of reach 1 at x = 0 and x = 10, a sun (reach infinite) and a
+    // bulb of reach 0 (it lights nothing).
+    let lights = [
+        (Vec3::ZERO, 1.0),
+        (Vec3::new(10.0, 0.0, 0.0), 1.0),
+        (Vec3::new(5.0, 0.0, 0.0), f32::INFINITY),
+        (Vec3::new(3.0, 0.0, 0.0), 0.0),
+    ];
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, small_scene_limits(4));
+    assert_ne!(grid.dims, UVec3::ZERO, "two bulbs 10 apart make a grid");
+    assert_eq!(grid.global, vec![2]);
+    assert_eq!(grid.lights_at(Vec3::new(0.5, 0.0, 0.0), 4), vec![2, 0]);
+    assert_eq!(grid.lights_at(Vec3::new(10.0, 0.5, 0.0), 4), vec![2, 1]);
+    // Halfway, 5 from both bulbs: only the sun. Far outside the grid: the sun.
+    assert_eq!(grid.lights_at(Vec3::new(5.0, 0.0, 0.0), 4), vec![2]);
+    assert_eq!(grid.lights_at(Vec3::splat(1000.0), 4), vec![2]);
+    assert_eq!(grid.lights_at(Vec3::splat(f32::NAN), 4), vec![2]);
+}
+
+#[test]
+fn no_bounded_light_or_one_cell_means_no_grid() {
+    let mut grid = LightGrid::default();
+    let suns = [(Vec3::ZERO, f32::INFINITY), (Vec3::ONE, f32::MAX)];
+    grid.rebuild(&suns, LightGridLimits::for_lights(2));
+    assert_eq!(grid.dims, UVec3::ZERO);
+    // No grid: every light, in order.
+    assert_eq!(grid.lights_at(Vec3::ZERO, 2), vec![0, 1]);
+    // Room for one cell only: that cell would list every light, which is
+    // what looping over all of them does without a grid.
+    let limits = LightGridLimits {
+        max_cells: 1,
+        ..small_scene_limits(1)
+    };
+    grid.rebuild(&[(Vec3::ZERO, 1.0)], limits);
+    assert_eq!(grid.dims, UVec3::ZERO, "one cell allowed: no grid");
+    assert_eq!(grid.lights_at(Vec3::ZERO, 1), vec![0]);
+    // By default, 15 bounded lights get no grid, 16 do.
+    let bulbs: Vec<(Vec3, f32)> = (0..16).map(|i| (Vec3::X * (4 * i) as f32, 1.0)).collect();
+    grid.rebuild(&bulbs[..15], LightGridLimits::for_lights(16));
+    assert_eq!(grid.dims, UVec3::ZERO);
+    grid.rebuild(&bulbs, LightGridLimits::for_lights(16));
+    assert_ne!(grid.dims, UVec3::ZERO);
+}
+
+#[test]
+fn every_light_that_reaches_a_point_is_listed_for_it() {
+    let mut rng = Lcg(7);
+    // 500 small bulbs in a box of side 40, 20 suns / unbounded bulbs, 10
+    // bulbs with a large reach and 5 that light nothing.
+    let mut lights: Vec<(Vec3, f32)> = (0..500)
+        .map(|_| (rng.point(-20.0, 20.0), rng.range(0.2, 3.0)))
+        .collect();
+    lights.extend((0..20).map(|_| (rng.point(-20.0, 20.0), f32::INFINITY)));
+    lights.extend((0..10).map(|_| (rng.point(-20.0, 20.0), rng.range(10.0, 30.0))));
+    lights.extend((0..5).map(|_| (rng.point(-20.0, 20.0), 0.0)));
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, LightGridLimits::for_lights(lights.len()));
+    assert_ne!(grid.dims, UVec3::ZERO);
+    // Inside the lights' box and well outside it.
+    let mean = assert_complete(&grid, &lights, &mut rng, -25.0, 25.0, 20_000);
+    // A point is lit by about 20 + 10 * (share of the box a big reach covers)
+    // + 500 * (4/3 pi 1.6^3 / 40^3) ~ 20 + 5 + 0.1 lights; the grid must list
+    // far fewer than all 535.
+    println!(
+        "mean lights considered per point: {mean:.1} of {}",
+        lights.len()
+    );
+    assert!(mean < 100.0, "mean {mean}");
+}
+
+#[test]
+fn a_grid_that_would_overflow_its_buffer_gets_coarser_and_stays_complete() {
+    let mut rng = Lcg(11);
+    let lights: Vec<(Vec3, f32)> = (0..200)
+        .map(|_| (rng.point(-10.0, 10.0), rng.range(1.0, 4.0)))
+        .collect();
+    let limits = LightGridLimits {
+        max_cells: 512,
+        max_indices: 2_000,
+        ..LightGridLimits::for_lights(200)
+    };
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, limits);
+    let cells = grid.dims.x * grid.dims.y * grid.dims.z;
+    assert!(cells <= 512, "{cells} cells");
+    assert!(
+        grid.indices.len() <= 2_000,
+        "{} indices",
+        grid.indices.len()
+    );
+    assert_complete(&grid, &lights, &mut rng, -15.0, 15.0, 5_000);
+    let mut words = Vec::new();
+    grid.to_words(limits, &mut words);
+    assert_eq!(words.len(), limits.buffer_words());
+}
+
+#[test]
+fn the_buffer_layout_by_hand() {
+    // Two bulbs of reach 1 at x = 0 and x = 10 and a sun.
+    let lights = [
+        (Vec3::ZERO, 1.0),
+        (Vec3::new(10.0, 0.0, 0.0), 1.0),
+        (Vec3::ZERO, f32::INFINITY),
+    ];
+    let limits = LightGridLimits {
+        max_cells: 8,
+        max_indices: 16,
+        ..small_scene_limits(3)
+    };
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, limits);
+    // Box (-1, -1, -1) to (11, 1, 1) (plus a margin m = 1e-3 * side + 1e-5 * 11,
+    // under 0.003), volume 12 * 2 * 2 = 48, 8 cells: side cbrt(6) = 1.817
+    // (more than half the mean reach, 0.5), so ceil(12.006 / 1.817) = 7 by
+    // ceil(2.006 / 1.817) = 2 by 2 = 28 cells: too many; side * 1.5 = 2.726:
+    // 5 x 1 x 1 cells. Measured from the origin (-1 - m), bulb 0 spans
+    // [0, 2 + 2m]: cell 0; bulb 1 spans [10 + m, 12 + m], cells 3
+    // ([8.18, 10.90)) and 4.
+    assert_eq!(grid.dims, UVec3::new(5, 1, 1));
+    let mut words = Vec::new();
+    grid.to_words(limits, &mut words);
+    // 2 * 8 cells + 3 lights + 16 indices = 35 words.
+    assert_eq!(words.len(), 35);
+    // Cell table (offset, count) of the 5 cells, offsets from the buffer's
+    // start: the global list at 10, then the lists of cells 0, 3 and 4.
+    assert_eq!(&words[..10], &[11, 1, 12, 0, 12, 0, 12, 1, 13, 1]);
+    assert_eq!(grid.global_offset(), 10);
+    assert_eq!(&words[10..14], &[2, 0, 1, 1]);
+    assert!(words[14..].iter().all(|&w| w == 0));
+}
