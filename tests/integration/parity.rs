@@ -16,6 +16,7 @@ use bevy_phong::{
     headless::{Frame, HeadlessRenderer},
     prelude::*,
     reference::{self, SurfacePoint, output_byte},
+    render::LightGrid,
 };
 
 const WIDTH: u32 = 96;
@@ -73,6 +74,10 @@ struct Errors {
     max: u8,
     within_one: usize,
     pixels: usize,
+    /// Pixels left out: on the edge of a light's range.
+    skipped: usize,
+    /// Lights the light grid lists for the pixels compared, in all.
+    listed: usize,
 }
 
 impl Errors {
@@ -84,6 +89,11 @@ impl Errors {
             self.within_one += usize::from(error <= 1);
         }
         self.pixels += 1;
+    }
+
+    /// The mean number of lights the light grid lists per pixel.
+    fn mean_listed(&self) -> f64 {
+        self.listed as f64 / self.pixels.max(1) as f64
     }
 
     /// The share of channels within 1/255.
@@ -166,6 +176,8 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let mut s = bevy_phong::sanitize::Sanitizer::new();
     let material = case.material.to_reference(space, &mut s);
     let display = space == PhongColorSpace::Display;
+    let mut grid = LightGrid::default();
+    gathered.build_grid(&mut grid, &mut Vec::new());
     let mut errors = Errors::default();
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
@@ -179,6 +191,12 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 normal: case.quad.normal.normalize(),
                 front_facing,
             };
+            // A light's range is a hard edge: a pixel whose centre lies on it
+            // (within 1/1000 of the range) can fall either side in f32.
+            if on_a_range_edge(&gathered.lights, hit) {
+                errors.skipped += 1;
+                continue;
+            }
             let expected = reference::shade(
                 &material,
                 &gathered.lights,
@@ -188,12 +206,20 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 Vec3::ONE,
             );
             errors.add(expected, frame.pixel(x, y), display);
+            errors.listed += grid.lights_at(hit, gathered.lights.len() as u32).len();
         }
     }
     Outcome {
         name: case.name.clone(),
         errors,
     }
+}
+
+/// Whether `p` is within 1/1000 of a range of the edge of a light's range.
+fn on_a_range_edge(lights: &[reference::Light], p: Vec3) -> bool {
+    lights
+        .iter()
+        .any(|l| l.range.is_finite() && (l.position.distance(p) - l.range).abs() < 1e-3 * l.range)
 }
 
 fn material() -> PhongMaterial {
@@ -381,6 +407,9 @@ fn cases() -> Vec<Case> {
         })
         .collect();
     cases.push(c);
+    let mut c = ranged_bulbs();
+    c.lights.push(sun());
+    cases.push(c);
     let mut c = case("two-sided back face");
     c.material.double_sided = true;
     c.lighting.two_sided = true;
@@ -417,6 +446,30 @@ fn cases() -> Vec<Case> {
     cases
 }
 
+/// 144 coloured bulbs of range 0.9 on a 12 x 12 grid just above the floor,
+/// strong at their edge (attenuation 1 / (1 + 2 * 0.81) = 0.38): a light the
+/// grid left out of a cell, or listed for the wrong cell, shows.
+fn ranged_bulbs() -> Case {
+    let mut c = case("144 bulbs with a range, through the light grid");
+    c.lights = (0..144)
+        .map(|i| {
+            let (x, z) = ((i % 12) as f32 - 5.5, (i / 12) as f32 - 9.0);
+            let light = PhongPointLight {
+                color: Color::hsl(i as f32 * 37.0 % 360.0, 0.8, 0.6),
+                intensity: 0.4,
+                attenuation: Attenuation::new(1.0, 0.0, 2.0),
+                range: Some(0.9),
+                ..default()
+            };
+            (
+                LightSpec::Point(light),
+                Transform::from_xyz(x * 0.6, 0.3, z * 0.6),
+            )
+        })
+        .collect();
+    c
+}
+
 #[test]
 fn planar_quads_match_the_reference_within_one_step() {
     let _guard = crate::SHADING_STATE
@@ -430,9 +483,12 @@ fn planar_quads_match_the_reference_within_one_step() {
         let outcome = run_case(&mut r, &case);
         let e = &outcome.errors;
         println!(
-            "{:<40} pixels {:>5}  largest error {:>3}/255  within 1/255: {:>7.3}%",
+            "{:<48} pixels {:>5} (edge {:>3})  lights/pixel {:>5.1} of {:>3}  largest error {:>3}/255  within 1/255: {:>7.3}%",
             outcome.name,
             e.pixels,
+            e.skipped,
+            e.mean_listed(),
+            case.lights.len(),
             e.max,
             100.0 * e.within_share()
         );
@@ -441,6 +497,17 @@ fn planar_quads_match_the_reference_within_one_step() {
             "{}: the quad misses the view",
             outcome.name
         );
+        if outcome.name == ranged_bulbs().name {
+            // Horizontally, a bulb 0.3 above the floor reaches sqrt(0.9^2 -
+            // 0.3^2) = 0.85: about pi 0.85^2 / 0.6^2 = 6.3 bulbs light a
+            // floor point. The grid must list far fewer than all 145 lights.
+            assert!(
+                e.mean_listed() < 40.0,
+                "the light grid lists {:.1} lights per pixel",
+                e.mean_listed()
+            );
+            assert!(e.skipped < e.pixels / 20, "{} edge pixels", e.skipped);
+        }
         if e.max > 1 {
             failures.push(outcome.name);
         }
