@@ -6,7 +6,7 @@ use bevy::{
 };
 use bevy_phong::{
     PhongGatheredLights,
-    material::PHONG_LIGHTS_BUFFER,
+    material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
     prelude::*,
     reference::LightKind,
     render::{LightGrid, flags, upload_phong_lights},
@@ -411,4 +411,81 @@ fn upload_writes_the_wgsl_layout() {
     crate::assert_close(read_f32(&bytes, light + 84), 197.827, 1e-2);
     // The second slot is unused padding.
     assert_eq!(read_f32(&bytes, light + 96), 0.0);
+}
+
+#[test]
+fn upload_writes_the_light_grid() {
+    // 16 bulbs of range 1 at x = 0, 4, ..., 60 and a sun, worked out by hand:
+    // the box the bulbs reach is (-1, -1, -1) to (61, 1, 1), volume 248; 16 384
+    // cells would have side cbrt(248 / 16384) = 0.247, less than half the
+    // mean reach: side 0.5. Margin m = 1e-3 * 0.5 + 1e-5 * 61 = 0.00111.
+    // Origin -1 - m per axis; ceil((62 + 2m) / 0.5) = 125 by
+    // ceil((2 + 2m) / 0.5) = 5 by 5 = 3125 cells, the table 6250 words long.
+    let mut app = app_with(PhongLightingPlugin { max_lights: 32 });
+    app.init_asset::<ShaderBuffer>().add_systems(
+        PostUpdate,
+        upload_phong_lights.after(PhongSystems::GatherLights),
+    );
+    {
+        let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
+        for handle in [&PHONG_LIGHTS_BUFFER, &PHONG_LIGHT_GRID_BUFFER] {
+            buffers.insert(handle, ShaderBuffer::default()).unwrap();
+        }
+    }
+    for i in 0..16 {
+        app.world_mut().spawn((
+            PhongPointLight {
+                range: Some(1.0),
+                ..default()
+            },
+            Transform::from_xyz(4.0 * i as f32, 0.0, 0.0),
+        ));
+    }
+    app.world_mut().spawn(PhongDirectionalLight::default());
+    app.update();
+
+    let buffers = app.world().resource::<Assets<ShaderBuffer>>();
+    let header = buffers
+        .get(&PHONG_LIGHTS_BUFFER)
+        .unwrap()
+        .data
+        .clone()
+        .unwrap();
+    assert_eq!(read_u32(&header, 12), 17, "count");
+    for axis in 0..3 {
+        assert_close(read_f32(&header, 16 + 4 * axis), -1.00111, 1e-5);
+    }
+    assert_close(read_f32(&header, 28), 2.0, 1e-6);
+    assert_eq!(
+        [
+            read_u32(&header, 32),
+            read_u32(&header, 36),
+            read_u32(&header, 40)
+        ],
+        [125, 5, 5]
+    );
+    // The global list (the sun, gathered after the point lights: index 16)
+    // right after the table.
+    assert_eq!(read_u32(&header, 48), 6250, "global offset");
+    assert_eq!(read_u32(&header, 52), 1, "global count");
+
+    let bytes = buffers
+        .get(&PHONG_LIGHT_GRID_BUFFER)
+        .unwrap()
+        .data
+        .clone()
+        .unwrap();
+    let word = |i: usize| read_u32(&bytes, 4 * i);
+    // 2 * 16384 table words + 32 lights + max(64 * 32, 65536) indices.
+    assert_eq!(bytes.len(), 4 * (2 * 16_384 + 32 + 65_536));
+    assert_eq!(word(6250), 16, "the sun");
+    // The origin (0, 0, 0) is in cell floor(1.00111 * 2) = 2 along each axis:
+    // index 2 + 125 * (2 + 5 * 2) = 1502, table words 3004 and 3005. Only bulb
+    // 0 reaches it (bulb 1 is 3.5 units from the cell).
+    let (start, len) = (word(3004) as usize, word(3005));
+    assert_eq!(len, 1);
+    assert_eq!(word(start), 0);
+    // x = 30 is halfway between bulbs 7 and 8 (2 units from each): cell
+    // floor(31.00111 * 2) = 62, index 62 + 1500 = 1562: empty.
+    assert_eq!(word(2 * 1562 + 1), 0);
 }
