@@ -4,19 +4,25 @@
 //!
 //! ```text
 //! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--quick]
+//!     [--config LIGHTS,OBJECTS,WxH[,unranged]]... [--save DIR]
 //! ```
 //!
 //! Configurations vary one factor at a time around a base of 8 lights, 100
 //! objects (spheres sharing one mesh and one material) and 1280×720: the
 //! number of lights (1, 8, 64, 256, 1024, at 640×360 to keep the software
 //! renderer's run short), of objects (1, 100, 10 000), and the resolution
-//! (640×360, 1280×720, 1920×1080). Each is shown for `W` frames, then `N`
+//! (640×360, 1280×720, 1920×1080), and once 1024 lights without a range.
+//! The lights sit on a grid over the spheres and reach three grid spacings
+//! (Bevy's lights get the same `range`), so that about as many lights reach
+//! each point whatever their number; `ranged` is false for the row whose
+//! lights reach everywhere. Each is shown for `W` frames, then `N`
 //! frames are timed (wall time per frame: `App::update`, which waits for the
 //! previous frame's rendering). `ratio_to_standard` divides by the
 //! `StandardMaterial` time of the same configuration. `batch_sets` is the
 //! number of multi-draw batch sets (draw calls) Bevy's opaque phase held in
 //! the last frame and `unbatched` the entities it drew one by one. `--quick`
-//! runs only the base configuration.
+//! runs only the base configuration; `--config LIGHTS,OBJECTS,WxH[,unranged]`
+//! (repeatable) runs the configurations given instead.
 //!
 //! It also measures the CPU side: the time and the heap allocations per frame
 //! of gathering 10 000 lights. `--save DIR` writes the last frame of each
@@ -104,6 +110,9 @@ struct Config {
     objects: usize,
     width: u32,
     height: u32,
+    /// Whether the lights have a range (three grid spacings); without one
+    /// every light reaches every pixel, the textbook model.
+    ranged: bool,
 }
 
 #[derive(Component)]
@@ -115,6 +124,7 @@ fn configs(quick: bool) -> Vec<Config> {
         objects: 100,
         width: 1280,
         height: 720,
+        ranged: true,
     };
     if quick {
         return vec![base];
@@ -132,6 +142,14 @@ fn configs(quick: bool) -> Vec<Config> {
     out.push(Config {
         width: 640,
         height: 360,
+        ..base
+    });
+    // What the light grid saves: the most lights, without a range.
+    out.push(Config {
+        lights: 1024,
+        width: 640,
+        height: 360,
+        ranged: false,
         ..base
     });
     for objects in [1, 10_000] {
@@ -195,14 +213,24 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             ));
         }
     }
+    // Lights on a grid of spacing `s`, `s` above the spheres' tops, reaching
+    // three spacings: about the same number of lights reach each point
+    // whatever their count, as in any many-lights scene. The attenuation
+    // 1 / (1 + 100 d^2 / range^2) is down to 1/101 at the range, so its edge
+    // hardly shows; unranged lights keep it.
+    let side = (config.lights as f32).sqrt().ceil().max(1.0);
+    let spacing = AREA / side;
+    let reach = 3.0 * spacing;
     for i in 0..config.lights {
         let p = grid(i, config.lights, AREA);
-        let transform = Transform::from_xyz(p.x, 3.0, p.y);
+        let transform = Transform::from_xyz(p.x, 2.0 * radius + spacing, p.y);
         if kind == Kind::Standard {
             world.spawn((
                 BenchEntity,
                 BevyPointLight {
-                    intensity: 200_000.0 / config.lights as f32,
+                    // Lumens per light scaled with the floor area it covers.
+                    intensity: 30_000.0 * (spacing / 2.5).powi(2),
+                    range: if config.ranged { reach } else { 1.0e4 },
                     shadow_maps_enabled: false,
                     ..default()
                 },
@@ -212,8 +240,9 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             world.spawn((
                 BenchEntity,
                 PhongPointLight {
-                    intensity: 4.0 / config.lights as f32,
-                    attenuation: Attenuation::new(1.0, 0.1, 0.02),
+                    intensity: 1.5,
+                    attenuation: Attenuation::new(1.0, 0.0, 100.0 / (reach * reach)),
+                    range: config.ranged.then_some(reach),
                     ..default()
                 },
                 transform,
@@ -225,6 +254,25 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
         Kind::Gouraud => Some(ShadingMode::Gouraud),
         Kind::Flat => Some(ShadingMode::Flat),
     };
+}
+
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged]`, e.g. `1024,100,640x360`.
+fn parse_config(text: &str) -> Option<Config> {
+    let parts: Vec<&str> = text.split(',').collect();
+    let (width, height) = parts.get(2)?.split_once('x')?;
+    let ranged = match parts.get(3) {
+        None => true,
+        Some(&"unranged") => false,
+        Some(_) => return None,
+    };
+    (parts.len() <= 4).then_some(())?;
+    Some(Config {
+        lights: parts[0].parse().ok()?,
+        objects: parts[1].parse().ok()?,
+        width: width.parse().ok().filter(|&w| w > 0)?,
+        height: height.parse().ok().filter(|&h| h > 0)?,
+        ranged,
+    })
 }
 
 fn percentile(sorted: &[f64], p: f64) -> f64 {
@@ -289,6 +337,7 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let (mut frames, mut warmup, mut quick) = (30usize, 10usize, false);
     let mut save: Option<std::path::PathBuf> = None;
+    let mut chosen: Vec<Config> = Vec::new();
     while let Some(arg) = args.next() {
         let mut number = |name: &str| -> usize {
             args.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
@@ -300,6 +349,15 @@ fn main() {
             "--frames" => frames = number("--frames").max(1),
             "--warmup" => warmup = number("--warmup"),
             "--quick" => quick = true,
+            "--config" => {
+                let text = args.next().unwrap_or_default();
+                chosen.push(parse_config(&text).unwrap_or_else(|| {
+                    eprintln!(
+                        "benchmark: --config needs LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged], not `{text}`"
+                    );
+                    std::process::exit(2)
+                }));
+            }
             "--save" => save = args.next().map(Into::into),
             other => {
                 eprintln!("benchmark: unknown argument `{other}`");
@@ -309,10 +367,15 @@ fn main() {
     }
 
     println!(
-        "material,lights,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,batch_sets,unbatched"
+        "material,lights,ranged,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,batch_sets,unbatched"
     );
     let mut renderer: Option<(u32, u32, HeadlessRenderer)> = None;
-    for config in configs(quick) {
+    let run = if chosen.is_empty() {
+        configs(quick)
+    } else {
+        chosen
+    };
+    for config in run {
         let size = (config.width, config.height);
         if renderer.as_ref().map(|(w, h, _)| (*w, *h)) != Some(size) {
             let plugin = PhongPlugin { max_lights: 1024 };
@@ -340,8 +403,9 @@ fn main() {
             let (median, p95) = time_frames(r, warmup, frames);
             if let Some(dir) = &save {
                 let name = format!(
-                    "{}_{}lights_{}objects_{}x{}.png",
+                    "{}_{}{}lights_{}objects_{}x{}.png",
                     kind.label(),
+                    if config.ranged { "" } else { "unranged_" },
                     config.lights,
                     config.objects,
                     config.width,
@@ -356,9 +420,10 @@ fn main() {
                 standard_median = median;
             }
             println!(
-                "{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{},{}",
+                "{},{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{},{}",
                 kind.label(),
                 config.lights,
+                config.ranged,
                 config.objects,
                 config.width,
                 config.height,

@@ -163,7 +163,10 @@ impl Plugin for PhongLightingPlugin {
 pub struct PhongPlugin {
     /// How many lights the GPU buffer holds (its size is fixed, so material
     /// bind groups never need rebuilding). Lights past it are dropped with one
-    /// warning. Default [`DEFAULT_MAX_LIGHTS`] (1024, 96 bytes each).
+    /// warning. Default [`DEFAULT_MAX_LIGHTS`] (1024, 96 bytes each). The
+    /// light grid's buffer is sized from it too
+    /// ([`LightGridLimits::for_lights`](render::LightGridLimits::for_lights):
+    /// about 390 KiB for 1024 lights).
     pub max_lights: usize,
 }
 

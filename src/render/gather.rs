@@ -18,10 +18,12 @@ use crate::{
 /// The lights of this frame, sanitized and in the working colour space,
 /// exactly as the shader sees them (also usable with [`reference::shade`]).
 ///
-/// On the GPU, a point or spot light is skipped beyond its
-/// [`reference::cutoff_range`], with the cut-off
-/// ([`reference::LINEAR_CUTOFF`] or [`reference::DISPLAY_CUTOFF`]) shared
-/// among the lights: together, the skipped lights move no output byte.
+/// On the GPU, a point or spot light is evaluated only within its
+/// [`reach`](Self::reach): its range, or less where it brings less than its
+/// share of the cut-off ([`reference::LINEAR_CUTOFF`] or
+/// [`reference::DISPLAY_CUTOFF`]; together, the skipped lights move no output
+/// byte). The [`LightGrid`] built from those reaches decides which lights a
+/// surface point loops over.
 ///
 /// Left out: hidden lights (`InheritedVisibility`), light types switched off
 /// in [`LightingToggles`], lights with a non-finite position, and lights past

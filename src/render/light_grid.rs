@@ -55,8 +55,8 @@ const MIN_CELL_PER_REACH: f32 = 0.5;
 /// The grid of one set of lights.
 ///
 /// Cells are cubes of side `1 / inverse_cell_size` from `origin`, `dims` of
-/// them along x, y and z (x fastest). When `dims` is zero there is no grid and
-/// every point considers every light.
+/// them along x, y and z (x fastest). When `dims` is zero there is no grid:
+/// the global list holds every light.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LightGrid {
     /// The corner of cell `(0, 0, 0)` with the smallest coordinates.
@@ -65,7 +65,8 @@ pub struct LightGrid {
     pub inverse_cell_size: f32,
     /// Number of cells along each axis; zero when there is no grid.
     pub dims: UVec3,
-    /// Indices of the lights every point considers.
+    /// Indices of the lights every point considers (every light when there
+    /// is no grid).
     pub global: Vec<u32>,
     /// Per cell: where its list starts in `indices` and how long it is.
     pub cells: Vec<[u32; 2]>,
@@ -105,7 +106,7 @@ impl LightGrid {
             // A reach of 0 (or less) lights nothing: in no list at all.
         }
         if bounded == 0 || bounded < limits.min_bounded_lights as usize {
-            self.global.clear();
+            self.global_is_every_light(lights.len());
             return;
         }
         // Float error of `p - origin` and of the cell index is covered by
@@ -124,8 +125,8 @@ impl LightGrid {
                 .as_uvec3();
             let cells = u64::from(dims.x) * u64::from(dims.y) * u64::from(dims.z);
             if cells <= 1 {
-                // One cell lists every light: looping over them all is the same.
-                self.global.clear();
+                // One cell would list every light: that is no grid.
+                self.global_is_every_light(lights.len());
                 return;
             }
             if cells <= u64::from(limits.max_cells) {
@@ -147,6 +148,12 @@ impl LightGrid {
             }
             cell *= 1.5;
         }
+    }
+
+    /// No grid: every light (lighting nothing or not) is on the global list.
+    fn global_is_every_light(&mut self, count: usize) {
+        self.global.clear();
+        self.global.extend(0..count as u32);
     }
 
     fn fill(&mut self, lights: &[(Vec3, f32)], origin: Vec3, cell: f32, dims: UVec3, margin: f32) {
@@ -175,12 +182,8 @@ impl LightGrid {
     }
 
     /// The lights a surface point at `position` considers: the global list,
-    /// then its cell's list (every light when there is no grid, as `0..count`).
-    /// The same lookup as `phong_shading.wgsl`.
-    pub fn lights_at(&self, position: Vec3, count: u32) -> Vec<u32> {
-        if self.dims == UVec3::ZERO {
-            return (0..count).collect();
-        }
+    /// then its cell's list. The same lookup as `phong_shading.wgsl`.
+    pub fn lights_at(&self, position: Vec3) -> Vec<u32> {
         let mut out = self.global.clone();
         if let Some(c) = self.cell_at(position) {
             let [start, len] = self.cells[c];

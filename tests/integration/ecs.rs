@@ -375,9 +375,10 @@ fn upload_writes_the_wgsl_layout() {
         0b1111,
         "ambient|diffuse|specular|emissive"
     );
-    // One light without a range, whose cut-off distance (below) is finite:
-    // one cell would hold it, so there is no grid.
+    // One light (fewer than 16 with a finite reach): no grid, the global
+    // list holds every light.
     assert_eq!(read_u32(&bytes, 32), 0, "no grid");
+    assert_eq!(read_u32(&bytes, 52), 1, "global count");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
     let light = 64;

@@ -44,7 +44,7 @@ fn assert_complete(
     let mut considered = 0usize;
     for _ in 0..samples {
         let p = rng.point(low, high);
-        let mut listed = grid.lights_at(p, lights.len() as u32);
+        let mut listed = grid.lights_at(p);
         considered += listed.len();
         listed.sort_unstable();
         assert!(
@@ -87,12 +87,12 @@ fn two_bulbs_and_a_sun_by_hand() {
     grid.rebuild(&lights, small_scene_limits(4));
     assert_ne!(grid.dims, UVec3::ZERO, "two bulbs 10 apart make a grid");
     assert_eq!(grid.global, vec![2]);
-    assert_eq!(grid.lights_at(Vec3::new(0.5, 0.0, 0.0), 4), vec![2, 0]);
-    assert_eq!(grid.lights_at(Vec3::new(10.0, 0.5, 0.0), 4), vec![2, 1]);
+    assert_eq!(grid.lights_at(Vec3::new(0.5, 0.0, 0.0)), vec![2, 0]);
+    assert_eq!(grid.lights_at(Vec3::new(10.0, 0.5, 0.0)), vec![2, 1]);
     // Halfway, 5 from both bulbs: only the sun. Far outside the grid: the sun.
-    assert_eq!(grid.lights_at(Vec3::new(5.0, 0.0, 0.0), 4), vec![2]);
-    assert_eq!(grid.lights_at(Vec3::splat(1000.0), 4), vec![2]);
-    assert_eq!(grid.lights_at(Vec3::splat(f32::NAN), 4), vec![2]);
+    assert_eq!(grid.lights_at(Vec3::new(5.0, 0.0, 0.0)), vec![2]);
+    assert_eq!(grid.lights_at(Vec3::splat(1000.0)), vec![2]);
+    assert_eq!(grid.lights_at(Vec3::splat(f32::NAN)), vec![2]);
 }
 
 #[test]
@@ -102,7 +102,7 @@ fn no_bounded_light_or_one_cell_means_no_grid() {
     grid.rebuild(&suns, LightGridLimits::for_lights(2));
     assert_eq!(grid.dims, UVec3::ZERO);
     // No grid: every light, in order.
-    assert_eq!(grid.lights_at(Vec3::ZERO, 2), vec![0, 1]);
+    assert_eq!(grid.lights_at(Vec3::ZERO), vec![0, 1]);
     // Room for one cell only: that cell would list every light, which is
     // what looping over all of them does without a grid.
     let limits = LightGridLimits {
@@ -111,7 +111,7 @@ fn no_bounded_light_or_one_cell_means_no_grid() {
     };
     grid.rebuild(&[(Vec3::ZERO, 1.0)], limits);
     assert_eq!(grid.dims, UVec3::ZERO, "one cell allowed: no grid");
-    assert_eq!(grid.lights_at(Vec3::ZERO, 1), vec![0]);
+    assert_eq!(grid.lights_at(Vec3::ZERO), vec![0]);
     // By default, 15 bounded lights get no grid, 16 do.
     let bulbs: Vec<(Vec3, f32)> = (0..16).map(|i| (Vec3::X * (4 * i) as f32, 1.0)).collect();
     grid.rebuild(&bulbs[..15], LightGridLimits::for_lights(16));

@@ -206,7 +206,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 Vec3::ONE,
             );
             errors.add(expected, frame.pixel(x, y), display);
-            errors.listed += grid.lights_at(hit, gathered.lights.len() as u32).len();
+            errors.listed += grid.lights_at(hit).len();
         }
     }
     Outcome {

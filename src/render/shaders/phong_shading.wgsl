@@ -71,24 +71,25 @@ fn shade_terms(
     sum.ambient = lights.ambient;
     sum.diffuse = vec3(0.0);
     sum.specular = vec3(0.0);
-    let count = min(lights.count, arrayLength(&lights.lights));
-    if lights.grid_dims.x == 0u {
-        for (var i = 0u; i < count; i += 1u) {
-            add_light(&sum, i, count, position, n, v, r.shininess);
-        }
-    } else {
-        let global = lights.grid_global_offset;
-        for (var k = 0u; k < lights.grid_global_count; k += 1u) {
-            add_light(&sum, light_index(global + k), count, position, n, v, r.shininess);
-        }
-        let cell = grid_cell(position);
-        if cell >= 0 {
-            let start = light_index(2u * u32(cell));
-            let len = light_index(2u * u32(cell) + 1u);
-            for (var k = 0u; k < len; k += 1u) {
-                add_light(&sum, light_index(start + k), count, position, n, v, r.shininess);
-            }
-        }
+    // The global list, then the list of the cell holding `position`, as one
+    // sequence (one loop keeps the shader small). Without a grid the global
+    // list holds every light. Indices written by `LightGrid::to_words`, all
+    // below `lights.count` (and wgpu bounds-checks every access anyway).
+    let global_start = lights.grid_global_offset;
+    let global_len = lights.grid_global_count;
+    var cell_start = 0u;
+    var cell_len = 0u;
+    let cell = grid_cell(position);
+    if cell >= 0 {
+        cell_start = light_grid[2 * cell];
+        cell_len = light_grid[2 * cell + 1];
+    }
+    for (var k = 0u; k < global_len + cell_len; k += 1u) {
+        let at = select(cell_start + (k - global_len), global_start + k, k < global_len);
+        let c = light_contribution(lights.lights[light_grid[at]], position, n, v, r.shininess);
+        sum.ambient += c.ambient;
+        sum.diffuse += c.diffuse;
+        sum.specular += c.specular;
     }
     let ambient = sum.ambient;
     let diffuse = sum.diffuse;
@@ -105,33 +106,6 @@ fn shade_terms(
     }
     out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
     return out;
-}
-
-// Adds light `index` (if it is one of the `count` in use) to `sum`.
-fn add_light(
-    sum: ptr<function, LightContribution>,
-    index: u32,
-    count: u32,
-    position: vec3<f32>,
-    n: vec3<f32>,
-    v: vec3<f32>,
-    shininess: f32,
-) {
-    if index >= count {
-        return;
-    }
-    let c = light_contribution(lights.lights[index], position, n, v, shininess);
-    (*sum).ambient += c.ambient;
-    (*sum).diffuse += c.diffuse;
-    (*sum).specular += c.specular;
-}
-
-// Word `i` of the light grid, 0 past its end.
-fn light_index(i: u32) -> u32 {
-    if i >= arrayLength(&light_grid) {
-        return 0u;
-    }
-    return light_grid[i];
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the
