@@ -18,14 +18,18 @@
 //! lights reach everywhere. Each is shown for `W` frames, then `N`
 //! frames are timed (wall time per frame: `App::update`, which waits for the
 //! previous frame's rendering). `ratio_to_standard` divides by the
-//! `StandardMaterial` time of the same configuration. `batch_sets` is the
+//! `StandardMaterial` time of the same configuration. Where the device has
+//! timestamp queries inside passes (Mesa's lavapipe has), the `gpu_*` columns
+//! give the same from the GPU's clock: the sum of Bevy's top-level render
+//! passes (`RenderDiagnosticsPlugin`), each frame counted once when its
+//! timestamps come back; they are empty elsewhere. `batch_sets` is the
 //! number of multi-draw batch sets (draw calls) Bevy's opaque phase held in
 //! the last frame and `unbatched` the entities it drew one by one. `--quick`
 //! runs only the base configuration; `--config LIGHTS,OBJECTS,WxH[,unranged]`
 //! (repeatable) runs the configurations given instead.
 //!
-//! It also measures the CPU side: the time and the heap allocations per frame
-//! of gathering 10 000 lights. `--save DIR` writes the last frame of each
+//! It first measures the CPU side: the time and the heap allocations per
+//! frame of gathering 10 000 lights. `--save DIR` writes the last frame of each
 //! configuration as a PNG, to check what was timed.
 
 use std::{
@@ -78,9 +82,13 @@ fn count_batches(phases: Res<ViewBinnedRenderPhases<Opaque3d>>) {
 
 use bevy::{
     core_pipeline::core_3d::Opaque3d,
+    diagnostic::DiagnosticsStore,
     light::PointLight as BevyPointLight,
     prelude::*,
-    render::{Render, RenderApp, RenderSystems, render_phase::ViewBinnedRenderPhases},
+    render::{
+        Render, RenderApp, RenderSystems, diagnostic::RenderDiagnosticsPlugin,
+        render_phase::ViewBinnedRenderPhases, renderer::RenderDevice, settings::WgpuFeatures,
+    },
 };
 use bevy_phong::{PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*};
 
@@ -279,20 +287,65 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
     sorted[((sorted.len() as f64 * p) as usize).min(sorted.len() - 1)]
 }
 
-/// Median and 95th percentile of `frames` frame times, in milliseconds.
-fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> (f64, f64) {
+/// Median and 95th percentile, in milliseconds, of one configuration.
+struct Timing {
+    /// Wall time per frame.
+    wall: (f64, f64),
+    /// GPU time per frame, where the device reports timestamps.
+    gpu: Option<(f64, f64)>,
+}
+
+/// GPU time of the latest frame whose timestamps came back, in milliseconds,
+/// and when it came: the sum of the `elapsed_gpu` of Bevy's top-level render
+/// passes (`render/<pass>/elapsed_gpu`), counting only measurements taken
+/// after `since` (a pass of the previous configuration keeps its last value).
+fn gpu_frame_ms(world: &World, since: Instant) -> Option<(f64, Instant)> {
+    let store = world.get_resource::<DiagnosticsStore>()?;
+    let mut total: Option<(f64, Instant)> = None;
+    for diagnostic in store.iter() {
+        let mut parts = diagnostic.path().components();
+        let top_level = parts.next() == Some("render")
+            && parts.next().is_some()
+            && parts.next() == Some("elapsed_gpu")
+            && parts.next().is_none();
+        if let Some(m) = diagnostic
+            .measurement()
+            .filter(|m| top_level && m.time > since)
+        {
+            let (sum, newest) = total.get_or_insert((0.0, m.time));
+            *sum += m.value;
+            *newest = (*newest).max(m.time);
+        }
+    }
+    total
+}
+
+fn median_and_p95(mut times: Vec<f64>) -> (f64, f64) {
+    times.sort_by(f64::total_cmp);
+    (percentile(&times, 0.5), percentile(&times, 0.95))
+}
+
+/// Shows `warmup` frames, then times `frames`.
+fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> Timing {
     for _ in 0..warmup {
         r.app_mut().update();
     }
-    let mut times: Vec<f64> = (0..frames)
-        .map(|_| {
-            let start = Instant::now();
-            r.app_mut().update();
-            start.elapsed().as_secs_f64() * 1000.0
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
-    (percentile(&times, 0.5), percentile(&times, 0.95))
+    let mut since = Instant::now();
+    let (mut wall, mut gpu) = (Vec::new(), Vec::new());
+    for _ in 0..frames {
+        let start = Instant::now();
+        r.app_mut().update();
+        wall.push(start.elapsed().as_secs_f64() * 1000.0);
+        // Timestamps come back a frame or two late: each is counted once.
+        if let Some((ms, at)) = gpu_frame_ms(r.world(), since) {
+            gpu.push(ms);
+            since = at;
+        }
+    }
+    Timing {
+        wall: median_and_p95(wall),
+        gpu: (!gpu.is_empty()).then(|| median_and_p95(gpu)),
+    }
 }
 
 /// CPU time and heap allocations per frame of gathering `count` lights: the
@@ -366,8 +419,16 @@ fn main() {
         }
     }
 
+    // The CPU side first, while no renderer (no render thread, no pending
+    // GPU readback on the shared task pools) is running.
+    let (time, allocations) = gather_cost(10_000, 50);
     println!(
-        "material,lights,ranged,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,batch_sets,unbatched"
+        "# gathering 10000 lights: {:.3} ms of CPU per frame (median of 50), \
+         {allocations:.1} heap allocations per frame",
+        time.as_secs_f64() * 1000.0
+    );
+    println!(
+        "material,lights,ranged,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,gpu_median_ms,gpu_p95_ms,gpu_ratio_to_standard,batch_sets,unbatched"
     );
     let mut renderer: Option<(u32, u32, HeadlessRenderer)> = None;
     let run = if chosen.is_empty() {
@@ -380,6 +441,8 @@ fn main() {
         if renderer.as_ref().map(|(w, h, _)| (*w, *h)) != Some(size) {
             let plugin = PhongPlugin { max_lights: 1024 };
             let r = HeadlessRenderer::with_setup(size.0, size.1, plugin, |app| {
+                // GPU time per render pass, where the device has timestamp queries.
+                app.add_plugins(RenderDiagnosticsPlugin);
                 app.sub_app_mut(RenderApp).add_systems(
                     Render,
                     count_batches
@@ -391,16 +454,30 @@ fn main() {
                 eprintln!("benchmark: {e}");
                 std::process::exit(1)
             });
+            if renderer.is_none() {
+                let features = r.world().resource::<RenderDevice>().features();
+                let inside_passes =
+                    WgpuFeatures::TIMESTAMP_QUERY | WgpuFeatures::TIMESTAMP_QUERY_INSIDE_PASSES;
+                println!(
+                    "# GPU timestamps inside render passes: {}",
+                    if features.contains(inside_passes) {
+                        "yes (gpu_* columns: Bevy's render diagnostics)"
+                    } else {
+                        "not supported by this device (gpu_* columns empty)"
+                    }
+                );
+            }
             renderer = Some((size.0, size.1, r));
         }
         let r = &mut renderer.as_mut().unwrap().2;
         let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
-        let mut standard_median = f64::NAN;
+        let (mut standard_median, mut standard_gpu) = (f64::NAN, f64::NAN);
         for kind in [Kind::Standard, Kind::Phong, Kind::Gouraud, Kind::Flat] {
             spawn(r.world_mut(), config, kind);
             let camera = r.camera_bundle(eye);
             r.world_mut().spawn((BenchEntity, camera));
-            let (median, p95) = time_frames(r, warmup, frames);
+            let timing = time_frames(r, warmup, frames);
+            let (median, p95) = timing.wall;
             if let Some(dir) = &save {
                 let name = format!(
                     "{}_{}{}lights_{}objects_{}x{}.png",
@@ -418,9 +495,14 @@ fn main() {
             }
             if kind == Kind::Standard {
                 standard_median = median;
+                standard_gpu = timing.gpu.map_or(f64::NAN, |(m, _)| m);
             }
+            let gpu = match timing.gpu {
+                Some((m, p)) => format!("{m:.3},{p:.3},{:.3}", m / standard_gpu),
+                None => ",,".to_string(),
+            };
             println!(
-                "{},{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{},{}",
+                "{},{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{gpu},{},{}",
                 kind.label(),
                 config.lights,
                 config.ranged,
@@ -433,12 +515,4 @@ fn main() {
             );
         }
     }
-    // No renderer thread running while the CPU side is measured.
-    drop(renderer);
-    let (time, allocations) = gather_cost(10_000, 50);
-    println!(
-        "# gathering 10000 lights: {:.3} ms of CPU per frame (median of 50), \
-         {allocations:.1} heap allocations per frame",
-        time.as_secs_f64() * 1000.0
-    );
 }

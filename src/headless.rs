@@ -200,6 +200,11 @@ impl HeadlessRenderer {
         })
     }
 
+    /// The app's world, to read resources.
+    pub fn world(&self) -> &World {
+        self.app.world()
+    }
+
     /// The app's world, to spawn the scene into and change resources.
     pub fn world_mut(&mut self) -> &mut World {
         self.app.world_mut()
