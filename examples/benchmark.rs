@@ -90,7 +90,10 @@ use bevy::{
         render_phase::ViewBinnedRenderPhases, renderer::RenderDevice, settings::WgpuFeatures,
     },
 };
-use bevy_phong::{PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*};
+use bevy_phong::{
+    PhongGatheredLights, PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*,
+    reference::Light, render::LightGrid,
+};
 
 /// The material of one configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -348,6 +351,39 @@ fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> Timing
     }
 }
 
+/// CPU time of building the light grid for `count` ranged point lights
+/// spread like the benchmark's (what a frame pays when lights move): the
+/// median of `runs` builds, after one that sizes the buffers, and the mean
+/// number of lights listed per cell.
+fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
+    let mut gathered = PhongGatheredLights::with_capacity(count);
+    let side = (count as f32).sqrt().ceil();
+    let reach = 3.0 * 20.0 / side;
+    gathered.lights = (0..count)
+        .map(|i| {
+            let p = grid(i, count, 20.0);
+            Light {
+                position: Vec3::new(p.x, 2.0, p.y),
+                attenuation: Vec3::new(1.0, 0.0, 100.0 / (reach * reach)),
+                range: reach,
+                ..default()
+            }
+        })
+        .collect();
+    let (mut light_grid, mut scratch) = (LightGrid::default(), Vec::new());
+    gathered.build_grid(&mut light_grid, &mut scratch);
+    let mut times: Vec<Duration> = (0..runs)
+        .map(|_| {
+            let start = Instant::now();
+            gathered.build_grid(&mut light_grid, &mut scratch);
+            start.elapsed()
+        })
+        .collect();
+    times.sort();
+    let per_cell = light_grid.indices.len() as f64 / light_grid.cells.len().max(1) as f64;
+    (times[times.len() / 2], per_cell)
+}
+
 /// CPU time and heap allocations per frame of gathering `count` lights: the
 /// median of `frames` updates of an app with only the lighting plugin, minus
 /// the same app with no light (Bevy's own per-frame work).
@@ -427,6 +463,14 @@ fn main() {
          {allocations:.1} heap allocations per frame",
         time.as_secs_f64() * 1000.0
     );
+    for count in [1024, 10_000] {
+        let (time, per_cell) = grid_cost(count, 20);
+        println!(
+            "# building the light grid for {count} moving lights: {:.3} ms of CPU per change \
+             (median of 20), {per_cell:.1} lights listed per cell",
+            time.as_secs_f64() * 1000.0
+        );
+    }
     println!(
         "material,lights,ranged,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,gpu_median_ms,gpu_p95_ms,gpu_ratio_to_standard,batch_sets,unbatched"
     );

@@ -34,7 +34,7 @@ impl Attenuation {
     /// below `fraction` already at the light, `f32::INFINITY` when it never
     /// falls (no `kl`, no `kq`) or `fraction` is not `> 0`.
     pub fn distance_at(&self, fraction: f32) -> f32 {
-        if !(fraction > 0.0) {
+        if fraction.is_nan() || fraction <= 0.0 {
             return f32::INFINITY;
         }
         crate::reference::distance_where_denominator_reaches(
