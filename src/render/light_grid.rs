@@ -83,8 +83,11 @@ impl LightGrid {
     /// Cells are sized to `max_cells` over the box the lights reach, but no
     /// smaller than half the mean reach, and grown until the lists fit
     /// `max_indices`. With one cell, or fewer bounded lights than
-    /// `min_bounded_lights`, there is no grid.
+    /// `min_bounded_lights`, there is no grid. Lights past
+    /// `limits.max_lights` are left out (the gathered lights never are).
     pub fn rebuild(&mut self, lights: &[(Vec3, f32)], limits: LightGridLimits) {
+        // The buffer holds `max_lights` lights: any past them are left out.
+        let lights = &lights[..lights.len().min(limits.max_lights as usize)];
         self.global.clear();
         self.cells.clear();
         self.indices.clear();

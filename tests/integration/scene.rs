@@ -132,7 +132,7 @@ fn spawning_puts_the_objects_and_lights_in_the_world() {
         ],
         lights: [
             Point(position: (0, 3, 0), attenuation: (1, 0.5, 0.25)),
-            Spot(position: (1, 4, 0), direction: (0, -2, 0), cutoff_degrees: 30.0, exponent: 8.0),
+            Spot(position: (1, 4, 0), direction: (0, -2, 0), cutoff_degrees: 30.0, exponent: 8.0, range: Some(6.5)),
             Directional(direction: (1, -1, 0), intensity: 0.5),
         ],
     )"#;
@@ -165,10 +165,12 @@ fn spawning_puts_the_objects_and_lights_in_the_world() {
 
     let point = world.entity(spawned[2]).get::<PhongPointLight>().unwrap();
     assert_eq!(point.attenuation, Attenuation::new(1.0, 0.5, 0.25));
+    assert_eq!(point.range, None, "no range by default");
     let spot = world.entity(spawned[3]);
     let spot_light = spot.get::<PhongSpotLight>().unwrap();
     assert!((spot_light.cutoff_angle - 30f32.to_radians()).abs() < 1e-6);
     assert_eq!(spot_light.exponent, 8.0);
+    assert_eq!(spot_light.range, Some(6.5));
     // The spot points along its forward axis: (0, -2, 0) normalized.
     assert_close3(
         spot.get::<Transform>().unwrap().forward().as_vec3(),
