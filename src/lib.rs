@@ -28,7 +28,9 @@ pub mod shading;
 pub mod toggles;
 
 pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
-pub use light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight};
+pub use light::{
+    Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
+};
 pub use material::{PhongMaterial, PhongMaterialKey, SpecularModel};
 pub use render::PhongGatheredLights;
 pub use settings::{PhongColorSpace, PhongGlobalLighting};
@@ -42,7 +44,7 @@ pub mod prelude {
         Attenuation, LightingToggle, LightingToggles, PhongAction, PhongColorSpace,
         PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation, PhongKeyBindings,
         PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongShading,
-        PhongSpotLight, PhongSystems, ShadingMode, SpecularModel,
+        PhongSpotLight, PhongSystems, RangeFalloff, ShadingMode, SpecularModel,
     };
 }
 
@@ -112,6 +114,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<PhongPointLight>()
             .register_type::<PhongDirectionalLight>()
             .register_type::<PhongSpotLight>()
+            .register_type::<RangeFalloff>()
             .register_type::<PhongGlobalLighting>()
             .register_type::<LightingToggles>()
             .register_type::<PhongKeyBindings>()

@@ -17,7 +17,8 @@
 //! scaled by attenuation and spot factor) added to `I_AL`. `N.L` and `V.R` are
 //! clamped at 0, the specular term is 0 where `N.L <= 0`, and the result is
 //! clamped to `[0, 1]` per channel. A point or spot light with a finite
-//! [`Light::range`] gives nothing farther than `range` from it.
+//! [`Light::range`] gives nothing farther than `range` from it (and with
+//! [`Light::smooth_range`], fades out towards it by [`range_window`]).
 //!
 //! The one difference from the shader: the shader skips a point or spot light
 //! beyond its [`cutoff_range`], where what it could still bring is below a
@@ -87,6 +88,9 @@ pub struct Light {
     /// surface point gets nothing from it. `f32::INFINITY` (the default and
     /// the textbook model) for no limit. Ignored for directional lights.
     pub range: f32,
+    /// Whether the light fades out towards its `range` (the attenuation is
+    /// multiplied by [`range_window`]) instead of stopping there.
+    pub smooth_range: bool,
 }
 
 impl Default for Light {
@@ -103,6 +107,7 @@ impl Default for Light {
             spot_exponent: 1.0,
             spot_cos_cutoff: 0.0,
             range: f32::INFINITY,
+            smooth_range: false,
         }
     }
 }
@@ -297,6 +302,17 @@ pub fn attenuation_factor(attenuation: Vec3, distance: f32) -> f32 {
     1.0 / denominator.max(MIN_ATTENUATION_DENOMINATOR)
 }
 
+/// The window that fades a light with a smooth range out to 0 at `range`:
+/// `(1 - (d / range)^4)^2`, clamped at 0 (the window of Karis, "Real Shading
+/// in Unreal Engine 4", 2013, which Bevy's lights use too). 1 at the light,
+/// 1 everywhere for an infinite range.
+pub fn range_window(distance: f32, range: f32) -> f32 {
+    let x = distance / range;
+    let x2 = x * x;
+    let w = (1.0 - x2 * x2).max(0.0);
+    w * w
+}
+
 /// The spot factor `(D . L')^e` for the unit direction `to_point` from the
 /// light to the surface point: 0 outside the cut-off cone.
 pub fn spot_factor(light: &Light, to_point: Vec3) -> f32 {
@@ -345,6 +361,9 @@ pub fn light_contribution(
             }
             let l = to_light / distance;
             let mut factor = attenuation_factor(light.attenuation, distance);
+            if light.smooth_range {
+                factor *= range_window(distance, light.range);
+            }
             if light.kind == LightKind::Spot {
                 factor *= spot_factor(light, -l);
             }

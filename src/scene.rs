@@ -30,8 +30,8 @@ use serde::Deserialize;
 
 use crate::{
     Attenuation, LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
-    PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, ShadingMode,
-    SpecularModel,
+    PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
+    ShadingMode, SpecularModel,
 };
 
 /// An sRGB colour as written, `(r, g, b)`.
@@ -366,6 +366,9 @@ pub enum SceneLight {
         /// [`PhongPointLight::range`].
         #[serde(default)]
         range: Option<f32>,
+        /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
+        #[serde(default)]
+        range_falloff: RangeFalloff,
         /// Per-light ambient (default black).
         #[serde(default)]
         ambient: Rgb,
@@ -417,6 +420,9 @@ pub enum SceneLight {
         /// [`PhongPointLight::range`].
         #[serde(default)]
         range: Option<f32>,
+        /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
+        #[serde(default)]
+        range_falloff: RangeFalloff,
         /// Spot exponent (default 1).
         #[serde(default = "default_exponent")]
         exponent: f32,
@@ -719,6 +725,7 @@ impl PhongScene {
                     intensity,
                     attenuation,
                     range,
+                    range_falloff,
                     ambient,
                     diffuse,
                     specular,
@@ -732,6 +739,7 @@ impl PhongScene {
                             attenuation[2],
                         ),
                         range: *range,
+                        range_falloff: *range_falloff,
                         ambient_color: srgb(*ambient),
                         diffuse_color: diffuse.map(srgb),
                         specular_color: specular.map(srgb),
@@ -762,6 +770,7 @@ impl PhongScene {
                     intensity,
                     attenuation,
                     range,
+                    range_falloff,
                     exponent,
                     cutoff_degrees,
                     ambient,
@@ -777,6 +786,7 @@ impl PhongScene {
                             attenuation[2],
                         ),
                         range: *range,
+                        range_falloff: *range_falloff,
                         exponent: *exponent,
                         cutoff_angle: cutoff_degrees.to_radians(),
                         ambient_color: srgb(*ambient),

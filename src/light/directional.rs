@@ -64,6 +64,7 @@ impl PhongDirectionalLight {
                 spot_exponent: 0.0,
                 spot_cos_cutoff: -1.0,
                 range: f32::INFINITY,
+                smooth_range: false,
             },
             s,
         )

@@ -30,6 +30,20 @@ pub const DEFAULT_SPOT_EXPONENT: f32 = 1.0;
 /// Default spot cut-off angle: 90° (`π/2` radians), the course's spot.
 pub const DEFAULT_SPOT_CUTOFF: f32 = core::f32::consts::FRAC_PI_2;
 
+/// How a point or spot light with a `range` ends there.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
+#[reflect(Debug, Clone, PartialEq, Default)]
+pub enum RangeFalloff {
+    /// The textbook attenuation, cut off at the range: exact, but it shows
+    /// an edge wherever the light is still visible there.
+    #[default]
+    Hard,
+    /// The attenuation times a window that reaches 0 at the range,
+    /// `(1 - (d / range)^4)^2` ([`reference::range_window`]): no edge, as
+    /// Bevy's own lights; not the textbook equation near the range.
+    Smooth,
+}
+
 /// The colour fields every light has, borrowed for sanitizing.
 pub(crate) struct LightColors {
     pub color: Color,

@@ -2,6 +2,7 @@ use bevy::prelude::*;
 
 use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors,
+    RangeFalloff,
 };
 use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
 
@@ -25,6 +26,9 @@ pub struct PhongPointLight {
     /// [`Attenuation::distance_at`]) or the edge shows. Default `None`: no
     /// limit, the textbook light.
     pub range: Option<f32>,
+    /// Whether the light stops at its `range` (default) or fades out towards
+    /// it. Ignored without a range.
+    pub range_falloff: RangeFalloff,
     /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
     /// `K_A`, attenuation and `intensity`. Default black.
     pub ambient_color: Color,
@@ -43,6 +47,7 @@ impl Default for PhongPointLight {
             intensity: DEFAULT_LIGHT_INTENSITY,
             attenuation: Attenuation::NONE,
             range: None,
+            range_falloff: RangeFalloff::Hard,
             ambient_color: DEFAULT_LIGHT_AMBIENT,
             diffuse_color: None,
             specular_color: None,
@@ -79,6 +84,7 @@ impl PhongPointLight {
                 spot_exponent: 0.0,
                 spot_cos_cutoff: -1.0,
                 range: s.range("range", self.range),
+                smooth_range: self.range_falloff == RangeFalloff::Smooth,
             },
             s,
         )

@@ -2,7 +2,7 @@ use bevy::prelude::*;
 
 use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY,
-    DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT, LightColors,
+    DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT, LightColors, RangeFalloff,
 };
 use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
 
@@ -30,6 +30,9 @@ pub struct PhongSpotLight {
     /// [`Attenuation::distance_at`]) or the edge shows. Default `None`: no
     /// limit, the textbook light.
     pub range: Option<f32>,
+    /// Whether the light stops at its `range` (default) or fades out towards
+    /// it. Ignored without a range.
+    pub range_falloff: RangeFalloff,
     /// Spot exponent `e` (`GL_SPOT_EXPONENT`), `>= 0`. Default 1.
     pub exponent: f32,
     /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`.
@@ -51,6 +54,7 @@ impl Default for PhongSpotLight {
             intensity: DEFAULT_LIGHT_INTENSITY,
             attenuation: Attenuation::NONE,
             range: None,
+            range_falloff: RangeFalloff::Hard,
             exponent: DEFAULT_SPOT_EXPONENT,
             cutoff_angle: DEFAULT_SPOT_CUTOFF,
             ambient_color: DEFAULT_LIGHT_AMBIENT,
@@ -90,6 +94,7 @@ impl PhongSpotLight {
                 spot_exponent: s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT),
                 spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
                 range: s.range("range", self.range),
+                smooth_range: self.range_falloff == RangeFalloff::Smooth,
             },
             s,
         )

@@ -58,6 +58,10 @@ pub struct GpuPhongLight {
     /// Beyond this distance the light is skipped (point and spot lights; see
     /// [`reference::cutoff_range`](crate::reference::cutoff_range)).
     pub range: f32,
+    /// The light's own range where it fades out towards it
+    /// ([`reference::range_window`](crate::reference::range_window)),
+    /// `f32::INFINITY` where it does not.
+    pub window_range: f32,
 }
 
 impl GpuPhongLight {
@@ -80,6 +84,11 @@ impl GpuPhongLight {
             linear: light.attenuation.y,
             quadratic: light.attenuation.z,
             range,
+            window_range: if light.smooth_range {
+                light.range
+            } else {
+                f32::INFINITY
+            },
         }
     }
 }

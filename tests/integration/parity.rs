@@ -215,7 +215,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     }
 }
 
-/// Whether `p` is within 1/1000 of a range of the edge of a light's range.
+/// Whether `p` is within 1/1000 of a range of the edge of a light's hard range.
 fn on_a_range_edge(lights: &[reference::Light], p: Vec3) -> bool {
     lights
         .iter()
@@ -447,8 +447,9 @@ fn cases() -> Vec<Case> {
 }
 
 /// 144 coloured bulbs of range 0.9 on a 12 x 12 grid just above the floor,
-/// strong at their edge (attenuation 1 / (1 + 2 * 0.81) = 0.38): a light the
-/// grid left out of a cell, or listed for the wrong cell, shows.
+/// half of them strong at their edge (attenuation 1 / (1 + 2 * 0.81) = 0.38),
+/// half fading out towards it: a light the grid left out of a cell, or
+/// listed for the wrong cell, shows.
 fn ranged_bulbs() -> Case {
     let mut c = case("144 bulbs with a range, through the light grid");
     c.lights = (0..144)
@@ -459,6 +460,12 @@ fn ranged_bulbs() -> Case {
                 intensity: 0.4,
                 attenuation: Attenuation::new(1.0, 0.0, 2.0),
                 range: Some(0.9),
+                // Every other bulb fades out towards its range.
+                range_falloff: if i % 2 == 0 {
+                    RangeFalloff::Hard
+                } else {
+                    RangeFalloff::Smooth
+                },
                 ..default()
             };
             (

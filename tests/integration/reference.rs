@@ -614,3 +614,30 @@ fn distance_where_the_denominator_reaches_a_target_by_hand() {
         f32::INFINITY
     );
 }
+
+#[test]
+fn a_smooth_range_fades_the_light_out_by_hand() {
+    // The window (1 - (d/r)^4)^2 with r = 2: d = 1 gives (1 - 1/16)^2 =
+    // 0.87890625; d = 2 gives 0; d = 0 gives 1; no range gives 1.
+    assert_close(range_window(1.0, 2.0), 0.878_906_25, 1e-7);
+    assert_eq!(range_window(2.0, 2.0), 0.0);
+    assert_eq!(range_window(3.0, 2.0), 0.0);
+    assert_eq!(range_window(0.0, 2.0), 1.0);
+    assert_eq!(range_window(5.0, f32::INFINITY), 1.0);
+    // Diffuse only, a white bulb 1 above the origin, attenuation 1 / (1 + d^2)
+    // = 1/2, range 2, smooth: I = 0.5 * 0.87890625 = 0.439453125.
+    let light = Light {
+        range: 2.0,
+        smooth_range: true,
+        ..point(Vec3::Y, 1.0, Vec3::new(1.0, 0.0, 1.0))
+    };
+    let c = shade(
+        &white_material(),
+        &[light],
+        &lighting(only(&["diffuse"])),
+        &up_facing_origin(),
+        Vec3::new(0.0, 5.0, 0.0),
+        Vec3::ONE,
+    );
+    assert_close3(c, Vec3::splat(0.439_453_1), 1e-6);
+}

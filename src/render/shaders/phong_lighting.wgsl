@@ -39,6 +39,15 @@ fn attenuation_factor(light: PhongLight, distance: f32) -> f32 {
     return 1.0 / max(denominator, MIN_ATTENUATION_DENOMINATOR);
 }
 
+// (1 - (d / range)^4)^2 clamped at 0, as `reference::range_window`; 1 for an
+// infinite range.
+fn range_window(distance: f32, range: f32) -> f32 {
+    let x = distance / range;
+    let x2 = x * x;
+    let w = max(1.0 - x2 * x2, 0.0);
+    return w * w;
+}
+
 // (D . L')^e inside the cut-off cone, 0 outside; `to_point` is L'.
 fn spot_factor(light: PhongLight, to_point: vec3<f32>) -> f32 {
     let cos_angle = dot(light.direction, to_point);
@@ -83,7 +92,7 @@ fn light_contribution(
             return out;
         }
         l = to_light / distance;
-        factor = attenuation_factor(light, distance);
+        factor = attenuation_factor(light, distance) * range_window(distance, light.window_range);
         if light.kind == KIND_SPOT {
             factor *= spot_factor(light, -l);
         }

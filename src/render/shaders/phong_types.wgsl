@@ -31,6 +31,9 @@ struct PhongLight {
     quadratic: f32,
     // Beyond this distance the light is skipped (`reference::cutoff_range`).
     range: f32,
+    // The range it fades out towards (`reference::range_window`); infinite
+    // for a light that does not fade.
+    window_range: f32,
 }
 
 struct PhongLights {
