@@ -217,9 +217,11 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
 
 /// Whether `p` is within 1/1000 of a range of the edge of a light's hard range.
 fn on_a_range_edge(lights: &[reference::Light], p: Vec3) -> bool {
-    lights
-        .iter()
-        .any(|l| l.range.is_finite() && (l.position.distance(p) - l.range).abs() < 1e-3 * l.range)
+    lights.iter().any(|l| {
+        !l.smooth_range
+            && l.range.is_finite()
+            && (l.position.distance(p) - l.range).abs() < 1e-3 * l.range
+    })
 }
 
 fn material() -> PhongMaterial {
