@@ -23,6 +23,7 @@ done
 for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
+"$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
 
 # The room example's views (a window; Xvfb when there is no display).
 if [ -z "${DISPLAY:-}" ]; then

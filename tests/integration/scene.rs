@@ -254,3 +254,49 @@ fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
     assert_eq!(scene.objects.len(), 7);
     assert_eq!(scene.lights.len(), 3);
 }
+
+#[test]
+fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
+    let text = include_str!("../../assets/scenes/many_lights.phong.ron");
+    let scene = PhongScene::from_ron(text).expect("valid");
+    assert_eq!(scene.lights.len(), 400);
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin::default(),
+        TransformPlugin,
+        bevy::camera::visibility::VisibilityPlugin,
+        bevy_phong::PhongLightingPlugin::default(),
+    ))
+    .init_asset::<Mesh>()
+    .init_asset::<Image>()
+    .init_asset::<PhongMaterial>()
+    .init_asset::<bevy::mesh::skinning::SkinnedMeshInverseBindposes>()
+    .init_resource::<ButtonInput<KeyCode>>();
+    let root = app.world_mut().spawn_empty().id();
+    scene.spawn(app.world_mut(), root);
+    app.update();
+    let gathered = app.world().resource::<bevy_phong::PhongGatheredLights>();
+    assert_eq!(gathered.lights.len(), 400);
+    assert!(
+        gathered
+            .lights
+            .iter()
+            .all(|l| l.range == 1.1 && l.smooth_range)
+    );
+    let mut grid = bevy_phong::render::LightGrid::default();
+    gathered.build_grid(&mut grid, &mut Vec::new());
+    assert_ne!(grid.dims, UVec3::ZERO);
+    // Bulbs 0.35 above the floor reach sqrt(1.1^2 - 0.35^2) = 1.04 along it:
+    // about pi 1.04^2 / 0.8^2 = 5.3 of them light a floor point. The grid
+    // must list far fewer than the 400 for the floor points under the bulbs.
+    let mut listed = 0;
+    for i in 0..=40 {
+        for j in 0..=40 {
+            let p = Vec3::new(-8.0 + 0.4 * i as f32, 0.0, -8.0 + 0.4 * j as f32);
+            listed += grid.lights_at(p).len();
+        }
+    }
+    let mean = listed as f64 / (41.0 * 41.0);
+    assert!(mean < 40.0, "{mean} lights per floor point");
+}
