@@ -35,7 +35,7 @@ fn lights(count: usize) -> Vec<Light> {
                 attenuation: Vec3::new(1.0, 0.1, 0.02),
                 spot_exponent: 4.0,
                 spot_cos_cutoff: 0.7,
-                range: f32::INFINITY,
+                ..Light::default()
             }
         })
         .collect()
