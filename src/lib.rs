@@ -3,14 +3,14 @@
 //! # Crate layout
 //!
 //! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
-//! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`].
+//! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`], [`RangeFalloff`].
 //! - [`material`] — [`PhongMaterial`].
 //! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
 //! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
 //! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
 //! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
 //! - [`sanitize`] — what bad input becomes.
-//! - [`render`] — light gathering, the shared GPU light buffer, the WGSL.
+//! - [`render`] — light gathering, the shared GPU light buffer, the light grid, the WGSL.
 //! - [`headless`] — rendering to an image without a window.
 //! - [`scene`] — scene files in RON, loaded as assets.
 
