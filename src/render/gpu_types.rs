@@ -58,10 +58,10 @@ pub struct GpuPhongLight {
     /// Beyond this distance the light is skipped (point and spot lights; see
     /// [`reference::cutoff_range`](crate::reference::cutoff_range)).
     pub range: f32,
-    /// The light's own range where it fades out towards it
-    /// ([`reference::range_window`](crate::reference::range_window)),
-    /// `f32::INFINITY` where it does not.
-    pub window_range: f32,
+    /// One over the light's own range where it fades out towards it
+    /// ([`reference::range_window`](crate::reference::range_window)), 0
+    /// where it does not.
+    pub window_inverse_range: f32,
 }
 
 impl GpuPhongLight {
@@ -84,10 +84,10 @@ impl GpuPhongLight {
             linear: light.attenuation.y,
             quadratic: light.attenuation.z,
             range,
-            window_range: if light.smooth_range {
-                light.range
+            window_inverse_range: if light.smooth_range {
+                1.0 / light.range
             } else {
-                f32::INFINITY
+                0.0
             },
         }
     }

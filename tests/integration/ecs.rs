@@ -336,7 +336,7 @@ fn upload_writes_the_wgsl_layout() {
     // 16-aligned struct, after 56 bytes). PhongLight, stride 96: position @0,
     // kind @12, direction @16, spot_exponent @28, ambient @32,
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
-    // linear @76, quadratic @80, range @84, window_range @88 (size 92,
+    // linear @76, quadratic @80, range @84, window_inverse_range @88 (size 92,
     // rounded up to 96).
     let mut app = app_with(PhongLightingPlugin { max_lights: 4 });
     app.init_asset::<ShaderBuffer>().add_systems(
@@ -411,8 +411,8 @@ fn upload_writes_the_wgsl_layout() {
     // = 1.51763e-4; M = largest channel of diffuse + specular = 0.75 + 0.75 = 1.5;
     // 1 + 0.5 d + 0.25 d^2 = 1.5 / t = 9883.8 -> d = 197.827.
     crate::assert_close(read_f32(&bytes, light + 84), 197.827, 1e-2);
-    // window_range @88: the light does not fade out.
-    assert_eq!(read_f32(&bytes, light + 88), f32::INFINITY);
+    // window_inverse_range @88: the light does not fade out.
+    assert_eq!(read_f32(&bytes, light + 88), 0.0);
     // The second slot is unused padding.
     assert_eq!(read_f32(&bytes, light + 96), 0.0);
 }

@@ -39,10 +39,8 @@ fn attenuation_factor(light: PhongLight, distance: f32) -> f32 {
     return 1.0 / max(denominator, MIN_ATTENUATION_DENOMINATOR);
 }
 
-// (1 - (d / range)^4)^2 clamped at 0, as `reference::range_window`; 1 for an
-// infinite range.
-fn range_window(distance: f32, range: f32) -> f32 {
-    let x = distance / range;
+// (1 - x^4)^2 clamped at 0 for x = d / range, as `reference::range_window`.
+fn range_window(x: f32) -> f32 {
     let x2 = x * x;
     let w = max(1.0 - x2 * x2, 0.0);
     return w * w;
@@ -92,7 +90,10 @@ fn light_contribution(
             return out;
         }
         l = to_light / distance;
-        factor = attenuation_factor(light, distance) * range_window(distance, light.window_range);
+        factor = attenuation_factor(light, distance);
+        if light.window_inverse_range > 0.0 {
+            factor *= range_window(distance * light.window_inverse_range);
+        }
         if light.kind == KIND_SPOT {
             factor *= spot_factor(light, -l);
         }

@@ -31,9 +31,9 @@ struct PhongLight {
     quadratic: f32,
     // Beyond this distance the light is skipped (`reference::cutoff_range`).
     range: f32,
-    // The range it fades out towards (`reference::range_window`); infinite
-    // for a light that does not fade.
-    window_range: f32,
+    // One over the range it fades out towards (`reference::range_window`);
+    // 0 for a light that does not fade.
+    window_inverse_range: f32,
 }
 
 struct PhongLights {
