@@ -8,9 +8,7 @@
     FLAG_DISPLAY_SPACE,
 }
 #import bevy_phong::bindings::{material, lights, light_grid}
-#import bevy_phong::lighting::{
-    LightContribution, light_contribution, normalize_or, linear_to_srgb, srgb_to_linear,
-}
+#import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
 
 fn has_flag(flag: u32) -> bool {
     return (lights.flags & flag) != 0u;
@@ -67,10 +65,9 @@ fn shade_terms(
     let v = normalize_or(eye - position, normal);
     let n = shading_normal(normal, v, front_facing);
 
-    var sum: LightContribution;
-    sum.ambient = lights.ambient;
-    sum.diffuse = vec3(0.0);
-    sum.specular = vec3(0.0);
+    var ambient = lights.ambient;
+    var diffuse = vec3(0.0);
+    var specular = vec3(0.0);
     // The global list, then the list of the cell holding `position`, as one
     // sequence (one loop keeps the shader small). Without a grid the global
     // list holds every light. Indices written by `LightGrid::to_words`, all
@@ -87,13 +84,10 @@ fn shade_terms(
     for (var k = 0u; k < global_len + cell_len; k += 1u) {
         let at = select(cell_start + (k - global_len), global_start + k, k < global_len);
         let c = light_contribution(lights.lights[light_grid[at]], position, n, v, r.shininess);
-        sum.ambient += c.ambient;
-        sum.diffuse += c.diffuse;
-        sum.specular += c.specular;
+        ambient += c.ambient;
+        diffuse += c.diffuse;
+        specular += c.specular;
     }
-    let ambient = sum.ambient;
-    let diffuse = sum.diffuse;
-    let specular = sum.specular;
 
     var out: ShadedTerms;
     out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
