@@ -219,22 +219,13 @@ impl Plugin for PhongPlugin {
         );
 
         // Both buffers at their full, fixed size from the start.
-        let gathered = app.world().resource::<PhongGatheredLights>();
-        let mut grid = render::LightGrid::default();
-        gathered.build_grid(&mut grid, &mut Vec::new());
-        let lights = ShaderBuffer::from(gathered.to_gpu(&grid));
-        let mut words = Vec::new();
-        grid.to_words(
-            render::LightGridLimits::for_lights(gathered.capacity),
-            &mut words,
-        );
+        let mut scratch = render::UploadScratch::default();
+        let (lights, words) = scratch.prepare(app.world().resource::<PhongGatheredLights>());
+        let (lights, words) = (ShaderBuffer::from(lights), ShaderBuffer::from(words));
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
             (&material::PHONG_LIGHTS_BUFFER, lights),
-            (
-                &material::PHONG_LIGHT_GRID_BUFFER,
-                ShaderBuffer::from(words.as_slice()),
-            ),
+            (&material::PHONG_LIGHT_GRID_BUFFER, words),
         ] {
             buffers
                 .insert(handle, buffer)

@@ -267,6 +267,18 @@ pub struct UploadScratch {
     words: Vec<u32>,
 }
 
+impl UploadScratch {
+    /// Rebuilds the light grid of `gathered` and returns what the two shared
+    /// buffers hold: the light buffer's contents and the grid as words
+    /// ([`LightGrid::to_words`], always the buffer's full size).
+    pub fn prepare(&mut self, gathered: &PhongGatheredLights) -> (GpuPhongLights, &[u32]) {
+        gathered.build_grid(&mut self.grid, &mut self.spheres);
+        let limits = LightGridLimits::for_lights(gathered.capacity);
+        self.grid.to_words(limits, &mut self.words);
+        (gathered.to_gpu(&self.grid), &self.words)
+    }
+}
+
 /// Writes [`PhongGatheredLights`] and its [`LightGrid`] into the shared light
 /// and grid buffers when the lights changed.
 ///
@@ -280,14 +292,11 @@ pub fn upload_phong_lights(
     if !gathered.is_changed() {
         return;
     }
-    let scratch = &mut *scratch;
-    gathered.build_grid(&mut scratch.grid, &mut scratch.spheres);
-    let limits = LightGridLimits::for_lights(gathered.capacity);
-    scratch.grid.to_words(limits, &mut scratch.words);
+    let (lights, words) = scratch.prepare(&gathered);
     if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHT_GRID_BUFFER) {
-        buffer.set_data(scratch.words.as_slice());
+        buffer.set_data(words);
     }
     if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHTS_BUFFER) {
-        buffer.set_data(gathered.to_gpu(&scratch.grid));
+        buffer.set_data(lights);
     }
 }

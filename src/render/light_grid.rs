@@ -100,7 +100,7 @@ impl LightGrid {
         for (i, &(p, r)) in lights.iter().enumerate() {
             if is_everywhere(r) {
                 self.global.push(i as u32);
-            } else if r > 0.0 {
+            } else if is_bounded(r) {
                 low = low.min(p - r);
                 high = high.max(p + r);
                 bounded += 1;
@@ -137,7 +137,7 @@ impl LightGrid {
                 // light's bounding box.
                 let bound: u64 = lights
                     .iter()
-                    .filter(|&&(_, r)| r > 0.0 && !is_everywhere(r))
+                    .filter(|&&(_, r)| is_bounded(r))
                     .map(|&(p, r)| {
                         let (a, b) = cell_span(p, r + margin, origin, cell, dims);
                         let n = b - a + UVec3::ONE;
@@ -201,8 +201,7 @@ impl LightGrid {
         if !(f.cmpge(Vec3::ZERO).all() && f.cmplt(self.dims.as_vec3()).all()) {
             return None;
         }
-        let c = f.as_uvec3();
-        Some((c.x + self.dims.x * (c.y + self.dims.y * c.z)) as usize)
+        Some(cell_index(f.as_uvec3(), self.dims))
     }
 
     /// The grid as the shader reads it: the cell table (offset, count; offsets
@@ -229,6 +228,17 @@ impl LightGrid {
 /// Whether a reach stands for "everywhere".
 fn is_everywhere(reach: f32) -> bool {
     !reach.is_finite() || reach == f32::MAX
+}
+
+/// Whether a light with this reach goes into the cells: it lights something,
+/// and not everywhere.
+fn is_bounded(reach: f32) -> bool {
+    reach > 0.0 && !is_everywhere(reach)
+}
+
+/// Where cell `c` is in the cell table (x fastest, then y, then z).
+fn cell_index(c: UVec3, dims: UVec3) -> usize {
+    (c.x + dims.x * (c.y + dims.y * c.z)) as usize
 }
 
 /// The first and last cell (clamped to the grid) of the box around a sphere.
@@ -258,7 +268,7 @@ fn for_each_overlap(
     mut visit: impl FnMut(usize, u32),
 ) {
     for (i, &(p, r)) in lights.iter().enumerate() {
-        if r <= 0.0 || is_everywhere(r) {
+        if !is_bounded(r) {
             continue;
         }
         let r = r + margin;
@@ -269,7 +279,7 @@ fn for_each_overlap(
                     let low = origin + UVec3::new(x, y, z).as_vec3() * cell;
                     let nearest = p.clamp(low, low + cell);
                     if nearest.distance_squared(p) <= r * r {
-                        visit((x + dims.x * (y + dims.y * z)) as usize, i as u32);
+                        visit(cell_index(UVec3::new(x, y, z), dims), i as u32);
                     }
                 }
             }

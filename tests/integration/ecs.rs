@@ -16,7 +16,8 @@ use crate::{assert_close, assert_close3};
 
 /// An app with the CPU side of the plugin, transform and visibility
 /// propagation, and keyboard input driven by hand.
-fn app_with(plugin: PhongLightingPlugin) -> App {
+/// An app with the lighting plugin and what it needs (also used by `scene`).
+pub(crate) fn app_with(plugin: PhongLightingPlugin) -> App {
     let mut app = App::new();
     app.add_plugins((
         MinimalPlugins,
@@ -326,6 +327,17 @@ fn read_u32(bytes: &[u8], offset: usize) -> u32 {
     u32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
 }
 
+/// An app that also uploads the gathered lights (the render side of
+/// `PhongPlugin` without a renderer); the buffers are for the test to insert.
+fn upload_app(max_lights: usize) -> App {
+    let mut app = app_with(PhongLightingPlugin { max_lights });
+    app.init_asset::<ShaderBuffer>().add_systems(
+        PostUpdate,
+        upload_phong_lights.after(PhongSystems::GatherLights),
+    );
+    app
+}
+
 #[test]
 fn upload_writes_the_wgsl_layout() {
     // The buffer the shader reads, decoded with the WGSL (std430) layout worked
@@ -338,11 +350,7 @@ fn upload_writes_the_wgsl_layout() {
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
     // linear @76, quadratic @80, range @84, window_inverse_range @88 (size 92,
     // rounded up to 96).
-    let mut app = app_with(PhongLightingPlugin { max_lights: 4 });
-    app.init_asset::<ShaderBuffer>().add_systems(
-        PostUpdate,
-        upload_phong_lights.after(PhongSystems::GatherLights),
-    );
+    let mut app = upload_app(4);
     let initial = app
         .world()
         .resource::<PhongGatheredLights>()
@@ -425,11 +433,7 @@ fn upload_writes_the_light_grid() {
     // mean reach: side 0.5. Margin m = 1e-3 * 0.5 + 1e-5 * 61 = 0.00111.
     // Origin -1 - m per axis; ceil((62 + 2m) / 0.5) = 125 by
     // ceil((2 + 2m) / 0.5) = 5 by 5 = 3125 cells, the table 6250 words long.
-    let mut app = app_with(PhongLightingPlugin { max_lights: 32 });
-    app.init_asset::<ShaderBuffer>().add_systems(
-        PostUpdate,
-        upload_phong_lights.after(PhongSystems::GatherLights),
-    );
+    let mut app = upload_app(32);
     {
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for handle in [&PHONG_LIGHTS_BUFFER, &PHONG_LIGHT_GRID_BUFFER] {

@@ -260,19 +260,8 @@ fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
     let text = include_str!("../../assets/scenes/many_lights.phong.ron");
     let scene = PhongScene::from_ron(text).expect("valid");
     assert_eq!(scene.lights.len(), 400);
-    let mut app = App::new();
-    app.add_plugins((
-        MinimalPlugins,
-        AssetPlugin::default(),
-        TransformPlugin,
-        bevy::camera::visibility::VisibilityPlugin,
-        bevy_phong::PhongLightingPlugin::default(),
-    ))
-    .init_asset::<Mesh>()
-    .init_asset::<Image>()
-    .init_asset::<PhongMaterial>()
-    .init_asset::<bevy::mesh::skinning::SkinnedMeshInverseBindposes>()
-    .init_resource::<ButtonInput<KeyCode>>();
+    let mut app = crate::ecs::app_with(bevy_phong::PhongLightingPlugin::default());
+    app.init_asset::<Image>().init_asset::<PhongMaterial>();
     let root = app.world_mut().spawn_empty().id();
     scene.spawn(app.world_mut(), root);
     app.update();
