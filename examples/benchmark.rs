@@ -356,10 +356,9 @@ fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> Timing
 /// median of `runs` builds, after one that sizes the buffers, and the mean
 /// number of lights listed per cell.
 fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
-    let mut gathered = PhongGatheredLights::with_capacity(count);
     let side = (count as f32).sqrt().ceil();
     let reach = 3.0 * 20.0 / side;
-    gathered.lights = (0..count)
+    let lights = (0..count)
         .map(|i| {
             let p = grid(i, count, 20.0);
             Light {
@@ -370,6 +369,7 @@ fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
             }
         })
         .collect();
+    let gathered = PhongGatheredLights::from_lights(lights, default(), default(), count);
     let (mut light_grid, mut scratch) = (LightGrid::default(), Vec::new());
     gathered.build_grid(&mut light_grid, &mut scratch);
     let mut times: Vec<Duration> = (0..runs)

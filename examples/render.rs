@@ -147,6 +147,7 @@ fn run(args: &Args) -> Result<(), String> {
         .spawn((Transform::default(), Visibility::default()))
         .id();
     scene.spawn(renderer.world_mut(), root);
+    scene.settings().insert_into(renderer.world_mut());
     let world = renderer.world_mut();
     let mut toggles = *world.resource::<LightingToggles>();
     if let Some(terms) = &args.terms {

@@ -24,7 +24,7 @@
 use std::sync::{Arc, Mutex};
 
 use bevy::{
-    app::PluginsState,
+    app::{PluginGroupBuilder, PluginsState},
     asset::RenderAssetUsages,
     camera::RenderTarget,
     core_pipeline::tonemapping::{DebandDither, Tonemapping},
@@ -110,6 +110,30 @@ impl Frame {
     }
 }
 
+/// Bevy's `DefaultPlugins` set up for rendering without a window: no winit,
+/// no primary window, an app that never exits by itself, and pipelines
+/// compiled on the frame they are asked for (so that every mesh is drawn on
+/// its first frame). Bevy's logger is left out when a logger is installed
+/// already (a second renderer in one process, an app with its own).
+pub fn default_plugins() -> PluginGroupBuilder {
+    let mut plugins = DefaultPlugins
+        .set(WindowPlugin {
+            primary_window: None,
+            exit_condition: ExitCondition::DontExit,
+            close_when_requested: false,
+            ..default()
+        })
+        .set(RenderPlugin {
+            synchronous_pipeline_compilation: true,
+            ..default()
+        })
+        .disable::<WinitPlugin>();
+    if bevy::log::tracing::dispatcher::has_been_set() {
+        plugins = plugins.disable::<bevy::log::LogPlugin>();
+    }
+    plugins
+}
+
 /// An app that renders [`PhongPlugin`] scenes into an image, without a window.
 pub struct HeadlessRenderer {
     app: App,
@@ -144,27 +168,17 @@ impl HeadlessRenderer {
         setup: impl FnOnce(&mut App),
     ) -> Result<Self, HeadlessError> {
         find_adapter()?;
-        let mut plugins = DefaultPlugins
-            .set(WindowPlugin {
-                primary_window: None,
-                exit_condition: ExitCondition::DontExit,
-                close_when_requested: false,
-                ..default()
-            })
-            .set(RenderPlugin {
-                // Every mesh is drawn on the first frame its pipeline is asked for.
-                synchronous_pipeline_compilation: true,
-                ..default()
-            })
-            .disable::<WinitPlugin>();
-        // A second renderer in one process (or an app with its own logger)
-        // keeps the logger already installed.
-        if bevy::log::tracing::dispatcher::has_been_set() {
-            plugins = plugins.disable::<bevy::log::LogPlugin>();
-        }
         let mut app = App::new();
-        app.add_plugins((plugins, plugin));
+        app.add_plugins((default_plugins(), plugin));
         setup(&mut app);
+        Self::from_app(app, width, height)
+    }
+
+    /// A renderer around an app you assembled and have not finished yet:
+    /// [`default_plugins`] and a [`PhongPlugin`], added in either order, and
+    /// whatever else you need.
+    pub fn from_app(mut app: App, width: u32, height: u32) -> Result<Self, HeadlessError> {
+        find_adapter()?;
         while app.plugins_state() == PluginsState::Adding {
             bevy::tasks::tick_global_task_pools_on_main_thread();
         }

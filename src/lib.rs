@@ -4,16 +4,17 @@
 //!
 //! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
 //! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`], [`RangeFalloff`].
-//! - [`material`] — [`PhongMaterial`].
+//! - [`material`] — [`PhongMaterial`], its pipeline key and the scene-wide shading resolved into it.
 //! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
 //! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
 //! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
 //! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
 //! - [`sanitize`] — what bad input becomes.
-//! - [`render`] — light gathering, the shared GPU light buffer, the light grid, the WGSL.
-//! - [`headless`] — rendering to an image without a window.
-//! - [`scene`] — scene files in RON, loaded as assets.
+//! - [`render`] — light gathering, the shared GPU buffers, the light grid, the WGSL.
+//! - [`scene`] — scene files in RON: format, validation, loading, spawning.
+//! - `headless` (crate feature `headless`) — rendering to an image without a window.
 
+#[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
 pub mod headless;
 pub mod input;
 pub mod light;
@@ -31,26 +32,33 @@ pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
     Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
 };
-pub use material::{PhongMaterial, PhongMaterialKey, SpecularModel};
+pub use material::{ComputedPhongShading, PhongMaterial, PhongMaterialKey, SpecularModel};
 pub use render::PhongGatheredLights;
+pub use scene::{PhongScene, PhongSceneRoot};
 pub use settings::{PhongColorSpace, PhongGlobalLighting};
 pub use shading::{PhongInterpolation, PhongShading, ShadingMode};
 pub use toggles::{LightingToggle, LightingToggles};
 
-/// `use bevy_phong::prelude::*;` brings the plugin, the lights, the material
-/// and the settings into scope.
+/// `use bevy_phong::prelude::*;` brings into scope what an app writes: the
+/// plugins and their system sets, the lights, the material, the settings and
+/// toggles, the key bindings and scene roots.
 pub mod prelude {
     pub use crate::{
         Attenuation, LightingToggle, LightingToggles, PhongAction, PhongColorSpace,
         PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation, PhongKeyBindings,
-        PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongShading,
-        PhongSpotLight, PhongSystems, RangeFalloff, ShadingMode, SpecularModel,
+        PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongScene,
+        PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff, ShadingMode,
+        SpecularModel,
     };
 }
 
 use bevy::{
-    camera::visibility::VisibilitySystems, pbr::MaterialPlugin, prelude::*,
-    render::storage::ShaderBuffer, transform::TransformSystems,
+    asset::AssetEventSystems,
+    camera::visibility::VisibilitySystems,
+    pbr::{MaterialPlugin, MeshMaterial3d},
+    prelude::*,
+    render::{RenderPlugin, erased_render_asset::ErasedRenderAssetPlugin, storage::ShaderBuffer},
+    transform::TransformSystems,
 };
 
 /// How many lights the GPU buffer holds by default.
@@ -64,15 +72,18 @@ pub enum PhongSystems {
     Input,
     /// `PostUpdate`, after transform and visibility propagation: lights are
     /// gathered ([`render::gather_phong_lights`]) and, with [`PhongPlugin`],
-    /// written to the GPU buffer ([`render::upload_phong_lights`]).
+    /// written to the GPU buffers ([`render::upload_phong_lights`]).
     GatherLights,
-    /// `Update`: loaded or changed [`scene::PhongScene`] assets are spawned
-    /// under their [`scene::PhongSceneRoot`] ([`scene::collect_phong_scene_changes`],
+    /// `Update`: every [`PhongSceneRoot`] whose scene is loaded and not yet
+    /// spawned (a new root, a changed handle, a reloaded file) spawns its
+    /// copy ([`scene::mark_reloaded_phong_scenes`],
     /// [`scene::spawn_phong_scenes`]).
     Scenes,
-    /// `PostUpdate`: invalid materials are reported, failed textures dropped,
-    /// a changed [`PhongShading`] applied ([`material::warn_invalid_phong_materials`],
-    /// [`material::drop_failed_textures`], [`shading::apply_phong_shading`]).
+    /// `PostUpdate`, before Bevy sends this frame's asset events: the
+    /// scene-wide [`PhongShading`] is resolved into every material
+    /// ([`material::resolve_phong_shading`]), invalid materials are reported
+    /// and failed textures dropped ([`material::warn_invalid_phong_materials`],
+    /// [`material::drop_failed_textures`]).
     ValidateMaterials,
 }
 
@@ -80,11 +91,12 @@ pub enum PhongSystems {
 /// resources, the key bindings and the light gathering into
 /// [`PhongGatheredLights`]. [`PhongPlugin`] adds it; add it alone to use the
 /// lights with the [`reference`](mod@reference) (a CPU ray tracer, tests) in an app without
-/// a renderer.
+/// a renderer. It needs no other plugin.
 ///
 /// Resources (all `init_resource`, so insert your own before or after):
 /// [`PhongGlobalLighting`], [`LightingToggles`], [`PhongKeyBindings`],
-/// [`PhongShading`], [`PhongGatheredLights`].
+/// [`PhongShading`], [`PhongGatheredLights`]. Every public component and
+/// resource of the crate is registered for reflection.
 ///
 /// Systems:
 /// - `Update`, [`PhongSystems::Input`]: [`input::apply_key_bindings`] (only
@@ -119,6 +131,9 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<LightingToggles>()
             .register_type::<PhongKeyBindings>()
             .register_type::<PhongShading>()
+            .register_type::<PhongGatheredLights>()
+            .register_type::<PhongSceneRoot>()
+            .register_type::<scene::PhongSceneInstance>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::GatherLights
@@ -139,20 +154,23 @@ impl Plugin for PhongLightingPlugin {
 }
 
 /// The whole plugin: [`PhongLightingPlugin`], the [`PhongMaterial`] (with
-/// Bevy's `MaterialPlugin`), the shared GPU light buffer and the embedded WGSL.
-/// Add it after `DefaultPlugins`.
+/// Bevy's `MaterialPlugin`), the shared GPU light buffers, the embedded WGSL
+/// and scene files. Add it before or after `DefaultPlugins`: what needs Bevy's
+/// asset and render plugins waits for them until the app finishes building.
 ///
 /// On top of [`PhongLightingPlugin`]'s resources and systems it adds:
-/// - the [`scene::PhongScene`] asset and its `.phong.ron` loader;
-/// - `Update`, [`PhongSystems::Scenes`]: [`scene::collect_phong_scene_changes`]
+/// - the [`PhongMaterial`] and [`PhongScene`] assets (both reflected), the
+///   `.phong.ron` loader;
+/// - `Update`, [`PhongSystems::Scenes`]: [`scene::mark_reloaded_phong_scenes`]
 ///   and [`scene::spawn_phong_scenes`];
 /// - `PostUpdate`, [`PhongSystems::GatherLights`], after gathering:
-///   [`render::upload_phong_lights`] (rewrites the light buffer when lights,
-///   toggles or settings changed).
-/// - `PostUpdate`, [`PhongSystems::ValidateMaterials`]:
-///   [`material::warn_invalid_phong_materials`],
-///   [`material::drop_failed_textures`] and [`shading::apply_phong_shading`]
-///   (re-specializes every material when [`PhongShading`] changed).
+///   [`render::upload_phong_lights`] (rewrites the light buffers when lights,
+///   toggles or settings changed);
+/// - `PostUpdate`, [`PhongSystems::ValidateMaterials`] (before Bevy's
+///   `AssetEventSystems`): [`material::resolve_phong_shading`] (re-specializes
+///   the materials whose resolved shading differs from [`PhongShading`]),
+///   [`material::warn_invalid_phong_materials`] and
+///   [`material::drop_failed_textures`].
 ///
 /// ```no_run
 /// use bevy::prelude::*;
@@ -183,22 +201,16 @@ impl Default for PhongPlugin {
 
 impl Plugin for PhongPlugin {
     fn build(&self, app: &mut App) {
-        render::embed_shaders(app);
-        app.add_plugins((
-            PhongLightingPlugin {
-                max_lights: self.max_lights,
-            },
-            MaterialPlugin::<PhongMaterial>::default(),
-        ))
-        .init_asset::<scene::PhongScene>()
-        .init_asset_loader::<scene::PhongSceneLoader>()
-        .init_resource::<scene::PendingPhongScenes>()
+        app.add_plugins(PhongLightingPlugin {
+            max_lights: self.max_lights,
+        })
+        .configure_sets(
+            PostUpdate,
+            PhongSystems::ValidateMaterials.before(AssetEventSystems),
+        )
         .add_systems(
             Update,
-            (
-                scene::collect_phong_scene_changes,
-                scene::spawn_phong_scenes,
-            )
+            (scene::mark_reloaded_phong_scenes, scene::spawn_phong_scenes)
                 .chain()
                 .in_set(PhongSystems::Scenes),
         )
@@ -211,17 +223,50 @@ impl Plugin for PhongPlugin {
         .add_systems(
             PostUpdate,
             (
+                material::resolve_phong_shading,
                 material::warn_invalid_phong_materials,
                 material::drop_failed_textures,
-                shading::apply_phong_shading,
             )
+                .chain()
                 .in_set(PhongSystems::ValidateMaterials),
         );
+        // Added after Bevy's asset and render plugins, the rest can be set up
+        // now; added before them, it waits for `finish`.
+        if app.is_plugin_added::<RenderPlugin>() {
+            self.add_assets_and_material(app);
+        }
+    }
+
+    fn finish(&self, app: &mut App) {
+        if app.is_plugin_added::<MaterialPlugin<PhongMaterial>>() {
+            return;
+        }
+        assert!(
+            app.world().contains_resource::<AssetServer>(),
+            "PhongPlugin needs Bevy's AssetPlugin and RenderPlugin (in DefaultPlugins); \
+             for the lighting alone, without rendering, add PhongLightingPlugin"
+        );
+        self.add_assets_and_material(app);
+        // `App::finish` finishes the plugins that were there when it started:
+        // the one that `MaterialPlugin` adds with work to do in `finish` (the
+        // material's render-world extraction) is finished here.
+        ErasedRenderAssetPlugin::<MeshMaterial3d<PhongMaterial>>::default().finish(app);
+    }
+}
+
+impl PhongPlugin {
+    /// What needs Bevy's asset server and render plugin: the WGSL, the
+    /// material, the scene asset and the two shared buffers.
+    fn add_assets_and_material(&self, app: &mut App) {
+        render::embed_shaders(app);
+        app.add_plugins(MaterialPlugin::<PhongMaterial>::default())
+            .register_asset_reflect::<PhongMaterial>()
+            .init_asset::<PhongScene>()
+            .init_asset_loader::<scene::PhongSceneLoader>();
 
         // Both buffers at their full, fixed size from the start.
-        let mut scratch = render::UploadScratch::default();
-        let (lights, words) = scratch.prepare(app.world().resource::<PhongGatheredLights>());
-        let (lights, words) = (ShaderBuffer::from(lights), ShaderBuffer::from(words));
+        let (lights, words) =
+            render::initial_buffers(app.world().resource::<PhongGatheredLights>());
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
             (&material::PHONG_LIGHTS_BUFFER, lights),

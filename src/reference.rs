@@ -24,8 +24,14 @@
 //! beyond its [`cutoff_range`], where what it could still bring is below a
 //! share of [`LINEAR_CUTOFF`] (or [`DISPLAY_CUTOFF`]); the reference evaluates
 //! every light. Together the skipped lights move no output byte.
+//!
+//! The equation needs nothing but glam; the plain data types also derive
+//! `Reflect` and serde's traits, so that the Bevy side (resources, the
+//! inspector, scene files) uses them as they are instead of copies.
 
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use glam::{Vec2, Vec3};
+use serde::{Deserialize, Serialize};
 
 /// Distances (world units) below which a direction is treated as undefined.
 ///
@@ -41,7 +47,8 @@ pub const MIN_DISTANCE: f32 = 1.0e-6;
 pub const MIN_ATTENUATION_DENOMINATOR: f32 = 1.0e-6;
 
 /// How the specular term is computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, Serialize, Deserialize)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub enum SpecularModel {
     /// The textbook model: `(V . R)^n` with `R = 2(N.L)N - L`.
     #[default]
@@ -51,7 +58,8 @@ pub enum SpecularModel {
 }
 
 /// The kind of a [`Light`] and the geometry that goes with it.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Default)]
 pub enum LightKind {
     /// A bulb at `position`, shining in every direction, attenuated with distance.
     #[default]
@@ -63,7 +71,8 @@ pub enum LightKind {
 }
 
 /// One light, sanitized and in the working colour space.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Default)]
 pub struct Light {
     /// Point, directional or spot.
     pub kind: LightKind,
@@ -113,7 +122,8 @@ impl Default for Light {
 }
 
 /// Surface reflectivities of a material, in the working colour space.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Default)]
 pub struct Material {
     /// `K_A`, ambient reflectivity.
     pub ambient: Vec3,
@@ -144,7 +154,12 @@ impl Default for Material {
 }
 
 /// Which parts of the equation are on (keys 1 to 7 of the course assignment).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+///
+/// In scene files (`toggles: (specular: false)`), every switch missing from
+/// the file is on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Reflect, Serialize, Deserialize)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+#[serde(deny_unknown_fields, default)]
 pub struct Toggles {
     /// Directional lights contribute.
     pub directional: bool,
@@ -192,7 +207,8 @@ impl Toggles {
 }
 
 /// Scene-wide lighting parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Default)]
 pub struct Lighting {
     /// `I_AL`, the global ambient light.
     pub global_ambient: Vec3,
@@ -284,7 +300,8 @@ pub fn clamped_pow(x: f32, n: f32) -> f32 {
     }
 }
 
-/// `v / |v|`, or `fallback` when `|v| < MIN_DISTANCE`.
+/// `v / |v|`, or `fallback` when `|v| < MIN_DISTANCE` or `|v|` is not
+/// finite (a NaN or infinite component). The shader does the same.
 pub fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {
     let length = v.length();
     if length < MIN_DISTANCE || !length.is_finite() {

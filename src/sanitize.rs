@@ -21,14 +21,23 @@ use bevy::prelude::*;
 /// Collects what was wrong with one component or asset while sanitizing it.
 #[derive(Debug, Default, Clone, PartialEq)]
 pub struct Sanitizer {
-    /// One human-readable line per problem found, with the fallback used.
-    pub problems: Vec<String>,
+    problems: Vec<String>,
 }
 
 impl Sanitizer {
     /// A sanitizer that has found nothing yet.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// One human-readable line per problem found, with the fallback used.
+    pub fn problems(&self) -> &[String] {
+        &self.problems
+    }
+
+    /// Records a problem that has no value to replace (e.g. a light left out).
+    pub fn report(&mut self, problem: String) {
+        self.problems.push(problem);
     }
 
     /// Whether nothing was wrong.

@@ -4,7 +4,9 @@
 use bevy::prelude::*;
 
 /// The colour space the equation is evaluated in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub enum PhongColorSpace {
     /// Bevy's way: colours are converted to linear RGB, the equation runs on

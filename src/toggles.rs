@@ -52,59 +52,58 @@ impl LightingToggle {
 
 /// Which light types and terms are on. Everything is on by default.
 ///
+/// The switches are the reference's [`Toggles`](reference::Toggles), which
+/// this resource wraps and dereferences to (`toggles.specular = false`).
 /// Light types that are off are left out when lights are gathered; terms that
 /// are off are skipped by the shader. Changing this resource touches no
 /// material asset: it only rewrites the shared light buffer.
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Reflect, serde::Deserialize)]
+#[derive(
+    Resource,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    Deref,
+    DerefMut,
+    Reflect,
+    serde::Deserialize,
+    serde::Serialize,
+)]
 #[reflect(Resource, Default, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct LightingToggles {
-    /// Directional lights contribute (default key `1`).
-    pub directional: bool,
-    /// Point lights contribute (default key `2`).
-    pub point: bool,
-    /// Spot lights contribute (default key `3`).
-    pub spot: bool,
-    /// Ambient terms are added (default key `4`).
-    pub ambient: bool,
-    /// Diffuse terms are added (default key `5`).
-    pub diffuse: bool,
-    /// Specular terms are added (default key `6`).
-    pub specular: bool,
-    /// The emissive term is added (default key `7`).
-    pub emissive: bool,
-}
-
-impl Default for LightingToggles {
-    fn default() -> Self {
-        Self::from(reference::Toggles::ALL_ON)
-    }
-}
+#[serde(transparent)]
+pub struct LightingToggles(pub reference::Toggles);
 
 impl LightingToggles {
+    /// Every light type and every term on.
+    pub const ALL_ON: Self = Self(reference::Toggles::ALL_ON);
+
     /// Whether `toggle` is on.
     pub fn get(&self, toggle: LightingToggle) -> bool {
+        let t = &self.0;
         match toggle {
-            LightingToggle::Directional => self.directional,
-            LightingToggle::Point => self.point,
-            LightingToggle::Spot => self.spot,
-            LightingToggle::Ambient => self.ambient,
-            LightingToggle::Diffuse => self.diffuse,
-            LightingToggle::Specular => self.specular,
-            LightingToggle::Emissive => self.emissive,
+            LightingToggle::Directional => t.directional,
+            LightingToggle::Point => t.point,
+            LightingToggle::Spot => t.spot,
+            LightingToggle::Ambient => t.ambient,
+            LightingToggle::Diffuse => t.diffuse,
+            LightingToggle::Specular => t.specular,
+            LightingToggle::Emissive => t.emissive,
         }
     }
 
     /// Sets `toggle` to `on`.
     pub fn set(&mut self, toggle: LightingToggle, on: bool) {
+        let t = &mut self.0;
         let field = match toggle {
-            LightingToggle::Directional => &mut self.directional,
-            LightingToggle::Point => &mut self.point,
-            LightingToggle::Spot => &mut self.spot,
-            LightingToggle::Ambient => &mut self.ambient,
-            LightingToggle::Diffuse => &mut self.diffuse,
-            LightingToggle::Specular => &mut self.specular,
-            LightingToggle::Emissive => &mut self.emissive,
+            LightingToggle::Directional => &mut t.directional,
+            LightingToggle::Point => &mut t.point,
+            LightingToggle::Spot => &mut t.spot,
+            LightingToggle::Ambient => &mut t.ambient,
+            LightingToggle::Diffuse => &mut t.diffuse,
+            LightingToggle::Specular => &mut t.specular,
+            LightingToggle::Emissive => &mut t.emissive,
         };
         *field = on;
     }
@@ -113,31 +112,10 @@ impl LightingToggles {
     pub fn toggle(&mut self, toggle: LightingToggle) {
         self.set(toggle, !self.get(toggle));
     }
-
-    /// The same switches as the CPU reference takes them.
-    pub fn to_reference(&self) -> reference::Toggles {
-        reference::Toggles {
-            directional: self.directional,
-            point: self.point,
-            spot: self.spot,
-            ambient: self.ambient,
-            diffuse: self.diffuse,
-            specular: self.specular,
-            emissive: self.emissive,
-        }
-    }
 }
 
 impl From<reference::Toggles> for LightingToggles {
     fn from(t: reference::Toggles) -> Self {
-        Self {
-            directional: t.directional,
-            point: t.point,
-            spot: t.spot,
-            ambient: t.ambient,
-            diffuse: t.diffuse,
-            specular: t.specular,
-            emissive: t.emissive,
-        }
+        Self(t)
     }
 }

@@ -25,7 +25,7 @@ mod cli;
 mod overlay;
 
 use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
-use bevy_phong::{prelude::*, scene::PhongSceneRoot};
+use bevy_phong::prelude::*;
 
 fn main() {
     let options = match cli::Options::from_args(std::env::args().skip(1)) {
@@ -81,7 +81,7 @@ fn main() {
 
 /// The room, its lights and its settings, from a scene file.
 fn spawn_scene(mut commands: Commands, assets: Res<AssetServer>) {
-    commands.spawn(PhongSceneRoot(assets.load(ROOM_SCENE)));
+    commands.spawn(PhongSceneRoot::new(assets.load(ROOM_SCENE)));
 }
 
 /// The scene file (under `assets/`): edit its lights without recompiling.

@@ -19,19 +19,22 @@ use bevy::prelude::*;
 
 use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
 
-/// Default light colour: white.
-pub const DEFAULT_LIGHT_COLOR: Color = Color::WHITE;
+/// Default light colour: white, `srgb(1, 1, 1)` (written in sRGB, as scene
+/// files write colours, so that a file's default is exactly this value).
+pub const DEFAULT_LIGHT_COLOR: Color = Color::srgb(1.0, 1.0, 1.0);
 /// Default intensity `I0` multiplier: 1.
 pub const DEFAULT_LIGHT_INTENSITY: f32 = 1.0;
 /// Default per-light ambient colour: black (no per-light ambient, as in the course).
-pub const DEFAULT_LIGHT_AMBIENT: Color = Color::BLACK;
+pub const DEFAULT_LIGHT_AMBIENT: Color = Color::srgb(0.0, 0.0, 0.0);
 /// Default spot exponent `e` in `(D . L')^e`: 1, the course's spot.
 pub const DEFAULT_SPOT_EXPONENT: f32 = 1.0;
 /// Default spot cut-off angle: 90° (`π/2` radians), the course's spot.
 pub const DEFAULT_SPOT_CUTOFF: f32 = core::f32::consts::FRAC_PI_2;
 
 /// How a point or spot light with a `range` ends there.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
 #[reflect(Debug, Clone, PartialEq, Default)]
 pub enum RangeFalloff {
     /// The textbook attenuation, cut off at the range: exact, but it shows
@@ -89,7 +92,7 @@ pub(crate) fn light_pose(transform: &GlobalTransform, s: &mut Sanitizer) -> (Vec
 /// not finite.
 pub(crate) fn finish_light(light: reference::Light, s: &mut Sanitizer) -> Option<reference::Light> {
     if light.kind != reference::LightKind::Directional && !light.position.is_finite() {
-        s.problems.push(format!(
+        s.report(format!(
             "the position {} is not finite; the light is left out",
             light.position
         ));

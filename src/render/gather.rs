@@ -29,20 +29,15 @@ use crate::{
 /// in [`LightingToggles`], lights with a non-finite position, and lights past
 /// [`capacity`](Self::capacity): those beyond it are dropped in query order
 /// (point, then directional, then spot lights) and a warning is logged once.
-#[derive(Resource, Debug, Clone, PartialEq)]
+#[derive(Resource, Debug, Clone, PartialEq, Reflect)]
+#[reflect(Resource, Debug, Clone, PartialEq)]
 pub struct PhongGatheredLights {
-    /// The lights, point lights first, then directional, then spot lights.
-    pub lights: Vec<Light>,
-    /// The entity each of `lights` comes from.
-    pub entities: Vec<Entity>,
-    /// The scene-wide parameters in the working colour space.
-    pub lighting: reference::Lighting,
-    /// The working colour space.
-    pub color_space: PhongColorSpace,
-    /// How many lights the GPU buffer holds.
-    pub capacity: usize,
-    /// How many visible, enabled lights did not fit this frame.
-    pub dropped: usize,
+    lights: Vec<Light>,
+    entities: Vec<Entity>,
+    lighting: reference::Lighting,
+    color_space: PhongColorSpace,
+    capacity: usize,
+    dropped: usize,
 }
 
 impl PhongGatheredLights {
@@ -56,6 +51,57 @@ impl PhongGatheredLights {
             capacity,
             dropped: 0,
         }
+    }
+
+    /// A set of lights made by hand (for a CPU renderer, a benchmark, a
+    /// test), as if gathered from entities that do not exist
+    /// ([`Entity::PLACEHOLDER`]); lights past `capacity` are dropped.
+    pub fn from_lights(
+        mut lights: Vec<Light>,
+        lighting: reference::Lighting,
+        color_space: PhongColorSpace,
+        capacity: usize,
+    ) -> Self {
+        let dropped = lights.len().saturating_sub(capacity);
+        lights.truncate(capacity);
+        Self {
+            entities: vec![Entity::PLACEHOLDER; lights.len()],
+            lights,
+            lighting,
+            color_space,
+            capacity,
+            dropped,
+        }
+    }
+
+    /// The lights, point lights first, then directional, then spot lights.
+    pub fn lights(&self) -> &[Light] {
+        &self.lights
+    }
+
+    /// The entity each of [`lights`](Self::lights) comes from.
+    pub fn entities(&self) -> &[Entity] {
+        &self.entities
+    }
+
+    /// The scene-wide parameters in the working colour space.
+    pub fn lighting(&self) -> &reference::Lighting {
+        &self.lighting
+    }
+
+    /// The working colour space.
+    pub fn color_space(&self) -> PhongColorSpace {
+        self.color_space
+    }
+
+    /// How many lights the GPU buffer holds.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// How many visible, enabled lights did not fit this frame.
+    pub fn dropped(&self) -> usize {
+        self.dropped
     }
 
     /// The light buffer's contents, for these lights and their `grid`
@@ -232,7 +278,7 @@ pub fn gather_phong_lights(
     let lighting = reference::Lighting {
         global_ambient: s.color("ambient", space.rgb(settings.ambient)),
         two_sided: settings.two_sided,
-        toggles: toggles.to_reference(),
+        toggles: toggles.0,
     };
     if settings.is_changed() {
         s.warn("PhongGlobalLighting");
@@ -271,7 +317,7 @@ impl UploadScratch {
     /// Rebuilds the light grid of `gathered` and returns what the two shared
     /// buffers hold: the light buffer's contents and the grid as words
     /// ([`LightGrid::to_words`], always the buffer's full size).
-    pub fn prepare(&mut self, gathered: &PhongGatheredLights) -> (GpuPhongLights, &[u32]) {
+    pub(crate) fn prepare(&mut self, gathered: &PhongGatheredLights) -> (GpuPhongLights, &[u32]) {
         gathered.build_grid(&mut self.grid, &mut self.spheres);
         let limits = LightGridLimits::for_lights(gathered.capacity);
         self.grid.to_words(limits, &mut self.words);
@@ -299,4 +345,12 @@ pub fn upload_phong_lights(
     if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHTS_BUFFER) {
         buffer.set_data(lights);
     }
+}
+
+/// The two shared buffers as they start: `gathered`'s lights (none yet) and
+/// their grid, at their full, fixed size.
+pub(crate) fn initial_buffers(gathered: &PhongGatheredLights) -> (ShaderBuffer, ShaderBuffer) {
+    let mut scratch = UploadScratch::default();
+    let (lights, words) = scratch.prepare(gathered);
+    (ShaderBuffer::from(lights), ShaderBuffer::from(words))
 }

@@ -1,13 +1,17 @@
-//! The layout of the light buffer, mirrored by `phong_types.wgsl`.
+//! The layout of the GPU buffers, mirrored by `phong_types.wgsl`, and the
+//! constants the WGSL gets from here as shader defs
+//! ([`shader_constant_defs`]).
 
 use bevy::{
     math::{UVec3, Vec3},
     render::render_resource::ShaderType,
+    shader::ShaderDefVal,
 };
 
-use crate::reference::{Light, LightKind};
+use crate::reference::{self, Light, LightKind};
 
-/// Bits of [`GpuPhongLights::flags`]; the same constants are in `phong_types.wgsl`.
+/// Bits of [`GpuPhongLights::flags`]; `phong_types.wgsl` gets them as shader
+/// defs ([`shader_constant_defs`]).
 pub mod flags {
     /// The ambient terms are on.
     pub const AMBIENT: u32 = 1;
@@ -29,6 +33,76 @@ pub const KIND_POINT: u32 = 0;
 pub const KIND_DIRECTIONAL: u32 = 1;
 /// `GpuPhongLight::kind` of a spot light.
 pub const KIND_SPOT: u32 = 2;
+
+/// The shader defs through which `phong_types.wgsl` gets the constants it
+/// shares with Rust: the light kinds (`PHONG_KIND_*`), the [`flags`] bits
+/// (`PHONG_FLAG_*`), and [`reference::MIN_DISTANCE`] and
+/// [`reference::MIN_ATTENUATION_DENOMINATOR`] as the bits of their `f32`
+/// (`PHONG_*_BITS`; shader defs carry no floats). The plugin loads the WGSL
+/// module with them, so every shader that imports `bevy_phong::types` sees
+/// the same values.
+pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
+    let uint = |name: &str, value: u32| ShaderDefVal::UInt(name.into(), value);
+    vec![
+        uint("PHONG_KIND_POINT", KIND_POINT),
+        uint("PHONG_KIND_DIRECTIONAL", KIND_DIRECTIONAL),
+        uint("PHONG_KIND_SPOT", KIND_SPOT),
+        uint("PHONG_FLAG_AMBIENT", flags::AMBIENT),
+        uint("PHONG_FLAG_DIFFUSE", flags::DIFFUSE),
+        uint("PHONG_FLAG_SPECULAR", flags::SPECULAR),
+        uint("PHONG_FLAG_EMISSIVE", flags::EMISSIVE),
+        uint("PHONG_FLAG_TWO_SIDED", flags::TWO_SIDED),
+        uint("PHONG_FLAG_DISPLAY_SPACE", flags::DISPLAY_SPACE),
+        uint("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
+        uint(
+            "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
+            reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
+        ),
+    ]
+}
+
+/// A [`PhongMaterial`](crate::PhongMaterial)'s uniform: its sanitized
+/// reflectivities in both colour spaces, so that switching spaces touches
+/// no material. Mirrors `PhongMaterial` in `phong_types.wgsl`.
+#[derive(ShaderType, Debug, Clone, Copy, PartialEq, Default)]
+pub struct GpuPhongMaterial {
+    /// `K_A`, linear.
+    pub linear_ambient: Vec3,
+    /// `n`.
+    pub shininess: f32,
+    /// `K_D`, linear.
+    pub linear_diffuse: Vec3,
+    /// `K_S`, linear.
+    pub linear_specular: Vec3,
+    /// `I_E`, linear.
+    pub linear_emissive: Vec3,
+    /// `K_A`, display values.
+    pub display_ambient: Vec3,
+    /// `K_D`, display values.
+    pub display_diffuse: Vec3,
+    /// `K_S`, display values.
+    pub display_specular: Vec3,
+    /// `I_E`, display values.
+    pub display_emissive: Vec3,
+}
+
+impl GpuPhongMaterial {
+    /// The uniform of a material given in both spaces (the shininess is the
+    /// same in both).
+    pub fn new(linear: &reference::Material, display: &reference::Material) -> Self {
+        Self {
+            linear_ambient: linear.ambient,
+            shininess: linear.shininess,
+            linear_diffuse: linear.diffuse,
+            linear_specular: linear.specular,
+            linear_emissive: linear.emissive,
+            display_ambient: display.ambient,
+            display_diffuse: display.diffuse,
+            display_specular: display.specular,
+            display_emissive: display.emissive,
+        }
+    }
+}
 
 /// One light as the shader reads it (96 bytes, std430).
 #[derive(ShaderType, Debug, Clone, Copy, PartialEq, Default)]

@@ -13,11 +13,19 @@ mod gather;
 mod gpu_types;
 mod light_grid;
 
-pub use gather::{PhongGatheredLights, UploadScratch, gather_phong_lights, upload_phong_lights};
-pub use gpu_types::{GpuPhongLight, GpuPhongLights, flags};
+pub(crate) use gather::initial_buffers;
+pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
+pub use gpu_types::{
+    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT,
+    flags, shader_constant_defs,
+};
 pub use light_grid::{LightGrid, LightGridLimits};
 
-use bevy::{app::App, asset::embedded_asset, shader::load_shader_library};
+use bevy::{
+    app::App,
+    asset::embedded_asset,
+    shader::{ShaderSettings, load_shader_library},
+};
 
 /// The import paths of the WGSL modules, for users writing their own shaders
 /// on top of the crate's.
@@ -30,7 +38,13 @@ pub const SHADER_IMPORT_PATHS: [&str; 4] = [
 
 /// Embeds the WGSL in the binary: a user needs no files in their `assets/`.
 pub(crate) fn embed_shaders(app: &mut App) {
-    load_shader_library!(app, "shaders/phong_types.wgsl");
+    // The constants shared with Rust reach the WGSL as the module's own shader
+    // defs, so every shader importing it gets them.
+    load_shader_library!(
+        app,
+        "shaders/phong_types.wgsl",
+        |settings: &mut ShaderSettings| settings.shader_defs = shader_constant_defs()
+    );
     load_shader_library!(app, "shaders/phong_bindings.wgsl");
     load_shader_library!(app, "shaders/phong_lighting.wgsl");
     load_shader_library!(app, "shaders/phong_shading.wgsl");

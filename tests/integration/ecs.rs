@@ -174,8 +174,8 @@ fn gathered_lights_hold_what_the_components_say() {
     app.update();
 
     let g = gathered(&app);
-    assert_eq!(g.entities, vec![point, spot]);
-    let p = &g.lights[0];
+    assert_eq!(g.entities(), [point, spot]);
+    let p = &g.lights()[0];
     assert_eq!(p.kind, LightKind::Point);
     assert_close3(p.position, Vec3::new(1.0, 2.0, 3.0), 1e-6);
     // I0 = colour * intensity = (2, 1, 0.5) for both terms.
@@ -183,7 +183,7 @@ fn gathered_lights_hold_what_the_components_say() {
     assert_close3(p.specular, Vec3::new(2.0, 1.0, 0.5), 1e-6);
     assert_eq!(p.attenuation, Vec3::new(1.0, 0.1, 0.01));
 
-    let s = &g.lights[1];
+    let s = &g.lights()[1];
     assert_eq!(s.kind, LightKind::Spot);
     // Parent at (0,1,0) scaled by 3: child (1,0,0) -> (3,1,0).
     assert_close3(s.position, Vec3::new(3.0, 1.0, 0.0), 1e-5);
@@ -214,19 +214,19 @@ fn hidden_lights_and_disabled_types_are_left_out() {
         .spawn((PhongPointLight::default(), ChildOf(hidden_parent)));
     let spot = app.world_mut().spawn(PhongSpotLight::default()).id();
     app.update();
-    assert_eq!(gathered(&app).entities, vec![visible, spot]);
+    assert_eq!(gathered(&app).entities(), [visible, spot]);
 
     tap(&mut app, KeyCode::Digit3);
     app.update();
     assert_eq!(
-        gathered(&app).entities,
+        gathered(&app).entities(),
         vec![visible],
         "spot lights are off"
     );
     tap(&mut app, KeyCode::Digit1);
     app.update();
     assert!(
-        gathered(&app).lights.is_empty(),
+        gathered(&app).lights().is_empty(),
         "directional lights are off too"
     );
 }
@@ -242,9 +242,9 @@ fn lights_past_capacity_are_dropped() {
     }
     app.update();
     let g = gathered(&app);
-    assert_eq!(g.lights.len(), 2);
-    assert_eq!(g.dropped, 1);
-    assert_eq!(g.capacity, 2);
+    assert_eq!(g.lights().len(), 2);
+    assert_eq!(g.dropped(), 1);
+    assert_eq!(g.capacity(), 2);
 }
 
 #[test]
@@ -260,7 +260,7 @@ fn gathered_values_are_sanitized() {
         Transform::default().with_scale(Vec3::ZERO),
     ));
     app.update();
-    let l = &gathered(&app).lights[0];
+    let l = &gathered(&app).lights()[0];
     assert_eq!(l.diffuse, Vec3::ZERO);
     assert_eq!(l.attenuation, Vec3::X);
     assert_eq!(l.spot_cos_cutoff, 0.0);
@@ -279,9 +279,9 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
     app.update();
     let g = gathered(&app);
     // Display space: srgb(0.5) is used as written.
-    assert_eq!(g.lighting.global_ambient, Vec3::splat(0.5));
-    assert!(g.lighting.two_sided);
-    assert!(!g.lighting.toggles.specular);
+    assert_eq!(g.lighting().global_ambient, Vec3::splat(0.5));
+    assert!(g.lighting().two_sided);
+    assert!(!g.lighting().toggles.specular);
     let gpu = g.to_gpu(&LightGrid::default());
     assert_eq!(
         gpu.flags,
@@ -294,7 +294,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
         .color_space = PhongColorSpace::Linear;
     app.update();
     assert_close3(
-        gathered(&app).lighting.global_ambient,
+        gathered(&app).lighting().global_ambient,
         Vec3::splat(0.214_041),
         1e-5,
     );

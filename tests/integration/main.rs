@@ -10,21 +10,19 @@
 //! - `warnings`: bad input is reported once per entity or asset.
 //! - `scene`: scene files: parsing, errors, spawning.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
+//! - `plugin`: the plugin in either order, two apps in one process.
 
 mod ecs;
 mod light_grid;
 mod normals;
 mod parity;
+mod plugin;
 mod reference;
 mod sanitize;
 mod scene;
 mod shaders;
 mod shading;
 mod warnings;
-
-/// Held by the tests that depend on or change the process-wide mirror of
-/// `PhongShading` (a rendering test must not see another test's override).
-pub static SHADING_STATE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Asserts that two floats are within `eps`.
 #[track_caller]

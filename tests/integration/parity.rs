@@ -193,14 +193,14 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
             };
             // A light's range is a hard edge: a pixel whose centre lies on it
             // (within 1/1000 of the range) can fall either side in f32.
-            if on_a_range_edge(&gathered.lights, hit) {
+            if on_a_range_edge(gathered.lights(), hit) {
                 errors.skipped += 1;
                 continue;
             }
             let expected = reference::shade(
                 &material,
-                &gathered.lights,
-                &gathered.lighting,
+                gathered.lights(),
+                gathered.lighting(),
                 &point,
                 case.eye.position,
                 Vec3::ONE,
@@ -302,13 +302,13 @@ fn case(name: &str) -> Case {
 }
 
 fn only_terms(ambient: bool, diffuse: bool, specular: bool, emissive: bool) -> LightingToggles {
-    LightingToggles {
+    LightingToggles(reference::Toggles {
         ambient,
         diffuse,
         specular,
         emissive,
-        ..default()
-    }
+        ..reference::Toggles::ALL_ON
+    })
 }
 
 fn cases() -> Vec<Case> {
@@ -434,7 +434,7 @@ fn cases() -> Vec<Case> {
         let on = |i: u32| bits & (1 << i) != 0;
         let mut c = case(&format!("keys 1-6 = {:06b}", bits));
         c.lights = all();
-        c.toggles = LightingToggles {
+        c.toggles = LightingToggles(reference::Toggles {
             directional: on(0),
             point: on(1),
             spot: on(2),
@@ -442,7 +442,7 @@ fn cases() -> Vec<Case> {
             diffuse: on(4),
             specular: on(5),
             emissive: true,
-        };
+        });
         cases.push(c);
     }
     cases
@@ -481,9 +481,6 @@ fn ranged_bulbs() -> Case {
 
 #[test]
 fn planar_quads_match_the_reference_within_one_step() {
-    let _guard = crate::SHADING_STATE
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
     let Some(mut r) = renderer() else {
         return;
     };
@@ -599,9 +596,6 @@ fn clear_and_light(r: &mut HeadlessRenderer, eye: &Eye, shading: PhongShading) {
 
 #[test]
 fn gouraud_triangle_matches_the_scanline_interpolation() {
-    let _guard = crate::SHADING_STATE
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
     let Some(mut r) = renderer() else {
         return;
     };
@@ -661,8 +655,8 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         });
         let colors = reference::gouraud_vertex_colors(
             &m,
-            &gathered.lights,
-            &gathered.lighting,
+            gathered.lights(),
+            gathered.lighting(),
             &vertices,
             eye.position,
             true,
@@ -726,9 +720,6 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
     // 2/255, and silhouette pixels (within 1.5 pixels of the outline, where a
     // pixel sees two different surfaces) are left out.
     const MAX_ERROR: u8 = 2;
-    let _guard = crate::SHADING_STATE
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
     let Some(mut r) = renderer() else {
         return;
     };
@@ -778,8 +769,8 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
             };
             let expected = reference::shade(
                 &m,
-                &gathered.lights,
-                &gathered.lighting,
+                gathered.lights(),
+                gathered.lighting(),
                 &point,
                 o,
                 Vec3::ONE,

@@ -20,13 +20,17 @@ fn bad_colour_channels_become_zero() {
     let mut s = Sanitizer::new();
     let c = s.color("c", Vec3::new(f32::NAN, -1.0, f32::INFINITY));
     assert_eq!(c, Vec3::ZERO);
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
     let mut s = Sanitizer::new();
     assert_eq!(
         s.color("c", Vec3::new(0.5, 2.0, 0.0)),
         Vec3::new(0.5, 2.0, 0.0)
     );
-    assert!(s.is_clean(), "values above 1 are allowed: {:?}", s.problems);
+    assert!(
+        s.is_clean(),
+        "values above 1 are allowed: {:?}",
+        s.problems()
+    );
 }
 
 #[test]
@@ -57,7 +61,7 @@ fn bad_light_colours_become_zero() {
     let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
     assert_eq!(l.diffuse, Vec3::new(0.0, 0.5, 1.0));
     assert_eq!(l.specular, Vec3::new(0.0, 0.25, 0.0));
-    assert_eq!(s.problems.len(), 2, "{:?}", s.problems);
+    assert_eq!(s.problems().len(), 2, "{:?}", s.problems());
 }
 
 #[test]
@@ -69,7 +73,7 @@ fn negative_or_nan_attenuation_factors_become_zero() {
     let mut s = Sanitizer::new();
     let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
     assert_eq!(l.attenuation, Vec3::new(1.0, 0.0, 0.0));
-    assert_eq!(s.problems.len(), 2, "{:?}", s.problems);
+    assert_eq!(s.problems().len(), 2, "{:?}", s.problems());
 }
 
 #[test]
@@ -81,7 +85,7 @@ fn all_zero_attenuation_becomes_no_attenuation() {
     let mut s = Sanitizer::new();
     let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
     assert_eq!(l.attenuation, Vec3::new(1.0, 0.0, 0.0));
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
 }
 
 #[test]
@@ -93,7 +97,7 @@ fn bad_shininess_becomes_the_default() {
         };
         let mut s = Sanitizer::new();
         assert_eq!(m.to_reference(SPACE, &mut s).shininess, 32.0);
-        assert_eq!(s.problems.len(), 1);
+        assert_eq!(s.problems().len(), 1);
     }
     let mut s = Sanitizer::new();
     let m = PhongMaterial {
@@ -115,7 +119,7 @@ fn bad_material_colours_become_zero() {
     let r = m.to_reference(SPACE, &mut s);
     assert_eq!(r.diffuse, Vec3::new(0.0, 0.5, 0.5));
     assert_eq!(r.emissive, Vec3::new(0.1, 0.0, 0.0));
-    assert_eq!(s.problems.len(), 2);
+    assert_eq!(s.problems().len(), 2);
 }
 
 #[test]
@@ -128,7 +132,7 @@ fn spot_cutoff_outside_range_becomes_90_degrees() {
         let mut s = Sanitizer::new();
         let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
         assert_eq!(l.spot_cos_cutoff, 0.0, "angle {angle}");
-        assert_eq!(s.problems.len(), 1, "angle {angle}");
+        assert_eq!(s.problems().len(), 1, "angle {angle}");
     }
     // 90 degrees exactly is valid, and 60 degrees gives cos 60 = 0.5.
     let mut s = Sanitizer::new();
@@ -155,7 +159,7 @@ fn negative_spot_exponent_becomes_one() {
     let mut s = Sanitizer::new();
     let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
     assert_eq!(l.spot_exponent, 1.0);
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
 }
 
 #[test]
@@ -168,13 +172,13 @@ fn zero_length_direction_points_down() {
         .to_reference(&transform, SPACE, &mut s)
         .unwrap();
     assert_eq!(l.direction, Vec3::NEG_Y);
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
     let mut s = Sanitizer::new();
     let l = PhongSpotLight::default()
         .to_reference(&transform, SPACE, &mut s)
         .unwrap();
     assert_eq!(l.direction, Vec3::NEG_Y);
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
 }
 
 #[test]
@@ -183,7 +187,7 @@ fn non_finite_position_leaves_the_light_out() {
     let light =
         PhongPointLight::default().to_reference(&at(Vec3::new(f32::NAN, 0.0, 0.0)), SPACE, &mut s);
     assert!(light.is_none());
-    assert_eq!(s.problems.len(), 1);
+    assert_eq!(s.problems().len(), 1);
 }
 
 #[test]
@@ -259,7 +263,7 @@ fn a_bad_range_becomes_no_range() {
         let mut s = Sanitizer::new();
         let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
         assert_eq!(l.range, f32::INFINITY, "range {range}");
-        assert_eq!(s.problems.len(), 1, "range {range}: {:?}", s.problems);
+        assert_eq!(s.problems().len(), 1, "range {range}: {:?}", s.problems());
     }
     // No range, an infinite one, a positive one: used as they are, silently.
     for (range, expected) in [
@@ -271,7 +275,7 @@ fn a_bad_range_becomes_no_range() {
         let mut s = Sanitizer::new();
         let l = light.to_reference(&at(Vec3::Y), SPACE, &mut s).unwrap();
         assert_eq!(l.range, expected);
-        assert!(s.is_clean(), "{:?}", s.problems);
+        assert!(s.is_clean(), "{:?}", s.problems());
     }
 }
 

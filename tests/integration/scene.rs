@@ -4,7 +4,10 @@
 use bevy::{asset::AssetPlugin, prelude::*};
 use bevy_phong::{
     prelude::*,
-    scene::{PhongScene, SceneError, SceneLight, SceneMesh},
+    scene::{
+        PhongSceneInstance, PhongSceneRootSpawned, SceneError, SceneLight, SceneMesh,
+        mark_reloaded_phong_scenes, spawn_phong_scenes,
+    },
 };
 
 use crate::assert_close3;
@@ -15,9 +18,9 @@ const ROOM: &str = include_str!("../../assets/scenes/room.phong.ron");
 fn the_room_scene_parses_and_validates() {
     let scene = PhongScene::from_ron(ROOM).expect("the committed room scene is valid");
     let kinds = |f: fn(&SceneLight) -> bool| scene.lights.iter().filter(|l| f(l)).count();
-    assert_eq!(kinds(|l| matches!(l, SceneLight::Point { .. })), 2);
-    assert_eq!(kinds(|l| matches!(l, SceneLight::Directional { .. })), 1);
-    assert_eq!(kinds(|l| matches!(l, SceneLight::Spot { .. })), 1);
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Point(_))), 2);
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Directional(_))), 1);
+    assert_eq!(kinds(|l| matches!(l, SceneLight::Spot(_))), 1);
     assert!(scene.objects.len() > 40);
     assert!(scene.materials.values().any(|m| m.emissive != [0.0; 3]));
 }
@@ -32,24 +35,15 @@ fn an_empty_scene_takes_every_default() {
     assert!(scene.toggles.specular && scene.toggles.emissive);
     // A light names only its position; the rest are the documented defaults.
     let scene = PhongScene::from_ron("(lights: [Spot(position: (0, 3, 0))])").unwrap();
-    let SceneLight::Spot {
-        direction,
-        color,
-        intensity,
-        attenuation,
-        exponent,
-        cutoff_degrees,
-        ..
-    } = &scene.lights[0]
-    else {
+    let SceneLight::Spot(spot) = &scene.lights[0] else {
         panic!("a spot");
     };
     assert_eq!(
-        (*direction, *color, *intensity),
+        (spot.direction, spot.color, spot.intensity),
         ([0.0, -1.0, 0.0], [1.0; 3], 1.0)
     );
     assert_eq!(
-        (*attenuation, *exponent, *cutoff_degrees),
+        (spot.attenuation, spot.exponent, spot.cutoff_degrees),
         ([1.0, 0.0, 0.0], 1.0, 90.0)
     );
 }
@@ -113,7 +107,8 @@ fn settings_become_the_plugin_resources() {
         shading: (mode: Some(Gouraud), interpolation: Perspective),
         toggles: (spot: false, specular: false),
     )";
-    let (lighting, shading, toggles) = PhongScene::from_ron(text).unwrap().resources();
+    let settings = PhongScene::from_ron(text).unwrap().settings();
+    let (lighting, shading, toggles) = (settings.lighting, settings.shading, settings.toggles);
     assert_eq!(lighting.ambient, Color::srgb(0.5, 0.5, 0.5));
     assert!(lighting.two_sided);
     assert_eq!(lighting.color_space, PhongColorSpace::Display);
@@ -190,39 +185,54 @@ fn spawning_puts_the_objects_and_lights_in_the_world() {
     );
 }
 
-#[test]
-fn a_scene_root_spawns_and_respawns_when_the_asset_changes() {
-    use bevy_phong::scene::{
-        PendingPhongScenes, PhongSceneRoot, PhongSceneRootSpawned, collect_phong_scene_changes,
-        spawn_phong_scenes,
-    };
+/// An app with the scene systems and what spawning needs, no renderer.
+fn scene_app() -> App {
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, AssetPlugin::default()))
         .init_asset::<Mesh>()
         .init_asset::<Image>()
         .init_asset::<PhongMaterial>()
         .init_asset::<PhongScene>()
-        .init_resource::<PendingPhongScenes>()
+        .init_resource::<PhongGlobalLighting>()
+        .init_resource::<PhongShading>()
+        .init_resource::<LightingToggles>()
         .add_systems(
             Update,
-            (collect_phong_scene_changes, spawn_phong_scenes).chain(),
+            (mark_reloaded_phong_scenes, spawn_phong_scenes).chain(),
         );
-    let two_lights =
-        PhongScene::from_ron("(lights: [Point(position: (0, 1, 0)), Directional()])").unwrap();
-    let handle = app
-        .world_mut()
+    app
+}
+
+fn add_scene(app: &mut App, text: &str) -> Handle<PhongScene> {
+    let scene = PhongScene::from_ron(text).unwrap();
+    app.world_mut()
         .resource_mut::<Assets<PhongScene>>()
-        .add(two_lights);
-    app.world_mut().spawn(PhongSceneRoot(handle.clone()));
+        .add(scene)
+}
+
+/// How many entities the scene root `root` shows.
+fn shown_by(app: &mut App, root: Entity) -> usize {
+    app.world_mut()
+        .query_filtered::<&ChildOf, With<PhongSceneRootSpawned>>()
+        .iter(app.world())
+        .filter(|parent| parent.parent() == root)
+        .count()
+}
+
+const TWO_LIGHTS: &str = "(lights: [Point(position: (0, 1, 0)), Directional()])";
+
+#[test]
+fn a_scene_root_spawns_and_respawns_when_the_asset_changes() {
+    let mut app = scene_app();
+    let handle = add_scene(&mut app, TWO_LIGHTS);
+    let root = app
+        .world_mut()
+        .spawn(PhongSceneRoot::new(handle.clone()))
+        .id();
     app.update();
-    app.update();
-    let count = |app: &mut App| {
-        app.world_mut()
-            .query_filtered::<(), With<PhongSceneRootSpawned>>()
-            .iter(app.world())
-            .count()
-    };
-    assert_eq!(count(&mut app), 2);
+    assert_eq!(shown_by(&mut app, root), 2);
+    let instance = app.world().get::<PhongSceneInstance>(root).unwrap();
+    assert_eq!(instance.scene(), handle.id());
     // The file changes (a hot reload): what was spawned is replaced.
     app.world_mut()
         .resource_mut::<Assets<PhongScene>>()
@@ -232,9 +242,192 @@ fn a_scene_root_spawns_and_respawns_when_the_asset_changes() {
         .truncate(1);
     app.update();
     app.update();
-    assert_eq!(count(&mut app), 1);
+    assert_eq!(shown_by(&mut app, root), 1);
     let mut lights = app.world_mut().query::<&PhongPointLight>();
     assert_eq!(lights.iter(app.world()).count(), 1);
+}
+
+#[test]
+fn a_root_added_after_its_scene_loaded_spawns_its_own_copy() {
+    let mut app = scene_app();
+    let handle = add_scene(&mut app, TWO_LIGHTS);
+    let first = app
+        .world_mut()
+        .spawn(PhongSceneRoot::new(handle.clone()))
+        .id();
+    app.update();
+    app.update();
+    // The asset has long been loaded, no event is due: a second copy.
+    let second = app
+        .world_mut()
+        .spawn(PhongSceneRoot::new(handle.clone()))
+        .id();
+    app.update();
+    assert_eq!(shown_by(&mut app, first), 2);
+    assert_eq!(shown_by(&mut app, second), 2);
+    let mut points = app.world_mut().query::<&PhongPointLight>();
+    assert_eq!(points.iter(app.world()).count(), 2, "one bulb per copy");
+    // A reload respawns both.
+    app.world_mut()
+        .resource_mut::<Assets<PhongScene>>()
+        .get_mut(&handle)
+        .unwrap()
+        .lights
+        .truncate(1);
+    app.update();
+    app.update();
+    assert_eq!(shown_by(&mut app, first), 1);
+    assert_eq!(shown_by(&mut app, second), 1);
+    // Despawned and spawned again (a state change): a fresh copy.
+    app.world_mut().entity_mut(second).despawn();
+    let third = app.world_mut().spawn(PhongSceneRoot::new(handle)).id();
+    app.update();
+    assert_eq!(shown_by(&mut app, third), 1);
+    assert_eq!(points.iter(app.world()).count(), 2);
+}
+
+#[test]
+fn a_root_whose_handle_changes_shows_the_new_scene() {
+    let mut app = scene_app();
+    let two = add_scene(&mut app, TWO_LIGHTS);
+    let three = add_scene(
+        &mut app,
+        "(lights: [Point(), Point(), Spot()], toggles: (ambient: false))",
+    );
+    let root = app.world_mut().spawn(PhongSceneRoot::new(two)).id();
+    app.update();
+    assert_eq!(shown_by(&mut app, root), 2);
+    app.world_mut()
+        .get_mut::<PhongSceneRoot>(root)
+        .unwrap()
+        .scene = three.clone();
+    app.update();
+    assert_eq!(shown_by(&mut app, root), 3);
+    assert_eq!(
+        app.world().get::<PhongSceneInstance>(root).unwrap().scene(),
+        three.id()
+    );
+    assert!(!app.world().resource::<LightingToggles>().ambient);
+}
+
+#[test]
+fn a_reload_keeps_what_was_changed_at_run_time_unless_the_file_changed_it() {
+    let mut app = scene_app();
+    let handle = add_scene(&mut app, TWO_LIGHTS);
+    app.world_mut().spawn(PhongSceneRoot::new(handle.clone()));
+    app.update();
+    // The user presses 6 (specular off) and 4 (ambient off).
+    {
+        let mut toggles = app.world_mut().resource_mut::<LightingToggles>();
+        toggles.specular = false;
+        toggles.ambient = false;
+    }
+    // The file's lights change, its settings do not: the toggles stay.
+    app.world_mut()
+        .resource_mut::<Assets<PhongScene>>()
+        .get_mut(&handle)
+        .unwrap()
+        .lights
+        .truncate(1);
+    app.update();
+    app.update();
+    let toggles = *app.world().resource::<LightingToggles>();
+    assert!(!toggles.specular && !toggles.ambient, "{toggles:?}");
+    // Now the file's toggles change: the file's toggles are applied, and the
+    // lighting, which the file did not change, is left as the user set it.
+    app.world_mut()
+        .resource_mut::<PhongGlobalLighting>()
+        .two_sided = true;
+    app.world_mut()
+        .resource_mut::<Assets<PhongScene>>()
+        .get_mut(&handle)
+        .unwrap()
+        .toggles
+        .point = false;
+    app.update();
+    app.update();
+    let toggles = *app.world().resource::<LightingToggles>();
+    assert!(
+        !toggles.point && toggles.specular && toggles.ambient,
+        "{toggles:?}"
+    );
+    assert!(app.world().resource::<PhongGlobalLighting>().two_sided);
+}
+
+#[test]
+fn a_root_without_settings_leaves_the_resources_alone() {
+    let mut app = scene_app();
+    let handle = add_scene(
+        &mut app,
+        "(lighting: (ambient: (0.5, 0.5, 0.5)), toggles: (point: false), shading: (mode: Some(Flat)))",
+    );
+    let root = app
+        .world_mut()
+        .spawn(PhongSceneRoot::new(handle).without_settings())
+        .id();
+    app.update();
+    assert!(app.world().get::<PhongSceneInstance>(root).is_some());
+    assert_eq!(
+        *app.world().resource::<PhongGlobalLighting>(),
+        PhongGlobalLighting::default()
+    );
+    assert_eq!(
+        *app.world().resource::<LightingToggles>(),
+        LightingToggles::default()
+    );
+    assert_eq!(
+        *app.world().resource::<PhongShading>(),
+        PhongShading::default()
+    );
+}
+
+#[test]
+fn what_a_file_leaves_out_is_the_components_default() {
+    // The scene format takes its defaults from the components and resources:
+    // empty entries spawn exactly `Default::default()`.
+    let text = r#"(
+        materials: { "m": () },
+        objects: [(mesh: Tetrahedron, material: "m")],
+        lights: [Point(), Directional(), Spot()],
+    )"#;
+    let scene = PhongScene::from_ron(text).unwrap();
+    let settings = scene.settings();
+    assert_eq!(settings.lighting, PhongGlobalLighting::default());
+    assert_eq!(settings.shading, PhongShading::default());
+    assert_eq!(settings.toggles, LightingToggles::default());
+    let mut app = scene_app();
+    let root = app.world_mut().spawn_empty().id();
+    let spawned = scene.spawn(app.world_mut(), root);
+    let world = app.world();
+    let handle = &world
+        .get::<MeshMaterial3d<PhongMaterial>>(spawned[0])
+        .unwrap()
+        .0;
+    let material = world
+        .resource::<Assets<PhongMaterial>>()
+        .get(handle)
+        .unwrap();
+    assert_eq!(*material, PhongMaterial::default());
+    assert_eq!(
+        *world.get::<PhongPointLight>(spawned[1]).unwrap(),
+        PhongPointLight::default()
+    );
+    assert_eq!(
+        world.get::<Transform>(spawned[1]).unwrap().translation,
+        Vec3::ZERO
+    );
+    assert_eq!(
+        *world.get::<PhongDirectionalLight>(spawned[2]).unwrap(),
+        PhongDirectionalLight::default()
+    );
+    assert_eq!(
+        *world.get::<PhongSpotLight>(spawned[3]).unwrap(),
+        PhongSpotLight::default()
+    );
+    // The one default of the format's own: lights in files point straight
+    // down (a component has no direction, its transform's -Z by default).
+    let down = world.get::<Transform>(spawned[3]).unwrap().forward();
+    assert_close3(down.as_vec3(), Vec3::NEG_Y, 1e-6);
 }
 
 #[test]
@@ -266,10 +459,10 @@ fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
     scene.spawn(app.world_mut(), root);
     app.update();
     let gathered = app.world().resource::<bevy_phong::PhongGatheredLights>();
-    assert_eq!(gathered.lights.len(), 400);
+    assert_eq!(gathered.lights().len(), 400);
     assert!(
         gathered
-            .lights
+            .lights()
             .iter()
             .all(|l| l.range == 1.1 && l.smooth_range)
     );

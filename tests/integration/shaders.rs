@@ -1,222 +1,208 @@
-//! The WGSL composed with naga_oil and validated by naga, so that a shader
-//! error fails `cargo test` and not just the example.
+//! The WGSL as the app gets it, composed with naga_oil and validated by naga,
+//! so that a shader error fails `cargo test` and not just the example.
 //!
-//! Two levels: the crate's own modules alone (the equation, with every shader
-//! def that changes it), and the whole material shader composed with Bevy's
-//! own WGSL modules, read from the `bevy_pbr` / `bevy_render` sources that
-//! cargo downloaded, for every variant `PhongMaterialKey` and the mesh can
-//! produce.
+//! The shaders are Bevy's embedded shader assets and the crate's, loaded by
+//! an `App` with the real plugins and no GPU backend (nothing read from
+//! cargo's folders), and composed the way Bevy's shader cache composes them
+//! (each module with its own shader defs). They are validated with the
+//! capabilities of the adapter the tests run on (Mesa's lavapipe in CI), as
+//! the device would validate them.
+//!
+//! Three levels: the crate's own modules alone, for every def that changes
+//! them; the whole material shader composed with Bevy's modules, for every
+//! variant `PhongMaterialKey` and the mesh can produce; and the layout of the
+//! WGSL structs against the Rust `ShaderType`s that fill them.
 
-use std::{
-    collections::{BTreeMap, HashMap},
-    path::{Path, PathBuf},
-    process::Command,
+use std::{collections::HashMap, sync::OnceLock};
+
+use bevy::{
+    app::PluginsState,
+    log::LogPlugin,
+    math::{UVec3, Vec3},
+    prelude::*,
+    render::{
+        RenderPlugin,
+        render_resource::encase::{StorageBuffer, UniformBuffer},
+        settings::WgpuSettings,
+    },
+    shader::{Shader, ShaderDefVal},
+    window::ExitCondition,
+    winit::WinitPlugin,
 };
-
-use bevy_phong::{PhongInterpolation, PhongMaterialKey, ShadingMode, SpecularModel};
+use bevy_phong::{
+    PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
+    material::PHONG_MATERIAL_SHADER_PATH,
+    render::{GpuPhongLight, GpuPhongLights, GpuPhongMaterial, SHADER_IMPORT_PATHS},
+};
+use naga::valid::Capabilities;
 use naga_oil::compose::{
-    ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderDefValue, ShaderLanguage,
-    ShaderType, get_preprocessor_data,
+    ComposableModuleDescriptor, Composer, NagaModuleDescriptor, ShaderDefValue,
 };
 
-const SHADER_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/src/render/shaders");
-const CRATE_MODULES: [&str; 4] = [
-    "phong_types.wgsl",
-    "phong_bindings.wgsl",
-    "phong_lighting.wgsl",
-    "phong_shading.wgsl",
-];
-
-/// A WGSL module: its import path, source and file.
-struct Module {
-    source: String,
-    file: String,
+/// The shaders an app with the plugin loads, by import path, and the
+/// material's own.
+struct AppShaders {
+    modules: HashMap<String, Shader>,
+    material: Shader,
 }
 
-fn read(path: &Path) -> String {
-    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+/// Loaded once for every test of this module.
+fn app_shaders() -> &'static AppShaders {
+    static SHADERS: OnceLock<AppShaders> = OnceLock::new();
+    SHADERS.get_or_init(load_app_shaders)
 }
 
-/// The crate's own modules, by import path.
-fn crate_modules() -> BTreeMap<String, Module> {
-    CRATE_MODULES
-        .iter()
-        .map(|name| {
-            let file = format!("{SHADER_DIR}/{name}");
-            let source = read(Path::new(&file));
-            let (import_path, _, _) = get_preprocessor_data(&source);
-            (
-                import_path.expect("every crate module has an import path"),
-                Module { source, file },
-            )
-        })
-        .collect()
-}
-
-/// Where cargo put the sources of Bevy's crates, from `cargo metadata`.
-fn bevy_crate_dirs() -> Vec<PathBuf> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let output = Command::new(cargo)
-        .args([
-            "metadata",
-            "--format-version",
-            "1",
-            "--offline",
-            "--manifest-path",
-        ])
-        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"))
-        .output()
-        .expect("cargo metadata runs");
-    assert!(
-        output.status.success(),
-        "cargo metadata failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    let json = String::from_utf8(output.stdout).unwrap();
-    let dirs: Vec<PathBuf> = json
-        .split("\"manifest_path\":\"")
-        .skip(1)
-        .filter_map(|rest| rest.split('"').next())
-        .filter(|manifest| {
-            [
-                "bevy_pbr-",
-                "bevy_render-",
-                "bevy_core_pipeline-",
-                "bevy_light-",
-                "bevy_shader-",
-            ]
-            .iter()
-            .any(|name| manifest.contains(name))
-        })
-        .map(|manifest| Path::new(manifest).parent().unwrap().join("src"))
-        .collect();
-    assert!(
-        dirs.len() >= 3,
-        "Bevy's crate sources not found via cargo metadata: {dirs:?}"
-    );
-    dirs
-}
-
-fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    for entry in std::fs::read_dir(dir).unwrap().flatten() {
-        let path = entry.path();
-        if path.is_dir() {
-            wgsl_files(&path, out);
-        } else if path.extension().is_some_and(|e| e == "wgsl") {
-            out.push(path);
+/// Runs an app with `DefaultPlugins` (no window, no GPU backend) and
+/// [`PhongPlugin`] until every shader it asked for is loaded.
+fn load_app_shaders() -> AppShaders {
+    let mut app = App::new();
+    app.add_plugins((
+        DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: None,
+                exit_condition: ExitCondition::DontExit,
+                close_when_requested: false,
+                ..default()
+            })
+            .set(RenderPlugin {
+                render_creation: WgpuSettings {
+                    backends: None,
+                    ..default()
+                }
+                .into(),
+                ..default()
+            })
+            .disable::<WinitPlugin>()
+            .disable::<LogPlugin>(),
+        PhongPlugin::default(),
+    ));
+    while app.plugins_state() == PluginsState::Adding {
+        bevy::tasks::tick_global_task_pools_on_main_thread();
+    }
+    app.finish();
+    app.cleanup();
+    let material: Handle<Shader> = app
+        .world()
+        .resource::<AssetServer>()
+        .load(PHONG_MATERIAL_SHADER_PATH);
+    // The libraries' loads started when the plugins were built; wait until
+    // the material is loaded and the number of shaders stops growing.
+    let (mut count, mut steady) = (0, 0);
+    for _ in 0..5000 {
+        app.update();
+        let loaded = app.world().resource::<AssetServer>().is_loaded(&material);
+        let now = app.world().resource::<Assets<Shader>>().len();
+        steady = if loaded && now == count {
+            steady + 1
+        } else {
+            0
+        };
+        count = now;
+        if steady == 50 {
+            break;
         }
     }
-}
-
-/// Bevy's importable WGSL modules, by import path.
-fn bevy_modules() -> BTreeMap<String, Module> {
-    let mut files = Vec::new();
-    for dir in bevy_crate_dirs() {
-        wgsl_files(&dir, &mut files);
-    }
-    files
-        .into_iter()
-        .filter_map(|path| {
-            let source = read(&path);
-            let (import_path, _, _) = get_preprocessor_data(&source);
-            import_path.map(|p| {
-                (
-                    p,
-                    Module {
-                        source,
-                        file: path.display().to_string(),
-                    },
-                )
-            })
+    assert_eq!(steady, 50, "the app's shaders did not finish loading");
+    let shaders = app.world().resource::<Assets<Shader>>();
+    let modules = shaders
+        .iter()
+        .filter_map(|(_, shader)| match &shader.import_path {
+            bevy::shader::ShaderImport::Custom(path) => Some((path.clone(), shader.clone())),
+            bevy::shader::ShaderImport::AssetPath(_) => None,
         })
-        .collect()
+        .collect();
+    AppShaders {
+        modules,
+        material: shaders.get(&material).expect("loaded above").clone(),
+    }
 }
 
-/// Adds `import_path` and, first, everything it imports.
-fn add_with_imports(
-    composer: &mut Composer,
-    modules: &BTreeMap<String, Module>,
-    import_path: &str,
-    defs: &HashMap<String, ShaderDefValue>,
-) {
-    if composer.contains_module(import_path) {
+/// What the device the tests run on lets a shader use, as wgpu maps its
+/// features for naga (and Bevy's shader cache does). `None` where the GPU
+/// tests are skipped on purpose.
+fn device_capabilities() -> Option<Capabilities> {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapters = bevy::tasks::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+    match adapters.first() {
+        Some(adapter) => Some(wgpu_naga_bridge::features_to_naga_capabilities(
+            adapter.features(),
+            adapter.get_downlevel_capabilities().flags,
+        )),
+        None if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
+            eprintln!("skipping shader validation (no adapter, BEVY_PHONG_SKIP_GPU_TESTS is set)");
+            None
+        }
+        None => panic!(
+            "{}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1.",
+            bevy_phong::headless::NO_ADAPTER_HELP
+        ),
+    }
+}
+
+/// Adds `import` and, first, everything it imports, as Bevy's shader cache
+/// does (each module with the shader defs it was loaded with).
+fn add_with_imports(composer: &mut Composer, shaders: &AppShaders, import: &str) {
+    if composer.contains_module(import) {
         return;
     }
-    let module = modules
-        .get(import_path)
-        .unwrap_or_else(|| panic!("no WGSL module `{import_path}`"));
-    for import in imported_modules(modules, &module.source) {
-        add_with_imports(composer, modules, &import, defs);
+    let shader = shaders
+        .modules
+        .get(import)
+        .unwrap_or_else(|| panic!("no WGSL module `{import}` among the app's shaders"));
+    for dependency in &shader.imports {
+        add_with_imports(composer, shaders, &dependency.module_name());
     }
-    let added = composer
-        .add_composable_module(ComposableModuleDescriptor {
-            source: &module.source,
-            file_path: &module.file,
-            language: ShaderLanguage::Wgsl,
-            shader_defs: defs.clone(),
-            ..Default::default()
-        })
-        .map(|_| ());
-    if let Err(e) = added {
-        panic!("{import_path}: {}", e.emit_to_string(composer));
+    if let Err(e) = composer.add_composable_module(ComposableModuleDescriptor::from(shader)) {
+        panic!("{import}: {}", e.emit_to_string(composer));
     }
 }
 
-/// The known modules `source` imports (an import names a module or an item in one).
-fn imported_modules(modules: &BTreeMap<String, Module>, source: &str) -> Vec<String> {
-    let (_, imports, _) = get_preprocessor_data(source);
-    imports
-        .iter()
-        .filter_map(|import| {
-            let mut path = import.import.as_str();
-            loop {
-                if modules.contains_key(path) {
-                    return Some(path.to_string());
-                }
-                path = &path[..path.rfind("::")?];
-            }
-        })
-        .collect()
-}
-
-fn compose_and_validate(
-    modules: &BTreeMap<String, Module>,
-    source: &str,
-    file: &str,
-    defs: HashMap<String, ShaderDefValue>,
-) -> naga::Module {
-    let mut composer = Composer::default();
-    for import in imported_modules(modules, source) {
-        add_with_imports(&mut composer, modules, &import, &defs);
-    }
-    let module = composer
-        .make_naga_module(NagaModuleDescriptor {
-            source,
-            file_path: file,
-            shader_type: ShaderType::Wgsl,
-            shader_defs: defs.clone(),
-            ..Default::default()
-        })
-        .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(&composer)));
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::all(),
-    )
-    .validate(&module)
-    .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
-    module
-}
-
-fn defs(names: &[&str], values: &[(&str, u32)]) -> HashMap<String, ShaderDefValue> {
+fn def_values(names: &[String], values: &[(&str, u32)]) -> HashMap<String, ShaderDefValue> {
     names
         .iter()
-        .map(|n| (n.to_string(), ShaderDefValue::Bool(true)))
+        .map(|n| (n.clone(), ShaderDefValue::Bool(true)))
         .chain(
             values
                 .iter()
                 .map(|(n, v)| (n.to_string(), ShaderDefValue::UInt(*v))),
         )
         .collect()
+}
+
+/// `source` composed against the app's modules with `defs`, and validated
+/// with `capabilities`.
+fn compose_and_validate(
+    shaders: &AppShaders,
+    source: &str,
+    file: &str,
+    defs: HashMap<String, ShaderDefValue>,
+    capabilities: Capabilities,
+) -> naga::Module {
+    let mut composer = Composer::default().with_capabilities(capabilities);
+    let (_, imports, _) = naga_oil::compose::get_preprocessor_data(source);
+    for import in imports {
+        // An import names a module, or an item in one.
+        let mut path = import.import.as_str();
+        while !shaders.modules.contains_key(path) {
+            path = &path[..path
+                .rfind("::")
+                .unwrap_or_else(|| panic!("no module for {path}"))];
+        }
+        add_with_imports(&mut composer, shaders, path);
+    }
+    let module = composer
+        .make_naga_module(NagaModuleDescriptor {
+            source,
+            file_path: file,
+            shader_defs: defs.clone(),
+            ..Default::default()
+        })
+        .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(&composer)));
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
+    module
 }
 
 /// Every key the material can have.
@@ -249,7 +235,7 @@ fn key_defs(key: &PhongMaterialKey) -> Vec<String> {
     key.shader_defs()
         .into_iter()
         .map(|d| match d {
-            bevy::shader::ShaderDefVal::Bool(name, _) => name,
+            ShaderDefVal::Bool(name, _) => name,
             other => panic!("unexpected def {other:?}"),
         })
         .collect()
@@ -279,15 +265,17 @@ fn vertex(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>) -> @builtin(posi
 
 #[test]
 fn crate_modules_compose_and_validate_for_every_key() {
-    let modules = crate_modules();
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let shaders = app_shaders();
     for key in all_keys() {
-        let names = key_defs(&key);
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
         let module = compose_and_validate(
-            &modules,
+            shaders,
             CRATE_ENTRY,
             "crate_entry.wgsl",
-            defs(&names, &[("MATERIAL_BIND_GROUP", 3)]),
+            def_values(&key_defs(&key), &[("MATERIAL_BIND_GROUP", 3)]),
+            capabilities,
         );
         assert_eq!(module.entry_points.len(), 2);
     }
@@ -295,28 +283,40 @@ fn crate_modules_compose_and_validate_for_every_key() {
 
 #[test]
 fn the_documented_import_paths_are_the_crate_modules() {
-    let mut documented = bevy_phong::render::SHADER_IMPORT_PATHS.to_vec();
+    // What the app loaded under `bevy_phong::`, against the list in the docs.
+    let mut loaded: Vec<&str> = app_shaders()
+        .modules
+        .keys()
+        .map(String::as_str)
+        .filter(|path| path.starts_with("bevy_phong::"))
+        .collect();
+    loaded.sort();
+    let mut documented = SHADER_IMPORT_PATHS.to_vec();
     documented.sort();
-    let modules = crate_modules();
-    let found: Vec<&str> = modules.keys().map(String::as_str).collect();
-    assert_eq!(found, documented);
+    assert_eq!(loaded, documented);
 }
 
 #[test]
 fn blinn_def_changes_the_shader() {
     // The specular model is chosen by specialization: the two variants differ.
-    let modules = crate_modules();
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let shaders = app_shaders();
+    let group = [("MATERIAL_BIND_GROUP", 3)];
     let phong = compose_and_validate(
-        &modules,
+        shaders,
         CRATE_ENTRY,
         "e.wgsl",
-        defs(&[], &[("MATERIAL_BIND_GROUP", 3)]),
+        def_values(&[], &group),
+        capabilities,
     );
     let blinn = compose_and_validate(
-        &modules,
+        shaders,
         CRATE_ENTRY,
         "e.wgsl",
-        defs(&["PHONG_SPECULAR_BLINN"], &[("MATERIAL_BIND_GROUP", 3)]),
+        def_values(&["PHONG_SPECULAR_BLINN".into()], &group),
+        capabilities,
     );
     assert_ne!(
         format!("{:?}", phong.functions),
@@ -326,10 +326,11 @@ fn blinn_def_changes_the_shader() {
 
 #[test]
 fn material_shader_composes_with_bevy_modules_for_every_variant() {
-    let mut modules = bevy_modules();
-    modules.extend(crate_modules());
-    let file = format!("{SHADER_DIR}/phong_material.wgsl");
-    let source = read(Path::new(&file));
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let shaders = app_shaders();
+    let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
     let mesh_variants: [&[&str]; 4] = [
@@ -343,24 +344,250 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             "SKINNED",
         ],
     ];
+    // What Bevy's mesh pipeline passes; the defs Bevy's modules carry
+    // themselves (e.g. `MAX_RECT_LIGHTS`) come with them.
     let values = [
         ("MATERIAL_BIND_GROUP", 3),
         ("MAX_DIRECTIONAL_LIGHTS", 10),
         ("MAX_CASCADES_PER_LIGHT", 4),
-        ("MAX_RECT_LIGHTS", 4),
         ("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8),
     ];
     for key in all_keys() {
         for mesh in mesh_variants {
-            let mut names: Vec<String> = key_defs(&key);
+            let mut names = key_defs(&key);
             names.extend(mesh.iter().map(|s| s.to_string()));
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            let module = compose_and_validate(&modules, &source, &file, defs(&names, &values));
+            let module = compose_and_validate(
+                shaders,
+                source,
+                &shaders.material.path,
+                def_values(&names, &values),
+                capabilities,
+            );
             let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
             assert_eq!(
                 stages,
                 [naga::ShaderStage::Vertex, naga::ShaderStage::Fragment]
             );
         }
+    }
+}
+
+/// Uses each struct the crate's buffers fill, so that naga lays them out.
+const LAYOUT_ENTRY: &str = r#"
+#import bevy_phong::types::{PhongLights, PhongMaterial}
+
+@group(0) @binding(0) var<storage, read> lights: PhongLights;
+@group(0) @binding(1) var<uniform> material: PhongMaterial;
+
+@fragment
+fn fragment() -> @location(0) vec4<f32> {
+    return vec4(lights.lights[0].position + material.linear_ambient, lights.ambient.x);
+}
+"#;
+
+/// The members of the crate's WGSL struct `name` as naga laid it out:
+/// `(member, byte offset)`, and the struct's size.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (Vec<(String, u32)>, u32) {
+    let decorated = Composer::decorated_name(Some("bevy_phong::types"), name);
+    let ty = module
+        .types
+        .iter()
+        .find(|(_, ty)| ty.name.as_deref() == Some(decorated.as_str()))
+        .unwrap_or_else(|| panic!("no struct {name} in the composed module"))
+        .1;
+    let naga::TypeInner::Struct { members, span } = &ty.inner else {
+        panic!("{name} is not a struct");
+    };
+    let members = members
+        .iter()
+        .map(|m| (m.name.clone().unwrap(), m.offset))
+        .collect();
+    (members, *span)
+}
+
+/// The 32-bit words of `bytes` from `offset`.
+fn words_at(bytes: &[u8], offset: u32, count: usize) -> Vec<u32> {
+    (0..count)
+        .map(|i| {
+            let at = offset as usize + 4 * i;
+            u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap())
+        })
+        .collect()
+}
+
+fn f(values: &[f32]) -> Vec<u32> {
+    values.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Checks that every member of the WGSL struct `name` holds, at the offset
+/// naga gives it, the words `expected` lists for it: the Rust type wrote
+/// them there. Each Rust field has a value no other field has, so a field
+/// moved on either side puts another's value (or padding) at that offset.
+fn assert_layout(module: &naga::Module, name: &str, bytes: &[u8], expected: &[(&str, Vec<u32>)]) {
+    let (members, _) = wgsl_layout(module, name);
+    let names: Vec<&str> = members.iter().map(|(m, _)| m.as_str()).collect();
+    let listed: Vec<&str> = expected.iter().map(|(m, _)| *m).collect();
+    assert_eq!(names, listed, "{name}: the WGSL members");
+    for ((member, offset), (_, words)) in members.iter().zip(expected) {
+        assert_eq!(
+            &words_at(bytes, *offset, words.len()),
+            words,
+            "{name}.{member} at byte {offset}"
+        );
+    }
+}
+
+#[test]
+fn wgsl_structs_have_the_layout_of_the_rust_types() {
+    let shaders = app_shaders();
+    // Layout does not depend on the device: WebGPU's baseline will do.
+    let module = compose_and_validate(
+        shaders,
+        LAYOUT_ENTRY,
+        "layout.wgsl",
+        HashMap::new(),
+        Capabilities::default(),
+    );
+
+    // Every field a different value: 1, 2, 3, ... (floats), 100+ (integers).
+    let light = GpuPhongLight {
+        position: Vec3::new(1.0, 2.0, 3.0),
+        kind: 104,
+        direction: Vec3::new(5.0, 6.0, 7.0),
+        spot_exponent: 8.0,
+        ambient: Vec3::new(9.0, 10.0, 11.0),
+        spot_cos_cutoff: 12.0,
+        diffuse: Vec3::new(13.0, 14.0, 15.0),
+        constant: 16.0,
+        specular: Vec3::new(17.0, 18.0, 19.0),
+        linear: 20.0,
+        quadratic: 21.0,
+        range: 22.0,
+        window_inverse_range: 23.0,
+    };
+    let light_words = [
+        ("position", f(&[1.0, 2.0, 3.0])),
+        ("kind", vec![104]),
+        ("direction", f(&[5.0, 6.0, 7.0])),
+        ("spot_exponent", f(&[8.0])),
+        ("ambient", f(&[9.0, 10.0, 11.0])),
+        ("spot_cos_cutoff", f(&[12.0])),
+        ("diffuse", f(&[13.0, 14.0, 15.0])),
+        ("constant", f(&[16.0])),
+        ("specular", f(&[17.0, 18.0, 19.0])),
+        ("linear", f(&[20.0])),
+        ("quadratic", f(&[21.0])),
+        ("range", f(&[22.0])),
+        ("window_inverse_range", f(&[23.0])),
+    ];
+    let mut buffer = StorageBuffer::new(Vec::<u8>::new());
+    buffer.write(&light).unwrap();
+    let bytes = buffer.into_inner();
+    assert_layout(&module, "PhongLight", &bytes, &light_words);
+    let (_, span) = wgsl_layout(&module, "PhongLight");
+    assert_eq!(span as usize, bytes.len(), "PhongLight's size");
+
+    let lights = GpuPhongLights {
+        ambient: Vec3::new(31.0, 32.0, 33.0),
+        count: 134,
+        grid_origin: Vec3::new(35.0, 36.0, 37.0),
+        grid_inverse_cell_size: 38.0,
+        grid_dims: UVec3::new(139, 140, 141),
+        flags: 142,
+        grid_global_offset: 143,
+        grid_global_count: 144,
+        lights: vec![light, GpuPhongLight::default()],
+    };
+    let mut buffer = StorageBuffer::new(Vec::<u8>::new());
+    buffer.write(&lights).unwrap();
+    let bytes = buffer.into_inner();
+    assert_layout(
+        &module,
+        "PhongLights",
+        &bytes,
+        &[
+            ("ambient", f(&[31.0, 32.0, 33.0])),
+            ("count", vec![134]),
+            ("grid_origin", f(&[35.0, 36.0, 37.0])),
+            ("grid_inverse_cell_size", f(&[38.0])),
+            ("grid_dims", vec![139, 140, 141]),
+            ("flags", vec![142]),
+            ("grid_global_offset", vec![143]),
+            ("grid_global_count", vec![144]),
+            // The array starts with the first light's position.
+            ("lights", f(&[1.0, 2.0, 3.0])),
+        ],
+    );
+
+    let material = GpuPhongMaterial {
+        linear_ambient: Vec3::new(51.0, 52.0, 53.0),
+        shininess: 54.0,
+        linear_diffuse: Vec3::new(55.0, 56.0, 57.0),
+        linear_specular: Vec3::new(58.0, 59.0, 60.0),
+        linear_emissive: Vec3::new(61.0, 62.0, 63.0),
+        display_ambient: Vec3::new(64.0, 65.0, 66.0),
+        display_diffuse: Vec3::new(67.0, 68.0, 69.0),
+        display_specular: Vec3::new(70.0, 71.0, 72.0),
+        display_emissive: Vec3::new(73.0, 74.0, 75.0),
+    };
+    let mut buffer = UniformBuffer::new(Vec::<u8>::new());
+    buffer.write(&material).unwrap();
+    let bytes = buffer.into_inner();
+    assert_layout(
+        &module,
+        "PhongMaterial",
+        &bytes,
+        &[
+            ("linear_ambient", f(&[51.0, 52.0, 53.0])),
+            ("shininess", f(&[54.0])),
+            ("linear_diffuse", f(&[55.0, 56.0, 57.0])),
+            ("linear_specular", f(&[58.0, 59.0, 60.0])),
+            ("linear_emissive", f(&[61.0, 62.0, 63.0])),
+            ("display_ambient", f(&[64.0, 65.0, 66.0])),
+            ("display_diffuse", f(&[67.0, 68.0, 69.0])),
+            ("display_specular", f(&[70.0, 71.0, 72.0])),
+            ("display_emissive", f(&[73.0, 74.0, 75.0])),
+        ],
+    );
+    let (_, span) = wgsl_layout(&module, "PhongMaterial");
+    assert_eq!(span as usize, bytes.len(), "PhongMaterial's size");
+}
+
+#[test]
+fn wgsl_constants_are_the_rust_values() {
+    // The constants reach the WGSL as shader defs of `bevy_phong::types`.
+    let types = &app_shaders().modules["bevy_phong::types"];
+    let defs: HashMap<String, u32> = types
+        .shader_defs
+        .iter()
+        .map(|d| match d {
+            ShaderDefVal::UInt(name, v) => (name.clone(), *v),
+            other => panic!("unexpected def {other:?}"),
+        })
+        .collect();
+    use bevy_phong::{reference, render};
+    for (name, value) in [
+        ("PHONG_KIND_POINT", render::KIND_POINT),
+        ("PHONG_KIND_DIRECTIONAL", render::KIND_DIRECTIONAL),
+        ("PHONG_KIND_SPOT", render::KIND_SPOT),
+        ("PHONG_FLAG_AMBIENT", render::flags::AMBIENT),
+        ("PHONG_FLAG_DIFFUSE", render::flags::DIFFUSE),
+        ("PHONG_FLAG_SPECULAR", render::flags::SPECULAR),
+        ("PHONG_FLAG_EMISSIVE", render::flags::EMISSIVE),
+        ("PHONG_FLAG_TWO_SIDED", render::flags::TWO_SIDED),
+        ("PHONG_FLAG_DISPLAY_SPACE", render::flags::DISPLAY_SPACE),
+        ("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
+        (
+            "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
+            reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
+        ),
+    ] {
+        assert_eq!(defs.get(name), Some(&value), "{name}");
+    }
+    assert_eq!(defs.len(), 11, "every def the module gets is checked");
+    // And the WGSL uses every one of them.
+    let source = types.source.as_str();
+    for name in defs.keys() {
+        assert!(source.contains(&format!("#{{{name}}}")), "{name} is unused");
     }
 }

@@ -3,9 +3,9 @@
 
 use bevy::{asset::AssetPlugin, prelude::*};
 use bevy_phong::{
+    material::resolve_phong_shading,
     prelude::*,
     reference::{self, *},
-    shading::apply_phong_shading,
 };
 
 use crate::{assert_close3, reference::white_material};
@@ -293,15 +293,11 @@ fn the_cycle_key_steps_through_the_modes() {
 
 #[test]
 fn the_override_respecializes_every_material() {
-    // The only test that writes the process-wide mirror of `PhongShading`.
-    let _guard = crate::SHADING_STATE
-        .lock()
-        .unwrap_or_else(|e| e.into_inner());
     let mut app = App::new();
     app.add_plugins((MinimalPlugins, AssetPlugin::default()))
         .init_asset::<PhongMaterial>()
         .init_resource::<PhongShading>()
-        .add_systems(Update, apply_phong_shading);
+        .add_systems(Update, resolve_phong_shading);
     let flat = app
         .world_mut()
         .resource_mut::<Assets<PhongMaterial>>()
@@ -349,10 +345,56 @@ fn the_override_respecializes_every_material() {
         .filter(|e| matches!(e, AssetEvent::Modified { .. }))
         .count();
     assert_eq!(modified, 2);
+    // A frame without a change touches no material.
+    app.update();
+    let modified = app
+        .world_mut()
+        .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
+        .drain()
+        .filter(|e| matches!(e, AssetEvent::Modified { .. }))
+        .count();
+    assert_eq!(modified, 0);
 
     app.world_mut().resource_mut::<PhongShading>().override_mode = None;
     app.world_mut().resource_mut::<PhongShading>().interpolation = PhongInterpolation::ScreenLinear;
     app.update();
     assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
     assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
+}
+
+#[test]
+fn two_apps_in_one_process_keep_their_own_override() {
+    // No process-wide state: each app resolves its own `PhongShading` into
+    // its own materials, updated in turn.
+    let app_with = |mode: Option<ShadingMode>| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+            .init_asset::<PhongMaterial>()
+            .insert_resource(PhongShading {
+                override_mode: mode,
+                ..default()
+            })
+            .add_systems(Update, resolve_phong_shading);
+        let handle = app
+            .world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .add(PhongMaterial::default());
+        (app, handle)
+    };
+    let (mut flat, flat_material) = app_with(Some(ShadingMode::Flat));
+    let (mut gouraud, gouraud_material) = app_with(Some(ShadingMode::Gouraud));
+    let key = |app: &App, h: &Handle<PhongMaterial>| {
+        app.world()
+            .resource::<Assets<PhongMaterial>>()
+            .get(h)
+            .unwrap()
+            .key()
+            .shading
+    };
+    for _ in 0..3 {
+        flat.update();
+        gouraud.update();
+        assert_eq!(key(&flat, &flat_material), ShadingMode::Flat);
+        assert_eq!(key(&gouraud, &gouraud_material), ShadingMode::Gouraud);
+    }
 }

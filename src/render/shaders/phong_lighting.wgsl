@@ -3,7 +3,7 @@
 // The equation for one light, term for term as in `src/reference.rs`.
 
 #import bevy_phong::types::{
-    PhongLight, KIND_DIRECTIONAL, KIND_SPOT, MIN_DISTANCE, MIN_ATTENUATION_DENOMINATOR,
+    PhongLight, KIND_DIRECTIONAL, KIND_SPOT, min_distance, min_attenuation_denominator,
 }
 
 struct LightContribution {
@@ -26,9 +26,17 @@ fn clamped_pow(x: f32, n: f32) -> f32 {
     return pow(x, n);
 }
 
+// Whether `x` is infinite or NaN, from its bits (a shader compiler may
+// assume comparisons with NaN never happen).
+fn is_non_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
+// v / |v|, or `fallback` when |v| is below the minimum distance or not finite,
+// as `reference::normalize_or`.
 fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
     let len = length(v);
-    if len < MIN_DISTANCE {
+    if len < min_distance() || is_non_finite(len) {
         return fallback;
     }
     return v / len;
@@ -36,7 +44,7 @@ fn normalize_or(v: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
 
 fn attenuation_factor(light: PhongLight, distance: f32) -> f32 {
     let denominator = light.constant + light.linear * distance + light.quadratic * distance * distance;
-    return 1.0 / max(denominator, MIN_ATTENUATION_DENOMINATOR);
+    return 1.0 / max(denominator, min_attenuation_denominator());
 }
 
 // (1 - x^4)^2 clamped at 0 for x = d / range, as `reference::range_window`.
@@ -86,7 +94,7 @@ fn light_contribution(
         let to_light = light.position - position;
         let distance = length(to_light);
         // Nothing there, or less than its share of the cut-off.
-        if distance < MIN_DISTANCE || distance > light.range {
+        if distance < min_distance() || distance > light.range {
             return out;
         }
         l = to_light / distance;

@@ -1,21 +1,30 @@
 #define_import_path bevy_phong::types
 
-// Mirrors `src/render/gpu_types.rs` and `src/material.rs`.
+// Mirrors `src/render/gpu_types.rs`; the constants come from there as shader
+// defs (`render::shader_constant_defs`), which the plugin attaches to this
+// module.
 
-const KIND_POINT: u32 = 0u;
-const KIND_DIRECTIONAL: u32 = 1u;
-const KIND_SPOT: u32 = 2u;
+const KIND_POINT: u32 = #{PHONG_KIND_POINT}u;
+const KIND_DIRECTIONAL: u32 = #{PHONG_KIND_DIRECTIONAL}u;
+const KIND_SPOT: u32 = #{PHONG_KIND_SPOT}u;
 
-const FLAG_AMBIENT: u32 = 1u;
-const FLAG_DIFFUSE: u32 = 2u;
-const FLAG_SPECULAR: u32 = 4u;
-const FLAG_EMISSIVE: u32 = 8u;
-const FLAG_TWO_SIDED: u32 = 16u;
-const FLAG_DISPLAY_SPACE: u32 = 32u;
+const FLAG_AMBIENT: u32 = #{PHONG_FLAG_AMBIENT}u;
+const FLAG_DIFFUSE: u32 = #{PHONG_FLAG_DIFFUSE}u;
+const FLAG_SPECULAR: u32 = #{PHONG_FLAG_SPECULAR}u;
+const FLAG_EMISSIVE: u32 = #{PHONG_FLAG_EMISSIVE}u;
+const FLAG_TWO_SIDED: u32 = #{PHONG_FLAG_TWO_SIDED}u;
+const FLAG_DISPLAY_SPACE: u32 = #{PHONG_FLAG_DISPLAY_SPACE}u;
 
-// Same as `reference::MIN_DISTANCE` and `reference::MIN_ATTENUATION_DENOMINATOR`.
-const MIN_DISTANCE: f32 = 1.0e-6;
-const MIN_ATTENUATION_DENOMINATOR: f32 = 1.0e-6;
+// `reference::MIN_DISTANCE` and `reference::MIN_ATTENUATION_DENOMINATOR`,
+// from the bits of the Rust `f32` (shader defs carry no floats, and WGSL
+// constant expressions cannot bitcast).
+fn min_distance() -> f32 {
+    return bitcast<f32>(#{PHONG_MIN_DISTANCE_BITS}u);
+}
+
+fn min_attenuation_denominator() -> f32 {
+    return bitcast<f32>(#{PHONG_MIN_ATTENUATION_DENOMINATOR_BITS}u);
+}
 
 struct PhongLight {
     position: vec3<f32>,

@@ -1,26 +1,34 @@
-//! [`PhongMaterial`]: the surface reflectivities `K_A, K_D, K_S, n` and `I_E`.
+//! [`PhongMaterial`]: the surface reflectivities `K_A, K_D, K_S, n` and `I_E`,
+//! its pipeline key, and the checks the plugin runs on it.
+
+mod key;
+mod validate;
+
+pub use key::{ComputedPhongShading, PhongMaterialKey, resolve_phong_shading};
+pub use validate::{drop_failed_textures, warn_invalid_phong_materials};
 
 use bevy::{
-    asset::{AssetLoadFailedEvent, uuid_handle},
+    asset::uuid_handle,
+    ecs::system::lifetimeless::SRes,
     mesh::MeshVertexBufferLayoutRef,
     pbr::{Material, MaterialPipeline, MaterialPipelineKey},
     prelude::*,
     render::{
+        render_asset::RenderAssets,
         render_resource::{
             AsBindGroup, AsBindGroupError, BindGroupLayout, BindGroupLayoutEntry,
-            RenderPipelineDescriptor, ShaderType, SpecializedMeshPipelineError,
-            UnpreparedBindGroup,
+            RenderPipelineDescriptor, SpecializedMeshPipelineError, UnpreparedBindGroup,
         },
         renderer::RenderDevice,
-        storage::ShaderBuffer,
+        storage::{GpuShaderBuffer, ShaderBuffer},
+        texture::{FallbackImage, GpuImage},
     },
-    shader::{ShaderDefVal, ShaderRef},
+    shader::ShaderRef,
 };
 
 use crate::{
-    reference,
-    sanitize::Sanitizer,
-    shading::{PhongInterpolation, ShadingMode},
+    reference, render::GpuPhongMaterial, sanitize::Sanitizer, settings::PhongColorSpace,
+    shading::ShadingMode,
 };
 
 pub use crate::reference::SpecularModel;
@@ -50,7 +58,8 @@ pub const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
 /// says whether the equation sees their linear or their display (sRGB-encoded)
 /// values. Changing a field re-prepares this material only; lights and
 /// toggles never touch material assets.
-#[derive(Asset, TypePath, Debug, Clone, PartialEq)]
+#[derive(Asset, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Default, Debug, Clone, PartialEq)]
 pub struct PhongMaterial {
     /// `K_A`, ambient reflectivity. Default `srgb(0.8, 0.8, 0.8)`.
     pub ambient: Color,
@@ -75,6 +84,11 @@ pub struct PhongMaterial {
     /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
     /// replaces it for the whole scene.
     pub shading: ShadingMode,
+    /// The scene-wide [`PhongShading`](crate::PhongShading) as resolved into
+    /// this material by the plugin ([`resolve_phong_shading`]), so that the
+    /// pipeline key is a function of the material alone. Leave it at its
+    /// default; the plugin keeps it up to date.
+    pub computed: ComputedPhongShading,
 }
 
 impl Default for PhongMaterial {
@@ -84,11 +98,12 @@ impl Default for PhongMaterial {
             diffuse: Color::srgb(0.8, 0.8, 0.8),
             specular: Color::srgb(0.5, 0.5, 0.5),
             shininess: DEFAULT_SHININESS,
-            emissive: Color::BLACK,
+            emissive: Color::srgb(0.0, 0.0, 0.0),
             diffuse_texture: None,
             specular_model: SpecularModel::Phong,
             double_sided: false,
             shading: ShadingMode::Phong,
+            computed: ComputedPhongShading::default(),
         }
     }
 }
@@ -118,12 +133,14 @@ impl PhongMaterial {
         self
     }
 
+    /// Sets the shading mode.
+    pub fn with_shading(mut self, shading: ShadingMode) -> Self {
+        self.shading = shading;
+        self
+    }
+
     /// The sanitized reflectivities in `space`, as the CPU reference takes them.
-    pub fn to_reference(
-        &self,
-        space: crate::PhongColorSpace,
-        s: &mut Sanitizer,
-    ) -> reference::Material {
+    pub fn to_reference(&self, space: PhongColorSpace, s: &mut Sanitizer) -> reference::Material {
         reference::Material {
             ambient: s.color("ambient", space.rgb(self.ambient)),
             diffuse: s.color("diffuse", space.rgb(self.diffuse)),
@@ -134,43 +151,31 @@ impl PhongMaterial {
         }
     }
 
-    /// Sets the shading mode.
-    pub fn with_shading(mut self, shading: ShadingMode) -> Self {
-        self.shading = shading;
-        self
-    }
-
     /// The pipeline key: what is chosen by shader specialization, with the
-    /// scene-wide [`PhongShading`](crate::PhongShading) applied.
+    /// scene-wide shading as resolved into [`computed`](Self::computed).
     pub fn key(&self) -> PhongMaterialKey {
-        let scene = crate::shading::current_shading();
         PhongMaterialKey {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
             textured: self.diffuse_texture.is_some(),
-            shading: scene.effective_mode(self.shading),
-            interpolation: scene.interpolation,
+            shading: self.computed.effective_mode(self.shading),
+            interpolation: self.computed.interpolation(),
         }
     }
 
-    fn bindings(&self) -> PhongMaterialBindings {
+    /// The material uniform: the sanitized colours in both colour spaces.
+    pub fn uniform(&self) -> GpuPhongMaterial {
         // Warnings for bad values are logged once per asset change in the
         // main world (`warn_invalid_phong_materials`); here they are silent.
         let mut s = Sanitizer::new();
-        let linear = self.to_reference(crate::PhongColorSpace::Linear, &mut s);
-        let display = self.to_reference(crate::PhongColorSpace::Display, &mut s);
+        let linear = self.to_reference(PhongColorSpace::Linear, &mut s);
+        let display = self.to_reference(PhongColorSpace::Display, &mut s);
+        GpuPhongMaterial::new(&linear, &display)
+    }
+
+    fn bindings(&self) -> PhongMaterialBindings {
         PhongMaterialBindings {
-            uniform: PhongMaterialUniform {
-                linear_ambient: linear.ambient,
-                shininess: linear.shininess,
-                linear_diffuse: linear.diffuse,
-                linear_specular: linear.specular,
-                linear_emissive: linear.emissive,
-                display_ambient: display.ambient,
-                display_diffuse: display.diffuse,
-                display_specular: display.specular,
-                display_emissive: display.emissive,
-            },
+            uniform: self.uniform(),
             diffuse_texture: self.diffuse_texture.clone(),
             lights: PHONG_LIGHTS_BUFFER,
             light_grid: PHONG_LIGHT_GRID_BUFFER,
@@ -178,66 +183,12 @@ impl PhongMaterial {
     }
 }
 
-/// What [`PhongMaterial`] specializes its pipeline on (one shader variant per
-/// distinct key).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct PhongMaterialKey {
-    /// Phong or Blinn specular (`PHONG_SPECULAR_BLINN` shader def).
-    pub specular_model: SpecularModel,
-    /// No back-face culling.
-    pub double_sided: bool,
-    /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
-    pub textured: bool,
-    /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
-    pub shading: ShadingMode,
-    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
-    pub interpolation: PhongInterpolation,
-}
-
-impl PhongMaterialKey {
-    /// The shader defs this key sets, for both stages.
-    pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
-        let mut defs = Vec::new();
-        if self.specular_model == SpecularModel::Blinn {
-            defs.push("PHONG_SPECULAR_BLINN".into());
-        }
-        if self.textured {
-            defs.push("PHONG_DIFFUSE_TEXTURE".into());
-        }
-        match self.shading {
-            ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
-            ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
-            ShadingMode::Phong => {}
-        }
-        if self.interpolation == PhongInterpolation::Perspective {
-            defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
-        }
-        defs
-    }
-}
-
-/// The material uniform: colours in both colour spaces, so switching spaces
-/// touches no material. Mirrors `PhongMaterial` in `phong_types.wgsl`.
-#[derive(ShaderType, Debug, Clone, Copy, PartialEq)]
-struct PhongMaterialUniform {
-    linear_ambient: Vec3,
-    shininess: f32,
-    linear_diffuse: Vec3,
-    linear_specular: Vec3,
-    linear_emissive: Vec3,
-    display_ambient: Vec3,
-    display_diffuse: Vec3,
-    display_specular: Vec3,
-    display_emissive: Vec3,
-}
-
-/// The bind group of a [`PhongMaterial`], derived (an implementation detail,
-/// public only because it names `PhongMaterial`'s `AsBindGroup::Param`); the material
-/// delegates to it so that users never see the shared light buffer.
+/// The bind group of a [`PhongMaterial`], derived; the material delegates to
+/// it so that users never see the shared buffers.
 #[derive(AsBindGroup)]
-pub struct PhongMaterialBindings {
+struct PhongMaterialBindings {
     #[uniform(0, visibility(vertex, fragment))]
-    uniform: PhongMaterialUniform,
+    uniform: GpuPhongMaterial,
     #[texture(1)]
     #[sampler(2)]
     diffuse_texture: Option<Handle<Image>>,
@@ -249,7 +200,12 @@ pub struct PhongMaterialBindings {
 
 impl AsBindGroup for PhongMaterial {
     type Data = PhongMaterialKey;
-    type Param = <PhongMaterialBindings as AsBindGroup>::Param;
+    // What the derived `PhongMaterialBindings` asks for.
+    type Param = (
+        SRes<RenderAssets<GpuImage>>,
+        SRes<FallbackImage>,
+        SRes<RenderAssets<GpuShaderBuffer>>,
+    );
 
     fn label() -> &'static str {
         "phong_material"
@@ -303,52 +259,5 @@ impl Material for PhongMaterial {
             fragment.shader_defs.extend(defs);
         }
         Ok(())
-    }
-}
-
-/// Logs one warning per added or modified [`PhongMaterial`] whose values are
-/// invalid (NaN, infinite or negative colours, bad shininess). The values are
-/// sanitized where the material is prepared for the GPU; see [`crate::sanitize`].
-///
-/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials).
-pub fn warn_invalid_phong_materials(
-    mut events: MessageReader<AssetEvent<PhongMaterial>>,
-    materials: Res<Assets<PhongMaterial>>,
-) {
-    for event in events.read() {
-        let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = event else {
-            continue;
-        };
-        if let Some(material) = materials.get(*id) {
-            let mut s = Sanitizer::new();
-            material.to_reference(crate::PhongColorSpace::Linear, &mut s);
-            s.warn(&format!("PhongMaterial {id}"));
-        }
-    }
-}
-
-/// Resets `diffuse_texture` to `None` (with a warning) on every material whose
-/// texture failed to load, so the mesh is drawn untextured instead of not at all.
-///
-/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials).
-pub fn drop_failed_textures(
-    mut failures: MessageReader<AssetLoadFailedEvent<Image>>,
-    mut materials: ResMut<Assets<PhongMaterial>>,
-) {
-    for failure in failures.read() {
-        let affected: Vec<_> = materials
-            .iter()
-            .filter(|(_, m)| m.diffuse_texture.as_ref().map(Handle::id) == Some(failure.id))
-            .map(|(id, _)| id)
-            .collect();
-        for id in affected {
-            warn!(
-                "bevy_phong: PhongMaterial {id}: diffuse texture `{}` failed to load ({}); drawing without it",
-                failure.path, failure.error
-            );
-            if let Some(mut material) = materials.get_mut(id) {
-                material.diffuse_texture = None;
-            }
-        }
     }
 }

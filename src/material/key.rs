@@ -1,0 +1,112 @@
+//! What a [`PhongMaterial`]'s pipeline is specialized on, and the scene-wide
+//! shading resolved into each material so that the key is the material's
+//! own data (as bevy_mod_outline resolves its global settings into computed
+//! components): no process-wide state, so two apps in one process each keep
+//! their own [`PhongShading`].
+
+use bevy::{prelude::*, shader::ShaderDefVal};
+
+use super::PhongMaterial;
+use crate::{
+    reference::SpecularModel,
+    shading::{PhongInterpolation, PhongShading, ShadingMode},
+};
+
+/// The scene-wide [`PhongShading`] as the plugin resolved it into one
+/// material ([`PhongMaterial::computed`]). Only the plugin writes it
+/// ([`resolve_phong_shading`]); its default is "no override, screen-linear".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub struct ComputedPhongShading {
+    shading: PhongShading,
+}
+
+impl ComputedPhongShading {
+    /// The mode a material whose own mode is `own` is shaded in.
+    pub fn effective_mode(&self, own: ShadingMode) -> ShadingMode {
+        self.shading.effective_mode(own)
+    }
+
+    /// The interpolation of Gouraud colours and Phong normals.
+    pub fn interpolation(&self) -> PhongInterpolation {
+        self.shading.interpolation
+    }
+
+    /// The scene-wide shading this was resolved from.
+    pub fn shading(&self) -> PhongShading {
+        self.shading
+    }
+}
+
+impl From<PhongShading> for ComputedPhongShading {
+    fn from(shading: PhongShading) -> Self {
+        Self { shading }
+    }
+}
+
+/// Writes the current [`PhongShading`] into every [`PhongMaterial`] whose
+/// [`computed`](PhongMaterial::computed) shading differs: new materials on
+/// the frame they are added, every material once when the resource changes.
+/// Each material it writes is re-specialized; the others are not touched
+/// (reading them does not mark them modified).
+///
+/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials),
+/// before Bevy sends the frame's asset events, so that a material is drawn
+/// with the right key from its first frame on.
+pub fn resolve_phong_shading(
+    shading: Res<PhongShading>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+    mut stale: Local<Vec<AssetId<PhongMaterial>>>,
+) {
+    let wanted = ComputedPhongShading::from(*shading);
+    stale.clear();
+    stale.extend(
+        materials
+            .iter()
+            .filter(|(_, material)| material.computed != wanted)
+            .map(|(id, _)| id),
+    );
+    for &id in stale.iter() {
+        if let Some(mut material) = materials.get_mut(id) {
+            material.computed = wanted;
+        }
+    }
+}
+
+/// What [`PhongMaterial`] specializes its pipeline on (one shader variant per
+/// distinct key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct PhongMaterialKey {
+    /// Phong or Blinn specular (`PHONG_SPECULAR_BLINN` shader def).
+    pub specular_model: SpecularModel,
+    /// No back-face culling.
+    pub double_sided: bool,
+    /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
+    pub textured: bool,
+    /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
+    pub shading: ShadingMode,
+    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
+    pub interpolation: PhongInterpolation,
+}
+
+impl PhongMaterialKey {
+    /// The shader defs this key sets, for both stages.
+    pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
+        let mut defs = Vec::new();
+        if self.specular_model == SpecularModel::Blinn {
+            defs.push("PHONG_SPECULAR_BLINN".into());
+        }
+        if self.textured {
+            defs.push("PHONG_DIFFUSE_TEXTURE".into());
+        }
+        match self.shading {
+            ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
+            ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
+            ShadingMode::Phong => {}
+        }
+        if self.interpolation == PhongInterpolation::Perspective {
+            defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
+        }
+        defs
+    }
+}

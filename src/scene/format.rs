@@ -1,0 +1,554 @@
+//! The scene format: what a `.phong.ron` file holds, as serde types.
+//!
+//! Every field has a default, and the defaults of materials, lights and
+//! global settings are those of the crate's own components and resources
+//! ([`PhongMaterial::default`], [`PhongPointLight::default`], ...), so a
+//! file names only what it changes and means what the same values in code
+//! mean. Unknown fields are errors.
+
+use std::collections::BTreeMap;
+
+use bevy::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::{
+    LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
+    PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
+    ShadingMode, SpecularModel,
+};
+
+/// An sRGB colour as written, `(r, g, b)`.
+pub type Rgb = [f32; 3];
+
+/// The colour `(r, g, b)` as written in a file.
+pub(crate) fn srgb(c: Rgb) -> Color {
+    Color::srgb(c[0], c[1], c[2])
+}
+
+/// `color` as a file writes it (its sRGB channels; alpha is not written).
+pub(crate) fn rgb(color: Color) -> Rgb {
+    let c = color.to_srgba();
+    [c.red, c.green, c.blue]
+}
+
+pub(crate) fn v3(v: [f32; 3]) -> Vec3 {
+    Vec3::from_array(v)
+}
+
+/// A whole scene.
+#[derive(Asset, TypePath, Serialize, Deserialize, Debug, Clone, PartialEq, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhongScene {
+    /// Where the camera is and what it sees.
+    pub camera: SceneCamera,
+    /// Global ambient light, two-sided lighting, colour space.
+    pub lighting: SceneLighting,
+    /// The scene-wide shading override and interpolation.
+    pub shading: SceneShading,
+    /// Which light types and terms are on (all by default).
+    pub toggles: LightingToggles,
+    /// Materials by name, used by `objects`.
+    pub materials: BTreeMap<String, SceneMaterial>,
+    /// The meshes.
+    pub objects: Vec<SceneObject>,
+    /// The lights.
+    pub lights: Vec<SceneLight>,
+}
+
+/// The camera (not spawned by a [`PhongSceneRoot`](super::PhongSceneRoot):
+/// the render CLI and the examples place their own from it).
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneCamera {
+    /// Eye position. Default `(0, 2, 8)`.
+    pub position: [f32; 3],
+    /// The point looked at. Default the origin.
+    pub target: [f32; 3],
+    /// Up direction. Default `+Y`.
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees, in `(0, 180)`. Default 45
+    /// (Bevy's `PerspectiveProjection` default, π/4).
+    pub fov_y_degrees: f32,
+    /// Image width and height in pixels (for headless rendering). Default 1280 × 720.
+    pub size: [u32; 2],
+}
+
+impl Default for SceneCamera {
+    fn default() -> Self {
+        Self {
+            position: [0.0, 2.0, 8.0],
+            target: [0.0; 3],
+            up: [0.0, 1.0, 0.0],
+            fov_y_degrees: 45.0,
+            size: [1280, 720],
+        }
+    }
+}
+
+impl SceneCamera {
+    /// The camera's transform.
+    pub fn transform(&self) -> Transform {
+        Transform::from_translation(v3(self.position)).looking_at(v3(self.target), v3(self.up))
+    }
+
+    /// The camera's projection (aspect ratio from `size`).
+    pub fn projection(&self) -> PerspectiveProjection {
+        PerspectiveProjection {
+            fov: self.fov_y_degrees.to_radians(),
+            aspect_ratio: self.size[0] as f32 / self.size[1].max(1) as f32,
+            ..default()
+        }
+    }
+}
+
+/// Scene-wide lighting: [`PhongGlobalLighting`] as a file writes it.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneLighting {
+    /// `I_AL`. Default [`PhongGlobalLighting::default`]'s, `(0.2, 0.2, 0.2)`.
+    pub ambient: Rgb,
+    /// Two-sided lighting. Default off.
+    pub two_sided: bool,
+    /// `Linear` (default) or `Display`.
+    pub color_space: PhongColorSpace,
+}
+
+impl Default for SceneLighting {
+    fn default() -> Self {
+        Self::from(&PhongGlobalLighting::default())
+    }
+}
+
+impl From<&PhongGlobalLighting> for SceneLighting {
+    fn from(l: &PhongGlobalLighting) -> Self {
+        Self {
+            ambient: rgb(l.ambient),
+            two_sided: l.two_sided,
+            color_space: l.color_space,
+        }
+    }
+}
+
+impl SceneLighting {
+    /// As the plugin's resource.
+    pub fn to_resource(&self) -> PhongGlobalLighting {
+        PhongGlobalLighting {
+            ambient: srgb(self.ambient),
+            two_sided: self.two_sided,
+            color_space: self.color_space,
+        }
+    }
+}
+
+/// Scene-wide shading: [`PhongShading`] as a file writes it.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneShading {
+    /// `Some(mode)` shades every object in `mode`; `None` (default): each
+    /// material's own.
+    pub mode: Option<ShadingMode>,
+    /// `ScreenLinear` (default) or `Perspective`.
+    pub interpolation: PhongInterpolation,
+}
+
+impl Default for SceneShading {
+    fn default() -> Self {
+        Self::from(&PhongShading::default())
+    }
+}
+
+impl From<&PhongShading> for SceneShading {
+    fn from(s: &PhongShading) -> Self {
+        Self {
+            mode: s.override_mode,
+            interpolation: s.interpolation,
+        }
+    }
+}
+
+impl SceneShading {
+    /// As the plugin's resource.
+    pub fn to_resource(&self) -> PhongShading {
+        PhongShading {
+            override_mode: self.mode,
+            interpolation: self.interpolation,
+        }
+    }
+}
+
+/// A [`PhongMaterial`] as a file writes it; each default is
+/// [`PhongMaterial::default`]'s.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneMaterial {
+    /// `K_A`. Default `(0.8, 0.8, 0.8)`.
+    pub ambient: Rgb,
+    /// `K_D`. Default `(0.8, 0.8, 0.8)`.
+    pub diffuse: Rgb,
+    /// `K_S`. Default `(0.5, 0.5, 0.5)`.
+    pub specular: Rgb,
+    /// `n`. Default 32.
+    pub shininess: f32,
+    /// `I_E`. Default black.
+    pub emissive: Rgb,
+    /// `Phong` (default) or `Blinn`.
+    pub specular_model: SpecularModel,
+    /// No back-face culling. Default off.
+    pub double_sided: bool,
+    /// `Flat`, `Gouraud` or `Phong` (default).
+    pub shading: ShadingMode,
+    /// A diffuse texture, an asset path. Default none.
+    pub texture: Option<String>,
+}
+
+impl Default for SceneMaterial {
+    fn default() -> Self {
+        Self::from(&PhongMaterial::default())
+    }
+}
+
+impl From<&PhongMaterial> for SceneMaterial {
+    /// The material's values (its texture, a handle, is not a path: `None`).
+    fn from(m: &PhongMaterial) -> Self {
+        Self {
+            ambient: rgb(m.ambient),
+            diffuse: rgb(m.diffuse),
+            specular: rgb(m.specular),
+            shininess: m.shininess,
+            emissive: rgb(m.emissive),
+            specular_model: m.specular_model,
+            double_sided: m.double_sided,
+            shading: m.shading,
+            texture: None,
+        }
+    }
+}
+
+/// A mesh.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum SceneMesh {
+    /// A box of `size`.
+    Cube {
+        /// Width, height, depth.
+        size: [f32; 3],
+    },
+    /// A UV sphere.
+    Sphere {
+        /// Radius.
+        radius: f32,
+        /// Segments around (default 32).
+        #[serde(default = "default_sectors")]
+        sectors: u32,
+        /// Segments from pole to pole (default 16).
+        #[serde(default = "default_stacks")]
+        stacks: u32,
+    },
+    /// A plane facing `+Y`.
+    Plane {
+        /// Width (x) and depth (z).
+        size: [f32; 2],
+        /// Subdivisions along each side (default 0: two triangles).
+        #[serde(default)]
+        subdivisions: u32,
+    },
+    /// A cylinder along `Y`.
+    Cylinder {
+        /// Radius.
+        radius: f32,
+        /// Height.
+        height: f32,
+        /// Segments around (default 32).
+        #[serde(default = "default_sectors")]
+        resolution: u32,
+    },
+    /// A torus around `Y`.
+    Torus {
+        /// Radius of the tube.
+        minor_radius: f32,
+        /// Radius of the ring.
+        major_radius: f32,
+        /// Segments around the tube (default 24).
+        #[serde(default = "default_minor_resolution")]
+        minor_resolution: u32,
+        /// Segments around the ring (default 32).
+        #[serde(default = "default_sectors")]
+        major_resolution: u32,
+    },
+    /// A cone along `Y`, its tip up.
+    Cone {
+        /// Radius of the base.
+        radius: f32,
+        /// Height.
+        height: f32,
+        /// Segments around (default 32).
+        #[serde(default = "default_sectors")]
+        resolution: u32,
+    },
+    /// A regular tetrahedron (Bevy's default one).
+    Tetrahedron,
+    /// The first primitive of the first mesh of a glTF file (an asset path).
+    Gltf {
+        /// The `.gltf` / `.glb` asset path.
+        path: String,
+    },
+}
+
+fn default_sectors() -> u32 {
+    32
+}
+
+fn default_stacks() -> u32 {
+    16
+}
+
+fn default_minor_resolution() -> u32 {
+    24
+}
+
+/// Translation, rotation (Euler angles in degrees, applied X then Y then Z)
+/// and scale; the defaults are `Transform::default()`'s.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneTransform {
+    /// Position. Default the origin.
+    pub translation: [f32; 3],
+    /// Rotation in degrees about X, Y, Z. Default none.
+    pub rotation_degrees: [f32; 3],
+    /// Scale. Default 1.
+    pub scale: [f32; 3],
+}
+
+impl Default for SceneTransform {
+    fn default() -> Self {
+        let t = Transform::default();
+        Self {
+            translation: t.translation.to_array(),
+            rotation_degrees: [0.0; 3],
+            scale: t.scale.to_array(),
+        }
+    }
+}
+
+impl SceneTransform {
+    /// As a Bevy transform.
+    pub fn to_transform(&self) -> Transform {
+        let [x, y, z] = self.rotation_degrees.map(f32::to_radians);
+        Transform {
+            translation: v3(self.translation),
+            rotation: Quat::from_euler(EulerRot::ZYX, z, y, x),
+            scale: v3(self.scale),
+        }
+    }
+}
+
+/// A mesh with a material.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneObject {
+    /// The mesh.
+    pub mesh: SceneMesh,
+    /// The name of a material in `materials`.
+    pub material: String,
+    /// Where it is.
+    #[serde(default)]
+    pub transform: SceneTransform,
+}
+
+/// A light: `Point(..)`, `Directional(..)` or `Spot(..)` with the fields of
+/// the light written inside the parentheses.
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+pub enum SceneLight {
+    /// A [`PhongPointLight`].
+    Point(ScenePointLight),
+    /// A [`PhongDirectionalLight`].
+    Directional(SceneDirectionalLight),
+    /// A [`PhongSpotLight`].
+    Spot(SceneSpotLight),
+}
+
+/// The default direction of directional and spot lights in files: straight
+/// down. (A light component has no direction of its own: it shines along its
+/// transform's forward, `-Z` by default.)
+pub const DEFAULT_SCENE_LIGHT_DIRECTION: [f32; 3] = [0.0, -1.0, 0.0];
+
+/// A [`PhongPointLight`] as a file writes it; each default is the
+/// component's.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenePointLight {
+    /// Position. Default the origin.
+    pub position: [f32; 3],
+    /// Colour of `I0`. Default white.
+    pub color: Rgb,
+    /// Multiplier. Default 1.
+    pub intensity: f32,
+    /// `(kc, kl, kq)`. Default `(1, 0, 0)`.
+    pub attenuation: [f32; 3],
+    /// Reach in world units. Default `None`: no limit; see
+    /// [`PhongPointLight::range`].
+    pub range: Option<f32>,
+    /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
+    pub range_falloff: RangeFalloff,
+    /// Per-light ambient. Default black.
+    pub ambient: Rgb,
+    /// Diffuse colour instead of `color`. Default none.
+    pub diffuse: Option<Rgb>,
+    /// Specular colour instead of `color`. Default none.
+    pub specular: Option<Rgb>,
+}
+
+impl Default for ScenePointLight {
+    fn default() -> Self {
+        let l = PhongPointLight::default();
+        let a = l.attenuation;
+        Self {
+            position: Transform::default().translation.to_array(),
+            color: rgb(l.color),
+            intensity: l.intensity,
+            attenuation: [a.constant, a.linear, a.quadratic],
+            range: l.range,
+            range_falloff: l.range_falloff,
+            ambient: rgb(l.ambient_color),
+            diffuse: l.diffuse_color.map(rgb),
+            specular: l.specular_color.map(rgb),
+        }
+    }
+}
+
+/// A [`PhongDirectionalLight`] as a file writes it; each default is the
+/// component's.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneDirectionalLight {
+    /// The direction the light travels. Default straight down
+    /// ([`DEFAULT_SCENE_LIGHT_DIRECTION`]).
+    pub direction: [f32; 3],
+    /// Colour of `I0`. Default white.
+    pub color: Rgb,
+    /// Multiplier. Default 1.
+    pub intensity: f32,
+    /// Per-light ambient. Default black.
+    pub ambient: Rgb,
+    /// Diffuse colour instead of `color`. Default none.
+    pub diffuse: Option<Rgb>,
+    /// Specular colour instead of `color`. Default none.
+    pub specular: Option<Rgb>,
+}
+
+impl Default for SceneDirectionalLight {
+    fn default() -> Self {
+        let l = PhongDirectionalLight::default();
+        Self {
+            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
+            color: rgb(l.color),
+            intensity: l.intensity,
+            ambient: rgb(l.ambient_color),
+            diffuse: l.diffuse_color.map(rgb),
+            specular: l.specular_color.map(rgb),
+        }
+    }
+}
+
+/// A [`PhongSpotLight`] as a file writes it; each default is the
+/// component's.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneSpotLight {
+    /// Position. Default the origin.
+    pub position: [f32; 3],
+    /// The direction it points. Default straight down
+    /// ([`DEFAULT_SCENE_LIGHT_DIRECTION`]).
+    pub direction: [f32; 3],
+    /// Colour of `I0`. Default white.
+    pub color: Rgb,
+    /// Multiplier. Default 1.
+    pub intensity: f32,
+    /// `(kc, kl, kq)`. Default `(1, 0, 0)`.
+    pub attenuation: [f32; 3],
+    /// Reach in world units. Default `None`: no limit; see
+    /// [`PhongSpotLight::range`].
+    pub range: Option<f32>,
+    /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
+    pub range_falloff: RangeFalloff,
+    /// Spot exponent. Default 1.
+    pub exponent: f32,
+    /// Cut-off half-angle in degrees, in `(0, 90]`. Default 90.
+    pub cutoff_degrees: f32,
+    /// Per-light ambient. Default black.
+    pub ambient: Rgb,
+    /// Diffuse colour instead of `color`. Default none.
+    pub diffuse: Option<Rgb>,
+    /// Specular colour instead of `color`. Default none.
+    pub specular: Option<Rgb>,
+}
+
+impl Default for SceneSpotLight {
+    fn default() -> Self {
+        let l = PhongSpotLight::default();
+        let a = l.attenuation;
+        Self {
+            position: Transform::default().translation.to_array(),
+            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
+            color: rgb(l.color),
+            intensity: l.intensity,
+            attenuation: [a.constant, a.linear, a.quadratic],
+            range: l.range,
+            range_falloff: l.range_falloff,
+            exponent: l.exponent,
+            cutoff_degrees: l.cutoff_angle.to_degrees(),
+            ambient: rgb(l.ambient_color),
+            diffuse: l.diffuse_color.map(rgb),
+            specular: l.specular_color.map(rgb),
+        }
+    }
+}
+
+/// Why a scene could not be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SceneError {
+    /// Not valid RON, or not the scene's shape (unknown field, wrong type):
+    /// the message, line and column (1-based).
+    Syntax {
+        /// What is wrong.
+        message: String,
+        /// Line, from 1.
+        line: usize,
+        /// Column, from 1.
+        column: usize,
+    },
+    /// Well-formed, but a value is not allowed (each problem, one line).
+    Invalid(Vec<String>),
+}
+
+impl core::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Syntax {
+                message,
+                line,
+                column,
+            } => write!(f, "{line}:{column}: {message}"),
+            Self::Invalid(problems) => write!(f, "invalid scene: {}", problems.join("; ")),
+        }
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+impl PhongScene {
+    /// Parses and validates a scene.
+    pub fn from_ron(text: &str) -> Result<Self, SceneError> {
+        let scene: Self = ron::Options::default()
+            // `Point(position: ..)` rather than `Point((position: ..))`.
+            .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
+            .from_str(text)
+            .map_err(|e| SceneError::Syntax {
+                message: e.code.to_string(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+            })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+}

@@ -1,0 +1,43 @@
+//! Scene files: a camera, meshes with [`PhongMaterial`](crate::PhongMaterial)s,
+//! lights of the three kinds and the scene-wide settings, in RON.
+//!
+//! Load one as an asset (extension `.phong.ron`, hot-reloaded where Bevy's
+//! file watcher is on) and spawn it with a [`PhongSceneRoot`], or parse it
+//! with [`PhongScene::from_ron`] (errors give line and column) and spawn it
+//! into a world with [`PhongScene::spawn`]. Every field has a default — for
+//! materials, lights and global settings the default of the component or
+//! resource it becomes — so a file names only what it changes; unknown
+//! fields are errors. Colours are sRGB triples as written (`(0.5, 0.5, 0.5)`
+//! is `Color::srgb(0.5, 0.5, 0.5)`), angles are in degrees. Every field, with
+//! its default: `assets/scenes/every_field.phong.ron`.
+//!
+//! - [`format`](mod@format): the serde types, and parsing;
+//! - `validate`: what a well-formed file can still get wrong;
+//! - [`loader`]: the asset loader;
+//! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems.
+//!
+//! ```
+//! let scene = bevy_phong::scene::PhongScene::from_ron(r#"(
+//!     camera: (position: (0, 2, 6), target: (0, 0, 0)),
+//!     materials: { "red": (diffuse: (0.8, 0.1, 0.1), ambient: (0.8, 0.1, 0.1)) },
+//!     objects: [(mesh: Sphere(radius: 1.0), material: "red")],
+//!     lights: [Point(position: (2, 3, 2))],
+//! )"#).unwrap();
+//! assert_eq!(scene.objects.len(), 1);
+//! ```
+
+pub mod format;
+pub mod loader;
+mod spawn;
+mod validate;
+
+pub use format::{
+    DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneDirectionalLight, SceneError,
+    SceneLight, SceneLighting, SceneMaterial, SceneMesh, SceneObject, ScenePointLight,
+    SceneShading, SceneSpotLight, SceneTransform,
+};
+pub use loader::{PhongSceneLoader, SceneLoadError};
+pub use spawn::{
+    PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,
+    mark_reloaded_phong_scenes, spawn_phong_scenes,
+};

@@ -1,0 +1,380 @@
+//! Spawning scenes: [`PhongScene`] into a world, and the [`PhongSceneRoot`]
+//! component that spawns its own copy of a scene asset whenever it is added,
+//! its handle changes or the file is reloaded.
+
+use std::collections::BTreeMap;
+
+use bevy::{ecs::query::QueryState, gltf::GltfAssetLabel, prelude::*};
+
+use super::format::{
+    PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
+};
+use crate::{
+    Attenuation, LightingToggles, PhongDirectionalLight, PhongGlobalLighting, PhongMaterial,
+    PhongPointLight, PhongShading, PhongSpotLight,
+};
+
+/// A scene file's global settings as the plugin's resources.
+#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[reflect(Debug, Clone, PartialEq)]
+pub struct SceneSettings {
+    /// Global ambient light, two-sided lighting, colour space.
+    pub lighting: PhongGlobalLighting,
+    /// The scene-wide shading override and interpolation.
+    pub shading: PhongShading,
+    /// Which light types and terms are on.
+    pub toggles: LightingToggles,
+}
+
+impl SceneSettings {
+    /// Inserts the three resources.
+    pub fn insert_into(&self, world: &mut World) {
+        world.insert_resource(self.lighting);
+        world.insert_resource(self.shading);
+        world.insert_resource(self.toggles);
+    }
+
+    /// Inserts those of the three resources that differ from `previous`
+    /// (all of them when there is none), so that what the user changed at
+    /// run time in the others survives a reload.
+    fn insert_changed(&self, previous: Option<&Self>, world: &mut World) {
+        if previous.is_none_or(|p| p.lighting != self.lighting) {
+            world.insert_resource(self.lighting);
+        }
+        if previous.is_none_or(|p| p.shading != self.shading) {
+            world.insert_resource(self.shading);
+        }
+        if previous.is_none_or(|p| p.toggles != self.toggles) {
+            world.insert_resource(self.toggles);
+        }
+    }
+}
+
+fn look_rotation(direction: [f32; 3]) -> Transform {
+    let d = v3(direction);
+    let up = if d.normalize_or_zero().y.abs() > 0.99 {
+        Vec3::Z
+    } else {
+        Vec3::Y
+    };
+    Transform::default().looking_to(d, up)
+}
+
+impl SceneMaterial {
+    /// As a [`PhongMaterial`] (its texture loaded with `assets`).
+    pub fn to_material(&self, assets: &AssetServer) -> PhongMaterial {
+        PhongMaterial {
+            ambient: srgb(self.ambient),
+            diffuse: srgb(self.diffuse),
+            specular: srgb(self.specular),
+            shininess: self.shininess,
+            emissive: srgb(self.emissive),
+            diffuse_texture: self.texture.as_ref().map(|path| assets.load(path.clone())),
+            specular_model: self.specular_model,
+            double_sided: self.double_sided,
+            shading: self.shading,
+            ..default()
+        }
+    }
+}
+
+impl SceneMesh {
+    /// The mesh, made or loaded (glTF).
+    pub fn to_mesh(&self, meshes: &mut Assets<Mesh>, assets: &AssetServer) -> Handle<Mesh> {
+        match self {
+            Self::Cube { size } => meshes.add(Cuboid::from_size(v3(*size))),
+            Self::Sphere {
+                radius,
+                sectors,
+                stacks,
+            } => meshes.add(Sphere::new(*radius).mesh().uv(*sectors, *stacks)),
+            Self::Plane { size, subdivisions } => meshes.add(
+                Plane3d::default()
+                    .mesh()
+                    .size(size[0], size[1])
+                    .subdivisions(*subdivisions),
+            ),
+            Self::Cylinder {
+                radius,
+                height,
+                resolution,
+            } => meshes.add(
+                Cylinder::new(*radius, *height)
+                    .mesh()
+                    .resolution(*resolution),
+            ),
+            Self::Torus {
+                minor_radius,
+                major_radius,
+                minor_resolution,
+                major_resolution,
+            } => meshes.add(
+                Torus::new(*minor_radius, *major_radius)
+                    .mesh()
+                    .minor_resolution(*minor_resolution as usize)
+                    .major_resolution(*major_resolution as usize),
+            ),
+            Self::Cone {
+                radius,
+                height,
+                resolution,
+            } => meshes.add(Cone::new(*radius, *height).mesh().resolution(*resolution)),
+            Self::Tetrahedron => meshes.add(Tetrahedron::default().mesh()),
+            Self::Gltf { path } => assets.load(
+                GltfAssetLabel::Primitive {
+                    mesh: 0,
+                    primitive: 0,
+                }
+                .from_asset(path.clone()),
+            ),
+        }
+    }
+}
+
+fn attenuation(a: [f32; 3]) -> Attenuation {
+    Attenuation::new(a[0], a[1], a[2])
+}
+
+impl ScenePointLight {
+    /// The component and where it is.
+    pub fn to_component(&self) -> (PhongPointLight, Transform) {
+        (
+            PhongPointLight {
+                color: srgb(self.color),
+                intensity: self.intensity,
+                attenuation: attenuation(self.attenuation),
+                range: self.range,
+                range_falloff: self.range_falloff,
+                ambient_color: srgb(self.ambient),
+                diffuse_color: self.diffuse.map(srgb),
+                specular_color: self.specular.map(srgb),
+            },
+            Transform::from_translation(v3(self.position)),
+        )
+    }
+}
+
+impl SceneSpotLight {
+    /// The component and where it is.
+    pub fn to_component(&self) -> (PhongSpotLight, Transform) {
+        (
+            PhongSpotLight {
+                color: srgb(self.color),
+                intensity: self.intensity,
+                attenuation: attenuation(self.attenuation),
+                range: self.range,
+                range_falloff: self.range_falloff,
+                exponent: self.exponent,
+                cutoff_angle: self.cutoff_degrees.to_radians(),
+                ambient_color: srgb(self.ambient),
+                diffuse_color: self.diffuse.map(srgb),
+                specular_color: self.specular.map(srgb),
+            },
+            Transform {
+                translation: v3(self.position),
+                ..look_rotation(self.direction)
+            },
+        )
+    }
+}
+
+impl PhongScene {
+    /// The file's global settings as the plugin's resources.
+    pub fn settings(&self) -> SceneSettings {
+        SceneSettings {
+            lighting: self.lighting.to_resource(),
+            shading: self.shading.to_resource(),
+            toggles: self.toggles,
+        }
+    }
+
+    /// Spawns the objects and lights as children of `parent` and returns the
+    /// entities spawned. Neither the camera nor the global settings are
+    /// touched: use [`SceneCamera::transform`](super::SceneCamera::transform),
+    /// [`SceneCamera::projection`](super::SceneCamera::projection) and
+    /// [`settings`](Self::settings) for them.
+    pub fn spawn(&self, world: &mut World, parent: Entity) -> Vec<Entity> {
+        let mut spawned = Vec::new();
+        let assets = world.resource::<AssetServer>().clone();
+        let materials: BTreeMap<&str, Handle<PhongMaterial>> = self
+            .materials
+            .iter()
+            .map(|(name, m)| {
+                let material = m.to_material(&assets);
+                (
+                    name.as_str(),
+                    world.resource_mut::<Assets<PhongMaterial>>().add(material),
+                )
+            })
+            .collect();
+        for object in &self.objects {
+            let Some(material) = materials.get(object.material.as_str()) else {
+                warn!(
+                    "bevy_phong: scene object uses unknown material \"{}\"; skipped",
+                    object.material
+                );
+                continue;
+            };
+            let mesh = object
+                .mesh
+                .to_mesh(&mut world.resource_mut::<Assets<Mesh>>(), &assets);
+            let entity = world.spawn((
+                Mesh3d(mesh),
+                MeshMaterial3d(material.clone()),
+                object.transform.to_transform(),
+                ChildOf(parent),
+            ));
+            spawned.push(entity.id());
+        }
+        for light in &self.lights {
+            let mut entity = world.spawn(ChildOf(parent));
+            spawned.push(entity.id());
+            match light {
+                SceneLight::Point(light) => entity.insert(light.to_component()),
+                SceneLight::Directional(light) => entity.insert((
+                    PhongDirectionalLight {
+                        color: srgb(light.color),
+                        intensity: light.intensity,
+                        ambient_color: srgb(light.ambient),
+                        diffuse_color: light.diffuse.map(srgb),
+                        specular_color: light.specular.map(srgb),
+                    },
+                    look_rotation(light.direction),
+                )),
+                SceneLight::Spot(light) => entity.insert(light.to_component()),
+            };
+        }
+        spawned
+    }
+}
+
+/// Spawns a [`PhongScene`] asset under this entity: its own copy, as soon as
+/// the asset is loaded, whenever the component is added (a second root of the
+/// same file, a respawn) or its handle changes, and again when the file is
+/// reloaded (Bevy's file watcher), what it spawned before despawned first.
+///
+/// With [`apply_settings`](Self::apply_settings) (the default) it also sets
+/// [`PhongGlobalLighting`], [`PhongShading`] and [`LightingToggles`] from the
+/// file when it spawns; on a reload, only those of the three the file itself
+/// changed, so that toggles flipped at run time (keys 1–7) stay as they are.
+#[derive(Component, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Component, Debug, Clone, PartialEq)]
+#[require(Transform, Visibility)]
+pub struct PhongSceneRoot {
+    /// The scene file.
+    pub scene: Handle<PhongScene>,
+    /// Whether the file's global settings (lighting, shading, toggles) are
+    /// applied to the app's resources. Default `true`.
+    pub apply_settings: bool,
+}
+
+impl PhongSceneRoot {
+    /// A root that spawns `scene` and applies its settings.
+    pub fn new(scene: Handle<PhongScene>) -> Self {
+        Self {
+            scene,
+            apply_settings: true,
+        }
+    }
+
+    /// The same root, leaving the app's resources alone.
+    pub fn without_settings(mut self) -> Self {
+        self.apply_settings = false;
+        self
+    }
+}
+
+/// What a [`PhongSceneRoot`] has spawned: which scene asset, and the
+/// settings it applied. Added by the plugin; read it to know whether (and
+/// which) scene a root shows.
+#[derive(Component, Reflect, Debug, Clone, PartialEq)]
+#[reflect(Component, Debug, Clone, PartialEq)]
+pub struct PhongSceneInstance {
+    scene: AssetId<PhongScene>,
+    settings: SceneSettings,
+    stale: bool,
+}
+
+impl PhongSceneInstance {
+    /// The scene asset spawned.
+    pub fn scene(&self) -> AssetId<PhongScene> {
+        self.scene
+    }
+
+    /// The file's settings when it was spawned.
+    pub fn settings(&self) -> &SceneSettings {
+        &self.settings
+    }
+}
+
+/// Marks what a [`PhongSceneRoot`] spawned, so that a reload replaces it.
+#[derive(Component, Debug, Clone, Copy)]
+pub struct PhongSceneRootSpawned;
+
+/// Marks the copies of every reloaded (modified) scene asset stale, so that
+/// [`spawn_phong_scenes`] spawns them again.
+///
+/// Runs in `Update`, in [`PhongSystems::Scenes`](crate::PhongSystems::Scenes).
+pub fn mark_reloaded_phong_scenes(
+    mut events: MessageReader<AssetEvent<PhongScene>>,
+    mut instances: Query<&mut PhongSceneInstance>,
+) {
+    for event in events.read() {
+        if let AssetEvent::Modified { id } = event {
+            for mut instance in &mut instances {
+                if instance.scene == *id {
+                    instance.stale = true;
+                }
+            }
+        }
+    }
+}
+
+/// Spawns every [`PhongSceneRoot`] whose scene is loaded and that shows no
+/// copy of it yet (new, with a changed handle, or stale after a reload):
+/// what it spawned before is despawned first.
+///
+/// Runs in `Update`, in [`PhongSystems::Scenes`](crate::PhongSystems::Scenes),
+/// after [`mark_reloaded_phong_scenes`].
+pub fn spawn_phong_scenes(
+    world: &mut World,
+    roots: &mut QueryState<(Entity, &PhongSceneRoot, Option<&PhongSceneInstance>)>,
+    children: &mut QueryState<(Entity, &ChildOf), With<PhongSceneRootSpawned>>,
+) {
+    let due: Vec<(Entity, PhongSceneRoot, Option<SceneSettings>)> = roots
+        .iter(world)
+        .filter(|(_, root, instance)| {
+            instance.is_none_or(|i| i.stale || i.scene != root.scene.id())
+        })
+        .map(|(entity, root, instance)| (entity, root.clone(), instance.map(|i| i.settings)))
+        .collect();
+    for (root, component, previous) in due {
+        let Some(scene) = world
+            .resource::<Assets<PhongScene>>()
+            .get(&component.scene)
+            .cloned()
+        else {
+            continue;
+        };
+        let old: Vec<Entity> = children
+            .iter(world)
+            .filter(|(_, parent)| parent.parent() == root)
+            .map(|(e, _)| e)
+            .collect();
+        for e in old {
+            world.despawn(e);
+        }
+        let settings = scene.settings();
+        if component.apply_settings {
+            settings.insert_changed(previous.as_ref(), world);
+        }
+        for e in scene.spawn(world, root) {
+            world.entity_mut(e).insert(PhongSceneRootSpawned);
+        }
+        world.entity_mut(root).insert(PhongSceneInstance {
+            scene: component.scene.id(),
+            settings,
+            stale: false,
+        });
+    }
+}

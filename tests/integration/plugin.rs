@@ -1,0 +1,125 @@
+//! The plugin in an app: either order with `DefaultPlugins`, and two apps in
+//! one process that each keep their own settings (frames rendered headless).
+
+use bevy::prelude::*;
+use bevy_phong::{
+    headless::{Frame, HeadlessRenderer, default_plugins},
+    prelude::*,
+};
+
+const WIDTH: u32 = 80;
+const HEIGHT: u32 = 60;
+
+/// `Some(result)`, or `None` when the GPU tests are skipped on purpose.
+fn or_skip(
+    r: Result<HeadlessRenderer, bevy_phong::headless::HeadlessError>,
+) -> Option<HeadlessRenderer> {
+    match r {
+        Ok(r) => Some(r),
+        Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
+            eprintln!("skipping (BEVY_PHONG_SKIP_GPU_TESTS is set): {e}");
+            None
+        }
+        Err(e) => panic!("{e}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1."),
+    }
+}
+
+/// A coarse sphere (where flat, Gouraud and Phong shading differ at almost
+/// every pixel) under a bulb and the sun, and the camera.
+fn spawn_sphere(r: &mut HeadlessRenderer, own_mode: ShadingMode) {
+    let world = r.world_mut();
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Sphere::new(1.0).mesh().uv(10, 6));
+    let material = world.resource_mut::<Assets<PhongMaterial>>().add(
+        PhongMaterial::from(Color::srgb(0.8, 0.3, 0.2))
+            .with_specular(Color::WHITE, 20.0)
+            .with_shading(own_mode),
+    );
+    world.spawn((Mesh3d(mesh), MeshMaterial3d(material)));
+    world.spawn((
+        PhongPointLight {
+            attenuation: Attenuation::new(1.0, 0.1, 0.05),
+            ..default()
+        },
+        Transform::from_xyz(1.5, 2.0, 2.5),
+    ));
+    world.spawn((
+        PhongDirectionalLight {
+            intensity: 0.4,
+            ..default()
+        },
+        Transform::default().looking_to(Vec3::new(-1.0, -0.5, -1.0), Vec3::Y),
+    ));
+    let camera =
+        r.camera_bundle(Transform::from_xyz(0.0, 0.5, 3.5).looking_at(Vec3::ZERO, Vec3::Y));
+    r.world_mut().spawn(camera);
+}
+
+fn with_override(mut r: HeadlessRenderer, mode: Option<ShadingMode>) -> HeadlessRenderer {
+    r.world_mut().resource_mut::<PhongShading>().override_mode = mode;
+    r
+}
+
+/// Pixels that are not the clear colour.
+fn lit_pixels(frame: &Frame) -> usize {
+    let background = frame.pixel(0, 0);
+    frame.pixels.iter().filter(|&&p| p != background).count()
+}
+
+#[test]
+fn two_apps_in_one_process_each_render_their_own_override() {
+    let Some(flat) = or_skip(HeadlessRenderer::new(WIDTH, HEIGHT)) else {
+        return;
+    };
+    let mut flat = with_override(flat, Some(ShadingMode::Flat));
+    let mut gouraud = with_override(
+        HeadlessRenderer::new(WIDTH, HEIGHT).unwrap(),
+        Some(ShadingMode::Gouraud),
+    );
+    // The second app renders first; the first spawns its scene only after
+    // that, so its materials are prepared while the other app's override is
+    // the latest one set in the process.
+    spawn_sphere(&mut gouraud, ShadingMode::Phong);
+    let gouraud_frame = gouraud.render().unwrap();
+    spawn_sphere(&mut flat, ShadingMode::Phong);
+    let flat_frame = flat.render().unwrap();
+    let gouraud_again = gouraud.render().unwrap();
+
+    // The same scenes with the mode on the material and no override.
+    let mut own = HeadlessRenderer::new(WIDTH, HEIGHT).unwrap();
+    spawn_sphere(&mut own, ShadingMode::Flat);
+    let expected_flat = own.render().unwrap();
+    let mut own = HeadlessRenderer::new(WIDTH, HEIGHT).unwrap();
+    spawn_sphere(&mut own, ShadingMode::Gouraud);
+    let expected_gouraud = own.render().unwrap();
+
+    assert!(lit_pixels(&expected_flat) > 500, "the sphere is on screen");
+    assert_ne!(expected_flat, expected_gouraud, "the modes differ");
+    assert!(
+        flat_frame == expected_flat,
+        "the flat app shows flat shading"
+    );
+    assert!(
+        gouraud_frame == expected_gouraud,
+        "the Gouraud app shows Gouraud shading"
+    );
+    assert!(gouraud_again == expected_gouraud, "and keeps it");
+}
+
+#[test]
+fn the_plugin_works_before_and_after_default_plugins() {
+    let mut after = App::new();
+    after.add_plugins((default_plugins(), PhongPlugin::default()));
+    let Some(mut after) = or_skip(HeadlessRenderer::from_app(after, WIDTH, HEIGHT)) else {
+        return;
+    };
+    let mut before = App::new();
+    before.add_plugins((PhongPlugin::default(), default_plugins()));
+    let mut before = HeadlessRenderer::from_app(before, WIDTH, HEIGHT).unwrap();
+    spawn_sphere(&mut after, ShadingMode::Phong);
+    spawn_sphere(&mut before, ShadingMode::Phong);
+    let (after, before) = (after.render().unwrap(), before.render().unwrap());
+    assert!(lit_pixels(&after) > 500, "the sphere is on screen");
+    assert!(after == before, "the same picture in either order");
+}
