@@ -123,3 +123,75 @@ fn the_plugin_works_before_and_after_default_plugins() {
     assert!(lit_pixels(&after) > 500, "the sphere is on screen");
     assert!(after == before, "the same picture in either order");
 }
+
+#[test]
+fn every_public_component_resource_and_asset_is_reflected() {
+    use bevy::{
+        asset::ReflectAsset,
+        ecs::reflect::{ReflectComponent, ReflectResource},
+        render::{RenderPlugin, settings::WgpuSettings},
+    };
+    // The whole plugin in an app without a GPU backend.
+    let mut app = App::new();
+    app.add_plugins((
+        default_plugins().set(RenderPlugin {
+            render_creation: WgpuSettings {
+                backends: None,
+                ..default()
+            }
+            .into(),
+            ..default()
+        }),
+        PhongPlugin::default(),
+    ));
+    app.finish();
+    let registry = app.world().resource::<AppTypeRegistry>().read();
+    let has = |type_id: std::any::TypeId, name: &str, data: &dyn Fn(std::any::TypeId) -> bool| {
+        assert!(registry.get(type_id).is_some(), "{name} is not registered");
+        assert!(data(type_id), "{name} lacks its reflect data");
+    };
+    let component = |t| registry.get_type_data::<ReflectComponent>(t).is_some();
+    let resource = |t| registry.get_type_data::<ReflectResource>(t).is_some();
+    use std::any::TypeId;
+    has(
+        TypeId::of::<PhongPointLight>(),
+        "PhongPointLight",
+        &component,
+    );
+    has(
+        TypeId::of::<PhongDirectionalLight>(),
+        "PhongDirectionalLight",
+        &component,
+    );
+    has(TypeId::of::<PhongSpotLight>(), "PhongSpotLight", &component);
+    has(TypeId::of::<PhongSceneRoot>(), "PhongSceneRoot", &component);
+    has(
+        TypeId::of::<bevy_phong::scene::PhongSceneInstance>(),
+        "PhongSceneInstance",
+        &component,
+    );
+    has(
+        TypeId::of::<PhongGlobalLighting>(),
+        "PhongGlobalLighting",
+        &resource,
+    );
+    has(
+        TypeId::of::<LightingToggles>(),
+        "LightingToggles",
+        &resource,
+    );
+    has(
+        TypeId::of::<PhongKeyBindings>(),
+        "PhongKeyBindings",
+        &resource,
+    );
+    has(TypeId::of::<PhongShading>(), "PhongShading", &resource);
+    has(
+        TypeId::of::<bevy_phong::PhongGatheredLights>(),
+        "PhongGatheredLights",
+        &resource,
+    );
+    has(TypeId::of::<PhongMaterial>(), "PhongMaterial", &|t| {
+        registry.get_type_data::<ReflectAsset>(t).is_some()
+    });
+}
