@@ -32,6 +32,7 @@ use bevy::{
     render::{
         RenderPlugin,
         render_resource::{TextureFormat, TextureUsages},
+        renderer::RenderDevice,
         view::screenshot::{Screenshot, ScreenshotCaptured},
     },
     window::ExitCondition,
@@ -49,6 +50,16 @@ pub enum HeadlessError {
     NotCaptured(usize),
     /// The captured image could not be converted or written.
     Image(String),
+    /// The image asked for is larger than the adapter can render: each side
+    /// must be between 1 and `limit` pixels.
+    TooLarge {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+        /// The adapter's largest 2D texture side.
+        limit: u32,
+    },
 }
 
 impl core::fmt::Display for HeadlessError {
@@ -57,6 +68,15 @@ impl core::fmt::Display for HeadlessError {
             Self::NoAdapter(why) => write!(f, "{why}"),
             Self::NotCaptured(n) => write!(f, "no frame was captured in {n} updates"),
             Self::Image(why) => write!(f, "image: {why}"),
+            Self::TooLarge {
+                width,
+                height,
+                limit,
+            } => write!(
+                f,
+                "an image of {width} x {height} pixels: each side must be from 1 to {limit} \
+                 pixels, the adapter's limit"
+            ),
         }
     }
 }
@@ -79,6 +99,14 @@ pub fn find_adapter() -> Result<String, HeadlessError> {
         .first()
         .map(|adapter| adapter.get_info().name)
         .ok_or_else(|| HeadlessError::NoAdapter(NO_ADAPTER_HELP.to_string()))
+}
+
+/// The adapter's largest 2D texture side (WebGPU's minimum, 8192, where no
+/// device is known).
+fn max_texture_side(world: &World) -> u32 {
+    world
+        .get_resource::<RenderDevice>()
+        .map_or(8192, |device| device.limits().max_texture_dimension_2d)
 }
 
 /// A rendered frame: `width * height` RGBA pixels, rows top to bottom, as the
@@ -184,6 +212,14 @@ impl HeadlessRenderer {
         }
         app.finish();
         app.cleanup();
+        let limit = max_texture_side(app.world());
+        if width == 0 || height == 0 || width > limit || height > limit {
+            return Err(HeadlessError::TooLarge {
+                width,
+                height,
+                limit,
+            });
+        }
 
         // The material's WGSL loads asynchronously: wait for it and its imports.
         let shader: Handle<bevy::shader::Shader> = app
@@ -212,6 +248,11 @@ impl HeadlessRenderer {
             width,
             height,
         })
+    }
+
+    /// The largest image or texture side the adapter renders.
+    pub fn max_texture_side(&self) -> u32 {
+        max_texture_side(self.app.world())
     }
 
     /// The app's world, to read resources.

@@ -9,11 +9,12 @@
 //! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
 //! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
 //! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
-//! - [`sanitize`] — what bad input becomes.
+//! - [`sanitize`] — what bad input becomes; [`checks`] — degenerate meshes and transforms.
 //! - [`render`] — light gathering, the shared GPU buffers, the light grid, the WGSL.
 //! - [`scene`] — scene files in RON: format, validation, loading, spawning.
 //! - `headless` (crate feature `headless`) — rendering to an image without a window.
 
+pub mod checks;
 #[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
 pub mod headless;
 pub mod input;
@@ -81,9 +82,12 @@ pub enum PhongSystems {
     Scenes,
     /// `PostUpdate`, before Bevy sends this frame's asset events: the
     /// scene-wide [`PhongShading`] is resolved into every material
-    /// ([`material::resolve_phong_shading`]), invalid materials are reported
-    /// and failed textures dropped ([`material::warn_invalid_phong_materials`],
-    /// [`material::drop_failed_textures`]).
+    /// ([`material::resolve_phong_shading`]), invalid materials are reported,
+    /// failed and oversized textures dropped
+    /// ([`material::warn_invalid_phong_materials`],
+    /// [`material::drop_failed_textures`], [`material::drop_oversized_textures`]),
+    /// and degenerate meshes and transforms reported
+    /// ([`checks::warn_degenerate_geometry`]).
     ValidateMaterials,
 }
 
@@ -169,8 +173,9 @@ impl Plugin for PhongLightingPlugin {
 /// - `PostUpdate`, [`PhongSystems::ValidateMaterials`] (before Bevy's
 ///   `AssetEventSystems`): [`material::resolve_phong_shading`] (re-specializes
 ///   the materials whose resolved shading differs from [`PhongShading`]),
-///   [`material::warn_invalid_phong_materials`] and
-///   [`material::drop_failed_textures`].
+///   [`material::warn_invalid_phong_materials`],
+///   [`material::drop_failed_textures`], [`material::drop_oversized_textures`]
+///   and [`checks::warn_degenerate_geometry`].
 ///
 /// ```no_run
 /// use bevy::prelude::*;
@@ -226,6 +231,8 @@ impl Plugin for PhongPlugin {
                 material::resolve_phong_shading,
                 material::warn_invalid_phong_materials,
                 material::drop_failed_textures,
+                material::drop_oversized_textures,
+                checks::warn_degenerate_geometry,
             )
                 .chain()
                 .in_set(PhongSystems::ValidateMaterials),

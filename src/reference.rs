@@ -434,6 +434,47 @@ pub fn shade_unclamped(
     eye: Vec3,
     texel: Vec3,
 ) -> Vec3 {
+    shade_terms(material, lights, lighting, point, eye).combine(texel)
+}
+
+/// The equation's terms at a point, each multiplied by its reflectivity and
+/// gated by its toggle, before any clamp, in the two parts a diffuse
+/// texture treats differently.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShadedTerms {
+    /// `K_A (I_AL + sum of per-light ambients) + K_D sum (N.L) I_L`: what the
+    /// texel multiplies.
+    pub ambient_diffuse: Vec3,
+    /// `I_E + K_S sum (V.R)^n I_L`: what it does not (OpenGL's separate
+    /// specular colour, with the emission).
+    pub emissive_specular: Vec3,
+}
+
+impl ShadedTerms {
+    /// `ambient_diffuse * texel + emissive_specular`, unclamped.
+    pub fn combine(&self, texel: Vec3) -> Vec3 {
+        self.ambient_diffuse * texel + self.emissive_specular
+    }
+
+    /// Both parts clamped to `[0, 1]`, as Gouraud shading of a textured
+    /// material outputs them at a vertex.
+    pub fn clamped(&self) -> Self {
+        Self {
+            ambient_diffuse: self.ambient_diffuse.clamp(Vec3::ZERO, Vec3::ONE),
+            emissive_specular: self.emissive_specular.clamp(Vec3::ZERO, Vec3::ONE),
+        }
+    }
+}
+
+/// The equation's terms at `point`, seen from `eye` (untextured: a texel
+/// multiplies [`ShadedTerms::ambient_diffuse`] afterwards).
+pub fn shade_terms(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: Vec3,
+) -> ShadedTerms {
     let v = normalize_or(eye - point.position, point.normal);
     let n = shading_normal(point, v, lighting.two_sided);
     let toggles = &lighting.toggles;
@@ -458,20 +499,20 @@ pub fn shade_unclamped(
         specular += c.specular;
     }
 
-    let mut color = Vec3::ZERO;
+    let mut terms = ShadedTerms::default();
     if toggles.emissive {
-        color += material.emissive;
+        terms.emissive_specular += material.emissive;
     }
     if toggles.ambient {
-        color += material.ambient * texel * ambient;
+        terms.ambient_diffuse += material.ambient * ambient;
     }
     if toggles.diffuse {
-        color += material.diffuse * texel * diffuse;
+        terms.ambient_diffuse += material.diffuse * diffuse;
     }
     if toggles.specular {
-        color += material.specular * specular;
+        terms.emissive_specular += material.specular * specular;
     }
-    color
+    terms
 }
 
 /// The sRGB transfer function, linear → encoded, per channel (IEC 61966-2-1).
@@ -538,8 +579,39 @@ pub fn face_normal(vertices: &[TriangleVertex; 3]) -> Vec3 {
     normalize_or((b - a).cross(c - a), Vec3::ZERO)
 }
 
+/// Gouraud shading of a textured material, step one: at each vertex the two
+/// parts of the equation ([`ShadedTerms`]), each clamped to `[0, 1]` (the
+/// vertex stage clamps what it outputs, as OpenGL clamps the vertex colour).
+/// Step two, per pixel: both parts interpolated, then
+/// `clamp(ambient_diffuse * texel + emissive_specular)` ([`gouraud_textured_color`]).
+pub fn gouraud_textured_vertex_terms(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    eye: Vec3,
+    front_facing: bool,
+) -> [ShadedTerms; 3] {
+    vertices.map(|v| {
+        let point = SurfacePoint {
+            position: v.position,
+            normal: v.normal,
+            front_facing,
+        };
+        shade_terms(material, lights, lighting, &point, eye).clamped()
+    })
+}
+
+/// Gouraud shading of a textured material, step two: the interpolated parts
+/// (as [`gouraud_textured_vertex_terms`] gives them at the vertices) and the
+/// texel at a pixel, `clamp(ambient_diffuse * texel + emissive_specular)`.
+pub fn gouraud_textured_color(interpolated: ShadedTerms, texel: Vec3) -> Vec3 {
+    interpolated.combine(texel).clamp(Vec3::ZERO, Vec3::ONE)
+}
+
 /// Flat shading: the equation once for the face, with the face normal, at
-/// the first (provoking) vertex, as the shader does.
+/// the first (provoking) vertex, as the shader does; `texel` multiplies
+/// `K_A` and `K_D` (`Vec3::ONE` untextured).
 pub fn flat_color(
     material: &Material,
     lights: &[Light],
@@ -547,13 +619,14 @@ pub fn flat_color(
     vertices: &[TriangleVertex; 3],
     eye: Vec3,
     front_facing: bool,
+    texel: Vec3,
 ) -> Vec3 {
     let point = SurfacePoint {
         position: vertices[0].position,
         normal: face_normal(vertices),
         front_facing,
     };
-    shade(material, lights, lighting, &point, eye, Vec3::ONE)
+    shade(material, lights, lighting, &point, eye, texel)
 }
 
 /// The course's scan-line interpolation of the per-vertex `values` at the

@@ -20,8 +20,13 @@ pub enum ShadingMode {
     /// screen-space derivatives of the world position, the position of the
     /// provoking vertex.)
     Flat,
-    /// At each vertex, with the vertex normal; the colours are interpolated
-    /// across the triangle.
+    /// At each vertex, with the vertex normal; the colour, clamped to
+    /// `[0, 1]` at the vertex (as OpenGL clamps the vertex colour), is
+    /// interpolated across the triangle. A textured material's vertex gives
+    /// two colours, each clamped there: the ambient + diffuse part, which the
+    /// texel multiplies per pixel, and the emissive + specular part (OpenGL's
+    /// separate specular colour), added after; the sum is clamped again
+    /// ([`reference::gouraud_textured_vertex_terms`](crate::reference::gouraud_textured_vertex_terms)).
     Gouraud,
     /// Normals are interpolated and renormalized, the equation runs per pixel.
     #[default]

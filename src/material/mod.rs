@@ -5,7 +5,7 @@ mod key;
 mod validate;
 
 pub use key::{ComputedPhongShading, PhongMaterialKey, resolve_phong_shading};
-pub use validate::{drop_failed_textures, warn_invalid_phong_materials};
+pub use validate::{drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials};
 
 use bevy::{
     asset::uuid_handle,

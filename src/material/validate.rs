@@ -1,6 +1,10 @@
-//! Reports on [`PhongMaterial`] assets: invalid values and failed textures.
+//! Reports on [`PhongMaterial`] assets: invalid values, and textures that
+//! failed to load or that the GPU cannot hold.
 
-use bevy::{asset::AssetLoadFailedEvent, platform::collections::HashMap, prelude::*};
+use bevy::{
+    asset::AssetLoadFailedEvent, platform::collections::HashMap, prelude::*,
+    render::renderer::RenderDevice,
+};
 
 use super::PhongMaterial;
 use crate::{sanitize::Sanitizer, settings::PhongColorSpace};
@@ -60,6 +64,47 @@ pub fn drop_failed_textures(
             if let Some(mut material) = materials.get_mut(id) {
                 material.diffuse_texture = None;
             }
+        }
+    }
+}
+
+/// Drops (with one warning) every diffuse texture larger than the GPU's
+/// largest texture side: it is reset to `None` on the materials that use it
+/// and removed from `Assets<Image>` before it is sent to the GPU, where
+/// creating it would fail and stop rendering. The material is drawn
+/// untextured. (Without a GPU device, e.g. in a CPU-only app, nothing is
+/// checked.)
+///
+/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials),
+/// before the frame's images are extracted.
+pub fn drop_oversized_textures(
+    device: Option<Res<RenderDevice>>,
+    mut images: ResMut<Assets<Image>>,
+    mut materials: ResMut<Assets<PhongMaterial>>,
+) {
+    let Some(device) = device else {
+        return;
+    };
+    let limit = device.limits().max_texture_dimension_2d;
+    let oversized: Vec<(AssetId<PhongMaterial>, AssetId<Image>, UVec2)> = materials
+        .iter()
+        .filter_map(|(id, material)| {
+            let texture = material.diffuse_texture.as_ref()?;
+            let size = images.get(texture)?.size();
+            (size.x > limit || size.y > limit).then_some((id, texture.id(), size))
+        })
+        .collect();
+    for (material, image, size) in oversized {
+        if images.remove(image).is_some() {
+            warn!(
+                "bevy_phong: diffuse texture {image} is {} x {} pixels, more than the GPU's \
+                 limit of {limit} a side; it is dropped and the materials using it are drawn \
+                 without it",
+                size.x, size.y
+            );
+        }
+        if let Some(mut material) = materials.get_mut(material) {
+            material.diffuse_texture = None;
         }
     }
 }

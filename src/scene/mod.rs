@@ -13,6 +13,7 @@
 //!
 //! - [`format`](mod@format): the serde types, and parsing;
 //! - `validate`: what a well-formed file can still get wrong;
+//! - [`limits`]: what one file may ask for;
 //! - [`loader`]: the asset loader;
 //! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems.
 //!
@@ -27,6 +28,7 @@
 //! ```
 
 pub mod format;
+pub mod limits;
 pub mod loader;
 mod spawn;
 mod validate;
@@ -41,3 +43,4 @@ pub use spawn::{
     PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,
     mark_reloaded_phong_scenes, spawn_phong_scenes,
 };
+pub use validate::{asset_path_problem, mesh_vertex_count};

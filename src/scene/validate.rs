@@ -1,14 +1,79 @@
 //! What a well-formed scene can still get wrong: unknown material names,
-//! mesh sizes, the camera, non-finite numbers. Light and material values are
-//! not rejected here: they are sanitized, with warnings, where they are used
-//! (see [`crate::sanitize`]).
+//! mesh sizes, the camera, non-finite or absurd numbers, asset paths that
+//! leave the asset folder, and what would exhaust memory or the GPU (the
+//! [`limits`](super::limits)). Light and material values are not rejected
+//! here: they are sanitized, with warnings, where they are used (see
+//! [`crate::sanitize`]).
 
-use super::format::{PhongScene, SceneError, SceneMesh, v3};
+use std::path::{Component, Path};
+
+use super::{
+    format::{PhongScene, SceneError, SceneLight, SceneMesh, v3},
+    limits,
+};
+
+/// An upper bound of the vertices a mesh of the scene format generates
+/// (`None` for a glTF file: its loader decides). Computed in `u64` from the
+/// parameters, before anything is generated.
+pub fn mesh_vertex_count(mesh: &SceneMesh) -> Option<u64> {
+    let n = |v: u32| u64::from(v);
+    Some(match mesh {
+        SceneMesh::Cube { .. } => 24,
+        SceneMesh::Tetrahedron => 12,
+        SceneMesh::Sphere {
+            sectors, stacks, ..
+        } => (n(*sectors) + 1) * (n(*stacks) + 1),
+        SceneMesh::Plane { subdivisions, .. } => (n(*subdivisions) + 2).pow(2),
+        // Two rings of the side, two caps (Bevy's cylinder with one segment).
+        SceneMesh::Cylinder { resolution, .. } => 4 * (n(*resolution) + 1),
+        // The side's ring, its tip vertices, the base.
+        SceneMesh::Cone { resolution, .. } => 3 * (n(*resolution) + 1),
+        SceneMesh::Torus {
+            minor_resolution,
+            major_resolution,
+            ..
+        } => (n(*minor_resolution) + 1) * (n(*major_resolution) + 1),
+        SceneMesh::Gltf { .. } => return None,
+    })
+}
+
+/// Why `path` is not a path inside the asset folder, if it is not: it must
+/// be relative, name a file, and never climb above the folder with `..`.
+pub fn asset_path_problem(path: &str) -> Option<String> {
+    let file = path.split('#').next().unwrap_or(path);
+    if file.is_empty() {
+        return Some("is empty".into());
+    }
+    if file.contains("://") {
+        return Some("names an asset source (`source://`); give a path in the asset folder".into());
+    }
+    let mut depth: i64 = 0;
+    for component in Path::new(file).components() {
+        match component {
+            Component::Normal(_) => depth += 1,
+            Component::CurDir => {}
+            Component::ParentDir => {
+                depth -= 1;
+                if depth < 0 {
+                    return Some("climbs out of the asset folder (`..`)".into());
+                }
+            }
+            Component::RootDir | Component::Prefix(_) => {
+                return Some("is absolute; give a path relative to the asset folder".into());
+            }
+        }
+    }
+    (depth == 0).then(|| "names no file".into())
+}
 
 impl PhongScene {
     /// Checks the values a file can get wrong: unknown material names, mesh
-    /// sizes, the camera, non-finite numbers. (Light and material values are
-    /// sanitized, with warnings, where they are used; see [`crate::sanitize`].)
+    /// sizes, the camera, non-finite numbers and numbers beyond
+    /// [`limits::MAX_COORDINATE`], asset paths outside the asset folder, and
+    /// the [`limits`] on tessellation, vertices, objects, lights and image
+    /// size. Each problem is one line of the error. (Light and material
+    /// values are sanitized, with warnings, where they are used; see
+    /// [`crate::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
         let mut problems = Vec::new();
         let c = &self.camera;
@@ -21,12 +86,42 @@ impl PhongScene {
         if c.size[0] == 0 || c.size[1] == 0 {
             problems.push(format!("camera.size is {:?}, not at least 1 x 1", c.size));
         }
+        if c.size.iter().any(|&s| s > limits::MAX_IMAGE_SIDE) {
+            problems.push(format!(
+                "camera.size is {:?}, more than the limit of {} pixels a side",
+                c.size,
+                limits::MAX_IMAGE_SIDE
+            ));
+        }
+        let sane = |v: [f32; 3]| v.iter().all(|c| c.abs() <= limits::MAX_COORDINATE);
         if v3(c.position) == v3(c.target)
             || !v3(c.position).is_finite()
             || !v3(c.target).is_finite()
         {
             problems.push("camera.position and camera.target must be finite and differ".into());
+        } else if !sane(c.position) || !sane(c.target) {
+            problems.push(format!(
+                "camera.position and camera.target must lie within ±{} of the origin",
+                limits::MAX_COORDINATE
+            ));
         }
+        if !v3(c.up).is_finite()
+            || v3(c.up).cross(v3(c.target) - v3(c.position)) == bevy::math::Vec3::ZERO
+        {
+            problems.push("camera.up must be finite and not along the view direction".into());
+        }
+        for (what, count, limit) in [
+            ("objects", self.objects.len(), limits::MAX_OBJECTS),
+            ("lights", self.lights.len(), limits::MAX_SCENE_LIGHTS),
+            ("materials", self.materials.len(), limits::MAX_MATERIALS),
+        ] {
+            if count > limit {
+                problems.push(format!(
+                    "{count} {what}, more than the limit of {limit} in one scene"
+                ));
+            }
+        }
+        let mut total_vertices: u64 = 0;
         for (i, object) in self.objects.iter().enumerate() {
             if !self.materials.contains_key(&object.material) {
                 problems.push(format!(
@@ -34,7 +129,7 @@ impl PhongScene {
                     object.material
                 ));
             }
-            let positive = |v: f32| v.is_finite() && v > 0.0;
+            let positive = |v: f32| v.is_finite() && v > 0.0 && v <= limits::MAX_COORDINATE;
             let ok = match &object.mesh {
                 SceneMesh::Cube { size } => size.iter().all(|&v| positive(v)),
                 SceneMesh::Sphere {
@@ -65,13 +160,29 @@ impl PhongScene {
                     resolution,
                 } => positive(*radius) && positive(*height) && *resolution >= 3,
                 SceneMesh::Tetrahedron => true,
-                SceneMesh::Gltf { path } => !path.is_empty(),
+                SceneMesh::Gltf { path } => {
+                    if let Some(problem) = asset_path_problem(path) {
+                        problems.push(format!("objects[{i}]: the path \"{path}\" {problem}"));
+                    }
+                    true
+                }
             };
             if !ok {
                 problems.push(format!(
-                    "objects[{i}]: {:?} needs positive finite sizes (and at least 3 segments)",
-                    object.mesh
+                    "objects[{i}]: {:?} needs positive finite sizes up to {} (and at least 3 segments)",
+                    object.mesh,
+                    limits::MAX_COORDINATE
                 ));
+            }
+            if let Some(vertices) = mesh_vertex_count(&object.mesh) {
+                if vertices > limits::MAX_MESH_VERTICES {
+                    problems.push(format!(
+                        "objects[{i}]: {:?} would have {vertices} vertices, more than the limit of {} per mesh",
+                        object.mesh,
+                        limits::MAX_MESH_VERTICES
+                    ));
+                }
+                total_vertices = total_vertices.saturating_add(vertices);
             }
             let t = &object.transform;
             if !(v3(t.translation).is_finite()
@@ -79,6 +190,44 @@ impl PhongScene {
                 && v3(t.scale).is_finite())
             {
                 problems.push(format!("objects[{i}]: the transform is not finite"));
+            } else if !sane(t.translation) || !sane(t.scale) || !sane(t.rotation_degrees) {
+                problems.push(format!(
+                    "objects[{i}]: the transform's numbers must lie within ±{}",
+                    limits::MAX_COORDINATE
+                ));
+            }
+        }
+        if total_vertices > limits::MAX_SCENE_VERTICES {
+            problems.push(format!(
+                "the meshes would have {total_vertices} vertices in all, more than the limit of {} per scene",
+                limits::MAX_SCENE_VERTICES
+            ));
+        }
+        for (i, light) in self.lights.iter().enumerate() {
+            let position = match light {
+                SceneLight::Point(l) => Some(l.position),
+                SceneLight::Spot(l) => Some(l.position),
+                SceneLight::Directional(_) => None,
+            };
+            // Non-finite positions are left to the sanitizer (the light is
+            // left out, with a warning); finite ones must be sane.
+            if let Some(p) = position
+                && v3(p).is_finite()
+                && !sane(p)
+            {
+                problems.push(format!(
+                    "lights[{i}]: the position {p:?} lies beyond ±{}",
+                    limits::MAX_COORDINATE
+                ));
+            }
+        }
+        for (name, material) in &self.materials {
+            if let Some(path) = &material.texture
+                && let Some(problem) = asset_path_problem(path)
+            {
+                problems.push(format!(
+                    "materials[\"{name}\"]: the texture path \"{path}\" {problem}"
+                ));
             }
         }
         if problems.is_empty() {

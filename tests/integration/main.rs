@@ -11,11 +11,13 @@
 //! - `scene`: scene files: parsing, errors, spawning.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
+//! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
 
 mod ecs;
 mod light_grid;
 mod normals;
 mod parity;
+mod paths;
 mod plugin;
 mod reference;
 mod sanitize;

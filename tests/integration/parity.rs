@@ -19,11 +19,11 @@ use bevy_phong::{
     render::LightGrid,
 };
 
-const WIDTH: u32 = 96;
-const HEIGHT: u32 = 72;
+pub(crate) const WIDTH: u32 = 96;
+pub(crate) const HEIGHT: u32 = 72;
 
 /// The renderer, or `None` when the tests are skipped on purpose.
-fn renderer() -> Option<HeadlessRenderer> {
+pub(crate) fn renderer() -> Option<HeadlessRenderer> {
     match HeadlessRenderer::new(WIDTH, HEIGHT) {
         Ok(r) => Some(r),
         Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
@@ -45,9 +45,9 @@ struct Quad {
 }
 
 /// A camera at `eye` looking at `target`.
-struct Eye {
-    position: Vec3,
-    target: Vec3,
+pub(crate) struct Eye {
+    pub(crate) position: Vec3,
+    pub(crate) target: Vec3,
 }
 
 /// One comparison: a scene, what was expected, what was seen.
@@ -70,10 +70,10 @@ enum LightSpec {
 
 /// Per-channel differences between the expected and the rendered bytes.
 #[derive(Default)]
-struct Errors {
-    max: u8,
+pub(crate) struct Errors {
+    pub(crate) max: u8,
     within_one: usize,
-    pixels: usize,
+    pub(crate) pixels: usize,
     /// Pixels left out: on the edge of a light's range.
     skipped: usize,
     /// Lights the light grid lists for the pixels compared, in all.
@@ -82,7 +82,7 @@ struct Errors {
 
 impl Errors {
     /// Compares one pixel: the reference's intensity against the bytes seen.
-    fn add(&mut self, expected: Vec3, seen: [u8; 4], display: bool) {
+    pub(crate) fn add(&mut self, expected: Vec3, seen: [u8; 4], display: bool) {
         for c in 0..3 {
             let error = output_byte(expected[c], display).abs_diff(seen[c]);
             self.max = self.max.max(error);
@@ -97,7 +97,7 @@ impl Errors {
     }
 
     /// The share of channels within 1/255.
-    fn within_share(&self) -> f64 {
+    pub(crate) fn within_share(&self) -> f64 {
         self.within_one as f64 / (3 * self.pixels).max(1) as f64
     }
 }
@@ -526,7 +526,7 @@ fn planar_quads_match_the_reference_within_one_step() {
 
 /// Where the world point `p` lands on screen, in pixels (the inverse of
 /// [`pixel_ray_hit`]), and its view depth.
-fn project(eye: &Eye, p: Vec3) -> (Vec2, f32) {
+pub(crate) fn project(eye: &Eye, p: Vec3) -> (Vec2, f32) {
     let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
     let view = camera.rotation.inverse() * (p - eye.position);
     let depth = -view.z;
@@ -546,7 +546,7 @@ fn project(eye: &Eye, p: Vec3) -> (Vec2, f32) {
 }
 
 /// Distance from `p` to the segment `a`-`b`.
-fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+pub(crate) fn distance_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
     let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
     (a + t * (b - a)).distance(p)
 }

@@ -254,8 +254,61 @@ fn flat_uses_the_face_normal_at_the_first_vertex() {
         &tri,
         Vec3::new(0.0, 5.0, 0.0),
         true,
+        Vec3::ONE,
     );
     assert_close3(color, Vec3::splat(0.5), 1e-6);
+}
+
+#[test]
+fn textured_gouraud_clamps_each_part_at_the_vertex() {
+    // A white material under a bulb of intensity 1.4 straight above the
+    // vertices (N.L = 1, no attenuation) and K_S = 0.3 seen from above
+    // ((V.R)^n = 1): at every vertex K_D (N.L) I_L = 1.4 and the specular
+    // 0.3 * 1.4 = 0.42; the global ambient is 0.
+    let material = reference::Material {
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ONE,
+        specular: Vec3::splat(0.3),
+        emissive: Vec3::ZERO,
+        shininess: 1.0,
+        specular_model: SpecularModel::Phong,
+    };
+    let light = [reference::Light {
+        kind: LightKind::Directional,
+        direction: Vec3::NEG_Y,
+        diffuse: Vec3::splat(1.4),
+        specular: Vec3::splat(1.4),
+        ..Default::default()
+    }];
+    let lighting = Lighting {
+        global_ambient: Vec3::ZERO,
+        two_sided: false,
+        toggles: Toggles::ALL_ON,
+    };
+    let at = |x: f32, z: f32| TriangleVertex {
+        position: Vec3::new(x, 0.0, z),
+        normal: Vec3::Y,
+        screen: Vec2::ZERO,
+    };
+    let tri = [at(0.0, 0.0), at(1.0, 0.0), at(0.0, -1.0)];
+    // The eye straight above the first vertex: V = N = R there.
+    let terms = gouraud_textured_vertex_terms(
+        &material,
+        &light,
+        &lighting,
+        &tri,
+        Vec3::new(0.0, 5.0, 0.0),
+        true,
+    );
+    // 1.4 clamps to 1 at the vertex; 0.42 does not.
+    assert_close3(terms[0].ambient_diffuse, Vec3::ONE, 1e-6);
+    assert_close3(terms[0].emissive_specular, Vec3::splat(0.42), 1e-5);
+    // With a texel of 0.5: 1 * 0.5 + 0.42 = 0.92 (not 1.4 * 0.5 + 0.42 = 1.12,
+    // clamped to 1, as clamping only per fragment would give).
+    let color = gouraud_textured_color(terms[0], Vec3::splat(0.5));
+    assert_close3(color, Vec3::splat(0.92), 1e-5);
+    // The sum of two clamped parts is clamped again: texel 1 gives 1.42 -> 1.
+    assert_close3(gouraud_textured_color(terms[0], Vec3::ONE), Vec3::ONE, 1e-6);
 }
 
 #[test]

@@ -3,8 +3,10 @@
 // - Phong (no def): the vertex stage places the mesh, the fragment stage
 //   interpolates the normal, renormalizes it and evaluates the equation.
 // - PHONG_SHADING_GOURAUD: the vertex stage evaluates the whole equation (both
-//   faces under two-sided lighting); the fragment stage only picks the face's
-//   interpolated colour.
+//   faces under two-sided lighting) and clamps what it outputs; the fragment
+//   stage only picks the face's interpolated colour (textured: multiplies the
+//   interpolated ambient + diffuse by the texel, adds emissive + specular and
+//   clamps the sum).
 // - PHONG_SHADING_FLAT: the equation with the face normal at the face's first
 //   (provoking) vertex, constant across the face.
 // - PHONG_INTERPOLATE_PERSPECTIVE: perspective-correct interpolation of
@@ -95,16 +97,18 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     let r = shading::reflectivities(vec3(1.0));
 #ifdef PHONG_DIFFUSE_TEXTURE
     // Textured: keep the terms the texel multiplies apart, so that the
-    // fragment stage can apply the texel (emissive rides with specular).
+    // fragment stage can apply the texel (emissive rides with specular, as
+    // OpenGL's separate specular colour). Each part is clamped here, at the
+    // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
     let front = shading::shade_terms(r, out.world_position, out.world_normal, true, eye);
-    out.front_color = front.ambient_diffuse;
-    out.front_specular = front.emissive + front.specular;
+    out.front_color = saturate(front.ambient_diffuse);
+    out.front_specular = saturate(front.emissive + front.specular);
     out.back_color = out.front_color;
     out.back_specular = out.front_specular;
     if shading::two_sided() {
         let back = shading::shade_terms(r, out.world_position, out.world_normal, false, eye);
-        out.back_color = back.ambient_diffuse;
-        out.back_specular = back.emissive + back.specular;
+        out.back_color = saturate(back.ambient_diffuse);
+        out.back_specular = saturate(back.emissive + back.specular);
     }
 #else
     out.front_color = shading::shade(r, out.world_position, out.world_normal, true, eye);

@@ -1,0 +1,506 @@
+//! Every shader path rendered on the GPU against the reference: flat,
+//! Gouraud and Phong shading of a small pyramid of triangles, untextured and
+//! textured in both colour spaces; back faces of a double-sided material
+//! with and without two-sided lighting; a skinned mesh.
+//!
+//! Each pixel whose centre lies more than 1.5 pixels inside one triangle's
+//! projection is compared with the reference evaluated for that triangle, as
+//! the shader defines the mode: flat, the face normal at the first vertex;
+//! Gouraud, the vertex colours (clamped at the vertex) interpolated along the
+//! scan line; Phong, the normals interpolated along the scan line and the
+//! world position perspective-correctly, the equation at the pixel. The
+//! texture is one colour, so the texel is known exactly whatever the
+//! sampler does. Every compared pixel must be within 1/255.
+
+use bevy::{
+    asset::RenderAssetUsages,
+    camera::visibility::NoFrustumCulling,
+    image::Image,
+    mesh::{
+        PrimitiveTopology,
+        skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
+    },
+    prelude::*,
+    render::render_resource::{Extent3d, TextureDimension, TextureFormat},
+};
+use bevy_phong::{
+    PhongGatheredLights,
+    headless::{Frame, HeadlessRenderer},
+    prelude::*,
+    reference::{self, ShadedTerms, TriangleVertex, srgb_to_linear},
+    sanitize::Sanitizer,
+};
+
+use crate::parity::{Errors, Eye, HEIGHT, WIDTH, distance_to_segment, project, renderer};
+
+/// What a test spawned, to clear it before the next one.
+#[derive(Component)]
+struct PathEntity;
+
+/// One triangle in world space: positions (counter-clockwise seen from its
+/// front), unit normals, UVs.
+#[derive(Clone, Copy)]
+struct Triangle {
+    positions: [Vec3; 3],
+    normals: [Vec3; 3],
+}
+
+/// Four faces of a pyramid whose apex points at the camera, each with its
+/// own vertices: the normals at the base bend outwards, the apex normal
+/// points at the camera, so Gouraud and Phong differ inside each face.
+fn pyramid() -> Vec<Triangle> {
+    let apex = Vec3::new(0.1, 0.2, 0.9);
+    let base = [
+        Vec3::new(-1.2, -1.0, -0.6),
+        Vec3::new(1.3, -0.9, -0.5),
+        Vec3::new(1.1, 1.2, -0.7),
+        Vec3::new(-1.0, 1.1, -0.4),
+    ];
+    (0..4)
+        .map(|i| {
+            let (a, b) = (base[i], base[(i + 1) % 4]);
+            let bend = |p: Vec3| (p - Vec3::new(0.0, 0.0, -2.0)).normalize();
+            Triangle {
+                positions: [a, b, apex],
+                normals: [bend(a), bend(b), Vec3::new(0.1, 0.3, 1.0).normalize()],
+            }
+        })
+        .collect()
+}
+
+/// The triangles as a non-indexed mesh, each vertex with its UV (the
+/// texture is one colour: any UVs will do).
+fn mesh_of(triangles: &[Triangle]) -> Mesh {
+    let positions: Vec<[f32; 3]> = triangles
+        .iter()
+        .flat_map(|t| t.positions.map(|p| p.to_array()))
+        .collect();
+    let normals: Vec<[f32; 3]> = triangles
+        .iter()
+        .flat_map(|t| t.normals.map(|n| n.to_array()))
+        .collect();
+    let uvs: Vec<[f32; 2]> = (0..positions.len())
+        .map(|i| [(i % 3) as f32 * 0.5, (i % 2) as f32])
+        .collect();
+    Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_UV_0, uvs)
+}
+
+/// The texture's one colour, as bytes of an sRGB texture.
+const TEXEL_BYTES: [u8; 4] = [153, 204, 102, 255];
+
+/// A 4 × 4 texture of [`TEXEL_BYTES`].
+fn texture() -> Image {
+    Image::new_fill(
+        Extent3d {
+            width: 4,
+            height: 4,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        &TEXEL_BYTES,
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::default(),
+    )
+}
+
+/// The texel as the equation sees it in `space`: the sampled (linear) value,
+/// or in display space its sRGB-encoded value, the byte over 255.
+fn working_texel(space: PhongColorSpace) -> Vec3 {
+    let encoded = Vec3::from_array([0, 1, 2].map(|c| f32::from(TEXEL_BYTES[c]) / 255.0));
+    match space {
+        PhongColorSpace::Display => encoded,
+        PhongColorSpace::Linear => encoded.map(srgb_to_linear),
+    }
+}
+
+fn material() -> PhongMaterial {
+    PhongMaterial {
+        ambient: Color::srgb(0.6, 0.5, 0.4),
+        diffuse: Color::srgb(0.7, 0.55, 0.3),
+        specular: Color::srgb(0.8, 0.8, 0.9),
+        shininess: 12.0,
+        emissive: Color::srgb(0.05, 0.02, 0.08),
+        ..default()
+    }
+}
+
+const EYE: Eye = Eye {
+    position: Vec3::new(0.0, 0.3, 4.0),
+    target: Vec3::ZERO,
+};
+
+/// Clears what the last test spawned; spawns a bulb, the sun, a spot light
+/// and the camera at `eye`, and sets the settings.
+fn reset(
+    r: &mut HeadlessRenderer,
+    eye: &Eye,
+    lighting: PhongGlobalLighting,
+    shading: PhongShading,
+) {
+    let world = r.world_mut();
+    let stale: Vec<Entity> = world
+        .query_filtered::<Entity, With<PathEntity>>()
+        .iter(world)
+        .collect();
+    for e in stale {
+        world.despawn(e);
+    }
+    world.insert_resource(lighting);
+    world.insert_resource(shading);
+    world.spawn((
+        PathEntity,
+        PhongPointLight {
+            color: Color::srgb(1.0, 0.9, 0.8),
+            attenuation: Attenuation::new(1.0, 0.15, 0.08),
+            ambient_color: Color::srgb(0.05, 0.05, 0.05),
+            ..default()
+        },
+        Transform::from_xyz(-1.2, 1.5, 2.5),
+    ));
+    world.spawn((
+        PathEntity,
+        PhongDirectionalLight {
+            intensity: 0.5,
+            ..default()
+        },
+        Transform::default().looking_to(Vec3::new(0.4, -0.6, -1.0), Vec3::Y),
+    ));
+    world.spawn((
+        PathEntity,
+        PhongSpotLight {
+            color: Color::srgb(0.6, 0.7, 1.0),
+            exponent: 3.0,
+            cutoff_angle: 35f32.to_radians(),
+            ..default()
+        },
+        Transform::from_xyz(1.5, -1.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y),
+    ));
+    let camera =
+        r.camera_bundle(Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y));
+    r.world_mut().spawn((PathEntity, camera));
+}
+
+fn spawn(r: &mut HeadlessRenderer, mesh: Mesh, material: PhongMaterial) -> Entity {
+    let world = r.world_mut();
+    let mesh = world.resource_mut::<Assets<Mesh>>().add(mesh);
+    let material = world.resource_mut::<Assets<PhongMaterial>>().add(material);
+    world
+        .spawn((PathEntity, Mesh3d(mesh), MeshMaterial3d(material)))
+        .id()
+}
+
+/// How the shader is expected to colour the pixels of a triangle.
+#[derive(Clone, Copy, Debug)]
+struct Expectation {
+    mode: ShadingMode,
+    /// The texel in the working space, for a textured material.
+    texel: Option<Vec3>,
+    /// Whether the front of the triangles faces the camera.
+    front_facing: bool,
+}
+
+/// Compares every pixel well inside one of `triangles` with the reference.
+fn compare(
+    frame: &Frame,
+    gathered: &PhongGatheredLights,
+    material: &PhongMaterial,
+    eye: &Eye,
+    triangles: &[Triangle],
+    expect: Expectation,
+) -> Errors {
+    let space = gathered.color_space();
+    let display = space == PhongColorSpace::Display;
+    let m = material.to_reference(space, &mut Sanitizer::new());
+    let (lights, lighting) = (gathered.lights(), gathered.lighting());
+    let texel = expect.texel.unwrap_or(Vec3::ONE);
+    let mut errors = Errors::default();
+    for tri in triangles {
+        let projected = tri.positions.map(|p| project(eye, p));
+        let screen = projected.map(|(s, _)| s);
+        let vertices = [0, 1, 2].map(|i| TriangleVertex {
+            position: tri.positions[i],
+            normal: tri.normals[i],
+            screen: screen[i],
+        });
+        let front = expect.front_facing;
+        let colors =
+            reference::gouraud_vertex_colors(&m, lights, lighting, &vertices, eye.position, front);
+        let terms = reference::gouraud_textured_vertex_terms(
+            &m,
+            lights,
+            lighting,
+            &vertices,
+            eye.position,
+            front,
+        );
+        let flat =
+            reference::flat_color(&m, lights, lighting, &vertices, eye.position, front, texel);
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let Some(w) = reference::screen_barycentric(screen, p) else {
+                    continue;
+                };
+                let margin = (0..3)
+                    .map(|i| distance_to_segment(p, screen[i], screen[(i + 1) % 3]))
+                    .fold(f32::MAX, f32::min);
+                if w.min_element() < 0.0 || margin < 1.5 {
+                    continue;
+                }
+                let expected = match expect.mode {
+                    ShadingMode::Flat => flat,
+                    ShadingMode::Gouraud if expect.texel.is_some() => {
+                        // Both clamped parts, interpolated along the scan line.
+                        let part = |f: fn(&ShadedTerms) -> Vec3| {
+                            reference::scanline_interpolate(screen, terms.each_ref().map(f), p)
+                                .unwrap()
+                        };
+                        reference::gouraud_textured_color(
+                            ShadedTerms {
+                                ambient_diffuse: part(|t| t.ambient_diffuse),
+                                emissive_specular: part(|t| t.emissive_specular),
+                            },
+                            texel,
+                        )
+                    }
+                    ShadingMode::Gouraud => {
+                        reference::scanline_interpolate(screen, colors, p).unwrap()
+                    }
+                    ShadingMode::Phong => {
+                        // The world position perspective-correctly (what the
+                        // rasterizer does), the normal along the scan line.
+                        let q = Vec3::new(
+                            w.x / projected[0].1,
+                            w.y / projected[1].1,
+                            w.z / projected[2].1,
+                        );
+                        let q = q / (q.x + q.y + q.z);
+                        let position = q.x * tri.positions[0]
+                            + q.y * tri.positions[1]
+                            + q.z * tri.positions[2];
+                        let normal =
+                            reference::scanline_interpolate(screen, tri.normals, p).unwrap();
+                        let point = reference::SurfacePoint {
+                            position,
+                            normal,
+                            front_facing: front,
+                        };
+                        reference::shade(&m, lights, lighting, &point, eye.position, texel)
+                    }
+                };
+                errors.add(expected, frame.pixel(x, y), display);
+            }
+        }
+    }
+    errors
+}
+
+fn lighting(space: PhongColorSpace, two_sided: bool) -> PhongGlobalLighting {
+    PhongGlobalLighting {
+        ambient: Color::srgb(0.15, 0.15, 0.2),
+        two_sided,
+        color_space: space,
+    }
+}
+
+#[test]
+fn every_mode_untextured_and_textured_in_both_colour_spaces() {
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let texture = r.world_mut().resource_mut::<Assets<Image>>().add(texture());
+    let triangles = pyramid();
+    for space in [PhongColorSpace::Linear, PhongColorSpace::Display] {
+        for textured in [false, true] {
+            for mode in ShadingMode::ALL {
+                reset(
+                    &mut r,
+                    &EYE,
+                    lighting(space, false),
+                    PhongShading {
+                        override_mode: Some(mode),
+                        ..default()
+                    },
+                );
+                let material = PhongMaterial {
+                    diffuse_texture: textured.then(|| texture.clone()),
+                    ..material()
+                };
+                spawn(&mut r, mesh_of(&triangles), material.clone());
+                let frame = r.render().expect("a frame");
+                let gathered = r.world().resource::<PhongGatheredLights>().clone();
+                let expect = Expectation {
+                    mode,
+                    texel: textured.then(|| working_texel(space)),
+                    front_facing: true,
+                };
+                let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
+                println!(
+                    "{space:?}, {}, {}: {} pixels, largest error {}/255",
+                    mode.label(),
+                    if textured { "textured" } else { "untextured" },
+                    errors.pixels,
+                    errors.max
+                );
+                assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+                assert!(
+                    errors.max <= 1,
+                    "{space:?} {mode:?} textured {textured}: largest error {}/255",
+                    errors.max
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn back_faces_of_double_sided_materials_with_and_without_two_sided_lighting() {
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    // The camera behind the pyramid: every face is seen from its back.
+    let behind = Eye {
+        position: Vec3::new(0.2, -0.3, -4.0),
+        target: Vec3::ZERO,
+    };
+    let triangles = pyramid();
+    for two_sided in [false, true] {
+        for mode in ShadingMode::ALL {
+            reset(
+                &mut r,
+                &behind,
+                lighting(PhongColorSpace::Linear, two_sided),
+                PhongShading {
+                    override_mode: Some(mode),
+                    ..default()
+                },
+            );
+            let material = PhongMaterial {
+                double_sided: true,
+                ..material()
+            };
+            spawn(&mut r, mesh_of(&triangles), material.clone());
+            let frame = r.render().expect("a frame");
+            let gathered = r.world().resource::<PhongGatheredLights>().clone();
+            let expect = Expectation {
+                mode,
+                texel: None,
+                front_facing: false,
+            };
+            let errors = compare(&frame, &gathered, &material, &behind, &triangles, expect);
+            println!(
+                "back faces, two-sided {two_sided}, {}: {} pixels, largest error {}/255",
+                mode.label(),
+                errors.pixels,
+                errors.max
+            );
+            assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+            assert!(
+                errors.max <= 1,
+                "two-sided {two_sided} {mode:?}: largest error {}/255",
+                errors.max
+            );
+        }
+    }
+    // Not double-sided: the back faces are culled, nothing but the clear colour.
+    reset(
+        &mut r,
+        &behind,
+        lighting(PhongColorSpace::Linear, true),
+        PhongShading::default(),
+    );
+    spawn(&mut r, mesh_of(&triangles), material());
+    let frame = r.render().expect("a frame");
+    let background = frame.pixel(0, 0);
+    assert!(
+        frame.pixels.iter().all(|&p| p == background),
+        "back faces culled"
+    );
+}
+
+#[test]
+fn a_skinned_mesh_matches_the_reference() {
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    // The pyramid bound to one joint with an identity bind pose; the joint
+    // turns it 20 degrees about Y and lifts it, so world = joint * local.
+    let local = pyramid();
+    let joint_transform = Transform::from_xyz(0.2, 0.25, 0.0)
+        .with_rotation(Quat::from_rotation_y(20f32.to_radians()));
+    let world_triangles: Vec<Triangle> = local
+        .iter()
+        .map(|t| Triangle {
+            positions: t.positions.map(|p| joint_transform.transform_point(p)),
+            normals: t.normals.map(|n| joint_transform.rotation * n),
+        })
+        .collect();
+    for mode in ShadingMode::ALL {
+        reset(
+            &mut r,
+            &EYE,
+            lighting(PhongColorSpace::Linear, false),
+            PhongShading {
+                override_mode: Some(mode),
+                ..default()
+            },
+        );
+        let vertices = 3 * local.len();
+        let mesh = mesh_of(&local)
+            .with_inserted_attribute(
+                Mesh::ATTRIBUTE_JOINT_INDEX,
+                bevy::mesh::VertexAttributeValues::Uint16x4(vec![[0, 0, 0, 0]; vertices]),
+            )
+            .with_inserted_attribute(
+                Mesh::ATTRIBUTE_JOINT_WEIGHT,
+                vec![[1.0f32, 0.0, 0.0, 0.0]; vertices],
+            );
+        let world = r.world_mut();
+        let inverse_bindposes = world
+            .resource_mut::<Assets<SkinnedMeshInverseBindposes>>()
+            .add(SkinnedMeshInverseBindposes::from(vec![Mat4::IDENTITY]));
+        let joint = world.spawn((PathEntity, joint_transform)).id();
+        let entity = spawn(&mut r, mesh, material());
+        r.world_mut().entity_mut(entity).insert((
+            SkinnedMesh {
+                inverse_bindposes,
+                joints: vec![joint],
+            },
+            // The joint moves the mesh away from its own bounds.
+            NoFrustumCulling,
+        ));
+        let frame = r.render().expect("a frame");
+        let gathered = r.world().resource::<PhongGatheredLights>().clone();
+        let expect = Expectation {
+            mode,
+            texel: None,
+            front_facing: true,
+        };
+        let errors = compare(
+            &frame,
+            &gathered,
+            &material(),
+            &EYE,
+            &world_triangles,
+            expect,
+        );
+        println!(
+            "skinned, {}: {} pixels, largest error {}/255",
+            mode.label(),
+            errors.pixels,
+            errors.max
+        );
+        assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+        assert!(
+            errors.max <= 1,
+            "skinned {mode:?}: largest error {}/255",
+            errors.max
+        );
+    }
+}
