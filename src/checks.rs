@@ -4,7 +4,8 @@
 //! | input | what is drawn |
 //! |---|---|
 //! | a mesh without vertex normals | Phong and flat shading: the face normal (from the triangle's geometry); Gouraud: the normal is the view direction `V` at each vertex |
-//! | a vertex normal that is zero, NaN or infinite | the view direction `V` there (Gouraud: at that vertex; Phong: wherever the interpolated normal is zero or not finite) |
+//! | a vertex normal that is NaN or infinite | the view direction `V` there (Gouraud: at that vertex; Phong: across the triangles that share it, whose interpolated normal is not finite) |
+//! | a zero vertex normal (not reported: Bevy's cone gives its tip one on purpose) | Phong: nothing changes, the zero only weights the interpolation (the normal is renormalized); Gouraud: `V` at that vertex |
 //! | a zero-area triangle | nothing (the rasterizer covers no pixel); flat shading of a face whose normal is zero uses `V` |
 //! | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
 //! | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
@@ -36,14 +37,11 @@ pub fn mesh_problems(mesh: &Mesh, textured: bool) -> Vec<String> {
         Some(VertexAttributeValues::Float32x3(normals)) => {
             let bad = normals
                 .iter()
-                .filter(|n| {
-                    let n = Vec3::from_array(**n);
-                    !n.is_finite() || n.length() < crate::reference::MIN_DISTANCE
-                })
+                .filter(|n| !Vec3::from_array(**n).is_finite())
                 .count();
             if bad > 0 {
                 problems.push(format!(
-                    "has {bad} zero, NaN or infinite vertex normals: the view direction is used there"
+                    "has {bad} NaN or infinite vertex normals: the view direction is used there"
                 ));
             }
         }

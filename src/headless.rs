@@ -25,6 +25,7 @@ use std::sync::{Arc, Mutex};
 
 use bevy::{
     app::{PluginGroupBuilder, PluginsState},
+    asset::LoadState,
     asset::RenderAssetUsages,
     camera::RenderTarget,
     core_pipeline::tonemapping::{DebandDither, Tonemapping},
@@ -50,6 +51,9 @@ pub enum HeadlessError {
     NotCaptured(usize),
     /// The captured image could not be converted or written.
     Image(String),
+    /// An asset failed to load, or did not finish loading in time: the path
+    /// and why.
+    Asset(String),
     /// The image asked for is larger than the adapter can render: each side
     /// must be between 1 and `limit` pixels.
     TooLarge {
@@ -68,6 +72,7 @@ impl core::fmt::Display for HeadlessError {
             Self::NoAdapter(why) => write!(f, "{why}"),
             Self::NotCaptured(n) => write!(f, "no frame was captured in {n} updates"),
             Self::Image(why) => write!(f, "image: {why}"),
+            Self::Asset(why) => write!(f, "{why}"),
             Self::TooLarge {
                 width,
                 height,
@@ -248,6 +253,37 @@ impl HeadlessRenderer {
             width,
             height,
         })
+    }
+
+    /// Runs frames until every asset of `handles` that is loaded from a file
+    /// has loaded, or fails with the first that did not (its path and the
+    /// loader's reason; a path Bevy refuses, e.g. one outside the asset
+    /// folder, fails too). Assets added in code count as loaded.
+    pub fn wait_for_assets(&mut self, handles: &[UntypedHandle]) -> Result<(), HeadlessError> {
+        for _ in 0..MAX_LOAD_UPDATES {
+            let server = self.app.world().resource::<AssetServer>();
+            let mut pending = false;
+            for handle in handles.iter().filter(|h| h.path().is_some()) {
+                match server.get_load_state(handle.id()) {
+                    Some(LoadState::Failed(error)) => {
+                        let path = handle.path().map(ToString::to_string).unwrap_or_default();
+                        // The reason, without the backtrace Bevy's errors carry.
+                        let error = error.to_string();
+                        let reason = error.lines().next().unwrap_or_default();
+                        return Err(HeadlessError::Asset(format!("`{path}`: {reason}")));
+                    }
+                    Some(LoadState::Loaded) => {}
+                    _ => pending = true,
+                }
+            }
+            if !pending {
+                return Ok(());
+            }
+            self.app.update();
+        }
+        Err(HeadlessError::Asset(format!(
+            "assets still loading after {MAX_LOAD_UPDATES} updates"
+        )))
     }
 
     /// The largest image or texture side the adapter renders.

@@ -165,8 +165,8 @@ impl Plugin for PhongLightingPlugin {
 /// On top of [`PhongLightingPlugin`]'s resources and systems it adds:
 /// - the [`PhongMaterial`] and [`PhongScene`] assets (both reflected), the
 ///   `.phong.ron` loader;
-/// - `Update`, [`PhongSystems::Scenes`]: [`scene::mark_reloaded_phong_scenes`]
-///   and [`scene::spawn_phong_scenes`];
+/// - `Update`, [`PhongSystems::Scenes`]: [`scene::report_failed_phong_scenes`],
+///   [`scene::mark_reloaded_phong_scenes`] and [`scene::spawn_phong_scenes`];
 /// - `PostUpdate`, [`PhongSystems::GatherLights`], after gathering:
 ///   [`render::upload_phong_lights`] (rewrites the light buffers when lights,
 ///   toggles or settings changed);
@@ -215,7 +215,11 @@ impl Plugin for PhongPlugin {
         )
         .add_systems(
             Update,
-            (scene::mark_reloaded_phong_scenes, scene::spawn_phong_scenes)
+            (
+                scene::report_failed_phong_scenes,
+                scene::mark_reloaded_phong_scenes,
+                scene::spawn_phong_scenes,
+            )
                 .chain()
                 .in_set(PhongSystems::Scenes),
         )

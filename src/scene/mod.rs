@@ -41,6 +41,6 @@ pub use format::{
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{
     PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,
-    mark_reloaded_phong_scenes, spawn_phong_scenes,
+    mark_reloaded_phong_scenes, report_failed_phong_scenes, spawn_phong_scenes,
 };
 pub use validate::{asset_path_problem, mesh_vertex_count};

@@ -4,7 +4,10 @@
 
 use std::collections::BTreeMap;
 
-use bevy::{ecs::query::QueryState, gltf::GltfAssetLabel, prelude::*};
+use bevy::{
+    asset::AssetLoadFailedEvent, ecs::query::QueryState, gltf::GltfAssetLabel,
+    platform::collections::HashMap, prelude::*,
+};
 
 use super::format::{
     PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
@@ -311,8 +314,10 @@ impl PhongSceneInstance {
 #[derive(Component, Debug, Clone, Copy)]
 pub struct PhongSceneRootSpawned;
 
-/// Marks the copies of every reloaded (modified) scene asset stale, so that
-/// [`spawn_phong_scenes`] spawns them again.
+/// Marks the copies of every reloaded scene asset stale (modified, or added
+/// again after a failed load removed it), so that [`spawn_phong_scenes`]
+/// spawns them again. A reload that fails changes nothing: the last good
+/// scene stays on screen.
 ///
 /// Runs in `Update`, in [`PhongSystems::Scenes`](crate::PhongSystems::Scenes).
 pub fn mark_reloaded_phong_scenes(
@@ -320,12 +325,46 @@ pub fn mark_reloaded_phong_scenes(
     mut instances: Query<&mut PhongSceneInstance>,
 ) {
     for event in events.read() {
-        if let AssetEvent::Modified { id } = event {
+        if let AssetEvent::Modified { id }
+        | AssetEvent::Added { id }
+        | AssetEvent::LoadedWithDependencies { id } = event
+        {
             for mut instance in &mut instances {
                 if instance.scene == *id {
                     instance.stale = true;
                 }
             }
+        }
+    }
+}
+
+/// Logs one warning for each scene file that failed to load or reload (Bevy
+/// logs its own error too, once per attempt; a reload is attempted twice):
+/// the file, line and column and what is wrong, and that what was on screen
+/// stays. Again only when the error changes; a good load clears it.
+///
+/// Runs in `Update`, in [`PhongSystems::Scenes`](crate::PhongSystems::Scenes).
+pub fn report_failed_phong_scenes(
+    mut failures: MessageReader<AssetLoadFailedEvent<PhongScene>>,
+    mut loads: MessageReader<AssetEvent<PhongScene>>,
+    mut reported: Local<HashMap<AssetId<PhongScene>, String>>,
+) {
+    for event in loads.read() {
+        if let AssetEvent::LoadedWithDependencies { id } | AssetEvent::Removed { id } = event {
+            reported.remove(id);
+        }
+    }
+    for failure in failures.read() {
+        // Bevy's error carries a backtrace: the first line is the reason.
+        let error = failure.error.to_string();
+        let reason = error.lines().next().unwrap_or_default().to_string();
+        if reported.get(&failure.id) != Some(&reason) {
+            warn!(
+                "bevy_phong: the scene `{}` did not load ({reason}); what it showed stays on \
+                 screen until the file is fixed",
+                failure.path
+            );
+            reported.insert(failure.id, reason);
         }
     }
 }

@@ -8,12 +8,14 @@
 //! - `normals`: vertex normals worked out by hand.
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 //! - `warnings`: bad input is reported once per entity or asset.
-//! - `scene`: scene files: parsing, errors, spawning.
+//! - `scene`: scene files: parsing, errors, spawning, limits.
+//! - `fuzz`: thousands of mutated scene files, none may panic or hang.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
 //! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
 
 mod ecs;
+mod fuzz;
 mod light_grid;
 mod normals;
 mod parity;

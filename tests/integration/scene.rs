@@ -482,3 +482,174 @@ fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
     let mean = listed as f64 / (41.0 * 41.0);
     assert!(mean < 40.0, "{mean} lights per floor point");
 }
+
+/// The problems `text` is rejected for, one per line.
+fn the_problem(text: &str) -> String {
+    match PhongScene::from_ron(text) {
+        Err(SceneError::Invalid(problems)) => problems.join("\n"),
+        other => panic!("expected an invalid scene, got {other:?}"),
+    }
+}
+
+#[test]
+fn what_would_exhaust_memory_is_rejected_naming_the_limit() {
+    use bevy_phong::scene::limits;
+    let object = |mesh: &str| {
+        format!(r#"(materials: {{ "m": () }}, objects: [(mesh: {mesh}, material: "m")])"#)
+    };
+    // (2^20 + 1) (2^20 + 1) vertices: the 32 GB sphere that used to abort.
+    let problem = the_problem(&object(
+        "Sphere(radius: 1, sectors: 1048576, stacks: 1048576)",
+    ));
+    assert!(
+        problem.contains("1099513724929 vertices")
+            && problem.contains(&limits::MAX_MESH_VERTICES.to_string()),
+        "{problem}"
+    );
+    // u32::MAX segments: counted in 64 bits, no overflow.
+    let problem = the_problem(&object(
+        "Cylinder(radius: 1, height: 1, resolution: 4294967295)",
+    ));
+    assert!(problem.contains("17179869184 vertices"), "{problem}");
+    let problem = the_problem(&object("Plane(size: (1, 1), subdivisions: 2000)"));
+    assert!(problem.contains("4008004 vertices"), "{problem}");
+    // Many meshes under the per-mesh limit, over the per-scene one: 5 spheres
+    // of 1025 * 1001 = 1 026 025 vertices are 5 130 125.
+    let sphere = r#"(mesh: Sphere(radius: 1, sectors: 1024, stacks: 1000), material: "m")"#;
+    let five = format!(
+        r#"(materials: {{ "m": () }}, objects: [{}])"#,
+        [sphere; 5].join(", ")
+    );
+    let problem = the_problem(&five);
+    assert!(
+        problem.contains("5130125 vertices in all")
+            && problem.contains(&limits::MAX_SCENE_VERTICES.to_string()),
+        "{problem}"
+    );
+    // An image beyond the limit.
+    let problem = the_problem("(camera: (size: (20000, 100)))");
+    assert!(problem.contains("16384"), "{problem}");
+    // Coordinates: 1e39 is not a finite f32; 1e7 is finite but absurd.
+    let problem = the_problem(&object("Cube(size: (1e39, 1, 1))"));
+    assert!(
+        problem.contains("positive finite sizes up to 1000000"),
+        "{problem}"
+    );
+    let problem = the_problem("(lights: [Point(position: (1e7, 0, 0))])");
+    assert!(problem.contains("beyond ±1000000"), "{problem}");
+    let problem = the_problem("(camera: (position: (0, 0, 1e7)))");
+    assert!(problem.contains("within ±1000000"), "{problem}");
+}
+
+#[test]
+fn asset_paths_must_stay_in_the_asset_folder() {
+    use bevy_phong::scene::asset_path_problem;
+    for good in [
+        "models/duck.glb",
+        "./a.png",
+        "a/../b.png",
+        "models/duck.glb#Mesh0/Primitive0",
+    ] {
+        assert_eq!(asset_path_problem(good), None, "{good}");
+    }
+    for (bad, why) in [
+        ("../secret.png", "climbs out"),
+        ("models/../../x.glb", "climbs out"),
+        ("/etc/passwd", "absolute"),
+        ("embedded://bevy_phong/x.wgsl", "asset source"),
+        ("", "empty"),
+        ("models/..", "names no file"),
+    ] {
+        let problem = asset_path_problem(bad).unwrap_or_else(|| panic!("{bad} accepted"));
+        assert!(problem.contains(why), "{bad}: {problem}");
+    }
+    let problem = the_problem(r#"(materials: { "m": (texture: Some("../../outside.png")) })"#);
+    assert!(
+        problem.contains("outside.png") && problem.contains("climbs out"),
+        "{problem}"
+    );
+}
+
+#[test]
+fn an_invalid_reload_keeps_the_last_good_scene_and_a_fix_respawns_it() {
+    use bevy::asset::AssetLoadFailedEvent;
+    use bevy_phong::scene::PhongSceneLoader;
+    let dir = std::env::temp_dir().join(format!("bevy_phong_reload_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.phong.ron");
+    std::fs::write(&file, TWO_LIGHTS).unwrap();
+
+    #[derive(Resource, Default)]
+    struct Failures(Vec<String>);
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin {
+            file_path: dir.to_string_lossy().into_owned(),
+            ..default()
+        },
+    ))
+    .init_asset::<Mesh>()
+    .init_asset::<Image>()
+    .init_asset::<PhongMaterial>()
+    .init_asset::<PhongScene>()
+    .init_asset_loader::<PhongSceneLoader>()
+    .init_resource::<PhongGlobalLighting>()
+    .init_resource::<PhongShading>()
+    .init_resource::<LightingToggles>()
+    .init_resource::<Failures>()
+    .add_systems(
+        Update,
+        (
+            (mark_reloaded_phong_scenes, spawn_phong_scenes).chain(),
+            |mut failed: MessageReader<AssetLoadFailedEvent<PhongScene>>,
+             mut failures: ResMut<Failures>| {
+                failures
+                    .0
+                    .extend(failed.read().map(|f| f.error.to_string()));
+            },
+        ),
+    );
+    let handle: Handle<PhongScene> = app.world().resource::<AssetServer>().load("s.phong.ron");
+    let root = app.world_mut().spawn(PhongSceneRoot::new(handle)).id();
+    let mut run_until = |app: &mut App, done: &dyn Fn(&mut App) -> bool| {
+        for _ in 0..2000 {
+            app.update();
+            if done(app) {
+                return;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        panic!("timed out");
+    };
+    run_until(&mut app, &|app| shown_by(app, root) == 2);
+
+    // The file breaks (line 3, column 32: a `]` where a number should be).
+    std::fs::write(
+        &file,
+        "(\n    lights: [\n        Point(position: (0, 1, ]),\n    ],\n)",
+    )
+    .unwrap();
+    app.world().resource::<AssetServer>().reload("s.phong.ron");
+    run_until(&mut app, &|app| {
+        !app.world().resource::<Failures>().0.is_empty()
+    });
+    for _ in 0..20 {
+        app.update();
+    }
+    // Bevy tries a reload twice (the handle's loader, then any loader), each
+    // failure with the file, line and column (`report_failed_phong_scenes`
+    // warns once for both: the `warnings` tests count it).
+    let failures = &app.world().resource::<Failures>().0;
+    assert!(!failures.is_empty() && failures.len() <= 2, "{failures:?}");
+    assert!(failures[0].contains("s.phong.ron:3:32"), "{}", failures[0]);
+    assert_eq!(shown_by(&mut app, root), 2, "the last good scene stays");
+
+    // Fixed: the new scene replaces it.
+    std::fs::write(&file, "(lights: [Spot()])").unwrap();
+    app.world().resource::<AssetServer>().reload("s.phong.ron");
+    run_until(&mut app, &|app| shown_by(app, root) == 1);
+    let mut spots = app.world_mut().query::<&PhongSpotLight>();
+    assert_eq!(spots.iter(app.world()).count(), 1);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -160,3 +160,44 @@ fn a_bad_material_warns_once_per_change() {
         assert_eq!(warnings.count(), 2);
     });
 }
+
+#[test]
+fn a_scene_that_fails_to_load_is_reported_once_per_error() {
+    use bevy::asset::{AssetLoadError, AssetLoadFailedEvent};
+    use bevy_phong::scene::{PhongScene, report_failed_phong_scenes};
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default()))
+            .init_asset::<PhongScene>()
+            .add_systems(Update, report_failed_phong_scenes);
+        single_threaded(&mut app);
+        let id = app
+            .world_mut()
+            .resource_mut::<Assets<PhongScene>>()
+            .reserve_handle()
+            .id();
+        let failure = |message: &str| AssetLoadFailedEvent::<PhongScene> {
+            id,
+            path: "s.phong.ron".into(),
+            // (A loader's own error cannot be made outside Bevy; any error
+            // with the message in it will do.)
+            error: AssetLoadError::MissingAssetLoader {
+                asset_type_id: None,
+                asset_path: message.into(),
+            },
+        };
+        // Bevy's two attempts of one reload: one warning.
+        app.world_mut()
+            .write_message(failure("s.phong.ron:3:32: Expected float"));
+        app.world_mut()
+            .write_message(failure("s.phong.ron:3:32: Expected float"));
+        app.update();
+        app.update();
+        assert_eq!(warnings.count(), 1);
+        // Another error: reported.
+        app.world_mut()
+            .write_message(failure("s.phong.ron:1:2: Unexpected"));
+        app.update();
+        assert_eq!(warnings.count(), 2);
+    });
+}
