@@ -612,7 +612,7 @@ fn an_invalid_reload_keeps_the_last_good_scene_and_a_fix_respawns_it() {
     );
     let handle: Handle<PhongScene> = app.world().resource::<AssetServer>().load("s.phong.ron");
     let root = app.world_mut().spawn(PhongSceneRoot::new(handle)).id();
-    let mut run_until = |app: &mut App, done: &dyn Fn(&mut App) -> bool| {
+    let run_until = |app: &mut App, done: &dyn Fn(&mut App) -> bool| {
         for _ in 0..2000 {
             app.update();
             if done(app) {
