@@ -71,24 +71,35 @@ fn pyramid() -> Vec<Triangle> {
 /// The triangles as a non-indexed mesh, each vertex with its UV (the
 /// texture is one colour: any UVs will do).
 fn mesh_of(triangles: &[Triangle]) -> Mesh {
+    mesh_with(triangles, true, true)
+}
+
+/// The triangles as a non-indexed mesh, with or without normals and UVs.
+fn mesh_with(triangles: &[Triangle], normals: bool, uvs: bool) -> Mesh {
     let positions: Vec<[f32; 3]> = triangles
         .iter()
         .flat_map(|t| t.positions.map(|p| p.to_array()))
         .collect();
-    let normals: Vec<[f32; 3]> = triangles
-        .iter()
-        .flat_map(|t| t.normals.map(|n| n.to_array()))
-        .collect();
-    let uvs: Vec<[f32; 2]> = (0..positions.len())
-        .map(|i| [(i % 3) as f32 * 0.5, (i % 2) as f32])
-        .collect();
-    Mesh::new(
+    let count = positions.len();
+    let mut mesh = Mesh::new(
         PrimitiveTopology::TriangleList,
         RenderAssetUsages::default(),
     )
-    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
-    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
-    .with_inserted_attribute(Mesh::ATTRIBUTE_UV_0, uvs)
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions);
+    if normals {
+        let normals: Vec<[f32; 3]> = triangles
+            .iter()
+            .flat_map(|t| t.normals.map(|n| n.to_array()))
+            .collect();
+        mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, normals);
+    }
+    if uvs {
+        let uvs: Vec<[f32; 2]> = (0..count)
+            .map(|i| [(i % 3) as f32 * 0.5, (i % 2) as f32])
+            .collect();
+        mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, uvs);
+    }
+    mesh
 }
 
 /// The texture's one colour, as bytes of an sRGB texture.
@@ -503,4 +514,168 @@ fn a_skinned_mesh_matches_the_reference() {
             errors.max
         );
     }
+}
+
+/// The pyramid with every normal replaced by `normal`.
+fn with_normals(normal: Vec3) -> Vec<Triangle> {
+    pyramid()
+        .into_iter()
+        .map(|t| Triangle {
+            normals: [normal; 3],
+            ..t
+        })
+        .collect()
+}
+
+/// The pyramid with each face's normal its geometric one.
+fn with_face_normals() -> Vec<Triangle> {
+    pyramid()
+        .into_iter()
+        .map(|t| {
+            let [a, b, c] = t.positions;
+            Triangle {
+                normals: [(b - a).cross(c - a).normalize(); 3],
+                ..t
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn degenerate_geometry_draws_the_documented_fallback() {
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let texture = r.world_mut().resource_mut::<Assets<Image>>().add(texture());
+    for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
+        // (what, mesh, the triangles the reference sees, material, texel)
+        let cases: Vec<(&str, Mesh, Vec<Triangle>, PhongMaterial)> = vec![
+            // NaN and zero normals: the reference's own fallback, V.
+            (
+                "NaN normals",
+                mesh_of(&with_normals(Vec3::NAN)),
+                with_normals(Vec3::NAN),
+                material(),
+            ),
+            (
+                "zero normals",
+                mesh_of(&with_normals(Vec3::ZERO)),
+                with_normals(Vec3::ZERO),
+                material(),
+            ),
+            // A texture but no UVs: drawn untextured.
+            (
+                "no UVs",
+                mesh_with(&pyramid(), true, false),
+                pyramid(),
+                PhongMaterial {
+                    diffuse_texture: Some(texture.clone()),
+                    ..material()
+                },
+            ),
+        ];
+        for (what, mesh, triangles, material) in cases {
+            reset(
+                &mut r,
+                &EYE,
+                lighting(PhongColorSpace::Linear, false),
+                PhongShading {
+                    override_mode: Some(mode),
+                    ..default()
+                },
+            );
+            // A bulb at a NaN position, set from code: left out.
+            r.world_mut().spawn((
+                PathEntity,
+                PhongPointLight::default(),
+                Transform::from_xyz(f32::NAN, 1.0, 1.0),
+            ));
+            spawn(&mut r, mesh, material.clone());
+            let frame = r.render().expect("a frame");
+            let gathered = r.world().resource::<PhongGatheredLights>().clone();
+            assert_eq!(gathered.lights().len(), 3, "the NaN bulb is left out");
+            let expect = Expectation {
+                mode,
+                texel: None,
+                front_facing: true,
+            };
+            let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
+            println!(
+                "{what}, {}: {} pixels, largest error {}/255",
+                mode.label(),
+                errors.pixels,
+                errors.max
+            );
+            assert!(
+                errors.pixels > 1000,
+                "{what}: {} pixels compared",
+                errors.pixels
+            );
+            assert!(
+                errors.max <= 1,
+                "{what} {mode:?}: largest error {}/255",
+                errors.max
+            );
+        }
+    }
+    // No normals at all, Phong shading: the face normal.
+    reset(
+        &mut r,
+        &EYE,
+        lighting(PhongColorSpace::Linear, false),
+        PhongShading::default(),
+    );
+    spawn(&mut r, mesh_with(&pyramid(), false, true), material());
+    let frame = r.render().expect("a frame");
+    let gathered = r.world().resource::<PhongGatheredLights>().clone();
+    let expect = Expectation {
+        mode: ShadingMode::Phong,
+        texel: None,
+        front_facing: true,
+    };
+    let errors = compare(
+        &frame,
+        &gathered,
+        &material(),
+        &EYE,
+        &with_face_normals(),
+        expect,
+    );
+    println!(
+        "no normals, Phong: {} pixels, largest error {}/255",
+        errors.pixels, errors.max
+    );
+    assert!(
+        errors.pixels > 1000 && errors.max <= 1,
+        "largest error {}/255",
+        errors.max
+    );
+
+    // Zero-area triangles, a zero scale, a NaN scale: nothing is drawn.
+    reset(
+        &mut r,
+        &EYE,
+        lighting(PhongColorSpace::Linear, false),
+        PhongShading::default(),
+    );
+    let sliver: Vec<Triangle> = pyramid()
+        .into_iter()
+        .map(|t| Triangle {
+            positions: [t.positions[0], t.positions[1], t.positions[0]],
+            ..t
+        })
+        .collect();
+    spawn(&mut r, mesh_of(&sliver), material());
+    for scale in [Vec3::ZERO, Vec3::new(1.0, f32::NAN, 1.0)] {
+        let e = spawn(&mut r, mesh_of(&pyramid()), material());
+        r.world_mut()
+            .entity_mut(e)
+            .insert(Transform::from_scale(scale));
+    }
+    let frame = r.render().expect("a frame");
+    let background = frame.pixel(0, 0);
+    assert!(
+        frame.pixels.iter().all(|&p| p == background),
+        "degenerate geometry draws nothing"
+    );
 }

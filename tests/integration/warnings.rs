@@ -201,3 +201,79 @@ fn a_scene_that_fails_to_load_is_reported_once_per_error() {
         assert_eq!(warnings.count(), 2);
     });
 }
+
+#[test]
+fn degenerate_meshes_and_transforms_warn_once() {
+    use bevy::{asset::RenderAssetUsages, mesh::PrimitiveTopology};
+    use bevy_phong::checks::warn_degenerate_geometry;
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
+            .init_asset::<Mesh>()
+            .init_asset::<Image>()
+            .init_asset::<PhongMaterial>()
+            .add_systems(PostUpdate, warn_degenerate_geometry);
+        single_threaded(&mut app);
+        let positions = vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let nan_normals = Mesh::new(
+            PrimitiveTopology::TriangleList,
+            RenderAssetUsages::default(),
+        )
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions.clone())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, vec![[f32::NAN, 0.0, 1.0]; 3]);
+        let good = Mesh::new(
+            PrimitiveTopology::TriangleList,
+            RenderAssetUsages::default(),
+        )
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, positions)
+        .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, vec![[0.0f32, 0.0, 1.0]; 3]);
+        let world = app.world_mut();
+        let nan_normals = world.resource_mut::<Assets<Mesh>>().add(nan_normals);
+        let good = world.resource_mut::<Assets<Mesh>>().add(good);
+        let material = world
+            .resource_mut::<Assets<PhongMaterial>>()
+            .add(PhongMaterial::default());
+        // Two entities share the bad mesh: one warning for the mesh.
+        for _ in 0..2 {
+            world.spawn((
+                Mesh3d(nan_normals.clone()),
+                MeshMaterial3d(material.clone()),
+            ));
+        }
+        let squashed = world
+            .spawn((
+                Mesh3d(good.clone()),
+                MeshMaterial3d(material.clone()),
+                Transform::from_scale(Vec3::new(1.0, 0.0, 1.0)),
+            ))
+            .id();
+        world.spawn((Mesh3d(good), MeshMaterial3d(material)));
+        for _ in 0..3 {
+            app.update();
+        }
+        assert_eq!(
+            warnings.count(),
+            2,
+            "the NaN normals and the zero scale, once each"
+        );
+        // Moved, still squashed: not again. Fixed, then squashed again: again.
+        app.world_mut()
+            .get_mut::<Transform>(squashed)
+            .unwrap()
+            .translation
+            .x = 2.0;
+        app.update();
+        assert_eq!(warnings.count(), 2);
+        app.world_mut()
+            .get_mut::<Transform>(squashed)
+            .unwrap()
+            .scale = Vec3::ONE;
+        app.update();
+        app.world_mut()
+            .get_mut::<Transform>(squashed)
+            .unwrap()
+            .scale = Vec3::ZERO;
+        app.update();
+        assert_eq!(warnings.count(), 3);
+    });
+}
