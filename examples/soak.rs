@@ -362,7 +362,7 @@ fn step(
         }
     }
     // Meshes with their own material: one every 5 frames, at most 20.
-    if frame % 5 == 0 {
+    if frame.is_multiple_of(5) {
         let sectors = 6 + (rng.next() % 20) as u32;
         let mesh = world
             .resource_mut::<Assets<Mesh>>()
@@ -390,7 +390,7 @@ fn step(
         }
     }
     // A material changed in place every 3 frames.
-    if frame % 3 == 0
+    if frame.is_multiple_of(3)
         && let Some(&entity) = spawned.meshes.last()
         && let Some(handle) = world
             .get::<MeshMaterial3d<PhongMaterial>>(entity)
@@ -411,15 +411,15 @@ fn step(
         }
     }
     // Toggles and the shading override.
-    if frame % 7 == 0 {
+    if frame.is_multiple_of(7) {
         let toggle = LightingToggle::ALL[(rng.next() % 7) as usize];
         world.resource_mut::<LightingToggles>().toggle(toggle);
     }
-    if frame % 50 == 0 {
+    if frame.is_multiple_of(50) {
         world.resource_mut::<PhongShading>().cycle_override();
     }
     // The scene file rewritten and reloaded: A, B, broken, A, B, broken, ...
-    if frame % 300 == 0 {
+    if frame.is_multiple_of(300) {
         let text = [SCENE_B, SCENE_BROKEN, SCENE_A][(frame / 300 % 3) as usize];
         std::fs::write(scene_file, text).map_err(|e| e.to_string())?;
         world.resource::<AssetServer>().reload("soak.phong.ron");
