@@ -241,7 +241,10 @@ enum Outcome {
 
 /// Spawns `scene`, gathers its lights, checks them, and despawns it.
 fn spawn_and_gather(app: &mut App, scene: &PhongScene) {
-    let root = app.world_mut().spawn_empty().id();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
     scene.spawn(app.world_mut(), root);
     scene.settings().insert_into(app.world_mut());
     app.update();

@@ -137,7 +137,10 @@ fn spawning_puts_the_objects_and_lights_in_the_world() {
         .init_asset::<Mesh>()
         .init_asset::<Image>()
         .init_asset::<PhongMaterial>();
-    let root = app.world_mut().spawn_empty().id();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
     let spawned = scene.spawn(app.world_mut(), root);
     assert_eq!(spawned.len(), 5);
     let world = app.world_mut();
@@ -396,7 +399,10 @@ fn what_a_file_leaves_out_is_the_components_default() {
     assert_eq!(settings.shading, PhongShading::default());
     assert_eq!(settings.toggles, LightingToggles::default());
     let mut app = scene_app();
-    let root = app.world_mut().spawn_empty().id();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
     let spawned = scene.spawn(app.world_mut(), root);
     let world = app.world();
     let handle = &world
@@ -455,7 +461,10 @@ fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
     assert_eq!(scene.lights.len(), 400);
     let mut app = crate::ecs::app_with(bevy_phong::PhongLightingPlugin::default());
     app.init_asset::<Image>().init_asset::<PhongMaterial>();
-    let root = app.world_mut().spawn_empty().id();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
     scene.spawn(app.world_mut(), root);
     app.update();
     let gathered = app.world().resource::<bevy_phong::PhongGatheredLights>();
