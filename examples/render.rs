@@ -1,50 +1,93 @@
-//! Renders one frame of a scene file to a PNG, headless, and exits.
+//! Renders one frame of a scene file to a PNG, headless, on the GPU or on
+//! the CPU with the lecture's scan-line algorithm; compares the two; traces
+//! one pixel through the algorithm.
 //!
 //! ```text
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --out room.png [--size 640x360]
+//! cargo run --release --example render -- assets/scenes/room.phong.ron --renderer cpu --out cpu.png
+//! cargo run --release --example render -- assets/scenes/room.phong.ron --compare out/ [--max-error 1]
+//! cargo run --release --example render -- assets/scenes/room.phong.ron --renderer cpu --trace 640,500
 //! ```
+//!
+//! - `--renderer gpu` (default) draws with the GPU (a Vulkan adapter: Mesa's
+//!   `mesa-vulkan-drivers` will do); `--renderer cpu` with
+//!   `bevy_phong::reference::raster`, which needs no GPU at all.
+//! - `--compare DIR` draws both and writes `gpu.png`, `cpu.png` and a heat
+//!   map of their difference, `diff.png` (black equal, blue 1/255, yellow 2
+//!   or 3, red more), and prints `max N/255, P % of pixels within 1/255, K
+//!   pixels differ`; with `--max-error N` it exits 1 when the largest
+//!   difference is above `N`.
+//! - `--trace X,Y` prints, for that pixel, the triangle the CPU renderer
+//!   finds there, the scan line's edge intersections and values
+//!   (`x4`, `x5`, `I4`, `I5` or `N4`, `N5`), the interpolation along it and
+//!   the equation's terms: the lecture's worked example with the scene's
+//!   numbers (and, with the GPU, the bytes it wrote there).
 //!
 //! Asset paths in the scene (glTF meshes, textures) are relative to the
 //! asset folder: `--assets DIR` if given, else the nearest folder named
 //! `assets` above the scene file (so `assets/scenes/room.phong.ron` finds
 //! `assets/`), else the scene file's own folder. The same folder is checked
 //! and loaded from, whether the example runs through `cargo run`, as its
-//! built binary, or on a scene kept anywhere else.
-//! `--terms` and `--lights` switch on only the terms and light types listed
-//! (the scene's other toggles go off), `--shading` overrides the scene-wide
-//! shading mode: `docs/pictures.sh` makes the README's pictures this way.
+//! built binary, or on a scene kept anywhere else. `--terms` and `--lights`
+//! switch on only the terms and light types listed (the scene's other
+//! toggles go off), `--shading` overrides the scene-wide shading mode:
+//! `docs/pictures.sh` makes the README's pictures this way.
 //!
 //! A bad file (a syntax error, with its line and column; an unknown field; a
 //! missing, refused or broken mesh or texture file; a texture or an image
 //! larger than the adapter takes; an invalid value or one past the scene
 //! limits) is reported and the exit status is 1; bad arguments exit with 2.
-//! It needs a GPU adapter (Mesa's `mesa-vulkan-drivers` will do), not a
-//! display.
 
 use std::{
     path::{Path, PathBuf},
     process::ExitCode,
+    time::Instant,
 };
 
-use bevy::prelude::*;
-use bevy_phong::{
-    headless::{self, HeadlessRenderer},
+use bevy::{
+    core_pipeline::tonemapping::Tonemapping,
+    image::{CompressedImageFormatSupport, CompressedImageFormats},
     prelude::*,
+};
+use bevy_phong::{
+    headless::{self, Frame, HeadlessRenderer},
+    prelude::*,
+    raster::scene_from_world,
+    reference::raster,
     scene::{PhongScene, SceneError},
 };
 
-const USAGE: &str = "usage: render SCENE.phong.ron --out OUT.png [--size WxH] [--assets DIR]
+const USAGE: &str = "usage: render SCENE.phong.ron [--out OUT.png] [--size WxH] [--assets DIR]
+              [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
               [--shading flat|gouraud|phong]";
 
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Renderer {
+    Gpu,
+    Cpu,
+}
+
 struct Args {
     scene: PathBuf,
-    out: PathBuf,
+    out: Option<PathBuf>,
     assets: Option<PathBuf>,
     size: Option<(u32, u32)>,
+    renderer: Renderer,
+    compare: Option<PathBuf>,
+    max_error: Option<u8>,
+    trace: Option<(u32, u32)>,
+    threads: usize,
     terms: Option<Vec<String>>,
     lights: Option<Vec<String>>,
     shading: Option<ShadingMode>,
+}
+
+impl Args {
+    /// Whether the GPU draws (alone or to compare).
+    fn needs_gpu(&self) -> bool {
+        self.renderer == Renderer::Gpu || self.compare.is_some()
+    }
 }
 
 fn list(text: String, allowed: &[&str], option: &str) -> Result<Vec<String>, String> {
@@ -58,64 +101,98 @@ fn list(text: String, allowed: &[&str], option: &str) -> Result<Vec<String>, Str
     }
 }
 
+/// `A<sep>B` as two numbers.
+fn pair(text: &str, sep: char, option: &str) -> Result<(u32, u32), String> {
+    let (a, b) = text
+        .split_once(sep)
+        .ok_or(format!("{option}: `{text}` is not A{sep}B"))?;
+    let parse = |v: &str| v.trim().parse::<u32>().ok();
+    parse(a)
+        .zip(parse(b))
+        .ok_or(format!("{option}: `{text}` is not two numbers"))
+}
+
 fn parse_args() -> Result<Args, String> {
     let mut args = std::env::args().skip(1);
-    let (mut scene, mut out, mut size, mut assets) = (None, None, None, None);
-    let (mut terms, mut lights, mut shading) = (None, None, None);
+    let mut parsed = Args {
+        scene: PathBuf::new(),
+        out: None,
+        assets: None,
+        size: None,
+        renderer: Renderer::Gpu,
+        compare: None,
+        max_error: None,
+        trace: None,
+        threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
+        terms: None,
+        lights: None,
+        shading: None,
+    };
+    let mut scene = None;
     while let Some(arg) = args.next() {
+        let mut value = |what: &str| args.next().ok_or(format!("{arg} needs {what}"));
         match arg.as_str() {
-            "--out" => out = Some(PathBuf::from(args.next().ok_or("--out needs a path")?)),
-            "--assets" => {
-                assets = Some(PathBuf::from(args.next().ok_or("--assets needs a folder")?))
-            }
+            "--out" => parsed.out = Some(PathBuf::from(value("a path")?)),
+            "--assets" => parsed.assets = Some(PathBuf::from(value("a folder")?)),
+            "--compare" => parsed.compare = Some(PathBuf::from(value("a folder")?)),
             "--size" => {
-                let text = args.next().ok_or("--size needs WxH")?;
-                let (w, h) = text
-                    .split_once('x')
-                    .ok_or(format!("--size: `{text}` is not WxH"))?;
-                let parse = |v: &str| v.parse::<u32>().ok().filter(|&v| v > 0);
-                size = Some(
-                    parse(w)
-                        .zip(parse(h))
-                        .ok_or(format!("--size: `{text}` is not two positive numbers"))?,
-                );
+                let size = pair(&value("WxH")?, 'x', "--size")?;
+                if size.0 == 0 || size.1 == 0 {
+                    return Err("--size: each side at least 1".into());
+                }
+                parsed.size = Some(size);
+            }
+            "--trace" => parsed.trace = Some(pair(&value("X,Y")?, ',', "--trace")?),
+            "--max-error" => {
+                parsed.max_error = Some(
+                    value("a number")?
+                        .parse()
+                        .map_err(|_| "--max-error: a number from 0 to 255")?,
+                )
+            }
+            "--threads" => {
+                parsed.threads = value("a number")?
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .ok_or("--threads: a number from 1")?
+            }
+            "--renderer" => {
+                parsed.renderer = match value("gpu or cpu")?.as_str() {
+                    "gpu" => Renderer::Gpu,
+                    "cpu" => Renderer::Cpu,
+                    other => return Err(format!("--renderer: `{other}` is not gpu or cpu")),
+                }
             }
             "--terms" => {
-                let text = args.next().ok_or("--terms needs a list")?;
-                terms = Some(list(
-                    text,
-                    &["ambient", "diffuse", "specular", "emissive"],
-                    "--terms",
-                )?);
+                let allowed = ["ambient", "diffuse", "specular", "emissive"];
+                parsed.terms = Some(list(value("a list")?, &allowed, "--terms")?);
             }
             "--lights" => {
-                let text = args.next().ok_or("--lights needs a list")?;
-                lights = Some(list(text, &["point", "directional", "spot"], "--lights")?);
+                let allowed = ["point", "directional", "spot"];
+                parsed.lights = Some(list(value("a list")?, &allowed, "--lights")?);
             }
             "--shading" => {
-                shading = Some(
-                    match args.next().ok_or("--shading needs a mode")?.as_str() {
-                        "flat" => ShadingMode::Flat,
-                        "gouraud" => ShadingMode::Gouraud,
-                        "phong" => ShadingMode::Phong,
-                        other => return Err(format!("--shading: unknown mode `{other}`")),
-                    },
-                )
+                parsed.shading = Some(match value("a mode")?.as_str() {
+                    "flat" => ShadingMode::Flat,
+                    "gouraud" => ShadingMode::Gouraud,
+                    "phong" => ShadingMode::Phong,
+                    other => return Err(format!("--shading: unknown mode `{other}`")),
+                })
             }
             other if other.starts_with("--") => return Err(format!("unknown option `{other}`")),
             path if scene.is_none() => scene = Some(PathBuf::from(path)),
             extra => return Err(format!("unexpected argument `{extra}`")),
         }
     }
-    Ok(Args {
-        scene: scene.ok_or("no scene file given")?,
-        out: out.ok_or("no --out given")?,
-        assets,
-        size,
-        terms,
-        lights,
-        shading,
-    })
+    parsed.scene = scene.ok_or("no scene file given")?;
+    if parsed.out.is_none() && parsed.compare.is_none() && parsed.trace.is_none() {
+        return Err("nothing to do: give --out, --compare or --trace".into());
+    }
+    if parsed.max_error.is_some() && parsed.compare.is_none() {
+        return Err("--max-error goes with --compare".into());
+    }
+    Ok(parsed)
 }
 
 fn main() -> ExitCode {
@@ -158,6 +235,29 @@ fn asset_root(scene: &Path, explicit: Option<&Path>) -> Result<PathBuf, String> 
         .map_err(|e| format!("the asset folder {}: {e}", root.display()))
 }
 
+/// The app the scene is loaded into: a headless GPU renderer, or (for the
+/// CPU renderer alone) an app with no GPU backend at all.
+enum Loaded {
+    Gpu(HeadlessRenderer),
+    Cpu(App),
+}
+
+impl Loaded {
+    fn world_mut(&mut self) -> &mut World {
+        match self {
+            Self::Gpu(r) => r.world_mut(),
+            Self::Cpu(app) => app.world_mut(),
+        }
+    }
+
+    fn app_mut(&mut self) -> &mut App {
+        match self {
+            Self::Gpu(r) => r.app_mut(),
+            Self::Cpu(app) => app,
+        }
+    }
+}
+
 fn run(args: &Args) -> Result<(), String> {
     let shown = args.scene.display();
     let text = std::fs::read_to_string(&args.scene).map_err(|e| format!("{shown}: {e}"))?;
@@ -179,17 +279,31 @@ fn run(args: &Args) -> Result<(), String> {
     let (width, height) = args
         .size
         .unwrap_or((scene.camera.size[0], scene.camera.size[1]));
+    let asset_plugin = AssetPlugin {
+        file_path: assets.to_string_lossy().into_owned(),
+        ..default()
+    };
     let mut app = App::new();
-    app.add_plugins((
-        headless::default_plugins().set(AssetPlugin {
-            file_path: assets.to_string_lossy().into_owned(),
-            ..default()
-        }),
-        PhongPlugin::default(),
-    ));
-    let mut renderer = HeadlessRenderer::from_app(app, width, height).map_err(|e| e.to_string())?;
+    let (mut loaded, limit) = if args.needs_gpu() {
+        app.add_plugins((
+            headless::default_plugins().set(asset_plugin),
+            PhongPlugin::default(),
+        ));
+        let renderer = HeadlessRenderer::from_app(app, width, height).map_err(|e| e.to_string())?;
+        let limit = renderer.max_texture_side();
+        (Loaded::Gpu(renderer), limit)
+    } else {
+        // No GPU: no compressed texture formats to offer the image loaders.
+        app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
+            .add_plugins((
+                headless::cpu_only_plugins().set(asset_plugin),
+                PhongPlugin::default(),
+            ));
+        app.finish();
+        app.cleanup();
+        (Loaded::Cpu(app), bevy_phong::scene::limits::MAX_IMAGE_SIDE)
+    };
     // Textures the GPU cannot hold, read from their headers before loading.
-    let limit = renderer.max_texture_side();
     for path in scene
         .materials
         .values()
@@ -204,18 +318,113 @@ fn run(args: &Args) -> Result<(), String> {
             ));
         }
     }
-    let root = renderer
-        .world_mut()
+    let world = loaded.world_mut();
+    let root = world
         .spawn((Transform::default(), Visibility::default()))
         .id();
-    let spawned = scene.spawn(renderer.world_mut(), root);
-    scene.settings().insert_into(renderer.world_mut());
+    let spawned = scene.spawn(world, root);
+    scene.settings().insert_into(world);
+    apply_overrides(world, args);
     // Every file the scene loads must load: a refused or broken one is an error.
-    let handles = loaded_handles(renderer.world(), &spawned);
-    renderer
-        .wait_for_assets(&handles)
-        .map_err(|e| format!("{shown}: {e}"))?;
-    let world = renderer.world_mut();
+    let handles = loaded_handles(loaded.world_mut(), &spawned);
+    headless::wait_for_assets(loaded.app_mut(), &handles).map_err(|e| format!("{shown}: {e}"))?;
+
+    let (camera, gpu) = match &mut loaded {
+        Loaded::Gpu(renderer) => {
+            let bundle =
+                renderer.camera_bundle_with(scene.camera.transform(), scene.camera.projection());
+            let camera = renderer.world_mut().spawn(bundle).id();
+            let frame = renderer.render().map_err(|e| e.to_string())?;
+            (camera, Some(frame))
+        }
+        Loaded::Cpu(app) => {
+            let projection = PerspectiveProjection {
+                aspect_ratio: width as f32 / height as f32,
+                ..scene.camera.projection()
+            };
+            let camera = app
+                .world_mut()
+                .spawn((
+                    Camera3d::default(),
+                    Projection::Perspective(projection),
+                    Tonemapping::None,
+                    scene.camera.transform(),
+                ))
+                .id();
+            // Lights gathered, materials resolved, transforms propagated.
+            app.update();
+            app.update();
+            (camera, None)
+        }
+    };
+    let cpu_scene =
+        (args.renderer == Renderer::Cpu || args.compare.is_some() || args.trace.is_some())
+            .then(|| scene_from_world(loaded.world_mut(), camera, width, height))
+            .transpose()
+            .map_err(|e| format!("{shown}: {e}"))?;
+    let cpu = cpu_scene.as_ref().map(|s| {
+        let started = Instant::now();
+        let image = Frame::from(raster::render(s, args.threads));
+        let took = started.elapsed();
+        println!(
+            "render: the CPU renderer drew {width}x{height} in {:.1} ms ({} threads, {} objects)",
+            took.as_secs_f64() * 1000.0,
+            args.threads,
+            s.objects.len()
+        );
+        image
+    });
+
+    if let Some(out) = &args.out {
+        let frame = match args.renderer {
+            Renderer::Gpu => gpu.as_ref(),
+            Renderer::Cpu => cpu.as_ref(),
+        }
+        .expect("drawn above");
+        frame
+            .save_png(out)
+            .map_err(|e| format!("{}: {e}", out.display()))?;
+        println!("render: wrote {} ({width}x{height})", out.display());
+    }
+    if let (Some(scene), Some((x, y))) = (&cpu_scene, args.trace) {
+        if x >= width || y >= height {
+            return Err(format!(
+                "--trace {x},{y}: outside the {width}x{height} image"
+            ));
+        }
+        match raster::trace(scene, x, y) {
+            Some(trace) => println!("{trace}"),
+            None => println!("pixel ({x}, {y}): no triangle; the clear colour"),
+        }
+        if let Some(frame) = &gpu {
+            let p = frame.pixel(x, y);
+            println!("the GPU wrote ({}, {}, {}) there", p[0], p[1], p[2]);
+        }
+    }
+    if let (Some(dir), Some(gpu), Some(cpu)) = (&args.compare, &gpu, &cpu) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        let comparison = gpu.compare(cpu);
+        for (name, frame) in [("gpu", gpu), ("cpu", cpu), ("diff", &comparison.heat_map)] {
+            let path = dir.join(format!("{name}.png"));
+            frame
+                .save_png(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        println!("{comparison}");
+        if let Some(limit) = args.max_error
+            && comparison.max > limit
+        {
+            return Err(format!(
+                "the GPU and the CPU differ by up to {}/255, more than --max-error {limit}",
+                comparison.max
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `--terms`, `--lights` and `--shading` over the scene's own settings.
+fn apply_overrides(world: &mut World, args: &Args) {
     let mut toggles = *world.resource::<LightingToggles>();
     if let Some(terms) = &args.terms {
         let on = |name: &str| terms.iter().any(|t| t == name);
@@ -234,14 +443,6 @@ fn run(args: &Args) -> Result<(), String> {
     if let Some(mode) = args.shading {
         world.resource_mut::<PhongShading>().override_mode = Some(mode);
     }
-    let camera = renderer.camera_bundle_with(scene.camera.transform(), scene.camera.projection());
-    renderer.world_mut().spawn(camera);
-    let frame = renderer.render().map_err(|e| e.to_string())?;
-    frame
-        .save_png(&args.out)
-        .map_err(|e| format!("{}: {e}", args.out.display()))?;
-    println!("render: wrote {} ({width}x{height})", args.out.display());
-    Ok(())
 }
 
 /// The handles of what `entities` draw: their meshes and their materials'

@@ -167,6 +167,66 @@ pub fn default_plugins() -> PluginGroupBuilder {
     plugins
 }
 
+/// Runs `app`'s frames until every asset of `handles` that is loaded from a
+/// file has loaded, or fails with the first that did not (its path and the
+/// loader's reason; a path Bevy refuses, e.g. one outside the asset folder,
+/// fails too). Assets added in code count as loaded. Works on any app with
+/// Bevy's asset plugin, with or without a GPU.
+pub fn wait_for_assets(app: &mut App, handles: &[UntypedHandle]) -> Result<(), HeadlessError> {
+    for _ in 0..MAX_LOAD_UPDATES {
+        let server = app.world().resource::<AssetServer>();
+        let mut pending = false;
+        for handle in handles.iter().filter(|h| h.path().is_some()) {
+            match server.get_load_state(handle.id()) {
+                Some(LoadState::Failed(error)) => {
+                    let path = handle.path().map(ToString::to_string).unwrap_or_default();
+                    // The reason, without the backtrace Bevy's errors carry.
+                    let error = error.to_string();
+                    let reason = error.lines().next().unwrap_or_default();
+                    return Err(HeadlessError::Asset(format!("`{path}`: {reason}")));
+                }
+                Some(LoadState::Loaded) => {}
+                _ => pending = true,
+            }
+        }
+        if !pending {
+            return Ok(());
+        }
+        app.update();
+    }
+    Err(HeadlessError::Asset(format!(
+        "assets still loading after {MAX_LOAD_UPDATES} updates"
+    )))
+}
+
+/// [`default_plugins`] without a GPU backend: the assets load, the lights
+/// are gathered and the materials resolved, nothing is rendered. For the
+/// CPU renderer ([`reference::raster`](crate::reference::raster)) on a
+/// machine without a Vulkan adapter.
+pub fn cpu_only_plugins() -> PluginGroupBuilder {
+    let plugins = default_plugins().set(RenderPlugin {
+        render_creation: bevy::render::settings::WgpuSettings {
+            backends: None,
+            ..default()
+        }
+        .into(),
+        ..default()
+    });
+    if plugins.enabled::<bevy::log::LogPlugin>() {
+        // Without a render app, Bevy's camera plugin reports (as an error)
+        // that it has nowhere to extract the clear colour to: expected here.
+        plugins.set(bevy::log::LogPlugin {
+            filter: format!(
+                "{},bevy_render::extract_resource=off",
+                bevy::log::DEFAULT_FILTER
+            ),
+            ..default()
+        })
+    } else {
+        plugins
+    }
+}
+
 /// An app that renders [`PhongPlugin`] scenes into an image, without a window.
 pub struct HeadlessRenderer {
     app: App,
@@ -256,34 +316,10 @@ impl HeadlessRenderer {
     }
 
     /// Runs frames until every asset of `handles` that is loaded from a file
-    /// has loaded, or fails with the first that did not (its path and the
-    /// loader's reason; a path Bevy refuses, e.g. one outside the asset
-    /// folder, fails too). Assets added in code count as loaded.
+    /// has loaded, or fails with the first that did not; see
+    /// [`wait_for_assets`].
     pub fn wait_for_assets(&mut self, handles: &[UntypedHandle]) -> Result<(), HeadlessError> {
-        for _ in 0..MAX_LOAD_UPDATES {
-            let server = self.app.world().resource::<AssetServer>();
-            let mut pending = false;
-            for handle in handles.iter().filter(|h| h.path().is_some()) {
-                match server.get_load_state(handle.id()) {
-                    Some(LoadState::Failed(error)) => {
-                        let path = handle.path().map(ToString::to_string).unwrap_or_default();
-                        // The reason, without the backtrace Bevy's errors carry.
-                        let error = error.to_string();
-                        let reason = error.lines().next().unwrap_or_default();
-                        return Err(HeadlessError::Asset(format!("`{path}`: {reason}")));
-                    }
-                    Some(LoadState::Loaded) => {}
-                    _ => pending = true,
-                }
-            }
-            if !pending {
-                return Ok(());
-            }
-            self.app.update();
-        }
-        Err(HeadlessError::Asset(format!(
-            "assets still loading after {MAX_LOAD_UPDATES} updates"
-        )))
+        wait_for_assets(&mut self.app, handles)
     }
 
     /// The largest image or texture side the adapter renders.
@@ -382,5 +418,87 @@ impl HeadlessRenderer {
             height: rgba.height(),
             pixels: rgba.pixels().map(|p| p.0).collect(),
         })
+    }
+}
+
+impl From<crate::reference::raster::RasterImage> for Frame {
+    fn from(image: crate::reference::raster::RasterImage) -> Self {
+        Self {
+            width: image.width,
+            height: image.height,
+            pixels: image.pixels,
+        }
+    }
+}
+
+/// How two frames of the same size differ, per pixel the largest channel
+/// difference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Comparison {
+    /// The largest difference of any channel, in steps of 1/255.
+    pub max: u8,
+    /// The share of pixels within 1/255 on every channel, from 0 to 1.
+    pub within_one: f64,
+    /// How many pixels differ at all.
+    pub differing: usize,
+    /// A picture of the differences: black where equal, blue for 1/255,
+    /// yellow for 2 or 3, red (brighter for more) beyond.
+    pub heat_map: Frame,
+}
+
+impl core::fmt::Display for Comparison {
+    /// `max N/255, P % of pixels within 1/255, K pixels differ`.
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "max {}/255, {:.3} % of pixels within 1/255, {} pixels differ",
+            self.max,
+            100.0 * self.within_one,
+            self.differing
+        )
+    }
+}
+
+impl Frame {
+    /// How `self` and `other` differ. Frames of different sizes differ
+    /// everywhere (`max` 255).
+    pub fn compare(&self, other: &Frame) -> Comparison {
+        if (self.width, self.height) != (other.width, other.height) {
+            return Comparison {
+                max: 255,
+                within_one: 0.0,
+                differing: self.pixels.len().max(other.pixels.len()),
+                heat_map: self.clone(),
+            };
+        }
+        let mut max = 0;
+        let (mut within, mut differing) = (0, 0);
+        let heat: Vec<[u8; 4]> = self
+            .pixels
+            .iter()
+            .zip(&other.pixels)
+            .map(|(a, b)| {
+                let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+                max = max.max(d);
+                within += usize::from(d <= 1);
+                differing += usize::from(d > 0);
+                match d {
+                    0 => [0, 0, 0, 255],
+                    1 => [40, 80, 255, 255],
+                    2 | 3 => [255, 220, 0, 255],
+                    _ => [255, (80u8).saturating_sub(d / 4), 0, 255],
+                }
+            })
+            .collect();
+        Comparison {
+            max,
+            within_one: within as f64 / self.pixels.len().max(1) as f64,
+            differing,
+            heat_map: Frame {
+                width: self.width,
+                height: self.height,
+                pixels: heat,
+            },
+        }
     }
 }

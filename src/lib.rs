@@ -2,7 +2,9 @@
 //!
 //! # Crate layout
 //!
-//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
+//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth;
+//!   [`reference::raster`] — the lecture's scan-line algorithm as a CPU renderer, and
+//!   [`raster`] — the same on a Bevy world.
 //! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`], [`RangeFalloff`].
 //! - [`material`] — [`PhongMaterial`], its pipeline key and the scene-wide shading resolved into it.
 //! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
@@ -21,6 +23,7 @@ pub mod input;
 pub mod light;
 pub mod material;
 pub mod normals;
+pub mod raster;
 pub mod reference;
 pub mod render;
 pub mod sanitize;

@@ -12,6 +12,7 @@
 //! - `fuzz`: thousands of mutated scene files, none may panic or hang.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
+//! - `raster`: the CPU scan-line renderer, and the GPU against it.
 //! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
 
 mod ecs;
@@ -21,6 +22,7 @@ mod normals;
 mod parity;
 mod paths;
 mod plugin;
+mod raster;
 mod reference;
 mod sanitize;
 mod scene;

@@ -24,7 +24,13 @@ pub(crate) const HEIGHT: u32 = 72;
 
 /// The renderer, or `None` when the tests are skipped on purpose.
 pub(crate) fn renderer() -> Option<HeadlessRenderer> {
-    match HeadlessRenderer::new(WIDTH, HEIGHT) {
+    renderer_of_size(WIDTH, HEIGHT)
+}
+
+/// A renderer of `width` × `height` frames, or `None` when the GPU tests are
+/// skipped on purpose.
+pub(crate) fn renderer_of_size(width: u32, height: u32) -> Option<HeadlessRenderer> {
+    match HeadlessRenderer::new(width, height) {
         Ok(r) => Some(r),
         Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
             eprintln!("skipping the GPU parity tests (BEVY_PHONG_SKIP_GPU_TESTS is set): {e}");
@@ -105,6 +111,26 @@ impl Errors {
 struct Outcome {
     name: String,
     errors: Errors,
+    /// The GPU frame against the CPU scan-line renderer's of the same world.
+    cpu: bevy_phong::headless::Comparison,
+}
+
+/// The CPU scan-line renderer's picture of what the renderer's one camera
+/// sees, compared with the GPU's `frame`.
+pub(crate) fn against_cpu(
+    r: &mut HeadlessRenderer,
+    frame: &Frame,
+) -> bevy_phong::headless::Comparison {
+    let world = r.world_mut();
+    let camera = world
+        .query_filtered::<Entity, With<Camera3d>>()
+        .single(world)
+        .expect("one camera");
+    let scene = bevy_phong::raster::scene_from_world(world, camera, frame.width, frame.height)
+        .expect("a raster scene");
+    frame.compare(&Frame::from(bevy_phong::reference::raster::render(
+        &scene, 2,
+    )))
 }
 
 fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
@@ -170,6 +196,7 @@ fn pixel_ray_hit(eye: &Eye, quad: &Quad, x: u32, y: u32) -> Option<Vec3> {
 fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     spawn_case(r, case);
     let frame: Frame = r.render().expect("a frame");
+    let cpu = against_cpu(r, &frame);
     let world = r.world_mut();
     let gathered = world.resource::<PhongGatheredLights>().clone();
     let space = case.lighting.color_space;
@@ -212,6 +239,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     Outcome {
         name: case.name.clone(),
         errors,
+        cpu,
     }
 }
 
@@ -489,14 +517,23 @@ fn planar_quads_match_the_reference_within_one_step() {
         let outcome = run_case(&mut r, &case);
         let e = &outcome.errors;
         println!(
-            "{:<48} pixels {:>5} (edge {:>3})  lights/pixel {:>5.1} of {:>3}  largest error {:>3}/255  within 1/255: {:>7.3}%",
+            "{:<48} pixels {:>5} (edge {:>3})  lights/pixel {:>5.1} of {:>3}  largest error {:>3}/255  within 1/255: {:>7.3}%  CPU renderer: {}",
             outcome.name,
             e.pixels,
             e.skipped,
             e.mean_listed(),
             case.lights.len(),
             e.max,
-            100.0 * e.within_share()
+            100.0 * e.within_share(),
+            outcome.cpu
+        );
+        // The CPU scan-line renderer draws the same quad: only pixels on a
+        // hard range edge may differ by more than a step.
+        assert!(
+            outcome.cpu.within_one >= 0.999 || outcome.cpu.differing <= e.skipped,
+            "{}: the CPU renderer: {}",
+            outcome.name,
+            outcome.cpu
         );
         assert!(
             e.pixels > (WIDTH * HEIGHT / 2) as usize,

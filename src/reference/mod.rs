@@ -29,6 +29,12 @@
 //! `Reflect` and serde's traits, so that the Bevy side (resources, the
 //! inspector, scene files) uses them as they are instead of copies.
 
+pub mod explain;
+mod modes;
+pub mod raster;
+
+pub use modes::{PhongInterpolation, ShadingMode};
+
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use glam::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};

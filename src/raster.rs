@@ -1,0 +1,304 @@
+//! The CPU scan-line renderer ([`reference::raster`]) on a Bevy world: what
+//! a camera sees drawn with [`PhongMaterial`], lit by the gathered lights, as
+//! a [`RasterScene`] to render on the CPU and compare with the GPU.
+//!
+//! What is taken from the world: every visible entity with a `Mesh3d` and a
+//! `MeshMaterial3d<PhongMaterial>` (triangle lists; skinned meshes are
+//! skinned on the CPU as Bevy's shader skins them), the material as the
+//! shader sees it (sanitized, in the working colour space, with the
+//! scene-wide shading resolved), its texture and sampler, the lights of
+//! [`PhongGatheredLights`], the interpolation of [`PhongShading`], the
+//! camera's transform, perspective projection and clear colour. Call it
+//! after an update, when the lights are gathered and the materials resolved.
+
+use bevy::{
+    camera::{ClearColorConfig, Projection},
+    image::{ImageAddressMode, ImageFilterMode, ImageSampler},
+    mesh::{
+        Indices, PrimitiveTopology, VertexAttributeValues,
+        skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
+    },
+    platform::collections::HashMap,
+    prelude::*,
+};
+
+use crate::{
+    PhongGatheredLights, PhongMaterial, PhongShading,
+    reference::raster::{
+        RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
+        TextureAddress,
+    },
+    sanitize::Sanitizer,
+    settings::PhongColorSpace,
+};
+
+/// Why a world could not be turned into a [`RasterScene`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum RasterError {
+    /// The camera entity has no `GlobalTransform` or no perspective
+    /// projection.
+    Camera(String),
+    /// A mesh the renderer cannot draw (not a triangle list, positions not
+    /// 3 floats): the entity and why.
+    Mesh(Entity, String),
+}
+
+impl core::fmt::Display for RasterError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Self::Camera(why) => write!(f, "the camera: {why}"),
+            Self::Mesh(entity, why) => write!(f, "the mesh of {entity}: {why}"),
+        }
+    }
+}
+
+impl std::error::Error for RasterError {}
+
+/// The scene `camera` sees, rendering a `width` × `height` image.
+pub fn scene_from_world(
+    world: &mut World,
+    camera: Entity,
+    width: u32,
+    height: u32,
+) -> Result<RasterScene, RasterError> {
+    let camera = raster_camera(world, camera, width, height)?;
+    let (clear, camera) = camera;
+    let gathered = world.resource::<PhongGatheredLights>().clone();
+    let space = gathered.color_space();
+    let interpolation = world.resource::<PhongShading>().interpolation;
+
+    let mut drawn = world.query::<(
+        Entity,
+        &Mesh3d,
+        &MeshMaterial3d<PhongMaterial>,
+        &GlobalTransform,
+        Option<&InheritedVisibility>,
+        Option<&SkinnedMesh>,
+    )>();
+    let mut scene = RasterScene {
+        meshes: Vec::new(),
+        textures: Vec::new(),
+        objects: Vec::new(),
+        lights: gathered.lights().to_vec(),
+        lighting: *gathered.lighting(),
+        interpolation,
+        display_space: space == PhongColorSpace::Display,
+        clear,
+        camera,
+    };
+    let mut mesh_index: HashMap<AssetId<Mesh>, usize> = HashMap::default();
+    let mut texture_index: HashMap<AssetId<Image>, usize> = HashMap::default();
+    let meshes = world.resource::<Assets<Mesh>>();
+    let images = world.resource::<Assets<Image>>();
+    let materials = world.resource::<Assets<PhongMaterial>>();
+    let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
+    for (entity, mesh, material, transform, visibility, skin) in drawn.iter(world) {
+        if visibility.is_some_and(|v| !v.get()) {
+            continue;
+        }
+        let (Some(data), Some(material)) = (meshes.get(&mesh.0), materials.get(&material.0)) else {
+            continue;
+        };
+        let texture = material.diffuse_texture.as_ref().and_then(|handle| {
+            if let Some(&i) = texture_index.get(&handle.id()) {
+                return Some(i);
+            }
+            let texture = raster_texture(images.get(handle)?)?;
+            scene.textures.push(texture);
+            texture_index.insert(handle.id(), scene.textures.len() - 1);
+            Some(scene.textures.len() - 1)
+        });
+        let raster_material = RasterMaterial {
+            material: material.to_reference(space, &mut Sanitizer::new()),
+            texture,
+            double_sided: material.double_sided,
+            shading: material.key().shading,
+        };
+        let (mesh, world_from_local) = match skin {
+            // Skinned: the vertices in world space, per vertex as Bevy's
+            // `skin_model` blends the joints' matrices.
+            Some(skin) => {
+                let joints: Vec<Mat4> = skin
+                    .joints
+                    .iter()
+                    .zip(
+                        bindposes
+                            .get(&skin.inverse_bindposes)
+                            .map_or(&[][..], |b| &b[..]),
+                    )
+                    .map(|(&joint, inverse)| {
+                        let global = world
+                            .get::<GlobalTransform>(joint)
+                            .map_or(Mat4::IDENTITY, GlobalTransform::to_matrix);
+                        global * *inverse
+                    })
+                    .collect();
+                let skinned =
+                    skinned_mesh(data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
+                scene.meshes.push(skinned);
+                (scene.meshes.len() - 1, Mat4::IDENTITY)
+            }
+            None => {
+                let index = match mesh_index.get(&mesh.id()) {
+                    Some(&i) => i,
+                    None => {
+                        let raster =
+                            raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
+                        scene.meshes.push(raster);
+                        mesh_index.insert(mesh.id(), scene.meshes.len() - 1);
+                        scene.meshes.len() - 1
+                    }
+                };
+                (index, transform.to_matrix())
+            }
+        };
+        scene.objects.push(RasterObject {
+            mesh,
+            world_from_local,
+            material: raster_material,
+        });
+    }
+    Ok(scene)
+}
+
+/// The camera and the clear colour's bytes.
+fn raster_camera(
+    world: &World,
+    entity: Entity,
+    width: u32,
+    height: u32,
+) -> Result<([u8; 4], RasterCamera), RasterError> {
+    let transform = world
+        .get::<GlobalTransform>(entity)
+        .ok_or_else(|| RasterError::Camera(format!("{entity} has no GlobalTransform")))?;
+    let Some(Projection::Perspective(projection)) = world.get::<Projection>(entity) else {
+        return Err(RasterError::Camera(format!(
+            "{entity} has no perspective projection"
+        )));
+    };
+    let clear = match world.get::<Camera>(entity).map(|c| &c.clear_color) {
+        Some(ClearColorConfig::Custom(color)) => *color,
+        _ => world
+            .get_resource::<ClearColor>()
+            .map_or(ClearColor::default().0, |c| c.0),
+    };
+    // The sRGB target stores the encoded linear colour.
+    let c = clear.to_srgba();
+    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    Ok((
+        [byte(c.red), byte(c.green), byte(c.blue), byte(c.alpha)],
+        RasterCamera {
+            world_from_view: transform.to_matrix(),
+            fov_y: projection.fov,
+            near: projection.near,
+            width,
+            height,
+        },
+    ))
+}
+
+fn float3(values: Option<&VertexAttributeValues>) -> Option<Vec<Vec3>> {
+    match values? {
+        VertexAttributeValues::Float32x3(v) => {
+            Some(v.iter().map(|p| Vec3::from_array(*p)).collect())
+        }
+        _ => None,
+    }
+}
+
+/// A Bevy mesh as the renderer takes it.
+fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
+    if mesh.primitive_topology() != PrimitiveTopology::TriangleList {
+        return Err(format!(
+            "{:?}, not a triangle list",
+            mesh.primitive_topology()
+        ));
+    }
+    let positions =
+        float3(mesh.attribute(Mesh::ATTRIBUTE_POSITION)).ok_or("no positions of three floats")?;
+    let normals = float3(mesh.attribute(Mesh::ATTRIBUTE_NORMAL));
+    let uvs = match mesh.attribute(Mesh::ATTRIBUTE_UV_0) {
+        Some(VertexAttributeValues::Float32x2(v)) => {
+            Some(v.iter().map(|p| Vec2::from_array(*p)).collect())
+        }
+        _ => None,
+    };
+    let indices = match mesh.indices() {
+        Some(Indices::U16(i)) => i.iter().map(|&i| u32::from(i)).collect(),
+        Some(Indices::U32(i)) => i.clone(),
+        None => (0..positions.len() as u32).collect(),
+    };
+    Ok(RasterMesh {
+        positions,
+        normals,
+        uvs,
+        indices,
+    })
+}
+
+/// A skinned mesh's vertices in world space: each position by the blend of
+/// its joints' matrices, each normal by the blend's inverse transpose.
+fn skinned_mesh(mesh: &Mesh, joints: &[Mat4]) -> Result<RasterMesh, String> {
+    let mut raster = raster_mesh(mesh)?;
+    let indices: Vec<[u16; 4]> = match mesh.attribute(Mesh::ATTRIBUTE_JOINT_INDEX) {
+        Some(VertexAttributeValues::Uint16x4(i)) => i.clone(),
+        _ => return Err("skinned, without 16-bit joint indices".into()),
+    };
+    let weights: Vec<[f32; 4]> = match mesh.attribute(Mesh::ATTRIBUTE_JOINT_WEIGHT) {
+        Some(VertexAttributeValues::Float32x4(w)) => w.clone(),
+        _ => return Err("skinned, without joint weights".into()),
+    };
+    let joint = |i: u16| {
+        joints
+            .get(usize::from(i))
+            .copied()
+            .unwrap_or(Mat4::IDENTITY)
+    };
+    for (k, position) in raster.positions.iter_mut().enumerate() {
+        let (j, w) = (
+            indices.get(k).copied().unwrap_or_default(),
+            weights.get(k).copied().unwrap_or_default(),
+        );
+        let m = joint(j[0]) * w[0] + joint(j[1]) * w[1] + joint(j[2]) * w[2] + joint(j[3]) * w[3];
+        *position = m.transform_point3(*position);
+        if let Some(normals) = raster.normals.as_mut() {
+            let n = normals[k];
+            if n != Vec3::ZERO {
+                normals[k] = (Mat3::from_mat4(m).inverse().transpose() * n).normalize();
+            }
+        }
+    }
+    Ok(raster)
+}
+
+/// An image as linear texels and its sampler (the plugin default: linear
+/// filtering, clamped to the edge), or `None` when its pixels cannot be read.
+fn raster_texture(image: &Image) -> Option<RasterTexture> {
+    let size = image.size();
+    let mut texels = Vec::with_capacity((size.x * size.y) as usize);
+    for y in 0..size.y {
+        for x in 0..size.x {
+            let c = image.get_color_at(x, y).ok()?.to_linear();
+            texels.push(Vec4::new(c.red, c.green, c.blue, c.alpha));
+        }
+    }
+    let address = |mode: ImageAddressMode| match mode {
+        ImageAddressMode::Repeat => TextureAddress::Repeat,
+        ImageAddressMode::MirrorRepeat => TextureAddress::MirrorRepeat,
+        _ => TextureAddress::ClampToEdge,
+    };
+    let (address, nearest) = match &image.sampler {
+        ImageSampler::Descriptor(d) => (
+            [address(d.address_mode_u), address(d.address_mode_v)],
+            d.mag_filter == ImageFilterMode::Nearest,
+        ),
+        ImageSampler::Default => ([TextureAddress::ClampToEdge; 2], false),
+    };
+    Some(RasterTexture {
+        width: size.x,
+        height: size.y,
+        texels,
+        address,
+        nearest,
+    })
+}

@@ -1,0 +1,62 @@
+//! Where the equation is evaluated (flat, Gouraud, Phong) and how vertex
+//! values are interpolated: what the shader specializes on, and what the CPU
+//! renderer ([`raster`](super::raster)) does the same way.
+
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
+
+/// Where the illumination equation is evaluated.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub enum ShadingMode {
+    /// Once per face: the equation with the face normal (from the triangle's
+    /// geometry) at the face's first (provoking) vertex, so the colour is
+    /// constant across the face. (The fragment stage evaluates it for every
+    /// pixel of the face, each time with the same inputs: the normal from
+    /// screen-space derivatives of the world position, the position of the
+    /// provoking vertex.)
+    Flat,
+    /// At each vertex, with the vertex normal; the colour, clamped to
+    /// `[0, 1]` at the vertex (as OpenGL clamps the vertex colour), is
+    /// interpolated across the triangle. A textured material's vertex gives
+    /// two colours, each clamped there: the ambient + diffuse part, which the
+    /// texel multiplies per pixel, and the emissive + specular part (OpenGL's
+    /// separate specular colour), added after; the sum is clamped again
+    /// ([`reference::gouraud_textured_vertex_terms`](super::gouraud_textured_vertex_terms)).
+    Gouraud,
+    /// Normals are interpolated and renormalized, the equation runs per pixel.
+    #[default]
+    Phong,
+}
+
+impl ShadingMode {
+    /// The three modes, in the order the cycle key visits them.
+    pub const ALL: [Self; 3] = [Self::Flat, Self::Gouraud, Self::Phong];
+
+    /// "flat", "Gouraud" or "Phong".
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Flat => "flat",
+            Self::Gouraud => "Gouraud",
+            Self::Phong => "Phong",
+        }
+    }
+}
+
+/// How the values of the vertices are interpolated across a triangle.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub enum PhongInterpolation {
+    /// The course's scan-line interpolation: linear in screen space (WGSL's
+    /// `@interpolate(linear)`), the formulas of
+    /// [`reference::scanline_interpolate`](super::scanline_interpolate).
+    #[default]
+    ScreenLinear,
+    /// Perspective-correct interpolation (WGSL's default), linear in world
+    /// space. It differs from screen-linear where a triangle spans a range of
+    /// depths, e.g. a large floor seen at a grazing angle.
+    Perspective,
+}

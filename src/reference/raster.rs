@@ -1,0 +1,1058 @@
+//! The lecture's scan-line algorithm as a CPU renderer, with glam and the
+//! [`reference`](super) equation only.
+//!
+//! Each triangle is walked as the Gouraud and Phong slides walk it: for each
+//! scan line, the two edges it crosses give the intersections `x4`, `x5` and
+//! the values there, interpolated along each edge from its end vertices
+//! (`I4 = (y4-y2)/(y1-y2) I1 + (y1-y4)/(y1-y2) I2`, the same for `I5`, `N4`,
+//! `N5`); then along the scan line between them
+//! (`Ip = (x5-xp)/(x5-x4) I4 + (xp-x4)/(x5-x4) I5`). Every colour is the
+//! reference's.
+//!
+//! The rules are the GPU's, so that edges and silhouettes land on the same
+//! pixels as on a Vulkan device (checked against Mesa's lavapipe):
+//!
+//! - vertices are transformed by the object's matrix and Bevy's camera
+//!   (its infinite reverse-Z perspective), clipped against the near plane
+//!   (and a guard band far outside the image) in clip space, with the
+//!   varyings interpolated linearly there, as a GPU clips;
+//! - screen positions are snapped to 1/256 pixel ([`SUBPIXEL_BITS`], what
+//!   lavapipe uses), pixel centres are at `.5`, and a pixel belongs to a
+//!   triangle by Vulkan's top-left rule: a scan line takes the edges that
+//!   cross it with the upper end included and the lower excluded, and a
+//!   span from its left intersection (included) to its right (excluded),
+//!   decided exactly in integers;
+//! - back faces (clockwise on screen) are culled unless the material is
+//!   double-sided; depth is `near / w`, compared with `>=` (Bevy's reverse Z);
+//! - flat shading takes the face normal and the position of the triangle's
+//!   first vertex; Gouraud clamps at the vertex (two parts when textured);
+//!   Phong interpolates the normal and the world position (the latter always
+//!   perspective-correctly, as the GPU does), and evaluates the equation at
+//!   the pixel; screen-linear or perspective-correct interpolation as
+//!   [`PhongInterpolation`] says (perspective-correct: the same walk on
+//!   `I / w` and `1 / w`);
+//! - textures are sampled as Bevy's default sampler samples them: bilinear,
+//!   clamped to the edge, no mipmaps, filtered after the sRGB decode.
+//!
+//! Rows are shared out among threads ([`render`]); [`trace`] reports the
+//! scan-line quantities and the equation at one pixel.
+
+use core::fmt;
+
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+
+use super::{
+    Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint,
+    explain::{Explanation, Rgb, explain},
+    output_byte, shade, shade_terms,
+};
+
+/// Bits of subpixel precision of the screen positions: 8, as lavapipe
+/// rasterizes (Vulkan asks for at least 4).
+pub const SUBPIXEL_BITS: u32 = 8;
+const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
+
+/// Triangles reaching farther outside the image than this many image sizes
+/// are clipped there too (no pixel inside changes; the integers stay small).
+const GUARD_BAND: f32 = 8.0;
+
+/// The most varyings a vertex carries: the world position (3) and UV (2),
+/// and Gouraud's four textured colours (12), or Phong's normal (3).
+const MAX_VARYINGS: usize = 17;
+
+/// A triangle mesh in its object's local space.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RasterMesh {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Vertex normals, if the mesh has them (without: the face normal in
+    /// flat and Phong shading, the view direction in Gouraud's).
+    pub normals: Option<Vec<Vec3>>,
+    /// Texture coordinates, if the mesh has them (without: no texture).
+    pub uvs: Option<Vec<Vec2>>,
+    /// Three vertex indices per triangle (a triangle list).
+    pub indices: Vec<u32>,
+}
+
+/// What a texture coordinate outside `[0, 1]` reads (a sampler's address mode).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum TextureAddress {
+    /// The edge texel (Bevy's default).
+    #[default]
+    ClampToEdge,
+    /// The texture repeats.
+    Repeat,
+    /// The texture repeats, mirrored every other time.
+    MirrorRepeat,
+}
+
+impl TextureAddress {
+    /// The texel index `i` of a row or column of `n` texels reads.
+    fn wrap(self, i: i64, n: i64) -> i64 {
+        match self {
+            Self::ClampToEdge => i.clamp(0, n - 1),
+            Self::Repeat => i.rem_euclid(n),
+            Self::MirrorRepeat => {
+                let m = i.rem_euclid(2 * n);
+                if m < n { m } else { 2 * n - 1 - m }
+            }
+        }
+    }
+}
+
+/// A texture, as linear RGBA texels (row 0 at `v = 0`), sampled as a GPU
+/// sampler does; the defaults are Bevy's default sampler: bilinear
+/// filtering, clamped to the edge, no mipmaps.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RasterTexture {
+    /// Width in texels.
+    pub width: u32,
+    /// Height in texels.
+    pub height: u32,
+    /// `width * height` linear RGBA values, row-major.
+    pub texels: Vec<Vec4>,
+    /// Address modes along `u` and `v`.
+    pub address: [TextureAddress; 2],
+    /// Nearest-texel sampling instead of bilinear filtering.
+    pub nearest: bool,
+}
+
+impl RasterTexture {
+    /// The sampled linear RGB at `uv` (white where there is nothing to sample).
+    pub fn sample(&self, uv: Vec2) -> Vec3 {
+        if self.width == 0 || self.height == 0 || !uv.is_finite() {
+            return Vec3::ONE;
+        }
+        let (w, h) = (self.width as i64, self.height as i64);
+        let texel = |i: i64, j: i64| {
+            let (i, j) = (self.address[0].wrap(i, w), self.address[1].wrap(j, h));
+            self.texels[(j * w + i) as usize].xyz()
+        };
+        let x = uv.x as f64 * w as f64;
+        let y = uv.y as f64 * h as f64;
+        if self.nearest {
+            return texel(x.floor() as i64, y.floor() as i64);
+        }
+        let (x, y) = (x - 0.5, y - 0.5);
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = ((x - x0) as f32, (y - y0) as f32);
+        let (i, j) = (x0 as i64, y0 as i64);
+        let top = texel(i, j).lerp(texel(i + 1, j), fx);
+        let bottom = texel(i, j + 1).lerp(texel(i + 1, j + 1), fx);
+        top.lerp(bottom, fy)
+    }
+}
+
+/// How an object's surface is shaded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RasterMaterial {
+    /// The reflectivities in the working colour space.
+    pub material: Material,
+    /// The texture in [`RasterScene::textures`] that multiplies `K_A` and
+    /// `K_D`, if any.
+    pub texture: Option<usize>,
+    /// Back faces are drawn (not culled).
+    pub double_sided: bool,
+    /// Where the equation is evaluated (the scene-wide override applied).
+    pub shading: ShadingMode,
+}
+
+/// A mesh of [`RasterScene::meshes`] placed in the world with a material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RasterObject {
+    /// The mesh.
+    pub mesh: usize,
+    /// Its placement.
+    pub world_from_local: Mat4,
+    /// Its material.
+    pub material: RasterMaterial,
+}
+
+/// Bevy's perspective camera: infinite reverse-Z projection.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RasterCamera {
+    /// The camera's placement (its `GlobalTransform`).
+    pub world_from_view: Mat4,
+    /// Vertical field of view, radians.
+    pub fov_y: f32,
+    /// Near plane distance.
+    pub near: f32,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+}
+
+impl RasterCamera {
+    /// Where the eye is.
+    pub fn eye(&self) -> Vec3 {
+        self.world_from_view.w_axis.xyz()
+    }
+
+    /// World to clip space (Bevy's `Mat4::perspective_infinite_reverse_rh`).
+    pub fn clip_from_world(&self) -> Mat4 {
+        let aspect = self.width as f32 / self.height.max(1) as f32;
+        Mat4::perspective_infinite_reverse_rh(self.fov_y, aspect, self.near)
+            * self.world_from_view.inverse()
+    }
+}
+
+/// Everything drawn in one picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RasterScene {
+    /// The meshes the objects use.
+    pub meshes: Vec<RasterMesh>,
+    /// The textures the materials use.
+    pub textures: Vec<RasterTexture>,
+    /// What is drawn, in draw order (with equal depths, a later one wins).
+    pub objects: Vec<RasterObject>,
+    /// The lights, in the working colour space.
+    pub lights: Vec<Light>,
+    /// The global ambient light, two-sided lighting and toggles.
+    pub lighting: Lighting,
+    /// Screen-linear (the slides) or perspective-correct interpolation of
+    /// Gouraud colours and Phong normals.
+    pub interpolation: PhongInterpolation,
+    /// Whether the equation works on display values (output `round(255 I)`)
+    /// or linear ones (output `round(255 srgb(I))`).
+    pub display_space: bool,
+    /// The bytes of pixels no triangle covers.
+    pub clear: [u8; 4],
+    /// The camera.
+    pub camera: RasterCamera,
+}
+
+/// A rendered picture: RGBA bytes, rows top to bottom.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RasterImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` RGBA pixels, row-major, top row first.
+    pub pixels: Vec<[u8; 4]>,
+}
+
+impl RasterImage {
+    /// The pixel at column `x`, row `y`.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+}
+
+/// A vertex after the vertex stage, in clip space.
+#[derive(Debug, Clone, Copy)]
+struct ClipVertex {
+    clip: Vec4,
+    /// Interpolated linearly on screen (times `w` at clipping, see [`clip`]).
+    linear: [f32; MAX_VARYINGS],
+    /// Interpolated perspective-correctly.
+    perspective: [f32; MAX_VARYINGS],
+}
+
+/// A vertex on screen, ready for the walk.
+#[derive(Debug, Clone, Copy)]
+struct ScreenVertex {
+    /// Snapped screen position, pixels.
+    screen: Vec2,
+    /// The same in fixed point (1/256 pixel).
+    fixed: [i64; 2],
+    /// `near / w`.
+    depth: f32,
+    /// `1 / w`.
+    inv_w: f32,
+    linear: [f32; MAX_VARYINGS],
+    /// Perspective varyings divided by `w`.
+    perspective: [f32; MAX_VARYINGS],
+}
+
+/// Where an object's varyings are.
+#[derive(Debug, Clone, Copy)]
+struct Layout {
+    /// Interpolated along the scan line: `linear` or `perspective`.
+    shading_linear: bool,
+}
+
+/// Offsets in the perspective varyings.
+const POSITION: usize = 0;
+const UV: usize = 3;
+const SHADING_PERSPECTIVE: usize = 5;
+
+/// A triangle after clipping, on screen, with what its pixels need.
+#[derive(Debug, Clone, Copy)]
+struct ScreenTriangle {
+    vertices: [ScreenVertex; 3],
+    object: usize,
+    /// The mesh triangle it comes from.
+    triangle: usize,
+    front_facing: bool,
+    layout: Layout,
+    /// Flat shading: the face normal and the first vertex's position.
+    face_normal: Vec3,
+    flat_position: Vec3,
+    /// Flat shading without a texture: the colour, computed once.
+    flat_color: Option<Vec3>,
+    /// The rows it touches.
+    rows: (u32, u32),
+}
+
+/// The vertex stage: positions, normals and the per-vertex equation
+/// (Gouraud) of one object's triangle `t`, in clip space.
+fn vertex_stage(
+    scene: &RasterScene,
+    object: &RasterObject,
+    t: usize,
+    clip_from_world: Mat4,
+) -> Option<([ClipVertex; 3], Vec3, Vec3, Layout)> {
+    let mesh = &scene.meshes[object.mesh];
+    let index = |k: usize| mesh.indices.get(3 * t + k).map(|&i| i as usize);
+    let ids = [index(0)?, index(1)?, index(2)?];
+    if ids.iter().any(|&i| i >= mesh.positions.len()) {
+        return None;
+    }
+    let normal_from_local = Mat3::from_mat4(object.world_from_local)
+        .inverse()
+        .transpose();
+    let world = ids.map(|i| object.world_from_local.transform_point3(mesh.positions[i]));
+    // Bevy's `mesh_normal_local_to_world`: normalized, a zero normal kept.
+    let normal = |i: usize| -> Vec3 {
+        match &mesh.normals {
+            Some(normals) => {
+                let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
+                if n == Vec3::ZERO {
+                    n
+                } else {
+                    (normal_from_local * n).normalize()
+                }
+            }
+            None => Vec3::ZERO,
+        }
+    };
+    let normals = ids.map(normal);
+    let uvs = ids.map(|i| {
+        mesh.uvs
+            .as_ref()
+            .and_then(|uvs| uvs.get(i).copied())
+            .unwrap_or(Vec2::ZERO)
+    });
+    let m = &object.material;
+    let textured = m.texture.is_some() && mesh.uvs.is_some();
+    let eye = scene.camera.eye();
+    let shading_linear = scene.interpolation == PhongInterpolation::ScreenLinear;
+    let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
+        let point = SurfacePoint {
+            position,
+            normal,
+            front_facing: front,
+        };
+        shade_terms(&m.material, &scene.lights, &scene.lighting, &point, eye)
+    };
+    let mut vertices = [0, 1, 2].map(|k| ClipVertex {
+        clip: clip_from_world * world[k].extend(1.0),
+        linear: [0.0; MAX_VARYINGS],
+        perspective: [0.0; MAX_VARYINGS],
+    });
+    for (k, v) in vertices.iter_mut().enumerate() {
+        v.perspective[POSITION..POSITION + 3].copy_from_slice(&world[k].to_array());
+        v.perspective[UV..UV + 2].copy_from_slice(&uvs[k].to_array());
+        let values: Vec<f32> = match m.shading {
+            ShadingMode::Phong => normals[k].to_array().to_vec(),
+            ShadingMode::Flat => Vec::new(),
+            ShadingMode::Gouraud => {
+                // Both faces; the back one only differs with two-sided lighting.
+                let front = gouraud_terms(world[k], normals[k], true);
+                let back = if scene.lighting.two_sided {
+                    gouraud_terms(world[k], normals[k], false)
+                } else {
+                    front
+                };
+                if textured {
+                    let (f, b) = (front.clamped(), back.clamped());
+                    [
+                        f.ambient_diffuse,
+                        f.emissive_specular,
+                        b.ambient_diffuse,
+                        b.emissive_specular,
+                    ]
+                    .iter()
+                    .flat_map(|c| c.to_array())
+                    .collect()
+                } else {
+                    let color = |t: ShadedTerms| t.combine(Vec3::ONE).clamp(Vec3::ZERO, Vec3::ONE);
+                    [color(front), color(back)]
+                        .iter()
+                        .flat_map(|c| c.to_array())
+                        .collect()
+                }
+            }
+        };
+        if shading_linear {
+            v.linear[..values.len()].copy_from_slice(&values);
+        } else {
+            v.perspective[SHADING_PERSPECTIVE..SHADING_PERSPECTIVE + values.len()]
+                .copy_from_slice(&values);
+        }
+    }
+    let face_normal =
+        super::normalize_or((world[1] - world[0]).cross(world[2] - world[0]), Vec3::ZERO);
+    Some((vertices, face_normal, world[0], Layout { shading_linear }))
+}
+
+/// The point between `a` and `b` at `t` in clip space, with its varyings as
+/// a GPU clips them: linearly in clip space. The screen-linear varyings are
+/// sent as `value * w` (as the shader does), so their value at the new
+/// vertex is `lerp(value * w) / lerp(w)`.
+fn lerp_vertex(a: &ClipVertex, b: &ClipVertex, t: f32) -> ClipVertex {
+    let clip = a.clip.lerp(b.clip, t);
+    let mut out = ClipVertex {
+        clip,
+        linear: [0.0; MAX_VARYINGS],
+        perspective: [0.0; MAX_VARYINGS],
+    };
+    for i in 0..MAX_VARYINGS {
+        let weighted =
+            a.linear[i] * a.clip.w + (b.linear[i] * b.clip.w - a.linear[i] * a.clip.w) * t;
+        out.linear[i] = weighted / clip.w;
+        out.perspective[i] = a.perspective[i] + (b.perspective[i] - a.perspective[i]) * t;
+    }
+    out
+}
+
+/// Clips a polygon against the plane `distance(v) >= 0` (Sutherland–Hodgman).
+fn clip_against(polygon: Vec<ClipVertex>, distance: impl Fn(Vec4) -> f32) -> Vec<ClipVertex> {
+    let mut out = Vec::with_capacity(polygon.len() + 1);
+    for i in 0..polygon.len() {
+        let (a, b) = (&polygon[i], &polygon[(i + 1) % polygon.len()]);
+        let (da, db) = (distance(a.clip), distance(b.clip));
+        if da >= 0.0 {
+            out.push(*a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            out.push(lerp_vertex(a, b, da / (da - db)));
+        }
+    }
+    out
+}
+
+/// Clips a triangle against the near plane (`w >= near`, Bevy's reverse-Z
+/// clip volume) and the guard band.
+fn clip(vertices: [ClipVertex; 3], near: f32) -> Vec<ClipVertex> {
+    let mut polygon = vertices.to_vec();
+    polygon = clip_against(polygon, |c| c.w - near);
+    for (axis, sign) in [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)] {
+        if polygon.is_empty() {
+            break;
+        }
+        polygon = clip_against(polygon, |c| GUARD_BAND * c.w - sign * c[axis]);
+    }
+    polygon
+}
+
+/// A clipped vertex on screen: the viewport transform, snapped.
+fn to_screen(v: &ClipVertex, width: u32, height: u32) -> ScreenVertex {
+    let inv_w = 1.0 / v.clip.w;
+    let ndc = v.clip.xyz() * inv_w;
+    let x = (ndc.x as f64 + 1.0) * 0.5 * width as f64;
+    let y = (1.0 - ndc.y as f64) * 0.5 * height as f64;
+    let fixed = [(x * SUBPIXEL).round() as i64, (y * SUBPIXEL).round() as i64];
+    let mut perspective = v.perspective;
+    for value in &mut perspective {
+        *value *= inv_w;
+    }
+    ScreenVertex {
+        screen: Vec2::new(
+            (fixed[0] as f64 / SUBPIXEL) as f32,
+            (fixed[1] as f64 / SUBPIXEL) as f32,
+        ),
+        fixed,
+        depth: ndc.z,
+        inv_w,
+        linear: v.linear,
+        perspective,
+    }
+}
+
+/// Every triangle of the scene, through the vertex stage, clipping and the
+/// viewport, culled as Bevy's pipeline culls.
+fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
+    let clip_from_world = scene.camera.clip_from_world();
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let eye = scene.camera.eye();
+    let mut triangles = Vec::new();
+    for (o, object) in scene.objects.iter().enumerate() {
+        let mesh = &scene.meshes[object.mesh];
+        for t in 0..mesh.indices.len() / 3 {
+            let Some((vertices, face_normal, flat_position, layout)) =
+                vertex_stage(scene, object, t, clip_from_world)
+            else {
+                continue;
+            };
+            let polygon = clip(vertices, scene.camera.near);
+            if polygon.len() < 3 {
+                continue;
+            }
+            let on_screen: Vec<ScreenVertex> = polygon
+                .iter()
+                .map(|v| to_screen(v, width, height))
+                .collect();
+            // A fan; every piece has the winding of the whole (y down on
+            // screen: counter-clockwise in NDC is a negative area here).
+            for k in 1..on_screen.len() - 1 {
+                let tri = [on_screen[0], on_screen[k], on_screen[k + 1]];
+                let area = cross_fixed(tri[0].fixed, tri[1].fixed, tri[2].fixed);
+                if area == 0 {
+                    continue;
+                }
+                let front_facing = area < 0;
+                if !front_facing && !object.material.double_sided {
+                    continue;
+                }
+                let m = &object.material;
+                let flat_color =
+                    (m.shading == ShadingMode::Flat && m.texture.is_none()).then(|| {
+                        let point = SurfacePoint {
+                            position: flat_position,
+                            normal: face_normal,
+                            front_facing,
+                        };
+                        shade(
+                            &m.material,
+                            &scene.lights,
+                            &scene.lighting,
+                            &point,
+                            eye,
+                            Vec3::ONE,
+                        )
+                    });
+                let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
+                let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
+                let rows = (
+                    (top - 0.5).ceil().max(0.0) as u32,
+                    ((bottom - 0.5).ceil().max(0.0) as u32).min(height),
+                );
+                triangles.push(ScreenTriangle {
+                    vertices: tri,
+                    object: o,
+                    triangle: t,
+                    front_facing,
+                    layout,
+                    face_normal,
+                    flat_position,
+                    flat_color,
+                    rows,
+                });
+            }
+        }
+    }
+    triangles
+}
+
+/// `(b - a) x (c - a)` in fixed point.
+fn cross_fixed(a: [i64; 2], b: [i64; 2], c: [i64; 2]) -> i64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// Where an edge crosses a scan line, and the values there.
+#[derive(Debug, Clone, Copy)]
+struct Crossing {
+    /// The edge's end vertices (indices into the triangle), upper first.
+    edge: (usize, usize),
+    /// `x4` (or `x5`): the intersection, pixels.
+    x: f64,
+    /// The weight of the upper vertex: `(y - y_lower) / (y_upper - y_lower)`.
+    weight: f64,
+    /// The values interpolated along the edge.
+    depth: f32,
+    inv_w: f32,
+    linear: [f32; MAX_VARYINGS],
+    perspective: [f32; MAX_VARYINGS],
+}
+
+/// The edge `i -> j` of `tri` if it crosses the scan line through pixel
+/// centres `yc` (in 1/256 pixel): the upper end included, the lower
+/// excluded. Horizontal edges never cross.
+fn crossing(tri: &ScreenTriangle, i: usize, j: usize, yc: i64) -> Option<Crossing> {
+    let (a, b) = (&tri.vertices[i], &tri.vertices[j]);
+    let (upper, lower, ui, li) = if a.fixed[1] < b.fixed[1] {
+        (a, b, i, j)
+    } else {
+        (b, a, j, i)
+    };
+    if !(upper.fixed[1] <= yc && yc < lower.fixed[1]) {
+        return None;
+    }
+    // The slides' edge interpolation: I4 = (y4 - y2)/(y1 - y2) I1 + (y1 - y4)/(y1 - y2) I2,
+    // with 1 the upper vertex and 2 the lower.
+    let weight = (yc - lower.fixed[1]) as f64 / (upper.fixed[1] - lower.fixed[1]) as f64;
+    let lerp = |u: f32, l: f32| (weight * u as f64 + (1.0 - weight) * l as f64) as f32;
+    let x = weight * upper.fixed[0] as f64 + (1.0 - weight) * lower.fixed[0] as f64;
+    let mut linear = [0.0; MAX_VARYINGS];
+    let mut perspective = [0.0; MAX_VARYINGS];
+    for k in 0..MAX_VARYINGS {
+        linear[k] = lerp(upper.linear[k], lower.linear[k]);
+        perspective[k] = lerp(upper.perspective[k], lower.perspective[k]);
+    }
+    Some(Crossing {
+        edge: (ui, li),
+        x: x / SUBPIXEL,
+        weight,
+        depth: lerp(upper.depth, lower.depth),
+        inv_w: lerp(upper.inv_w, lower.inv_w),
+        linear,
+        perspective,
+    })
+}
+
+/// Whether the pixel centre `xc` (1/256 pixel) lies right of the edge
+/// `i -> j` at the scan line `yc`, or on it (`inclusive`), decided exactly.
+fn right_of(tri: &ScreenTriangle, edge: (usize, usize), xc: i64, yc: i64, inclusive: bool) -> bool {
+    let (a, b) = (tri.vertices[edge.0].fixed, tri.vertices[edge.1].fixed);
+    // The edge's x at yc is a.x + (yc - a.y)(b.x - a.x)/(b.y - a.y); compare
+    // (xc - a.x)(b.y - a.y) with (yc - a.y)(b.x - a.x), minding the sign.
+    let dy = b[1] - a[1];
+    let lhs = (xc - a[0]) as i128 * dy as i128;
+    let rhs = (yc - a[1]) as i128 * (b[0] - a[0]) as i128;
+    let (lhs, rhs) = if dy > 0 { (lhs, rhs) } else { (-lhs, -rhs) };
+    if inclusive { lhs >= rhs } else { lhs > rhs }
+}
+
+/// What one pixel of one triangle gets: its depth and its varyings, and how
+/// they were found (for [`trace`]).
+#[derive(Debug, Clone, Copy)]
+struct Fragment {
+    depth: f32,
+    inv_w: f32,
+    linear: [f32; MAX_VARYINGS],
+    perspective: [f32; MAX_VARYINGS],
+    left: Crossing,
+    right: Crossing,
+    /// `(xp - x4) / (x5 - x4)`.
+    along: f64,
+}
+
+impl Fragment {
+    /// A perspective-correct varying.
+    fn perspective(&self, k: usize) -> f32 {
+        self.perspective[k] / self.inv_w
+    }
+
+    fn vec3_perspective(&self, k: usize) -> Vec3 {
+        Vec3::new(
+            self.perspective(k),
+            self.perspective(k + 1),
+            self.perspective(k + 2),
+        )
+    }
+
+    /// A shading varyings' vector (normal or colour number `n`).
+    fn shading(&self, layout: Layout, n: usize) -> Vec3 {
+        if layout.shading_linear {
+            Vec3::from_slice(&self.linear[3 * n..3 * n + 3])
+        } else {
+            self.vec3_perspective(SHADING_PERSPECTIVE + 3 * n)
+        }
+    }
+}
+
+/// The pixels of `tri` on row `y`: for each, its column and fragment.
+fn walk_row(tri: &ScreenTriangle, y: u32, mut visit: impl FnMut(u32, Fragment), width: u32) {
+    let yc = ((y as f64 + 0.5) * SUBPIXEL) as i64;
+    let mut crossings = [(0, 1), (1, 2), (2, 0)]
+        .into_iter()
+        .filter_map(|(i, j)| crossing(tri, i, j, yc));
+    let (Some(a), Some(b)) = (crossings.next(), crossings.next()) else {
+        return;
+    };
+    // Left and right: which edge is left is decided by the third vertex's
+    // side; the float x's order is the same except where they meet.
+    let (left, right) = if a.x < b.x || (a.x == b.x && a.edge.1 == b.edge.1) {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let first = ((left.x - 0.5).floor().max(0.0) as u32).min(width);
+    let last = ((right.x + 0.5).ceil().max(0.0) as u32).min(width);
+    let span = right.x - left.x;
+    for x in first..last {
+        let xc = ((x as f64 + 0.5) * SUBPIXEL) as i64;
+        // In the span: on or right of the left edge, strictly left of the right.
+        if !right_of(tri, left.edge, xc, yc, true) || right_of(tri, right.edge, xc, yc, true) {
+            continue;
+        }
+        // Along the scan line: Ip = (x5 - xp)/(x5 - x4) I4 + (xp - x4)/(x5 - x4) I5.
+        let along = if span.abs() < 1e-12 {
+            0.0
+        } else {
+            (x as f64 + 0.5 - left.x) / span
+        };
+        let lerp = |l: f32, r: f32| ((1.0 - along) * l as f64 + along * r as f64) as f32;
+        let mut linear = [0.0; MAX_VARYINGS];
+        let mut perspective = [0.0; MAX_VARYINGS];
+        for k in 0..MAX_VARYINGS {
+            linear[k] = lerp(left.linear[k], right.linear[k]);
+            perspective[k] = lerp(left.perspective[k], right.perspective[k]);
+        }
+        visit(
+            x,
+            Fragment {
+                depth: lerp(left.depth, right.depth),
+                inv_w: lerp(left.inv_w, right.inv_w),
+                linear,
+                perspective,
+                left,
+                right,
+                along,
+            },
+        );
+    }
+}
+
+/// The colour of a fragment of `tri`, before the output encoding.
+fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Vec3 {
+    let object = &scene.objects[tri.object];
+    let m = &object.material;
+    let mesh = &scene.meshes[object.mesh];
+    let texel = match m.texture {
+        Some(t) if mesh.uvs.is_some() => {
+            let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
+            let sampled = scene.textures[t].sample(uv);
+            if scene.display_space {
+                sampled.map(super::linear_to_srgb)
+            } else {
+                sampled
+            }
+        }
+        _ => Vec3::ONE,
+    };
+    let front = tri.front_facing;
+    let eye = scene.camera.eye();
+    match m.shading {
+        ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
+            let point = SurfacePoint {
+                position: tri.flat_position,
+                normal: tri.face_normal,
+                front_facing: front,
+            };
+            shade(
+                &m.material,
+                &scene.lights,
+                &scene.lighting,
+                &point,
+                eye,
+                texel,
+            )
+        }),
+        ShadingMode::Gouraud => {
+            let textured = m.texture.is_some() && mesh.uvs.is_some();
+            if textured {
+                let base = if front { 0 } else { 2 };
+                let terms = ShadedTerms {
+                    ambient_diffuse: f.shading(tri.layout, base),
+                    emissive_specular: f.shading(tri.layout, base + 1),
+                };
+                super::gouraud_textured_color(terms, texel)
+            } else {
+                f.shading(tri.layout, if front { 0 } else { 1 })
+            }
+        }
+        ShadingMode::Phong => {
+            let normal = if mesh.normals.is_some() {
+                f.shading(tri.layout, 0)
+            } else {
+                tri.face_normal
+            };
+            let point = SurfacePoint {
+                position: f.vec3_perspective(POSITION),
+                normal,
+                front_facing: front,
+            };
+            shade(
+                &m.material,
+                &scene.lights,
+                &scene.lighting,
+                &point,
+                eye,
+                texel,
+            )
+        }
+    }
+}
+
+/// Renders `scene` with `threads` threads (rows shared out in bands).
+pub fn render(scene: &RasterScene, threads: usize) -> RasterImage {
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let triangles = setup(scene);
+    let mut pixels = vec![scene.clear; (width * height) as usize];
+    let threads = threads.clamp(1, height.max(1) as usize);
+    let band = (height as usize).div_ceil(threads).max(1);
+    std::thread::scope(|s| {
+        for (b, rows) in pixels.chunks_mut(band * width as usize).enumerate() {
+            let triangles = &triangles;
+            s.spawn(move || {
+                let y0 = (b * band) as u32;
+                let y1 = y0 + (rows.len() / width as usize) as u32;
+                let mut depth = vec![0.0f32; rows.len()];
+                for tri in triangles {
+                    let (from, to) = (tri.rows.0.max(y0), tri.rows.1.min(y1));
+                    for y in from..to {
+                        let row = ((y - y0) * width) as usize;
+                        walk_row(
+                            tri,
+                            y,
+                            |x, f| {
+                                let at = row + x as usize;
+                                // Bevy's reverse Z: nearer is greater; the
+                                // depth buffer is cleared to 0.
+                                if f.depth >= depth[at] && f.depth <= 1.0 {
+                                    depth[at] = f.depth;
+                                    let c = fragment_color(scene, tri, &f);
+                                    let byte = |i: usize| output_byte(c[i], scene.display_space);
+                                    rows[at] = [byte(0), byte(1), byte(2), 255];
+                                }
+                            },
+                            width,
+                        );
+                    }
+                }
+            });
+        }
+    });
+    RasterImage {
+        width,
+        height,
+        pixels,
+    }
+}
+
+/// One pixel, explained: which triangle covers it, the scan line's walk and
+/// the equation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PixelTrace {
+    /// The pixel.
+    pub pixel: (u32, u32),
+    /// The object (index into [`RasterScene::objects`]) and its mesh's
+    /// triangle.
+    pub object: usize,
+    /// The triangle of the object's mesh.
+    pub triangle: usize,
+    /// How it is shaded.
+    pub shading: ShadingMode,
+    /// Whether its front is seen.
+    pub front_facing: bool,
+    /// The triangle's vertices on screen (after clipping: a piece of it).
+    pub screen: [Vec2; 3],
+    /// The scan line, `y` of the pixel centre.
+    pub scan_line: f32,
+    /// Left and right intersections `x4`, `x5`, each with the edge (vertex
+    /// numbers 1 to 3 of [`screen`](Self::screen)) and the weight of its
+    /// upper end.
+    pub intersections: [(f32, (usize, usize), f32); 2],
+    /// What is interpolated (`I` Gouraud colours, `N` Phong normals) at the
+    /// three vertices, the two intersections (`I4`, `I5`) and the pixel (`Ip`).
+    pub values: Option<([Vec3; 3], Vec3, Vec3, Vec3)>,
+    /// `(xp - x4) / (x5 - x4)`.
+    pub along: f32,
+    /// The equation at the pixel (Phong), at the first vertex (flat), or at
+    /// each vertex (Gouraud).
+    pub equations: Vec<Explanation>,
+    /// The colour written.
+    pub color: Vec3,
+    /// Its bytes.
+    pub bytes: [u8; 4],
+}
+
+/// The nearest triangle at pixel `(x, y)`, walked as [`render`] walks it.
+/// `None` where no triangle covers it.
+pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
+    let triangles = setup(scene);
+    let mut best: Option<(&ScreenTriangle, Fragment)> = None;
+    for tri in &triangles {
+        if y < tri.rows.0 || y >= tri.rows.1 {
+            continue;
+        }
+        walk_row(
+            tri,
+            y,
+            |px, f| {
+                if px == x
+                    && f.depth <= 1.0
+                    && best.as_ref().is_none_or(|(_, b)| f.depth >= b.depth)
+                {
+                    best = Some((tri, f));
+                }
+            },
+            scene.camera.width,
+        );
+    }
+    let (tri, f) = best?;
+    let object = &scene.objects[tri.object];
+    let m = &object.material;
+    let color = fragment_color(scene, tri, &f);
+    let eye = scene.camera.eye();
+    let layout = tri.layout;
+    let vertex = |k: usize| -> Vec3 {
+        let v = &tri.vertices[k];
+        if layout.shading_linear {
+            Vec3::from_slice(&v.linear[0..3])
+        } else {
+            Vec3::from_slice(&v.perspective[SHADING_PERSPECTIVE..SHADING_PERSPECTIVE + 3]) / v.inv_w
+        }
+    };
+    let at_crossing = |c: &Crossing| -> Vec3 {
+        if layout.shading_linear {
+            Vec3::from_slice(&c.linear[0..3])
+        } else {
+            Vec3::from_slice(&c.perspective[SHADING_PERSPECTIVE..SHADING_PERSPECTIVE + 3]) / c.inv_w
+        }
+    };
+    let values = (m.shading != ShadingMode::Flat).then(|| {
+        (
+            [vertex(0), vertex(1), vertex(2)],
+            at_crossing(&f.left),
+            at_crossing(&f.right),
+            f.shading(layout, 0),
+        )
+    });
+    let explain_at = |position: Vec3, normal: Vec3| {
+        let point = SurfacePoint {
+            position,
+            normal,
+            front_facing: tri.front_facing,
+        };
+        explain(
+            &m.material,
+            &scene.lights,
+            &scene.lighting,
+            &point,
+            eye,
+            Vec3::ONE,
+        )
+    };
+    let equations = match m.shading {
+        ShadingMode::Flat => vec![explain_at(tri.flat_position, tri.face_normal)],
+        ShadingMode::Phong => vec![explain_at(
+            f.vec3_perspective(POSITION),
+            f.shading(layout, 0),
+        )],
+        ShadingMode::Gouraud => (0..3)
+            .map(|k| {
+                // The vertex's world position and normal, as the vertex stage had them.
+                let v = &tri.vertices[k];
+                let position = Vec3::from_slice(&v.perspective[POSITION..POSITION + 3]) / v.inv_w;
+                let mesh = &scene.meshes[object.mesh];
+                let t = tri.triangle;
+                let normal = mesh
+                    .normals
+                    .as_ref()
+                    .and_then(|n| n.get(mesh.indices[3 * t + k] as usize).copied())
+                    .map_or(Vec3::ZERO, |n| {
+                        (Mat3::from_mat4(object.world_from_local)
+                            .inverse()
+                            .transpose()
+                            * n)
+                            .normalize_or_zero()
+                    });
+                explain_at(position, normal)
+            })
+            .collect(),
+    };
+    let byte = |i: usize| output_byte(color[i], scene.display_space);
+    Some(PixelTrace {
+        pixel: (x, y),
+        object: tri.object,
+        triangle: tri.triangle,
+        shading: m.shading,
+        front_facing: tri.front_facing,
+        screen: tri.vertices.map(|v| v.screen),
+        scan_line: y as f32 + 0.5,
+        intersections: [
+            (
+                f.left.x as f32,
+                (f.left.edge.0 + 1, f.left.edge.1 + 1),
+                f.left.weight as f32,
+            ),
+            (
+                f.right.x as f32,
+                (f.right.edge.0 + 1, f.right.edge.1 + 1),
+                f.right.weight as f32,
+            ),
+        ],
+        values,
+        along: f.along as f32,
+        equations,
+        color,
+        bytes: [byte(0), byte(1), byte(2), 255],
+    })
+}
+
+impl fmt::Display for PixelTrace {
+    /// The lecture's worked example with this pixel's numbers.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (x, y) = self.pixel;
+        writeln!(
+            f,
+            "pixel ({x}, {y}): object {}, triangle {} ({} shading, {} face)",
+            self.object,
+            self.triangle,
+            self.shading.label(),
+            if self.front_facing { "front" } else { "back" }
+        )?;
+        for (k, s) in self.screen.iter().enumerate() {
+            writeln!(
+                f,
+                "  vertex {}: (x{0}, y{0}) = ({:.3}, {:.3})",
+                k + 1,
+                s.x,
+                s.y
+            )?;
+        }
+        let [(x4, e4, w4), (x5, e5, w5)] = self.intersections;
+        writeln!(f, "scan line y = {:.1}", self.scan_line)?;
+        writeln!(
+            f,
+            "  x4 = {x4:.3} on edge {}-{} (weight of vertex {}: {w4:.4}),  x5 = {x5:.3} on edge {}-{} (weight of vertex {}: {w5:.4})",
+            e4.0, e4.1, e4.0, e5.0, e5.1, e5.0
+        )?;
+        let name = match self.shading {
+            ShadingMode::Gouraud => "I",
+            _ => "N",
+        };
+        if let Some((vertices, at4, at5, at_p)) = &self.values {
+            for (k, v) in vertices.iter().enumerate() {
+                writeln!(f, "  {name}{} = {}", k + 1, Rgb(*v))?;
+            }
+            writeln!(f, "  {name}4 = {}  {name}5 = {}", Rgb(*at4), Rgb(*at5))?;
+            writeln!(
+                f,
+                "  {name}p = (x5 - xp)/(x5 - x4) {name}4 + (xp - x4)/(x5 - x4) {name}5 = {:.4} {name}4 + {:.4} {name}5 = {}",
+                1.0 - self.along,
+                self.along,
+                Rgb(*at_p)
+            )?;
+        }
+        match self.shading {
+            ShadingMode::Flat => writeln!(
+                f,
+                "flat: the equation once, at vertex 1 with the face normal:"
+            )?,
+            ShadingMode::Gouraud => writeln!(
+                f,
+                "Gouraud: the equation at each vertex (I1, I2, I3 above):"
+            )?,
+            ShadingMode::Phong => {
+                writeln!(f, "Phong: the equation at the pixel with Np renormalized:")?
+            }
+        }
+        for e in &self.equations {
+            writeln!(f, "{e}")?;
+        }
+        write!(
+            f,
+            "colour {} -> bytes ({}, {}, {})",
+            Rgb(self.color),
+            self.bytes[0],
+            self.bytes[1],
+            self.bytes[2]
+        )
+    }
+}

@@ -1,0 +1,353 @@
+//! The CPU scan-line renderer: its walk against hand-worked cases, the
+//! reference's scan-line formulas and a barycentric evaluation; and the GPU
+//! against it, pixel by pixel, on every committed scene.
+
+use bevy::prelude::*;
+use bevy_phong::{
+    headless::Frame, raster::scene_from_world, reference::raster::render, scene::PhongScene,
+};
+
+/// Renders a committed scene on the GPU at `width` × `height`, and the same
+/// world on the CPU; returns both.
+fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
+    let mut r = crate::parity::renderer_of_size(width, height)?;
+    let scene = PhongScene::from_ron(text).expect("a committed scene is valid");
+    let root = r
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
+    scene.spawn(r.world_mut(), root);
+    scene.settings().insert_into(r.world_mut());
+    let mut projection = scene.camera.projection();
+    projection.aspect_ratio = width as f32 / height as f32;
+    let camera = r.camera_bundle_with(scene.camera.transform(), projection);
+    let camera = r.world_mut().spawn(camera).id();
+    let gpu = r.render().expect("a frame");
+    let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
+    let cpu = Frame::from(render(&raster, 2));
+    Some((gpu, cpu))
+}
+
+#[test]
+fn gpu_and_cpu_agree_on_every_committed_scene() {
+    for (name, text) in [
+        ("room", include_str!("../../assets/scenes/room.phong.ron")),
+        (
+            "every_field",
+            include_str!("../../assets/scenes/every_field.phong.ron"),
+        ),
+        (
+            "many_lights",
+            include_str!("../../assets/scenes/many_lights.phong.ron"),
+        ),
+    ] {
+        let Some((gpu, cpu)) = both(text, 320, 180) else {
+            return;
+        };
+        let c = gpu.compare(&cpu);
+        println!("{name}: {c}");
+        let dir = std::env::temp_dir().join("bevy_phong_raster");
+        std::fs::create_dir_all(&dir).ok();
+        gpu.save_png(dir.join(format!("{name}_gpu.png"))).ok();
+        cpu.save_png(dir.join(format!("{name}_cpu.png"))).ok();
+        c.heat_map
+            .save_png(dir.join(format!("{name}_diff.png")))
+            .ok();
+        assert!(c.within_one >= 0.999, "{name}: {c}");
+    }
+}
+
+#[test]
+fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
+    use bevy::image::{CompressedImageFormatSupport, CompressedImageFormats};
+    use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, headless::cpu_only_plugins};
+    // No GPU at all: the CPU renderer on an app without a render backend.
+    let mut app = App::new();
+    app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
+        .add_plugins((cpu_only_plugins(), PhongPlugin::default()));
+    app.finish();
+    app.cleanup();
+    let scene = PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    let world = app.world_mut();
+    let root = world
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
+    scene.spawn(world, root);
+    scene.settings().insert_into(world);
+    let (width, height) = (320, 180);
+    let camera = world
+        .spawn((
+            Camera3d::default(),
+            Projection::Perspective(PerspectiveProjection {
+                aspect_ratio: width as f32 / height as f32,
+                ..scene.camera.projection()
+            }),
+            scene.camera.transform(),
+        ))
+        .id();
+    for (mode, value) in [(ShadingMode::Phong, "N"), (ShadingMode::Gouraud, "I")] {
+        app.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+        app.update();
+        app.update();
+        let raster = scene_from_world(app.world_mut(), camera, width, height).unwrap();
+        // A pixel of the floor in front of the table.
+        let trace = bevy_phong::reference::raster::trace(&raster, 160, 150).expect("the floor");
+        let text = trace.to_string();
+        println!("{text}");
+        for part in [
+            "scan line y = 150.5".to_string(),
+            "x4 = ".into(),
+            "x5 = ".into(),
+            format!("{value}1 = "),
+            format!("{value}4 = "),
+            format!("{value}5 = "),
+            format!("{value}p = (x5 - xp)/(x5 - x4) {value}4 + (xp - x4)/(x5 - x4) {value}5"),
+            "N.L = ".into(),
+            "I = I_E + K_A I_AL".into(),
+        ] {
+            assert!(text.contains(&part), "{part:?} missing from:\n{text}");
+        }
+        // The trace's colour is the one the renderer draws there.
+        let image = render(&raster, 2);
+        assert_eq!(image.pixel(160, 150), trace.bytes);
+    }
+}
+
+mod walk {
+    //! The walk on hand-worked triangles, without a GPU. The camera sits at
+    //! the origin looking down `-Z` with a 90° field of view on a 16 × 16
+    //! image, so the screen point `(xs, ys)` is the world point
+    //! `(xs / 8 - 1, 1 - ys / 8, -1)`.
+
+    use bevy::math::{Mat4, Vec2, Vec3};
+    use bevy_phong::reference::{
+        self, Lighting, Material, PhongInterpolation, ShadingMode, SpecularModel, Toggles,
+        raster::{
+            RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, render, trace,
+        },
+    };
+
+    const SIZE: u32 = 16;
+
+    fn world(screen: Vec2, depth: f32) -> Vec3 {
+        Vec3::new(
+            (screen.x / 8.0 - 1.0) * depth,
+            (1.0 - screen.y / 8.0) * depth,
+            -depth,
+        )
+    }
+
+    fn glowing() -> Material {
+        Material {
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ZERO,
+            emissive: Vec3::ONE,
+            shininess: 1.0,
+            specular_model: SpecularModel::Phong,
+        }
+    }
+
+    /// One object of the given world triangles, double-sided.
+    fn scene(triangles: &[[Vec3; 3]], material: Material, shading: ShadingMode) -> RasterScene {
+        let positions: Vec<Vec3> = triangles.iter().flatten().copied().collect();
+        let mesh = RasterMesh {
+            normals: Some(vec![Vec3::Z; positions.len()]),
+            uvs: None,
+            indices: (0..positions.len() as u32).collect(),
+            positions,
+        };
+        RasterScene {
+            meshes: vec![mesh],
+            textures: vec![],
+            objects: vec![RasterObject {
+                mesh: 0,
+                world_from_local: Mat4::IDENTITY,
+                material: RasterMaterial {
+                    material,
+                    texture: None,
+                    double_sided: true,
+                    shading,
+                },
+            }],
+            lights: vec![],
+            lighting: Lighting {
+                global_ambient: Vec3::ZERO,
+                two_sided: false,
+                toggles: Toggles::ALL_ON,
+            },
+            interpolation: PhongInterpolation::ScreenLinear,
+            display_space: true,
+            clear: [0, 0, 0, 255],
+            camera: RasterCamera {
+                world_from_view: Mat4::IDENTITY,
+                fov_y: core::f32::consts::FRAC_PI_2,
+                near: 0.1,
+                width: SIZE,
+                height: SIZE,
+            },
+        }
+    }
+
+    /// The pixels a scene covers (not the clear colour).
+    fn covered(scene: &RasterScene) -> Vec<(u32, u32)> {
+        let image = render(scene, 2);
+        (0..SIZE)
+            .flat_map(|y| (0..SIZE).map(move |x| (x, y)))
+            .filter(|&(x, y)| image.pixel(x, y) != [0, 0, 0, 255])
+            .collect()
+    }
+
+    fn on_screen(points: [(f32, f32); 3]) -> [Vec3; 3] {
+        points.map(|(x, y)| world(Vec2::new(x, y), 1.0))
+    }
+
+    #[test]
+    fn a_triangle_with_a_horizontal_top_edge_through_pixel_centres() {
+        // (2.5, 2.5), (10.5, 2.5), (6.5, 8.5): the top edge runs through the
+        // centres of row 2 and is included (top-left rule), the left edge
+        // x = 2.5 + (yc - 2.5) 4/6 included, the right edge
+        // x = 10.5 - (yc - 2.5) 4/6 excluded, the bottom vertex's row excluded:
+        // row 2: [2.5, 10.5) -> 8 centres; row 3: [3.17, 9.83) -> 7;
+        // row 4: [3.83, 9.17) -> 5; row 5: [4.5, 8.5) -> 4; row 6:
+        // [5.17, 7.83) -> 3; row 7: [5.83, 7.17) -> 1. In all 28.
+        let tri = on_screen([(2.5, 2.5), (10.5, 2.5), (6.5, 8.5)]);
+        let pixels = covered(&scene(&[tri], glowing(), ShadingMode::Flat));
+        assert_eq!(pixels.len(), 28);
+        let row = |y| pixels.iter().filter(|p| p.1 == y).count();
+        assert_eq!([2, 3, 4, 5, 6, 7, 8].map(row), [8, 7, 5, 4, 3, 1, 0]);
+        assert!(pixels.contains(&(2, 2)) && !pixels.contains(&(10, 2)));
+        // Upside down, the horizontal edge at the bottom is excluded: the
+        // same centres reflected, less the 8 of the (now bottom) row 8.5,
+        // plus the apex row: rows 3..=8 at yc = 3.5..8.5 mirror rows 7..=2.
+        let flipped = on_screen([(6.5, 2.5), (2.5, 8.5), (10.5, 8.5)]);
+        let pixels = covered(&scene(&[flipped], glowing(), ShadingMode::Flat));
+        let row = |y| pixels.iter().filter(|p| p.1 == y).count();
+        // Row 2 (yc 2.5) is the apex: on the apex, both edges start: the
+        // span [6.5, 6.5) is empty. Then x from 6.5 -/+ (yc - 2.5) 4/6.
+        assert_eq!([2, 3, 4, 5, 6, 7, 8].map(row), [0, 1, 3, 4, 5, 7, 0]);
+    }
+
+    #[test]
+    fn a_sliver_covers_the_centres_inside_it() {
+        // From (2.2, 1) and (2.7, 1) down to (2.45, 14): only the column of
+        // centres x = 2.5 can be inside; it is while 2.5 < 2.7 - 0.25 (yc - 1)
+        // / 13, i.e. yc < 11.4: rows 1 to 10, ten pixels.
+        let tri = on_screen([(2.2, 1.0), (2.7, 1.0), (2.45, 14.0)]);
+        let pixels = covered(&scene(&[tri], glowing(), ShadingMode::Flat));
+        assert_eq!(pixels, (1..=10).map(|y| (2, y)).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn two_triangles_sharing_an_edge_cover_every_pixel_once() {
+        // A square from (2.5, 2.5) to (12.5, 12.5) cut along its diagonal,
+        // which runs through pixel centres: between them the two halves cover
+        // the 10 x 10 centres x, y in 2.5..=11.5, each exactly once.
+        let (a, b, c, d) = ((2.5, 2.5), (12.5, 2.5), (12.5, 12.5), (2.5, 12.5));
+        let upper = covered(&scene(
+            &[on_screen([a, b, c])],
+            glowing(),
+            ShadingMode::Flat,
+        ));
+        let lower = covered(&scene(
+            &[on_screen([a, c, d])],
+            glowing(),
+            ShadingMode::Flat,
+        ));
+        let both: Vec<_> = upper.iter().filter(|p| lower.contains(p)).collect();
+        assert!(both.is_empty(), "drawn twice: {both:?}");
+        let mut all = [upper.clone(), lower.clone()].concat();
+        all.sort();
+        let square: Vec<(u32, u32)> = (2..12).flat_map(|y| (2..12).map(move |x| (x, y))).collect();
+        let mut expected = square.clone();
+        expected.sort();
+        assert_eq!(all, expected, "every pixel of the square, none missed");
+        // The diagonal's centres (k + .5, k + .5) go to the triangle on their
+        // right (the diagonal is its left edge): the upper one.
+        assert!((2..12).all(|k| upper.contains(&(k, k))));
+    }
+
+    #[test]
+    fn a_floor_through_the_near_plane_is_clipped() {
+        // The plane y = -1 from z = 5 (behind the camera) to z = -1000, wider
+        // than the view: clipped at the near plane, it covers what lies below
+        // the horizon (screen y = 8): the rows whose centre is below the far
+        // edge's y = (1 + 1/1000) 8 = 8.008, rows 8 to 15, 8 x 16 = 128
+        // pixels; without clipping, the vertices behind the camera would
+        // project upside down over the top half.
+        let corners = [
+            Vec3::new(-2000.0, -1.0, 5.0),
+            Vec3::new(2000.0, -1.0, 5.0),
+            Vec3::new(2000.0, -1.0, -1000.0),
+            Vec3::new(-2000.0, -1.0, -1000.0),
+        ];
+        let triangles = [
+            [corners[0], corners[1], corners[2]],
+            [corners[0], corners[2], corners[3]],
+        ];
+        let pixels = covered(&scene(&triangles, glowing(), ShadingMode::Flat));
+        assert_eq!(pixels.len(), 128);
+        assert!(pixels.iter().all(|&(_, y)| y >= 8));
+    }
+
+    /// xorshift64.
+    struct Rng(u64);
+    impl Rng {
+        fn unit(&mut self) -> f32 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 % 1_000_000) as f32 / 1_000_000.0
+        }
+    }
+
+    #[test]
+    fn the_walk_equals_the_slides_formulas_and_barycentrics_on_random_triangles() {
+        // Gouraud colours of random triangles (a bulb near them makes the
+        // three vertex colours differ), walked along the scan line: at every
+        // covered pixel, the walk's Ip equals the reference's scan-line
+        // formulas and a barycentric evaluation on the same screen triangle.
+        let mut rng = Rng(0x7ea5_u64 << 20 | 0x1234);
+        let mut compared = 0;
+        let material = Material {
+            ambient: Vec3::ZERO,
+            diffuse: Vec3::new(0.9, 0.6, 0.3),
+            specular: Vec3::ZERO,
+            emissive: Vec3::ZERO,
+            shininess: 1.0,
+            specular_model: SpecularModel::Phong,
+        };
+        for _ in 0..40 {
+            let tri = [0, 1, 2].map(|_| {
+                let screen = Vec2::new(rng.unit() * 16.0, rng.unit() * 16.0);
+                world(screen, 1.0 + 3.0 * rng.unit())
+            });
+            let mut s = scene(&[tri], material, ShadingMode::Gouraud);
+            s.lights = vec![reference::Light {
+                position: Vec3::new(rng.unit() - 0.5, rng.unit() - 0.5, 0.5),
+                attenuation: Vec3::new(0.2, 0.0, 1.0),
+                ..Default::default()
+            }];
+            for y in 0..SIZE {
+                for x in 0..SIZE {
+                    let Some(t) = trace(&s, x, y) else {
+                        continue;
+                    };
+                    let (vertices, _, _, walked) = t.values.unwrap();
+                    let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                    let slides = reference::scanline_interpolate(t.screen, vertices, p)
+                        .expect("the pixel is inside the triangle");
+                    let barycentric =
+                        reference::barycentric_interpolate(t.screen, vertices, p).unwrap();
+                    assert!(
+                        (walked - slides).abs().max_element() < 1e-4,
+                        "walk {walked} vs slides {slides}"
+                    );
+                    assert!((walked - barycentric).abs().max_element() < 1e-4);
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 500, "{compared} pixels compared");
+    }
+}
