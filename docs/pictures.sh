@@ -24,6 +24,12 @@ for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
+# The GPU against the CPU scan-line renderer, and their difference.
+compare=$(mktemp -d)
+"$render" "$scene" --size "$size" --compare "$compare" | tee "$out/compare.txt"
+for picture in gpu cpu diff; do
+    cp "$compare/$picture.png" "$out/compare_$picture.png"
+done
 
 # The room example's views (a window; Xvfb when there is no display).
 if [ -z "${DISPLAY:-}" ]; then
