@@ -99,7 +99,8 @@ pub fn scene_from_world(
         let (Some(data), Some(material)) = (meshes.get(&mesh.0), materials.get(&material.0)) else {
             continue;
         };
-        let texture = material.diffuse_texture.as_ref().and_then(|handle| {
+        let mut texture = |handle: &Option<Handle<Image>>| {
+            let handle = handle.as_ref()?;
             if let Some(&i) = texture_index.get(&handle.id()) {
                 return Some(i);
             }
@@ -107,10 +108,15 @@ pub fn scene_from_world(
             scene.textures.push(texture);
             texture_index.insert(handle.id(), scene.textures.len() - 1);
             Some(scene.textures.len() - 1)
-        });
+        };
         let raster_material = RasterMaterial {
             material: material.to_reference(space, &mut Sanitizer::new()),
-            texture,
+            texture: texture(&material.diffuse_texture),
+            normal_map: texture(&material.normal_map),
+            emissive_texture: texture(&material.emissive_texture),
+            specular_texture: texture(&material.specular_texture),
+            alpha: material.alpha(),
+            alpha_cutoff: material.alpha_cutoff.map(|_| material.sanitized_cutoff()),
             double_sided: material.double_sided,
             shading: material.key().shading,
         };
@@ -223,6 +229,12 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         }
         _ => None,
     };
+    let tangents = match mesh.attribute(Mesh::ATTRIBUTE_TANGENT) {
+        Some(VertexAttributeValues::Float32x4(v)) => {
+            Some(v.iter().map(|p| Vec4::from_array(*p)).collect())
+        }
+        _ => None,
+    };
     let indices = match mesh.indices() {
         Some(Indices::U16(i)) => i.iter().map(|&i| u32::from(i)).collect(),
         Some(Indices::U32(i)) => i.clone(),
@@ -232,6 +244,7 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         positions,
         normals,
         uvs,
+        tangents,
         indices,
     })
 }
@@ -265,6 +278,17 @@ fn skinned_mesh(mesh: &Mesh, joints: &[Mat4]) -> Result<RasterMesh, String> {
             let n = normals[k];
             if n != Vec3::ZERO {
                 normals[k] = (Mat3::from_mat4(m).inverse().transpose() * n).normalize();
+            }
+        }
+        // The tangent by the blend itself (the renderer's identity object
+        // matrix leaves it there), as Bevy's vertex stage does.
+        if let Some(tangents) = raster.tangents.as_mut() {
+            let t = tangents[k];
+            if t != Vec4::ZERO {
+                let linear = Mat3::from_mat4(m);
+                tangents[k] = (linear * t.truncate())
+                    .normalize()
+                    .extend(t.w * linear.determinant().signum());
             }
         }
     }

@@ -83,6 +83,14 @@ pub struct PhongMaterialKey {
     pub double_sided: bool,
     /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
     pub textured: bool,
+    /// A normal map is bound (`PHONG_NORMAL_MAP`; used with mesh tangents).
+    pub normal_mapped: bool,
+    /// An emissive map is bound (`PHONG_EMISSIVE_TEXTURE`).
+    pub emissive_textured: bool,
+    /// A specular map is bound (`PHONG_SPECULAR_TEXTURE`).
+    pub specular_textured: bool,
+    /// Alpha masking (`PHONG_ALPHA_MASK`).
+    pub alpha_mask: bool,
     /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
     pub shading: ShadingMode,
     /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
@@ -90,23 +98,56 @@ pub struct PhongMaterialKey {
 }
 
 impl PhongMaterialKey {
+    /// Whether any texture map is bound (then Gouraud shading sends the
+    /// equation's three parts to the fragment stage, see
+    /// [`ShadingMode::Gouraud`]).
+    pub fn any_map(&self) -> bool {
+        self.textured || self.emissive_textured || self.specular_textured
+    }
+
     /// The shader defs this key sets, for both stages.
     pub fn shader_defs(&self) -> Vec<ShaderDefVal> {
         let mut defs = Vec::new();
         if self.specular_model == SpecularModel::Blinn {
             defs.push("PHONG_SPECULAR_BLINN".into());
         }
-        if self.textured {
-            defs.push("PHONG_DIFFUSE_TEXTURE".into());
+        for (on, def) in [
+            (self.textured, "PHONG_DIFFUSE_TEXTURE"),
+            (self.normal_mapped, "PHONG_NORMAL_MAP"),
+            (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
+            (self.specular_textured, "PHONG_SPECULAR_TEXTURE"),
+            (self.alpha_mask, "PHONG_ALPHA_MASK"),
+        ] {
+            if on {
+                defs.push(def.into());
+            }
         }
         match self.shading {
             ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
-            ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
+            ShadingMode::Gouraud => {
+                defs.push("PHONG_SHADING_GOURAUD".into());
+                if self.any_map() {
+                    defs.push("PHONG_GOURAUD_PARTS".into());
+                }
+            }
             ShadingMode::Phong => {}
         }
         if self.interpolation == PhongInterpolation::Perspective {
             defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
         }
         defs
+    }
+}
+
+impl PhongMaterialKey {
+    /// The shader defs that depend on the mesh as well: a normal map is
+    /// applied (`PHONG_APPLY_NORMAL_MAP`) in Phong shading of a mesh that has
+    /// tangents.
+    pub fn mesh_shader_defs(&self, mesh_has_tangents: bool) -> Vec<ShaderDefVal> {
+        if self.normal_mapped && self.shading == ShadingMode::Phong && mesh_has_tangents {
+            vec!["PHONG_APPLY_NORMAL_MAP".into()]
+        } else {
+            Vec::new()
+        }
     }
 }

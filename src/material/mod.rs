@@ -75,6 +75,25 @@ pub struct PhongMaterial {
     /// mesh). Default `None`. If it fails to load, a warning is logged and the
     /// field is reset to `None`.
     pub diffuse_texture: Option<Handle<Image>>,
+    /// A tangent-space normal map (mikktspace, as glTF's `normalTexture` and
+    /// Bevy's `StandardMaterial::normal_map_texture`), a linear (not sRGB)
+    /// image: load it with `ImageLoaderSettings { is_srgb: false, .. }`. It
+    /// perturbs the normal in Phong shading only (flat shading uses the face
+    /// normal, Gouraud the vertex normals: both are one normal per face or
+    /// vertex, which a per-pixel map cannot change). Needs tangents on the
+    /// mesh (`Mesh::generate_tangents`; Bevy's glTF loader makes them for
+    /// normal-mapped primitives). Default `None`.
+    pub normal_map: Option<Handle<Image>>,
+    /// A texture whose colour multiplies `I_E` (an emissive map, sRGB).
+    /// Default `None`.
+    pub emissive_texture: Option<Handle<Image>>,
+    /// A texture whose colour multiplies `K_S` (a specular map, sRGB).
+    /// Default `None`.
+    pub specular_texture: Option<Handle<Image>>,
+    /// Alpha masking: a pixel whose alpha (the `diffuse` colour's alpha times
+    /// the diffuse texture's) is below this value is not drawn (glTF's
+    /// `alphaMode: MASK`). `None` (the default): opaque, alpha ignored.
+    pub alpha_cutoff: Option<f32>,
     /// Phong's `(V.R)^n` (default) or Blinn's `(N.H)^n`.
     pub specular_model: SpecularModel,
     /// Draw back faces too (no culling). Default `false`. How back faces are
@@ -100,6 +119,10 @@ impl Default for PhongMaterial {
             shininess: DEFAULT_SHININESS,
             emissive: Color::srgb(0.0, 0.0, 0.0),
             diffuse_texture: None,
+            normal_map: None,
+            emissive_texture: None,
+            specular_texture: None,
+            alpha_cutoff: None,
             specular_model: SpecularModel::Phong,
             double_sided: false,
             shading: ShadingMode::Phong,
@@ -158,6 +181,10 @@ impl PhongMaterial {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
             textured: self.diffuse_texture.is_some(),
+            normal_mapped: self.normal_map.is_some(),
+            emissive_textured: self.emissive_texture.is_some(),
+            specular_textured: self.specular_texture.is_some(),
+            alpha_mask: self.alpha_cutoff.is_some(),
             shading: self.computed.effective_mode(self.shading),
             interpolation: self.computed.interpolation(),
         }
@@ -170,13 +197,32 @@ impl PhongMaterial {
         let mut s = Sanitizer::new();
         let linear = self.to_reference(PhongColorSpace::Linear, &mut s);
         let display = self.to_reference(PhongColorSpace::Display, &mut s);
-        GpuPhongMaterial::new(&linear, &display)
+        GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
+    }
+
+    /// The diffuse colour's alpha (1 where it is not a finite number in
+    /// `[0, 1]`).
+    pub fn alpha(&self) -> f32 {
+        let a = self.diffuse.alpha();
+        if (0.0..=1.0).contains(&a) { a } else { 1.0 }
+    }
+
+    /// The alpha cut-off as the shader uses it: the value if it is finite,
+    /// clamped to `[0, 1]`; 0 (nothing masked) for none or NaN.
+    pub fn sanitized_cutoff(&self) -> f32 {
+        match self.alpha_cutoff {
+            Some(c) if c.is_finite() => c.clamp(0.0, 1.0),
+            _ => 0.0,
+        }
     }
 
     fn bindings(&self) -> PhongMaterialBindings {
         PhongMaterialBindings {
             uniform: self.uniform(),
             diffuse_texture: self.diffuse_texture.clone(),
+            normal_map: self.normal_map.clone(),
+            emissive_texture: self.emissive_texture.clone(),
+            specular_texture: self.specular_texture.clone(),
             lights: PHONG_LIGHTS_BUFFER,
             light_grid: PHONG_LIGHT_GRID_BUFFER,
         }
@@ -196,6 +242,15 @@ struct PhongMaterialBindings {
     lights: Handle<ShaderBuffer>,
     #[storage(4, read_only, visibility(vertex, fragment))]
     light_grid: Handle<ShaderBuffer>,
+    #[texture(5)]
+    #[sampler(6)]
+    normal_map: Option<Handle<Image>>,
+    #[texture(7)]
+    #[sampler(8)]
+    emissive_texture: Option<Handle<Image>>,
+    #[texture(9)]
+    #[sampler(10)]
+    specular_texture: Option<Handle<Image>>,
 }
 
 impl AsBindGroup for PhongMaterial {
@@ -246,14 +301,15 @@ impl Material for PhongMaterial {
     fn specialize(
         _pipeline: &MaterialPipeline,
         descriptor: &mut RenderPipelineDescriptor,
-        _layout: &MeshVertexBufferLayoutRef,
+        layout: &MeshVertexBufferLayoutRef,
         key: MaterialPipelineKey<Self>,
     ) -> Result<(), SpecializedMeshPipelineError> {
         let key = key.bind_group_data;
         if key.double_sided {
             descriptor.primitive.cull_mode = None;
         }
-        let defs = key.shader_defs();
+        let mut defs = key.shader_defs();
+        defs.extend(key.mesh_shader_defs(layout.0.contains(Mesh::ATTRIBUTE_TANGENT)));
         descriptor.vertex.shader_defs.extend(defs.iter().cloned());
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader_defs.extend(defs);

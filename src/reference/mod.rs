@@ -440,36 +440,105 @@ pub fn shade_unclamped(
     eye: Vec3,
     texel: Vec3,
 ) -> Vec3 {
-    shade_terms(material, lights, lighting, point, eye).combine(texel)
+    shade_terms(material, lights, lighting, point, eye).combine(Texels::diffuse(texel))
+}
+
+/// What a material's texture maps give at one point: each multiplies its
+/// part of the equation (`Vec3::ONE` where there is no map).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Texels {
+    /// The diffuse texture's colour: multiplies `K_A` and `K_D`.
+    pub diffuse: Vec3,
+    /// The emissive map's colour: multiplies `I_E`.
+    pub emissive: Vec3,
+    /// The specular map's colour: multiplies `K_S`.
+    pub specular: Vec3,
+}
+
+impl Texels {
+    /// No maps: every texel 1.
+    pub const NONE: Self = Self {
+        diffuse: Vec3::ONE,
+        emissive: Vec3::ONE,
+        specular: Vec3::ONE,
+    };
+
+    /// A diffuse texel alone.
+    pub fn diffuse(texel: Vec3) -> Self {
+        Self {
+            diffuse: texel,
+            ..Self::NONE
+        }
+    }
+}
+
+impl Default for Texels {
+    fn default() -> Self {
+        Self::NONE
+    }
 }
 
 /// The equation's terms at a point, each multiplied by its reflectivity and
-/// gated by its toggle, before any clamp, in the two parts a diffuse
-/// texture treats differently.
+/// gated by its toggle, before any clamp, in the three parts the texture
+/// maps multiply.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ShadedTerms {
     /// `K_A (I_AL + sum of per-light ambients) + K_D sum (N.L) I_L`: what the
-    /// texel multiplies.
+    /// diffuse texel multiplies.
     pub ambient_diffuse: Vec3,
-    /// `I_E + K_S sum (V.R)^n I_L`: what it does not (OpenGL's separate
-    /// specular colour, with the emission).
-    pub emissive_specular: Vec3,
+    /// `I_E`: what the emissive texel multiplies.
+    pub emissive: Vec3,
+    /// `K_S sum (V.R)^n I_L`: what the specular texel multiplies (OpenGL's
+    /// separate specular colour).
+    pub specular: Vec3,
 }
 
 impl ShadedTerms {
-    /// `ambient_diffuse * texel + emissive_specular`, unclamped.
-    pub fn combine(&self, texel: Vec3) -> Vec3 {
-        self.ambient_diffuse * texel + self.emissive_specular
+    /// `ambient_diffuse * diffuse + emissive * emissive + specular * specular`, unclamped.
+    pub fn combine(&self, texels: Texels) -> Vec3 {
+        self.ambient_diffuse * texels.diffuse
+            + self.emissive * texels.emissive
+            + self.specular * texels.specular
     }
 
-    /// Both parts clamped to `[0, 1]`, as Gouraud shading of a textured
+    /// Each part clamped to `[0, 1]`, as Gouraud shading of a textured
     /// material outputs them at a vertex.
     pub fn clamped(&self) -> Self {
+        let clamp = |c: Vec3| c.clamp(Vec3::ZERO, Vec3::ONE);
         Self {
-            ambient_diffuse: self.ambient_diffuse.clamp(Vec3::ZERO, Vec3::ONE),
-            emissive_specular: self.emissive_specular.clamp(Vec3::ZERO, Vec3::ONE),
+            ambient_diffuse: clamp(self.ambient_diffuse),
+            emissive: clamp(self.emissive),
+            specular: clamp(self.specular),
         }
     }
+}
+
+/// [`shade`] with every texture map's texel at the point, clamped.
+pub fn shade_mapped(
+    material: &Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: Vec3,
+    texels: Texels,
+) -> Vec3 {
+    shade_terms(material, lights, lighting, point, eye)
+        .combine(texels)
+        .clamp(Vec3::ZERO, Vec3::ONE)
+}
+
+/// The normal a tangent-space normal map gives, the mikktspace way (as
+/// Bevy's `apply_normal_mapping`): with the interpolated normal `n` (not
+/// renormalized first), tangent `tangent.xyz` and handedness `tangent.w`, and
+/// the map's texel `texel` in `[0, 1]`,
+/// `normalize(x T + y B + z N)` where `(x, y, z) = 2 texel - 1` and
+/// `B = tangent.w (N x T)`. Falls back to `n` where that is zero or not
+/// finite (e.g. no tangents).
+pub fn mapped_normal(n: Vec3, tangent: glam::Vec4, texel: Vec3) -> Vec3 {
+    let t = tangent.truncate();
+    let b = tangent.w * n.cross(t);
+    let m = 2.0 * texel - Vec3::ONE;
+    normalize_or(m.x * t + m.y * b + m.z * n, n)
 }
 
 /// The equation's terms at `point`, seen from `eye` (untextured: a texel
@@ -507,7 +576,7 @@ pub fn shade_terms(
 
     let mut terms = ShadedTerms::default();
     if toggles.emissive {
-        terms.emissive_specular += material.emissive;
+        terms.emissive += material.emissive;
     }
     if toggles.ambient {
         terms.ambient_diffuse += material.ambient * ambient;
@@ -516,7 +585,7 @@ pub fn shade_terms(
         terms.ambient_diffuse += material.diffuse * diffuse;
     }
     if toggles.specular {
-        terms.emissive_specular += material.specular * specular;
+        terms.specular += material.specular * specular;
     }
     terms
 }
@@ -585,11 +654,11 @@ pub fn face_normal(vertices: &[TriangleVertex; 3]) -> Vec3 {
     normalize_or((b - a).cross(c - a), Vec3::ZERO)
 }
 
-/// Gouraud shading of a textured material, step one: at each vertex the two
-/// parts of the equation ([`ShadedTerms`]), each clamped to `[0, 1]` (the
-/// vertex stage clamps what it outputs, as OpenGL clamps the vertex colour).
-/// Step two, per pixel: both parts interpolated, then
-/// `clamp(ambient_diffuse * texel + emissive_specular)` ([`gouraud_textured_color`]).
+/// Gouraud shading of a textured material, step one: at each vertex the
+/// three parts of the equation ([`ShadedTerms`]), each clamped to `[0, 1]`
+/// (the vertex stage clamps what it outputs, as OpenGL clamps the vertex
+/// colour). Step two, per pixel: the parts interpolated, each multiplied by
+/// its map's texel, the sum clamped ([`gouraud_textured_color`]).
 pub fn gouraud_textured_vertex_terms(
     material: &Material,
     lights: &[Light],
@@ -610,14 +679,15 @@ pub fn gouraud_textured_vertex_terms(
 
 /// Gouraud shading of a textured material, step two: the interpolated parts
 /// (as [`gouraud_textured_vertex_terms`] gives them at the vertices) and the
-/// texel at a pixel, `clamp(ambient_diffuse * texel + emissive_specular)`.
-pub fn gouraud_textured_color(interpolated: ShadedTerms, texel: Vec3) -> Vec3 {
-    interpolated.combine(texel).clamp(Vec3::ZERO, Vec3::ONE)
+/// texels at a pixel, `clamp(ambient_diffuse * diffuse + emissive * emissive
+/// + specular * specular)`.
+pub fn gouraud_textured_color(interpolated: ShadedTerms, texels: Texels) -> Vec3 {
+    interpolated.combine(texels).clamp(Vec3::ZERO, Vec3::ONE)
 }
 
 /// Flat shading: the equation once for the face, with the face normal, at
-/// the first (provoking) vertex, as the shader does; `texel` multiplies
-/// `K_A` and `K_D` (`Vec3::ONE` untextured).
+/// the first (provoking) vertex, as the shader does; `texels` are the maps'
+/// at the pixel ([`Texels::NONE`] untextured).
 pub fn flat_color(
     material: &Material,
     lights: &[Light],
@@ -625,14 +695,14 @@ pub fn flat_color(
     vertices: &[TriangleVertex; 3],
     eye: Vec3,
     front_facing: bool,
-    texel: Vec3,
+    texels: Texels,
 ) -> Vec3 {
     let point = SurfacePoint {
         position: vertices[0].position,
         normal: face_normal(vertices),
         front_facing,
     };
-    shade(material, lights, lighting, &point, eye, texel)
+    shade_mapped(material, lights, lighting, &point, eye, texels)
 }
 
 /// The course's scan-line interpolation of the per-vertex `values` at the

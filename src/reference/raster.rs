@@ -42,9 +42,9 @@ use core::fmt;
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use super::{
-    Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint,
+    Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
     explain::{Explanation, Rgb, explain},
-    output_byte, shade, shade_terms,
+    output_byte, shade, shade_mapped, shade_terms,
 };
 
 /// Bits of subpixel precision of the screen positions: 8, as lavapipe
@@ -57,8 +57,9 @@ const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
 const GUARD_BAND: f32 = 8.0;
 
 /// The most varyings a vertex carries: the world position (3) and UV (2),
-/// and Gouraud's four textured colours (12), or Phong's normal (3).
-const MAX_VARYINGS: usize = 17;
+/// and Gouraud's three parts for each face (18), or Phong's normal and
+/// tangent (7).
+const MAX_VARYINGS: usize = 23;
 
 /// A triangle mesh in its object's local space.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -70,6 +71,9 @@ pub struct RasterMesh {
     pub normals: Option<Vec<Vec3>>,
     /// Texture coordinates, if the mesh has them (without: no texture).
     pub uvs: Option<Vec<Vec2>>,
+    /// Tangents (`xyz`, handedness in `w`), if the mesh has them (without:
+    /// no normal map).
+    pub tangents: Option<Vec<Vec4>>,
     /// Three vertex indices per triangle (a triangle list).
     pub indices: Vec<u32>,
 }
@@ -120,13 +124,19 @@ pub struct RasterTexture {
 impl RasterTexture {
     /// The sampled linear RGB at `uv` (white where there is nothing to sample).
     pub fn sample(&self, uv: Vec2) -> Vec3 {
+        self.sample4(uv).xyz()
+    }
+
+    /// The sampled linear RGBA at `uv` (opaque white where there is nothing
+    /// to sample).
+    pub fn sample4(&self, uv: Vec2) -> Vec4 {
         if self.width == 0 || self.height == 0 || !uv.is_finite() {
-            return Vec3::ONE;
+            return Vec4::ONE;
         }
         let (w, h) = (self.width as i64, self.height as i64);
         let texel = |i: i64, j: i64| {
             let (i, j) = (self.address[0].wrap(i, w), self.address[1].wrap(j, h));
-            self.texels[(j * w + i) as usize].xyz()
+            self.texels[(j * w + i) as usize]
         };
         let x = uv.x as f64 * w as f64;
         let y = uv.y as f64 * h as f64;
@@ -151,6 +161,17 @@ pub struct RasterMaterial {
     /// The texture in [`RasterScene::textures`] that multiplies `K_A` and
     /// `K_D`, if any.
     pub texture: Option<usize>,
+    /// The tangent-space normal map (linear texels), if any (Phong shading
+    /// of a mesh with tangents only).
+    pub normal_map: Option<usize>,
+    /// The texture that multiplies `I_E`, if any.
+    pub emissive_texture: Option<usize>,
+    /// The texture that multiplies `K_S`, if any.
+    pub specular_texture: Option<usize>,
+    /// The diffuse colour's alpha (multiplied by the diffuse texture's).
+    pub alpha: f32,
+    /// Pixels whose alpha is below this are not drawn; `None`: opaque.
+    pub alpha_cutoff: Option<f32>,
     /// Back faces are drawn (not culled).
     pub double_sided: bool,
     /// Where the equation is evaluated (the scene-wide override applied).
@@ -329,6 +350,24 @@ fn vertex_stage(
         }
     };
     let normals = ids.map(normal);
+    // Bevy's `mesh_tangent_local_to_world`: normalized, the handedness times
+    // the sign of the matrix's determinant, a zero tangent kept.
+    let linear_from_local = Mat3::from_mat4(object.world_from_local);
+    let sign = linear_from_local.determinant().signum();
+    let tangents = ids.map(|i| {
+        let t = mesh
+            .tangents
+            .as_ref()
+            .and_then(|t| t.get(i).copied())
+            .unwrap_or(Vec4::ZERO);
+        if t == Vec4::ZERO {
+            t
+        } else {
+            (linear_from_local * t.truncate())
+                .normalize()
+                .extend(t.w * sign)
+        }
+    });
     let uvs = ids.map(|i| {
         mesh.uvs
             .as_ref()
@@ -336,7 +375,7 @@ fn vertex_stage(
             .unwrap_or(Vec2::ZERO)
     });
     let m = &object.material;
-    let textured = m.texture.is_some() && mesh.uvs.is_some();
+    let textured = has_maps(m) && mesh.uvs.is_some();
     let eye = scene.camera.eye();
     let shading_linear = scene.interpolation == PhongInterpolation::ScreenLinear;
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
@@ -356,7 +395,11 @@ fn vertex_stage(
         v.perspective[POSITION..POSITION + 3].copy_from_slice(&world[k].to_array());
         v.perspective[UV..UV + 2].copy_from_slice(&uvs[k].to_array());
         let values: Vec<f32> = match m.shading {
-            ShadingMode::Phong => normals[k].to_array().to_vec(),
+            ShadingMode::Phong => normals[k]
+                .to_array()
+                .into_iter()
+                .chain(tangents[k].to_array())
+                .collect(),
             ShadingMode::Flat => Vec::new(),
             ShadingMode::Gouraud => {
                 // Both faces; the back one only differs with two-sided lighting.
@@ -370,15 +413,18 @@ fn vertex_stage(
                     let (f, b) = (front.clamped(), back.clamped());
                     [
                         f.ambient_diffuse,
-                        f.emissive_specular,
+                        f.emissive,
+                        f.specular,
                         b.ambient_diffuse,
-                        b.emissive_specular,
+                        b.emissive,
+                        b.specular,
                     ]
                     .iter()
                     .flat_map(|c| c.to_array())
                     .collect()
                 } else {
-                    let color = |t: ShadedTerms| t.combine(Vec3::ONE).clamp(Vec3::ZERO, Vec3::ONE);
+                    let color =
+                        |t: ShadedTerms| t.combine(Texels::NONE).clamp(Vec3::ZERO, Vec3::ONE);
                     [color(front), color(back)]
                         .iter()
                         .flat_map(|c| c.to_array())
@@ -508,22 +554,23 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                     continue;
                 }
                 let m = &object.material;
-                let flat_color =
-                    (m.shading == ShadingMode::Flat && m.texture.is_none()).then(|| {
-                        let point = SurfacePoint {
-                            position: flat_position,
-                            normal: face_normal,
-                            front_facing,
-                        };
-                        shade(
-                            &m.material,
-                            &scene.lights,
-                            &scene.lighting,
-                            &point,
-                            eye,
-                            Vec3::ONE,
-                        )
-                    });
+                let constant =
+                    m.shading == ShadingMode::Flat && !(has_maps(m) || m.alpha_cutoff.is_some());
+                let flat_color = constant.then(|| {
+                    let point = SurfacePoint {
+                        position: flat_position,
+                        normal: face_normal,
+                        front_facing,
+                    };
+                    shade(
+                        &m.material,
+                        &scene.lights,
+                        &scene.lighting,
+                        &point,
+                        eye,
+                        Vec3::ONE,
+                    )
+                });
                 let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
                 let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
                 let rows = (
@@ -644,13 +691,23 @@ impl Fragment {
         )
     }
 
+    /// The shading varying number `k` (normal, tangent, colours).
+    fn shading_value(&self, layout: Layout, k: usize) -> f32 {
+        if layout.shading_linear {
+            self.linear[k]
+        } else {
+            self.perspective(SHADING_PERSPECTIVE + k)
+        }
+    }
+
     /// A shading varyings' vector (normal or colour number `n`).
     fn shading(&self, layout: Layout, n: usize) -> Vec3 {
-        if layout.shading_linear {
-            Vec3::from_slice(&self.linear[3 * n..3 * n + 3])
-        } else {
-            self.vec3_perspective(SHADING_PERSPECTIVE + 3 * n)
-        }
+        Vec3::from_array([0, 1, 2].map(|i| self.shading_value(layout, 3 * n + i)))
+    }
+
+    /// Phong shading's interpolated tangent.
+    fn tangent(&self, layout: Layout) -> Vec4 {
+        Vec4::from_array([3, 4, 5, 6].map(|i| self.shading_value(layout, i)))
     }
 }
 
@@ -707,75 +764,99 @@ fn walk_row(tri: &ScreenTriangle, y: u32, mut visit: impl FnMut(u32, Fragment), 
     }
 }
 
-/// The colour of a fragment of `tri`, before the output encoding.
-fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Vec3 {
+/// Whether a material has any texture map that multiplies a part of the
+/// equation.
+fn has_maps(m: &RasterMaterial) -> bool {
+    m.texture.is_some() || m.emissive_texture.is_some() || m.specular_texture.is_some()
+}
+
+/// The colour of a fragment of `tri`, before the output encoding; `None`
+/// where alpha masking discards it.
+fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Option<Vec3> {
     let object = &scene.objects[tri.object];
     let m = &object.material;
     let mesh = &scene.meshes[object.mesh];
-    let texel = match m.texture {
-        Some(t) if mesh.uvs.is_some() => {
-            let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
-            let sampled = scene.textures[t].sample(uv);
-            if scene.display_space {
-                sampled.map(super::linear_to_srgb)
-            } else {
-                sampled
-            }
+    let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
+    let sample = |texture: Option<usize>| -> Option<Vec4> {
+        mesh.uvs.as_ref()?;
+        Some(scene.textures[texture?].sample4(uv))
+    };
+    // As the equation uses them: in display space, sRGB-encoded.
+    let working = |texel: Vec3| {
+        if scene.display_space {
+            texel.map(super::linear_to_srgb)
+        } else {
+            texel
         }
-        _ => Vec3::ONE,
+    };
+    let diffuse = sample(m.texture);
+    let alpha = m.alpha * diffuse.map_or(1.0, |d| d.w);
+    if m.alpha_cutoff.is_some_and(|cutoff| alpha < cutoff) {
+        return None;
+    }
+    let texels = Texels {
+        diffuse: working(diffuse.map_or(Vec3::ONE, |d| d.xyz())),
+        emissive: working(sample(m.emissive_texture).map_or(Vec3::ONE, |t| t.xyz())),
+        specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
     };
     let front = tri.front_facing;
     let eye = scene.camera.eye();
-    match m.shading {
+    Some(match m.shading {
         ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
             let point = SurfacePoint {
                 position: tri.flat_position,
                 normal: tri.face_normal,
                 front_facing: front,
             };
-            shade(
+            shade_mapped(
                 &m.material,
                 &scene.lights,
                 &scene.lighting,
                 &point,
                 eye,
-                texel,
+                texels,
             )
         }),
         ShadingMode::Gouraud => {
-            let textured = m.texture.is_some() && mesh.uvs.is_some();
-            if textured {
-                let base = if front { 0 } else { 2 };
+            if has_maps(m) && mesh.uvs.is_some() {
+                let base = if front { 0 } else { 3 };
                 let terms = ShadedTerms {
                     ambient_diffuse: f.shading(tri.layout, base),
-                    emissive_specular: f.shading(tri.layout, base + 1),
+                    emissive: f.shading(tri.layout, base + 1),
+                    specular: f.shading(tri.layout, base + 2),
                 };
-                super::gouraud_textured_color(terms, texel)
+                super::gouraud_textured_color(terms, texels)
             } else {
                 f.shading(tri.layout, if front { 0 } else { 1 })
             }
         }
         ShadingMode::Phong => {
-            let normal = if mesh.normals.is_some() {
+            let mut normal = if mesh.normals.is_some() {
                 f.shading(tri.layout, 0)
             } else {
                 tri.face_normal
             };
+            if mesh.normals.is_some()
+                && mesh.tangents.is_some()
+                && let Some(map) = sample(m.normal_map)
+            {
+                normal = super::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
+            }
             let point = SurfacePoint {
                 position: f.vec3_perspective(POSITION),
                 normal,
                 front_facing: front,
             };
-            shade(
+            shade_mapped(
                 &m.material,
                 &scene.lights,
                 &scene.lighting,
                 &point,
                 eye,
-                texel,
+                texels,
             )
         }
-    }
+    })
 }
 
 /// Renders `scene` with `threads` threads (rows shared out in bands).
@@ -803,9 +884,11 @@ pub fn render(scene: &RasterScene, threads: usize) -> RasterImage {
                                 let at = row + x as usize;
                                 // Bevy's reverse Z: nearer is greater; the
                                 // depth buffer is cleared to 0.
-                                if f.depth >= depth[at] && f.depth <= 1.0 {
+                                if f.depth >= depth[at]
+                                    && f.depth <= 1.0
+                                    && let Some(c) = fragment_color(scene, tri, &f)
+                                {
                                     depth[at] = f.depth;
-                                    let c = fragment_color(scene, tri, &f);
                                     let byte = |i: usize| output_byte(c[i], scene.display_space);
                                     rows[at] = [byte(0), byte(1), byte(2), 255];
                                 }
@@ -877,6 +960,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
                 if px == x
                     && f.depth <= 1.0
                     && best.as_ref().is_none_or(|(_, b)| f.depth >= b.depth)
+                    && fragment_color(scene, tri, &f).is_some()
                 {
                     best = Some((tri, f));
                 }
@@ -887,7 +971,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
     let (tri, f) = best?;
     let object = &scene.objects[tri.object];
     let m = &object.material;
-    let color = fragment_color(scene, tri, &f);
+    let color = fragment_color(scene, tri, &f).expect("a fragment that is drawn");
     let eye = scene.camera.eye();
     let layout = tri.layout;
     let vertex = |k: usize| -> Vec3 {

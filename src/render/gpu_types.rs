@@ -84,12 +84,22 @@ pub struct GpuPhongMaterial {
     pub display_specular: Vec3,
     /// `I_E`, display values.
     pub display_emissive: Vec3,
+    /// The diffuse colour's alpha.
+    pub alpha: f32,
+    /// Pixels whose alpha is below this are not drawn (with
+    /// `PHONG_ALPHA_MASK`).
+    pub alpha_cutoff: f32,
 }
 
 impl GpuPhongMaterial {
     /// The uniform of a material given in both spaces (the shininess is the
-    /// same in both).
-    pub fn new(linear: &reference::Material, display: &reference::Material) -> Self {
+    /// same in both), its alpha and alpha cut-off.
+    pub fn new(
+        linear: &reference::Material,
+        display: &reference::Material,
+        alpha: f32,
+        alpha_cutoff: f32,
+    ) -> Self {
         Self {
             linear_ambient: linear.ambient,
             shininess: linear.shininess,
@@ -100,6 +110,8 @@ impl GpuPhongMaterial {
             display_diffuse: display.diffuse,
             display_specular: display.specular,
             display_emissive: display.emissive,
+            alpha,
+            alpha_cutoff,
         }
     }
 }

@@ -27,7 +27,7 @@ use bevy_phong::{
     PhongGatheredLights,
     headless::{Frame, HeadlessRenderer},
     prelude::*,
-    reference::{self, ShadedTerms, TriangleVertex, srgb_to_linear},
+    reference::{self, ShadedTerms, Texels, TriangleVertex, srgb_to_linear},
     sanitize::Sanitizer,
 };
 
@@ -38,11 +38,20 @@ use crate::parity::{Errors, Eye, HEIGHT, WIDTH, distance_to_segment, project, re
 struct PathEntity;
 
 /// One triangle in world space: positions (counter-clockwise seen from its
-/// front), unit normals, UVs.
+/// front), unit normals.
 #[derive(Clone, Copy)]
 struct Triangle {
     positions: [Vec3; 3],
     normals: [Vec3; 3],
+}
+
+impl Triangle {
+    /// The tangent its vertices get: along its first edge, right-handed.
+    fn tangent(&self) -> Vec4 {
+        (self.positions[1] - self.positions[0])
+            .normalize()
+            .extend(1.0)
+    }
 }
 
 /// Four faces of a pyramid whose apex points at the camera, each with its
@@ -99,14 +108,26 @@ fn mesh_with(triangles: &[Triangle], normals: bool, uvs: bool) -> Mesh {
             .collect();
         mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, uvs);
     }
+    let tangents: Vec<[f32; 4]> = triangles
+        .iter()
+        .flat_map(|t| [t.tangent().to_array(); 3])
+        .collect();
+    mesh.insert_attribute(Mesh::ATTRIBUTE_TANGENT, tangents);
     mesh
 }
 
-/// The texture's one colour, as bytes of an sRGB texture.
+/// The diffuse texture's one colour, as bytes of an sRGB texture.
 const TEXEL_BYTES: [u8; 4] = [153, 204, 102, 255];
+/// The emissive map's.
+const EMISSIVE_BYTES: [u8; 4] = [200, 100, 50, 255];
+/// The specular map's.
+const SPECULAR_BYTES: [u8; 4] = [80, 160, 240, 255];
+/// The normal map's, linear: `2 t - 1 = (0.255, -0.137, 0.804)` tilts the
+/// normal towards the tangent and away from the bitangent.
+const NORMAL_BYTES: [u8; 4] = [160, 110, 230, 255];
 
-/// A 4 × 4 texture of [`TEXEL_BYTES`].
-fn texture() -> Image {
+/// A 4 × 4 texture of one colour.
+fn texture_of(bytes: [u8; 4], format: TextureFormat) -> Image {
     Image::new_fill(
         Extent3d {
             width: 4,
@@ -114,20 +135,34 @@ fn texture() -> Image {
             depth_or_array_layers: 1,
         },
         TextureDimension::D2,
-        &TEXEL_BYTES,
-        TextureFormat::Rgba8UnormSrgb,
+        &bytes,
+        format,
         RenderAssetUsages::default(),
     )
 }
 
-/// The texel as the equation sees it in `space`: the sampled (linear) value,
-/// or in display space its sRGB-encoded value, the byte over 255.
-fn working_texel(space: PhongColorSpace) -> Vec3 {
-    let encoded = Vec3::from_array([0, 1, 2].map(|c| f32::from(TEXEL_BYTES[c]) / 255.0));
+/// A 4 × 4 texture of [`TEXEL_BYTES`].
+fn texture() -> Image {
+    texture_of(TEXEL_BYTES, TextureFormat::Rgba8UnormSrgb)
+}
+
+/// The bytes over 255.
+fn unit(bytes: [u8; 4]) -> Vec3 {
+    Vec3::from_array([0, 1, 2].map(|c| f32::from(bytes[c]) / 255.0))
+}
+
+/// An sRGB texel as the equation sees it in `space`: the sampled (linear)
+/// value, or in display space its sRGB-encoded value, the byte over 255.
+fn working(bytes: [u8; 4], space: PhongColorSpace) -> Vec3 {
     match space {
-        PhongColorSpace::Display => encoded,
-        PhongColorSpace::Linear => encoded.map(srgb_to_linear),
+        PhongColorSpace::Display => unit(bytes),
+        PhongColorSpace::Linear => unit(bytes).map(srgb_to_linear),
     }
+}
+
+/// The diffuse texel as the equation sees it in `space`.
+fn working_texel(space: PhongColorSpace) -> Vec3 {
+    working(TEXEL_BYTES, space)
 }
 
 fn material() -> PhongMaterial {
@@ -210,10 +245,24 @@ fn spawn(r: &mut HeadlessRenderer, mesh: Mesh, material: PhongMaterial) -> Entit
 #[derive(Clone, Copy, Debug)]
 struct Expectation {
     mode: ShadingMode,
-    /// The texel in the working space, for a textured material.
-    texel: Option<Vec3>,
+    /// The maps' texels in the working space, for a material with a map.
+    texels: Option<Texels>,
+    /// The normal map's (linear) texel, for a normal-mapped material.
+    normal_map: Option<Vec3>,
     /// Whether the front of the triangles faces the camera.
     front_facing: bool,
+}
+
+impl Expectation {
+    /// The untextured `mode`, seen from the front.
+    fn plain(mode: ShadingMode) -> Self {
+        Self {
+            mode,
+            texels: None,
+            normal_map: None,
+            front_facing: true,
+        }
+    }
 }
 
 /// Compares every pixel well inside one of `triangles` with the reference.
@@ -229,7 +278,7 @@ fn compare(
     let display = space == PhongColorSpace::Display;
     let m = material.to_reference(space, &mut Sanitizer::new());
     let (lights, lighting) = (gathered.lights(), gathered.lighting());
-    let texel = expect.texel.unwrap_or(Vec3::ONE);
+    let texels = expect.texels.unwrap_or(Texels::NONE);
     let mut errors = Errors::default();
     for tri in triangles {
         let projected = tri.positions.map(|p| project(eye, p));
@@ -251,7 +300,7 @@ fn compare(
             front,
         );
         let flat =
-            reference::flat_color(&m, lights, lighting, &vertices, eye.position, front, texel);
+            reference::flat_color(&m, lights, lighting, &vertices, eye.position, front, texels);
         for y in 0..HEIGHT {
             for x in 0..WIDTH {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -266,8 +315,8 @@ fn compare(
                 }
                 let expected = match expect.mode {
                     ShadingMode::Flat => flat,
-                    ShadingMode::Gouraud if expect.texel.is_some() => {
-                        // Both clamped parts, interpolated along the scan line.
+                    ShadingMode::Gouraud if expect.texels.is_some() => {
+                        // The three clamped parts, interpolated along the scan line.
                         let part = |f: fn(&ShadedTerms) -> Vec3| {
                             reference::scanline_interpolate(screen, terms.each_ref().map(f), p)
                                 .unwrap()
@@ -275,9 +324,10 @@ fn compare(
                         reference::gouraud_textured_color(
                             ShadedTerms {
                                 ambient_diffuse: part(|t| t.ambient_diffuse),
-                                emissive_specular: part(|t| t.emissive_specular),
+                                emissive: part(|t| t.emissive),
+                                specular: part(|t| t.specular),
                             },
-                            texel,
+                            texels,
                         )
                     }
                     ShadingMode::Gouraud => {
@@ -295,14 +345,18 @@ fn compare(
                         let position = q.x * tri.positions[0]
                             + q.y * tri.positions[1]
                             + q.z * tri.positions[2];
-                        let normal =
+                        let mut normal =
                             reference::scanline_interpolate(screen, tri.normals, p).unwrap();
+                        if let Some(map) = expect.normal_map {
+                            // The tangent is the same at the three vertices.
+                            normal = reference::mapped_normal(normal, tri.tangent(), map);
+                        }
                         let point = reference::SurfacePoint {
                             position,
                             normal,
                             front_facing: front,
                         };
-                        reference::shade(&m, lights, lighting, &point, eye.position, texel)
+                        reference::shade_mapped(&m, lights, lighting, &point, eye.position, texels)
                     }
                 };
                 errors.add(expected, frame.pixel(x, y), display);
@@ -347,9 +401,8 @@ fn every_mode_untextured_and_textured_in_both_colour_spaces() {
                 let frame = r.render().expect("a frame");
                 let gathered = r.world().resource::<PhongGatheredLights>().clone();
                 let expect = Expectation {
-                    mode,
-                    texel: textured.then(|| working_texel(space)),
-                    front_facing: true,
+                    texels: textured.then(|| Texels::diffuse(working_texel(space))),
+                    ..Expectation::plain(mode)
                 };
                 let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
                 println!(
@@ -400,9 +453,8 @@ fn back_faces_of_double_sided_materials_with_and_without_two_sided_lighting() {
             let frame = r.render().expect("a frame");
             let gathered = r.world().resource::<PhongGatheredLights>().clone();
             let expect = Expectation {
-                mode,
-                texel: None,
                 front_facing: false,
+                ..Expectation::plain(mode)
             };
             let errors = compare(&frame, &gathered, &material, &behind, &triangles, expect);
             println!(
@@ -488,11 +540,7 @@ fn a_skinned_mesh_matches_the_reference() {
         ));
         let frame = r.render().expect("a frame");
         let gathered = r.world().resource::<PhongGatheredLights>().clone();
-        let expect = Expectation {
-            mode,
-            texel: None,
-            front_facing: true,
-        };
+        let expect = Expectation::plain(mode);
         let errors = compare(
             &frame,
             &gathered,
@@ -594,11 +642,7 @@ fn degenerate_geometry_draws_the_documented_fallback() {
             let frame = r.render().expect("a frame");
             let gathered = r.world().resource::<PhongGatheredLights>().clone();
             assert_eq!(gathered.lights().len(), 3, "the NaN bulb is left out");
-            let expect = Expectation {
-                mode,
-                texel: None,
-                front_facing: true,
-            };
+            let expect = Expectation::plain(mode);
             let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
             println!(
                 "{what}, {}: {} pixels, largest error {}/255",
@@ -628,11 +672,7 @@ fn degenerate_geometry_draws_the_documented_fallback() {
     spawn(&mut r, mesh_with(&pyramid(), false, true), material());
     let frame = r.render().expect("a frame");
     let gathered = r.world().resource::<PhongGatheredLights>().clone();
-    let expect = Expectation {
-        mode: ShadingMode::Phong,
-        texel: None,
-        front_facing: true,
-    };
+    let expect = Expectation::plain(ShadingMode::Phong);
     let errors = compare(
         &frame,
         &gathered,
@@ -678,4 +718,93 @@ fn degenerate_geometry_draws_the_documented_fallback() {
         frame.pixels.iter().all(|&p| p == background),
         "degenerate geometry draws nothing"
     );
+}
+
+#[test]
+fn normal_emissive_and_specular_maps_and_alpha_masking_in_every_mode() {
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let images = |r: &mut HeadlessRenderer, bytes, format| {
+        r.world_mut()
+            .resource_mut::<Assets<Image>>()
+            .add(texture_of(bytes, format))
+    };
+    let diffuse = images(&mut r, TEXEL_BYTES, TextureFormat::Rgba8UnormSrgb);
+    let emissive = images(&mut r, EMISSIVE_BYTES, TextureFormat::Rgba8UnormSrgb);
+    let specular = images(&mut r, SPECULAR_BYTES, TextureFormat::Rgba8UnormSrgb);
+    let normal = images(&mut r, NORMAL_BYTES, TextureFormat::Rgba8Unorm);
+    let triangles = pyramid();
+    for space in [PhongColorSpace::Linear, PhongColorSpace::Display] {
+        for mode in ShadingMode::ALL {
+            reset(
+                &mut r,
+                &EYE,
+                lighting(space, false),
+                PhongShading {
+                    override_mode: Some(mode),
+                    ..default()
+                },
+            );
+            // A bright emission so the emissive map shows; alpha 0.8 over a
+            // cut-off of 0.5: drawn.
+            let material = PhongMaterial {
+                diffuse: Color::srgba(0.7, 0.55, 0.3, 0.8),
+                emissive: Color::srgb(0.3, 0.2, 0.25),
+                diffuse_texture: Some(diffuse.clone()),
+                emissive_texture: Some(emissive.clone()),
+                specular_texture: Some(specular.clone()),
+                normal_map: Some(normal.clone()),
+                alpha_cutoff: Some(0.5),
+                ..material()
+            };
+            spawn(&mut r, mesh_of(&triangles), material.clone());
+            let frame = r.render().expect("a frame");
+            let gathered = r.world().resource::<PhongGatheredLights>().clone();
+            let expect = Expectation {
+                texels: Some(Texels {
+                    diffuse: working_texel(space),
+                    emissive: working(EMISSIVE_BYTES, space),
+                    specular: working(SPECULAR_BYTES, space),
+                }),
+                // Phong shading only: flat and Gouraud have one normal per
+                // face or vertex.
+                normal_map: (mode == ShadingMode::Phong).then(|| unit(NORMAL_BYTES)),
+                ..Expectation::plain(mode)
+            };
+            let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
+            println!(
+                "maps, {space:?}, {}: {} pixels, largest error {}/255",
+                mode.label(),
+                errors.pixels,
+                errors.max
+            );
+            assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+            assert!(
+                errors.max <= 1,
+                "maps {space:?} {mode:?}: largest error {}/255",
+                errors.max
+            );
+            // The CPU renderer draws the same.
+            let cpu = crate::parity::against_cpu(&mut r, &frame);
+            assert!(cpu.within_one >= 0.999, "the CPU renderer: {cpu}");
+        }
+    }
+    // Alpha 0.3 under the cut-off of 0.5: nothing is drawn.
+    reset(
+        &mut r,
+        &EYE,
+        lighting(PhongColorSpace::Linear, false),
+        PhongShading::default(),
+    );
+    let masked = PhongMaterial {
+        diffuse: Color::srgba(0.7, 0.55, 0.3, 0.3),
+        diffuse_texture: Some(diffuse),
+        alpha_cutoff: Some(0.5),
+        ..material()
+    };
+    spawn(&mut r, mesh_of(&triangles), masked);
+    let frame = r.render().expect("a frame");
+    let background = frame.pixel(0, 0);
+    assert!(frame.pixels.iter().all(|&p| p == background), "masked out");
 }

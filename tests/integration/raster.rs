@@ -154,6 +154,7 @@ mod walk {
         let mesh = RasterMesh {
             normals: Some(vec![Vec3::Z; positions.len()]),
             uvs: None,
+            tangents: None,
             indices: (0..positions.len() as u32).collect(),
             positions,
         };
@@ -166,6 +167,11 @@ mod walk {
                 material: RasterMaterial {
                     material,
                     texture: None,
+                    normal_map: None,
+                    emissive_texture: None,
+                    specular_texture: None,
+                    alpha: 1.0,
+                    alpha_cutoff: None,
                     double_sided: true,
                     shading,
                 },

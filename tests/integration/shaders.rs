@@ -205,12 +205,26 @@ fn compose_and_validate(
     module
 }
 
-/// Every key the material can have.
+/// The keys the material can have: every shading mode, interpolation and
+/// specular model, with and without double-siding, each with no map, the
+/// diffuse texture alone, each other map alone, and every map with alpha
+/// masking (every def appears with every other it can meet in a branch of
+/// the shader).
 fn all_keys() -> Vec<PhongMaterialKey> {
+    // (diffuse, normal, emissive, specular, alpha mask)
+    let maps = [
+        (false, false, false, false, false),
+        (true, false, false, false, false),
+        (false, true, false, false, false),
+        (false, false, true, false, false),
+        (false, false, false, true, false),
+        (true, true, true, true, true),
+    ];
     let mut keys = Vec::new();
     for specular_model in [SpecularModel::Phong, SpecularModel::Blinn] {
         for double_sided in [false, true] {
-            for textured in [false, true] {
+            for (textured, normal_mapped, emissive_textured, specular_textured, alpha_mask) in maps
+            {
                 for shading in ShadingMode::ALL {
                     for interpolation in [
                         PhongInterpolation::ScreenLinear,
@@ -220,6 +234,10 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             specular_model,
                             double_sided,
                             textured,
+                            normal_mapped,
+                            emissive_textured,
+                            specular_textured,
+                            alpha_mask,
                             shading,
                             interpolation,
                         });
@@ -232,8 +250,11 @@ fn all_keys() -> Vec<PhongMaterialKey> {
 }
 
 fn key_defs(key: &PhongMaterialKey) -> Vec<String> {
-    key.shader_defs()
-        .into_iter()
+    names(key.shader_defs())
+}
+
+fn names(defs: Vec<ShaderDefVal>) -> Vec<String> {
+    defs.into_iter()
         .map(|d| match d {
             ShaderDefVal::Bool(name, _) => name,
             other => panic!("unexpected def {other:?}"),
@@ -333,7 +354,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
-    let mesh_variants: [&[&str]; 4] = [
+    let mesh_variants: [&[&str]; 5] = [
         &["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"],
         &["VERTEX_POSITIONS", "VERTEX_NORMALS"],
         &["VERTEX_POSITIONS"],
@@ -342,6 +363,12 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             "VERTEX_NORMALS",
             "VERTEX_UVS_A",
             "SKINNED",
+        ],
+        &[
+            "VERTEX_POSITIONS",
+            "VERTEX_NORMALS",
+            "VERTEX_UVS_A",
+            "VERTEX_TANGENTS",
         ],
     ];
     // What Bevy's mesh pipeline passes; the defs Bevy's modules carry
@@ -356,6 +383,10 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
         for mesh in mesh_variants {
             let mut names = key_defs(&key);
             names.extend(mesh.iter().map(|s| s.to_string()));
+            // As `PhongMaterial::specialize` adds them for this mesh.
+            names.extend(super::shaders::names(
+                key.mesh_shader_defs(mesh.contains(&"VERTEX_TANGENTS")),
+            ));
             let module = compose_and_validate(
                 shaders,
                 source,
@@ -529,6 +560,8 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         display_diffuse: Vec3::new(67.0, 68.0, 69.0),
         display_specular: Vec3::new(70.0, 71.0, 72.0),
         display_emissive: Vec3::new(73.0, 74.0, 75.0),
+        alpha: 76.0,
+        alpha_cutoff: 77.0,
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -547,6 +580,8 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("display_diffuse", f(&[67.0, 68.0, 69.0])),
             ("display_specular", f(&[70.0, 71.0, 72.0])),
             ("display_emissive", f(&[73.0, 74.0, 75.0])),
+            ("alpha", f(&[76.0])),
+            ("alpha_cutoff", f(&[77.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");

@@ -254,7 +254,7 @@ fn flat_uses_the_face_normal_at_the_first_vertex() {
         &tri,
         Vec3::new(0.0, 5.0, 0.0),
         true,
-        Vec3::ONE,
+        Texels::NONE,
     );
     assert_close3(color, Vec3::splat(0.5), 1e-6);
 }
@@ -302,13 +302,29 @@ fn textured_gouraud_clamps_each_part_at_the_vertex() {
     );
     // 1.4 clamps to 1 at the vertex; 0.42 does not.
     assert_close3(terms[0].ambient_diffuse, Vec3::ONE, 1e-6);
-    assert_close3(terms[0].emissive_specular, Vec3::splat(0.42), 1e-5);
+    assert_close3(terms[0].specular, Vec3::splat(0.42), 1e-5);
+    assert_close3(terms[0].emissive, Vec3::ZERO, 0.0);
     // With a texel of 0.5: 1 * 0.5 + 0.42 = 0.92 (not 1.4 * 0.5 + 0.42 = 1.12,
     // clamped to 1, as clamping only per fragment would give).
-    let color = gouraud_textured_color(terms[0], Vec3::splat(0.5));
+    let color = gouraud_textured_color(terms[0], Texels::diffuse(Vec3::splat(0.5)));
     assert_close3(color, Vec3::splat(0.92), 1e-5);
-    // The sum of two clamped parts is clamped again: texel 1 gives 1.42 -> 1.
-    assert_close3(gouraud_textured_color(terms[0], Vec3::ONE), Vec3::ONE, 1e-6);
+    // A specular map of 0.5 halves the specular part: 1 * 0.5 + 0.21 = 0.71.
+    let maps = Texels {
+        diffuse: Vec3::splat(0.5),
+        specular: Vec3::splat(0.5),
+        ..Texels::NONE
+    };
+    assert_close3(
+        gouraud_textured_color(terms[0], maps),
+        Vec3::splat(0.71),
+        1e-5,
+    );
+    // The sum of clamped parts is clamped again: texel 1 gives 1.42 -> 1.
+    assert_close3(
+        gouraud_textured_color(terms[0], Texels::NONE),
+        Vec3::ONE,
+        1e-6,
+    );
 }
 
 #[test]
@@ -450,4 +466,31 @@ fn two_apps_in_one_process_keep_their_own_override() {
         assert_eq!(key(&flat, &flat_material), ShadingMode::Flat);
         assert_eq!(key(&gouraud, &gouraud_material), ShadingMode::Gouraud);
     }
+}
+
+#[test]
+fn a_normal_map_turns_the_normal_in_the_tangent_frame() {
+    // N = +Z, T = +X, right-handed: B = w (N x T) = (0, 0, 1) x (1, 0, 0) = +Y.
+    let (n, t) = (Vec3::Z, bevy::math::Vec4::new(1.0, 0.0, 0.0, 1.0));
+    // The flat texel (0.5, 0.5, 1) is (0, 0, 1): N itself.
+    assert_close3(mapped_normal(n, t, Vec3::new(0.5, 0.5, 1.0)), Vec3::Z, 1e-6);
+    // (1, 0.5, 0.5) is (1, 0, 0): the tangent; (0.5, 1, 0.5) the bitangent.
+    assert_close3(mapped_normal(n, t, Vec3::new(1.0, 0.5, 0.5)), Vec3::X, 1e-6);
+    assert_close3(mapped_normal(n, t, Vec3::new(0.5, 1.0, 0.5)), Vec3::Y, 1e-6);
+    // Left-handed (w = -1): the bitangent is -Y.
+    let left = bevy::math::Vec4::new(1.0, 0.0, 0.0, -1.0);
+    assert_close3(
+        mapped_normal(n, left, Vec3::new(0.5, 1.0, 0.5)),
+        Vec3::NEG_Y,
+        1e-6,
+    );
+    // (1, 0.5, 1) is (1, 0, 1): halfway, normalized (1, 0, 1) / sqrt(2).
+    let half = Vec3::new(1.0, 0.0, 1.0) / 2f32.sqrt();
+    assert_close3(mapped_normal(n, t, Vec3::new(1.0, 0.5, 1.0)), half, 1e-6);
+    // No tangent and a flat texel: N (a zero tangent gives x T + y B = 0).
+    assert_close3(
+        mapped_normal(n, bevy::math::Vec4::ZERO, Vec3::new(0.5, 0.5, 1.0)),
+        Vec3::Z,
+        1e-6,
+    );
 }

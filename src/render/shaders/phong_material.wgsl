@@ -4,14 +4,20 @@
 //   interpolates the normal, renormalizes it and evaluates the equation.
 // - PHONG_SHADING_GOURAUD: the vertex stage evaluates the whole equation (both
 //   faces under two-sided lighting) and clamps what it outputs; the fragment
-//   stage only picks the face's interpolated colour (textured: multiplies the
-//   interpolated ambient + diffuse by the texel, adds emissive + specular and
-//   clamps the sum).
+//   stage only picks the face's interpolated colour. With a texture map, the
+//   vertex sends the equation's three parts (ambient + diffuse, emissive,
+//   specular), each clamped; the fragment stage multiplies each by its map's
+//   texel and clamps the sum.
 // - PHONG_SHADING_FLAT: the equation with the face normal at the face's first
-//   (provoking) vertex, constant across the face.
+//   (provoking) vertex, constant across the face but for the texture maps.
 // - PHONG_INTERPOLATE_PERSPECTIVE: perspective-correct interpolation of
 //   colours and normals instead of the course's screen-linear interpolation
 //   (see `PhongVertexOutput`).
+// - PHONG_DIFFUSE_TEXTURE, PHONG_EMISSIVE_TEXTURE, PHONG_SPECULAR_TEXTURE:
+//   maps multiplying K_A and K_D, I_E, K_S; PHONG_NORMAL_MAP (with the mesh's
+//   tangents, Phong shading only: PHONG_APPLY_NORMAL_MAP): a tangent-space
+//   normal map;
+//   PHONG_ALPHA_MASK: pixels whose alpha is below the cut-off are discarded.
 
 #import bevy_pbr::{
     forward_io::Vertex,
@@ -23,7 +29,15 @@
 #import bevy_pbr::skinning
 #endif
 #import bevy_phong::shading
-#import bevy_phong::bindings::{diffuse_texture, diffuse_sampler}
+#import bevy_phong::bindings::{
+    material, diffuse_texture, diffuse_sampler, normal_map, normal_map_sampler,
+    emissive_texture, emissive_sampler, specular_texture, specular_sampler,
+}
+
+// Set from Rust (`PhongMaterialKey`): PHONG_GOURAUD_PARTS, Gouraud shading
+// with any texture map, sends the three parts of the equation;
+// PHONG_APPLY_NORMAL_MAP, a normal map in Phong shading on a mesh with
+// tangents, perturbs the normal.
 
 // Screen-linear interpolation (the course's scan lines, no def) is computed
 // from the rasterizer's perspective-correct interpolation: a vertex value I is
@@ -36,18 +50,21 @@ struct PhongVertexOutput {
     @builtin(position) position: vec4<f32>,
     // World positions are always interpolated perspective-correctly.
     @location(0) world_position: vec3<f32>,
-    // Times w in screen-linear mode (direction only matters: it is normalized).
+    // Times w in screen-linear mode.
     @location(1) world_normal: vec3<f32>,
 #ifdef VERTEX_UVS_A
     @location(2) uv: vec2<f32>,
 #endif
 #ifdef PHONG_SHADING_GOURAUD
-    // Times w in screen-linear mode.
+    // Times w in screen-linear mode. With texture maps: the ambient + diffuse
+    // part, then the specular and emissive parts.
     @location(3) front_color: vec3<f32>,
     @location(4) back_color: vec3<f32>,
-#ifdef PHONG_DIFFUSE_TEXTURE
+#ifdef PHONG_GOURAUD_PARTS
     @location(5) front_specular: vec3<f32>,
     @location(6) back_specular: vec3<f32>,
+    @location(10) front_emissive: vec3<f32>,
+    @location(11) back_emissive: vec3<f32>,
 #endif
 #endif
 #ifdef PHONG_SHADING_FLAT
@@ -55,6 +72,10 @@ struct PhongVertexOutput {
 #endif
 #ifndef PHONG_INTERPOLATE_PERSPECTIVE
     @location(8) clip_w: f32,
+#endif
+#ifdef PHONG_APPLY_NORMAL_MAP
+    // Times w in screen-linear mode, as the normal.
+    @location(9) world_tangent: vec4<f32>,
 #endif
 }
 
@@ -90,25 +111,33 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #ifdef VERTEX_UVS_A
     out.uv = vertex.uv;
 #endif
+#ifdef PHONG_APPLY_NORMAL_MAP
+    out.world_tangent = mesh_functions::mesh_tangent_local_to_world(
+        world_from_local,
+        vertex.tangent,
+        vertex.instance_index,
+    );
+#endif
 
 #ifdef PHONG_SHADING_GOURAUD
     // The whole equation at the vertex, with the vertex normal.
     let eye = view.world_position;
     let r = shading::reflectivities(vec3(1.0));
-#ifdef PHONG_DIFFUSE_TEXTURE
-    // Textured: keep the terms the texel multiplies apart, so that the
-    // fragment stage can apply the texel (emissive rides with specular, as
-    // OpenGL's separate specular colour). Each part is clamped here, at the
+#ifdef PHONG_GOURAUD_PARTS
+    // Textured: the parts the maps multiply, apart, each clamped here, at the
     // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
     let front = shading::shade_terms(r, out.world_position, out.world_normal, true, eye);
     out.front_color = saturate(front.ambient_diffuse);
-    out.front_specular = saturate(front.emissive + front.specular);
+    out.front_emissive = saturate(front.emissive);
+    out.front_specular = saturate(front.specular);
     out.back_color = out.front_color;
+    out.back_emissive = out.front_emissive;
     out.back_specular = out.front_specular;
     if shading::two_sided() {
         let back = shading::shade_terms(r, out.world_position, out.world_normal, false, eye);
         out.back_color = saturate(back.ambient_diffuse);
-        out.back_specular = saturate(back.emissive + back.specular);
+        out.back_emissive = saturate(back.emissive);
+        out.back_specular = saturate(back.specular);
     }
 #else
     out.front_color = shading::shade(r, out.world_position, out.world_normal, true, eye);
@@ -127,10 +156,15 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     let w = out.position.w;
     out.clip_w = w;
     out.world_normal *= w;
+#ifdef PHONG_APPLY_NORMAL_MAP
+    out.world_tangent *= w;
+#endif
 #ifdef PHONG_SHADING_GOURAUD
     out.front_color *= w;
     out.back_color *= w;
-#ifdef PHONG_DIFFUSE_TEXTURE
+#ifdef PHONG_GOURAUD_PARTS
+    out.front_emissive *= w;
+    out.back_emissive *= w;
     out.front_specular *= w;
     out.back_specular *= w;
 #endif
@@ -149,26 +183,50 @@ fn face_normal(world_position: vec3<f32>, is_front: bool) -> vec3<f32> {
 
 @fragment
 fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
-    var texel = vec3(1.0);
-#ifdef PHONG_DIFFUSE_TEXTURE
+    // The maps' texels, as sampled (linear), and the alpha.
+    var diffuse_texel = vec3(1.0);
+    var emissive_texel = vec3(1.0);
+    var specular_texel = vec3(1.0);
+    var alpha = material.alpha;
 #ifdef VERTEX_UVS_A
-    texel = textureSample(diffuse_texture, diffuse_sampler, in.uv).rgb;
+#ifdef PHONG_DIFFUSE_TEXTURE
+    let diffuse_sample = textureSample(diffuse_texture, diffuse_sampler, in.uv);
+    diffuse_texel = diffuse_sample.rgb;
+    alpha *= diffuse_sample.a;
 #endif
+#ifdef PHONG_EMISSIVE_TEXTURE
+    emissive_texel = textureSample(emissive_texture, emissive_sampler, in.uv).rgb;
+#endif
+#ifdef PHONG_SPECULAR_TEXTURE
+    specular_texel = textureSample(specular_texture, specular_sampler, in.uv).rgb;
+#endif
+#ifdef PHONG_APPLY_NORMAL_MAP
+    let normal_texel = textureSample(normal_map, normal_map_sampler, in.uv).rgb;
+#endif
+#endif
+#ifdef PHONG_ALPHA_MASK
+    if alpha < material.alpha_cutoff {
+        discard;
+    }
 #endif
 
-#ifdef PHONG_SHADING_GOURAUD
 #ifdef PHONG_INTERPOLATE_PERSPECTIVE
     let unscale = 1.0;
 #else
     let unscale = 1.0 / in.clip_w;
 #endif
-#ifdef PHONG_DIFFUSE_TEXTURE
-    let ambient_diffuse = select(in.back_color, in.front_color, is_front) * unscale;
-    let emissive_specular = select(in.back_specular, in.front_specular, is_front) * unscale;
-    let color = clamp(
-        ambient_diffuse * shading::working_texel(texel) + emissive_specular,
-        vec3(0.0),
-        vec3(1.0),
+
+#ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_GOURAUD_PARTS
+    var terms: shading::ShadedTerms;
+    terms.ambient_diffuse = select(in.back_color, in.front_color, is_front) * unscale;
+    terms.emissive = select(in.back_emissive, in.front_emissive, is_front) * unscale;
+    terms.specular = select(in.back_specular, in.front_specular, is_front) * unscale;
+    let color = shading::combine(
+        terms,
+        shading::working_texel(diffuse_texel),
+        shading::working_texel(emissive_texel),
+        shading::working_texel(specular_texel),
     );
 #else
     let color = select(in.back_color, in.front_color, is_front) * unscale;
@@ -179,14 +237,25 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let position = in.flat_position;
 #else
 #ifdef VERTEX_NORMALS
-    let normal = in.world_normal;
+    var normal = in.world_normal;
+#ifdef PHONG_APPLY_NORMAL_MAP
+#ifdef VERTEX_UVS_A
+    // The mikktspace mapping needs the normal and tangent at their true
+    // (relative) lengths: undo the screen-linear scaling of both.
+    normal = shading::mapped_normal(
+        in.world_normal * unscale,
+        vec4(in.world_tangent.xyz * unscale, in.world_tangent.w * unscale),
+        normal_texel,
+    );
+#endif
+#endif
 #else
     let normal = face_normal(in.world_position, is_front);
 #endif
     let position = in.world_position;
 #endif
     let color = shading::shade(
-        shading::reflectivities(texel),
+        shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel),
         position,
         normal,
         is_front,

@@ -17,21 +17,44 @@ fn has_flag(flag: u32) -> bool {
 // The material's reflectivities in the working colour space; `texel` (the
 // diffuse texture's colour as sampled, linear) multiplies K_A and K_D.
 fn reflectivities(texel: vec3<f32>) -> Reflectivities {
+    return reflectivities_mapped(texel, vec3(1.0), vec3(1.0));
+}
+
+// The reflectivities with every map's texel (as sampled, linear): the
+// diffuse one multiplies K_A and K_D, the emissive one I_E, the specular one
+// K_S (`reference::Texels`).
+fn reflectivities_mapped(
+    diffuse_texel: vec3<f32>,
+    emissive_texel: vec3<f32>,
+    specular_texel: vec3<f32>,
+) -> Reflectivities {
     var r: Reflectivities;
-    let t = working_texel(texel);
+    let t = working_texel(diffuse_texel);
+    let e = working_texel(emissive_texel);
+    let s = working_texel(specular_texel);
     if has_flag(FLAG_DISPLAY_SPACE) {
         r.ambient = material.display_ambient * t;
         r.diffuse = material.display_diffuse * t;
-        r.specular = material.display_specular;
-        r.emissive = material.display_emissive;
+        r.specular = material.display_specular * s;
+        r.emissive = material.display_emissive * e;
     } else {
         r.ambient = material.linear_ambient * t;
         r.diffuse = material.linear_diffuse * t;
-        r.specular = material.linear_specular;
-        r.emissive = material.linear_emissive;
+        r.specular = material.linear_specular * s;
+        r.emissive = material.linear_emissive * e;
     }
     r.shininess = material.shininess;
     return r;
+}
+
+// The normal a tangent-space normal map gives, the mikktspace way, as
+// `reference::mapped_normal`: `n` and `tangent` as interpolated (not
+// renormalized), `texel` the map's value in [0, 1].
+fn mapped_normal(n: vec3<f32>, tangent: vec4<f32>, texel: vec3<f32>) -> vec3<f32> {
+    let t = tangent.xyz;
+    let b = tangent.w * cross(n, t);
+    let m = 2.0 * texel - vec3(1.0);
+    return normalize_or(m.x * t + m.y * b + m.z * n, n);
 }
 
 // Normalized, reversed on a back face under two-sided lighting; a zero normal
@@ -114,11 +137,21 @@ fn grid_cell(position: vec3<f32>) -> i32 {
     return i32(c.x + lights.grid_dims.x * (c.y + lights.grid_dims.y * c.z));
 }
 
-// The sum of the terms, clamped to [0, 1]. `texel` multiplies the ambient and
-// diffuse terms where they were computed with a texel of 1 (Gouraud shading
-// of a textured material); pass vec3(1.0) otherwise.
-fn combine(terms: ShadedTerms, texel: vec3<f32>) -> vec3<f32> {
-    return clamp(terms.emissive + terms.ambient_diffuse * texel + terms.specular, vec3(0.0), vec3(1.0));
+// The sum of the terms, each multiplied by its texel (as the equation uses
+// it: `working_texel`), clamped to [0, 1]. Gouraud shading of a textured
+// material calls it per pixel on the interpolated terms; pass vec3(1.0)
+// where the terms already hold the texels.
+fn combine(
+    terms: ShadedTerms,
+    diffuse: vec3<f32>,
+    emissive: vec3<f32>,
+    specular: vec3<f32>,
+) -> vec3<f32> {
+    return clamp(
+        terms.emissive * emissive + terms.ambient_diffuse * diffuse + terms.specular * specular,
+        vec3(0.0),
+        vec3(1.0),
+    );
 }
 
 // The equation at `position` (world), front-face normal `normal`, seen from
@@ -130,7 +163,7 @@ fn shade(
     front_facing: bool,
     eye: vec3<f32>,
 ) -> vec3<f32> {
-    return combine(shade_terms(r, position, normal, front_facing, eye), vec3(1.0));
+    return combine(shade_terms(r, position, normal, front_facing, eye), vec3(1.0), vec3(1.0), vec3(1.0));
 }
 
 // A texel as the equation uses it: as sampled (linear), or in display space

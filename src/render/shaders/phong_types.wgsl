@@ -71,6 +71,10 @@ struct PhongMaterial {
     display_diffuse: vec3<f32>,
     display_specular: vec3<f32>,
     display_emissive: vec3<f32>,
+    // The diffuse colour's alpha, and the alpha below which a pixel is not
+    // drawn (with PHONG_ALPHA_MASK).
+    alpha: f32,
+    alpha_cutoff: f32,
 }
 
 // The material's reflectivities in the working colour space.
