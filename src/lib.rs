@@ -14,12 +14,14 @@
 //! - [`sanitize`] — what bad input becomes; [`checks`] — degenerate meshes and transforms.
 //! - [`render`] — light gathering, the shared GPU buffers, the light grid, the WGSL.
 //! - [`scene`] — scene files in RON: format, validation, loading, spawning.
+//! - [`interop`] — glTF scenes converted to the model as they load.
 //! - `headless` (crate feature `headless`) — rendering to an image without a window.
 
 pub mod checks;
 #[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
 pub mod headless;
 pub mod input;
+pub mod interop;
 pub mod light;
 pub mod material;
 pub mod normals;

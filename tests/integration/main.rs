@@ -9,6 +9,7 @@
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 //! - `warnings`: bad input is reported once per entity or asset.
 //! - `scene`: scene files: parsing, errors, spawning, limits.
+//! - `interop`: Bevy's lights through the bridge, glTF scenes.
 //! - `fuzz`: thousands of mutated scene files, none may panic or hang.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
@@ -17,6 +18,7 @@
 
 mod ecs;
 mod fuzz;
+mod interop;
 mod light_grid;
 mod normals;
 mod parity;

@@ -27,6 +27,8 @@ pub(crate) fn renderer() -> Option<HeadlessRenderer> {
     renderer_of_size(WIDTH, HEIGHT)
 }
 
+pub(crate) use crate::plugin::or_skip;
+
 /// A renderer of `width` × `height` frames, or `None` when the GPU tests are
 /// skipped on purpose.
 pub(crate) fn renderer_of_size(width: u32, height: u32) -> Option<HeadlessRenderer> {

@@ -11,7 +11,7 @@ const WIDTH: u32 = 80;
 const HEIGHT: u32 = 60;
 
 /// `Some(result)`, or `None` when the GPU tests are skipped on purpose.
-fn or_skip(
+pub(crate) fn or_skip(
     r: Result<HeadlessRenderer, bevy_phong::headless::HeadlessError>,
 ) -> Option<HeadlessRenderer> {
     match r {

@@ -1,0 +1,166 @@
+//! The textbook model in a normal Bevy app: Bevy's lights through the
+//! bridge, glTF scenes converted as they load.
+
+use bevy::{
+    light::{DirectionalLight, GlobalAmbientLight, PointLight, SpotLight},
+    prelude::*,
+};
+use bevy_phong::{
+    headless::{Frame, HeadlessRenderer},
+    interop::bevy_lights::{
+        PhongBevyLightsPlugin, phong_ambient, phong_directional_light, phong_point_light,
+        phong_spot_light,
+    },
+    prelude::*,
+};
+
+use crate::assert_close;
+
+/// Bevy's default exposure, EV100 9.7: `2^-9.7 / 1.2 = 1 / (1.2 x 831.7468)
+/// = 1.001906e-3`.
+const EXPOSURE: f32 = 1.001_906e-3;
+
+#[test]
+fn bevy_light_units_convert_as_documented() {
+    // 1000 lm: 1000 / 4pi = 79.5775 cd; over pi 25.3303; times the
+    // exposure 0.0253786.
+    let point = phong_point_light(
+        &PointLight {
+            intensity: 1000.0,
+            range: 10.0,
+            ..default()
+        },
+        EXPOSURE,
+    );
+    assert_close(point.intensity, 0.025_378_6, 1e-7);
+    assert_eq!(point.attenuation, Attenuation::INVERSE_SQUARE);
+    assert_eq!(point.range, Some(10.0));
+    assert_eq!(point.range_falloff, RangeFalloff::Smooth);
+    // 10 000 lux: 10 000 x 1.001906e-3 / pi = 3.18916.
+    let sun = phong_directional_light(
+        &DirectionalLight {
+            illuminance: 10_000.0,
+            ..default()
+        },
+        EXPOSURE,
+    );
+    assert_close(sun.intensity, 3.189_16, 1e-4);
+    // Cones of 0.3 and 0.6 rad: the cut-off is the outer one; halfway, at
+    // 0.45 rad, Bevy's falloff is t^2 with t = (cos 0.45 - cos 0.6) /
+    // (cos 0.3 - cos 0.6) = (0.900447 - 0.825336) / (0.955336 - 0.825336)
+    // = 0.577777, t^2 = 0.333826, and cos(0.45)^e = 0.333826 gives
+    // e = ln 0.333826 / ln 0.900447 = -1.097135 / -0.104862 = 10.4625.
+    let spot = phong_spot_light(
+        &SpotLight {
+            intensity: 1000.0,
+            inner_angle: 0.3,
+            outer_angle: 0.6,
+            ..default()
+        },
+        EXPOSURE,
+    );
+    assert_close(spot.cutoff_angle, 0.6, 0.0);
+    assert_close(spot.exponent, 10.4625, 2e-3);
+    assert_close(spot.intensity, point.intensity, 1e-9);
+    // 80 cd/m^2 of white: 80 x 1.001906e-3 = 0.0801525.
+    let ambient = phong_ambient(Color::WHITE, 80.0, EXPOSURE).to_linear();
+    assert_close(ambient.red, 0.080_152_5, 1e-6);
+}
+
+/// A sphere on a floor, in PhongMaterial, and the camera.
+fn spawn_objects(r: &mut HeadlessRenderer) {
+    let world = r.world_mut();
+    let sphere = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Sphere::new(0.8).mesh().uv(48, 24));
+    let floor = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Plane3d::default().mesh().size(8.0, 8.0));
+    let material = world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial::from(Color::srgb(0.8, 0.7, 0.6)).with_specular(Color::WHITE, 30.0));
+    world.spawn((
+        Mesh3d(sphere),
+        MeshMaterial3d(material.clone()),
+        Transform::from_xyz(0.0, 0.8, 0.0),
+    ));
+    world.spawn((Mesh3d(floor), MeshMaterial3d(material)));
+    let camera = r.camera_bundle(
+        Transform::from_xyz(0.0, 2.5, 5.0).looking_at(Vec3::new(0.0, 0.5, 0.0), Vec3::Y),
+    );
+    r.world_mut().spawn(camera);
+}
+
+#[test]
+fn bevy_lights_render_as_their_phong_equivalents() {
+    let point = PointLight {
+        intensity: 400_000.0,
+        range: 9.0,
+        color: Color::srgb(1.0, 0.9, 0.8),
+        ..default()
+    };
+    let spot = SpotLight {
+        intensity: 600_000.0,
+        range: 12.0,
+        inner_angle: 0.2,
+        outer_angle: 0.5,
+        ..default()
+    };
+    let sun = DirectionalLight {
+        illuminance: 2_000.0,
+        ..default()
+    };
+    let at = |x, y, z| Transform::from_xyz(x, y, z).looking_at(Vec3::ZERO, Vec3::Y);
+    let (point_at, spot_at, sun_at) = (at(1.5, 2.5, 1.5), at(-2.0, 3.0, 1.0), at(1.0, 3.0, -2.0));
+
+    // Bevy's lights, through the bridge.
+    let Some(mut bevy) = crate::parity::or_skip(HeadlessRenderer::with_setup(
+        96,
+        72,
+        PhongPlugin::default(),
+        |app| {
+            app.add_plugins(PhongBevyLightsPlugin)
+                .insert_resource(GlobalAmbientLight {
+                    color: Color::WHITE,
+                    brightness: 150.0,
+                    ..default()
+                });
+        },
+    )) else {
+        return;
+    };
+    spawn_objects(&mut bevy);
+    let world = bevy.world_mut();
+    world.spawn((point, point_at));
+    world.spawn((spot, spot_at));
+    world.spawn((sun, sun_at));
+    // A hidden Bevy light lights nothing, as in Bevy.
+    world.spawn((
+        PointLight::default(),
+        Transform::from_xyz(0.0, 1.0, 2.0),
+        Visibility::Hidden,
+    ));
+    let through_bridge = bevy.render().unwrap();
+
+    // The same lights written as Phong lights, under the camera's exposure.
+    let exposure = bevy::camera::Exposure::default().exposure();
+    assert_close(exposure, EXPOSURE, 1e-8);
+    let mut phong = HeadlessRenderer::new(96, 72).unwrap();
+    spawn_objects(&mut phong);
+    let world = phong.world_mut();
+    world.spawn((phong_point_light(&point, exposure), point_at));
+    world.spawn((phong_spot_light(&spot, exposure), spot_at));
+    world.spawn((phong_directional_light(&sun, exposure), sun_at));
+    world.resource_mut::<PhongGlobalLighting>().ambient =
+        phong_ambient(Color::WHITE, 150.0, exposure);
+    let written = phong.render().unwrap();
+
+    let a = bevy.world().resource::<bevy_phong::PhongGatheredLights>();
+    let b = phong.world().resource::<bevy_phong::PhongGatheredLights>();
+    assert_eq!(a.lights(), b.lights(), "the same lights");
+    assert_eq!(a.lighting(), b.lighting(), "the same lighting");
+    let lit = |f: &Frame| f.pixels.iter().filter(|p| p[0] > 30).count();
+    assert!(lit(&written) > 2000, "the scene is lit");
+    let c = through_bridge.compare(&written);
+    assert!(c.max == 0, "Bevy's lights and their Phong equivalents: {c}");
+}
