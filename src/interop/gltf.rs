@@ -117,6 +117,7 @@ impl Plugin for PhongGltfPlugin {
     fn build(&self, app: &mut App) {
         app.register_type::<PhongGltf>()
             .register_type::<GltfPhongMaterial>()
+            .register_type::<GltfPhongLight>()
             .add_observer(convert_marked_scene);
     }
 
@@ -180,7 +181,8 @@ pub struct GltfPhongMaterial(pub Handle<PhongMaterial>);
 
 /// On each glTF light: the Phong light it converts to (with
 /// [`GltfScope::Marked`], until its scene root is marked).
-#[derive(Component, Debug, Clone, Copy, PartialEq)]
+#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[reflect(Component, Debug, Clone, PartialEq)]
 pub enum GltfPhongLight {
     /// A point light.
     Point(PhongPointLight),

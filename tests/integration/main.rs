@@ -10,6 +10,7 @@
 //! - `warnings`: bad input is reported once per entity or asset.
 //! - `scene`: scene files: parsing, errors, spawning, limits.
 //! - `interop`: Bevy's lights through the bridge, glTF scenes.
+//! - `gltf`: the Khronos sample models, converted as they load.
 //! - `fuzz`: thousands of mutated scene files, none may panic or hang.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
@@ -18,6 +19,7 @@
 
 mod ecs;
 mod fuzz;
+mod gltf;
 mod interop;
 mod light_grid;
 mod normals;

@@ -128,8 +128,19 @@ pub(crate) fn against_cpu(
         .query_filtered::<Entity, With<Camera3d>>()
         .single(world)
         .expect("one camera");
-    let scene = bevy_phong::raster::scene_from_world(world, camera, frame.width, frame.height)
-        .expect("a raster scene");
+    against_cpu_from(r, camera, frame)
+}
+
+/// The CPU scan-line renderer's picture of what `camera` sees, compared
+/// with the GPU's `frame`.
+pub(crate) fn against_cpu_from(
+    r: &mut HeadlessRenderer,
+    camera: Entity,
+    frame: &Frame,
+) -> bevy_phong::headless::Comparison {
+    let scene =
+        bevy_phong::raster::scene_from_world(r.world_mut(), camera, frame.width, frame.height)
+            .expect("a raster scene");
     frame.compare(&Frame::from(bevy_phong::reference::raster::render(
         &scene, 2,
     )))

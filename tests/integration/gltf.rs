@@ -1,0 +1,390 @@
+//! glTF scenes converted as they load: real files nobody here made (the
+//! Khronos sample models in `assets/models/khronos`), their materials
+//! checked by hand against the files' factors, one drawn on the GPU and
+//! compared with the CPU renderer; the light mapping on a small file of
+//! `KHR_lights_punctual` lights.
+
+use bevy::{
+    asset::AssetPlugin,
+    gltf::{GltfAssetLabel, GltfMaterialName},
+    image::{CompressedImageFormatSupport, CompressedImageFormats},
+    prelude::*,
+};
+use bevy_phong::{
+    headless::{Frame, HeadlessRenderer, cpu_only_plugins, default_plugins},
+    interop::{
+        GltfScope, PhongGltf, PhongGltfPlugin,
+        gltf::{GltfPhongMaterial, REFERENCE_ILLUMINANCE},
+    },
+    prelude::*,
+};
+
+use crate::{assert_close, assert_close3};
+
+const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
+
+/// An app that loads glTF files from `assets/` and converts them, no GPU.
+fn gltf_app(scope: GltfScope) -> App {
+    let mut app = App::new();
+    app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
+        .add_plugins((
+            cpu_only_plugins().set(AssetPlugin {
+                file_path: ASSETS.into(),
+                ..default()
+            }),
+            PhongPlugin::default(),
+            PhongGltfPlugin { scope, ..default() },
+        ));
+    app.finish();
+    app.cleanup();
+    app
+}
+
+/// Spawns scene 0 of `path` under a root with `extra`, and runs the app
+/// until its meshes are there.
+fn spawn_scene(app: &mut App, path: &str, extra: impl Bundle) -> Entity {
+    let handle = app
+        .world()
+        .resource::<AssetServer>()
+        .load(GltfAssetLabel::Scene(0).from_asset(path.to_string()));
+    let world = app.world_mut();
+    let before = world.query::<&Mesh3d>().iter(world).count();
+    let root = world.spawn((WorldAssetRoot(handle), extra)).id();
+    for _ in 0..2000 {
+        app.update();
+        let world = app.world_mut();
+        let meshes = world.query::<&Mesh3d>().iter(world).count();
+        if meshes > before {
+            // The materials and textures too.
+            for _ in 0..50 {
+                app.update();
+            }
+            return root;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    panic!("{path} did not load");
+}
+
+/// The Phong materials the scene's primitives are drawn with.
+fn drawn_materials(app: &mut App) -> Vec<(Option<String>, PhongMaterial)> {
+    let world = app.world_mut();
+    let mut q = world.query::<(&MeshMaterial3d<PhongMaterial>, Option<&GltfMaterialName>)>();
+    let handles: Vec<_> = q
+        .iter(world)
+        .map(|(m, name)| (name.map(|n| n.0.clone()), m.0.clone()))
+        .collect();
+    let materials = world.resource::<Assets<PhongMaterial>>();
+    handles
+        .into_iter()
+        .map(|(name, h)| (name, materials.get(&h).expect("loaded").clone()))
+        .collect()
+}
+
+fn rgb(c: Color) -> Vec3 {
+    let c = c.to_linear();
+    Vec3::new(c.red, c.green, c.blue)
+}
+
+#[test]
+fn the_box_is_a_rough_red_metal() {
+    // Box.gltf: baseColorFactor (0.8, 0, 0, 1), no metallicFactor or
+    // roughnessFactor: glTF's defaults, both 1. A metal: K_D = base (1 - 1)
+    // = 0, F0 = base = (0.8, 0, 0); alpha = 1^2 = 1, n = 2/1 - 2 = 0, kept
+    // at 1; K_S = F0 (1 + 8)/8 = (0.9, 0, 0).
+    let mut app = gltf_app(GltfScope::All);
+    spawn_scene(&mut app, "models/khronos/Box.gltf", ());
+    let materials = drawn_materials(&mut app);
+    assert_eq!(
+        materials.len(),
+        1,
+        "one primitive, drawn with PhongMaterial"
+    );
+    let (_, m) = &materials[0];
+    assert_close3(rgb(m.diffuse), Vec3::ZERO, 1e-6);
+    assert_close3(rgb(m.ambient), Vec3::ZERO, 1e-6);
+    assert_close3(rgb(m.specular), Vec3::new(0.9, 0.0, 0.0), 1e-6);
+    assert_close(m.shininess, 1.0, 0.0);
+    assert_eq!(m.specular_model, SpecularModel::Blinn);
+    assert_close3(rgb(m.emissive), Vec3::ZERO, 0.0);
+    // No StandardMaterial left, no Bevy light.
+    let world = app.world_mut();
+    let standard = world
+        .query::<&MeshMaterial3d<StandardMaterial>>()
+        .iter(world)
+        .count();
+    assert_eq!(standard, 0);
+}
+
+#[test]
+fn the_duck_is_a_rough_textured_dielectric() {
+    // Duck.gltf, material "blinn3-fx": a baseColorTexture, metallicFactor 0,
+    // roughness 1 (default): K_D = K_A = (1, 1, 1) times the texture;
+    // F0 = 0.04, n = 1, K_S = 0.04 x 9/8 = 0.045.
+    let mut app = gltf_app(GltfScope::All);
+    spawn_scene(&mut app, "models/khronos/Duck.gltf", ());
+    let materials = drawn_materials(&mut app);
+    assert_eq!(materials.len(), 1);
+    let (name, m) = &materials[0];
+    assert_eq!(name.as_deref(), Some("blinn3-fx"));
+    assert_close3(rgb(m.diffuse), Vec3::ONE, 1e-6);
+    assert_close3(rgb(m.ambient), Vec3::ONE, 1e-6);
+    assert_close3(rgb(m.specular), Vec3::splat(0.045), 1e-6);
+    assert!(m.diffuse_texture.is_some(), "the base colour texture");
+    assert!(m.normal_map.is_none() && m.emissive_texture.is_none());
+}
+
+#[test]
+fn clear_coat_test_brings_normal_and_emissive_maps() {
+    // ClearCoatTest: five materials with a normalTexture, one with an
+    // emissiveTexture and emissiveFactor (1, 1, 1); Bevy's loader makes the
+    // tangents the normal maps need.
+    let mut app = gltf_app(GltfScope::All);
+    spawn_scene(
+        &mut app,
+        "models/khronos/ClearCoatTest/ClearCoatTest.gltf",
+        (),
+    );
+    let materials = drawn_materials(&mut app);
+    assert!(materials.len() >= 19, "{} primitives", materials.len());
+    let normal_mapped = materials
+        .iter()
+        .filter(|(_, m)| m.normal_map.is_some())
+        .count();
+    assert!(
+        normal_mapped >= 5,
+        "{normal_mapped} normal-mapped primitives"
+    );
+    let emissive = materials
+        .iter()
+        .find(|(_, m)| m.emissive_texture.is_some())
+        .expect("the label material");
+    assert_close3(rgb(emissive.1.emissive), Vec3::ONE, 1e-6);
+    let world = app.world_mut();
+    let mut tangents = 0;
+    let mut q = world.query::<(&Mesh3d, &MeshMaterial3d<PhongMaterial>)>();
+    let pairs: Vec<_> = q
+        .iter(world)
+        .map(|(m, p)| (m.0.clone(), p.0.clone()))
+        .collect();
+    let meshes = world.resource::<Assets<Mesh>>();
+    let phong = world.resource::<Assets<PhongMaterial>>();
+    for (mesh, material) in pairs {
+        if phong.get(&material).unwrap().normal_map.is_some()
+            && meshes
+                .get(&mesh)
+                .unwrap()
+                .attribute(Mesh::ATTRIBUTE_TANGENT)
+                .is_some()
+        {
+            tangents += 1;
+        }
+    }
+    assert_eq!(
+        tangents, normal_mapped,
+        "every normal-mapped primitive has tangents"
+    );
+}
+
+#[test]
+fn only_marked_roots_are_converted_with_their_overrides() {
+    let mut app = gltf_app(GltfScope::Marked);
+    // Unmarked: Bevy's StandardMaterial stays.
+    spawn_scene(&mut app, "models/khronos/Box.gltf", ());
+    let world = app.world_mut();
+    assert_eq!(
+        world
+            .query::<&MeshMaterial3d<StandardMaterial>>()
+            .iter(world)
+            .count(),
+        1
+    );
+    assert_eq!(
+        world
+            .query::<&MeshMaterial3d<PhongMaterial>>()
+            .iter(world)
+            .count(),
+        0
+    );
+    // Marked, with the duck's material overridden by name.
+    let yellow = world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial::from(Color::srgb(1.0, 0.9, 0.0)));
+    let mark = PhongGltf::new().with_override("blinn3-fx", yellow.clone());
+    spawn_scene(&mut app, "models/khronos/Duck.gltf", mark);
+    for _ in 0..5 {
+        app.update();
+    }
+    let world = app.world_mut();
+    let drawn: Vec<Handle<PhongMaterial>> = world
+        .query::<&MeshMaterial3d<PhongMaterial>>()
+        .iter(world)
+        .map(|m| m.0.clone())
+        .collect();
+    assert_eq!(drawn, vec![yellow], "the duck, with the override");
+    // The box (not marked) is still in StandardMaterial, and has its
+    // converted material ready.
+    assert_eq!(
+        world
+            .query::<&MeshMaterial3d<StandardMaterial>>()
+            .iter(world)
+            .count(),
+        1
+    );
+    assert_eq!(world.query::<&GltfPhongMaterial>().iter(world).count(), 2);
+}
+
+/// A glTF of three `KHR_lights_punctual` lights (no geometry): a point light
+/// of 1000 cd with a range of 5, a spot of 500 cd with cones of 0.2 and 0.6
+/// rad, a directional light of 4000 lux.
+const LIGHTS: &str = r#"{
+  "asset": {"version": "2.0"},
+  "extensionsUsed": ["KHR_lights_punctual"],
+  "extensions": {"KHR_lights_punctual": {"lights": [
+    {"type": "point", "color": [1.0, 0.5, 0.25], "intensity": 1000.0, "range": 5.0},
+    {"type": "spot", "intensity": 500.0, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.6}},
+    {"type": "directional", "intensity": 4000.0}
+  ]}},
+  "scene": 0,
+  "scenes": [{"nodes": [0, 1, 2]}],
+  "nodes": [
+    {"translation": [0.0, 3.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 0}}},
+    {"translation": [1.0, 2.0, 0.0], "extensions": {"KHR_lights_punctual": {"light": 1}}},
+    {"extensions": {"KHR_lights_punctual": {"light": 2}}}
+  ]
+}"#;
+
+#[test]
+fn punctual_lights_become_phong_lights() {
+    let dir = std::env::temp_dir().join(format!("bevy_phong_lights_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("lights.gltf"), LIGHTS).unwrap();
+    let mut app = App::new();
+    app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
+        .add_plugins((
+            cpu_only_plugins().set(AssetPlugin {
+                file_path: dir.to_string_lossy().into_owned(),
+                ..default()
+            }),
+            PhongPlugin::default(),
+            PhongGltfPlugin::default(),
+        ));
+    app.finish();
+    app.cleanup();
+    let handle = app
+        .world()
+        .resource::<AssetServer>()
+        .load(GltfAssetLabel::Scene(0).from_asset("lights.gltf"));
+    app.world_mut().spawn(WorldAssetRoot(handle));
+    let mut found = false;
+    for _ in 0..2000 {
+        app.update();
+        let world = app.world_mut();
+        if world.query::<&PhongPointLight>().iter(world).count() > 0 {
+            found = true;
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    assert!(found, "the lights were spawned");
+    let world = app.world_mut();
+    // Point: I0 = 1000 cd / 3135.6 lx = 0.318918; colour linear; kq = 1;
+    // the range, smooth. (REFERENCE_ILLUMINANCE = pi x 1.2 x 2^9.7.)
+    assert_close(REFERENCE_ILLUMINANCE, 3135.6, 0.1);
+    let point = *world.query::<&PhongPointLight>().single(world).unwrap();
+    assert_close(point.intensity, 1000.0 / 3135.6, 1e-5);
+    assert_close3(rgb(point.color), Vec3::new(1.0, 0.5, 0.25), 1e-6);
+    assert_eq!(point.attenuation, Attenuation::INVERSE_SQUARE);
+    assert_eq!(
+        (point.range, point.range_falloff),
+        (Some(5.0), RangeFalloff::Smooth)
+    );
+    // Spot: the outer cone is the cut-off; the exponent meets the spec's
+    // falloff halfway (0.4 rad): t = (cos 0.4 - cos 0.6) / (cos 0.2 - cos
+    // 0.6) = (0.921061 - 0.825336) / (0.980067 - 0.825336) = 0.618657,
+    // t^2 = 0.382736, e = ln 0.382736 / ln 0.921061 = -0.960409 / -0.082229
+    // = 11.6797. No range.
+    let spot = *world.query::<&PhongSpotLight>().single(world).unwrap();
+    assert_close(spot.cutoff_angle, 0.6, 1e-6);
+    assert_close(spot.exponent, 11.6797, 1e-3);
+    assert_close(spot.intensity, 500.0 / 3135.6, 1e-5);
+    assert_eq!(spot.range, None);
+    // Directional: 4000 lx / 3135.6 = 1.275673.
+    let sun = *world
+        .query::<&PhongDirectionalLight>()
+        .single(world)
+        .unwrap();
+    assert_close(sun.intensity, 4000.0 / 3135.6, 1e-4);
+    // Bevy's own lights are gone from the converted entities.
+    let bevy_lights = world
+        .query::<&bevy::light::PointLight>()
+        .iter(world)
+        .count()
+        + world.query::<&bevy::light::SpotLight>().iter(world).count()
+        + world
+            .query::<&bevy::light::DirectionalLight>()
+            .iter(world)
+            .count();
+    assert_eq!(bevy_lights, 0);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_duck_on_the_gpu_matches_the_cpu_renderer() {
+    let mut app = App::new();
+    app.add_plugins((
+        default_plugins().set(AssetPlugin {
+            file_path: ASSETS.into(),
+            ..default()
+        }),
+        PhongPlugin::default(),
+        PhongGltfPlugin::default(),
+    ));
+    let Some(mut r) = crate::parity::or_skip(HeadlessRenderer::from_app(app, 160, 120)) else {
+        return;
+    };
+    spawn_scene(r.app_mut(), "models/khronos/Duck.gltf", ());
+    let world = r.world_mut();
+    world.spawn((
+        PhongDirectionalLight {
+            intensity: 0.8,
+            ..default()
+        },
+        Transform::default().looking_to(Vec3::new(-0.5, -1.0, -0.7), Vec3::Y),
+    ));
+    world.spawn((
+        PhongPointLight {
+            intensity: 2.0,
+            attenuation: Attenuation::INVERSE_SQUARE,
+            ..default()
+        },
+        Transform::from_xyz(1.5, 2.0, 1.5),
+    ));
+    // The file's own camera stays off: ours renders into the image.
+    let world = r.world_mut();
+    let file_cameras: Vec<Entity> = world
+        .query_filtered::<Entity, With<Camera>>()
+        .iter(world)
+        .collect();
+    for e in file_cameras {
+        world.get_mut::<Camera>(e).unwrap().is_active = false;
+    }
+    let camera = r.camera_bundle(
+        Transform::from_xyz(1.3, 1.5, 2.8).looking_at(Vec3::new(0.13, 0.8, 0.0), Vec3::Y),
+    );
+    let camera = r.world_mut().spawn(camera).id();
+    let gpu = r.render().expect("a frame");
+    let background = gpu.pixel(0, 0);
+    let duck = gpu.pixels.iter().filter(|&&p| p != background).count();
+    assert!(duck > 3000, "the duck covers {duck} pixels");
+    let c = crate::parity::against_cpu_from(&mut r, camera, &gpu);
+    let dir = std::env::temp_dir().join("bevy_phong_gltf");
+    std::fs::create_dir_all(&dir).ok();
+    gpu.save_png(dir.join("duck_gpu.png")).ok();
+    c.heat_map.save_png(dir.join("duck_diff.png")).ok();
+    println!("the duck, GPU against CPU: {c}");
+    // Textured: the GPU filters with its own fixed-point weights, a step
+    // either way at some texels.
+    assert!(c.within_one >= 0.999, "{c}");
+    let _: &Frame = &gpu;
+}
