@@ -7,7 +7,14 @@
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --renderer cpu --out cpu.png
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --compare out/ [--max-error 1]
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --renderer cpu --trace 640,500
+//! cargo run --release --example render -- path/to/model.glb --out model.png [--camera 0]
 //! ```
+//!
+//! A glTF model (`.gltf`, `.glb`, from any path; its folder is the asset
+//! folder unless `--assets` says otherwise) is drawn with its materials and
+//! lights converted (`bevy_phong::interop::gltf`), from a camera that frames
+//! its bounds (or the file's camera number `--camera N`), under a
+//! three-light rig (key, fill and rim) where the file has no lights.
 //!
 //! - `--renderer gpu` (default) draws with the GPU (a Vulkan adapter: Mesa's
 //!   `mesa-vulkan-drivers` will do); `--renderer cpu` with
@@ -46,18 +53,23 @@ use std::{
 
 use bevy::{
     core_pipeline::tonemapping::Tonemapping,
+    gltf::GltfAssetLabel,
     image::{CompressedImageFormatSupport, CompressedImageFormats},
     prelude::*,
+    world_serialization::WorldAsset,
 };
 use bevy_phong::{
     headless::{self, Frame, HeadlessRenderer},
+    interop::PhongGltfPlugin,
     prelude::*,
     raster::scene_from_world,
     reference::raster,
     scene::{PhongScene, SceneError},
 };
 
-const USAGE: &str = "usage: render SCENE.phong.ron [--out OUT.png] [--size WxH] [--assets DIR]
+const USAGE: &str =
+    "usage: render SCENE.phong.ron|MODEL.gltf|MODEL.glb [--out OUT.png] [--size WxH]
+              [--assets DIR] [--camera N]
               [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
               [--shading flat|gouraud|phong]";
@@ -77,6 +89,7 @@ struct Args {
     compare: Option<PathBuf>,
     max_error: Option<u8>,
     trace: Option<(u32, u32)>,
+    camera: Option<usize>,
     threads: usize,
     terms: Option<Vec<String>>,
     lights: Option<Vec<String>>,
@@ -123,6 +136,7 @@ fn parse_args() -> Result<Args, String> {
         compare: None,
         max_error: None,
         trace: None,
+        camera: None,
         threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
         terms: None,
         lights: None,
@@ -143,6 +157,13 @@ fn parse_args() -> Result<Args, String> {
                 parsed.size = Some(size);
             }
             "--trace" => parsed.trace = Some(pair(&value("X,Y")?, ',', "--trace")?),
+            "--camera" => {
+                parsed.camera = Some(
+                    value("a number")?
+                        .parse()
+                        .map_err(|_| "--camera: the number of a camera of the glTF file")?,
+                )
+            }
             "--max-error" => {
                 parsed.max_error = Some(
                     value("a number")?
@@ -258,15 +279,42 @@ impl Loaded {
     }
 }
 
-fn run(args: &Args) -> Result<(), String> {
+/// What is rendered: a scene file, or a glTF model.
+enum Source {
+    Scene(PhongScene),
+    /// The model's asset path, inside the asset folder.
+    Model(String),
+}
+
+/// Whether `path` names a glTF model (`.gltf`, `.glb`).
+fn is_model(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// The scene file, parsed and checked, or the model's path in the asset folder.
+fn read_source(args: &Args, assets: &Path) -> Result<Source, String> {
     let shown = args.scene.display();
+    if is_model(&args.scene) {
+        let file = args
+            .scene
+            .canonicalize()
+            .map_err(|e| format!("{shown}: {e}"))?;
+        let inside = file.strip_prefix(assets).map_err(|_| {
+            format!(
+                "{shown}: outside the asset folder {} (give --assets)",
+                assets.display()
+            )
+        })?;
+        return Ok(Source::Model(inside.to_string_lossy().replace('\\', "/")));
+    }
     let text = std::fs::read_to_string(&args.scene).map_err(|e| format!("{shown}: {e}"))?;
     let scene = PhongScene::from_ron(&text).map_err(|e| match e {
         // file:line:column: message
         SceneError::Syntax { .. } => format!("{shown}:{e}"),
         SceneError::Invalid(_) => format!("{shown}: {e}"),
     })?;
-    let assets = asset_root(&args.scene, args.assets.as_deref())?;
     for path in scene.asset_paths() {
         let file = assets.join(path.split('#').next().unwrap_or(path));
         if !file.is_file() {
@@ -276,18 +324,34 @@ fn run(args: &Args) -> Result<(), String> {
             ));
         }
     }
-    let (width, height) = args
-        .size
-        .unwrap_or((scene.camera.size[0], scene.camera.size[1]));
+    Ok(Source::Scene(scene))
+}
+
+fn run(args: &Args) -> Result<(), String> {
+    let shown = args.scene.display();
+    // A model's asset folder is its own folder, unless given.
+    let assets = if is_model(&args.scene) && args.assets.is_none() {
+        let folder = args.scene.parent().filter(|p| !p.as_os_str().is_empty());
+        asset_root(&args.scene, Some(folder.unwrap_or(Path::new("."))))?
+    } else {
+        asset_root(&args.scene, args.assets.as_deref())?
+    };
+    let source = read_source(args, &assets)?;
+    let (width, height) = args.size.unwrap_or(match &source {
+        Source::Scene(scene) => (scene.camera.size[0], scene.camera.size[1]),
+        Source::Model(_) => (1280, 720),
+    });
     let asset_plugin = AssetPlugin {
         file_path: assets.to_string_lossy().into_owned(),
         ..default()
     };
     let mut app = App::new();
+    let gltf = PhongGltfPlugin::default();
     let (mut loaded, limit) = if args.needs_gpu() {
         app.add_plugins((
             headless::default_plugins().set(asset_plugin),
             PhongPlugin::default(),
+            gltf,
         ));
         let renderer = HeadlessRenderer::from_app(app, width, height).map_err(|e| e.to_string())?;
         let limit = renderer.max_texture_side();
@@ -298,41 +362,53 @@ fn run(args: &Args) -> Result<(), String> {
             .add_plugins((
                 headless::cpu_only_plugins().set(asset_plugin),
                 PhongPlugin::default(),
+                gltf,
             ));
         app.finish();
         app.cleanup();
         (Loaded::Cpu(app), bevy_phong::scene::limits::MAX_IMAGE_SIDE)
     };
-    // Textures the GPU cannot hold, read from their headers before loading.
-    for path in scene
-        .materials
-        .values()
-        .filter_map(|m| m.texture.as_deref())
-    {
-        let (w, h) = image::image_dimensions(assets.join(path))
-            .map_err(|e| format!("{shown}: the texture `{path}`: {e}"))?;
-        if w > limit || h > limit {
-            return Err(format!(
-                "{shown}: the texture `{path}` is {w} x {h} pixels, more than the adapter's \
-                 limit of {limit} a side"
-            ));
+    let (view, projection) = match &source {
+        Source::Scene(scene) => {
+            // Textures the GPU cannot hold, read from their headers before loading.
+            for path in scene
+                .materials
+                .values()
+                .filter_map(|m| m.texture.as_deref())
+            {
+                let (w, h) = image::image_dimensions(assets.join(path))
+                    .map_err(|e| format!("{shown}: the texture `{path}`: {e}"))?;
+                if w > limit || h > limit {
+                    return Err(format!(
+                        "{shown}: the texture `{path}` is {w} x {h} pixels, more than the \
+                         adapter's limit of {limit} a side"
+                    ));
+                }
+            }
+            let world = loaded.world_mut();
+            let root = world
+                .spawn((Transform::default(), Visibility::default()))
+                .id();
+            let spawned = scene.spawn(world, root);
+            scene.settings().insert_into(world);
+            apply_overrides(world, args);
+            // Every file the scene loads must load: a refused or broken one is an error.
+            let handles = loaded_handles(loaded.world_mut(), &spawned);
+            headless::wait_for_assets(loaded.app_mut(), &handles)
+                .map_err(|e| format!("{shown}: {e}"))?;
+            (scene.camera.transform(), scene.camera.projection())
         }
-    }
-    let world = loaded.world_mut();
-    let root = world
-        .spawn((Transform::default(), Visibility::default()))
-        .id();
-    let spawned = scene.spawn(world, root);
-    scene.settings().insert_into(world);
-    apply_overrides(world, args);
-    // Every file the scene loads must load: a refused or broken one is an error.
-    let handles = loaded_handles(loaded.world_mut(), &spawned);
-    headless::wait_for_assets(loaded.app_mut(), &handles).map_err(|e| format!("{shown}: {e}"))?;
+        Source::Model(path) => {
+            let framing = load_model(&mut loaded, path, args.camera, width, height)
+                .map_err(|e| format!("{shown}: {e}"))?;
+            apply_overrides(loaded.world_mut(), args);
+            framing
+        }
+    };
 
     let (camera, gpu) = match &mut loaded {
         Loaded::Gpu(renderer) => {
-            let bundle =
-                renderer.camera_bundle_with(scene.camera.transform(), scene.camera.projection());
+            let bundle = renderer.camera_bundle_with(view, projection);
             let camera = renderer.world_mut().spawn(bundle).id();
             let frame = renderer.render().map_err(|e| e.to_string())?;
             (camera, Some(frame))
@@ -340,7 +416,7 @@ fn run(args: &Args) -> Result<(), String> {
         Loaded::Cpu(app) => {
             let projection = PerspectiveProjection {
                 aspect_ratio: width as f32 / height as f32,
-                ..scene.camera.projection()
+                ..projection
             };
             let camera = app
                 .world_mut()
@@ -348,7 +424,7 @@ fn run(args: &Args) -> Result<(), String> {
                     Camera3d::default(),
                     Projection::Perspective(projection),
                     Tonemapping::None,
-                    scene.camera.transform(),
+                    view,
                 ))
                 .id();
             // Lights gathered, materials resolved, transforms propagated.
@@ -463,4 +539,111 @@ fn loaded_handles(world: &World, entities: &[Entity]) -> Vec<UntypedHandle> {
         }
     }
     handles
+}
+
+/// Loads scene 0 of the glTF model at `path` (converted to `PhongMaterial`
+/// and Phong lights as it loads), lights it with a three-light rig where the
+/// file has no lights, switches the file's cameras off, and returns the view:
+/// the file's camera number `camera`, or one framing the model's bounds.
+fn load_model(
+    loaded: &mut Loaded,
+    path: &str,
+    camera: Option<usize>,
+    width: u32,
+    height: u32,
+) -> Result<(Transform, PerspectiveProjection), String> {
+    let handle: Handle<WorldAsset> = loaded
+        .app_mut()
+        .world()
+        .resource::<AssetServer>()
+        .load(GltfAssetLabel::Scene(0).from_asset(path.to_string()));
+    let root = loaded
+        .world_mut()
+        .spawn(WorldAssetRoot(handle.clone()))
+        .id();
+    headless::wait_for_assets(loaded.app_mut(), &[handle.untyped()]).map_err(|e| e.to_string())?;
+    // The instance spawns on a following frame.
+    for _ in 0..100 {
+        if loaded.world_mut().get::<Children>(root).is_some() {
+            break;
+        }
+        loaded.app_mut().update();
+    }
+    for _ in 0..3 {
+        loaded.app_mut().update();
+    }
+    let world = loaded.world_mut();
+    let mut cameras = world.query::<(Entity, &GlobalTransform, &Projection, &mut Camera)>();
+    let mut file_cameras = Vec::new();
+    for (entity, transform, projection, mut c) in cameras.iter_mut(world) {
+        c.is_active = false;
+        file_cameras.push((entity, transform.compute_transform(), projection.clone()));
+    }
+    // The node order of the file: entities spawn in it.
+    file_cameras.sort_by_key(|(e, _, _)| *e);
+    let lights = world.query::<&PhongPointLight>().iter(world).count()
+        + world.query::<&PhongSpotLight>().iter(world).count()
+        + world.query::<&PhongDirectionalLight>().iter(world).count();
+    if lights == 0 {
+        // Key, fill and rim, as a photographer lights a subject.
+        for (intensity, towards) in [
+            (0.8, Vec3::new(-0.6, -0.8, -0.9)),
+            (0.3, Vec3::new(0.9, -0.3, -0.6)),
+            (0.5, Vec3::new(0.2, -0.6, 1.0)),
+        ] {
+            world.spawn((
+                PhongDirectionalLight {
+                    intensity,
+                    ..default()
+                },
+                Transform::default().looking_to(towards, Vec3::Y),
+            ));
+        }
+    }
+    if let Some(n) = camera {
+        let Some((_, transform, projection)) = file_cameras.get(n) else {
+            return Err(format!(
+                "--camera {n}: the file has {} cameras",
+                file_cameras.len()
+            ));
+        };
+        let Projection::Perspective(p) = projection else {
+            return Err(format!("--camera {n}: not a perspective camera"));
+        };
+        return Ok((*transform, p.clone()));
+    }
+    // Frame the bounds of every mesh: a view from the front, above and to
+    // the right, far enough for the bounding sphere to fit the narrower field.
+    let mut meshes = world.query::<(&GlobalTransform, &bevy::camera::primitives::Aabb)>();
+    let (mut low, mut high) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for (transform, aabb) in meshes.iter(world) {
+        let (c, h) = (Vec3::from(aabb.center), Vec3::from(aabb.half_extents));
+        for corner in 0..8 {
+            let sign = Vec3::new(
+                if corner & 1 == 0 { -1.0 } else { 1.0 },
+                if corner & 2 == 0 { -1.0 } else { 1.0 },
+                if corner & 4 == 0 { -1.0 } else { 1.0 },
+            );
+            let p = transform.transform_point(c + sign * h);
+            low = low.min(p);
+            high = high.max(p);
+        }
+    }
+    if !low.is_finite() || !high.is_finite() {
+        return Err("the model has no mesh to frame".into());
+    }
+    let center = 0.5 * (low + high);
+    let radius = (0.5 * (high - low).length()).max(1e-3);
+    let projection = PerspectiveProjection::default();
+    let aspect = width as f32 / height as f32;
+    let half = (0.5 * projection.fov).min((aspect * (0.5 * projection.fov).tan()).atan());
+    let distance = 1.1 * radius / half.sin();
+    let eye = center + distance * Vec3::new(0.45, 0.35, 0.82).normalize();
+    let near = (distance - radius)
+        .max(distance * 1e-3)
+        .min(projection.near);
+    Ok((
+        Transform::from_translation(eye).looking_at(center, Vec3::Y),
+        PerspectiveProjection { near, ..projection },
+    ))
 }
