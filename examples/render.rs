@@ -368,6 +368,10 @@ fn run(args: &Args) -> Result<(), String> {
         app.cleanup();
         (Loaded::Cpu(app), bevy_phong::scene::limits::MAX_IMAGE_SIDE)
     };
+    let fog = match &source {
+        Source::Scene(scene) => scene.fog.map(|f| f.to_component()),
+        Source::Model(_) => None,
+    };
     let (view, projection) = match &source {
         Source::Scene(scene) => {
             // Textures the GPU cannot hold, read from their headers before loading.
@@ -410,6 +414,9 @@ fn run(args: &Args) -> Result<(), String> {
         Loaded::Gpu(renderer) => {
             let bundle = renderer.camera_bundle_with(view, projection);
             let camera = renderer.world_mut().spawn(bundle).id();
+            if let Some(fog) = fog.clone() {
+                renderer.world_mut().entity_mut(camera).insert(fog);
+            }
             let frame = renderer.render().map_err(|e| e.to_string())?;
             (camera, Some(frame))
         }
@@ -427,6 +434,9 @@ fn run(args: &Args) -> Result<(), String> {
                     view,
                 ))
                 .id();
+            if let Some(fog) = fog.clone() {
+                app.world_mut().entity_mut(camera).insert(fog);
+            }
             // Lights gathered, materials resolved, transforms propagated.
             app.update();
             app.update();

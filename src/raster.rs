@@ -18,6 +18,7 @@ use bevy::{
         Indices, PrimitiveTopology, VertexAttributeValues,
         skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
     },
+    pbr::{DistanceFog, FogFalloff},
     platform::collections::HashMap,
     prelude::*,
 };
@@ -28,6 +29,7 @@ use crate::{
         RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
         TextureAddress,
     },
+    reference::{self, fog::Fog},
     sanitize::Sanitizer,
     settings::PhongColorSpace,
 };
@@ -61,8 +63,8 @@ pub fn scene_from_world(
     width: u32,
     height: u32,
 ) -> Result<RasterScene, RasterError> {
-    let camera = raster_camera(world, camera, width, height)?;
-    let (clear, camera) = camera;
+    let camera_entity = camera;
+    let (clear, camera) = raster_camera(world, camera, width, height)?;
     let gathered = world.resource::<PhongGatheredLights>().clone();
     let space = gathered.color_space();
     let interpolation = world.resource::<PhongShading>().interpolation;
@@ -84,6 +86,7 @@ pub fn scene_from_world(
         interpolation,
         display_space: space == PhongColorSpace::Display,
         clear,
+        fog: raster_fog(world, camera_entity, space),
         camera,
     };
     let mut mesh_index: HashMap<AssetId<Mesh>, usize> = HashMap::default();
@@ -324,5 +327,29 @@ fn raster_texture(image: &Image) -> Option<RasterTexture> {
         texels,
         address,
         nearest,
+    })
+}
+
+/// The camera's `DistanceFog` in the working colour space.
+fn raster_fog(world: &World, camera: Entity, space: PhongColorSpace) -> Option<Fog> {
+    let fog = world.get::<DistanceFog>(camera)?;
+    let falloff = match fog.falloff.clone() {
+        FogFalloff::Linear { start, end } => reference::fog::FogFalloff::Linear { start, end },
+        FogFalloff::Exponential { density } => reference::fog::FogFalloff::Exponential { density },
+        FogFalloff::ExponentialSquared { density } => {
+            reference::fog::FogFalloff::ExponentialSquared { density }
+        }
+        FogFalloff::Atmospheric {
+            extinction,
+            inscattering,
+        } => reference::fog::FogFalloff::Atmospheric {
+            extinction,
+            inscattering,
+        },
+    };
+    Some(Fog {
+        color: space.rgb(fog.color),
+        alpha: fog.color.alpha(),
+        falloff,
     })
 }

@@ -30,6 +30,7 @@
 //! inspector, scene files) uses them as they are instead of copies.
 
 pub mod explain;
+pub mod fog;
 mod modes;
 pub mod raster;
 

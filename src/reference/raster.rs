@@ -44,6 +44,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use super::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
     explain::{Explanation, Rgb, explain},
+    fog::{Fog, apply_fog},
     output_byte, shade, shade_mapped, shade_terms,
 };
 
@@ -239,6 +240,9 @@ pub struct RasterScene {
     pub display_space: bool,
     /// The bytes of pixels no triangle covers.
     pub clear: [u8; 4],
+    /// Fog over everything drawn, by the distance from the eye
+    /// ([`super::fog`]); `None`: none.
+    pub fog: Option<Fog>,
     /// The camera.
     pub camera: RasterCamera,
 }
@@ -801,7 +805,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     };
     let front = tri.front_facing;
     let eye = scene.camera.eye();
-    Some(match m.shading {
+    let lit = match m.shading {
         ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
             let point = SurfacePoint {
                 position: tri.flat_position,
@@ -856,6 +860,10 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 texels,
             )
         }
+    };
+    Some(match &scene.fog {
+        Some(fog) => apply_fog(lit, fog, f.vec3_perspective(POSITION).distance(eye)),
+        None => lit,
     })
 }
 

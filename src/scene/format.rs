@@ -53,6 +53,69 @@ pub struct PhongScene {
     pub objects: Vec<SceneObject>,
     /// The lights.
     pub lights: Vec<SceneLight>,
+    /// Fog on the camera (Bevy's `DistanceFog`, OpenGL's `GL_FOG`). Default
+    /// none.
+    pub fog: Option<SceneFog>,
+}
+
+/// Fog: `fog: Some(color: (r, g, b), alpha: 1.0, falloff: Linear(start: 5, end: 20))`,
+/// or `Exponential(density: 0.1)`, `ExponentialSquared(density: 0.1)`.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFog {
+    /// The fog's colour (sRGB, as every colour of the file).
+    pub color: Rgb,
+    /// How much it covers at most, `[0, 1]`. Default 1.
+    #[serde(default = "one")]
+    pub alpha: f32,
+    /// How it thickens with the distance from the eye.
+    pub falloff: SceneFogFalloff,
+}
+
+fn one() -> f32 {
+    1.0
+}
+
+/// How fog thickens, OpenGL's three kinds (see
+/// [`reference::fog`](crate::reference::fog)).
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum SceneFogFalloff {
+    /// `GL_LINEAR`: none before `start`, complete from `end`.
+    Linear {
+        /// Where the fog starts.
+        start: f32,
+        /// Where it is complete.
+        end: f32,
+    },
+    /// `GL_EXP`: `e^(−density z)`.
+    Exponential {
+        /// Per world unit.
+        density: f32,
+    },
+    /// `GL_EXP2`: `e^(−(density z)²)`.
+    ExponentialSquared {
+        /// Per world unit.
+        density: f32,
+    },
+}
+
+impl SceneFog {
+    /// As Bevy's fog, for the camera.
+    pub fn to_component(&self) -> bevy::pbr::DistanceFog {
+        use bevy::pbr::FogFalloff;
+        bevy::pbr::DistanceFog {
+            color: srgb(self.color).with_alpha(self.alpha),
+            falloff: match self.falloff {
+                SceneFogFalloff::Linear { start, end } => FogFalloff::Linear { start, end },
+                SceneFogFalloff::Exponential { density } => FogFalloff::Exponential { density },
+                SceneFogFalloff::ExponentialSquared { density } => {
+                    FogFalloff::ExponentialSquared { density }
+                }
+            },
+            ..default()
+        }
+    }
 }
 
 /// The camera (not spawned by a [`PhongSceneRoot`](super::PhongSceneRoot):

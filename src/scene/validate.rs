@@ -8,7 +8,7 @@
 use std::path::{Component, Path};
 
 use super::{
-    format::{PhongScene, SceneError, SceneLight, SceneMesh, v3},
+    format::{PhongScene, SceneError, SceneFogFalloff, SceneLight, SceneMesh, v3},
     limits,
 };
 
@@ -227,6 +227,23 @@ impl PhongScene {
             {
                 problems.push(format!(
                     "materials[\"{name}\"]: the texture path \"{path}\" {problem}"
+                ));
+            }
+        }
+        if let Some(fog) = &self.fog {
+            let ok = |v: f32| v.is_finite() && (0.0..=limits::MAX_COORDINATE).contains(&v);
+            let valid = v3(fog.color).is_finite()
+                && (0.0..=1.0).contains(&fog.alpha)
+                && match fog.falloff {
+                    SceneFogFalloff::Linear { start, end } => ok(start) && ok(end) && start < end,
+                    SceneFogFalloff::Exponential { density }
+                    | SceneFogFalloff::ExponentialSquared { density } => ok(density),
+                };
+            if !valid {
+                problems.push(format!(
+                    "fog: {fog:?} needs a finite colour, an alpha in [0, 1], and 0 <= start < end \
+                     or a density >= 0 (at most {})",
+                    limits::MAX_COORDINATE
                 ));
             }
         }

@@ -67,6 +67,8 @@ struct Case {
     lights: Vec<(LightSpec, Transform)>,
     lighting: PhongGlobalLighting,
     toggles: LightingToggles,
+    /// Bevy's fog on the camera.
+    fog: Option<bevy::pbr::DistanceFog>,
 }
 
 #[derive(Clone, Copy)]
@@ -184,7 +186,10 @@ fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
     let camera = r.camera_bundle(
         Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y),
     );
-    r.world_mut().spawn((CaseEntity, camera));
+    let camera = r.world_mut().spawn((CaseEntity, camera)).id();
+    if let Some(fog) = case.fog.clone() {
+        r.world_mut().entity_mut(camera).insert(fog);
+    }
 }
 
 /// The world point the centre of pixel (x, y) sees on the quad's plane, by
@@ -218,6 +223,23 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let display = space == PhongColorSpace::Display;
     let mut grid = LightGrid::default();
     gathered.build_grid(&mut grid, &mut Vec::new());
+    // The fog as the reference takes it: its colour in the working space.
+    let fog = case.fog.as_ref().map(|f| reference::fog::Fog {
+        color: space.rgb(f.color),
+        alpha: f.color.alpha(),
+        falloff: match f.falloff.clone() {
+            bevy::pbr::FogFalloff::Linear { start, end } => {
+                reference::fog::FogFalloff::Linear { start, end }
+            }
+            bevy::pbr::FogFalloff::Exponential { density } => {
+                reference::fog::FogFalloff::Exponential { density }
+            }
+            bevy::pbr::FogFalloff::ExponentialSquared { density } => {
+                reference::fog::FogFalloff::ExponentialSquared { density }
+            }
+            other => panic!("no parity case uses {other:?}"),
+        },
+    });
     let mut errors = Errors::default();
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
@@ -237,7 +259,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 errors.skipped += 1;
                 continue;
             }
-            let expected = reference::shade(
+            let mut expected = reference::shade(
                 &material,
                 gathered.lights(),
                 gathered.lighting(),
@@ -245,6 +267,10 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 case.eye.position,
                 Vec3::ONE,
             );
+            if let Some(fog) = &fog {
+                expected =
+                    reference::fog::apply_fog(expected, fog, hit.distance(case.eye.position));
+            }
             errors.add(expected, frame.pixel(x, y), display);
             errors.listed += grid.lights_at(hit).len();
         }
@@ -339,6 +365,7 @@ fn case(name: &str) -> Case {
             ..default()
         },
         toggles: LightingToggles::default(),
+        fog: None,
     }
 }
 
@@ -470,6 +497,40 @@ fn cases() -> Vec<Case> {
     c.lighting.color_space = PhongColorSpace::Display;
     c.lights = all();
     cases.push(c);
+    // Fog, OpenGL's three kinds (the eye is 3 to 20 units from the floor
+    // points in view), one in display colour space.
+    use bevy::pbr::{DistanceFog, FogFalloff};
+    let fogs = [
+        (
+            "linear fog",
+            FogFalloff::Linear {
+                start: 4.0,
+                end: 12.0,
+            },
+            PhongColorSpace::Linear,
+        ),
+        (
+            "exponential fog",
+            FogFalloff::Exponential { density: 0.15 },
+            PhongColorSpace::Linear,
+        ),
+        (
+            "exponential-squared fog, display space",
+            FogFalloff::ExponentialSquared { density: 0.12 },
+            PhongColorSpace::Display,
+        ),
+    ];
+    for (name, falloff, space) in fogs {
+        let mut c = case(name);
+        c.lights = all();
+        c.lighting.color_space = space;
+        c.fog = Some(DistanceFog {
+            color: Color::srgba(0.5, 0.6, 0.7, 0.9),
+            falloff,
+            ..default()
+        });
+        cases.push(c);
+    }
     // Keys 1 to 6: every combination.
     for bits in 0..64u32 {
         let on = |i: u32| bits & (1 << i) != 0;

@@ -185,6 +185,7 @@ mod walk {
             interpolation: PhongInterpolation::ScreenLinear,
             display_space: true,
             clear: [0, 0, 0, 255],
+            fog: None,
             camera: RasterCamera {
                 world_from_view: Mat4::IDENTITY,
                 fov_y: core::f32::consts::FRAC_PI_2,

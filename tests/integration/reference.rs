@@ -641,3 +641,45 @@ fn a_smooth_range_fades_the_light_out_by_hand() {
     );
     assert_close3(c, Vec3::splat(0.439_453_1), 1e-6);
 }
+
+#[test]
+fn fog_by_hand() {
+    use bevy_phong::reference::fog::{Fog, FogFalloff, apply_fog, fog_factor};
+    // GL_LINEAR from 4 to 12: at z = 6, f = (12 - 6) / (12 - 4) = 0.75; before
+    // the start 1, past the end 0.
+    let linear = FogFalloff::Linear {
+        start: 4.0,
+        end: 12.0,
+    };
+    assert_close(fog_factor(&linear, 6.0), 0.75, 1e-6);
+    assert_close(fog_factor(&linear, 1.0), 1.0, 0.0);
+    assert_close(fog_factor(&linear, 20.0), 0.0, 0.0);
+    // GL_EXP, density 0.5 at z = 2: e^-1 = 0.367879; GL_EXP2 at z = 2:
+    // e^-(0.5 x 2)^2 = e^-1 too, and at z = 4: e^-4 = 0.0183156.
+    assert_close(
+        fog_factor(&FogFalloff::Exponential { density: 0.5 }, 2.0),
+        0.367_879,
+        1e-6,
+    );
+    let exp2 = FogFalloff::ExponentialSquared { density: 0.5 };
+    assert_close(fog_factor(&exp2, 2.0), 0.367_879, 1e-6);
+    assert_close(fog_factor(&exp2, 4.0), 0.018_315_6, 1e-7);
+    // C = f C_lit + (1 - f) C_fog: 0.75 x 0.8 + 0.25 x 0.2 = 0.65; with the
+    // fog's alpha 0.5 the fog's share halves: 0.875 x 0.8 + 0.125 x 0.2 = 0.725.
+    let mut fog = Fog {
+        color: Vec3::splat(0.2),
+        alpha: 1.0,
+        falloff: linear,
+    };
+    assert_close3(
+        apply_fog(Vec3::splat(0.8), &fog, 6.0),
+        Vec3::splat(0.65),
+        1e-6,
+    );
+    fog.alpha = 0.5;
+    assert_close3(
+        apply_fog(Vec3::splat(0.8), &fog, 6.0),
+        Vec3::splat(0.725),
+        1e-6,
+    );
+}

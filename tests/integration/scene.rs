@@ -662,3 +662,20 @@ fn an_invalid_reload_keeps_the_last_good_scene_and_a_fix_respawns_it() {
     assert_eq!(spots.iter(app.world()).count(), 1);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn fog_in_a_scene_file_becomes_bevys_fog() {
+    let scene = PhongScene::from_ron(
+        "(fog: Some(color: (0.5, 0.6, 0.7), falloff: ExponentialSquared(density: 0.2)))",
+    )
+    .unwrap();
+    let fog = scene.fog.expect("fog").to_component();
+    assert_eq!(fog.color, Color::srgba(0.5, 0.6, 0.7, 1.0));
+    assert!(matches!(
+        fog.falloff,
+        bevy::pbr::FogFalloff::ExponentialSquared { density } if density == 0.2
+    ));
+    // A linear fog must end after it starts.
+    let problem = the_problem("(fog: Some(color: (1, 1, 1), falloff: Linear(start: 5, end: 2)))");
+    assert!(problem.contains("start < end"), "{problem}");
+}

@@ -369,6 +369,8 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             "VERTEX_NORMALS",
             "VERTEX_UVS_A",
             "VERTEX_TANGENTS",
+            // A view with Bevy's `DistanceFog`.
+            "DISTANCE_FOG",
         ],
     ];
     // What Bevy's mesh pipeline passes; the defs Bevy's modules carry

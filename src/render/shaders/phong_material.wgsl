@@ -25,6 +25,13 @@
     mesh_view_bindings::view,
     view_transformations::position_world_to_clip,
 }
+// Bevy's mesh pipeline binds the fog uniform for a view with `DistanceFog`.
+#ifdef DISTANCE_FOG
+#import bevy_pbr::{
+    mesh_view_bindings::fog,
+    mesh_view_types::{FOG_MODE_OFF, FOG_MODE_LINEAR, FOG_MODE_EXPONENTIAL, FOG_MODE_EXPONENTIAL_SQUARED},
+}
+#endif
 #ifdef SKINNED
 #import bevy_pbr::skinning
 #endif
@@ -173,6 +180,45 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     return out;
 }
 
+// The colour seen through the camera's `DistanceFog`, as OpenGL fogs (and
+// `reference::fog::apply_fog`): C = f C_lit + (1 - f) C_fog, with f from the
+// distance to the eye, the fog colour's alpha scaling the fog, in the
+// working colour space.
+fn fogged(color: vec3<f32>, world_position: vec3<f32>) -> vec3<f32> {
+#ifndef DISTANCE_FOG
+    return color;
+#else
+    if fog.mode == FOG_MODE_OFF {
+        return color;
+    }
+    let z = length(world_position - view.world_position);
+    let fog_color = shading::working_texel(fog.base_color.rgb);
+    let alpha = clamp(fog.base_color.a, 0.0, 1.0);
+    if fog.mode == FOG_MODE_LINEAR {
+        let start = fog.be.x;
+        let end = fog.be.y;
+        var f = select(0.0, 1.0, z < end);
+        if end > start {
+            f = clamp((end - z) / (end - start), 0.0, 1.0);
+        }
+        return mix(color, fog_color, alpha * (1.0 - f));
+    }
+    if fog.mode == FOG_MODE_EXPONENTIAL {
+        let f = clamp(exp(-fog.be.x * z), 0.0, 1.0);
+        return mix(color, fog_color, alpha * (1.0 - f));
+    }
+    if fog.mode == FOG_MODE_EXPONENTIAL_SQUARED {
+        let dz = fog.be.x * z;
+        let f = clamp(exp(-dz * dz), 0.0, 1.0);
+        return mix(color, fog_color, alpha * (1.0 - f));
+    }
+    // Bevy's atmospheric fog: extinction and in-scattering per channel.
+    let extinction = vec3(1.0) - exp(-fog.be * z);
+    let inscattering = vec3(1.0) - exp(-fog.bi * z);
+    return color * (vec3(1.0) - extinction * alpha) + fog_color * inscattering * alpha;
+#endif
+}
+
 // The front normal of the face, from screen-space derivatives of the world
 // position. The derivative normal faces the viewer, so on a back face the front
 // normal is its opposite.
@@ -262,5 +308,5 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         view.world_position,
     );
 #endif
-    return shading::encode_output(color);
+    return shading::encode_output(fogged(color, in.world_position));
 }
