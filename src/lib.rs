@@ -16,8 +16,11 @@
 //! - [`scene`] — scene files in RON: format, validation, loading, spawning.
 //! - [`interop`] — glTF scenes converted to the model as they load.
 //! - `headless` (crate feature `headless`) — rendering to an image without a window.
+//! - `gizmos` (crate feature `gizmos`) — the lights drawn with Bevy's gizmos.
 
 pub mod checks;
+#[cfg(feature = "gizmos")]
+pub mod gizmos;
 #[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
 pub mod headless;
 pub mod input;

@@ -10,7 +10,7 @@ use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
-            [--benchmark FRAMES]";
+            [--benchmark FRAMES] [--gizmos]";
 
 /// Where the camera starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -39,6 +39,8 @@ pub struct Options {
     pub interpolation: PhongInterpolation,
     /// Time each shading mode over this many frames, print the medians, exit.
     pub benchmark: Option<u32>,
+    /// Start with the light gizmos shown.
+    pub gizmos: bool,
 }
 
 impl Options {
@@ -67,6 +69,7 @@ impl Options {
                         Some(number("--benchmark", value("--benchmark", &mut args)?)?)
                 }
                 "--screenshot" => options.screenshot = Some(value("--screenshot", &mut args)?),
+                "--gizmos" => options.gizmos = true,
                 "--view" => {
                     options.view = match value("--view", &mut args)?.as_str() {
                         "room" => View::Room,
@@ -116,7 +119,8 @@ pub fn apply_start_options(
     shading.interpolation = options.interpolation;
 }
 
-/// Counts frames; takes the screenshot and exits when asked to.
+/// Counts frames (once the glTF models have loaded); takes the screenshot
+/// and exits when asked to.
 pub fn run_for_frames(
     mut commands: Commands,
     options: Res<Options>,

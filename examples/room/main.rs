@@ -7,12 +7,14 @@
 //! ```
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
-//! `6` specular, `7` emissive, `G` shading mode. Move with `W A S D`, `E`/`Space` up,
+//! `6` specular, `7` emissive, `G` shading mode, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
 //! Phong. The three spheres on pedestals are, left to right, flat, Gouraud and
-//! Phong shaded.
+//! Phong shaded. Two Khronos glTF sample models sit in the room, converted
+//! to `PhongMaterial` as they load: the duck on the table (its texture) and
+//! the clear-coat test panel on the back wall (its normal maps).
 //!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
@@ -22,10 +24,11 @@
 
 mod camera;
 mod cli;
+mod models;
 mod overlay;
 
 use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
-use bevy_phong::prelude::*;
+use bevy_phong::{gizmos::PhongLightGizmoPlugin, interop::PhongGltfPlugin, prelude::*};
 
 fn main() {
     let options = match cli::Options::from_args(std::env::args().skip(1)) {
@@ -59,18 +62,28 @@ fn main() {
                     ..default()
                 }),
             PhongPlugin::default(),
+            PhongGltfPlugin::default(),
+            PhongLightGizmoPlugin,
         ))
         .insert_resource(options)
+        .init_resource::<models::Models>()
         .add_systems(
             Startup,
-            (spawn_scene, camera::spawn_camera, overlay::spawn_overlay),
+            (
+                spawn_scene,
+                models::spawn_models,
+                models::configure_gizmos,
+                camera::spawn_camera,
+                overlay::spawn_overlay,
+            ),
         )
         .add_systems(
             Update,
             (
                 camera::fly_camera,
                 overlay::update_overlay.after(PhongSystems::Input),
-                cli::run_for_frames,
+                cli::run_for_frames.run_if(models::models_loaded),
+                models::toggle_gizmos,
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),

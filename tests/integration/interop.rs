@@ -164,3 +164,53 @@ fn bevy_lights_render_as_their_phong_equivalents() {
     let c = through_bridge.compare(&written);
     assert!(c.max == 0, "Bevy's lights and their Phong equivalents: {c}");
 }
+
+#[test]
+fn light_gizmos_reach_as_far_as_the_light() {
+    use bevy_phong::gizmos::gizmo_reach;
+    // A range wins.
+    assert_close(
+        gizmo_reach(Some(3.5), Attenuation::INVERSE_SQUARE, 1.0 / 256.0, 1.0),
+        3.5,
+        0.0,
+    );
+    // Inverse square: 1 / d^2 = 1/256 at d = 16.
+    assert_close(
+        gizmo_reach(None, Attenuation::INVERSE_SQUARE, 1.0 / 256.0, 1.0),
+        16.0,
+        1e-4,
+    );
+    // 1 + 0.5 d + 0.5 d^2 = 256: d^2 + d - 510 = 0, d = (-1 + sqrt 2041) / 2 = 22.0886.
+    let a = Attenuation::new(1.0, 0.5, 0.5);
+    assert_close(gizmo_reach(None, a, 1.0 / 256.0, 1.0), 22.0886, 1e-3);
+    // No attenuation: never falls; the fallback length.
+    assert_close(
+        gizmo_reach(None, Attenuation::NONE, 1.0 / 256.0, 2.0),
+        2.0,
+        0.0,
+    );
+}
+
+#[test]
+fn the_light_gizmo_group_is_registered_and_draws() {
+    use bevy::gizmos::config::GizmoConfigStore;
+    use bevy_phong::gizmos::{PhongLightGizmoPlugin, PhongLightGizmos};
+    let mut app = App::new();
+    app.add_plugins((
+        bevy_phong::headless::cpu_only_plugins(),
+        PhongLightGizmoPlugin,
+    ));
+    app.finish();
+    app.cleanup();
+    app.world_mut().spawn(PhongPointLight::default());
+    app.world_mut().spawn(PhongSpotLight {
+        cutoff_angle: 0.5,
+        ..default()
+    });
+    app.world_mut().spawn(PhongDirectionalLight::default());
+    app.update();
+    let store = app.world().resource::<GizmoConfigStore>();
+    let (config, group) = store.config::<PhongLightGizmos>();
+    assert!(config.enabled);
+    assert_close(group.reach_fraction, 1.0 / 256.0, 0.0);
+}

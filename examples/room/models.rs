@@ -1,0 +1,82 @@
+//! Real glTF models in the room, converted to `PhongMaterial` as they load
+//! (Khronos sample models: the duck on the table with its texture, the
+//! clear-coat test panel with its normal maps on the back wall), and the
+//! light gizmos (key `L`).
+
+use bevy::{
+    gizmos::config::GizmoConfigStore, gltf::GltfAssetLabel, prelude::*,
+    world_serialization::WorldInstanceReady,
+};
+use bevy_phong::gizmos::PhongLightGizmos;
+
+use crate::cli::Options;
+
+/// The models' scenes, to know when they are ready.
+#[derive(Resource, Default)]
+pub struct Models(pub Vec<Handle<WorldAsset>>);
+
+/// Each model: its file and where it goes.
+const MODELS: [(&str, Transform); 2] = [
+    (
+        "models/khronos/Duck.gltf",
+        Transform {
+            translation: Vec3::new(0.45, 0.79, -1.55),
+            rotation: Quat::from_xyzw(0.0, 0.38268343, 0.0, 0.9238795),
+            scale: Vec3::splat(0.25),
+        },
+    ),
+    (
+        "models/khronos/ClearCoatTest/ClearCoatTest.gltf",
+        Transform {
+            translation: Vec3::new(-1.75, 2.25, -4.85),
+            rotation: Quat::IDENTITY,
+            scale: Vec3::splat(0.16),
+        },
+    ),
+];
+
+pub fn spawn_models(mut commands: Commands, assets: Res<AssetServer>, mut models: ResMut<Models>) {
+    for (path, transform) in MODELS {
+        let scene = assets.load(GltfAssetLabel::Scene(0).from_asset(path));
+        models.0.push(scene.clone());
+        commands
+            .spawn((WorldAssetRoot(scene), transform))
+            .observe(switch_off_cameras);
+    }
+}
+
+/// The models' own cameras (the duck has one) stay off: the room's camera
+/// draws the window.
+fn switch_off_cameras(
+    ready: On<WorldInstanceReady>,
+    children: Query<&Children>,
+    mut cameras: Query<&mut Camera>,
+) {
+    for entity in children.iter_descendants(ready.entity) {
+        if let Ok(mut camera) = cameras.get_mut(entity) {
+            camera.is_active = false;
+        }
+    }
+}
+
+/// Whether every model has loaded (the automated runs count their frames
+/// from then on, so that a screenshot shows them).
+pub fn models_loaded(models: Res<Models>, assets: Res<AssetServer>) -> bool {
+    models
+        .0
+        .iter()
+        .all(|m| assets.is_loaded_with_dependencies(m) || assets.load_state(m).is_failed())
+}
+
+/// The gizmos start off (on with `--gizmos`).
+pub fn configure_gizmos(options: Res<Options>, mut store: ResMut<GizmoConfigStore>) {
+    store.config_mut::<PhongLightGizmos>().0.enabled = options.gizmos;
+}
+
+/// `L` shows or hides the light gizmos.
+pub fn toggle_gizmos(keys: Res<ButtonInput<KeyCode>>, mut store: ResMut<GizmoConfigStore>) {
+    if keys.just_pressed(KeyCode::KeyL) {
+        let config = store.config_mut::<PhongLightGizmos>().0;
+        config.enabled = !config.enabled;
+    }
+}
