@@ -25,7 +25,7 @@
 //! | `I0` (point, spot) | `E × (Φ / 4π) / π` (candela times the exposure over π) |
 //! | `I0` (directional) | `E × illuminance / π` |
 //! | `kc, kl, kq` | `0, 0, 1` (Bevy's inverse square law; Bevy floors `d²` at `1e-4`, this crate the denominator at `1e-6`) |
-//! | `range` | `range`, with [`RangeFalloff::Smooth`](crate::RangeFalloff::Smooth): Bevy's window `(1 − (d/r)^4)^2` exactly |
+//! | `range` | `range`, with [`RangeFalloff::Smooth`]: Bevy's window `(1 − (d/r)^4)^2` exactly |
 //! | `cutoff_angle` | `outer_angle` |
 //! | `exponent` | fitted to Bevy's falloff halfway between the cones ([`spot_exponent_for_cones`]) |
 //! | `I_AL` | `E × color × brightness` |

@@ -1,14 +1,14 @@
 //! The equation at one surface point, term by term: every quantity of the
 //! lecture's formula with its value, for a trace or a probe that shows a
 //! student why a pixel has its colour. It is computed with the same
-//! functions as [`shade`](super::shade), and its colour is `shade`'s.
+//! functions as [`shade`], and its colour is `shade`'s.
 
 use core::fmt;
 
 use glam::Vec3;
 
 use super::{
-    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, attenuation_factor,
+    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Viewer, attenuation_factor,
     clamped_pow, light_contribution, normalize_or, range_window, shade, shading_normal,
     spot_factor,
 };
@@ -80,10 +80,11 @@ pub fn explain(
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     texel: Vec3,
 ) -> Explanation {
-    let v = normalize_or(eye - point.position, point.normal);
+    let eye: Viewer = eye.into();
+    let v = eye.view_vector(point.position, point.normal);
     let n = shading_normal(point, v, lighting.two_sided);
     let toggles = &lighting.toggles;
     let (ka, kd) = (material.ambient * texel, material.diffuse * texel);
