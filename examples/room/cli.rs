@@ -3,7 +3,7 @@
 
 use bevy::{
     prelude::*,
-    render::view::screenshot::{Capturing, Screenshot, save_to_disk},
+    render::view::screenshot::{Screenshot, save_to_disk},
 };
 use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 
@@ -119,14 +119,18 @@ pub fn apply_start_options(
     shading.interpolation = options.interpolation;
 }
 
+/// How many frames `--screenshot` waits for the capture before it gives up
+/// with an error (instead of hanging an automated run).
+const SCREENSHOT_WAIT_FRAMES: u32 = 600;
+
 /// Counts frames (once the glTF models have loaded); takes the screenshot
 /// and exits when asked to.
 pub fn run_for_frames(
     mut commands: Commands,
     options: Res<Options>,
     mut frame: Local<u32>,
-    mut requested: Local<bool>,
-    capturing: Query<(), With<Capturing>>,
+    mut requested_at: Local<Option<u32>>,
+    pending: Query<(), With<Screenshot>>,
     mut exit: MessageWriter<AppExit>,
 ) {
     let Some(frames) = options.frames else {
@@ -136,18 +140,27 @@ pub fn run_for_frames(
     if *frame < frames {
         return;
     }
-    match &options.screenshot {
-        Some(path) if !*requested => {
-            *requested = true;
+    let Some(path) = &options.screenshot else {
+        exit.write(AppExit::Success);
+        return;
+    };
+    match *requested_at {
+        None => {
+            *requested_at = Some(*frame);
             commands
                 .spawn(Screenshot::primary_window())
                 .observe(save_to_disk(path.clone()));
         }
-        // Wait until the screenshot is written.
-        Some(_) if !capturing.is_empty() => {}
-        _ => {
+        // The screenshot entity lives until the image is saved (Bevy
+        // despawns it the frame after).
+        Some(_) if pending.is_empty() => {
             exit.write(AppExit::Success);
         }
+        Some(at) if *frame - at > SCREENSHOT_WAIT_FRAMES => {
+            error!("the screenshot was not captured within {SCREENSHOT_WAIT_FRAMES} frames");
+            exit.write(AppExit::error());
+        }
+        Some(_) => {}
     }
 }
 

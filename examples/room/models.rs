@@ -3,9 +3,11 @@
 //! clear-coat test panel with its normal maps on the back wall), and the
 //! light gizmos (key `L`).
 
+use core::time::Duration;
+
 use bevy::{
-    gizmos::config::GizmoConfigStore, gltf::GltfAssetLabel, prelude::*,
-    world_serialization::WorldInstanceReady,
+    asset::RecursiveDependencyLoadState, gizmos::config::GizmoConfigStore, gltf::GltfAssetLabel,
+    prelude::*, world_serialization::WorldInstanceReady,
 };
 use bevy_phong::gizmos::PhongLightGizmos;
 
@@ -59,13 +61,36 @@ fn switch_off_cameras(
     }
 }
 
-/// Whether every model has loaded (the automated runs count their frames
-/// from then on, so that a screenshot shows them).
-pub fn models_loaded(models: Res<Models>, assets: Res<AssetServer>) -> bool {
-    models
-        .0
-        .iter()
-        .all(|m| assets.is_loaded_with_dependencies(m) || assets.load_state(m).is_failed())
+/// How long the automated runs wait for the models before counting frames
+/// anyway (with a warning): a stuck or very slow load must not hang CI.
+const MODEL_LOAD_WAIT: Duration = Duration::from_secs(120);
+
+/// Whether every model has settled: loaded with all its dependencies, or
+/// failed (itself or a dependency; the asset server logs why). The automated
+/// runs count their frames from then on, so that a screenshot shows them.
+pub fn models_loaded(
+    models: Res<Models>,
+    assets: Res<AssetServer>,
+    time: Res<Time<Real>>,
+    mut gave_up: Local<bool>,
+) -> bool {
+    let settled = models.0.iter().all(|model| {
+        matches!(
+            assets.recursive_dependency_load_state(model),
+            RecursiveDependencyLoadState::Loaded | RecursiveDependencyLoadState::Failed(_)
+        )
+    });
+    if settled || *gave_up {
+        return true;
+    }
+    if time.elapsed() > MODEL_LOAD_WAIT {
+        warn!(
+            "the glTF models have not loaded after {} s; counting frames without them",
+            MODEL_LOAD_WAIT.as_secs()
+        );
+        *gave_up = true;
+    }
+    *gave_up
 }
 
 /// The gizmos start off (on with `--gizmos`).
