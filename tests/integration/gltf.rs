@@ -92,28 +92,31 @@ fn the_box_is_a_rough_red_metal() {
     // roughnessFactor: glTF's defaults, both 1. A metal: K_D = base (1 - 1)
     // = 0, F0 = base = (0.8, 0, 0); alpha = 1^2 = 1, n = 2/1 - 2 = 0, kept
     // at 1; K_S = F0 (1 + 8)/8 = (0.9, 0, 0).
-    let mut app = gltf_app(GltfScope::All);
-    spawn_scene(&mut app, "models/khronos/Box.gltf", ());
-    let materials = drawn_materials(&mut app);
-    assert_eq!(
-        materials.len(),
-        1,
-        "one primitive, drawn with PhongMaterial"
-    );
-    let (_, m) = &materials[0];
-    assert_close3(rgb(m.diffuse), Vec3::ZERO, 1e-6);
-    assert_close3(rgb(m.ambient), Vec3::ZERO, 1e-6);
-    assert_close3(rgb(m.specular), Vec3::new(0.9, 0.0, 0.0), 1e-6);
-    assert_close(m.shininess, 1.0, 0.0);
-    assert_eq!(m.specular_model, SpecularModel::Blinn);
-    assert_close3(rgb(m.emissive), Vec3::ZERO, 0.0);
-    // No StandardMaterial left, no Bevy light.
-    let world = app.world_mut();
-    let standard = world
-        .query::<&MeshMaterial3d<StandardMaterial>>()
-        .iter(world)
-        .count();
-    assert_eq!(standard, 0);
+    // Box.glb is the same file in the binary container.
+    for path in ["models/khronos/Box.gltf", "models/khronos/Box.glb"] {
+        let mut app = gltf_app(GltfScope::All);
+        spawn_scene(&mut app, path, ());
+        let materials = drawn_materials(&mut app);
+        assert_eq!(
+            materials.len(),
+            1,
+            "{path}: one primitive, drawn with PhongMaterial"
+        );
+        let (_, m) = &materials[0];
+        assert_close3(rgb(m.diffuse), Vec3::ZERO, 1e-6);
+        assert_close3(rgb(m.ambient), Vec3::ZERO, 1e-6);
+        assert_close3(rgb(m.specular), Vec3::new(0.9, 0.0, 0.0), 1e-6);
+        assert_close(m.shininess, 1.0, 0.0);
+        assert_eq!(m.specular_model, SpecularModel::Blinn);
+        assert_close3(rgb(m.emissive), Vec3::ZERO, 0.0);
+        // No StandardMaterial left, no Bevy light.
+        let world = app.world_mut();
+        let standard = world
+            .query::<&MeshMaterial3d<StandardMaterial>>()
+            .iter(world)
+            .count();
+        assert_eq!(standard, 0, "{path}");
+    }
 }
 
 #[test]
