@@ -50,6 +50,7 @@ fn bench(c: &mut Criterion) {
         global_ambient: Vec3::splat(0.1),
         two_sided: false,
         toggles: Toggles::ALL_ON,
+        ..Default::default()
     };
     let mut group = c.benchmark_group("shade");
     for count in [1, 8, 64] {

@@ -17,6 +17,7 @@ mkdir -p "$out"
 "$render" "$scene" --size "$size" --terms ambient --out "$out/ambient_only.png"
 "$render" "$scene" --size "$size" --terms diffuse --out "$out/diffuse_only.png"
 "$render" "$scene" --size "$size" --terms specular --out "$out/specular_only.png"
+"$render" "$scene" --size "$size" --terms specular --viewer infinite --out "$out/specular_infinite_viewer.png"
 for light in point directional spot; do
     "$render" "$scene" --size "$size" --lights "$light" --out "$out/${light}_alone.png"
 done
@@ -40,6 +41,7 @@ if [ -z "${DISPLAY:-}" ]; then
     sleep 2
 fi
 "$room" --screenshot docs/room.png
+"$room" --gizmos --screenshot "$out/room_gizmos.png"
 "$room" --view spheres --screenshot docs/shading_modes.png
 "$room" --view floor --shading gouraud --interpolation linear --screenshot "$out/floor_gouraud_linear.png"
 "$room" --view floor --shading gouraud --interpolation perspective --screenshot "$out/floor_gouraud_perspective.png"

@@ -37,7 +37,8 @@
 //! and loaded from, whether the example runs through `cargo run`, as its
 //! built binary, or on a scene kept anywhere else. `--terms` and `--lights`
 //! switch on only the terms and light types listed (the scene's other
-//! toggles go off), `--shading` overrides the scene-wide shading mode:
+//! toggles go off), `--shading` overrides the scene-wide shading mode,
+//! `--viewer` the viewer model (OpenGL's infinite viewer or the local one):
 //! `docs/pictures.sh` makes the README's pictures this way.
 //!
 //! A bad file (a syntax error, with its line and column; an unknown field; a
@@ -72,7 +73,7 @@ const USAGE: &str =
               [--assets DIR] [--camera N]
               [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
-              [--shading flat|gouraud|phong]";
+              [--shading flat|gouraud|phong] [--viewer local|infinite]";
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Renderer {
@@ -94,6 +95,8 @@ struct Args {
     terms: Option<Vec<String>>,
     lights: Option<Vec<String>>,
     shading: Option<ShadingMode>,
+    /// `--viewer`: the viewer model over the scene's.
+    viewer: Option<ViewerModel>,
 }
 
 impl Args {
@@ -141,6 +144,7 @@ fn parse_args() -> Result<Args, String> {
         terms: None,
         lights: None,
         shading: None,
+        viewer: None,
     };
     let mut scene = None;
     while let Some(arg) = args.next() {
@@ -199,6 +203,13 @@ fn parse_args() -> Result<Args, String> {
                     "gouraud" => ShadingMode::Gouraud,
                     "phong" => ShadingMode::Phong,
                     other => return Err(format!("--shading: unknown mode `{other}`")),
+                })
+            }
+            "--viewer" => {
+                parsed.viewer = Some(match value("a viewer")?.as_str() {
+                    "local" => ViewerModel::Local,
+                    "infinite" => ViewerModel::Infinite,
+                    other => return Err(format!("--viewer: unknown viewer `{other}`")),
                 })
             }
             other if other.starts_with("--") => return Err(format!("unknown option `{other}`")),
@@ -509,7 +520,8 @@ fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// `--terms`, `--lights` and `--shading` over the scene's own settings.
+/// `--terms`, `--lights`, `--shading` and `--viewer` over the scene's own
+/// settings.
 fn apply_overrides(world: &mut World, args: &Args) {
     let mut toggles = *world.resource::<LightingToggles>();
     if let Some(terms) = &args.terms {
@@ -528,6 +540,9 @@ fn apply_overrides(world: &mut World, args: &Args) {
     world.insert_resource(toggles);
     if let Some(mode) = args.shading {
         world.resource_mut::<PhongShading>().override_mode = Some(mode);
+    }
+    if let Some(viewer) = args.viewer {
+        world.resource_mut::<PhongGlobalLighting>().viewer = viewer;
     }
 }
 

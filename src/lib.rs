@@ -44,7 +44,7 @@ pub use light::{
 pub use material::{ComputedPhongShading, PhongMaterial, PhongMaterialKey, SpecularModel};
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
-pub use settings::{PhongColorSpace, PhongGlobalLighting};
+pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
 pub use shading::{PhongInterpolation, PhongShading, ShadingMode};
 pub use toggles::{LightingToggle, LightingToggles};
 
@@ -57,7 +57,7 @@ pub mod prelude {
         PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation, PhongKeyBindings,
         PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongScene,
         PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff, ShadingMode,
-        SpecularModel,
+        SpecularModel, ViewerModel,
     };
 }
 

@@ -1,7 +1,9 @@
 //! Scene-wide lighting parameters: global ambient light, two-sided lighting,
-//! and the colour space the equation works in.
+//! the colour space the equation works in and the viewer model.
 
 use bevy::prelude::*;
+
+pub use crate::reference::ViewerModel;
 
 /// The colour space the equation is evaluated in.
 #[derive(
@@ -57,6 +59,11 @@ pub struct PhongGlobalLighting {
     pub two_sided: bool,
     /// The colour space of the equation. Default: [`PhongColorSpace::Linear`].
     pub color_space: PhongColorSpace,
+    /// Where the view vector `V` points from: the eye (the textbook's
+    /// [`ViewerModel::Local`], the default) or OpenGL's default viewer at
+    /// infinity ([`ViewerModel::Infinite`], `GL_LIGHT_MODEL_LOCAL_VIEWER`
+    /// false), which sees every point along the camera's backward axis.
+    pub viewer: ViewerModel,
 }
 
 /// The default global ambient light, OpenGL's `GL_LIGHT_MODEL_AMBIENT` (0.2, 0.2, 0.2).
@@ -68,6 +75,7 @@ impl Default for PhongGlobalLighting {
             ambient: DEFAULT_GLOBAL_AMBIENT,
             two_sided: false,
             color_space: PhongColorSpace::Linear,
+            viewer: ViewerModel::Local,
         }
     }
 }

@@ -64,6 +64,63 @@ pub enum SpecularModel {
     Blinn,
 }
 
+/// Where the view vector `V` points from, OpenGL's
+/// `GL_LIGHT_MODEL_LOCAL_VIEWER`: the scene-wide choice ([`Lighting::viewer`]);
+/// a renderer turns it into a [`Viewer`] with its camera
+/// ([`ViewerModel::viewer`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, Serialize, Deserialize)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub enum ViewerModel {
+    /// The textbook's viewer (`GL_LIGHT_MODEL_LOCAL_VIEWER` true):
+    /// `V = normalize(eye - P)`, a different direction at every point.
+    #[default]
+    Local,
+    /// OpenGL's default viewer (`GL_LIGHT_MODEL_LOCAL_VIEWER` false), at
+    /// infinity: `V` is the camera's backward axis (`(0, 0, 1)` in eye
+    /// coordinates) at every point. Highlights are cheaper and flatter: on a
+    /// plane under a directional light `(V . R)` is the same everywhere.
+    Infinite,
+}
+
+impl ViewerModel {
+    /// The viewer of a camera at `eye` whose backward axis (its local `+Z`,
+    /// the opposite of where it looks) is `backward`.
+    pub fn viewer(self, eye: Vec3, backward: Vec3) -> Viewer {
+        match self {
+            Self::Local => Viewer::At(eye),
+            Self::Infinite => Viewer::Towards(backward),
+        }
+    }
+}
+
+/// The viewer a point is seen from: what the view vector `V` is computed from.
+/// A `Vec3` converts to [`Viewer::At`], the local viewer at that position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Viewer {
+    /// A viewer at this position: `V = normalize(eye - P)`.
+    At(Vec3),
+    /// A viewer at infinity in this direction (towards the viewer; any
+    /// length): `V` is the same at every point.
+    Towards(Vec3),
+}
+
+impl Viewer {
+    /// The unit view vector at `position`; `fallback` where it has no
+    /// direction (the eye on the point, a zero direction).
+    pub fn view_vector(self, position: Vec3, fallback: Vec3) -> Vec3 {
+        match self {
+            Self::At(eye) => normalize_or(eye - position, fallback),
+            Self::Towards(direction) => normalize_or(direction, fallback),
+        }
+    }
+}
+
+impl From<Vec3> for Viewer {
+    fn from(eye: Vec3) -> Self {
+        Self::At(eye)
+    }
+}
+
 /// The kind of a [`Light`] and the geometry that goes with it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
 #[reflect(Debug, Clone, PartialEq, Default)]
@@ -223,6 +280,9 @@ pub struct Lighting {
     pub two_sided: bool,
     /// Which light types and terms are on.
     pub toggles: Toggles,
+    /// Local or infinite viewer. The shading functions take the [`Viewer`]
+    /// itself; renderers build it from this and their camera.
+    pub viewer: ViewerModel,
 }
 
 /// A point on a surface, as the fragment (or vertex) stage sees it.
@@ -420,13 +480,16 @@ pub fn shading_normal(point: &SurfacePoint, v: Vec3, two_sided: bool) -> Vec3 {
 
 /// The illumination equation at `point`, seen from `eye`, clamped to `[0, 1]`.
 ///
+/// `eye` is the viewer: a position (a `Vec3`, the local viewer) or a
+/// [`Viewer`] (see [`ViewerModel`]).
+///
 /// `texel` multiplies `K_A` and `K_D` (pass `Vec3::ONE` for an untextured material).
 pub fn shade(
     material: &Material,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     texel: Vec3,
 ) -> Vec3 {
     shade_unclamped(material, lights, lighting, point, eye, texel).clamp(Vec3::ZERO, Vec3::ONE)
@@ -438,7 +501,7 @@ pub fn shade_unclamped(
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     texel: Vec3,
 ) -> Vec3 {
     shade_terms(material, lights, lighting, point, eye).combine(Texels::diffuse(texel))
@@ -520,7 +583,7 @@ pub fn shade_mapped(
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     texels: Texels,
 ) -> Vec3 {
     shade_terms(material, lights, lighting, point, eye)
@@ -549,9 +612,9 @@ pub fn shade_terms(
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
 ) -> ShadedTerms {
-    let v = normalize_or(eye - point.position, point.normal);
+    let v = eye.into().view_vector(point.position, point.normal);
     let n = shading_normal(point, v, lighting.two_sided);
     let toggles = &lighting.toggles;
 
@@ -635,9 +698,10 @@ pub fn gouraud_vertex_colors(
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     front_facing: bool,
 ) -> [Vec3; 3] {
+    let eye: Viewer = eye.into();
     vertices.map(|v| {
         let point = SurfacePoint {
             position: v.position,
@@ -665,9 +729,10 @@ pub fn gouraud_textured_vertex_terms(
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     front_facing: bool,
 ) -> [ShadedTerms; 3] {
+    let eye: Viewer = eye.into();
     vertices.map(|v| {
         let point = SurfacePoint {
             position: v.position,
@@ -694,7 +759,7 @@ pub fn flat_color(
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     front_facing: bool,
     texels: Texels,
 ) -> Vec3 {
@@ -784,7 +849,7 @@ pub fn gouraud_pixel(
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     front_facing: bool,
     p: Vec2,
 ) -> Option<Vec3> {
@@ -802,7 +867,7 @@ pub fn phong_pixel(
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
     world_position: Vec3,
-    eye: Vec3,
+    eye: impl Into<Viewer>,
     front_facing: bool,
     p: Vec2,
 ) -> Option<Vec3> {

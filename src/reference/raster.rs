@@ -43,6 +43,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use super::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
+    Viewer, ViewerModel,
     explain::{Explanation, Rgb, explain},
     fog::{Fog, apply_fog},
     output_byte, shade, shade_mapped, shade_terms,
@@ -209,6 +210,12 @@ impl RasterCamera {
     /// Where the eye is.
     pub fn eye(&self) -> Vec3 {
         self.world_from_view.w_axis.xyz()
+    }
+
+    /// The viewer the equation sees points from under `model`: the eye, or
+    /// at infinity along the camera's backward axis (its local `+Z`).
+    pub fn viewer(&self, model: ViewerModel) -> Viewer {
+        model.viewer(self.eye(), self.world_from_view.z_axis.xyz())
     }
 
     /// World to clip space (Bevy's `Mat4::perspective_infinite_reverse_rh`).
@@ -380,7 +387,7 @@ fn vertex_stage(
     });
     let m = &object.material;
     let textured = has_maps(m) && mesh.uvs.is_some();
-    let eye = scene.camera.eye();
+    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let shading_linear = scene.interpolation == PhongInterpolation::ScreenLinear;
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
         let point = SurfacePoint {
@@ -388,7 +395,7 @@ fn vertex_stage(
             normal,
             front_facing: front,
         };
-        shade_terms(&m.material, &scene.lights, &scene.lighting, &point, eye)
+        shade_terms(&m.material, &scene.lights, &scene.lighting, &point, viewer)
     };
     let mut vertices = [0, 1, 2].map(|k| ClipVertex {
         clip: clip_from_world * world[k].extend(1.0),
@@ -527,7 +534,7 @@ fn to_screen(v: &ClipVertex, width: u32, height: u32) -> ScreenVertex {
 fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
     let clip_from_world = scene.camera.clip_from_world();
     let (width, height) = (scene.camera.width, scene.camera.height);
-    let eye = scene.camera.eye();
+    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let mut triangles = Vec::new();
     for (o, object) in scene.objects.iter().enumerate() {
         let mesh = &scene.meshes[object.mesh];
@@ -571,7 +578,7 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                         &scene.lights,
                         &scene.lighting,
                         &point,
-                        eye,
+                        viewer,
                         Vec3::ONE,
                     )
                 });
@@ -804,7 +811,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
     };
     let front = tri.front_facing;
-    let eye = scene.camera.eye();
+    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let lit = match m.shading {
         ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
             let point = SurfacePoint {
@@ -817,7 +824,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 &scene.lights,
                 &scene.lighting,
                 &point,
-                eye,
+                viewer,
                 texels,
             )
         }),
@@ -856,13 +863,17 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 &scene.lights,
                 &scene.lighting,
                 &point,
-                eye,
+                viewer,
                 texels,
             )
         }
     };
     Some(match &scene.fog {
-        Some(fog) => apply_fog(lit, fog, f.vec3_perspective(POSITION).distance(eye)),
+        Some(fog) => apply_fog(
+            lit,
+            fog,
+            f.vec3_perspective(POSITION).distance(scene.camera.eye()),
+        ),
         None => lit,
     })
 }
@@ -980,7 +991,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
     let object = &scene.objects[tri.object];
     let m = &object.material;
     let color = fragment_color(scene, tri, &f).expect("a fragment that is drawn");
-    let eye = scene.camera.eye();
+    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let layout = tri.layout;
     let vertex = |k: usize| -> Vec3 {
         let v = &tri.vertices[k];
@@ -1016,7 +1027,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
             &scene.lights,
             &scene.lighting,
             &point,
-            eye,
+            viewer,
             Vec3::ONE,
         )
     };

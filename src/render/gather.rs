@@ -9,7 +9,7 @@ use super::{
 use crate::{
     PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
     material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
-    reference::{self, Light},
+    reference::{self, Light, ViewerModel},
     sanitize::Sanitizer,
     settings::PhongColorSpace,
     toggles::LightingToggles,
@@ -115,6 +115,10 @@ impl PhongGatheredLights {
             (t.specular, flags::SPECULAR),
             (t.emissive, flags::EMISSIVE),
             (self.lighting.two_sided, flags::TWO_SIDED),
+            (
+                self.lighting.viewer == ViewerModel::Infinite,
+                flags::INFINITE_VIEWER,
+            ),
             (
                 self.color_space == PhongColorSpace::Display,
                 flags::DISPLAY_SPACE,
@@ -279,6 +283,7 @@ pub fn gather_phong_lights(
         global_ambient: s.color("ambient", space.rgb(settings.ambient)),
         two_sided: settings.two_sided,
         toggles: toggles.0,
+        viewer: settings.viewer,
     };
     if settings.is_changed() {
         s.warn("PhongGlobalLighting");

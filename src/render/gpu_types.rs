@@ -25,6 +25,8 @@ pub mod flags {
     pub const TWO_SIDED: u32 = 1 << 4;
     /// The equation works on display (sRGB-encoded) values.
     pub const DISPLAY_SPACE: u32 = 1 << 5;
+    /// OpenGL's infinite viewer: `V` is the camera's backward axis.
+    pub const INFINITE_VIEWER: u32 = 1 << 6;
 }
 
 /// `GpuPhongLight::kind` of a point light.
@@ -53,6 +55,7 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_FLAG_EMISSIVE", flags::EMISSIVE),
         uint("PHONG_FLAG_TWO_SIDED", flags::TWO_SIDED),
         uint("PHONG_FLAG_DISPLAY_SPACE", flags::DISPLAY_SPACE),
+        uint("PHONG_FLAG_INFINITE_VIEWER", flags::INFINITE_VIEWER),
         uint("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
         uint(
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",

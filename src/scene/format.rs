@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::{
     LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
     PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
-    ShadingMode, SpecularModel,
+    ShadingMode, SpecularModel, ViewerModel,
 };
 
 /// An sRGB colour as written, `(r, g, b)`.
@@ -174,6 +174,9 @@ pub struct SceneLighting {
     pub two_sided: bool,
     /// `Linear` (default) or `Display`.
     pub color_space: PhongColorSpace,
+    /// `Local` (default, `V` towards the eye) or `Infinite` (OpenGL's
+    /// default: `V` along the camera's backward axis everywhere).
+    pub viewer: ViewerModel,
 }
 
 impl Default for SceneLighting {
@@ -188,6 +191,7 @@ impl From<&PhongGlobalLighting> for SceneLighting {
             ambient: rgb(l.ambient),
             two_sided: l.two_sided,
             color_space: l.color_space,
+            viewer: l.viewer,
         }
     }
 }
@@ -199,6 +203,7 @@ impl SceneLighting {
             ambient: srgb(self.ambient),
             two_sided: self.two_sided,
             color_space: self.color_space,
+            viewer: self.viewer,
         }
     }
 }

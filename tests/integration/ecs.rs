@@ -274,6 +274,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
         ambient: Color::srgb(0.5, 0.5, 0.5),
         two_sided: true,
         color_space: PhongColorSpace::Display,
+        viewer: ViewerModel::Infinite,
     });
     tap(&mut app, KeyCode::Digit6);
     app.update();
@@ -281,11 +282,17 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
     // Display space: srgb(0.5) is used as written.
     assert_eq!(g.lighting().global_ambient, Vec3::splat(0.5));
     assert!(g.lighting().two_sided);
+    assert_eq!(g.lighting().viewer, ViewerModel::Infinite);
     assert!(!g.lighting().toggles.specular);
     let gpu = g.to_gpu(&LightGrid::default());
     assert_eq!(
         gpu.flags,
-        flags::AMBIENT | flags::DIFFUSE | flags::EMISSIVE | flags::TWO_SIDED | flags::DISPLAY_SPACE
+        flags::AMBIENT
+            | flags::DIFFUSE
+            | flags::EMISSIVE
+            | flags::TWO_SIDED
+            | flags::DISPLAY_SPACE
+            | flags::INFINITE_VIEWER
     );
 
     // Linear space: ((0.5 + 0.055) / 1.055)^2.4 = 0.214041.

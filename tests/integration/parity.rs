@@ -240,6 +240,13 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
             other => panic!("no parity case uses {other:?}"),
         },
     });
+    // The viewer the case asks for: the eye, or the camera's backward axis.
+    let camera =
+        Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y);
+    let viewer = case
+        .lighting
+        .viewer
+        .viewer(case.eye.position, *camera.back());
     let mut errors = Errors::default();
     for y in 0..HEIGHT {
         for x in 0..WIDTH {
@@ -264,7 +271,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 gathered.lights(),
                 gathered.lighting(),
                 &point,
-                case.eye.position,
+                viewer,
                 Vec3::ONE,
             );
             if let Some(fog) = &fog {
@@ -529,6 +536,27 @@ fn cases() -> Vec<Case> {
             falloff,
             ..default()
         });
+        cases.push(c);
+    }
+    // OpenGL's infinite viewer (V the camera's backward axis everywhere),
+    // with both specular models and in both colour spaces.
+    for (name, model, space) in [
+        (
+            "infinite viewer, Phong specular",
+            SpecularModel::Phong,
+            PhongColorSpace::Linear,
+        ),
+        (
+            "infinite viewer, Blinn specular, display space",
+            SpecularModel::Blinn,
+            PhongColorSpace::Display,
+        ),
+    ] {
+        let mut c = case(name);
+        c.lights = all();
+        c.material.specular_model = model;
+        c.lighting.color_space = space;
+        c.lighting.viewer = ViewerModel::Infinite;
         cases.push(c);
     }
     // Keys 1 to 6: every combination.

@@ -371,6 +371,7 @@ fn lighting(space: PhongColorSpace, two_sided: bool) -> PhongGlobalLighting {
         ambient: Color::srgb(0.15, 0.15, 0.2),
         two_sided,
         color_space: space,
+        viewer: ViewerModel::Local,
     }
 }
 

@@ -181,6 +181,7 @@ mod walk {
                 global_ambient: Vec3::ZERO,
                 two_sided: false,
                 toggles: Toggles::ALL_ON,
+                ..Default::default()
             },
             interpolation: PhongInterpolation::ScreenLinear,
             display_space: true,

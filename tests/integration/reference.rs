@@ -21,6 +21,7 @@ fn lighting(toggles: Toggles) -> Lighting {
         global_ambient: Vec3::ZERO,
         two_sided: false,
         toggles,
+        ..Default::default()
     }
 }
 
@@ -265,6 +266,63 @@ fn specular_phong_vs_blinn() {
 }
 
 #[test]
+fn infinite_viewer_sees_every_point_along_one_direction() {
+    // Directional light travelling (-1,-1,0)/sqrt 2: L = (1,1,0)/sqrt 2 on
+    // the floor (N = +Y), R = 2(N.L)N - L = (-1,1,0)/sqrt 2; n = 2, only the
+    // specular term.
+    // Infinite viewer along +Y: V = +Y at every point, V.R = 1/sqrt 2,
+    // (V.R)^2 = 0.5 at x = 0 and at x = 5 alike.
+    // Local viewer at (0, 5, 0): at x = 0, V = +Y again (0.5); at x = 5,
+    // V = normalize(-5, 5, 0) = R, so V.R = 1 (1.0).
+    // Blinn, infinite: H = normalize(L + V) is 22.5 degrees off N:
+    // cos^2 22.5 = 0.85355339 at both points.
+    let light = directional(Vec3::new(-1.0, -1.0, 0.0), 1.0);
+    let material = Material {
+        shininess: 2.0,
+        ..white_material()
+    };
+    let spec = |m: &Material, x: f32, viewer: Viewer| {
+        let point = SurfacePoint {
+            position: Vec3::new(x, 0.0, 0.0),
+            ..up_facing_origin()
+        };
+        shade(
+            m,
+            &[light],
+            &lighting(only(&["specular"])),
+            &point,
+            viewer,
+            Vec3::ONE,
+        )
+    };
+    let eye = Vec3::new(0.0, 5.0, 0.0);
+    let infinite = ViewerModel::Infinite.viewer(eye, Vec3::Y);
+    assert_eq!(infinite, Viewer::Towards(Vec3::Y));
+    assert_eq!(ViewerModel::Local.viewer(eye, Vec3::Y), Viewer::At(eye));
+    assert_close3(spec(&material, 0.0, infinite), Vec3::splat(0.5), EPS);
+    assert_close3(spec(&material, 5.0, infinite), Vec3::splat(0.5), EPS);
+    assert_close3(spec(&material, 0.0, Viewer::At(eye)), Vec3::splat(0.5), EPS);
+    assert_close3(spec(&material, 5.0, Viewer::At(eye)), Vec3::ONE, EPS);
+    // A direction of any length is normalized; a zero one falls back to N.
+    assert_close3(
+        spec(&material, 5.0, Viewer::Towards(Vec3::new(0.0, 7.0, 0.0))),
+        Vec3::splat(0.5),
+        EPS,
+    );
+    assert_close3(
+        spec(&material, 5.0, Viewer::Towards(Vec3::ZERO)),
+        Vec3::splat(0.5),
+        EPS,
+    );
+    let blinn = Material {
+        specular_model: SpecularModel::Blinn,
+        ..material
+    };
+    assert_close3(spec(&blinn, 0.0, infinite), Vec3::splat(0.853_553_4), EPS);
+    assert_close3(spec(&blinn, 5.0, infinite), Vec3::splat(0.853_553_4), EPS);
+}
+
+#[test]
 fn specular_peak_in_the_mirror_direction() {
     // D = (1,-1,0)/sqrt 2, so L = (-1,1,0)/sqrt 2 and R = 2(N.L)N - L = (1,1,0)/sqrt 2.
     // Eye along R: V.R = 1 whatever n; K_S = (0.2, 0.4, 0.6).
@@ -361,6 +419,7 @@ fn each_toggle_scene(toggles: Toggles) -> f32 {
         global_ambient: Vec3::splat(0.03),
         two_sided: false,
         toggles,
+        ..Default::default()
     };
     let c = shade(
         &material,

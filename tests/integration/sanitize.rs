@@ -232,6 +232,7 @@ fn sanitized_bad_input_never_shades_to_nan() {
         global_ambient: Vec3::splat(0.2),
         two_sided: true,
         toggles: reference::Toggles::ALL_ON,
+        ..Default::default()
     };
     for normal in [Vec3::Y, Vec3::NEG_Y, Vec3::ZERO, Vec3::X] {
         for position in [Vec3::ZERO, Vec3::Y, Vec3::new(3.0, -1.0, 2.0)] {

@@ -271,7 +271,7 @@ const CRATE_ENTRY: &str = r#"
 @fragment
 fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front_facing) f: bool) -> @location(0) vec4<f32> {
     let r = shading::reflectivities(vec3(1.0));
-    let c = shading::shade(r, p, n, f, vec3(0.0, 5.0, 5.0));
+    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)));
     let one = light_contribution(lights.lights[0], p, normalize(n), vec3(0.0, 1.0, 0.0), clamped_pow(0.5, 2.0));
     return shading::encode_output(c + one.diffuse * 0.0);
 }
@@ -279,7 +279,7 @@ fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front
 @vertex
 fn vertex(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>) -> @builtin(position) vec4<f32> {
     // The equation in the vertex stage too (Gouraud shading needs it there).
-    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec3(0.0));
+    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0));
     return vec4(p + c * 0.0, 1.0);
 }
 "#;
@@ -613,6 +613,7 @@ fn wgsl_constants_are_the_rust_values() {
         ("PHONG_FLAG_EMISSIVE", render::flags::EMISSIVE),
         ("PHONG_FLAG_TWO_SIDED", render::flags::TWO_SIDED),
         ("PHONG_FLAG_DISPLAY_SPACE", render::flags::DISPLAY_SPACE),
+        ("PHONG_FLAG_INFINITE_VIEWER", render::flags::INFINITE_VIEWER),
         ("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
         (
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
@@ -621,7 +622,7 @@ fn wgsl_constants_are_the_rust_values() {
     ] {
         assert_eq!(defs.get(name), Some(&value), "{name}");
     }
-    assert_eq!(defs.len(), 11, "every def the module gets is checked");
+    assert_eq!(defs.len(), 12, "every def the module gets is checked");
     // And the WGSL uses every one of them.
     let source = types.source.as_str();
     for name in defs.keys() {

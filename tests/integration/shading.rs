@@ -90,6 +90,7 @@ fn diffuse_lighting() -> Lighting {
         global_ambient: Vec3::ZERO,
         two_sided: false,
         toggles,
+        ..Default::default()
     }
 }
 
@@ -284,6 +285,7 @@ fn textured_gouraud_clamps_each_part_at_the_vertex() {
         global_ambient: Vec3::ZERO,
         two_sided: false,
         toggles: Toggles::ALL_ON,
+        ..Default::default()
     };
     let at = |x: f32, z: f32| TriangleVertex {
         position: Vec3::new(x, 0.0, z),

@@ -128,12 +128,12 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 
 #ifdef PHONG_SHADING_GOURAUD
     // The whole equation at the vertex, with the vertex normal.
-    let eye = view.world_position;
+    let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
 #ifdef PHONG_GOURAUD_PARTS
     // Textured: the parts the maps multiply, apart, each clamped here, at the
     // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
-    let front = shading::shade_terms(r, out.world_position, out.world_normal, true, eye);
+    let front = shading::shade_terms(r, out.world_position, out.world_normal, true, viewer);
     out.front_color = saturate(front.ambient_diffuse);
     out.front_emissive = saturate(front.emissive);
     out.front_specular = saturate(front.specular);
@@ -141,16 +141,16 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     out.back_emissive = out.front_emissive;
     out.back_specular = out.front_specular;
     if shading::two_sided() {
-        let back = shading::shade_terms(r, out.world_position, out.world_normal, false, eye);
+        let back = shading::shade_terms(r, out.world_position, out.world_normal, false, viewer);
         out.back_color = saturate(back.ambient_diffuse);
         out.back_emissive = saturate(back.emissive);
         out.back_specular = saturate(back.specular);
     }
 #else
-    out.front_color = shading::shade(r, out.world_position, out.world_normal, true, eye);
+    out.front_color = shading::shade(r, out.world_position, out.world_normal, true, viewer);
     out.back_color = out.front_color;
     if shading::two_sided() {
-        out.back_color = shading::shade(r, out.world_position, out.world_normal, false, eye);
+        out.back_color = shading::shade(r, out.world_position, out.world_normal, false, viewer);
     }
 #endif
 #endif
@@ -178,6 +178,12 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 #endif
     return out;
+}
+
+// The camera as the equation's viewer: its position, or under the infinite
+// viewer its backward axis.
+fn camera_viewer() -> vec4<f32> {
+    return shading::viewer(view.world_position, view.world_from_view[2].xyz);
 }
 
 // The colour seen through the camera's `DistanceFog`, as OpenGL fogs (and
@@ -305,7 +311,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         position,
         normal,
         is_front,
-        view.world_position,
+        camera_viewer(),
     );
 #endif
     return shading::encode_output(fogged(color, in.world_position));

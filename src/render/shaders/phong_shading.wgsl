@@ -5,7 +5,7 @@
 
 #import bevy_phong::types::{
     Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
-    FLAG_DISPLAY_SPACE,
+    FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER,
 }
 #import bevy_phong::bindings::{material, lights, light_grid}
 #import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
@@ -77,15 +77,34 @@ struct ShadedTerms {
     specular: vec3<f32>,
 }
 
-// The terms at `position` (world), front-face normal `normal`, seen from `eye`.
+// The viewer (`reference::Viewer`) of a camera at `eye` whose backward axis
+// (local +Z) is `backward`: the eye (w = 1), or under the infinite viewer
+// the direction towards it (w = 0).
+fn viewer(eye: vec3<f32>, backward: vec3<f32>) -> vec4<f32> {
+    if has_flag(FLAG_INFINITE_VIEWER) {
+        return vec4(backward, 0.0);
+    }
+    return vec4(eye, 1.0);
+}
+
+// The unit view vector at `position` (`reference::Viewer::view_vector`).
+fn view_vector(viewer: vec4<f32>, position: vec3<f32>, fallback: vec3<f32>) -> vec3<f32> {
+    if viewer.w == 0.0 {
+        return normalize_or(viewer.xyz, fallback);
+    }
+    return normalize_or(viewer.xyz - position, fallback);
+}
+
+// The terms at `position` (world), front-face normal `normal`, seen by
+// `viewer` (see `viewer`).
 fn shade_terms(
     r: Reflectivities,
     position: vec3<f32>,
     normal: vec3<f32>,
     front_facing: bool,
-    eye: vec3<f32>,
+    viewer: vec4<f32>,
 ) -> ShadedTerms {
-    let v = normalize_or(eye - position, normal);
+    let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
 
     var ambient = lights.ambient;
@@ -154,16 +173,16 @@ fn combine(
     );
 }
 
-// The equation at `position` (world), front-face normal `normal`, seen from
-// `eye`, clamped to [0, 1].
+// The equation at `position` (world), front-face normal `normal`, seen by
+// `viewer`, clamped to [0, 1].
 fn shade(
     r: Reflectivities,
     position: vec3<f32>,
     normal: vec3<f32>,
     front_facing: bool,
-    eye: vec3<f32>,
+    viewer: vec4<f32>,
 ) -> vec3<f32> {
-    return combine(shade_terms(r, position, normal, front_facing, eye), vec3(1.0), vec3(1.0), vec3(1.0));
+    return combine(shade_terms(r, position, normal, front_facing, viewer), vec3(1.0), vec3(1.0), vec3(1.0));
 }
 
 // A texel as the equation uses it: as sampled (linear), or in display space

@@ -14,6 +14,7 @@ const FLAG_SPECULAR: u32 = #{PHONG_FLAG_SPECULAR}u;
 const FLAG_EMISSIVE: u32 = #{PHONG_FLAG_EMISSIVE}u;
 const FLAG_TWO_SIDED: u32 = #{PHONG_FLAG_TWO_SIDED}u;
 const FLAG_DISPLAY_SPACE: u32 = #{PHONG_FLAG_DISPLAY_SPACE}u;
+const FLAG_INFINITE_VIEWER: u32 = #{PHONG_FLAG_INFINITE_VIEWER}u;
 
 // `reference::MIN_DISTANCE` and `reference::MIN_ATTENUATION_DENOMINATOR`,
 // from the bits of the Rust `f32` (shader defs carry no floats, and WGSL
