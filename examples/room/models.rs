@@ -6,8 +6,11 @@
 use core::time::Duration;
 
 use bevy::{
-    asset::RecursiveDependencyLoadState, gizmos::config::GizmoConfigStore, gltf::GltfAssetLabel,
-    prelude::*, world_serialization::WorldInstanceReady,
+    asset::{DependencyLoadState, LoadState},
+    gizmos::config::GizmoConfigStore,
+    gltf::GltfAssetLabel,
+    prelude::*,
+    world_serialization::WorldInstanceReady,
 };
 use bevy_phong::gizmos::PhongLightGizmos;
 
@@ -65,9 +68,15 @@ fn switch_off_cameras(
 /// anyway (with a warning): a stuck or very slow load must not hang CI.
 const MODEL_LOAD_WAIT: Duration = Duration::from_secs(120);
 
-/// Whether every model has settled: loaded with all its dependencies, or
-/// failed (itself or a dependency; the asset server logs why). The automated
-/// runs count their frames from then on, so that a screenshot shows them.
+/// Whether every model has settled: loaded with its dependencies, or failed
+/// (itself or a dependency; the asset server logs why). The automated runs
+/// count their frames from then on, so that a screenshot shows them.
+///
+/// A scene's *direct* dependencies (its meshes, materials) are what is
+/// checked, not the recursive state: with Bevy 0.19.1 the clear-coat
+/// panel's `Scene0` sometimes stays `RecursiveDependencyLoadState::Loading`
+/// for good although its own state, its dependencies' and every texture of
+/// the file (checked one by one) are `Loaded`: about one run in two here.
 pub fn models_loaded(
     models: Res<Models>,
     assets: Res<AssetServer>,
@@ -75,10 +84,14 @@ pub fn models_loaded(
     mut gave_up: Local<bool>,
 ) -> bool {
     let settled = models.0.iter().all(|model| {
-        matches!(
-            assets.recursive_dependency_load_state(model),
-            RecursiveDependencyLoadState::Loaded | RecursiveDependencyLoadState::Failed(_)
-        )
+        assets.recursive_dependency_load_state(model).is_failed()
+            || matches!(
+                (
+                    assets.load_state(model),
+                    assets.dependency_load_state(model)
+                ),
+                (LoadState::Loaded, DependencyLoadState::Loaded)
+            )
     });
     if settled || *gave_up {
         return true;
