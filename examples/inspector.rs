@@ -26,7 +26,8 @@ use bevy_inspector_egui::{
 };
 use bevy_phong::prelude::*;
 
-fn main() {
+/// Exits with the app's status: an error exit when an automated run failed.
+fn main() -> AppExit {
     let frames = match frames_from_args() {
         Ok(frames) => frames,
         Err(message) => {
@@ -58,7 +59,7 @@ fn main() {
         .add_systems(Startup, setup)
         .add_systems(EguiPrimaryContextPass, settings_window)
         .add_systems(Update, exit_after_frames)
-        .run();
+        .run()
 }
 
 /// The room's scene file (its lights, materials, objects and settings).

@@ -1,6 +1,8 @@
 //! Command-line options for CI, pictures and timing, and the systems that
 //! carry them out.
 
+use core::time::Duration;
+
 use bevy::{
     prelude::*,
     render::view::screenshot::{Screenshot, save_to_disk},
@@ -119,17 +121,18 @@ pub fn apply_start_options(
     shading.interpolation = options.interpolation;
 }
 
-/// How many frames `--screenshot` waits for the capture before it gives up
-/// with an error (instead of hanging an automated run).
-const SCREENSHOT_WAIT_FRAMES: u32 = 600;
+/// How long `--screenshot` waits for the capture before it gives up with an
+/// error (instead of hanging an automated run).
+const SCREENSHOT_WAIT: Duration = Duration::from_secs(60);
 
 /// Counts frames (once the glTF models have loaded); takes the screenshot
-/// and exits when asked to.
+/// and exits when asked to: with an error if the picture was not written.
 pub fn run_for_frames(
     mut commands: Commands,
     options: Res<Options>,
+    time: Res<Time<Real>>,
     mut frame: Local<u32>,
-    mut requested_at: Local<Option<u32>>,
+    mut requested_at: Local<Option<Duration>>,
     pending: Query<(), With<Screenshot>>,
     mut exit: MessageWriter<AppExit>,
 ) {
@@ -146,18 +149,28 @@ pub fn run_for_frames(
     };
     match *requested_at {
         None => {
-            *requested_at = Some(*frame);
+            // So that an old file is not taken for this run's picture.
+            std::fs::remove_file(path).ok();
+            *requested_at = Some(time.elapsed());
             commands
                 .spawn(Screenshot::primary_window())
                 .observe(save_to_disk(path.clone()));
         }
         // The screenshot entity lives until the image is saved (Bevy
-        // despawns it the frame after).
+        // despawns it the frame after; a failed save only logs an error).
         Some(_) if pending.is_empty() => {
-            exit.write(AppExit::Success);
+            if std::path::Path::new(path).is_file() {
+                exit.write(AppExit::Success);
+            } else {
+                error!("the screenshot was not written to {path}");
+                exit.write(AppExit::error());
+            }
         }
-        Some(at) if *frame - at > SCREENSHOT_WAIT_FRAMES => {
-            error!("the screenshot was not captured within {SCREENSHOT_WAIT_FRAMES} frames");
+        Some(at) if time.elapsed() - at > SCREENSHOT_WAIT => {
+            error!(
+                "the screenshot was not captured within {} s",
+                SCREENSHOT_WAIT.as_secs()
+            );
             exit.write(AppExit::error());
         }
         Some(_) => {}

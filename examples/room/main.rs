@@ -30,7 +30,8 @@ mod overlay;
 use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
 use bevy_phong::{gizmos::PhongLightGizmoPlugin, interop::PhongGltfPlugin, prelude::*};
 
-fn main() {
+/// Exits with the app's status: an error exit when an automated run failed.
+fn main() -> AppExit {
     let options = match cli::Options::from_args(std::env::args().skip(1)) {
         Ok(options) => options,
         Err(message) => {
@@ -89,7 +90,7 @@ fn main() {
                 cli::benchmark_modes.before(PhongSystems::Input),
             ),
         )
-        .run();
+        .run()
 }
 
 /// The room, its lights and its settings, from a scene file.

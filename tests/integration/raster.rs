@@ -121,7 +121,8 @@ mod walk {
 
     use bevy::math::{Mat4, Vec2, Vec3};
     use bevy_phong::reference::{
-        self, Lighting, Material, PhongInterpolation, ShadingMode, SpecularModel, Toggles,
+        self, Light, LightKind, Lighting, Material, PhongInterpolation, ShadingMode, SpecularModel,
+        Toggles, ViewerModel,
         raster::{
             RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, render, trace,
         },
@@ -208,6 +209,52 @@ mod walk {
 
     fn on_screen(points: [(f32, f32); 3]) -> [Vec3; 3] {
         points.map(|(x, y)| world(Vec2::new(x, y), 1.0))
+    }
+
+    #[test]
+    fn the_infinite_viewer_gives_a_flat_mirror_one_highlight_value() {
+        // A quad facing the camera at z = -1 (N = +Z) fills the screen; a
+        // sun travelling (0, -1, -1)/sqrt 2, so L = (0, 1, 1)/sqrt 2 and
+        // R = 2(N.L)N - L = (0, -1, 1)/sqrt 2; only K_S = 1, n = 1.
+        // Infinite viewer: V = the camera's backward axis +Z at every pixel,
+        // V.R = 1/sqrt 2 = 0.70711, byte round(255 * 0.70711) = 180,
+        // whatever the shading mode. The local viewer at the origin sees each
+        // pixel along its own ray: the values spread.
+        let (a, b, c, d) = ((0.0, 0.0), (16.0, 0.0), (16.0, 16.0), (0.0, 16.0));
+        let specular_only = Material {
+            specular: Vec3::ONE,
+            emissive: Vec3::ZERO,
+            ..glowing()
+        };
+        for shading in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+            let mut quad = scene(
+                &[on_screen([a, d, c]), on_screen([a, c, b])],
+                specular_only,
+                shading,
+            );
+            quad.lights = vec![Light {
+                kind: LightKind::Directional,
+                direction: Vec3::new(0.0, -1.0, -1.0).normalize(),
+                diffuse: Vec3::ONE,
+                specular: Vec3::ONE,
+                ..Default::default()
+            }];
+            quad.lighting.viewer = ViewerModel::Infinite;
+            let image = render(&quad, 2);
+            assert!(
+                image.pixels.iter().all(|p| *p == [180, 180, 180, 255]),
+                "{shading:?}: {:?}",
+                image.pixels.iter().find(|p| **p != [180, 180, 180, 255])
+            );
+            if shading == ShadingMode::Phong {
+                quad.lighting.viewer = ViewerModel::Local;
+                let image = render(&quad, 2);
+                let mut reds: Vec<u8> = image.pixels.iter().map(|p| p[0]).collect();
+                reds.sort_unstable();
+                reds.dedup();
+                assert!(reds.len() > 8, "the local viewer spreads: {reds:?}");
+            }
+        }
     }
 
     #[test]

@@ -320,6 +320,13 @@ fn infinite_viewer_sees_every_point_along_one_direction() {
     };
     assert_close3(spec(&blinn, 0.0, infinite), Vec3::splat(0.853_553_4), EPS);
     assert_close3(spec(&blinn, 5.0, infinite), Vec3::splat(0.853_553_4), EPS);
+    // Towards R itself, (-1, 1, 0) (any length): V.R = 1 at both points; and
+    // Blinn's H = normalize(L + R) = normalize(0, sqrt 2, 0) = N: N.H = 1.
+    let towards_r = Viewer::Towards(Vec3::new(-3.0, 3.0, 0.0));
+    for x in [0.0, 5.0] {
+        assert_close3(spec(&material, x, towards_r), Vec3::ONE, EPS);
+        assert_close3(spec(&blinn, x, towards_r), Vec3::ONE, EPS);
+    }
 }
 
 #[test]
