@@ -766,10 +766,18 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         Mesh::ATTRIBUTE_NORMAL,
         normals.map(|n| n.to_array()).to_vec(),
     );
-    let material = material();
-    for interpolation in [
-        PhongInterpolation::ScreenLinear,
-        PhongInterpolation::Perspective,
+    // A broad highlight (n = 2): the vertices see the viewer's effect.
+    let material = PhongMaterial {
+        shininess: 2.0,
+        ..material()
+    };
+    // The vertex stage's viewer too: OpenGL's infinite one is the camera's
+    // backward axis, here (eye - target) normalized.
+    let backward = (eye.position - eye.target).normalize();
+    for (interpolation, viewer) in [
+        (PhongInterpolation::ScreenLinear, ViewerModel::Local),
+        (PhongInterpolation::Perspective, ViewerModel::Local),
+        (PhongInterpolation::ScreenLinear, ViewerModel::Infinite),
     ] {
         clear_and_light(
             &mut r,
@@ -779,6 +787,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
                 interpolation,
             },
         );
+        r.world_mut().resource_mut::<PhongGlobalLighting>().viewer = viewer;
         spawn_mesh(&mut r, mesh.clone(), material.clone());
         let frame = r.render().expect("a frame");
         let world = r.world_mut();
@@ -797,9 +806,25 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
             gathered.lights(),
             gathered.lighting(),
             &vertices,
-            eye.position,
+            viewer.viewer(eye.position, backward),
             true,
         );
+        if viewer == ViewerModel::Infinite {
+            // The case tells the viewers apart: the local viewer's vertex
+            // colours are more than 4/255 away somewhere.
+            let local = reference::gouraud_vertex_colors(
+                &m,
+                gathered.lights(),
+                gathered.lighting(),
+                &vertices,
+                eye.position,
+                true,
+            );
+            let apart = (0..3)
+                .map(|i| (colors[i] - local[i]).abs().max_element())
+                .fold(0.0, f32::max);
+            assert!(apart > 4.0 / 255.0, "the viewers differ by {apart}");
+        }
         let mut errors = Errors::default();
         for y in 0..HEIGHT {
             for x in 0..WIDTH {
@@ -834,13 +859,13 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         }
         let (pixels, max_error) = (errors.pixels, errors.max);
         println!(
-            "Gouraud triangle, {interpolation:?}: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
+            "Gouraud triangle, {interpolation:?}, {viewer:?} viewer: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
             100.0 * errors.within_share()
         );
         assert!(pixels > 500, "the triangle covers {pixels} pixels");
         assert!(
             max_error <= 1,
-            "{interpolation:?}: largest error {max_error}/255"
+            "{interpolation:?}, {viewer:?} viewer: largest error {max_error}/255"
         );
     }
     r.world_mut().insert_resource(PhongShading::default());
