@@ -25,6 +25,14 @@ for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
+# The exercise scenes (docs/EXERCISES.md), in each shading mode.
+mkdir -p "$out/exercises"
+for exercise in floor_lamp coarse_sphere spot_edge; do
+    for mode in flat gouraud phong; do
+        "$render" "assets/scenes/exercises/$exercise.phong.ron" --shading "$mode" \
+            --out "$out/exercises/${exercise}_$mode.png"
+    done
+done
 # The GPU against the CPU scan-line renderer, and their difference.
 compare=$(mktemp -d)
 "$render" "$scene" --size "$size" --compare "$compare" | tee "$out/compare.txt"

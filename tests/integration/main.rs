@@ -16,8 +16,10 @@
 //! - `plugin`: the plugin in either order, two apps in one process.
 //! - `raster`: the CPU scan-line renderer, and the GPU against it.
 //! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
+//! - `exercises`: the exercise scenes show what their captions say.
 
 mod ecs;
+mod exercises;
 mod fuzz;
 mod gltf;
 mod interop;

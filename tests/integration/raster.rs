@@ -40,7 +40,10 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
             "many_lights",
             include_str!("../../assets/scenes/many_lights.phong.ron"),
         ),
-    ] {
+    ]
+    .into_iter()
+    .chain(crate::exercises::EXERCISES)
+    {
         let Some((gpu, cpu)) = both(text, 320, 180) else {
             return;
         };
@@ -53,6 +56,10 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
         c.heat_map
             .save_png(dir.join(format!("{name}_diff.png")))
             .ok();
+        // What remains above 1/255 lies on hard edges, where a float rounding
+        // puts a pixel centre on the other side on one of the two: range
+        // edges and silhouettes in the room, the spot's cut-off circle in
+        // `spot_edge` (a lit pixel of 177 against a dark one).
         assert!(c.within_one >= 0.999, "{name}: {c}");
     }
 }
