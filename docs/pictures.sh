@@ -27,7 +27,7 @@ done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.
 mkdir -p "$out/exercises"
-for exercise in floor_lamp coarse_sphere spot_edge; do
+for exercise in floor_lamp coarse_sphere spot_edge mach_bands; do
     for mode in flat gouraud phong; do
         "$render" "assets/scenes/exercises/$exercise.phong.ron" --shading "$mode" \
             --out "$out/exercises/${exercise}_$mode.png"

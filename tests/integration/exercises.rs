@@ -16,7 +16,7 @@ use bevy_phong::{
 };
 
 /// The exercises, as `raster` compares them on the GPU.
-pub const EXERCISES: [(&str, &str); 3] = [
+pub const EXERCISES: [(&str, &str); 4] = [
     (
         "floor_lamp",
         include_str!("../../assets/scenes/exercises/floor_lamp.phong.ron"),
@@ -28,6 +28,10 @@ pub const EXERCISES: [(&str, &str); 3] = [
     (
         "spot_edge",
         include_str!("../../assets/scenes/exercises/spot_edge.phong.ron"),
+    ),
+    (
+        "mach_bands",
+        include_str!("../../assets/scenes/exercises/mach_bands.phong.ron"),
     ),
 ];
 
@@ -128,5 +132,45 @@ fn a_spot_cone_edge_is_a_circle_with_phong_and_lost_by_the_others() {
         for (x, y) in [(160, 90), (202, 90), (140, 70)] {
             assert_eq!(grey(&image, x, y), 0, "{mode:?} at {x}, {y}");
         }
+    }
+}
+
+#[test]
+fn a_flat_shaded_cylinder_is_a_staircase_of_bands() {
+    let (_, text) = EXERCISES[3];
+    // The middle row, left to right, in runs of one value: the background,
+    // then the sides at 165, 135, 105 + 75 (equal), 45 and 15 degrees:
+    // 0.8 sin(angle) = bytes 53, 144, 197, 144, 53 (the file's arithmetic).
+    let flat = draw(text, ShadingMode::Flat);
+    let background = flat.pixel(0, 90);
+    let mut runs: Vec<[u8; 4]> = Vec::new();
+    for x in 0..flat.width {
+        let value = flat.pixel(x, 90);
+        if runs.last() != Some(&value) {
+            runs.push(value);
+        }
+    }
+    let opaque_grey = |v: u8| [v, v, v, 255];
+    assert_eq!(
+        runs,
+        [
+            background,
+            opaque_grey(53),
+            opaque_grey(144),
+            opaque_grey(197),
+            opaque_grey(144),
+            opaque_grey(53),
+            background
+        ]
+    );
+    // On the vertex at 90 degrees (N = +z), Gouraud and Phong: 0.8, byte 204;
+    // and the row is smooth: far more values than the five bands.
+    for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
+        let image = draw(text, mode);
+        assert_byte(grey(&image, 160, 90), 204);
+        let mut values: Vec<[u8; 4]> = (0..image.width).map(|x| image.pixel(x, 90)).collect();
+        values.sort_unstable();
+        values.dedup();
+        assert!(values.len() > 30, "{mode:?}: {values:?}");
     }
 }
