@@ -95,6 +95,8 @@ fn gouraud_misses_the_pool_of_light_under_a_lamp() {
     assert_byte(grey(&phong, 160, 90), 204);
     assert_byte(grey(&gouraud, 160, 90), 68);
     assert_byte(brightest(&gouraud), 68);
+    // Flat: the equation at a corner, 68 as well.
+    assert_byte(grey(&draw(text, ShadingMode::Flat), 160, 90), 68);
 }
 
 #[test]
