@@ -25,6 +25,8 @@ for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
+"$render" assets/scenes/fog.phong.ron --size "$size" --out "$out/fog.png"
+"$render" assets/models/khronos/Duck.gltf --size 480x360 --out "$out/duck.png"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.
 mkdir -p "$out/exercises"
 for exercise in floor_lamp coarse_sphere spot_edge mach_bands; do

@@ -40,6 +40,7 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
             "many_lights",
             include_str!("../../assets/scenes/many_lights.phong.ron"),
         ),
+        ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
     ]
     .into_iter()
     .chain(crate::exercises::EXERCISES)
