@@ -1,4 +1,5 @@
-//! Key bindings: keys that flip [`LightingToggles`] and cycle the shading mode.
+//! Key bindings: keys that flip [`LightingToggles`], cycle the shading mode
+//! and switch the colour mode.
 
 use bevy::prelude::*;
 
@@ -16,6 +17,9 @@ pub enum PhongAction {
     /// Cycle the scene-wide shading override: per material → flat →
     /// Gouraud → Phong → per material ([`PhongShading::cycle_override`]).
     CycleShadingMode,
+    /// Switch between RGBA and colour-index lighting
+    /// ([`PhongShading::color_mode`]).
+    ToggleColorMode,
 }
 
 /// One key and the action it triggers when it is pressed.
@@ -31,8 +35,9 @@ pub struct KeyBinding {
 /// The keys the plugin listens to.
 ///
 /// Defaults, as in the course assignment: `1` directional, `2` point, `3` spot,
-/// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive and `G` to cycle
-/// the shading mode ([`PhongAction::CycleShadingMode`]). Insert your own
+/// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive, `G` to cycle
+/// the shading mode ([`PhongAction::CycleShadingMode`]) and `I` to switch
+/// between RGBA and colour-index lighting ([`PhongAction::ToggleColorMode`]). Insert your own
 /// resource, or use [`bind`](Self::bind), [`unbind_key`](Self::unbind_key)
 /// and [`clear`](Self::clear), to change them. Several keys may trigger the
 /// same action.
@@ -65,6 +70,10 @@ impl Default for PhongKeyBindings {
         bindings.push(KeyBinding {
             key: KeyCode::KeyG,
             action: PhongAction::CycleShadingMode,
+        });
+        bindings.push(KeyBinding {
+            key: KeyCode::KeyI,
+            action: PhongAction::ToggleColorMode,
         });
         Self { bindings }
     }
@@ -128,6 +137,9 @@ pub fn apply_key_bindings(
             match binding.action {
                 PhongAction::Toggle(toggle) => toggles.toggle(toggle),
                 PhongAction::CycleShadingMode => shading.cycle_override(),
+                PhongAction::ToggleColorMode => {
+                    shading.color_mode = shading.color_mode.toggled();
+                }
             }
         }
     }

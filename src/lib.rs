@@ -28,6 +28,7 @@ pub mod interop;
 pub mod light;
 pub mod material;
 pub mod normals;
+pub mod palette;
 pub mod raster;
 pub mod reference;
 pub mod render;
@@ -42,10 +43,11 @@ pub use light::{
     Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
 };
 pub use material::{ComputedPhongShading, PhongMaterial, PhongMaterialKey, SpecularModel};
+pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
 pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
-pub use shading::{PhongInterpolation, PhongShading, ShadingMode};
+pub use shading::{ColorMode, PhongInterpolation, PhongShading, ShadingMode};
 pub use toggles::{LightingToggle, LightingToggles};
 
 /// `use bevy_phong::prelude::*;` brings into scope what an app writes: the
@@ -53,11 +55,11 @@ pub use toggles::{LightingToggle, LightingToggles};
 /// toggles, the key bindings and scene roots.
 pub mod prelude {
     pub use crate::{
-        Attenuation, LightingToggle, LightingToggles, PhongAction, PhongColorSpace,
-        PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation, PhongKeyBindings,
-        PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight, PhongScene,
-        PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff, ShadingMode,
-        SpecularModel, ViewerModel,
+        Attenuation, ColorIndexPalette, ColorMode, LightingToggle, LightingToggles, PhongAction,
+        PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation,
+        PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight,
+        PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff,
+        ShadingMode, SpecularModel, ViewerModel,
     };
 }
 
@@ -134,6 +136,7 @@ impl Plugin for PhongLightingPlugin {
             .init_resource::<LightingToggles>()
             .init_resource::<PhongKeyBindings>()
             .init_resource::<PhongShading>()
+            .init_resource::<ColorIndexPalette>()
             .insert_resource(PhongGatheredLights::with_capacity(self.max_lights))
             .register_type::<PhongPointLight>()
             .register_type::<PhongDirectionalLight>()
@@ -143,6 +146,9 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<LightingToggles>()
             .register_type::<PhongKeyBindings>()
             .register_type::<PhongShading>()
+            .register_type::<ColorMode>()
+            .register_type::<ColorIndexPalette>()
+            .register_type::<reference::color_index::ColorIndices>()
             .register_type::<PhongGatheredLights>()
             .register_type::<PhongSceneRoot>()
             .register_type::<scene::PhongSceneInstance>()
@@ -233,9 +239,11 @@ impl Plugin for PhongPlugin {
         )
         .add_systems(
             PostUpdate,
-            render::upload_phong_lights
-                .in_set(PhongSystems::GatherLights)
-                .after(render::gather_phong_lights),
+            (
+                render::upload_phong_lights.after(render::gather_phong_lights),
+                render::upload_phong_palette,
+            )
+                .in_set(PhongSystems::GatherLights),
         )
         .add_systems(
             PostUpdate,
@@ -275,7 +283,7 @@ impl Plugin for PhongPlugin {
 
 impl PhongPlugin {
     /// What needs Bevy's asset server and render plugin: the WGSL, the
-    /// material, the scene asset and the two shared buffers.
+    /// material, the scene asset and the three shared buffers.
     fn add_assets_and_material(&self, app: &mut App) {
         render::embed_shaders(app);
         app.add_plugins(MaterialPlugin::<PhongMaterial>::default())
@@ -283,13 +291,19 @@ impl PhongPlugin {
             .init_asset::<PhongScene>()
             .init_asset_loader::<scene::PhongSceneLoader>();
 
-        // Both buffers at their full, fixed size from the start.
+        // The buffers at their full, fixed size from the start.
         let (lights, words) =
             render::initial_buffers(app.world().resource::<PhongGatheredLights>());
+        let palette = ShaderBuffer::from(render::palette_buffer(
+            app.world().resource::<ColorIndexPalette>(),
+            app.world().resource::<PhongGlobalLighting>().color_space,
+            &mut sanitize::Sanitizer::new(),
+        ));
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
             (&material::PHONG_LIGHTS_BUFFER, lights),
             (&material::PHONG_LIGHT_GRID_BUFFER, words),
+            (&material::PHONG_PALETTE_BUFFER, palette),
         ] {
             buffers
                 .insert(handle, buffer)

@@ -7,7 +7,8 @@
 //! skinned on the CPU as Bevy's shader skins them), the material as the
 //! shader sees it (sanitized, in the working colour space, with the
 //! scene-wide shading resolved), its texture and sampler, the lights of
-//! [`PhongGatheredLights`], the interpolation of [`PhongShading`], the
+//! [`PhongGatheredLights`], the interpolation and colour mode of
+//! [`PhongShading`] (and in colour-index mode the [`ColorIndexPalette`]), the
 //! camera's transform, perspective projection and clear colour. Call it
 //! after an update, when the lights are gathered and the materials resolved.
 
@@ -24,7 +25,7 @@ use bevy::{
 };
 
 use crate::{
-    PhongGatheredLights, PhongMaterial, PhongShading,
+    ColorIndexPalette, ColorMode, PhongGatheredLights, PhongMaterial, PhongShading,
     reference::raster::{
         RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
         TextureAddress,
@@ -67,7 +68,14 @@ pub fn scene_from_world(
     let (clear, camera) = raster_camera(world, camera, width, height)?;
     let gathered = world.resource::<PhongGatheredLights>().clone();
     let space = gathered.color_space();
-    let interpolation = world.resource::<PhongShading>().interpolation;
+    let shading = *world.resource::<PhongShading>();
+    let interpolation = shading.interpolation;
+    // Colour-index mode: the palette as the shader sees it.
+    let palette = (shading.color_mode == ColorMode::Index).then(|| {
+        world
+            .resource::<ColorIndexPalette>()
+            .working_colors(space, &mut Sanitizer::new())
+    });
 
     let mut drawn = world.query::<(
         Entity,
@@ -87,6 +95,7 @@ pub fn scene_from_world(
         display_space: space == PhongColorSpace::Display,
         clear,
         fog: raster_fog(world, camera_entity, space),
+        palette,
         camera,
     };
     let mut mesh_index: HashMap<AssetId<Mesh>, usize> = HashMap::default();
@@ -122,6 +131,7 @@ pub fn scene_from_world(
             alpha_cutoff: material.alpha_cutoff.map(|_| material.sanitized_cutoff()),
             double_sided: material.double_sided,
             shading: material.key().shading,
+            color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
         };
         let (mesh, world_from_local) = match skin {
             // Skinned: the vertices in world space, per vertex as Bevy's

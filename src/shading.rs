@@ -1,5 +1,6 @@
 //! Where the equation is evaluated: flat, Gouraud or Phong shading, per
-//! material or for the whole scene at once.
+//! material or for the whole scene at once; and whether it gives colours
+//! (RGBA mode) or colour indices (OpenGL's colour-index mode).
 //!
 //! The mode is chosen by pipeline specialization (the material key becomes
 //! shader defs), not by a branch evaluated for every fragment: a Gouraud
@@ -9,8 +10,8 @@ use bevy::prelude::*;
 
 pub use crate::reference::{PhongInterpolation, ShadingMode};
 
-/// Scene-wide shading: an override of every material's [`ShadingMode`], and
-/// the interpolation.
+/// Scene-wide shading: an override of every material's [`ShadingMode`], the
+/// interpolation and the colour mode.
 ///
 /// Changing it re-specializes every [`PhongMaterial`](crate::PhongMaterial)
 /// once: the plugin resolves it into each material's
@@ -27,6 +28,44 @@ pub struct PhongShading {
     /// Gouraud colours and Phong normals. World positions are always
     /// interpolated perspective-correctly.
     pub interpolation: PhongInterpolation,
+    /// RGBA lighting (the default) or OpenGL's colour-index lighting
+    /// ([`ColorMode::Index`]).
+    pub color_mode: ColorMode,
+}
+
+/// What the lighting computes: colours, or colour indices into the
+/// [`ColorIndexPalette`](crate::palette::ColorIndexPalette).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub enum ColorMode {
+    /// RGBA mode: the illumination equation, a colour per channel.
+    #[default]
+    Rgba,
+    /// OpenGL 1.x colour-index mode: each material's
+    /// [`color_indices`](crate::PhongMaterial::color_indices), the lights'
+    /// luminance, an index into the palette
+    /// ([`reference::color_index`](crate::reference::color_index)).
+    Index,
+}
+
+impl ColorMode {
+    /// The other mode.
+    pub fn toggled(self) -> Self {
+        match self {
+            Self::Rgba => Self::Index,
+            Self::Index => Self::Rgba,
+        }
+    }
+
+    /// "RGBA" or "colour index".
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Rgba => "RGBA",
+            Self::Index => "colour index",
+        }
+    }
 }
 
 impl PhongShading {

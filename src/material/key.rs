@@ -9,7 +9,7 @@ use bevy::{prelude::*, shader::ShaderDefVal};
 use super::PhongMaterial;
 use crate::{
     reference::SpecularModel,
-    shading::{PhongInterpolation, PhongShading, ShadingMode},
+    shading::{ColorMode, PhongInterpolation, PhongShading, ShadingMode},
 };
 
 /// The scene-wide [`PhongShading`] as the plugin resolved it into one
@@ -95,6 +95,9 @@ pub struct PhongMaterialKey {
     pub shading: ShadingMode,
     /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
     pub interpolation: PhongInterpolation,
+    /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
+    /// are then not applied).
+    pub color_mode: ColorMode,
 }
 
 impl PhongMaterialKey {
@@ -103,6 +106,11 @@ impl PhongMaterialKey {
     /// [`ShadingMode::Gouraud`]).
     pub fn any_map(&self) -> bool {
         self.textured || self.emissive_textured || self.specular_textured
+    }
+
+    /// Whether the lighting computes colour indices.
+    pub fn color_index(&self) -> bool {
+        self.color_mode == ColorMode::Index
     }
 
     /// The shader defs this key sets, for both stages.
@@ -126,7 +134,7 @@ impl PhongMaterialKey {
             ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
             ShadingMode::Gouraud => {
                 defs.push("PHONG_SHADING_GOURAUD".into());
-                if self.any_map() {
+                if self.any_map() && !self.color_index() {
                     defs.push("PHONG_GOURAUD_PARTS".into());
                 }
             }
@@ -134,6 +142,9 @@ impl PhongMaterialKey {
         }
         if self.interpolation == PhongInterpolation::Perspective {
             defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
+        }
+        if self.color_index() {
+            defs.push("PHONG_COLOR_INDEX".into());
         }
         defs
     }
@@ -144,7 +155,11 @@ impl PhongMaterialKey {
     /// applied (`PHONG_APPLY_NORMAL_MAP`) in Phong shading of a mesh that has
     /// tangents.
     pub fn mesh_shader_defs(&self, mesh_has_tangents: bool) -> Vec<ShaderDefVal> {
-        if self.normal_mapped && self.shading == ShadingMode::Phong && mesh_has_tangents {
+        if self.normal_mapped
+            && self.shading == ShadingMode::Phong
+            && !self.color_index()
+            && mesh_has_tangents
+        {
             vec!["PHONG_APPLY_NORMAL_MAP".into()]
         } else {
             Vec::new()

@@ -27,7 +27,10 @@ use bevy::{
 };
 
 use crate::{
-    reference, render::GpuPhongMaterial, sanitize::Sanitizer, settings::PhongColorSpace,
+    reference::{self, color_index::ColorIndices},
+    render::GpuPhongMaterial,
+    sanitize::Sanitizer,
+    settings::PhongColorSpace,
     shading::ShadingMode,
 };
 
@@ -50,6 +53,12 @@ pub const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
 /// [`PHONG_LIGHTS_BUFFER`].
 pub const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
     uuid_handle!("8d2c4a71-0e6b-4f39-b5d8-1a9c3e7f5b24");
+
+/// The one palette buffer every [`PhongMaterial`] binds: the
+/// [`ColorIndexPalette`](crate::palette::ColorIndexPalette) of colour-index
+/// mode, rewritten when it changes.
+pub const PHONG_PALETTE_BUFFER: Handle<ShaderBuffer> =
+    uuid_handle!("c1e4a9d2-7b36-4f0e-8a5c-2d9b6e1f3a47");
 
 /// A material lit by the classic illumination model:
 /// `I = I_E + K_A I_AL + sum [K_D (N.L) I_L + K_S (V.R)^n I_L]`.
@@ -99,6 +108,14 @@ pub struct PhongMaterial {
     /// Draw back faces too (no culling). Default `false`. How back faces are
     /// lit is set by [`PhongGlobalLighting::two_sided`](crate::PhongGlobalLighting::two_sided).
     pub double_sided: bool,
+    /// OpenGL's colour indices `a_m`, `d_m`, `s_m` (`GL_COLOR_INDEXES`), used
+    /// in colour-index mode ([`PhongShading::color_mode`](crate::PhongShading::color_mode))
+    /// only: where the material's ramp in the
+    /// [`ColorIndexPalette`](crate::palette::ColorIndexPalette) starts, where
+    /// full diffuse light takes it and where it ends. Each must be finite and
+    /// `>= 0` (else its default, with a warning). Default `(0, 204, 255)`,
+    /// a grey ramp in the default palette.
+    pub color_indices: ColorIndices,
     /// Where the equation is evaluated: flat, Gouraud or Phong (the default).
     /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
     /// replaces it for the whole scene.
@@ -125,6 +142,7 @@ impl Default for PhongMaterial {
             alpha_cutoff: None,
             specular_model: SpecularModel::Phong,
             double_sided: false,
+            color_indices: ColorIndices::default(),
             shading: ShadingMode::Phong,
             computed: ComputedPhongShading::default(),
         }
@@ -174,6 +192,18 @@ impl PhongMaterial {
         }
     }
 
+    /// The colour indices as the shader uses them: each finite and `>= 0`,
+    /// else its default (problems go to `s`).
+    pub fn sanitized_color_indices(&self, s: &mut Sanitizer) -> ColorIndices {
+        let d = ColorIndices::default();
+        let c = self.color_indices;
+        ColorIndices::new(
+            s.non_negative("color_indices.ambient", c.ambient, d.ambient),
+            s.non_negative("color_indices.diffuse", c.diffuse, d.diffuse),
+            s.non_negative("color_indices.specular", c.specular, d.specular),
+        )
+    }
+
     /// The pipeline key: what is chosen by shader specialization, with the
     /// scene-wide shading as resolved into [`computed`](Self::computed).
     pub fn key(&self) -> PhongMaterialKey {
@@ -187,6 +217,7 @@ impl PhongMaterial {
             alpha_mask: self.alpha_cutoff.is_some(),
             shading: self.computed.effective_mode(self.shading),
             interpolation: self.computed.interpolation(),
+            color_mode: self.computed.shading().color_mode,
         }
     }
 
@@ -198,6 +229,7 @@ impl PhongMaterial {
         let linear = self.to_reference(PhongColorSpace::Linear, &mut s);
         let display = self.to_reference(PhongColorSpace::Display, &mut s);
         GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
+            .with_color_indices(self.sanitized_color_indices(&mut s))
     }
 
     /// The diffuse colour's alpha (1 where it is not a finite number in
@@ -225,6 +257,7 @@ impl PhongMaterial {
             specular_texture: self.specular_texture.clone(),
             lights: PHONG_LIGHTS_BUFFER,
             light_grid: PHONG_LIGHT_GRID_BUFFER,
+            palette: PHONG_PALETTE_BUFFER,
         }
     }
 }
@@ -251,6 +284,8 @@ struct PhongMaterialBindings {
     #[texture(9)]
     #[sampler(10)]
     specular_texture: Option<Handle<Image>>,
+    #[storage(11, read_only, visibility(vertex, fragment))]
+    palette: Handle<ShaderBuffer>,
 }
 
 impl AsBindGroup for PhongMaterial {

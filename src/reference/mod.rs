@@ -29,6 +29,7 @@
 //! `Reflect` and serde's traits, so that the Bevy side (resources, the
 //! inspector, scene files) uses them as they are instead of copies.
 
+pub mod color_index;
 pub mod explain;
 pub mod fog;
 mod modes;

@@ -44,9 +44,10 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 use super::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
     Viewer, ViewerModel,
+    color_index::{ColorIndices, color_index, palette_color},
     explain::{Explanation, Rgb, explain},
     fog::{Fog, apply_fog},
-    output_byte, shade, shade_mapped, shade_terms,
+    output_byte, shade_mapped, shade_terms,
 };
 
 /// Bits of subpixel precision of the screen positions: 8, as lavapipe
@@ -178,6 +179,8 @@ pub struct RasterMaterial {
     pub double_sided: bool,
     /// Where the equation is evaluated (the scene-wide override applied).
     pub shading: ShadingMode,
+    /// The colour indices `a_m`, `d_m`, `s_m` (colour-index mode only).
+    pub color_indices: ColorIndices,
 }
 
 /// A mesh of [`RasterScene::meshes`] placed in the world with a material.
@@ -250,8 +253,42 @@ pub struct RasterScene {
     /// Fog over everything drawn, by the distance from the eye
     /// ([`super::fog`]); `None`: none.
     pub fog: Option<Fog>,
+    /// Colour-index mode ([`super::color_index`]) with this palette (in the
+    /// working colour space); `None`: RGBA mode. Texture maps are not
+    /// applied in colour-index mode.
+    pub palette: Option<Vec<Vec3>>,
     /// The camera.
     pub camera: RasterCamera,
+}
+
+impl RasterScene {
+    /// The lit colour of `m` at `point`: the equation with the maps' texels
+    /// (RGBA mode), or the palette's colour of the lit index (colour-index
+    /// mode).
+    fn lit_color(&self, m: &RasterMaterial, point: &SurfacePoint, texels: Texels) -> Vec3 {
+        let viewer = self.camera.viewer(self.lighting.viewer);
+        match &self.palette {
+            Some(palette) => palette_color(
+                palette,
+                color_index(
+                    &m.material,
+                    m.color_indices,
+                    &self.lights,
+                    &self.lighting,
+                    point,
+                    viewer,
+                ),
+            ),
+            None => shade_mapped(
+                &m.material,
+                &self.lights,
+                &self.lighting,
+                point,
+                viewer,
+                texels,
+            ),
+        }
+    }
 }
 
 /// A rendered picture: RGBA bytes, rows top to bottom.
@@ -412,6 +449,30 @@ fn vertex_stage(
                 .chain(tangents[k].to_array())
                 .collect(),
             ShadingMode::Flat => Vec::new(),
+            ShadingMode::Gouraud if scene.palette.is_some() => {
+                // Colour-index mode: the lit index of each face, in `x`.
+                let index = |front: bool| {
+                    let point = SurfacePoint {
+                        position: world[k],
+                        normal: normals[k],
+                        front_facing: front,
+                    };
+                    color_index(
+                        &m.material,
+                        m.color_indices,
+                        &scene.lights,
+                        &scene.lighting,
+                        &point,
+                        viewer,
+                    )
+                };
+                let back = if scene.lighting.two_sided {
+                    index(false)
+                } else {
+                    index(true)
+                };
+                vec![index(true), 0.0, 0.0, back, 0.0, 0.0]
+            }
             ShadingMode::Gouraud => {
                 // Both faces; the back one only differs with two-sided lighting.
                 let front = gouraud_terms(world[k], normals[k], true);
@@ -534,7 +595,6 @@ fn to_screen(v: &ClipVertex, width: u32, height: u32) -> ScreenVertex {
 fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
     let clip_from_world = scene.camera.clip_from_world();
     let (width, height) = (scene.camera.width, scene.camera.height);
-    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let mut triangles = Vec::new();
     for (o, object) in scene.objects.iter().enumerate() {
         let mesh = &scene.meshes[object.mesh];
@@ -573,14 +633,7 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                         normal: face_normal,
                         front_facing,
                     };
-                    shade(
-                        &m.material,
-                        &scene.lights,
-                        &scene.lighting,
-                        &point,
-                        viewer,
-                        Vec3::ONE,
-                    )
+                    scene.lit_color(m, &point, Texels::NONE)
                 });
                 let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
                 let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
@@ -811,7 +864,6 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
     };
     let front = tri.front_facing;
-    let viewer = scene.camera.viewer(scene.lighting.viewer);
     let lit = match m.shading {
         ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
             let point = SurfacePoint {
@@ -819,15 +871,12 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal: tri.face_normal,
                 front_facing: front,
             };
-            shade_mapped(
-                &m.material,
-                &scene.lights,
-                &scene.lighting,
-                &point,
-                viewer,
-                texels,
-            )
+            scene.lit_color(m, &point, texels)
         }),
+        ShadingMode::Gouraud if scene.palette.is_some() => {
+            let index = f.shading(tri.layout, if front { 0 } else { 1 }).x;
+            palette_color(scene.palette.as_deref().unwrap_or_default(), index)
+        }
         ShadingMode::Gouraud => {
             if has_maps(m) && mesh.uvs.is_some() {
                 let base = if front { 0 } else { 3 };
@@ -849,6 +898,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             };
             if mesh.normals.is_some()
                 && mesh.tangents.is_some()
+                && scene.palette.is_none()
                 && let Some(map) = sample(m.normal_map)
             {
                 normal = super::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
@@ -858,14 +908,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal,
                 front_facing: front,
             };
-            shade_mapped(
-                &m.material,
-                &scene.lights,
-                &scene.lighting,
-                &point,
-                viewer,
-                texels,
-            )
+            scene.lit_color(m, &point, texels)
         }
     };
     Some(match &scene.fog {

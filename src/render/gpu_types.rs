@@ -3,7 +3,7 @@
 //! ([`shader_constant_defs`]).
 
 use bevy::{
-    math::{UVec3, Vec3},
+    math::{UVec3, Vec3, Vec4},
     render::render_resource::ShaderType,
     shader::ShaderDefVal,
 };
@@ -92,6 +92,8 @@ pub struct GpuPhongMaterial {
     /// Pixels whose alpha is below this are not drawn (with
     /// `PHONG_ALPHA_MASK`).
     pub alpha_cutoff: f32,
+    /// The colour indices `a_m`, `d_m`, `s_m` (colour-index mode).
+    pub color_indices: Vec3,
 }
 
 impl GpuPhongMaterial {
@@ -115,8 +117,19 @@ impl GpuPhongMaterial {
             display_emissive: display.emissive,
             alpha,
             alpha_cutoff,
+            color_indices: indices_vec3(reference::color_index::ColorIndices::default()),
         }
     }
+
+    /// The same with the colour indices `indices`.
+    pub fn with_color_indices(mut self, indices: reference::color_index::ColorIndices) -> Self {
+        self.color_indices = indices_vec3(indices);
+        self
+    }
+}
+
+fn indices_vec3(indices: reference::color_index::ColorIndices) -> Vec3 {
+    Vec3::new(indices.ambient, indices.diffuse, indices.specular)
 }
 
 /// One light as the shader reads it (96 bytes, std430).
@@ -206,4 +219,30 @@ pub struct GpuPhongLights {
     /// Always `capacity` entries long, so the buffer never changes size.
     #[shader(size(runtime))]
     pub lights: Vec<GpuPhongLight>,
+}
+
+/// The palette of colour-index mode as the shader reads it: its entries in
+/// the working colour space, always [`PALETTE_CAPACITY`](crate::palette::PALETTE_CAPACITY)
+/// long so that the buffer never changes size.
+#[derive(ShaderType, Debug, Clone, PartialEq, Default)]
+pub struct GpuPhongPalette {
+    /// How many entries are in use (an index selects one of these).
+    pub count: u32,
+    /// The entries (`w` unused).
+    #[shader(size(runtime))]
+    pub colors: Vec<Vec4>,
+}
+
+impl GpuPhongPalette {
+    /// The buffer's contents for `colors` (in the working colour space; those
+    /// past the capacity are left out).
+    pub fn new(colors: &[Vec3]) -> Self {
+        let count = colors.len().min(crate::palette::PALETTE_CAPACITY);
+        let mut entries: Vec<Vec4> = colors[..count].iter().map(|c| c.extend(1.0)).collect();
+        entries.resize(crate::palette::PALETTE_CAPACITY, Vec4::ZERO);
+        Self {
+            count: count as u32,
+            colors: entries,
+        }
+    }
 }

@@ -12,14 +12,17 @@
 mod gather;
 mod gpu_types;
 mod light_grid;
+mod palette;
 
 pub(crate) use gather::initial_buffers;
 pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{
-    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT,
-    flags, shader_constant_defs,
+    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT,
+    KIND_SPOT, flags, shader_constant_defs,
 };
 pub use light_grid::{LightGrid, LightGridLimits};
+pub(crate) use palette::palette_buffer;
+pub use palette::upload_phong_palette;
 
 use bevy::{
     app::App,

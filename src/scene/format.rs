@@ -12,9 +12,9 @@ use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
+    ColorMode, LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
     PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
-    ShadingMode, SpecularModel, ViewerModel,
+    ShadingMode, SpecularModel, ViewerModel, reference::color_index::ColorIndices,
 };
 
 /// An sRGB colour as written, `(r, g, b)`.
@@ -56,6 +56,13 @@ pub struct PhongScene {
     /// Fog on the camera (Bevy's `DistanceFog`, OpenGL's `GL_FOG`). Default
     /// none.
     pub fog: Option<SceneFog>,
+    /// The palette of colour-index mode (`shading: (color_mode: Index)`),
+    /// entry 0 first, at most [`PALETTE_CAPACITY`](crate::palette::PALETTE_CAPACITY)
+    /// entries. Default none: the default palette's grey ramp of 256
+    /// entries. Either way, each material that names no `color_indices` gets
+    /// a ramp of its own colours after it
+    /// ([`ColorIndexPalette::push_material_ramp`](crate::ColorIndexPalette::push_material_ramp)).
+    pub palette: Option<Vec<Rgb>>,
 }
 
 /// Fog: `fog: Some(color: (r, g, b), alpha: 1.0, falloff: Linear(start: 5, end: 20))`,
@@ -217,6 +224,8 @@ pub struct SceneShading {
     pub mode: Option<ShadingMode>,
     /// `ScreenLinear` (default) or `Perspective`.
     pub interpolation: PhongInterpolation,
+    /// `Rgba` (default) or `Index`, OpenGL's colour-index lighting.
+    pub color_mode: ColorMode,
 }
 
 impl Default for SceneShading {
@@ -230,6 +239,7 @@ impl From<&PhongShading> for SceneShading {
         Self {
             mode: s.override_mode,
             interpolation: s.interpolation,
+            color_mode: s.color_mode,
         }
     }
 }
@@ -240,6 +250,7 @@ impl SceneShading {
         PhongShading {
             override_mode: self.mode,
             interpolation: self.interpolation,
+            color_mode: self.color_mode,
         }
     }
 }
@@ -267,6 +278,10 @@ pub struct SceneMaterial {
     pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
+    /// Colour-index mode's `(a_m, d_m, s_m)`, indices into the scene's
+    /// `palette`. Default none: a ramp of the material's own colours is
+    /// added to the palette for it.
+    pub color_indices: Option<[f32; 3]>,
 }
 
 impl Default for SceneMaterial {
@@ -288,6 +303,10 @@ impl From<&PhongMaterial> for SceneMaterial {
             double_sided: m.double_sided,
             shading: m.shading,
             texture: None,
+            color_indices: (m.color_indices != ColorIndices::default()).then(|| {
+                let c = m.color_indices;
+                [c.ambient, c.diffuse, c.specular]
+            }),
         }
     }
 }

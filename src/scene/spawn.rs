@@ -13,12 +13,13 @@ use super::format::{
     PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
 };
 use crate::{
-    Attenuation, LightingToggles, PhongDirectionalLight, PhongGlobalLighting, PhongMaterial,
-    PhongPointLight, PhongShading, PhongSpotLight,
+    Attenuation, ColorIndexPalette, LightingToggles, PhongDirectionalLight, PhongGlobalLighting,
+    PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, palette::SCENE_RAMP_STEPS,
+    reference::color_index::ColorIndices,
 };
 
 /// A scene file's global settings as the plugin's resources.
-#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[derive(Debug, Clone, PartialEq, Reflect)]
 #[reflect(Debug, Clone, PartialEq)]
 pub struct SceneSettings {
     /// Global ambient light, two-sided lighting, colour space.
@@ -27,17 +28,20 @@ pub struct SceneSettings {
     pub shading: PhongShading,
     /// Which light types and terms are on.
     pub toggles: LightingToggles,
+    /// The palette of colour-index mode ([`PhongScene::palette`]).
+    pub palette: ColorIndexPalette,
 }
 
 impl SceneSettings {
-    /// Inserts the three resources.
+    /// Inserts the four resources.
     pub fn insert_into(&self, world: &mut World) {
         world.insert_resource(self.lighting);
         world.insert_resource(self.shading);
         world.insert_resource(self.toggles);
+        world.insert_resource(self.palette.clone());
     }
 
-    /// Inserts those of the three resources that differ from `previous`
+    /// Inserts those of the four resources that differ from `previous`
     /// (all of them when there is none), so that what the user changed at
     /// run time in the others survives a reload.
     fn insert_changed(&self, previous: Option<&Self>, world: &mut World) {
@@ -49,6 +53,9 @@ impl SceneSettings {
         }
         if previous.is_none_or(|p| p.toggles != self.toggles) {
             world.insert_resource(self.toggles);
+        }
+        if previous.is_none_or(|p| p.palette != self.palette) {
+            world.insert_resource(self.palette.clone());
         }
     }
 }
@@ -64,15 +71,29 @@ fn look_rotation(direction: [f32; 3]) -> Transform {
 }
 
 impl SceneMaterial {
-    /// As a [`PhongMaterial`] (its texture loaded with `assets`).
+    /// As a [`PhongMaterial`] (its texture loaded with `assets`). Its colour
+    /// indices are the file's, or the default where it names none (see
+    /// [`PhongScene::palette`] for the ramps a scene gives those).
     pub fn to_material(&self, assets: &AssetServer) -> PhongMaterial {
         PhongMaterial {
+            diffuse_texture: self.texture.as_ref().map(|path| assets.load(path.clone())),
+            ..self.to_material_values()
+        }
+    }
+
+    /// As a [`PhongMaterial`] without its texture (nothing loaded).
+    pub fn to_material_values(&self) -> PhongMaterial {
+        PhongMaterial {
+            color_indices: self
+                .color_indices
+                .map_or_else(ColorIndices::default, |[a, d, s]| {
+                    ColorIndices::new(a, d, s)
+                }),
             ambient: srgb(self.ambient),
             diffuse: srgb(self.diffuse),
             specular: srgb(self.specular),
             shininess: self.shininess,
             emissive: srgb(self.emissive),
-            diffuse_texture: self.texture.as_ref().map(|path| assets.load(path.clone())),
             specular_model: self.specular_model,
             double_sided: self.double_sided,
             shading: self.shading,
@@ -182,12 +203,56 @@ impl SceneSpotLight {
 }
 
 impl PhongScene {
+    /// The palette of colour-index mode and the indices of the materials that
+    /// name none: the file's `palette` (or the default grey ramp), then, for
+    /// each such material in name order, a ramp of its colours
+    /// ([`ColorIndexPalette::push_material_ramp`] with [`SCENE_RAMP_STEPS`],
+    /// under the file's ambient light, in its colour space). A material whose
+    /// ramp does not fit keeps the default indices (with one warning).
+    pub fn palette(&self) -> (ColorIndexPalette, BTreeMap<&str, ColorIndices>) {
+        let mut palette = match &self.palette {
+            Some(colors) => ColorIndexPalette {
+                colors: colors.iter().map(|&c| srgb(c)).collect(),
+            },
+            None => ColorIndexPalette::default(),
+        };
+        let lighting = self.lighting.to_resource();
+        let mut ramps = BTreeMap::new();
+        let mut left_out = 0;
+        for (name, m) in self
+            .materials
+            .iter()
+            .filter(|(_, m)| m.color_indices.is_none())
+        {
+            let material = m.to_material_values();
+            match palette.push_material_ramp(
+                &material,
+                lighting.ambient,
+                SCENE_RAMP_STEPS,
+                lighting.color_space,
+            ) {
+                Some(indices) => {
+                    ramps.insert(name.as_str(), indices);
+                }
+                None => left_out += 1,
+            }
+        }
+        if left_out > 0 {
+            warn!(
+                "bevy_phong: the palette has no room for the colour ramps of {left_out} \
+                 materials; they keep the default colour indices"
+            );
+        }
+        (palette, ramps)
+    }
+
     /// The file's global settings as the plugin's resources.
     pub fn settings(&self) -> SceneSettings {
         SceneSettings {
             lighting: self.lighting.to_resource(),
             shading: self.shading.to_resource(),
             toggles: self.toggles,
+            palette: self.palette().0,
         }
     }
 
@@ -199,11 +264,15 @@ impl PhongScene {
     pub fn spawn(&self, world: &mut World, parent: Entity) -> Vec<Entity> {
         let mut spawned = Vec::new();
         let assets = world.resource::<AssetServer>().clone();
+        let (_, ramps) = self.palette();
         let materials: BTreeMap<&str, Handle<PhongMaterial>> = self
             .materials
             .iter()
             .map(|(name, m)| {
-                let material = m.to_material(&assets);
+                let mut material = m.to_material(&assets);
+                if let Some(&indices) = ramps.get(name.as_str()) {
+                    material.color_indices = indices;
+                }
                 (
                     name.as_str(),
                     world.resource_mut::<Assets<PhongMaterial>>().add(material),
@@ -257,8 +326,9 @@ impl PhongScene {
 /// reloaded (Bevy's file watcher), what it spawned before despawned first.
 ///
 /// With [`apply_settings`](Self::apply_settings) (the default) it also sets
-/// [`PhongGlobalLighting`], [`PhongShading`] and [`LightingToggles`] from the
-/// file when it spawns; on a reload, only those of the three the file itself
+/// [`PhongGlobalLighting`], [`PhongShading`], [`LightingToggles`] and the
+/// [`ColorIndexPalette`] from the file when it spawns; on a reload, only those
+/// of the four the file itself
 /// changed, so that toggles flipped at run time (keys 1–7) stay as they are.
 #[derive(Component, Reflect, Debug, Clone, PartialEq)]
 #[reflect(Component, Debug, Clone, PartialEq)]
@@ -385,7 +455,9 @@ pub fn spawn_phong_scenes(
         .filter(|(_, root, instance)| {
             instance.is_none_or(|i| i.stale || i.scene != root.scene.id())
         })
-        .map(|(entity, root, instance)| (entity, root.clone(), instance.map(|i| i.settings)))
+        .map(|(entity, root, instance)| {
+            (entity, root.clone(), instance.map(|i| i.settings.clone()))
+        })
         .collect();
     for (root, component, previous) in due {
         let Some(scene) = world

@@ -71,7 +71,7 @@ impl PhongScene {
     /// sizes, the camera, non-finite numbers and numbers beyond
     /// [`limits::MAX_COORDINATE`], asset paths outside the asset folder, and
     /// the [`limits`] on tessellation, vertices, objects, lights and image
-    /// size. Each problem is one line of the error. (Light and material
+    /// size, and the palette's length. Each problem is one line of the error. (Light and material
     /// values are sanitized, with warnings, where they are used; see
     /// [`crate::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
@@ -120,6 +120,15 @@ impl PhongScene {
                     "{count} {what}, more than the limit of {limit} in one scene"
                 ));
             }
+        }
+        if let Some(palette) = &self.palette
+            && palette.len() > crate::palette::PALETTE_CAPACITY
+        {
+            problems.push(format!(
+                "palette has {} entries, more than the limit of {}",
+                palette.len(),
+                crate::palette::PALETTE_CAPACITY
+            ));
         }
         let mut total_vertices: u64 = 0;
         for (i, object) in self.objects.iter().enumerate() {

@@ -785,6 +785,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
             PhongShading {
                 override_mode: Some(ShadingMode::Gouraud),
                 interpolation,
+                ..default()
             },
         );
         r.world_mut().resource_mut::<PhongGlobalLighting>().viewer = viewer;

@@ -183,6 +183,7 @@ mod walk {
                     alpha_cutoff: None,
                     double_sided: true,
                     shading,
+                    color_indices: Default::default(),
                 },
             }],
             lights: vec![],
@@ -196,6 +197,7 @@ mod walk {
             display_space: true,
             clear: [0, 0, 0, 255],
             fog: None,
+            palette: None,
             camera: RasterCamera {
                 world_from_view: Mat4::IDENTITY,
                 fov_y: core::f32::consts::FRAC_PI_2,

@@ -18,7 +18,7 @@ use std::{collections::HashMap, sync::OnceLock};
 use bevy::{
     app::PluginsState,
     log::LogPlugin,
-    math::{UVec3, Vec3},
+    math::{UVec3, Vec3, Vec4},
     prelude::*,
     render::{
         RenderPlugin,
@@ -30,9 +30,11 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
+    ColorMode, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
     material::PHONG_MATERIAL_SHADER_PATH,
-    render::{GpuPhongLight, GpuPhongLights, GpuPhongMaterial, SHADER_IMPORT_PATHS},
+    render::{
+        GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, SHADER_IMPORT_PATHS,
+    },
 };
 use naga::valid::Capabilities;
 use naga_oil::compose::{
@@ -240,8 +242,34 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             alpha_mask,
                             shading,
                             interpolation,
+                            color_mode: ColorMode::Rgba,
                         });
                     }
+                }
+            }
+        }
+    }
+    // Colour-index mode: each shading mode and interpolation, with no map
+    // and with every map (which it ignores), one- and two-sided.
+    for double_sided in [false, true] {
+        for all_maps in [false, true] {
+            for shading in ShadingMode::ALL {
+                for interpolation in [
+                    PhongInterpolation::ScreenLinear,
+                    PhongInterpolation::Perspective,
+                ] {
+                    keys.push(PhongMaterialKey {
+                        specular_model: SpecularModel::Blinn,
+                        double_sided,
+                        textured: all_maps,
+                        normal_mapped: all_maps,
+                        emissive_textured: all_maps,
+                        specular_textured: all_maps,
+                        alpha_mask: all_maps,
+                        shading,
+                        interpolation,
+                        color_mode: ColorMode::Index,
+                    });
                 }
             }
         }
@@ -407,14 +435,15 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
 
 /// Uses each struct the crate's buffers fill, so that naga lays them out.
 const LAYOUT_ENTRY: &str = r#"
-#import bevy_phong::types::{PhongLights, PhongMaterial}
+#import bevy_phong::types::{PhongLights, PhongMaterial, PhongPalette}
 
 @group(0) @binding(0) var<storage, read> lights: PhongLights;
 @group(0) @binding(1) var<uniform> material: PhongMaterial;
+@group(0) @binding(2) var<storage, read> palette: PhongPalette;
 
 @fragment
 fn fragment() -> @location(0) vec4<f32> {
-    return vec4(lights.lights[0].position + material.linear_ambient, lights.ambient.x);
+    return vec4(lights.lights[0].position + material.linear_ambient + palette.colors[0].rgb, lights.ambient.x);
 }
 "#;
 
@@ -564,6 +593,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         display_emissive: Vec3::new(73.0, 74.0, 75.0),
         alpha: 76.0,
         alpha_cutoff: 77.0,
+        color_indices: Vec3::new(78.0, 79.0, 80.0),
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -584,10 +614,29 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("display_emissive", f(&[73.0, 74.0, 75.0])),
             ("alpha", f(&[76.0])),
             ("alpha_cutoff", f(&[77.0])),
+            ("color_indices", f(&[78.0, 79.0, 80.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");
     assert_eq!(span as usize, bytes.len(), "PhongMaterial's size");
+
+    // The palette: its count, then the entries (the first one's colour).
+    let palette = GpuPhongPalette {
+        count: 181,
+        colors: vec![Vec4::new(82.0, 83.0, 84.0, 85.0), Vec4::ZERO],
+    };
+    let mut buffer = StorageBuffer::new(Vec::<u8>::new());
+    buffer.write(&palette).unwrap();
+    let bytes = buffer.into_inner();
+    assert_layout(
+        &module,
+        "PhongPalette",
+        &bytes,
+        &[
+            ("count", vec![181]),
+            ("colors", f(&[82.0, 83.0, 84.0, 85.0])),
+        ],
+    );
 }
 
 #[test]

@@ -391,6 +391,7 @@ fn the_override_respecializes_every_material() {
     *app.world_mut().resource_mut::<PhongShading>() = PhongShading {
         override_mode: Some(ShadingMode::Gouraud),
         interpolation: PhongInterpolation::Perspective,
+        ..default()
     };
     app.update();
     for h in [&flat, &phong] {

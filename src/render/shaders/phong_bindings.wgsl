@@ -1,6 +1,6 @@
 #define_import_path bevy_phong::bindings
 
-#import bevy_phong::types::{PhongLights, PhongMaterial}
+#import bevy_phong::types::{PhongLights, PhongMaterial, PhongPalette}
 
 // Binding numbers mirror `PhongMaterialBindings` in `src/material.rs`.
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> material: PhongMaterial;
@@ -18,3 +18,5 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(8) var emissive_sampler: sampler;
 @group(#{MATERIAL_BIND_GROUP}) @binding(9) var specular_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(10) var specular_sampler: sampler;
+// The palette colour-index mode shows its indices through.
+@group(#{MATERIAL_BIND_GROUP}) @binding(11) var<storage, read> palette: PhongPalette;

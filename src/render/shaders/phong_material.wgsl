@@ -18,6 +18,9 @@
 //   tangents, Phong shading only: PHONG_APPLY_NORMAL_MAP): a tangent-space
 //   normal map;
 //   PHONG_ALPHA_MASK: pixels whose alpha is below the cut-off are discarded.
+// - PHONG_COLOR_INDEX: OpenGL's colour-index lighting: each mode computes the
+//   lit index instead of the colour (Gouraud: per vertex, interpolated) and
+//   shows it through the palette; the texture maps are not applied.
 
 #import bevy_pbr::{
     forward_io::Vertex,
@@ -130,7 +133,15 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     // The whole equation at the vertex, with the vertex normal.
     let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_COLOR_INDEX
+    // Colour-index mode: the vertex's lit index, interpolated (in `x`) and
+    // rounded per pixel.
+    out.front_color = vec3(shading::color_index(out.world_position, out.world_normal, true, viewer), 0.0, 0.0);
+    out.back_color = out.front_color;
+    if shading::two_sided() {
+        out.back_color = vec3(shading::color_index(out.world_position, out.world_normal, false, viewer), 0.0, 0.0);
+    }
+#else ifdef PHONG_GOURAUD_PARTS
     // Textured: the parts the maps multiply, apart, each clamped here, at the
     // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
     let front = shading::shade_terms(r, out.world_position, out.world_normal, true, viewer);
@@ -269,7 +280,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 
 #ifdef PHONG_SHADING_GOURAUD
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_COLOR_INDEX
+    let color = shading::palette_color(select(in.back_color, in.front_color, is_front).x * unscale);
+#else ifdef PHONG_GOURAUD_PARTS
     var terms: shading::ShadedTerms;
     terms.ambient_diffuse = select(in.back_color, in.front_color, is_front) * unscale;
     terms.emissive = select(in.back_emissive, in.front_emissive, is_front) * unscale;
@@ -306,6 +319,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
     let position = in.world_position;
 #endif
+#ifdef PHONG_COLOR_INDEX
+    let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer()));
+#else
     let color = shading::shade(
         shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel),
         position,
@@ -313,6 +329,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         is_front,
         camera_viewer(),
     );
+#endif
 #endif
     return shading::encode_output(fogged(color, in.world_position));
 }

@@ -7,7 +7,7 @@
     Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER,
 }
-#import bevy_phong::bindings::{material, lights, light_grid}
+#import bevy_phong::bindings::{material, lights, light_grid, palette}
 #import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
 
 fn has_flag(flag: u32) -> bool {
@@ -107,9 +107,40 @@ fn shade_terms(
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
 
-    var ambient = lights.ambient;
-    var diffuse = vec3(0.0);
-    var specular = vec3(0.0);
+    let sums = light_sums(position, n, v, r.shininess);
+    let ambient = sums.ambient;
+    let diffuse = sums.diffuse;
+    let specular = sums.specular;
+
+    var out: ShadedTerms;
+    out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
+    out.ambient_diffuse = vec3(0.0);
+    if has_flag(FLAG_AMBIENT) {
+        out.ambient_diffuse += r.ambient * ambient;
+    }
+    if has_flag(FLAG_DIFFUSE) {
+        out.ambient_diffuse += r.diffuse * diffuse;
+    }
+    out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
+    return out;
+}
+
+// What the lights reaching `position` bring, summed, before the
+// reflectivities multiply it: I_AL plus the per-light ambients (summed in
+// that order, as the reference does), (N.L) I_L and the specular factor
+// times I_L.
+struct LightSums {
+    ambient: vec3<f32>,
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+}
+
+// The sums at `position` with the unit normal `n` and view vector `v`.
+fn light_sums(position: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> LightSums {
+    var sums: LightSums;
+    sums.ambient = lights.ambient;
+    sums.diffuse = vec3(0.0);
+    sums.specular = vec3(0.0);
     // The global list, then the list of the cell holding `position`, as one
     // sequence (one loop keeps the shader small). Without a grid the global
     // list holds every light. Indices written by `LightGrid::to_words`, all
@@ -125,23 +156,12 @@ fn shade_terms(
     }
     for (var k = 0u; k < global_len + cell_len; k += 1u) {
         let at = select(cell_start + (k - global_len), global_start + k, k < global_len);
-        let c = light_contribution(lights.lights[light_grid[at]], position, n, v, r.shininess);
-        ambient += c.ambient;
-        diffuse += c.diffuse;
-        specular += c.specular;
+        let c = light_contribution(lights.lights[light_grid[at]], position, n, v, shininess);
+        sums.ambient += c.ambient;
+        sums.diffuse += c.diffuse;
+        sums.specular += c.specular;
     }
-
-    var out: ShadedTerms;
-    out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
-    out.ambient_diffuse = vec3(0.0);
-    if has_flag(FLAG_AMBIENT) {
-        out.ambient_diffuse += r.ambient * ambient;
-    }
-    if has_flag(FLAG_DIFFUSE) {
-        out.ambient_diffuse += r.diffuse * diffuse;
-    }
-    out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
-    return out;
+    return sums;
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the
@@ -207,4 +227,35 @@ fn encode_output(color: vec3<f32>) -> vec4<f32> {
         return vec4(srgb_to_linear(color), 1.0);
     }
     return vec4(color, 1.0);
+}
+
+// OpenGL's luminance weights (`reference::color_index::LUMINANCE_WEIGHTS`).
+const LUMINANCE_WEIGHTS: vec3<f32> = vec3(0.30, 0.59, 0.11);
+
+// The lit colour index at `position` (`reference::color_index::color_index`):
+// c = a_m + d (1 - s') (d_m - a_m) + s' (s_m - a_m), at most s_m, with d and s
+// the lights' luminance-weighted diffuse and specular sums, s' = min(s, 1).
+fn color_index(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewer: vec4<f32>) -> f32 {
+    let v = view_vector(viewer, position, normal);
+    let n = shading_normal(normal, v, front_facing);
+    let sums = light_sums(position, n, v, material.shininess);
+    let d = select(0.0, dot(sums.diffuse, LUMINANCE_WEIGHTS), has_flag(FLAG_DIFFUSE));
+    let s = min(select(0.0, dot(sums.specular, LUMINANCE_WEIGHTS), has_flag(FLAG_SPECULAR)), 1.0);
+    let c = material.color_indices;
+    return min(c.x + d * (1.0 - s) * (c.y - c.x) + s * (c.z - c.x), c.z);
+}
+
+// The palette colour an index shows: the nearest entry, floor(c + 1/2),
+// clamped to the palette (`reference::color_index::palette_color`).
+fn palette_color(index: f32) -> vec3<f32> {
+    let count = palette.count;
+    if count == 0u {
+        return vec3(0.0);
+    }
+    let rounded = floor(index + 0.5);
+    var entry = 0u;
+    if rounded > 0.0 {
+        entry = u32(min(rounded, f32(count - 1u)));
+    }
+    return palette.colors[entry].rgb;
 }

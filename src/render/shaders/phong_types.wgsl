@@ -76,6 +76,15 @@ struct PhongMaterial {
     // drawn (with PHONG_ALPHA_MASK).
     alpha: f32,
     alpha_cutoff: f32,
+    // a_m, d_m, s_m of colour-index mode (`reference::color_index`).
+    color_indices: vec3<f32>,
+}
+
+// The palette of colour-index mode (`ColorIndexPalette`), in the working
+// colour space: `count` entries in use.
+struct PhongPalette {
+    count: u32,
+    colors: array<vec4<f32>>,
 }
 
 // The material's reflectivities in the working colour space.
