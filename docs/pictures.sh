@@ -26,6 +26,10 @@ for mode in flat gouraud phong; do
 done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
 "$render" assets/scenes/fog.phong.ron --size "$size" --out "$out/fog.png"
+# OpenGL's colour-index lighting next to RGBA: the room, and the scene made for it.
+"$render" "$scene" --size "$size" --color-mode index --out "$out/room_color_index.png"
+"$render" assets/scenes/color_index.phong.ron --size "$size" --color-mode rgba --out "$out/color_index_rgba.png"
+"$render" assets/scenes/color_index.phong.ron --size "$size" --out "$out/color_index.png"
 "$render" assets/models/khronos/Duck.gltf --size 480x360 --out "$out/duck.png"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.
 mkdir -p "$out/exercises"

@@ -38,8 +38,9 @@
 //! built binary, or on a scene kept anywhere else. `--terms` and `--lights`
 //! switch on only the terms and light types listed (the scene's other
 //! toggles go off), `--shading` overrides the scene-wide shading mode,
-//! `--viewer` the viewer model (OpenGL's infinite viewer or the local one):
-//! `docs/pictures.sh` makes the README's pictures this way.
+//! `--viewer` the viewer model (OpenGL's infinite viewer or the local one),
+//! `--color-mode` RGBA or colour-index lighting: `docs/pictures.sh` makes the
+//! README's pictures this way.
 //!
 //! A bad file (a syntax error, with its line and column; an unknown field; a
 //! missing, refused or broken mesh or texture file; a texture or an image
@@ -73,7 +74,8 @@ const USAGE: &str =
               [--assets DIR] [--camera N]
               [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
-              [--shading flat|gouraud|phong] [--viewer local|infinite]";
+              [--shading flat|gouraud|phong] [--viewer local|infinite]
+              [--color-mode rgba|index]";
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Renderer {
@@ -97,6 +99,8 @@ struct Args {
     shading: Option<ShadingMode>,
     /// `--viewer`: the viewer model over the scene's.
     viewer: Option<ViewerModel>,
+    /// `--color-mode`: RGBA or colour-index lighting over the scene's.
+    color_mode: Option<ColorMode>,
 }
 
 impl Args {
@@ -145,6 +149,7 @@ fn parse_args() -> Result<Args, String> {
         lights: None,
         shading: None,
         viewer: None,
+        color_mode: None,
     };
     let mut scene = None;
     while let Some(arg) = args.next() {
@@ -204,6 +209,13 @@ fn parse_args() -> Result<Args, String> {
                     "phong" => ShadingMode::Phong,
                     other => return Err(format!("--shading: unknown mode `{other}`")),
                 })
+            }
+            "--color-mode" => {
+                parsed.color_mode = Some(match value("a colour mode")?.as_str() {
+                    "rgba" => ColorMode::Rgba,
+                    "index" => ColorMode::Index,
+                    other => return Err(format!("--color-mode: unknown mode `{other}`")),
+                });
             }
             "--viewer" => {
                 parsed.viewer = Some(match value("a viewer")?.as_str() {
@@ -520,8 +532,8 @@ fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// `--terms`, `--lights`, `--shading` and `--viewer` over the scene's own
-/// settings.
+/// `--terms`, `--lights`, `--shading`, `--viewer` and `--color-mode` over
+/// the scene's own settings.
 fn apply_overrides(world: &mut World, args: &Args) {
     let mut toggles = *world.resource::<LightingToggles>();
     if let Some(terms) = &args.terms {
@@ -543,6 +555,9 @@ fn apply_overrides(world: &mut World, args: &Args) {
     }
     if let Some(viewer) = args.viewer {
         world.resource_mut::<PhongGlobalLighting>().viewer = viewer;
+    }
+    if let Some(color_mode) = args.color_mode {
+        world.resource_mut::<PhongShading>().color_mode = color_mode;
     }
 }
 

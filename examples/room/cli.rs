@@ -12,7 +12,7 @@ use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
-            [--benchmark FRAMES] [--gizmos]";
+            [--color-mode rgba|index] [--benchmark FRAMES] [--gizmos]";
 
 /// Where the camera starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -39,6 +39,8 @@ pub struct Options {
     pub shading: Option<ShadingMode>,
     /// The interpolation to start with.
     pub interpolation: PhongInterpolation,
+    /// The colour mode to start with (`None`: the scene file's).
+    pub color_mode: Option<ColorMode>,
     /// Time each shading mode over this many frames, print the medians, exit.
     pub benchmark: Option<u32>,
     /// Start with the light gizmos shown.
@@ -95,6 +97,13 @@ impl Options {
                         other => return Err(format!("--interpolation: unknown `{other}`")),
                     }
                 }
+                "--color-mode" => {
+                    options.color_mode = Some(match value("--color-mode", &mut args)?.as_str() {
+                        "rgba" => ColorMode::Rgba,
+                        "index" => ColorMode::Index,
+                        other => return Err(format!("--color-mode: unknown `{other}`")),
+                    })
+                }
                 other => return Err(format!("unknown argument `{other}`")),
             }
         }
@@ -113,12 +122,15 @@ pub fn apply_start_options(
     mut shading: ResMut<PhongShading>,
 ) {
     if spawned.is_empty()
-        || (options.shading.is_none() && options.interpolation == PhongInterpolation::default())
+        || (options.shading.is_none()
+            && options.interpolation == PhongInterpolation::default()
+            && options.color_mode.is_none())
     {
         return;
     }
     shading.override_mode = options.shading.or(shading.override_mode);
     shading.interpolation = options.interpolation;
+    shading.color_mode = options.color_mode.unwrap_or(shading.color_mode);
 }
 
 /// How long `--screenshot` waits for the capture before it gives up with an

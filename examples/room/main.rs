@@ -7,7 +7,8 @@
 //! ```
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
-//! `6` specular, `7` emissive, `G` shading mode, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
+//! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
+//! `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -16,10 +17,15 @@
 //! to `PhongMaterial` as they load: the duck on the table (its texture) and
 //! the clear-coat test panel on the back wall (its normal maps).
 //!
+//! `I` switches between RGBA and OpenGL's colour-index lighting: each
+//! material of the scene file shades through a ramp of its own colours in the
+//! palette; the glTF models' materials get one too when they load.
+//!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
-//! `--interpolation linear|perspective` set the scene-wide shading, and
+//! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
+//! scene-wide shading, and
 //! `--benchmark N` prints each mode's median frame time over `N` frames.
 
 mod camera;
@@ -85,6 +91,7 @@ fn main() -> AppExit {
                 overlay::update_overlay.after(PhongSystems::Input),
                 cli::run_for_frames.run_if(models::models_loaded),
                 models::toggle_gizmos,
+                models::give_ramps_to_model_materials,
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),

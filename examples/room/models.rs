@@ -5,6 +5,8 @@
 
 use core::time::Duration;
 
+use bevy::platform::collections::HashSet;
+
 use bevy::{
     asset::{DependencyLoadState, LoadState},
     gizmos::config::GizmoConfigStore,
@@ -12,7 +14,10 @@ use bevy::{
     prelude::*,
     world_serialization::WorldInstanceReady,
 };
-use bevy_phong::gizmos::PhongLightGizmos;
+use bevy_phong::{
+    gizmos::PhongLightGizmos, palette::SCENE_RAMP_STEPS, prelude::*,
+    reference::color_index::ColorIndices,
+};
 
 use crate::cli::Options;
 
@@ -116,5 +121,53 @@ pub fn toggle_gizmos(keys: Res<ButtonInput<KeyCode>>, mut store: ResMut<GizmoCon
     if keys.just_pressed(KeyCode::KeyL) {
         let config = store.config_mut::<PhongLightGizmos>().0;
         config.enabled = !config.enabled;
+    }
+}
+
+/// Colour-index mode (key `I`): the materials the glTF models bring name no
+/// colour indices, so each gets a ramp of its own colours in the palette as
+/// the scene file's materials do, and again when something else replaces the
+/// palette (the scene file spawning or reloading).
+pub fn give_ramps_to_model_materials(
+    mut materials: ResMut<Assets<PhongMaterial>>,
+    mut palette: ResMut<ColorIndexPalette>,
+    lighting: Res<PhongGlobalLighting>,
+    mut given: Local<HashSet<AssetId<PhongMaterial>>>,
+    mut left_as: Local<Vec<Color>>,
+    mut due: Local<Vec<AssetId<PhongMaterial>>>,
+) {
+    // The palette is not what this system left: the ramps it gave are gone.
+    let replaced = palette.is_changed() && palette.colors != *left_as;
+    due.clear();
+    due.extend(
+        materials
+            .iter()
+            .filter(|(id, m)| {
+                m.color_indices == ColorIndices::default() || (replaced && given.contains(id))
+            })
+            .map(|(id, _)| id),
+    );
+    for &id in due.iter() {
+        let Some(values) = materials.get(id).cloned() else {
+            continue;
+        };
+        // A full palette is left as it is (not marked changed, so not
+        // uploaded again every frame); the material keeps its indices.
+        let Some(indices) = palette.bypass_change_detection().push_material_ramp(
+            &values,
+            lighting.ambient,
+            SCENE_RAMP_STEPS,
+            lighting.color_space,
+        ) else {
+            continue;
+        };
+        palette.set_changed();
+        given.insert(id);
+        if let Some(mut material) = materials.get_mut(id) {
+            material.color_indices = indices;
+        }
+    }
+    if palette.is_changed() {
+        left_as.clone_from(&palette.colors);
     }
 }

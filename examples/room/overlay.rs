@@ -61,6 +61,11 @@ pub fn update_overlay(
         "[{}] shading           {mode}\n",
         keys_for(PhongAction::CycleShadingMode)
     ));
+    text.push_str(&format!(
+        "[{}] colour mode       {}\n",
+        keys_for(PhongAction::ToggleColorMode),
+        shading.color_mode.label()
+    ));
     text.push_str("[L] light gizmos\n");
     text.push_str("\nW A S D, E/Q: move   drag mouse: look");
     for mut overlay in &mut overlay {

@@ -278,10 +278,11 @@ pub struct SceneMaterial {
     pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
-    /// Colour-index mode's `(a_m, d_m, s_m)`, indices into the scene's
-    /// `palette`. Default none: a ramp of the material's own colours is
-    /// added to the palette for it.
-    pub color_indices: Option<[f32; 3]>,
+    /// Colour-index mode's `a_m`, `d_m`, `s_m`, indices into the scene's
+    /// `palette`: `color_indices: Some(ambient: 16, diffuse: 47, specular: 79)`.
+    /// Default none: a ramp of the material's own colours is added to the
+    /// palette for it.
+    pub color_indices: Option<ColorIndices>,
 }
 
 impl Default for SceneMaterial {
@@ -303,10 +304,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             double_sided: m.double_sided,
             shading: m.shading,
             texture: None,
-            color_indices: (m.color_indices != ColorIndices::default()).then(|| {
-                let c = m.color_indices;
-                [c.ambient, c.diffuse, c.specular]
-            }),
+            color_indices: (m.color_indices != ColorIndices::default()).then_some(m.color_indices),
         }
     }
 }

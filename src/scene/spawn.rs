@@ -84,11 +84,7 @@ impl SceneMaterial {
     /// As a [`PhongMaterial`] without its texture (nothing loaded).
     pub fn to_material_values(&self) -> PhongMaterial {
         PhongMaterial {
-            color_indices: self
-                .color_indices
-                .map_or_else(ColorIndices::default, |[a, d, s]| {
-                    ColorIndices::new(a, d, s)
-                }),
+            color_indices: self.color_indices.unwrap_or_default(),
             ambient: srgb(self.ambient),
             diffuse: srgb(self.diffuse),
             specular: srgb(self.specular),

@@ -17,7 +17,9 @@
 //! - `raster`: the CPU scan-line renderer, and the GPU against it.
 //! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
 //! - `exercises`: the exercise scenes show what their captions say.
+//! - `color_index`: OpenGL's colour-index lighting, by hand and on the GPU.
 
+mod color_index;
 mod ecs;
 mod exercises;
 mod fuzz;

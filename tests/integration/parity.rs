@@ -69,6 +69,8 @@ struct Case {
     toggles: LightingToggles,
     /// Bevy's fog on the camera.
     fog: Option<bevy::pbr::DistanceFog>,
+    /// Colour-index mode through this palette; `None`: RGBA mode.
+    palette: Option<ColorIndexPalette>,
 }
 
 #[derive(Clone, Copy)]
@@ -159,7 +161,15 @@ fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
     }
     world.insert_resource(case.lighting);
     world.insert_resource(case.toggles);
-    world.insert_resource(PhongShading::default());
+    world.insert_resource(PhongShading {
+        color_mode: if case.palette.is_some() {
+            ColorMode::Index
+        } else {
+            ColorMode::Rgba
+        },
+        ..default()
+    });
+    world.insert_resource(case.palette.clone().unwrap_or_default());
     let mesh = world
         .resource_mut::<Assets<Mesh>>()
         .add(Plane3d::default().mesh().size(200.0, 200.0));
@@ -240,6 +250,11 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
             other => panic!("no parity case uses {other:?}"),
         },
     });
+    // Colour-index mode: the palette as the shader sees it.
+    let palette = case
+        .palette
+        .as_ref()
+        .map(|p| p.working_colors(space, &mut bevy_phong::sanitize::Sanitizer::new()));
     // The viewer the case asks for: the eye, or the camera's backward axis.
     let camera =
         Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y);
@@ -266,14 +281,33 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 errors.skipped += 1;
                 continue;
             }
-            let mut expected = reference::shade(
-                &material,
-                gathered.lights(),
-                gathered.lighting(),
-                &point,
-                viewer,
-                Vec3::ONE,
-            );
+            let mut expected = match &palette {
+                Some(palette) => {
+                    let index = reference::color_index::color_index(
+                        &material,
+                        case.material.color_indices,
+                        gathered.lights(),
+                        gathered.lighting(),
+                        &point,
+                        viewer,
+                    );
+                    // Half way between two entries, the GPU's float sums may
+                    // round either way.
+                    if ((index + 0.5) - (index + 0.5).round()).abs() < 1e-3 {
+                        errors.skipped += 1;
+                        continue;
+                    }
+                    reference::color_index::palette_color(palette, index)
+                }
+                None => reference::shade(
+                    &material,
+                    gathered.lights(),
+                    gathered.lighting(),
+                    &point,
+                    viewer,
+                    Vec3::ONE,
+                ),
+            };
             if let Some(fog) = &fog {
                 expected =
                     reference::fog::apply_fog(expected, fog, hit.distance(case.eye.position));
@@ -373,6 +407,7 @@ fn case(name: &str) -> Case {
         },
         toggles: LightingToggles::default(),
         fog: None,
+        palette: None,
     }
 }
 
@@ -558,6 +593,28 @@ fn cases() -> Vec<Case> {
         c.lighting.color_space = space;
         c.lighting.viewer = ViewerModel::Infinite;
         cases.push(c);
+    }
+    // Colour-index mode: the default grey ramp (one entry per output byte),
+    // then a coarse ramp of the material's colours (bands a few entries
+    // wide), in both colour spaces, with coloured lights (their luminance
+    // counts).
+    let mut c = case("colour index, grey ramp, all lights");
+    c.lights = all();
+    c.palette = Some(ColorIndexPalette::default());
+    cases.push(c);
+    for space in [PhongColorSpace::Linear, PhongColorSpace::Display] {
+        for model in [SpecularModel::Phong, SpecularModel::Blinn] {
+            let mut c = case(&format!("colour index, 8-step ramp, {space:?}, {model:?}"));
+            c.lights = all();
+            c.lighting.color_space = space;
+            c.material.specular_model = model;
+            let mut palette = ColorIndexPalette::empty();
+            c.material.color_indices = palette
+                .push_material_ramp(&c.material, c.lighting.ambient, [5, 3], space)
+                .expect("room for a ramp");
+            c.palette = Some(palette);
+            cases.push(c);
+        }
     }
     // Keys 1 to 6: every combination.
     for bits in 0..64u32 {

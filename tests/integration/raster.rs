@@ -41,6 +41,10 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
             include_str!("../../assets/scenes/many_lights.phong.ron"),
         ),
         ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
+        (
+            "color_index",
+            include_str!("../../assets/scenes/color_index.phong.ron"),
+        ),
     ]
     .into_iter()
     .chain(crate::exercises::EXERCISES)

@@ -446,6 +446,7 @@ fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
     assert_eq!(scene.lighting, defaults.lighting);
     assert_eq!(scene.shading, defaults.shading);
     assert_eq!(scene.toggles, defaults.toggles);
+    assert_eq!(scene.palette, defaults.palette);
     assert_eq!(
         scene.materials["default"],
         bevy_phong::scene::SceneMaterial::default()
@@ -678,4 +679,21 @@ fn fog_in_a_scene_file_becomes_bevys_fog() {
     // A linear fog must end after it starts.
     let problem = the_problem("(fog: Some(color: (1, 1, 1), falloff: Linear(start: 5, end: 2)))");
     assert!(problem.contains("start < end"), "{problem}");
+}
+
+#[test]
+fn an_optional_colour_is_written_as_some_of_its_channels() {
+    // RON's unwrapped newtype variants: `Some(r, g, b)`, as `every_field`
+    // says; `Some((r, g, b))` is a syntax error.
+    let scene =
+        PhongScene::from_ron("(lights: [Point(position: (0, 1, 0), diffuse: Some(1, 0.5, 0))])")
+            .expect("Some(r, g, b) parses");
+    let SceneLight::Point(point) = &scene.lights[0] else {
+        panic!("a point light");
+    };
+    assert_eq!(point.diffuse, Some([1.0, 0.5, 0.0]));
+    assert!(
+        PhongScene::from_ron("(lights: [Point(position: (0, 1, 0), diffuse: Some((1, 0.5, 0)))])")
+            .is_err()
+    );
 }
