@@ -413,7 +413,20 @@ fn what_a_file_leaves_out_is_the_components_default() {
         .resource::<Assets<PhongMaterial>>()
         .get(handle)
         .unwrap();
-    assert_eq!(*material, PhongMaterial::default());
+    // All but the colour indices: a material naming none gets a ramp after
+    // the default palette's 256 entries, 32 + 16 steps (256, 288, 304).
+    assert_eq!(
+        material.color_indices,
+        bevy_phong::reference::color_index::ColorIndices::new(256.0, 288.0, 304.0)
+    );
+    assert_eq!(
+        PhongMaterial {
+            color_indices: default(),
+            ..material.clone()
+        },
+        PhongMaterial::default()
+    );
+    assert_eq!(settings.palette.colors.len(), 256 + 49);
     assert_eq!(
         *world.get::<PhongPointLight>(spawned[1]).unwrap(),
         PhongPointLight::default()
