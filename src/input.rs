@@ -20,6 +20,10 @@ pub enum PhongAction {
     /// Switch between RGBA and colour-index lighting
     /// ([`PhongShading::color_mode`]).
     ToggleColorMode,
+    /// Cycle the debug views: the picture → normals → `N.L` → attenuation ×
+    /// spot → specular factor → lights walked → the picture
+    /// ([`PhongShading::debug_view`]).
+    CycleDebugView,
 }
 
 /// One key and the action it triggers when it is pressed.
@@ -36,8 +40,9 @@ pub struct KeyBinding {
 ///
 /// Defaults, as in the course assignment: `1` directional, `2` point, `3` spot,
 /// `4` ambient, `5` diffuse, `6` specular, plus `7` emissive, `G` to cycle
-/// the shading mode ([`PhongAction::CycleShadingMode`]) and `I` to switch
-/// between RGBA and colour-index lighting ([`PhongAction::ToggleColorMode`]). Insert your own
+/// the shading mode ([`PhongAction::CycleShadingMode`]), `I` to switch
+/// between RGBA and colour-index lighting ([`PhongAction::ToggleColorMode`])
+/// and `V` to cycle the debug views ([`PhongAction::CycleDebugView`]). Insert your own
 /// resource, or use [`bind`](Self::bind), [`unbind_key`](Self::unbind_key)
 /// and [`clear`](Self::clear), to change them. Several keys may trigger the
 /// same action.
@@ -74,6 +79,10 @@ impl Default for PhongKeyBindings {
         bindings.push(KeyBinding {
             key: KeyCode::KeyI,
             action: PhongAction::ToggleColorMode,
+        });
+        bindings.push(KeyBinding {
+            key: KeyCode::KeyV,
+            action: PhongAction::CycleDebugView,
         });
         Self { bindings }
     }
@@ -140,6 +149,7 @@ pub fn apply_key_bindings(
                 PhongAction::ToggleColorMode => {
                     shading.color_mode = shading.color_mode.toggled();
                 }
+                PhongAction::CycleDebugView => shading.debug_view = shading.debug_view.next(),
             }
         }
     }

@@ -47,7 +47,7 @@ pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
 pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
-pub use shading::{ColorMode, PhongInterpolation, PhongShading, ShadingMode};
+pub use shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode};
 pub use toggles::{LightingToggle, LightingToggles};
 
 /// `use bevy_phong::prelude::*;` brings into scope what an app writes: the
@@ -55,7 +55,8 @@ pub use toggles::{LightingToggle, LightingToggles};
 /// toggles, the key bindings and scene roots.
 pub mod prelude {
     pub use crate::{
-        Attenuation, ColorIndexPalette, ColorMode, LightingToggle, LightingToggles, PhongAction,
+        Attenuation, ColorIndexPalette, ColorMode, DebugView, LightingToggle, LightingToggles,
+        PhongAction,
         PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation,
         PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight,
         PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff,
@@ -147,6 +148,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<PhongKeyBindings>()
             .register_type::<PhongShading>()
             .register_type::<ColorMode>()
+            .register_type::<DebugView>()
             .register_type::<ColorIndexPalette>()
             .register_type::<reference::color_index::ColorIndices>()
             .register_type::<PhongGatheredLights>()

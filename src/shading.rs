@@ -8,7 +8,7 @@
 
 use bevy::prelude::*;
 
-pub use crate::reference::{PhongInterpolation, ShadingMode};
+pub use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
 
 /// Scene-wide shading: an override of every material's [`ShadingMode`], the
 /// interpolation and the colour mode.
@@ -31,6 +31,9 @@ pub struct PhongShading {
     /// RGBA lighting (the default) or OpenGL's colour-index lighting
     /// ([`ColorMode::Index`]).
     pub color_mode: ColorMode,
+    /// The picture (the default) or a debug view of one quantity of the
+    /// equation ([`DebugView`]); a debug view replaces both colour modes.
+    pub debug_view: DebugView,
 }
 
 /// What the lighting computes: colours, or colour indices into the

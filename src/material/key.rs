@@ -9,7 +9,7 @@ use bevy::{prelude::*, shader::ShaderDefVal};
 use super::PhongMaterial;
 use crate::{
     reference::SpecularModel,
-    shading::{ColorMode, PhongInterpolation, PhongShading, ShadingMode},
+    shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode},
 };
 
 /// The scene-wide [`PhongShading`] as the plugin resolved it into one
@@ -98,6 +98,10 @@ pub struct PhongMaterialKey {
     /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
     /// are then not applied).
     pub color_mode: ColorMode,
+    /// The picture or a debug view (`PHONG_DEBUG_VIEW`, the view's
+    /// [`debug_view_id`](crate::render::debug_view_id); maps are then not
+    /// applied, but for the normal map in the normals view).
+    pub debug_view: DebugView,
 }
 
 impl PhongMaterialKey {
@@ -134,7 +138,7 @@ impl PhongMaterialKey {
             ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
             ShadingMode::Gouraud => {
                 defs.push("PHONG_SHADING_GOURAUD".into());
-                if self.any_map() && !self.color_index() {
+                if self.any_map() && !self.color_index() && self.debug_view == DebugView::Off {
                     defs.push("PHONG_GOURAUD_PARTS".into());
                 }
             }
@@ -145,6 +149,12 @@ impl PhongMaterialKey {
         }
         if self.color_index() {
             defs.push("PHONG_COLOR_INDEX".into());
+        }
+        if self.debug_view != DebugView::Off {
+            defs.push(ShaderDefVal::UInt(
+                "PHONG_DEBUG_VIEW".into(),
+                crate::render::debug_view_id(self.debug_view),
+            ));
         }
         defs
     }

@@ -218,6 +218,7 @@ impl PhongMaterial {
             shading: self.computed.effective_mode(self.shading),
             interpolation: self.computed.interpolation(),
             color_mode: self.computed.shading().color_mode,
+            debug_view: self.computed.shading().debug_view,
         }
     }
 

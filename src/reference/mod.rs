@@ -30,6 +30,7 @@
 //! inspector, scene files) uses them as they are instead of copies.
 
 pub mod color_index;
+pub mod debug;
 pub mod explain;
 pub mod fog;
 mod modes;
@@ -426,6 +427,32 @@ pub fn specular_factor(model: SpecularModel, n: Vec3, l: Vec3, v: Vec3, shinines
     }
 }
 
+/// How `light` arrives at the point `position`: the unit vector `L` towards
+/// it and the factor its colours are scaled by there (attenuation, range
+/// window and spot factor; 1 for a directional light). `None` where it
+/// brings nothing: beyond its range, or on the point itself.
+pub fn light_arrival(light: &Light, position: Vec3) -> Option<(Vec3, f32)> {
+    match light.kind {
+        LightKind::Directional => Some((-light.direction, 1.0)),
+        LightKind::Point | LightKind::Spot => {
+            let to_light = light.position - position;
+            let distance = to_light.length();
+            if distance < MIN_DISTANCE || distance > light.range {
+                return None;
+            }
+            let l = to_light / distance;
+            let mut factor = attenuation_factor(light.attenuation, distance);
+            if light.smooth_range {
+                factor *= range_window(distance, light.range);
+            }
+            if light.kind == LightKind::Spot {
+                factor *= spot_factor(light, -l);
+            }
+            Some((l, factor))
+        }
+    }
+}
+
 /// What `light` brings to the point `position` with unit normal `n`, seen
 /// along the unit vector `v` (towards the viewer).
 pub fn light_contribution(
@@ -436,24 +463,8 @@ pub fn light_contribution(
     shininess: f32,
     specular_model: SpecularModel,
 ) -> LightContribution {
-    let (l, factor) = match light.kind {
-        LightKind::Directional => (-light.direction, 1.0),
-        LightKind::Point | LightKind::Spot => {
-            let to_light = light.position - position;
-            let distance = to_light.length();
-            if distance < MIN_DISTANCE || distance > light.range {
-                return LightContribution::default();
-            }
-            let l = to_light / distance;
-            let mut factor = attenuation_factor(light.attenuation, distance);
-            if light.smooth_range {
-                factor *= range_window(distance, light.range);
-            }
-            if light.kind == LightKind::Spot {
-                factor *= spot_factor(light, -l);
-            }
-            (l, factor)
-        }
+    let Some((l, factor)) = light_arrival(light, position) else {
+        return LightContribution::default();
     };
     let mut contribution = LightContribution {
         ambient: light.ambient * factor,

@@ -8,7 +8,7 @@ use bevy::{
     shader::ShaderDefVal,
 };
 
-use crate::reference::{self, Light, LightKind};
+use crate::reference::{self, Light, LightKind, debug::DebugView};
 
 /// Bits of [`GpuPhongLights::flags`]; `phong_types.wgsl` gets them as shader
 /// defs ([`shader_constant_defs`]).
@@ -29,6 +29,20 @@ pub mod flags {
     pub const INFINITE_VIEWER: u32 = 1 << 6;
 }
 
+/// The number `PHONG_DEBUG_VIEW` carries for each [`DebugView`] (0 for
+/// [`DebugView::Off`], which sets no def); `phong_types.wgsl` gets them as
+/// `PHONG_DEBUG_*` shader defs.
+pub fn debug_view_id(view: DebugView) -> u32 {
+    match view {
+        DebugView::Off => 0,
+        DebugView::Normals => 1,
+        DebugView::NDotL => 2,
+        DebugView::Attenuation => 3,
+        DebugView::Specular => 4,
+        DebugView::LightCount => 5,
+    }
+}
+
 /// `GpuPhongLight::kind` of a point light.
 pub const KIND_POINT: u32 = 0;
 /// `GpuPhongLight::kind` of a directional light.
@@ -38,7 +52,8 @@ pub const KIND_SPOT: u32 = 2;
 
 /// The shader defs through which `phong_types.wgsl` gets the constants it
 /// shares with Rust: the light kinds (`PHONG_KIND_*`), the [`flags`] bits
-/// (`PHONG_FLAG_*`), and [`reference::MIN_DISTANCE`] and
+/// (`PHONG_FLAG_*`), the debug views' numbers ([`debug_view_id`],
+/// `PHONG_DEBUG_*`) and the heat map's scale, and [`reference::MIN_DISTANCE`] and
 /// [`reference::MIN_ATTENUATION_DENOMINATOR`] as the bits of their `f32`
 /// (`PHONG_*_BITS`; shader defs carry no floats). The plugin loads the WGSL
 /// module with them, so every shader that imports `bevy_phong::types` sees
@@ -56,6 +71,15 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_FLAG_TWO_SIDED", flags::TWO_SIDED),
         uint("PHONG_FLAG_DISPLAY_SPACE", flags::DISPLAY_SPACE),
         uint("PHONG_FLAG_INFINITE_VIEWER", flags::INFINITE_VIEWER),
+        uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
+        uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),
+        uint("PHONG_DEBUG_ATTENUATION", debug_view_id(DebugView::Attenuation)),
+        uint("PHONG_DEBUG_SPECULAR", debug_view_id(DebugView::Specular)),
+        uint("PHONG_DEBUG_LIGHT_COUNT", debug_view_id(DebugView::LightCount)),
+        uint(
+            "PHONG_DEBUG_HEAT_MAP_FULL",
+            reference::debug::HEAT_MAP_FULL as u32,
+        ),
         uint("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
         uint(
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",

@@ -12,7 +12,7 @@ use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    ColorMode, LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
+    ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
     PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
     ShadingMode, SpecularModel, ViewerModel, reference::color_index::ColorIndices,
 };
@@ -226,6 +226,9 @@ pub struct SceneShading {
     pub interpolation: PhongInterpolation,
     /// `Rgba` (default) or `Index`, OpenGL's colour-index lighting.
     pub color_mode: ColorMode,
+    /// `Off` (default, the picture), `Normals`, `NDotL`, `Attenuation`,
+    /// `Specular` or `LightCount` ([`DebugView`]).
+    pub debug_view: DebugView,
 }
 
 impl Default for SceneShading {
@@ -240,6 +243,7 @@ impl From<&PhongShading> for SceneShading {
             mode: s.override_mode,
             interpolation: s.interpolation,
             color_mode: s.color_mode,
+            debug_view: s.debug_view,
         }
     }
 }
@@ -251,6 +255,7 @@ impl SceneShading {
             override_mode: self.mode,
             interpolation: self.interpolation,
             color_mode: self.color_mode,
+            debug_view: self.debug_view,
         }
     }
 }

@@ -30,7 +30,7 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
+    ColorMode, DebugView, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::{
         GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, SHADER_IMPORT_PATHS,
@@ -243,6 +243,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             shading,
                             interpolation,
                             color_mode: ColorMode::Rgba,
+                            debug_view: DebugView::Off,
                         });
                     }
                 }
@@ -269,16 +270,53 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         shading,
                         interpolation,
                         color_mode: ColorMode::Index,
+                        debug_view: DebugView::Off,
                     });
                 }
+            }
+        }
+    }
+    // Each debug view in each shading mode, with no map and with every map
+    // (the normals view applies the normal map), two-sided.
+    for view in DebugView::ALL.into_iter().skip(1) {
+        for all_maps in [false, true] {
+            for shading in ShadingMode::ALL {
+                keys.push(PhongMaterialKey {
+                    specular_model: SpecularModel::Phong,
+                    double_sided: true,
+                    textured: all_maps,
+                    normal_mapped: all_maps,
+                    emissive_textured: all_maps,
+                    specular_textured: all_maps,
+                    alpha_mask: all_maps,
+                    shading,
+                    interpolation: PhongInterpolation::ScreenLinear,
+                    color_mode: ColorMode::Rgba,
+                    debug_view: view,
+                });
             }
         }
     }
     keys
 }
 
-fn key_defs(key: &PhongMaterialKey) -> Vec<String> {
-    names(key.shader_defs())
+/// The key's boolean shader defs by name, and its valued ones (the debug
+/// view's number) with their values.
+fn key_defs(key: &PhongMaterialKey) -> (Vec<String>, Vec<(&'static str, u32)>) {
+    let mut valued = Vec::new();
+    let bools = key
+        .shader_defs()
+        .into_iter()
+        .filter_map(|d| match d {
+            ShaderDefVal::Bool(name, _) => Some(name),
+            ShaderDefVal::UInt(name, value) if name == "PHONG_DEBUG_VIEW" => {
+                valued.push(("PHONG_DEBUG_VIEW", value));
+                None
+            }
+            other => panic!("unexpected def {other:?}"),
+        })
+        .collect();
+    (bools, valued)
 }
 
 fn names(defs: Vec<ShaderDefVal>) -> Vec<String> {
@@ -319,11 +357,13 @@ fn crate_modules_compose_and_validate_for_every_key() {
     };
     let shaders = app_shaders();
     for key in all_keys() {
+        let (names, mut values) = key_defs(&key);
+        values.push(("MATERIAL_BIND_GROUP", 3));
         let module = compose_and_validate(
             shaders,
             CRATE_ENTRY,
             "crate_entry.wgsl",
-            def_values(&key_defs(&key), &[("MATERIAL_BIND_GROUP", 3)]),
+            def_values(&names, &values),
             capabilities,
         );
         assert_eq!(module.entry_points.len(), 2);
@@ -403,7 +443,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     ];
     // What Bevy's mesh pipeline passes; the defs Bevy's modules carry
     // themselves (e.g. `MAX_RECT_LIGHTS`) come with them.
-    let values = [
+    let base_values = [
         ("MATERIAL_BIND_GROUP", 3),
         ("MAX_DIRECTIONAL_LIGHTS", 10),
         ("MAX_CASCADES_PER_LIGHT", 4),
@@ -411,7 +451,8 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     ];
     for key in all_keys() {
         for mesh in mesh_variants {
-            let mut names = key_defs(&key);
+            let (mut names, mut values) = key_defs(&key);
+            values.extend(base_values);
             names.extend(mesh.iter().map(|s| s.to_string()));
             // As `PhongMaterial::specialize` adds them for this mesh.
             names.extend(super::shaders::names(
@@ -663,6 +704,27 @@ fn wgsl_constants_are_the_rust_values() {
         ("PHONG_FLAG_TWO_SIDED", render::flags::TWO_SIDED),
         ("PHONG_FLAG_DISPLAY_SPACE", render::flags::DISPLAY_SPACE),
         ("PHONG_FLAG_INFINITE_VIEWER", render::flags::INFINITE_VIEWER),
+        (
+            "PHONG_DEBUG_NORMALS",
+            render::debug_view_id(DebugView::Normals),
+        ),
+        ("PHONG_DEBUG_N_DOT_L", render::debug_view_id(DebugView::NDotL)),
+        (
+            "PHONG_DEBUG_ATTENUATION",
+            render::debug_view_id(DebugView::Attenuation),
+        ),
+        (
+            "PHONG_DEBUG_SPECULAR",
+            render::debug_view_id(DebugView::Specular),
+        ),
+        (
+            "PHONG_DEBUG_LIGHT_COUNT",
+            render::debug_view_id(DebugView::LightCount),
+        ),
+        (
+            "PHONG_DEBUG_HEAT_MAP_FULL",
+            reference::debug::HEAT_MAP_FULL as u32,
+        ),
         ("PHONG_MIN_DISTANCE_BITS", reference::MIN_DISTANCE.to_bits()),
         (
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
@@ -671,7 +733,13 @@ fn wgsl_constants_are_the_rust_values() {
     ] {
         assert_eq!(defs.get(name), Some(&value), "{name}");
     }
-    assert_eq!(defs.len(), 12, "every def the module gets is checked");
+    assert_eq!(defs.len(), 18, "every def the module gets is checked");
+    // The debug views' numbers tell them apart, and none is 0 (no view).
+    let mut ids: Vec<u32> = DebugView::ALL.map(render::debug_view_id).to_vec();
+    ids.sort();
+    ids.dedup();
+    assert_eq!(ids, [0, 1, 2, 3, 4, 5]);
+    assert_eq!(render::debug_view_id(DebugView::Off), 0);
     // And the WGSL uses every one of them.
     let source = types.source.as_str();
     for name in defs.keys() {

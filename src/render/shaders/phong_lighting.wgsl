@@ -74,6 +74,46 @@ fn specular_factor(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> 
 #endif
 }
 
+// How a light arrives at a point (`reference::light_arrival`): the unit
+// vector L towards it and the factor its colours are scaled by there
+// (attenuation, range window, spot factor); `reaches` is false where it
+// brings nothing.
+struct Arrival {
+    l: vec3<f32>,
+    factor: f32,
+    reaches: bool,
+}
+
+fn light_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
+    var out: Arrival;
+    out.l = vec3(0.0);
+    out.factor = 0.0;
+    out.reaches = false;
+    if light.kind == KIND_DIRECTIONAL {
+        out.l = -light.direction;
+        out.factor = 1.0;
+        out.reaches = true;
+        return out;
+    }
+    let to_light = light.position - position;
+    let distance = length(to_light);
+    // Nothing there, or less than its share of the cut-off.
+    if distance < min_distance() || distance > light.range {
+        return out;
+    }
+    out.l = to_light / distance;
+    var factor = attenuation_factor(light, distance);
+    if light.window_inverse_range > 0.0 {
+        factor *= range_window(distance * light.window_inverse_range);
+    }
+    if light.kind == KIND_SPOT {
+        factor *= spot_factor(light, -out.l);
+    }
+    out.factor = factor;
+    out.reaches = true;
+    return out;
+}
+
 fn light_contribution(
     light: PhongLight,
     position: vec3<f32>,
@@ -86,26 +126,12 @@ fn light_contribution(
     out.diffuse = vec3(0.0);
     out.specular = vec3(0.0);
 
-    var l: vec3<f32>;
-    var factor = 1.0;
-    if light.kind == KIND_DIRECTIONAL {
-        l = -light.direction;
-    } else {
-        let to_light = light.position - position;
-        let distance = length(to_light);
-        // Nothing there, or less than its share of the cut-off.
-        if distance < min_distance() || distance > light.range {
-            return out;
-        }
-        l = to_light / distance;
-        factor = attenuation_factor(light, distance);
-        if light.window_inverse_range > 0.0 {
-            factor *= range_window(distance * light.window_inverse_range);
-        }
-        if light.kind == KIND_SPOT {
-            factor *= spot_factor(light, -l);
-        }
+    let arrival = light_arrival(light, position);
+    if !arrival.reaches {
+        return out;
     }
+    let l = arrival.l;
+    let factor = arrival.factor;
 
     out.ambient = light.ambient * factor;
     let n_dot_l = dot(n, l);

@@ -18,6 +18,9 @@
 //   tangents, Phong shading only: PHONG_APPLY_NORMAL_MAP): a tangent-space
 //   normal map;
 //   PHONG_ALPHA_MASK: pixels whose alpha is below the cut-off are discarded.
+// - PHONG_DEBUG_VIEW (a number, `render::debug_view_id`): a debug view
+//   (`reference::debug`) instead of the picture, evaluated where the mode
+//   evaluates the equation, written as it is.
 // - PHONG_COLOR_INDEX: OpenGL's colour-index lighting: each mode computes the
 //   lit index instead of the colour (Gouraud: per vertex, interpolated) and
 //   shows it through the palette; the texture maps are not applied.
@@ -133,7 +136,14 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     // The whole equation at the vertex, with the vertex normal.
     let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
-#ifdef PHONG_COLOR_INDEX
+#ifdef PHONG_DEBUG_VIEW
+    // A debug view: its colour at the vertex, interpolated.
+    out.front_color = shading::debug_color(out.world_position, out.world_normal, true, viewer);
+    out.back_color = out.front_color;
+    if shading::two_sided() {
+        out.back_color = shading::debug_color(out.world_position, out.world_normal, false, viewer);
+    }
+#else ifdef PHONG_COLOR_INDEX
     // Colour-index mode: the vertex's lit index, interpolated (in `x`) and
     // rounded per pixel.
     out.front_color = vec3(shading::color_index(out.world_position, out.world_normal, true, viewer), 0.0, 0.0);
@@ -280,7 +290,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 
 #ifdef PHONG_SHADING_GOURAUD
-#ifdef PHONG_COLOR_INDEX
+#ifdef PHONG_DEBUG_VIEW
+    let color = select(in.back_color, in.front_color, is_front) * unscale;
+#else ifdef PHONG_COLOR_INDEX
     let color = shading::palette_color(select(in.back_color, in.front_color, is_front).x * unscale);
 #else ifdef PHONG_GOURAUD_PARTS
     var terms: shading::ShadedTerms;
@@ -319,7 +331,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
     let position = in.world_position;
 #endif
-#ifdef PHONG_COLOR_INDEX
+#ifdef PHONG_DEBUG_VIEW
+    let color = shading::debug_color(position, normal, is_front, camera_viewer());
+#else ifdef PHONG_COLOR_INDEX
     let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer()));
 #else
     let color = shading::shade(
@@ -331,5 +345,10 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     );
 #endif
 #endif
+#ifdef PHONG_DEBUG_VIEW
+    // As computed, byte = round(255 v), no fog.
+    return shading::encode_display(color);
+#else
     return shading::encode_output(fogged(color, in.world_position));
+#endif
 }

@@ -4,11 +4,14 @@
 // The fragment stage calls it for Phong shading; a vertex stage can call it too.
 
 #import bevy_phong::types::{
-    Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
-    FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER,
+    PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
+    FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
+    DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL,
 }
 #import bevy_phong::bindings::{material, lights, light_grid, palette}
-#import bevy_phong::lighting::{light_contribution, normalize_or, linear_to_srgb, srgb_to_linear}
+#import bevy_phong::lighting::{
+    light_arrival, light_contribution, normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
+}
 
 fn has_flag(flag: u32) -> bool {
     return (lights.flags & flag) != 0u;
@@ -141,27 +144,51 @@ fn light_sums(position: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -
     sums.ambient = lights.ambient;
     sums.diffuse = vec3(0.0);
     sums.specular = vec3(0.0);
-    // The global list, then the list of the cell holding `position`, as one
-    // sequence (one loop keeps the shader small). Without a grid the global
-    // list holds every light. Indices written by `LightGrid::to_words`, all
-    // below `lights.count` (and wgpu bounds-checks every access anyway).
-    let global_start = lights.grid_global_offset;
-    let global_len = lights.grid_global_count;
-    var cell_start = 0u;
-    var cell_len = 0u;
-    let cell = grid_cell(position);
-    if cell >= 0 {
-        cell_start = light_grid[2 * cell];
-        cell_len = light_grid[2 * cell + 1];
-    }
-    for (var k = 0u; k < global_len + cell_len; k += 1u) {
-        let at = select(cell_start + (k - global_len), global_start + k, k < global_len);
-        let c = light_contribution(lights.lights[light_grid[at]], position, n, v, shininess);
+    let walk = light_walk(position);
+    for (var k = 0u; k < walk_len(walk); k += 1u) {
+        let c = light_contribution(walked_light(walk, k), position, n, v, shininess);
         sums.ambient += c.ambient;
         sums.diffuse += c.diffuse;
         sums.specular += c.specular;
     }
     return sums;
+}
+
+// The lights a point walks: the global list, then the list of the cell
+// holding it, as one sequence (one loop keeps the shader small). Without a
+// grid the global list holds every light. Indices written by
+// `LightGrid::to_words`, all below `lights.count` (and wgpu bounds-checks
+// every access anyway).
+struct LightWalk {
+    global_start: u32,
+    global_len: u32,
+    cell_start: u32,
+    cell_len: u32,
+}
+
+fn light_walk(position: vec3<f32>) -> LightWalk {
+    var walk: LightWalk;
+    walk.global_start = lights.grid_global_offset;
+    walk.global_len = lights.grid_global_count;
+    walk.cell_start = 0u;
+    walk.cell_len = 0u;
+    let cell = grid_cell(position);
+    if cell >= 0 {
+        walk.cell_start = light_grid[2 * cell];
+        walk.cell_len = light_grid[2 * cell + 1];
+    }
+    return walk;
+}
+
+// How many lights the walk visits.
+fn walk_len(walk: LightWalk) -> u32 {
+    return walk.global_len + walk.cell_len;
+}
+
+// The walk's light number `k` (below `walk_len`).
+fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
+    let at = select(walk.cell_start + (k - walk.global_len), walk.global_start + k, k < walk.global_len);
+    return lights.lights[light_grid[at]];
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the
@@ -259,3 +286,59 @@ fn palette_color(index: f32) -> vec3<f32> {
     }
     return palette.colors[entry].rgb;
 }
+
+// What to write to an sRGB target so that it stores `round(255 * color)`,
+// whatever the colour space (the debug views).
+fn encode_display(color: vec3<f32>) -> vec4<f32> {
+    return vec4(srgb_to_linear(color), 1.0);
+}
+
+#ifdef PHONG_DEBUG_VIEW
+// The debug view the pipeline is specialized on (`reference::debug`).
+const DEBUG_VIEW: u32 = #{PHONG_DEBUG_VIEW}u;
+
+// `reference::debug::heat_map`: black for none, blue, green, red at
+// HEAT_MAP_FULL and more.
+fn heat_map(count: u32) -> vec3<f32> {
+    if count == 0u {
+        return vec3(0.0);
+    }
+    let t = min(f32(count) / f32(DEBUG_HEAT_MAP_FULL), 1.0);
+    return vec3(t, 1.0 - abs(2.0 * t - 1.0), 1.0 - t);
+}
+
+// What the debug view shows at `position` (`reference::debug::debug_color`).
+fn debug_color(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewer: vec4<f32>) -> vec3<f32> {
+    let v = view_vector(viewer, position, normal);
+    let n = shading_normal(normal, v, front_facing);
+    if DEBUG_VIEW == DEBUG_NORMALS {
+        return 0.5 * n + vec3(0.5);
+    }
+    let walk = light_walk(position);
+    if DEBUG_VIEW == DEBUG_LIGHT_COUNT {
+        return heat_map(walk_len(walk));
+    }
+    var n_dot_l = 0.0;
+    var attenuation = 0.0;
+    var specular = 0.0;
+    for (var k = 0u; k < walk_len(walk); k += 1u) {
+        let arrival = light_arrival(walked_light(walk, k), position);
+        if !arrival.reaches {
+            continue;
+        }
+        attenuation += arrival.factor;
+        let d = dot(n, arrival.l);
+        if d > 0.0 {
+            n_dot_l += d;
+            specular += specular_factor(n, arrival.l, v, material.shininess);
+        }
+    }
+    if DEBUG_VIEW == DEBUG_N_DOT_L {
+        return vec3(saturate(n_dot_l));
+    }
+    if DEBUG_VIEW == DEBUG_ATTENUATION {
+        return vec3(saturate(attenuation));
+    }
+    return vec3(saturate(specular));
+}
+#endif

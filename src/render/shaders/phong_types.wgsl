@@ -16,6 +16,14 @@ const FLAG_TWO_SIDED: u32 = #{PHONG_FLAG_TWO_SIDED}u;
 const FLAG_DISPLAY_SPACE: u32 = #{PHONG_FLAG_DISPLAY_SPACE}u;
 const FLAG_INFINITE_VIEWER: u32 = #{PHONG_FLAG_INFINITE_VIEWER}u;
 
+// The debug views (`PHONG_DEBUG_VIEW`), `render::debug_view_id`.
+const DEBUG_NORMALS: u32 = #{PHONG_DEBUG_NORMALS}u;
+const DEBUG_N_DOT_L: u32 = #{PHONG_DEBUG_N_DOT_L}u;
+const DEBUG_ATTENUATION: u32 = #{PHONG_DEBUG_ATTENUATION}u;
+const DEBUG_SPECULAR: u32 = #{PHONG_DEBUG_SPECULAR}u;
+const DEBUG_LIGHT_COUNT: u32 = #{PHONG_DEBUG_LIGHT_COUNT}u;
+const DEBUG_HEAT_MAP_FULL: u32 = #{PHONG_DEBUG_HEAT_MAP_FULL}u;
+
 // `reference::MIN_DISTANCE` and `reference::MIN_ATTENUATION_DENOMINATOR`,
 // from the bits of the Rust `f32` (shader defs carry no floats, and WGSL
 // constant expressions cannot bitcast).
