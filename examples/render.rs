@@ -39,8 +39,9 @@
 //! switch on only the terms and light types listed (the scene's other
 //! toggles go off), `--shading` overrides the scene-wide shading mode,
 //! `--viewer` the viewer model (OpenGL's infinite viewer or the local one),
-//! `--color-mode` RGBA or colour-index lighting: `docs/pictures.sh` makes the
-//! README's pictures this way.
+//! `--color-mode` RGBA or colour-index lighting, `--debug-view` a debug view
+//! instead of the picture: `docs/pictures.sh` makes the README's pictures
+//! this way.
 //!
 //! A bad file (a syntax error, with its line and column; an unknown field; a
 //! missing, refused or broken mesh or texture file; a texture or an image
@@ -75,7 +76,8 @@ const USAGE: &str =
               [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
               [--shading flat|gouraud|phong] [--viewer local|infinite]
-              [--color-mode rgba|index]";
+              [--color-mode rgba|index]
+              [--debug-view off|normals|ndotl|attenuation|specular|lights]";
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Renderer {
@@ -101,6 +103,8 @@ struct Args {
     viewer: Option<ViewerModel>,
     /// `--color-mode`: RGBA or colour-index lighting over the scene's.
     color_mode: Option<ColorMode>,
+    /// `--debug-view`: a debug view over the scene's.
+    debug_view: Option<DebugView>,
 }
 
 impl Args {
@@ -150,6 +154,7 @@ fn parse_args() -> Result<Args, String> {
         shading: None,
         viewer: None,
         color_mode: None,
+        debug_view: None,
     };
     let mut scene = None;
     while let Some(arg) = args.next() {
@@ -209,6 +214,13 @@ fn parse_args() -> Result<Args, String> {
                     "phong" => ShadingMode::Phong,
                     other => return Err(format!("--shading: unknown mode `{other}`")),
                 })
+            }
+            "--debug-view" => {
+                let name = value("a debug view")?;
+                parsed.debug_view = Some(
+                    debug_view_named(&name)
+                        .ok_or(format!("--debug-view: unknown view `{name}`"))?,
+                );
             }
             "--color-mode" => {
                 parsed.color_mode = Some(match value("a colour mode")?.as_str() {
@@ -532,8 +544,21 @@ fn run(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// `--terms`, `--lights`, `--shading`, `--viewer` and `--color-mode` over
-/// the scene's own settings.
+/// The debug view a `--debug-view` value names.
+fn debug_view_named(name: &str) -> Option<DebugView> {
+    Some(match name {
+        "off" => DebugView::Off,
+        "normals" => DebugView::Normals,
+        "ndotl" => DebugView::NDotL,
+        "attenuation" => DebugView::Attenuation,
+        "specular" => DebugView::Specular,
+        "lights" => DebugView::LightCount,
+        _ => return None,
+    })
+}
+
+/// `--terms`, `--lights`, `--shading`, `--viewer`, `--color-mode` and
+/// `--debug-view` over the scene's own settings.
 fn apply_overrides(world: &mut World, args: &Args) {
     let mut toggles = *world.resource::<LightingToggles>();
     if let Some(terms) = &args.terms {
@@ -558,6 +583,9 @@ fn apply_overrides(world: &mut World, args: &Args) {
     }
     if let Some(color_mode) = args.color_mode {
         world.resource_mut::<PhongShading>().color_mode = color_mode;
+    }
+    if let Some(view) = args.debug_view {
+        world.resource_mut::<PhongShading>().debug_view = view;
     }
 }
 

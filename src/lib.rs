@@ -56,11 +56,10 @@ pub use toggles::{LightingToggle, LightingToggles};
 pub mod prelude {
     pub use crate::{
         Attenuation, ColorIndexPalette, ColorMode, DebugView, LightingToggle, LightingToggles,
-        PhongAction,
-        PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting, PhongInterpolation,
-        PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin, PhongPointLight,
-        PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems, RangeFalloff,
-        ShadingMode, SpecularModel, ViewerModel,
+        PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
+        PhongInterpolation, PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin,
+        PhongPointLight, PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems,
+        RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
     };
 }
 

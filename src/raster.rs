@@ -96,6 +96,7 @@ pub fn scene_from_world(
         clear,
         fog: raster_fog(world, camera_entity, space),
         palette,
+        debug_view: shading.debug_view,
         camera,
     };
     let mut mesh_index: HashMap<AssetId<Mesh>, usize> = HashMap::default();

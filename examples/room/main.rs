@@ -8,7 +8,7 @@
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
-//! `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
+//! `V` debug views, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -20,6 +20,10 @@
 //! `I` switches between RGBA and OpenGL's colour-index lighting: each
 //! material of the scene file shades through a ramp of its own colours in the
 //! palette; the glTF models' materials get one too when they load.
+//!
+//! `V` cycles the debug views: normals, `N·L`, attenuation × spot, the
+//! specular factor, the lights walked per pixel (a heat map of the light
+//! grid), and back to the picture.
 //!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view

@@ -66,6 +66,11 @@ pub fn update_overlay(
         keys_for(PhongAction::ToggleColorMode),
         shading.color_mode.label()
     ));
+    text.push_str(&format!(
+        "[{}] debug view        {}\n",
+        keys_for(PhongAction::CycleDebugView),
+        shading.debug_view.label()
+    ));
     text.push_str("[L] light gizmos\n");
     text.push_str("\nW A S D, E/Q: move   drag mouse: look");
     for mut overlay in &mut overlay {

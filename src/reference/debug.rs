@@ -29,8 +29,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Lighting, Light, Material, SurfacePoint, Viewer, light_arrival, shading_normal,
-    specular_factor,
+    Light, Lighting, Material, SurfacePoint, Viewer, light_arrival, shading_normal, specular_factor,
 };
 
 /// What the picture shows: the lit scene, or one quantity of the equation.
@@ -130,13 +129,7 @@ pub fn debug_sums(
         sums.attenuation += factor;
         if n_dot_l > 0.0 {
             sums.n_dot_l += n_dot_l;
-            sums.specular += specular_factor(
-                material.specular_model,
-                n,
-                l,
-                v,
-                material.shininess,
-            );
+            sums.specular += specular_factor(material.specular_model, n, l, v, material.shininess);
         }
     }
     (n, sums)

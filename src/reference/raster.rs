@@ -45,6 +45,7 @@ use super::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
     Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
+    debug::{DebugView, debug_color},
     explain::{Explanation, Rgb, explain},
     fog::{Fog, apply_fog},
     output_byte, shade_mapped, shade_terms,
@@ -257,16 +258,42 @@ pub struct RasterScene {
     /// working colour space); `None`: RGBA mode. Texture maps are not
     /// applied in colour-index mode.
     pub palette: Option<Vec<Vec3>>,
+    /// A debug view ([`super::debug`]) instead of the picture (it replaces
+    /// both colour modes; written as it is, without fog). Its light count is
+    /// every light of the scene: this renderer walks them all.
+    pub debug_view: DebugView,
     /// The camera.
     pub camera: RasterCamera,
 }
 
 impl RasterScene {
+    /// Whether output bytes are `round(255 v)` of the value (display space,
+    /// or a debug view) rather than of its sRGB encoding.
+    pub fn writes_display(&self) -> bool {
+        self.display_space || self.debug_view != DebugView::Off
+    }
+
     /// The lit colour of `m` at `point`: the equation with the maps' texels
     /// (RGBA mode), or the palette's colour of the lit index (colour-index
     /// mode).
     fn lit_color(&self, m: &RasterMaterial, point: &SurfacePoint, texels: Texels) -> Vec3 {
         let viewer = self.camera.viewer(self.lighting.viewer);
+        if self.debug_view != DebugView::Off {
+            let walked = self
+                .lights
+                .iter()
+                .filter(|l| self.lighting.toggles.light_kind_enabled(l.kind))
+                .count();
+            return debug_color(
+                self.debug_view,
+                &m.material,
+                &self.lights,
+                &self.lighting,
+                point,
+                viewer,
+                walked,
+            );
+        }
         match &self.palette {
             Some(palette) => palette_color(
                 palette,
@@ -449,6 +476,22 @@ fn vertex_stage(
                 .chain(tangents[k].to_array())
                 .collect(),
             ShadingMode::Flat => Vec::new(),
+            ShadingMode::Gouraud if scene.debug_view != DebugView::Off => {
+                // A debug view: its colour at the vertex, for each face.
+                let color = |front: bool| {
+                    let point = SurfacePoint {
+                        position: world[k],
+                        normal: normals[k],
+                        front_facing: front,
+                    };
+                    scene.lit_color(m, &point, Texels::NONE)
+                };
+                let back = color(!scene.lighting.two_sided);
+                [color(true), back]
+                    .iter()
+                    .flat_map(|c| c.to_array())
+                    .collect()
+            }
             ShadingMode::Gouraud if scene.palette.is_some() => {
                 // Colour-index mode: the lit index of each face, in `x`.
                 let index = |front: bool| {
@@ -873,6 +916,9 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             };
             scene.lit_color(m, &point, texels)
         }),
+        ShadingMode::Gouraud if scene.debug_view != DebugView::Off => {
+            f.shading(tri.layout, if front { 0 } else { 1 })
+        }
         ShadingMode::Gouraud if scene.palette.is_some() => {
             let index = f.shading(tri.layout, if front { 0 } else { 1 }).x;
             palette_color(scene.palette.as_deref().unwrap_or_default(), index)
@@ -911,6 +957,9 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             scene.lit_color(m, &point, texels)
         }
     };
+    if scene.debug_view != DebugView::Off {
+        return Some(lit);
+    }
     Some(match &scene.fog {
         Some(fog) => apply_fog(
             lit,
@@ -951,7 +1000,7 @@ pub fn render(scene: &RasterScene, threads: usize) -> RasterImage {
                                     && let Some(c) = fragment_color(scene, tri, &f)
                                 {
                                     depth[at] = f.depth;
-                                    let byte = |i: usize| output_byte(c[i], scene.display_space);
+                                    let byte = |i: usize| output_byte(c[i], scene.writes_display());
                                     rows[at] = [byte(0), byte(1), byte(2), 255];
                                 }
                             },
@@ -1102,7 +1151,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
             })
             .collect(),
     };
-    let byte = |i: usize| output_byte(color[i], scene.display_space);
+    let byte = |i: usize| output_byte(color[i], scene.writes_display());
     Some(PixelTrace {
         pixel: (x, y),
         object: tri.object,

@@ -73,9 +73,15 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_FLAG_INFINITE_VIEWER", flags::INFINITE_VIEWER),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
         uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),
-        uint("PHONG_DEBUG_ATTENUATION", debug_view_id(DebugView::Attenuation)),
+        uint(
+            "PHONG_DEBUG_ATTENUATION",
+            debug_view_id(DebugView::Attenuation),
+        ),
         uint("PHONG_DEBUG_SPECULAR", debug_view_id(DebugView::Specular)),
-        uint("PHONG_DEBUG_LIGHT_COUNT", debug_view_id(DebugView::LightCount)),
+        uint(
+            "PHONG_DEBUG_LIGHT_COUNT",
+            debug_view_id(DebugView::LightCount),
+        ),
         uint(
             "PHONG_DEBUG_HEAT_MAP_FULL",
             reference::debug::HEAT_MAP_FULL as u32,

@@ -17,8 +17,8 @@ mod palette;
 pub(crate) use gather::initial_buffers;
 pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{
-    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, debug_view_id, KIND_DIRECTIONAL, KIND_POINT,
-    KIND_SPOT, flags, shader_constant_defs,
+    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT,
+    KIND_SPOT, debug_view_id, flags, shader_constant_defs,
 };
 pub use light_grid::{LightGrid, LightGridLimits};
 pub(crate) use palette::palette_buffer;

@@ -12,9 +12,10 @@ use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
-    PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, RangeFalloff,
-    ShadingMode, SpecularModel, ViewerModel, reference::color_index::ColorIndices,
+    ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight,
+    PhongGlobalLighting, PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading,
+    PhongSpotLight, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
+    reference::color_index::ColorIndices,
 };
 
 /// An sRGB colour as written, `(r, g, b)`.

@@ -18,8 +18,10 @@
 //! - `paths`: every shader path (modes, textures, back faces, skinning) on the GPU.
 //! - `exercises`: the exercise scenes show what their captions say.
 //! - `color_index`: OpenGL's colour-index lighting, by hand and on the GPU.
+//! - `debug_views`: the debug views, by hand and on the GPU.
 
 mod color_index;
+mod debug_views;
 mod ecs;
 mod exercises;
 mod fuzz;

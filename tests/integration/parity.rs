@@ -221,6 +221,12 @@ fn pixel_ray_hit(eye: &Eye, quad: &Quad, x: u32, y: u32) -> Option<Vec3> {
     (t > 0.0).then(|| eye.position + t * dir)
 }
 
+/// The point of the floor (the plane `y = 0`) the centre of pixel (x, y)
+/// sees from `eye`, by the same ray cast as the parity cases.
+pub(crate) fn floor_hit(eye: &Eye, x: u32, y: u32) -> Option<Vec3> {
+    pixel_ray_hit(eye, &floor_quad(), x, y)
+}
+
 fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     spawn_case(r, case);
     let frame: Frame = r.render().expect("a frame");

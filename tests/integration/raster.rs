@@ -12,6 +12,17 @@ use bevy_phong::{
 fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
     let mut r = crate::parity::renderer_of_size(width, height)?;
     let scene = PhongScene::from_ron(text).expect("a committed scene is valid");
+    Some(both_of(&mut r, &scene, width, height))
+}
+
+/// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
+/// the same world on the CPU; returns both and despawns the scene again.
+pub(crate) fn both_of(
+    r: &mut bevy_phong::headless::HeadlessRenderer,
+    scene: &PhongScene,
+    width: u32,
+    height: u32,
+) -> (Frame, Frame) {
     let root = r
         .world_mut()
         .spawn((Transform::default(), Visibility::default()))
@@ -25,7 +36,9 @@ fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
     let gpu = r.render().expect("a frame");
     let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
     let cpu = Frame::from(render(&raster, 2));
-    Some((gpu, cpu))
+    r.world_mut().despawn(root);
+    r.world_mut().despawn(camera);
+    (gpu, cpu)
 }
 
 #[test]
@@ -202,6 +215,7 @@ mod walk {
             clear: [0, 0, 0, 255],
             fog: None,
             palette: None,
+            debug_view: Default::default(),
             camera: RasterCamera {
                 world_from_view: Mat4::IDENTITY,
                 fov_y: core::f32::consts::FRAC_PI_2,

@@ -30,7 +30,8 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, DebugView, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode, SpecularModel,
+    ColorMode, DebugView, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode,
+    SpecularModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::{
         GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, SHADER_IMPORT_PATHS,
@@ -708,7 +709,10 @@ fn wgsl_constants_are_the_rust_values() {
             "PHONG_DEBUG_NORMALS",
             render::debug_view_id(DebugView::Normals),
         ),
-        ("PHONG_DEBUG_N_DOT_L", render::debug_view_id(DebugView::NDotL)),
+        (
+            "PHONG_DEBUG_N_DOT_L",
+            render::debug_view_id(DebugView::NDotL),
+        ),
         (
             "PHONG_DEBUG_ATTENUATION",
             render::debug_view_id(DebugView::Attenuation),
