@@ -30,6 +30,14 @@ done
 "$render" "$scene" --size "$size" --color-mode index --out "$out/room_color_index.png"
 "$render" assets/scenes/color_index.phong.ron --size "$size" --color-mode rgba --out "$out/color_index_rgba.png"
 "$render" assets/scenes/color_index.phong.ron --size "$size" --out "$out/color_index.png"
+# The debug views (key V): the room's normals, N.L of the sun alone, attenuation
+# x spot of the bulbs and the lamp, the specular factor; the lights walked per
+# pixel over the many-lights scene's grid.
+"$render" "$scene" --size "$size" --debug-view normals --out "$out/debug_normals.png"
+"$render" "$scene" --size "$size" --debug-view ndotl --lights directional --out "$out/debug_ndotl.png"
+"$render" "$scene" --size "$size" --debug-view attenuation --out "$out/debug_attenuation.png"
+"$render" "$scene" --size "$size" --debug-view specular --out "$out/debug_specular.png"
+"$render" assets/scenes/many_lights.phong.ron --size "$size" --debug-view lights --out "$out/debug_lights.png"
 "$render" assets/models/khronos/Duck.gltf --size 480x360 --out "$out/duck.png"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.
 mkdir -p "$out/exercises"

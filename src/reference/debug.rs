@@ -10,12 +10,13 @@
 //! |---|---|
 //! | [`DebugView::Normals`] | the shading normal `N` (after two-sided reversal): `0.5 N + 0.5` |
 //! | [`DebugView::NDotL`] | `sum max(N.L, 0)` over the lights that reach the point, clamped to 1 (grey) |
-//! | [`DebugView::Attenuation`] | `sum att * spot` (with the range window) over them, clamped to 1 (grey) |
+//! | [`DebugView::Attenuation`] | `sum att * spot` (with the range window) over the point and spot lights that reach it, clamped to 1 (grey; a directional light has none) |
 //! | [`DebugView::Specular`] | `sum (V.R)^n` or `(N.H)^n` over them where `N.L > 0`, clamped to 1 (grey) |
 //! | [`DebugView::LightCount`] | how many lights are walked for the point, as a [`heat_map`] |
 //!
 //! The sums take the lights as they are, not their colours or intensities,
-//! and ignore the term toggles (the light-type toggles apply). On the GPU a
+//! and ignore the term toggles; the light-type toggles apply, so keys 1 to 3
+//! isolate one kind of light (with several lights `N.L` soon sums past 1). On the GPU a
 //! point or spot light is walked only within its reach (where it could still
 //! bring more than its share of the cut-off: see
 //! [`PhongGatheredLights::reach`](crate::PhongGatheredLights::reach)), so a
@@ -29,7 +30,8 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Light, Lighting, Material, SurfacePoint, Viewer, light_arrival, shading_normal, specular_factor,
+    Light, LightKind, Lighting, Material, SurfacePoint, Viewer, light_arrival, shading_normal,
+    specular_factor,
 };
 
 /// What the picture shows: the lit scene, or one quantity of the equation.
@@ -100,7 +102,7 @@ pub fn heat_map(count: usize) -> Vec3 {
 pub struct DebugSums {
     /// `sum max(N.L, 0)` over the lights that reach the point.
     pub n_dot_l: f32,
-    /// `sum att * spot` over them.
+    /// `sum att * spot` over the point and spot lights among them.
     pub attenuation: f32,
     /// `sum (V.R)^n` (or `(N.H)^n`) over them, where `N.L > 0`.
     pub specular: f32,
@@ -126,7 +128,9 @@ pub fn debug_sums(
             continue;
         };
         let n_dot_l = n.dot(l);
-        sums.attenuation += factor;
+        if light.kind != LightKind::Directional {
+            sums.attenuation += factor;
+        }
         if n_dot_l > 0.0 {
             sums.n_dot_l += n_dot_l;
             sums.specular += specular_factor(material.specular_model, n, l, v, material.shininess);

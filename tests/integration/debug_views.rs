@@ -54,8 +54,8 @@ fn the_views_sum_what_each_light_brings_by_hand() {
     let (n, sums) = debug_sums(&material, &[sun, bulb], &lighting, &up_at_origin(), eye);
     assert_close3(n, Vec3::Y, EPS);
     assert_close(sums.n_dot_l, 1.5, 1e-5);
-    // 1 (the sun) + 0.5 (the bulb).
-    assert_close(sums.attenuation, 1.5, 1e-5);
+    // The bulb's 0.5 (a directional light has no attenuation).
+    assert_close(sums.attenuation, 0.5, 1e-5);
     assert_close(sums.specular, 1.25, 1e-5);
     // The grey views clamp to 1; the normals view is 0.5 N + 0.5.
     let color = |view, lights: &[Light]| {
@@ -166,6 +166,13 @@ fn floor_scene(
 }
 
 fn spawn_lamps(world: &mut World) {
+    // A low sun (N.L = 0.29): it counts in N.L and the specular factor, not
+    // in the attenuation view.
+    world.spawn((
+        DebugCase,
+        PhongDirectionalLight::default(),
+        Transform::default().looking_to(Vec3::new(1.0, -0.3, 0.0), Vec3::Y),
+    ));
     world.spawn((
         DebugCase,
         PhongPointLight {

@@ -6,7 +6,7 @@
 #import bevy_phong::types::{
     PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
-    DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL,
+    DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
 }
 #import bevy_phong::bindings::{material, lights, light_grid, palette}
 #import bevy_phong::lighting::{
@@ -322,11 +322,14 @@ fn debug_color(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewe
     var attenuation = 0.0;
     var specular = 0.0;
     for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let arrival = light_arrival(walked_light(walk, k), position);
+        let light = walked_light(walk, k);
+        let arrival = light_arrival(light, position);
         if !arrival.reaches {
             continue;
         }
-        attenuation += arrival.factor;
+        if light.kind != KIND_DIRECTIONAL {
+            attenuation += arrival.factor;
+        }
         let d = dot(n, arrival.l);
         if d > 0.0 {
             n_dot_l += d;
