@@ -181,6 +181,21 @@ pub fn scene_from_world(
     Ok(scene)
 }
 
+/// The equation at pixel `(x, y)` of a `width` × `height` image of what
+/// `camera` sees, as the CPU scan-line renderer draws it: the triangle, the
+/// scan line's interpolation, the equation term by term and the bytes
+/// ([`reference::raster::trace`]). `None` where no triangle covers the pixel.
+/// What the room's probe (key `P`) shows.
+pub fn trace_pixel(
+    world: &mut World,
+    camera: Entity,
+    (width, height): (u32, u32),
+    (x, y): (u32, u32),
+) -> Result<Option<reference::raster::PixelTrace>, RasterError> {
+    let scene = scene_from_world(world, camera, width, height)?;
+    Ok(reference::raster::trace(&scene, x, y))
+}
+
 /// The camera and the clear colour's bytes.
 fn raster_camera(
     world: &World,

@@ -12,7 +12,7 @@ use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
-            [--color-mode rgba|index] [--benchmark FRAMES] [--gizmos]";
+            [--color-mode rgba|index] [--probe X,Y] [--benchmark FRAMES] [--gizmos]";
 
 /// Where the camera starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -45,6 +45,8 @@ pub struct Options {
     pub benchmark: Option<u32>,
     /// Start with the light gizmos shown.
     pub gizmos: bool,
+    /// Start with the probe (key `P`) on this pixel instead of the cursor.
+    pub probe: Option<UVec2>,
 }
 
 impl Options {
@@ -96,6 +98,16 @@ impl Options {
                         "perspective" => PhongInterpolation::Perspective,
                         other => return Err(format!("--interpolation: unknown `{other}`")),
                     }
+                }
+                "--probe" => {
+                    let text = value("--probe", &mut args)?;
+                    let (x, y) = text
+                        .split_once(',')
+                        .ok_or(format!("--probe: `{text}` is not X,Y"))?;
+                    options.probe = Some(UVec2::new(
+                        number("--probe", x.to_string())?,
+                        number("--probe", y.to_string())?,
+                    ));
                 }
                 "--color-mode" => {
                     options.color_mode = Some(match value("--color-mode", &mut args)?.as_str() {

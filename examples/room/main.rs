@@ -8,7 +8,7 @@
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
-//! `V` debug views, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
+//! `V` debug views, `P` the equation under the cursor, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -25,17 +25,25 @@
 //! specular factor, the lights walked per pixel (a heat map of the light
 //! grid), and back to the picture.
 //!
+//! `P` shows, for the pixel under the cursor, what makes its colour: Bevy's
+//! mesh ray cast names the object and the point; the CPU scan-line renderer
+//! traces the pixel (the triangle, the interpolation of the shading mode,
+//! `N`, `V`, each light's `L`, `d`, attenuation, spot factor, `N·L`, `R`,
+//! `(V·R)^n` and its terms, the totals, the colour) and a screenshot reads
+//! back the GPU's bytes there, with the difference.
+//!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
-//! scene-wide shading, and
+//! scene-wide shading, `--probe X,Y` starts with the probe on that pixel, and
 //! `--benchmark N` prints each mode's median frame time over `N` frames.
 
 mod camera;
 mod cli;
 mod models;
 mod overlay;
+mod probe;
 
 use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
 use bevy_phong::{gizmos::PhongLightGizmoPlugin, interop::PhongGltfPlugin, prelude::*};
@@ -78,6 +86,7 @@ fn main() -> AppExit {
         ))
         .insert_resource(options)
         .init_resource::<models::Models>()
+        .init_resource::<probe::Probe>()
         .add_systems(
             Startup,
             (
@@ -86,6 +95,8 @@ fn main() -> AppExit {
                 models::configure_gizmos,
                 camera::spawn_camera,
                 overlay::spawn_overlay,
+                probe::spawn_probe_panel,
+                probe::start_probe,
             ),
         )
         .add_systems(
@@ -96,6 +107,15 @@ fn main() -> AppExit {
                 cli::run_for_frames.run_if(models::models_loaded),
                 models::toggle_gizmos,
                 models::give_ramps_to_model_materials,
+                (
+                    probe::toggle_probe,
+                    probe::ray_cast_cursor,
+                    probe::trace_cursor,
+                    probe::update_probe_panel,
+                )
+                    .chain()
+                    .after(camera::fly_camera)
+                    .after(PhongSystems::Input),
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),

@@ -19,6 +19,7 @@
 //! - `exercises`: the exercise scenes show what their captions say.
 //! - `color_index`: OpenGL's colour-index lighting, by hand and on the GPU.
 //! - `debug_views`: the debug views, by hand and on the GPU.
+//! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
 
 mod color_index;
 mod debug_views;
@@ -32,6 +33,7 @@ mod normals;
 mod parity;
 mod paths;
 mod plugin;
+mod probe;
 mod raster;
 mod reference;
 mod sanitize;
