@@ -172,6 +172,8 @@ pub fn run_for_frames(
         return;
     };
     match *requested_at {
+        // One screenshot of the window at a time (the probe takes some).
+        None if !pending.is_empty() => {}
         None => {
             // So that an old file is not taken for this run's picture.
             std::fs::remove_file(path).ok();

@@ -20,6 +20,10 @@ use crate::{camera::FlyCamera, overlay::Overlay};
 /// How often the probe follows a moving cursor.
 const PROBE_INTERVAL: Duration = Duration::from_millis(250);
 
+/// How often it traces a still cursor's pixel again (the scene changes: keys,
+/// models loading, a moving camera).
+const PROBE_REFRESH: Duration = Duration::from_secs(1);
+
 /// What the probe shows.
 #[derive(Resource, Default)]
 pub struct Probe {
@@ -122,7 +126,7 @@ pub fn ray_cast_cursor(
 
 /// Traces the cursor's pixel on the CPU and asks for a screenshot to read
 /// the GPU's bytes there, when the cursor moved (at most every
-/// [`PROBE_INTERVAL`]).
+/// [`PROBE_INTERVAL`]) and every [`PROBE_REFRESH`] while it stays.
 pub fn trace_cursor(world: &mut World) {
     let now = world.resource::<Time<Real>>().elapsed();
     let probe = world.resource::<Probe>();
@@ -139,7 +143,10 @@ pub fn trace_cursor(world: &mut World) {
     let Some(pixel) = probed_pixel(window, fixed) else {
         return;
     };
-    if last.0 == Some(pixel) || last.1.is_some_and(|t| now - t < PROBE_INTERVAL) {
+    let since = last.1.map(|t| now - t);
+    if since.is_some_and(|s| s < PROBE_INTERVAL)
+        || (last.0 == Some(pixel) && since.is_some_and(|s| s < PROBE_REFRESH))
+    {
         return;
     }
     let mut cameras = world.query_filtered::<Entity, With<FlyCamera>>();
@@ -168,9 +175,14 @@ pub fn trace_cursor(world: &mut World) {
             probe.trace = format!("pixel ({}, {}): {e}", pixel.x, pixel.y);
         }
     }
-    world
-        .spawn(Screenshot::primary_window())
-        .observe(read_gpu_pixel(pixel));
+    // One screenshot of the window at a time (a second one in the same frame
+    // may be dropped): if one is pending, the next refresh asks again.
+    let mut pending = world.query_filtered::<(), With<Screenshot>>();
+    if pending.iter(world).next().is_none() {
+        world
+            .spawn(Screenshot::primary_window())
+            .observe(read_gpu_pixel(pixel));
+    }
 }
 
 /// Reads the bytes at `pixel` of a screenshot into the probe.
