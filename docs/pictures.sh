@@ -6,7 +6,7 @@
 #   bash docs/pictures.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --example render --example room
+cargo build --release --example render --example room --example plots
 render="${CARGO_TARGET_DIR:-target}/release/examples/render"
 room="${CARGO_TARGET_DIR:-target}/release/examples/room"
 scene=assets/scenes/room.phong.ron
@@ -39,6 +39,8 @@ done
 "$render" "$scene" --size "$size" --debug-view specular --out "$out/debug_specular.png"
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --debug-view lights --out "$out/debug_lights.png"
 "$render" assets/models/khronos/Duck.gltf --size 480x360 --out "$out/duck.png"
+# Attenuation curves of the room's lights and the specular lobe.
+"${CARGO_TARGET_DIR:-target}/release/examples/plots" "$scene" --out "$out"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.
 mkdir -p "$out/exercises"
 for exercise in floor_lamp coarse_sphere spot_edge mach_bands; do

@@ -90,52 +90,36 @@ fn the_lit_index_is_the_gl_formula() {
     // c = 16 + 0.476 (1 - 0.9) (47 - 16) + 0.9 (79 - 16)
     //   = 16 + 1.4756 + 56.7 = 74.1756, entry 74.
     let indices = ColorIndices::new(16.0, 47.0, 79.0);
-    let c = color_index(
-        &blinn(2.0),
-        indices,
-        &[light],
-        &lighting(Toggles::ALL_ON),
-        &facing_z(),
-        FROM_Z,
-    );
+    let index_with = |toggles: Toggles| {
+        color_index(
+            &blinn(2.0),
+            indices,
+            &[light],
+            &lighting(toggles),
+            &facing_z(),
+            FROM_Z,
+        )
+    };
+    let c = index_with(Toggles::ALL_ON);
     assert_close(c, 74.1756, 1e-4);
     assert_eq!(palette_entry(c, 256), 74);
-
     // With the specular term off: s = 0, c = 16 + 0.476 * 31 = 30.756.
-    let mut toggles = Toggles::ALL_ON;
-    toggles.specular = false;
-    let c = color_index(
-        &blinn(2.0),
-        indices,
-        &[light],
-        &lighting(toggles),
-        &facing_z(),
-        FROM_Z,
-    );
+    let c = index_with(Toggles {
+        specular: false,
+        ..Toggles::ALL_ON
+    });
     assert_close(c, 30.756, 1e-4);
     // With the diffuse term off: d = 0, c = 16 + 56.7 = 72.7.
-    let mut toggles = Toggles::ALL_ON;
-    toggles.diffuse = false;
-    let c = color_index(
-        &blinn(2.0),
-        indices,
-        &[light],
-        &lighting(toggles),
-        &facing_z(),
-        FROM_Z,
-    );
+    let c = index_with(Toggles {
+        diffuse: false,
+        ..Toggles::ALL_ON
+    });
     assert_close(c, 72.7, 1e-4);
     // With directional lights switched off there is no light: c = a_m.
-    let mut toggles = Toggles::ALL_ON;
-    toggles.directional = false;
-    let c = color_index(
-        &blinn(2.0),
-        indices,
-        &[light],
-        &lighting(toggles),
-        &facing_z(),
-        FROM_Z,
-    );
+    let c = index_with(Toggles {
+        directional: false,
+        ..Toggles::ALL_ON
+    });
     assert_close(c, 16.0, EPS);
 }
 

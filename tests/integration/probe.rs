@@ -42,16 +42,7 @@ fn the_probe_s_reference_colour_is_the_gpu_s_pixel_inside_faces() {
         return;
     };
     let scene = PhongScene::from_ron(ROOM).expect("the room scene");
-    let root = r
-        .world_mut()
-        .spawn((Transform::default(), Visibility::default()))
-        .id();
-    scene.spawn(r.world_mut(), root);
-    scene.settings().insert_into(r.world_mut());
-    let mut projection = scene.camera.projection();
-    projection.aspect_ratio = WIDTH as f32 / HEIGHT as f32;
-    let camera = r.camera_bundle_with(scene.camera.transform(), projection);
-    let camera = r.world_mut().spawn(camera).id();
+    let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
     let frame = r.render().expect("a frame");
     let world = r.world_mut();
     let lights = world.resource::<PhongGatheredLights>().lights().to_vec();

@@ -15,14 +15,14 @@ fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
     Some(both_of(&mut r, &scene, width, height))
 }
 
-/// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
-/// the same world on the CPU; returns both and despawns the scene again.
-pub(crate) fn both_of(
+/// Spawns `scene` under a new root with its settings, and its camera for a
+/// `width` × `height` image; returns the root and the camera.
+pub(crate) fn spawn_with_camera(
     r: &mut bevy_phong::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
-) -> (Frame, Frame) {
+) -> (Entity, Entity) {
     let root = r
         .world_mut()
         .spawn((Transform::default(), Visibility::default()))
@@ -33,6 +33,18 @@ pub(crate) fn both_of(
     projection.aspect_ratio = width as f32 / height as f32;
     let camera = r.camera_bundle_with(scene.camera.transform(), projection);
     let camera = r.world_mut().spawn(camera).id();
+    (root, camera)
+}
+
+/// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
+/// the same world on the CPU; returns both and despawns the scene again.
+pub(crate) fn both_of(
+    r: &mut bevy_phong::headless::HeadlessRenderer,
+    scene: &PhongScene,
+    width: u32,
+    height: u32,
+) -> (Frame, Frame) {
+    let (root, camera) = spawn_with_camera(r, scene, width, height);
     let gpu = r.render().expect("a frame");
     let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
     let cpu = Frame::from(render(&raster, 2));
