@@ -153,6 +153,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<PhongGatheredLights>()
             .register_type::<PhongSceneRoot>()
             .register_type::<scene::PhongSceneInstance>()
+            .register_type::<scene::PhongSceneItem>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::GatherLights

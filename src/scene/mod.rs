@@ -15,7 +15,9 @@
 //! - `validate`: what a well-formed file can still get wrong;
 //! - [`limits`]: what one file may ask for;
 //! - [`loader`]: the asset loader;
-//! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems.
+//! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems;
+//! - `capture`: the spawned scene as the world now has it, written back to
+//!   RON ([`PhongScene::captured`], [`PhongScene::to_ron`]).
 //!
 //! ```
 //! let scene = bevy_phong::scene::PhongScene::from_ron(r#"(
@@ -27,6 +29,7 @@
 //! assert_eq!(scene.objects.len(), 1);
 //! ```
 
+mod capture;
 pub mod format;
 pub mod limits;
 pub mod loader;
@@ -38,6 +41,7 @@ pub use format::{
     SceneLight, SceneLighting, SceneMaterial, SceneMesh, SceneObject, ScenePointLight,
     SceneShading, SceneSpotLight, SceneTransform,
 };
+pub use capture::PhongSceneItem;
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{
     PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,

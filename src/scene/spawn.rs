@@ -9,8 +9,12 @@ use bevy::{
     platform::collections::HashMap, prelude::*,
 };
 
-use super::format::{
-    PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
+use super::{
+    capture::PhongSceneItem,
+    format::{
+        PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb,
+        v3,
+    },
 };
 use crate::{
     Attenuation, ColorIndexPalette, LightingToggles, PhongDirectionalLight, PhongGlobalLighting,
@@ -275,7 +279,7 @@ impl PhongScene {
                 )
             })
             .collect();
-        for object in &self.objects {
+        for (i, object) in self.objects.iter().enumerate() {
             let Some(material) = materials.get(object.material.as_str()) else {
                 warn!(
                     "bevy_phong: scene object uses unknown material \"{}\"; skipped",
@@ -291,11 +295,12 @@ impl PhongScene {
                 MeshMaterial3d(material.clone()),
                 object.transform.to_transform(),
                 ChildOf(parent),
+                PhongSceneItem::Object(i),
             ));
             spawned.push(entity.id());
         }
-        for light in &self.lights {
-            let mut entity = world.spawn(ChildOf(parent));
+        for (i, light) in self.lights.iter().enumerate() {
+            let mut entity = world.spawn((ChildOf(parent), PhongSceneItem::Light(i)));
             spawned.push(entity.id());
             match light {
                 SceneLight::Point(light) => entity.insert(light.to_component()),

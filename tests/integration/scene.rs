@@ -710,3 +710,111 @@ fn an_optional_colour_is_written_as_some_of_its_channels() {
             .is_err()
     );
 }
+
+#[test]
+fn every_committed_scene_is_written_back_as_it_was_read() {
+    // `to_ron` writes what `from_ron` reads back to the same value.
+    for (name, text) in [
+        ("room", ROOM),
+        (
+            "every_field",
+            include_str!("../../assets/scenes/every_field.phong.ron"),
+        ),
+        (
+            "many_lights",
+            include_str!("../../assets/scenes/many_lights.phong.ron"),
+        ),
+        ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
+        (
+            "color_index",
+            include_str!("../../assets/scenes/color_index.phong.ron"),
+        ),
+    ]
+    .into_iter()
+    .chain(crate::exercises::EXERCISES)
+    {
+        let scene = PhongScene::from_ron(text).expect("a committed scene");
+        let written = scene.to_ron().expect("it serializes");
+        let back = PhongScene::from_ron(&written)
+            .unwrap_or_else(|e| panic!("{name}: the written file does not parse: {e}\n{written}"));
+        assert_eq!(back, scene, "{name}");
+    }
+}
+
+#[test]
+fn a_captured_scene_has_the_values_changed_at_run_time() {
+    use bevy_phong::scene::{PhongSceneItem, SceneTransform};
+    let scene = PhongScene::from_ron(
+        r#"(
+            materials: { "m": (texture: Some("textures/wood.png")), "n": () },
+            objects: [
+                (mesh: Cube(size: (1, 1, 1)), material: "m"),
+                (mesh: Cube(size: (1, 1, 1)), material: "n"),
+            ],
+            lights: [Point(position: (0, 3, 0)), Spot(position: (0, 2, 0), direction: (0, -1, 0))],
+        )"#,
+    )
+    .unwrap();
+    let mut app = scene_app();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
+    let spawned = scene.spawn(app.world_mut(), root);
+    let world = app.world_mut();
+    // The first object's material, the point light, the spot light and the
+    // second object's place change; so do the toggles.
+    let handle = world
+        .get::<MeshMaterial3d<PhongMaterial>>(spawned[0])
+        .unwrap()
+        .0
+        .clone();
+    world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .get_mut(&handle)
+        .unwrap()
+        .diffuse = Color::srgb(0.1, 0.2, 0.3);
+    world.get_mut::<PhongPointLight>(spawned[2]).unwrap().intensity = 0.5;
+    world.get_mut::<Transform>(spawned[2]).unwrap().translation = Vec3::new(1.0, 2.0, 3.0);
+    {
+        let mut spot = world.get_mut::<PhongSpotLight>(spawned[3]).unwrap();
+        spot.cutoff_angle = 20f32.to_radians();
+        spot.exponent = 4.0;
+    }
+    *world.get_mut::<Transform>(spawned[1]).unwrap() = Transform::from_xyz(4.0, 0.0, 0.0)
+        .with_rotation(Quat::from_rotation_y(90f32.to_radians()));
+    world.resource_mut::<LightingToggles>().0.specular = false;
+    assert_eq!(
+        world.get::<PhongSceneItem>(spawned[3]),
+        Some(&PhongSceneItem::Light(1))
+    );
+
+    let captured = scene.captured(world, root);
+    let m = &captured.materials["m"];
+    assert_close3(Vec3::from_array(m.diffuse), Vec3::new(0.1, 0.2, 0.3), 1e-6);
+    assert_eq!(m.texture.as_deref(), Some("textures/wood.png"));
+    assert_eq!(captured.materials["n"], scene.materials["n"]);
+    let SceneLight::Point(point) = &captured.lights[0] else {
+        panic!("a point light");
+    };
+    assert_eq!(point.intensity, 0.5);
+    assert_eq!(point.position, [1.0, 2.0, 3.0]);
+    let SceneLight::Spot(spot) = &captured.lights[1] else {
+        panic!("a spot light");
+    };
+    assert!((spot.cutoff_degrees - 20.0).abs() < 1e-4);
+    assert_eq!(spot.exponent, 4.0);
+    assert_close3(Vec3::from_array(spot.direction), Vec3::NEG_Y, 1e-6);
+    // 90 degrees about Y, written as degrees about X, Y, Z.
+    let t: &SceneTransform = &captured.objects[1].transform;
+    assert_eq!(t.translation, [4.0, 0.0, 0.0]);
+    assert_close3(
+        Vec3::from_array(t.rotation_degrees),
+        Vec3::new(0.0, 90.0, 0.0),
+        1e-3,
+    );
+    assert!(!captured.toggles.specular);
+    // What is written reads back as the captured scene.
+    let back = PhongScene::from_ron(&captured.to_ron().unwrap()).unwrap();
+    assert_eq!(back, captured);
+}
