@@ -8,7 +8,9 @@
 //!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
-//! `V` debug views, `P` the equation under the cursor, `L` light gizmos. Move with `W A S D`, `E`/`Space` up,
+//! `V` debug views, `P` the equation under the cursor, `L` light gizmos;
+//! `Tab` (or a click) selects a light or an object, the arrows change its
+//! parameters, `Ctrl+S` saves the room. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -32,6 +34,14 @@
 //! `(V·R)^n` and its terms, the totals, the colour) and a screenshot reads
 //! back the GPU's bytes there, with the difference.
 //!
+//! Live parameters: `Tab` selects the scene file's lights and objects in
+//! turn (a click on an object selects it); the up and down arrows pick one
+//! of its parameters (an object's material: `K_A`, `K_D`, `K_S` per channel,
+//! `n`, `I_E`; a light: `I0`, `kc`, `kl`, `kq`, spot exponent and cut-off,
+//! position), left and right change it (`Page Up`/`Page Down` ten steps),
+//! and the bottom panel shows the values. `Ctrl+S` writes the room as it now
+//! is to `assets/scenes/room.edited.phong.ron`.
+//!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
@@ -41,6 +51,7 @@
 
 mod camera;
 mod cli;
+mod edit;
 mod models;
 mod overlay;
 mod probe;
@@ -87,6 +98,7 @@ fn main() -> AppExit {
         .insert_resource(options)
         .init_resource::<models::Models>()
         .init_resource::<probe::Probe>()
+        .init_resource::<edit::Editing>()
         .add_systems(
             Startup,
             (
@@ -97,6 +109,7 @@ fn main() -> AppExit {
                 overlay::spawn_overlay,
                 probe::spawn_probe_panel,
                 probe::start_probe,
+                edit::spawn_edit_panel,
             ),
         )
         .add_systems(
@@ -116,6 +129,13 @@ fn main() -> AppExit {
                     .chain()
                     .after(camera::fly_camera)
                     .after(PhongSystems::Input),
+                (
+                    edit::select,
+                    edit::edit,
+                    edit::save,
+                    edit::update_edit_panel,
+                )
+                    .chain(),
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),

@@ -36,12 +36,12 @@ pub mod loader;
 mod spawn;
 mod validate;
 
+pub use capture::PhongSceneItem;
 pub use format::{
     DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneDirectionalLight, SceneError,
     SceneLight, SceneLighting, SceneMaterial, SceneMesh, SceneObject, ScenePointLight,
     SceneShading, SceneSpotLight, SceneTransform,
 };
-pub use capture::PhongSceneItem;
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{
     PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,

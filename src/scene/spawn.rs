@@ -12,8 +12,7 @@ use bevy::{
 use super::{
     capture::PhongSceneItem,
     format::{
-        PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb,
-        v3,
+        PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
     },
 };
 use crate::{

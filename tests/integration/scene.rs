@@ -774,15 +774,18 @@ fn a_captured_scene_has_the_values_changed_at_run_time() {
         .get_mut(&handle)
         .unwrap()
         .diffuse = Color::srgb(0.1, 0.2, 0.3);
-    world.get_mut::<PhongPointLight>(spawned[2]).unwrap().intensity = 0.5;
+    world
+        .get_mut::<PhongPointLight>(spawned[2])
+        .unwrap()
+        .intensity = 0.5;
     world.get_mut::<Transform>(spawned[2]).unwrap().translation = Vec3::new(1.0, 2.0, 3.0);
     {
         let mut spot = world.get_mut::<PhongSpotLight>(spawned[3]).unwrap();
         spot.cutoff_angle = 20f32.to_radians();
         spot.exponent = 4.0;
     }
-    *world.get_mut::<Transform>(spawned[1]).unwrap() = Transform::from_xyz(4.0, 0.0, 0.0)
-        .with_rotation(Quat::from_rotation_y(90f32.to_radians()));
+    *world.get_mut::<Transform>(spawned[1]).unwrap() =
+        Transform::from_xyz(4.0, 0.0, 0.0).with_rotation(Quat::from_rotation_y(90f32.to_radians()));
     world.resource_mut::<LightingToggles>().0.specular = false;
     assert_eq!(
         world.get::<PhongSceneItem>(spawned[3]),
