@@ -6,6 +6,7 @@
 //! room as it now is to a scene file ([`PhongScene::captured`]).
 
 use bevy::{
+    ecs::system::SystemParam,
     picking::mesh_picking::ray_cast::{MeshRayCast, MeshRayCastSettings},
     prelude::*,
     window::PrimaryWindow,
@@ -233,15 +234,21 @@ pub fn select(
     }
 }
 
+/// The three kinds of light (read, or changed by [`edit`]).
+#[derive(SystemParam)]
+pub struct SceneLights<'w, 's> {
+    points: Query<'w, 's, &'static mut PhongPointLight>,
+    spots: Query<'w, 's, &'static mut PhongSpotLight>,
+    suns: Query<'w, 's, &'static mut PhongDirectionalLight>,
+}
+
 /// The arrows pick and change the selected entity's parameters.
 pub fn edit(
     keys: Res<ButtonInput<KeyCode>>,
     mut editing: ResMut<Editing>,
     mut materials: ResMut<Assets<PhongMaterial>>,
     objects: Query<&MeshMaterial3d<PhongMaterial>>,
-    mut points: Query<&mut PhongPointLight>,
-    mut spots: Query<&mut PhongSpotLight>,
-    mut suns: Query<&mut PhongDirectionalLight>,
+    mut lights: SceneLights,
     mut transforms: Query<&mut Transform>,
 ) {
     let Some(entity) = editing.selected else {
@@ -252,11 +259,11 @@ pub fn edit(
     let list = {
         let selected = if let Some(m) = material.as_ref().and_then(|h| materials.get(h)) {
             Selected::Object(m)
-        } else if let Ok(l) = points.get(entity) {
+        } else if let Ok(l) = lights.points.get(entity) {
             Selected::Point(l, position)
-        } else if let Ok(l) = spots.get(entity) {
+        } else if let Ok(l) = lights.spots.get(entity) {
             Selected::Spot(l, position)
-        } else if let Ok(l) = suns.get(entity) {
+        } else if let Ok(l) = lights.suns.get(entity) {
             Selected::Directional(l)
         } else {
             return;
@@ -314,7 +321,7 @@ pub fn edit(
         }
         return;
     }
-    if let Ok(mut l) = points.get_mut(entity) {
+    if let Ok(mut l) = lights.points.get_mut(entity) {
         match p {
             Parameter::Intensity => l.intensity = non_negative(l.intensity),
             Parameter::Constant => l.attenuation.constant = non_negative(l.attenuation.constant),
@@ -322,7 +329,7 @@ pub fn edit(
             Parameter::Quadratic => l.attenuation.quadratic = non_negative(l.attenuation.quadratic),
             _ => {}
         }
-    } else if let Ok(mut l) = spots.get_mut(entity) {
+    } else if let Ok(mut l) = lights.spots.get_mut(entity) {
         match p {
             Parameter::Intensity => l.intensity = non_negative(l.intensity),
             Parameter::Constant => l.attenuation.constant = non_negative(l.attenuation.constant),
@@ -336,7 +343,7 @@ pub fn edit(
             }
             _ => {}
         }
-    } else if let Ok(mut l) = suns.get_mut(entity) {
+    } else if let Ok(mut l) = lights.suns.get_mut(entity) {
         l.intensity = non_negative(l.intensity);
     }
 }
@@ -394,9 +401,7 @@ pub fn update_edit_panel(
     editing: Res<Editing>,
     materials: Res<Assets<PhongMaterial>>,
     objects: Query<&MeshMaterial3d<PhongMaterial>>,
-    points: Query<&PhongPointLight>,
-    spots: Query<&PhongSpotLight>,
-    suns: Query<&PhongDirectionalLight>,
+    lights: SceneLights,
     items: Query<&PhongSceneItem>,
     transforms: Query<&Transform>,
     mut panel: Query<&mut Text, With<EditPanel>>,
@@ -413,11 +418,11 @@ pub fn update_edit_panel(
         let material = objects.get(entity).ok().and_then(|m| materials.get(&m.0));
         let (what, selected) = if let Some(m) = material {
             ("object", Selected::Object(m))
-        } else if let Ok(l) = points.get(entity) {
+        } else if let Ok(l) = lights.points.get(entity) {
             ("point light", Selected::Point(l, position))
-        } else if let Ok(l) = spots.get(entity) {
+        } else if let Ok(l) = lights.spots.get(entity) {
             ("spot light", Selected::Spot(l, position))
-        } else if let Ok(l) = suns.get(entity) {
+        } else if let Ok(l) = lights.suns.get(entity) {
             ("directional light", Selected::Directional(l))
         } else {
             text.0 = out;

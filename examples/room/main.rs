@@ -9,8 +9,8 @@
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
 //! `V` debug views, `P` the equation under the cursor, `L` light gizmos;
-//! `Tab` (or a click) selects a light or an object, the arrows change its
-//! parameters, `Ctrl+S` saves the room. Move with `W A S D`, `E`/`Space` up,
+//! `C` side by side; `Tab` (or a click) selects a light or an object, the
+//! arrows change its parameters, `Ctrl+S` saves the room. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -34,6 +34,9 @@
 //! `(V·R)^n` and its terms, the totals, the colour) and a screenshot reads
 //! back the GPU's bytes there, with the difference.
 //!
+//! `C` splits the window: the same camera's view twice, Gouraud | Phong
+//! shading, then Phong | Blinn specular, then back to one view.
+//!
 //! Live parameters: `Tab` selects the scene file's lights and objects in
 //! turn (a click on an object selects it); the up and down arrows pick one
 //! of its parameters (an object's material: `K_A`, `K_D`, `K_S` per channel,
@@ -51,6 +54,7 @@
 
 mod camera;
 mod cli;
+mod compare;
 mod edit;
 mod models;
 mod overlay;
@@ -99,6 +103,7 @@ fn main() -> AppExit {
         .init_resource::<models::Models>()
         .init_resource::<probe::Probe>()
         .init_resource::<edit::Editing>()
+        .init_resource::<compare::SideBySide>()
         .add_systems(
             Startup,
             (
@@ -129,6 +134,9 @@ fn main() -> AppExit {
                     .chain()
                     .after(camera::fly_camera)
                     .after(PhongSystems::Input),
+                (compare::cycle, compare::apply, compare::follow)
+                    .chain()
+                    .after(camera::fly_camera),
                 (
                     edit::select,
                     edit::edit,

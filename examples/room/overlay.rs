@@ -72,6 +72,7 @@ pub fn update_overlay(
         shading.debug_view.label()
     ));
     text.push_str("[P] the equation under the cursor\n");
+    text.push_str("[C] side by side\n");
     text.push_str("[L] light gizmos\n");
     text.push_str("\nW A S D, E/Q: move   drag mouse: look");
     for mut overlay in &mut overlay {

@@ -63,7 +63,7 @@ impl SceneLight {
         match self {
             Self::Point(file) => match entity.get::<PhongPointLight>() {
                 Some(l) => {
-                    let mut out = file.clone();
+                    let mut out = *file;
                     out.position = transform.translation.to_array();
                     out.color = rgb(l.color);
                     out.intensity = l.intensity;
@@ -79,7 +79,7 @@ impl SceneLight {
             },
             Self::Spot(file) => match entity.get::<PhongSpotLight>() {
                 Some(l) => {
-                    let mut out = file.clone();
+                    let mut out = *file;
                     out.position = transform.translation.to_array();
                     out.direction = forward;
                     out.color = rgb(l.color);
@@ -98,7 +98,7 @@ impl SceneLight {
             },
             Self::Directional(file) => match entity.get::<PhongDirectionalLight>() {
                 Some(l) => {
-                    let mut out = file.clone();
+                    let mut out = *file;
                     out.direction = forward;
                     out.color = rgb(l.color);
                     out.intensity = l.intensity;
