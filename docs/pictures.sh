@@ -67,6 +67,7 @@ fi
 "$room" --screenshot docs/room.png
 "$room" --gizmos --screenshot "$out/room_gizmos.png"
 "$room" --probe 780,480 --screenshot "$out/room_probe.png"
+"$room" --view spheres --side-by-side gouraud-phong --screenshot "$out/side_by_side.png"
 "$room" --view spheres --screenshot docs/shading_modes.png
 "$room" --view floor --shading gouraud --interpolation linear --screenshot "$out/floor_gouraud_linear.png"
 "$room" --view floor --shading gouraud --interpolation perspective --screenshot "$out/floor_gouraud_perspective.png"

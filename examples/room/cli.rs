@@ -12,7 +12,8 @@ use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
-            [--color-mode rgba|index] [--probe X,Y] [--benchmark FRAMES] [--gizmos]";
+            [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn]
+            [--benchmark FRAMES] [--gizmos]";
 
 /// Where the camera starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -47,6 +48,8 @@ pub struct Options {
     pub gizmos: bool,
     /// Start with the probe (key `P`) on this pixel instead of the cursor.
     pub probe: Option<UVec2>,
+    /// Start side by side (key `C`).
+    pub side_by_side: Option<crate::compare::Comparison>,
 }
 
 impl Options {
@@ -98,6 +101,15 @@ impl Options {
                         "perspective" => PhongInterpolation::Perspective,
                         other => return Err(format!("--interpolation: unknown `{other}`")),
                     }
+                }
+                "--side-by-side" => {
+                    use crate::compare::Comparison;
+                    options.side_by_side =
+                        Some(match value("--side-by-side", &mut args)?.as_str() {
+                            "gouraud-phong" => Comparison::GouraudPhong,
+                            "phong-blinn" => Comparison::PhongBlinn,
+                            other => return Err(format!("--side-by-side: unknown `{other}`")),
+                        })
                 }
                 "--probe" => {
                     let text = value("--probe", &mut args)?;

@@ -71,6 +71,84 @@ pub struct Copy {
     half: usize,
 }
 
+/// The halves' materials made for the comparison shown.
+#[derive(Default)]
+pub struct MadeMaterials {
+    handles: HashMap<(AssetId<PhongMaterial>, usize), Handle<PhongMaterial>>,
+    for_comparison: Option<Comparison>,
+}
+
+/// An original that has its two copies.
+#[derive(Component)]
+pub struct Copied;
+
+/// The visible meshes drawn with a `PhongMaterial` that have no copies yet.
+type UncopiedQuery<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static Mesh3d,
+        &'static MeshMaterial3d<PhongMaterial>,
+        &'static GlobalTransform,
+        &'static InheritedVisibility,
+    ),
+    (Without<Copy>, Without<Copied>),
+>;
+
+/// The copies and what they copy.
+type CopiesOf<'w, 's> = Query<'w, 's, (Entity, &'static Copy)>;
+
+/// While comparing: two copies (one per half, on render layers 1 and 2) of
+/// every visible mesh drawn with a `PhongMaterial` that has none yet (the
+/// scene as it spawns, the glTF models as they load).
+pub fn copy_new_meshes(
+    mut commands: Commands,
+    side: Res<SideBySide>,
+    drawn: UncopiedQuery,
+    (copies, copied): (CopiesOf, Query<(), With<Copied>>),
+    mut materials: ResMut<Assets<PhongMaterial>>,
+    mut made: Local<MadeMaterials>,
+) {
+    let made = &mut *made;
+    if made.for_comparison != side.comparison {
+        made.handles.clear();
+        made.for_comparison = side.comparison;
+    }
+    let Some(comparison) = side.comparison else {
+        return;
+    };
+    // Copies of what is gone (a reloaded scene file) go too.
+    for (entity, copy) in &copies {
+        if !copied.contains(copy.original) {
+            commands.entity(entity).despawn();
+        }
+    }
+    for (original, mesh, material, global, visibility) in &drawn {
+        if !visibility.get() {
+            continue;
+        }
+        let Some(values) = materials.get(&material.0).cloned() else {
+            continue;
+        };
+        for half in 0..2 {
+            let handle = made
+                .handles
+                .entry((material.0.id(), half))
+                .or_insert_with(|| materials.add(comparison.material(half, &values)))
+                .clone();
+            commands.spawn((
+                Copy { original, half },
+                Mesh3d(mesh.0.clone()),
+                MeshMaterial3d(handle),
+                global.compute_transform(),
+                RenderLayers::layer(half + 1),
+            ));
+        }
+        commands.entity(original).insert(Copied);
+    }
+}
+
 /// What the comparison spawned besides the copies: the right camera, the UI
 /// camera, the labels.
 #[derive(Component)]
@@ -79,6 +157,22 @@ pub struct ComparisonPart;
 /// The right half's camera.
 #[derive(Component)]
 pub struct RightCamera;
+
+/// `--side-by-side`: start with that comparison, once the scene is there.
+pub fn start(
+    options: Res<crate::cli::Options>,
+    spawned: Query<(), Added<bevy_phong::scene::PhongSceneRootSpawned>>,
+    mut side: ResMut<SideBySide>,
+    mut started: Local<bool>,
+) {
+    if let Some(comparison) = options.side_by_side
+        && !*started
+        && !spawned.is_empty()
+    {
+        *started = true;
+        side.comparison = Some(comparison);
+    }
+}
 
 pub fn cycle(keys: Res<ButtonInput<KeyCode>>, mut side: ResMut<SideBySide>) {
     if keys.just_pressed(KeyCode::KeyC) {
@@ -101,6 +195,11 @@ pub fn apply(world: &mut World) {
     let old: Vec<Entity> = old.iter(world).collect();
     for e in old {
         world.despawn(e);
+    }
+    let mut copied = world.query_filtered::<Entity, With<Copied>>();
+    let copied: Vec<Entity> = copied.iter(world).collect();
+    for e in copied {
+        world.entity_mut(e).remove::<Copied>();
     }
     let mut main = world.query_filtered::<Entity, With<FlyCamera>>();
     let Ok(main) = main.single(world) else {
@@ -126,45 +225,6 @@ pub fn apply(world: &mut World) {
         }
     }
     world.resource_mut::<PhongShading>().override_mode = None;
-
-    // Two copies of every visible mesh drawn with a PhongMaterial.
-    let mut drawn = world.query_filtered::<(
-        Entity,
-        &Mesh3d,
-        &MeshMaterial3d<PhongMaterial>,
-        &GlobalTransform,
-        &InheritedVisibility,
-    ), Without<Copy>>();
-    let drawn: Vec<(Entity, Handle<Mesh>, Handle<PhongMaterial>, Transform)> = drawn
-        .iter(world)
-        .filter(|(.., v)| v.get())
-        .map(|(e, mesh, m, g, _)| (e, mesh.0.clone(), m.0.clone(), g.compute_transform()))
-        .collect();
-    let mut made: HashMap<(AssetId<PhongMaterial>, usize), Handle<PhongMaterial>> =
-        HashMap::default();
-    for (original, mesh, material, transform) in drawn {
-        for half in 0..2 {
-            let handle = match made.get(&(material.id(), half)) {
-                Some(h) => h.clone(),
-                None => {
-                    let Some(m) = world.resource::<Assets<PhongMaterial>>().get(&material) else {
-                        continue;
-                    };
-                    let copy = comparison.material(half, m);
-                    let h = world.resource_mut::<Assets<PhongMaterial>>().add(copy);
-                    made.insert((material.id(), half), h.clone());
-                    h
-                }
-            };
-            world.spawn((
-                Copy { original, half },
-                Mesh3d(mesh.clone()),
-                MeshMaterial3d(handle),
-                transform,
-                RenderLayers::layer(half + 1),
-            ));
-        }
-    }
 
     // The left half: the room's camera; the right: a second one; the UI: a
     // camera of its own over the whole window.

@@ -49,7 +49,8 @@
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
-//! scene-wide shading, `--probe X,Y` starts with the probe on that pixel, and
+//! scene-wide shading, `--probe X,Y` starts with the probe on that pixel,
+//! `--side-by-side gouraud-phong|phong-blinn` with the window split, and
 //! `--benchmark N` prints each mode's median frame time over `N` frames.
 
 mod camera;
@@ -133,10 +134,21 @@ fn main() -> AppExit {
                 )
                     .chain()
                     .after(camera::fly_camera)
-                    .after(PhongSystems::Input),
-                (compare::cycle, compare::apply, compare::follow)
+                    .after(PhongSystems::Input)
+                    // After `--screenshot` asks for its picture, so that the
+                    // probe sees it pending and does not ask in the same
+                    // frame (Bevy drops a second screenshot of a window).
+                    .after(cli::run_for_frames),
+                (
+                    compare::start,
+                    compare::cycle,
+                    compare::apply,
+                    compare::copy_new_meshes,
+                    compare::follow,
+                )
                     .chain()
-                    .after(camera::fly_camera),
+                    .after(camera::fly_camera)
+                    .after(PhongSystems::Scenes),
                 (
                     edit::select,
                     edit::edit,
