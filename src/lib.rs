@@ -47,7 +47,9 @@ pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
 pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
-pub use shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode};
+pub use shading::{
+    ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode,
+};
 pub use toggles::{LightingToggle, LightingToggles};
 
 /// `use bevy_phong::prelude::*;` brings into scope what an app writes: the
@@ -59,7 +61,7 @@ pub mod prelude {
         PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
         PhongInterpolation, PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin,
         PhongPointLight, PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems,
-        RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
+        PinnedShading, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
     };
 }
 

@@ -133,6 +133,8 @@ pub fn scene_from_world(
             double_sided: material.double_sided,
             shading: material.key().shading,
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
+            viewer: material.pinned.viewer,
+            interpolation: material.pinned.interpolation,
         };
         let (mesh, world_from_local) = match skin {
             // Skinned: the vertices in world space, per vertex as Bevy's

@@ -8,6 +8,7 @@
 
 use bevy::prelude::*;
 
+use crate::reference::ViewerModel;
 pub use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
 
 /// Scene-wide shading: an override of every material's [`ShadingMode`], the
@@ -86,5 +87,44 @@ impl PhongShading {
     /// The mode a material whose own mode is `own` is shaded in.
     pub fn effective_mode(&self, own: ShadingMode) -> ShadingMode {
         self.override_mode.unwrap_or(own)
+    }
+}
+
+/// Scene-wide settings one material keeps its own value of, whatever the
+/// scene says ([`PhongMaterial::pinned`](crate::PhongMaterial::pinned)):
+/// what lets two materials in one frame differ in a setting that is
+/// otherwise the whole scene's, as a side-by-side comparison of that setting
+/// needs. `None` (the default): the scene's value.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+#[serde(default)]
+pub struct PinnedShading {
+    /// The local or infinite viewer instead of
+    /// [`PhongGlobalLighting::viewer`](crate::PhongGlobalLighting::viewer)
+    /// (a pipeline key: `PHONG_VIEWER_LOCAL` or `PHONG_VIEWER_INFINITE`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub viewer: Option<ViewerModel>,
+    /// Screen-linear or perspective-correct interpolation instead of
+    /// [`PhongShading::interpolation`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub interpolation: Option<PhongInterpolation>,
+}
+
+impl PinnedShading {
+    /// Whether nothing is pinned (the scene decides everything).
+    pub fn is_none(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// The viewer model under a scene whose own is `scene`.
+    pub fn viewer_or(&self, scene: ViewerModel) -> ViewerModel {
+        self.viewer.unwrap_or(scene)
+    }
+
+    /// The interpolation under a scene whose own is `scene`.
+    pub fn interpolation_or(&self, scene: PhongInterpolation) -> PhongInterpolation {
+        self.interpolation.unwrap_or(scene)
     }
 }

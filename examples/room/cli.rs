@@ -12,7 +12,7 @@ use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 pub const USAGE: &str =
     "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
-            [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn]
+            [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn|local-infinite|linear-perspective|phong-standard]
             [--benchmark FRAMES] [--gizmos]";
 
 /// Where the camera starts.
@@ -103,13 +103,11 @@ impl Options {
                     }
                 }
                 "--side-by-side" => {
-                    use crate::compare::Comparison;
-                    options.side_by_side =
-                        Some(match value("--side-by-side", &mut args)?.as_str() {
-                            "gouraud-phong" => Comparison::GouraudPhong,
-                            "phong-blinn" => Comparison::PhongBlinn,
-                            other => return Err(format!("--side-by-side: unknown `{other}`")),
-                        })
+                    let name = value("--side-by-side", &mut args)?;
+                    options.side_by_side = Some(
+                        crate::compare::Comparison::from_name(&name)
+                            .ok_or(format!("--side-by-side: unknown `{name}`"))?,
+                    );
                 }
                 "--probe" => {
                     let text = value("--probe", &mut args)?;

@@ -1,24 +1,30 @@
 //! Side by side (key `C`): the window split in two viewports of one camera,
 //! the room drawn twice with one thing changed between the halves:
-//! Gouraud | Phong shading, or Phong's `(V.R)^n` | Blinn's `(N.H)^n`.
+//! Gouraud | Phong shading, Phong's `(V.R)^n` | Blinn's `(N.H)^n`, the local
+//! | the infinite viewer, screen-linear | perspective-correct interpolation,
+//! and bevy_phong | Bevy's own `StandardMaterial` under the same lights.
 //!
 //! Each half sees its own copy of every mesh drawn with a `PhongMaterial`
 //! (on render layer 1 or 2), with a copy of its material changed for that
 //! half; the copies follow the originals' places and material values (the
 //! live parameters) every frame, and the lights are the same for both. The
-//! scene-wide shading override (`G`) is set aside while comparing (each copy
-//! has its own mode) and restored after. Comparisons of a scene-wide setting
-//! (local | infinite viewer, screen-linear | perspective) are not offered: one
-//! light buffer and one resolved pipeline key serve every view.
+//! viewer and the interpolation are scene-wide settings: each half's
+//! materials pin their own ([`PinnedShading`]). For `StandardMaterial`, the
+//! right half's copies get the nearest `StandardMaterial` and each Phong
+//! light a Bevy light that follows it (`bevy_phong::interop::to_bevy`).
+//! While Gouraud | Phong or Phong | Blinn is shown the scene-wide shading
+//! override (`G`) is set aside (each copy has its own mode) and restored
+//! after.
 
 use bevy::{
-    camera::{Viewport, visibility::RenderLayers},
+    camera::{Exposure, Viewport, visibility::RenderLayers},
     core_pipeline::tonemapping::Tonemapping,
+    light::{AmbientLight, DirectionalLight, PointLight, SpotLight},
     platform::collections::HashMap,
     prelude::*,
     window::PrimaryWindow,
 };
-use bevy_phong::prelude::*;
+use bevy_phong::{interop::to_bevy, prelude::*};
 
 use crate::camera::FlyCamera;
 
@@ -29,18 +35,72 @@ pub enum Comparison {
     GouraudPhong,
     /// Phong's `(V.R)^n` | Blinn's `(N.H)^n`, both Phong-shaded.
     PhongBlinn,
+    /// The local viewer | OpenGL's infinite viewer.
+    LocalInfinite,
+    /// Screen-linear | perspective-correct interpolation.
+    ScreenPerspective,
+    /// `PhongMaterial` | Bevy's `StandardMaterial` under Bevy lights made
+    /// from the Phong lights.
+    PhongStandard,
 }
 
 impl Comparison {
+    /// The cycle of key `C`, after "none", with the names `--side-by-side`
+    /// takes.
+    pub const ALL: [(Self, &'static str); 5] = [
+        (Self::GouraudPhong, "gouraud-phong"),
+        (Self::PhongBlinn, "phong-blinn"),
+        (Self::LocalInfinite, "local-infinite"),
+        (Self::ScreenPerspective, "linear-perspective"),
+        (Self::PhongStandard, "phong-standard"),
+    ];
+
+    /// The comparison `--side-by-side NAME` names.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().find(|(_, n)| *n == name).map(|(c, _)| *c)
+    }
+
+    /// The next in the cycle (`None`: back to one view).
+    fn next(this: Option<Self>) -> Option<Self> {
+        let at = this.and_then(|c| Self::ALL.iter().position(|(a, _)| *a == c));
+        match at {
+            None => Some(Self::ALL[0].0),
+            Some(i) => Self::ALL.get(i + 1).map(|(c, _)| *c),
+        }
+    }
+
     /// The halves' labels.
     fn labels(self) -> [&'static str; 2] {
         match self {
             Self::GouraudPhong => ["Gouraud shading", "Phong shading"],
             Self::PhongBlinn => ["Phong specular (V.R)^n", "Blinn specular (N.H)^n"],
+            Self::LocalInfinite => [
+                "local viewer: V = eye - P",
+                "infinite viewer: V = view axis (OpenGL's default)",
+            ],
+            Self::ScreenPerspective => [
+                "screen-linear interpolation (the slides)",
+                "perspective-correct interpolation",
+            ],
+            Self::PhongStandard => [
+                "bevy_phong PhongMaterial",
+                "Bevy StandardMaterial (PBR), the lights converted",
+            ],
         }
     }
 
-    /// The material of one half.
+    /// Whether the halves set the shading mode (then the scene-wide
+    /// override is set aside).
+    fn sets_modes(self) -> bool {
+        matches!(self, Self::GouraudPhong | Self::PhongBlinn)
+    }
+
+    /// Whether `half` is drawn with Bevy's `StandardMaterial`.
+    fn standard(self, half: usize) -> bool {
+        self == Self::PhongStandard && half == 1
+    }
+
+    /// The `PhongMaterial` of one half.
     fn material(self, half: usize, original: &PhongMaterial) -> PhongMaterial {
         let mut m = original.clone();
         match self {
@@ -51,13 +111,31 @@ impl Comparison {
                 m.shading = ShadingMode::Phong;
                 m.specular_model = [SpecularModel::Phong, SpecularModel::Blinn][half];
             }
+            Self::LocalInfinite => {
+                m.pinned.viewer = Some([ViewerModel::Local, ViewerModel::Infinite][half]);
+            }
+            Self::ScreenPerspective => {
+                m.pinned.interpolation = Some(
+                    [
+                        PhongInterpolation::ScreenLinear,
+                        PhongInterpolation::Perspective,
+                    ][half],
+                );
+            }
+            Self::PhongStandard => {}
         }
         m
     }
 }
 
-/// The comparison shown (key `C` cycles: none, Gouraud | Phong, Phong |
-/// Blinn), and the shading override set aside meanwhile.
+/// The exposure of the right half's camera, which the `StandardMaterial`
+/// side's lights and emission are converted for.
+fn right_exposure() -> f32 {
+    Exposure::default().exposure()
+}
+
+/// The comparison shown (key `C` cycles: none, then [`Comparison::ALL`]),
+/// and the shading override set aside meanwhile.
 #[derive(Resource, Default)]
 pub struct SideBySide {
     pub comparison: Option<Comparison>,
@@ -71,10 +149,12 @@ pub struct Copy {
     half: usize,
 }
 
-/// The halves' materials made for the comparison shown.
+/// The halves' materials made for the comparison shown: `PhongMaterial`s,
+/// and on the `StandardMaterial` side the Phong values each was made from.
 #[derive(Default)]
 pub struct MadeMaterials {
-    handles: HashMap<(AssetId<PhongMaterial>, usize), Handle<PhongMaterial>>,
+    phong: HashMap<(AssetId<PhongMaterial>, usize), Handle<PhongMaterial>>,
+    standard: HashMap<AssetId<PhongMaterial>, Handle<StandardMaterial>>,
     for_comparison: Option<Comparison>,
 }
 
@@ -99,6 +179,12 @@ type UncopiedQuery<'w, 's> = Query<
 /// The copies and what they copy.
 type CopiesOf<'w, 's> = Query<'w, 's, (Entity, &'static Copy)>;
 
+/// Both kinds of material asset.
+type MaterialAssets<'w> = (
+    ResMut<'w, Assets<PhongMaterial>>,
+    ResMut<'w, Assets<StandardMaterial>>,
+);
+
 /// While comparing: two copies (one per half, on render layers 1 and 2) of
 /// every visible mesh drawn with a `PhongMaterial` that has none yet (the
 /// scene as it spawns, the glTF models as they load).
@@ -107,12 +193,13 @@ pub fn copy_new_meshes(
     side: Res<SideBySide>,
     drawn: UncopiedQuery,
     (copies, copied): (CopiesOf, Query<(), With<Copied>>),
-    mut materials: ResMut<Assets<PhongMaterial>>,
+    (mut phong, mut standard): MaterialAssets,
     mut made: Local<MadeMaterials>,
 ) {
     let made = &mut *made;
     if made.for_comparison != side.comparison {
-        made.handles.clear();
+        made.phong.clear();
+        made.standard.clear();
         made.for_comparison = side.comparison;
     }
     let Some(comparison) = side.comparison else {
@@ -128,29 +215,40 @@ pub fn copy_new_meshes(
         if !visibility.get() {
             continue;
         }
-        let Some(values) = materials.get(&material.0).cloned() else {
+        let Some(values) = phong.get(&material.0).cloned() else {
             continue;
         };
         for half in 0..2 {
-            let handle = made
-                .handles
-                .entry((material.0.id(), half))
-                .or_insert_with(|| materials.add(comparison.material(half, &values)))
-                .clone();
-            commands.spawn((
+            let mut copy = commands.spawn((
                 Copy { original, half },
                 Mesh3d(mesh.0.clone()),
-                MeshMaterial3d(handle),
                 global.compute_transform(),
                 RenderLayers::layer(half + 1),
             ));
+            if comparison.standard(half) {
+                let handle = made
+                    .standard
+                    .entry(material.0.id())
+                    .or_insert_with(|| {
+                        standard.add(to_bevy::standard_material_like(&values, right_exposure()))
+                    })
+                    .clone();
+                copy.insert(MeshMaterial3d(handle));
+            } else {
+                let handle = made
+                    .phong
+                    .entry((material.0.id(), half))
+                    .or_insert_with(|| phong.add(comparison.material(half, &values)))
+                    .clone();
+                copy.insert(MeshMaterial3d(handle));
+            }
         }
         commands.entity(original).insert(Copied);
     }
 }
 
 /// What the comparison spawned besides the copies: the right camera, the UI
-/// camera, the labels.
+/// camera, the labels, the Bevy lights.
 #[derive(Component)]
 pub struct ComparisonPart;
 
@@ -176,11 +274,7 @@ pub fn start(
 
 pub fn cycle(keys: Res<ButtonInput<KeyCode>>, mut side: ResMut<SideBySide>) {
     if keys.just_pressed(KeyCode::KeyC) {
-        side.comparison = match side.comparison {
-            None => Some(Comparison::GouraudPhong),
-            Some(Comparison::GouraudPhong) => Some(Comparison::PhongBlinn),
-            Some(Comparison::PhongBlinn) => None,
-        };
+        side.comparison = Comparison::next(side.comparison);
     }
 }
 
@@ -190,7 +284,7 @@ pub fn apply(world: &mut World) {
         return;
     }
     let comparison = world.resource::<SideBySide>().comparison;
-    // Take down what was there.
+    // Take down what was there, and give back the shading override.
     let mut old = world.query_filtered::<Entity, Or<(With<Copy>, With<ComparisonPart>)>>();
     let old: Vec<Entity> = old.iter(world).collect();
     for e in old {
@@ -200,6 +294,9 @@ pub fn apply(world: &mut World) {
     let copied: Vec<Entity> = copied.iter(world).collect();
     for e in copied {
         world.entity_mut(e).remove::<Copied>();
+    }
+    if let Some(mode) = world.resource_mut::<SideBySide>().set_aside.take() {
+        world.resource_mut::<PhongShading>().override_mode = mode;
     }
     let mut main = world.query_filtered::<Entity, With<FlyCamera>>();
     let Ok(main) = main.single(world) else {
@@ -211,20 +308,13 @@ pub fn apply(world: &mut World) {
         if let Some(mut camera) = world.get_mut::<Camera>(main) {
             camera.viewport = None;
         }
-        let aside = world.resource_mut::<SideBySide>().set_aside.take();
-        if let Some(mode) = aside {
-            world.resource_mut::<PhongShading>().override_mode = mode;
-        }
         return;
     };
-    {
+    if comparison.sets_modes() {
         let shading = world.resource::<PhongShading>().override_mode;
-        let mut side = world.resource_mut::<SideBySide>();
-        if side.set_aside.is_none() {
-            side.set_aside = Some(shading);
-        }
+        world.resource_mut::<SideBySide>().set_aside = Some(shading);
+        world.resource_mut::<PhongShading>().override_mode = None;
     }
-    world.resource_mut::<PhongShading>().override_mode = None;
 
     // The left half: the room's camera; the right: a second one; the UI: a
     // camera of its own over the whole window.
@@ -242,6 +332,13 @@ pub fn apply(world: &mut World) {
             ..default()
         },
         Tonemapping::None,
+        Exposure::default(),
+        // Bevy's ambient light for this view only (its default global one
+        // would light the StandardMaterial side); set every frame.
+        AmbientLight {
+            brightness: 0.0,
+            ..default()
+        },
         transform,
         RenderLayers::layer(2),
     ));
@@ -280,7 +377,11 @@ type LeftCameraQuery<'w, 's> = Query<
 type RightCameraQuery<'w, 's> = Query<
     'w,
     's,
-    (&'static mut Camera, &'static mut Transform),
+    (
+        &'static mut Camera,
+        &'static mut Transform,
+        &'static mut AmbientLight,
+    ),
     (With<RightCamera>, Without<Copy>),
 >;
 type CopiesQuery<'w, 's> = Query<
@@ -288,25 +389,27 @@ type CopiesQuery<'w, 's> = Query<
     's,
     (
         &'static Copy,
-        &'static MeshMaterial3d<PhongMaterial>,
         &'static mut Transform,
+        Option<&'static MeshMaterial3d<PhongMaterial>>,
+        Option<&'static MeshMaterial3d<StandardMaterial>>,
     ),
     (Without<RightCamera>, Without<FlyCamera>),
 >;
 
 /// Every frame while comparing: the halves' viewports, the right camera at
-/// the left one's place, the copies at their originals' places and with
-/// their values.
+/// the left one's place (with Bevy's ambient light for the scene's), the
+/// copies at their originals' places and with their values.
 pub fn follow(
-    side: Res<SideBySide>,
-    windows: Query<&Window, With<PrimaryWindow>>,
-    mut main: LeftCameraQuery,
-    mut right: RightCameraQuery,
+    (side, windows): (Res<SideBySide>, Query<&Window, With<PrimaryWindow>>),
+    (mut main, mut right): (LeftCameraQuery, RightCameraQuery),
     mut copies: CopiesQuery,
     originals: Query<(&GlobalTransform, &MeshMaterial3d<PhongMaterial>), Without<Copy>>,
-    mut materials: ResMut<Assets<PhongMaterial>>,
+    (mut phong, mut standard): MaterialAssets,
+    (lighting, toggles): (Res<PhongGlobalLighting>, Res<LightingToggles>),
+    mut converted: Local<HashMap<AssetId<StandardMaterial>, PhongMaterial>>,
 ) {
     let Some(comparison) = side.comparison else {
+        converted.clear();
         return;
     };
     let Ok(window) = windows.single() else {
@@ -332,15 +435,21 @@ pub fn follow(
     if !placed(&left_camera.viewport, 0) {
         left_camera.viewport = viewport(0);
     }
-    if let Ok((mut camera, mut transform)) = right.single_mut() {
+    if let Ok((mut camera, mut transform, mut ambient)) = right.single_mut() {
         if !placed(&camera.viewport, half.x) {
             camera.viewport = viewport(half.x);
         }
         if *transform != *left_transform {
             *transform = *left_transform;
         }
+        let (color, brightness) = to_bevy::bevy_ambient(lighting.ambient, right_exposure());
+        let brightness = if toggles.0.ambient { brightness } else { 0.0 };
+        if ambient.color != color || ambient.brightness != brightness {
+            ambient.color = color;
+            ambient.brightness = brightness;
+        }
     }
-    for (copy, material, mut transform) in &mut copies {
+    for (copy, mut transform, phong_copy, standard_copy) in &mut copies {
         let Ok((global, original)) = originals.get(copy.original) else {
             continue;
         };
@@ -349,18 +458,27 @@ pub fn follow(
             *transform = placed;
         }
         // The half's material: the original's values, changed for the half.
-        let Some(values) = materials.get(&original.0).cloned() else {
+        let Some(values) = phong.get(&original.0).cloned() else {
             continue;
         };
-        let wanted = comparison.material(copy.half, &values);
-        let differs = materials
-            .get(&material.0)
-            .is_some_and(|m| !same_values(m, &wanted));
-        if differs && let Some(mut m) = materials.get_mut(&material.0) {
-            *m = PhongMaterial {
-                computed: m.computed,
-                ..wanted
-            };
+        if let Some(material) = phong_copy {
+            let wanted = comparison.material(copy.half, &values);
+            let differs = phong
+                .get(&material.0)
+                .is_some_and(|m| !same_values(m, &wanted));
+            if differs && let Some(mut m) = phong.get_mut(&material.0) {
+                *m = PhongMaterial {
+                    computed: m.computed,
+                    ..wanted
+                };
+            }
+        }
+        if let Some(material) = standard_copy
+            && converted.get(&material.0.id()) != Some(&values)
+            && let Some(mut m) = standard.get_mut(&material.0)
+        {
+            *m = to_bevy::standard_material_like(&values, right_exposure());
+            converted.insert(material.0.id(), values);
         }
     }
 }
@@ -371,4 +489,109 @@ fn same_values(a: &PhongMaterial, b: &PhongMaterial) -> bool {
         computed: b.computed,
         ..a.clone()
     } == *b
+}
+
+/// A Bevy light standing in for a Phong light on the `StandardMaterial`
+/// side.
+#[derive(Component)]
+pub struct LightCopy {
+    original: Entity,
+}
+
+type PhongLights<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static GlobalTransform,
+        &'static InheritedVisibility,
+        AnyOf<(
+            Ref<'static, PhongPointLight>,
+            Ref<'static, PhongSpotLight>,
+            Ref<'static, PhongDirectionalLight>,
+        )>,
+    ),
+    Without<LightCopy>,
+>;
+
+/// The stand-ins: what they stand for, their place and visibility, and
+/// whether they have their Bevy light yet.
+type StandIns<'w, 's> = Query<
+    'w,
+    's,
+    (
+        Entity,
+        &'static LightCopy,
+        &'static mut Transform,
+        &'static mut Visibility,
+        (Has<PointLight>, Has<SpotLight>, Has<DirectionalLight>),
+    ),
+>;
+
+/// While `StandardMaterial` is compared: a Bevy light for each Phong light
+/// (on the right half's layer), at its place and converted from its values
+/// every frame, hidden where the light or its kind is off; removed with it.
+pub fn follow_lights(
+    mut commands: Commands,
+    side: Res<SideBySide>,
+    lights: PhongLights,
+    mut copies: StandIns,
+    toggles: Res<LightingToggles>,
+) {
+    if side.comparison != Some(Comparison::PhongStandard) {
+        return;
+    }
+    let e = right_exposure();
+    let mut have = HashMap::<Entity, Entity>::default();
+    for (copy, light, mut transform, mut visibility, (p, s, d)) in &mut copies {
+        let has_light = p || s || d;
+        let Ok((_, global, inherited, (point, spot, sun))) = lights.get(light.original) else {
+            commands.entity(copy).despawn();
+            continue;
+        };
+        have.insert(light.original, copy);
+        let placed = global.compute_transform();
+        if *transform != placed {
+            *transform = placed;
+        }
+        let kind_on = (point.is_some() && toggles.0.point)
+            || (spot.is_some() && toggles.0.spot)
+            || (sun.is_some() && toggles.0.directional);
+        let shown = if inherited.get() && kind_on {
+            Visibility::Inherited
+        } else {
+            Visibility::Hidden
+        };
+        visibility.set_if_neq(shown);
+        let changed = point.as_ref().is_some_and(|l| l.is_changed())
+            || spot.as_ref().is_some_and(|l| l.is_changed())
+            || sun.as_ref().is_some_and(|l| l.is_changed());
+        if has_light && !changed {
+            continue;
+        }
+        if let Some(point) = point {
+            commands
+                .entity(copy)
+                .insert(to_bevy::bevy_point_light(&point, e));
+        } else if let Some(spot) = spot {
+            commands
+                .entity(copy)
+                .insert(to_bevy::bevy_spot_light(&spot, e));
+        } else if let Some(sun) = sun {
+            commands
+                .entity(copy)
+                .insert(to_bevy::bevy_directional_light(&sun, e));
+        }
+    }
+    for (original, global, _, _) in &lights {
+        if !have.contains_key(&original) {
+            commands.spawn((
+                ComparisonPart,
+                LightCopy { original },
+                global.compute_transform(),
+                Visibility::Hidden,
+                RenderLayers::layer(2),
+            ));
+        }
+    }
 }

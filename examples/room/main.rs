@@ -145,6 +145,7 @@ fn main() -> AppExit {
                     compare::apply,
                     compare::copy_new_meshes,
                     compare::follow,
+                    compare::follow_lights,
                 )
                     .chain()
                     .after(camera::fly_camera)

@@ -8,7 +8,7 @@ use bevy::{prelude::*, shader::ShaderDefVal};
 
 use super::PhongMaterial;
 use crate::{
-    reference::SpecularModel,
+    reference::{SpecularModel, ViewerModel},
     shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode},
 };
 
@@ -93,8 +93,13 @@ pub struct PhongMaterialKey {
     pub alpha_mask: bool,
     /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
     pub shading: ShadingMode,
-    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`).
+    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`),
+    /// the material's pinned one or the scene's.
     pub interpolation: PhongInterpolation,
+    /// The viewer model the material pins (`PHONG_VIEWER_LOCAL`,
+    /// `PHONG_VIEWER_INFINITE`); `None`: the scene's, a flag of the light
+    /// buffer.
+    pub viewer: Option<ViewerModel>,
     /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
     /// are then not applied).
     pub color_mode: ColorMode,
@@ -146,6 +151,11 @@ impl PhongMaterialKey {
         }
         if self.interpolation == PhongInterpolation::Perspective {
             defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
+        }
+        match self.viewer {
+            Some(ViewerModel::Local) => defs.push("PHONG_VIEWER_LOCAL".into()),
+            Some(ViewerModel::Infinite) => defs.push("PHONG_VIEWER_INFINITE".into()),
+            None => {}
         }
         if self.color_index() {
             defs.push("PHONG_COLOR_INDEX".into());

@@ -31,7 +31,7 @@ use crate::{
     render::GpuPhongMaterial,
     sanitize::Sanitizer,
     settings::PhongColorSpace,
-    shading::ShadingMode,
+    shading::{PinnedShading, ShadingMode},
 };
 
 pub use crate::reference::SpecularModel;
@@ -120,6 +120,9 @@ pub struct PhongMaterial {
     /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
     /// replaces it for the whole scene.
     pub shading: ShadingMode,
+    /// Scene-wide settings this material keeps its own value of (the viewer
+    /// model, the interpolation); default: none, the scene's everywhere.
+    pub pinned: PinnedShading,
     /// The scene-wide [`PhongShading`](crate::PhongShading) as resolved into
     /// this material by the plugin ([`resolve_phong_shading`]), so that the
     /// pipeline key is a function of the material alone. Leave it at its
@@ -144,6 +147,7 @@ impl Default for PhongMaterial {
             double_sided: false,
             color_indices: ColorIndices::default(),
             shading: ShadingMode::Phong,
+            pinned: PinnedShading::default(),
             computed: ComputedPhongShading::default(),
         }
     }
@@ -216,7 +220,8 @@ impl PhongMaterial {
             specular_textured: self.specular_texture.is_some(),
             alpha_mask: self.alpha_cutoff.is_some(),
             shading: self.computed.effective_mode(self.shading),
-            interpolation: self.computed.interpolation(),
+            interpolation: self.pinned.interpolation_or(self.computed.interpolation()),
+            viewer: self.pinned.viewer,
             color_mode: self.computed.shading().color_mode,
             debug_view: self.computed.shading().debug_view,
         }

@@ -182,6 +182,12 @@ pub struct RasterMaterial {
     pub shading: ShadingMode,
     /// The colour indices `a_m`, `d_m`, `s_m` (colour-index mode only).
     pub color_indices: ColorIndices,
+    /// The viewer model this material pins; `None`: the scene's
+    /// ([`Lighting::viewer`]).
+    pub viewer: Option<ViewerModel>,
+    /// The interpolation this material pins; `None`: the scene's
+    /// ([`RasterScene::interpolation`]).
+    pub interpolation: Option<PhongInterpolation>,
 }
 
 /// A mesh of [`RasterScene::meshes`] placed in the world with a material.
@@ -273,11 +279,22 @@ impl RasterScene {
         self.display_space || self.debug_view != DebugView::Off
     }
 
+    /// The viewer `m` is lit for: its pinned viewer model or the scene's.
+    fn viewer_of(&self, m: &RasterMaterial) -> Viewer {
+        self.camera.viewer(m.viewer.unwrap_or(self.lighting.viewer))
+    }
+
+    /// The interpolation of `m`'s shading values: its pinned one or the
+    /// scene's.
+    fn interpolation_of(&self, m: &RasterMaterial) -> PhongInterpolation {
+        m.interpolation.unwrap_or(self.interpolation)
+    }
+
     /// The lit colour of `m` at `point`: the equation with the maps' texels
     /// (RGBA mode), or the palette's colour of the lit index (colour-index
     /// mode).
     fn lit_color(&self, m: &RasterMaterial, point: &SurfacePoint, texels: Texels) -> Vec3 {
-        let viewer = self.camera.viewer(self.lighting.viewer);
+        let viewer = self.viewer_of(m);
         if self.debug_view != DebugView::Off {
             let walked = self
                 .lights
@@ -451,8 +468,8 @@ fn vertex_stage(
     });
     let m = &object.material;
     let textured = has_maps(m) && mesh.uvs.is_some();
-    let viewer = scene.camera.viewer(scene.lighting.viewer);
-    let shading_linear = scene.interpolation == PhongInterpolation::ScreenLinear;
+    let viewer = scene.viewer_of(m);
+    let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
         let point = SurfacePoint {
             position,
@@ -1083,7 +1100,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
     let object = &scene.objects[tri.object];
     let m = &object.material;
     let color = fragment_color(scene, tri, &f).expect("a fragment that is drawn");
-    let viewer = scene.camera.viewer(scene.lighting.viewer);
+    let viewer = scene.viewer_of(m);
     let layout = tri.layout;
     let vertex = |k: usize| -> Vec3 {
         let v = &tri.vertices[k];

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::{
     ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight,
     PhongGlobalLighting, PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading,
-    PhongSpotLight, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
+    PhongSpotLight, PinnedShading, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
     reference::color_index::ColorIndices,
 };
 
@@ -289,6 +289,12 @@ pub struct SceneMaterial {
     /// Default none: a ramp of the material's own colours is added to the
     /// palette for it.
     pub color_indices: Option<ColorIndices>,
+    /// Scene-wide settings the material keeps its own value of
+    /// ([`PhongMaterial::pinned`]): `pinned: (viewer: Some(Infinite))`,
+    /// `pinned: (interpolation: Some(Perspective))`. Default none (and not
+    /// written).
+    #[serde(skip_serializing_if = "PinnedShading::is_none")]
+    pub pinned: PinnedShading,
 }
 
 impl Default for SceneMaterial {
@@ -311,6 +317,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             shading: m.shading,
             texture: None,
             color_indices: (m.color_indices != ColorIndices::default()).then_some(m.color_indices),
+            pinned: m.pinned,
         }
     }
 }

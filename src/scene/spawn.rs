@@ -96,6 +96,7 @@ impl SceneMaterial {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
             shading: self.shading,
+            pinned: self.pinned,
             ..default()
         }
     }

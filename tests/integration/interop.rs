@@ -11,6 +11,7 @@ use bevy_phong::{
         PhongBevyLightsPlugin, phong_ambient, phong_directional_light, phong_point_light,
         phong_spot_light,
     },
+    interop::{gltf::spot_exponent_for_cones, to_bevy},
     prelude::*,
 };
 
@@ -65,6 +66,111 @@ fn bevy_light_units_convert_as_documented() {
     // 80 cd/m^2 of white: 80 x 1.001906e-3 = 0.0801525.
     let ambient = phong_ambient(Color::WHITE, 80.0, EXPOSURE).to_linear();
     assert_close(ambient.red, 0.080_152_5, 1e-6);
+}
+
+#[test]
+fn phong_lights_and_materials_convert_to_bevy_as_documented() {
+    let e = 0.5;
+    // A point light of I0 = 2 under exposure 0.5: 4 pi^2 x 2 / 0.5 =
+    // 157.9137 lm; the bridge, the other way, reads back I0 = 2.
+    let point = PhongPointLight {
+        intensity: 2.0,
+        range: Some(6.0),
+        diffuse_color: Some(Color::srgb(1.0, 0.5, 0.25)),
+        ..default()
+    };
+    let bevy_point = to_bevy::bevy_point_light(&point, e);
+    assert_close(bevy_point.intensity, 157.913_67, 1e-3);
+    assert_eq!(bevy_point.range, 6.0);
+    let color = bevy_point.color.to_srgba();
+    assert_close(color.green, 0.5, 1e-6);
+    assert_close(color.blue, 0.25, 1e-6);
+    assert_close(phong_point_light(&bevy_point, e).intensity, 2.0, 1e-6);
+    // No range: where I0 / d^2 = 1/255, d = sqrt(255 x 2) = 22.583.
+    let unranged = to_bevy::bevy_point_light(
+        &PhongPointLight {
+            range: None,
+            ..point
+        },
+        e,
+    );
+    assert_close(unranged.range, 22.583_18, 1e-4);
+    // A sun of I0 = 0.5 under 0.25: pi x 0.5 / 0.25 = 2 pi = 6.283185 lux.
+    let sun = to_bevy::bevy_directional_light(
+        &PhongDirectionalLight {
+            intensity: 0.5,
+            ..default()
+        },
+        0.25,
+    );
+    assert_close(sun.illuminance, core::f32::consts::TAU, 1e-5);
+    // Ambient: brightness 1 / E, which the bridge turns back into I_AL.
+    let (color, brightness) = to_bevy::bevy_ambient(Color::linear_rgb(0.1, 0.2, 0.3), e);
+    assert_close(brightness, 2.0, 0.0);
+    let back = phong_ambient(color, brightness, e).to_linear();
+    assert_close(back.green, 0.2, 1e-7);
+    // A spot of exponent 10.4625 in a 0.6 rad cone: the cones 0.3 and 0.6
+    // rad give that exponent (worked out in the test above), so the inner
+    // cone found is 0.3 within the search's step 0.6 / 256 = 0.0023.
+    let spot = to_bevy::bevy_spot_light(
+        &PhongSpotLight {
+            exponent: 10.4625,
+            cutoff_angle: 0.6,
+            ..default()
+        },
+        e,
+    );
+    assert_close(spot.outer_angle, 0.6, 1e-6);
+    assert_close(spot.inner_angle, 0.3, 0.0024);
+    // Bad values take the shader's fallbacks: no light for a NaN intensity,
+    // a 90 degree cone for a NaN cut-off.
+    let bad = to_bevy::bevy_spot_light(
+        &PhongSpotLight {
+            intensity: f32::NAN,
+            cutoff_angle: f32::NAN,
+            exponent: f32::INFINITY,
+            ..default()
+        },
+        e,
+    );
+    assert_eq!(bad.intensity, 0.0);
+    assert_close(bad.outer_angle, core::f32::consts::FRAC_PI_2, 1e-6);
+    assert!(bad.inner_angle.is_finite() && bad.range >= 1.0);
+    // Exponent 0 lights the whole cone evenly: a hard edge, inner = outer.
+    assert_close(to_bevy::inner_angle_for_exponent(0.0, 0.6), 0.6, 0.0);
+    // Exponent 12 in a 30 degree cone lies in the band that has a match
+    // (from 9.6377 = ln 0.25 / ln cos 30 degrees, inner cone at the outer,
+    // to about 16.9 with no inner cone): the fit is within 0.1.
+    let outer = 30f32.to_radians();
+    let inner = to_bevy::inner_angle_for_exponent(12.0, outer);
+    assert_close(spot_exponent_for_cones(inner, outer), 12.0, 0.1);
+
+    // The material: K_S = srgb 0.5 = linear 0.214041, n = 32:
+    // F0 = 0.214041 x 8 / 40 = 0.0428082, reflectance sqrt(F0 / 0.16) =
+    // 0.517254; perceptual roughness (2 / 34)^(1/4) = 0.492479 (squared,
+    // Beckmann's alpha 0.242536, whose 2 / alpha^2 - 2 is n = 32 again);
+    // I_E linear (0.2, 0.1, 0) over E = 0.5 is (0.4, 0.2, 0).
+    let m = PhongMaterial {
+        emissive: Color::linear_rgb(0.2, 0.1, 0.0),
+        ..PhongMaterial::from(Color::srgb(0.8, 0.7, 0.6))
+    };
+    let standard = to_bevy::standard_material_like(&m, e);
+    assert_close(standard.reflectance, 0.517_254, 1e-5);
+    assert_close(standard.perceptual_roughness, 0.492_479, 1e-5);
+    assert_close(standard.base_color.to_srgba().green, 0.7, 1e-6);
+    assert_eq!(standard.specular_tint, Color::linear_rgb(1.0, 1.0, 1.0));
+    assert_close(standard.emissive.red, 0.4, 1e-6);
+    assert_close(standard.emissive.green, 0.2, 1e-6);
+    assert_eq!(standard.metallic, 0.0);
+    // A shininess the material cannot have (NaN) takes the default 32.
+    let bad = to_bevy::standard_material_like(
+        &PhongMaterial {
+            shininess: f32::NAN,
+            ..m.clone()
+        },
+        e,
+    );
+    assert_eq!(bad.perceptual_roughness, standard.perceptual_roughness);
 }
 
 /// A sphere on a floor, in PhongMaterial, and the camera.

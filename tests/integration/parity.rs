@@ -837,22 +837,61 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
     // The vertex stage's viewer too: OpenGL's infinite one is the camera's
     // backward axis, here (eye - target) normalized.
     let backward = (eye.position - eye.target).normalize();
-    for (interpolation, viewer) in [
-        (PhongInterpolation::ScreenLinear, ViewerModel::Local),
-        (PhongInterpolation::Perspective, ViewerModel::Local),
-        (PhongInterpolation::ScreenLinear, ViewerModel::Infinite),
+    // The other interpolation and viewer, for the scene under a material
+    // that pins its own.
+    let other_interpolation = |i| match i {
+        PhongInterpolation::ScreenLinear => PhongInterpolation::Perspective,
+        PhongInterpolation::Perspective => PhongInterpolation::ScreenLinear,
+    };
+    let other_viewer = |v| match v {
+        ViewerModel::Local => ViewerModel::Infinite,
+        ViewerModel::Infinite => ViewerModel::Local,
+    };
+    // (interpolation, viewer, pinned): pinned, the material keeps the
+    // interpolation and viewer of the case and the scene has the others.
+    for (interpolation, viewer, pinned) in [
+        (PhongInterpolation::ScreenLinear, ViewerModel::Local, false),
+        (PhongInterpolation::Perspective, ViewerModel::Local, false),
+        (
+            PhongInterpolation::ScreenLinear,
+            ViewerModel::Infinite,
+            false,
+        ),
+        (PhongInterpolation::Perspective, ViewerModel::Local, true),
+        (
+            PhongInterpolation::ScreenLinear,
+            ViewerModel::Infinite,
+            true,
+        ),
+        (PhongInterpolation::ScreenLinear, ViewerModel::Local, true),
     ] {
+        let (scene_interpolation, scene_viewer) = if pinned {
+            (other_interpolation(interpolation), other_viewer(viewer))
+        } else {
+            (interpolation, viewer)
+        };
         clear_and_light(
             &mut r,
             &eye,
             PhongShading {
                 override_mode: Some(ShadingMode::Gouraud),
-                interpolation,
+                interpolation: scene_interpolation,
                 ..default()
             },
         );
-        r.world_mut().resource_mut::<PhongGlobalLighting>().viewer = viewer;
-        spawn_mesh(&mut r, mesh.clone(), material.clone());
+        r.world_mut().resource_mut::<PhongGlobalLighting>().viewer = scene_viewer;
+        let drawn = PhongMaterial {
+            pinned: if pinned {
+                PinnedShading {
+                    viewer: Some(viewer),
+                    interpolation: Some(interpolation),
+                }
+            } else {
+                PinnedShading::default()
+            },
+            ..material.clone()
+        };
+        spawn_mesh(&mut r, mesh.clone(), drawn);
         let frame = r.render().expect("a frame");
         let world = r.world_mut();
         let gathered = world.resource::<PhongGatheredLights>().clone();
@@ -923,13 +962,13 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         }
         let (pixels, max_error) = (errors.pixels, errors.max);
         println!(
-            "Gouraud triangle, {interpolation:?}, {viewer:?} viewer: pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
+            "Gouraud triangle, {interpolation:?}, {viewer:?} viewer (pinned: {pinned}): pixels {pixels}, largest error {max_error}/255, within 1/255: {:.3}%",
             100.0 * errors.within_share()
         );
         assert!(pixels > 500, "the triangle covers {pixels} pixels");
         assert!(
             max_error <= 1,
-            "{interpolation:?}, {viewer:?} viewer: largest error {max_error}/255"
+            "{interpolation:?}, {viewer:?} viewer (pinned: {pinned}): largest error {max_error}/255"
         );
     }
     r.world_mut().insert_resource(PhongShading::default());

@@ -213,6 +213,8 @@ mod walk {
                     double_sided: true,
                     shading,
                     color_indices: Default::default(),
+                    viewer: None,
+                    interpolation: None,
                 },
             }],
             lights: vec![],
@@ -286,8 +288,22 @@ mod walk {
                 "{shading:?}: {:?}",
                 image.pixels.iter().find(|p| **p != [180, 180, 180, 255])
             );
+            // The same when the material pins the infinite viewer under a
+            // local-viewer scene.
+            quad.lighting.viewer = ViewerModel::Local;
+            for object in &mut quad.objects {
+                object.material.viewer = Some(ViewerModel::Infinite);
+            }
+            let pinned = render(&quad, 2);
+            assert!(
+                pinned.pixels.iter().all(|p| *p == [180, 180, 180, 255]),
+                "{shading:?}, pinned: {:?}",
+                pinned.pixels.iter().find(|p| **p != [180, 180, 180, 255])
+            );
+            for object in &mut quad.objects {
+                object.material.viewer = None;
+            }
             if shading == ShadingMode::Phong {
-                quad.lighting.viewer = ViewerModel::Local;
                 let image = render(&quad, 2);
                 let mut reds: Vec<u8> = image.pixels.iter().map(|p| p[0]).collect();
                 reds.sort_unstable();

@@ -118,6 +118,45 @@ fn settings_become_the_plugin_resources() {
 }
 
 #[test]
+fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
+    let text = r#"(
+        materials: {
+            "far": (pinned: (viewer: Some(Infinite))),
+            "both": (pinned: (viewer: Some(Local), interpolation: Some(Perspective))),
+            "plain": (),
+        },
+    )"#;
+    let scene = PhongScene::from_ron(text).unwrap();
+    let far = scene.materials["far"].to_material_values();
+    assert_eq!(far.pinned.viewer, Some(ViewerModel::Infinite));
+    assert_eq!(far.pinned.interpolation, None);
+    let both = scene.materials["both"].to_material_values();
+    assert_eq!(
+        both.pinned,
+        PinnedShading {
+            viewer: Some(ViewerModel::Local),
+            interpolation: Some(PhongInterpolation::Perspective),
+        }
+    );
+    assert!(scene.materials["plain"].pinned.is_none());
+    // The pipeline key: the pinned interpolation wins over the scene's
+    // (screen-linear by default), the viewer becomes a key of its own.
+    let key = both.key();
+    assert_eq!(key.interpolation, PhongInterpolation::Perspective);
+    assert_eq!(key.viewer, Some(ViewerModel::Local));
+    assert_eq!(
+        scene.materials["plain"].to_material_values().key().viewer,
+        None
+    );
+    // Written back: the pinned settings are there, a plain material writes
+    // none.
+    let written = scene.to_ron().unwrap();
+    assert_eq!(written.matches("pinned").count(), 2, "{written}");
+    let again = PhongScene::from_ron(&written).unwrap();
+    assert_eq!(again.materials, scene.materials);
+}
+
+#[test]
 fn spawning_puts_the_objects_and_lights_in_the_world() {
     let text = r#"(
         materials: { "m": (diffuse: (1, 0, 0), shading: Flat) },

@@ -31,7 +31,7 @@ use bevy::{
 };
 use bevy_phong::{
     ColorMode, DebugView, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode,
-    SpecularModel,
+    SpecularModel, ViewerModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::{
         GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, SHADER_IMPORT_PATHS,
@@ -243,6 +243,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             alpha_mask,
                             shading,
                             interpolation,
+                            viewer: None,
                             color_mode: ColorMode::Rgba,
                             debug_view: DebugView::Off,
                         });
@@ -270,6 +271,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         alpha_mask: all_maps,
                         shading,
                         interpolation,
+                        viewer: None,
                         color_mode: ColorMode::Index,
                         debug_view: DebugView::Off,
                     });
@@ -292,9 +294,38 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     alpha_mask: all_maps,
                     shading,
                     interpolation: PhongInterpolation::ScreenLinear,
+                    viewer: None,
                     color_mode: ColorMode::Rgba,
                     debug_view: view,
                 });
+            }
+        }
+    }
+    // A pinned viewer (local or infinite) in each shading mode, with no map
+    // and with every map, in RGBA and colour-index mode and a debug view.
+    for viewer in [ViewerModel::Local, ViewerModel::Infinite] {
+        for all_maps in [false, true] {
+            for shading in ShadingMode::ALL {
+                for (color_mode, debug_view) in [
+                    (ColorMode::Rgba, DebugView::Off),
+                    (ColorMode::Index, DebugView::Off),
+                    (ColorMode::Rgba, DebugView::Specular),
+                ] {
+                    keys.push(PhongMaterialKey {
+                        specular_model: SpecularModel::Phong,
+                        double_sided: true,
+                        textured: all_maps,
+                        normal_mapped: all_maps,
+                        emissive_textured: all_maps,
+                        specular_textured: all_maps,
+                        alpha_mask: all_maps,
+                        shading,
+                        interpolation: PhongInterpolation::Perspective,
+                        viewer: Some(viewer),
+                        color_mode,
+                        debug_view,
+                    });
+                }
             }
         }
     }

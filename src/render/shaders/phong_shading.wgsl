@@ -83,11 +83,21 @@ struct ShadedTerms {
 // The viewer (`reference::Viewer`) of a camera at `eye` whose backward axis
 // (local +Z) is `backward`: the eye (w = 1), or under the infinite viewer
 // the direction towards it (w = 0).
+// A material that pins its viewer model (`PinnedShading::viewer`) has it as
+// a shader def; otherwise the scene's is a flag of the light buffer.
 fn viewer(eye: vec3<f32>, backward: vec3<f32>) -> vec4<f32> {
+#ifdef PHONG_VIEWER_INFINITE
+    return vec4(backward, 0.0);
+#else
+#ifdef PHONG_VIEWER_LOCAL
+    return vec4(eye, 1.0);
+#else
     if has_flag(FLAG_INFINITE_VIEWER) {
         return vec4(backward, 0.0);
     }
     return vec4(eye, 1.0);
+#endif
+#endif
 }
 
 // The unit view vector at `position` (`reference::Viewer::view_vector`).

@@ -1,0 +1,157 @@
+//! The other way round: Bevy's `StandardMaterial` and lights that show, as
+//! near as Bevy's physically based model allows, what a [`PhongMaterial`]
+//! under Phong lights shows; for putting the two renderers side by side
+//! under the same lights (the room's key `C`). Each function inverts the
+//! conversion this crate makes in the other direction: the lights'
+//! of [`bevy_lights`](super::bevy_lights), the material's of
+//! [`gltf`](super::gltf).
+//!
+//! | Bevy | from Phong |
+//! |---|---|
+//! | `PointLight::intensity` (lumens) | `4π × π × I0 / E` (`E` the camera's exposure) |
+//! | `SpotLight::outer_angle`, `inner_angle` | `cutoff_angle`; the inner cone whose falloff [`spot_exponent_for_cones`] fits closest to `exponent` |
+//! | `DirectionalLight::illuminance` (lux) | `π × I0 / E` |
+//! | `range` | `range`, or where `I0 / d²` falls to 1/255 (Bevy's lights need one) |
+//! | light `color` | the light's diffuse colour |
+//! | ambient `color`, `brightness` | `I_AL`, `1 / E` |
+//! | `base_color` | `K_D` (alpha kept), `base_color_texture` the diffuse texture (each value sanitized as the shader's) |
+//! | `perceptual_roughness` | `(2 / (n + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n` |
+//! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `F0 / max F0` |
+//! | `emissive` | `I_E / E` (Bevy multiplies it by the exposure) |
+//!
+//! What cannot be the same: Bevy's inverse-square falloff replaces
+//! `1 / (kc + kl d + kq d²)`, its spot falloff lies between two cones
+//! (only some exponents have a match: the nearest is taken), its specular
+//! term is GGX with Fresnel, `K_A` and the lights' own ambient colours have
+//! no counterpart (Bevy's ambient light reflects off the diffuse colour),
+//! a dielectric's `F0` is at most 0.16.
+
+use bevy::{
+    light::{DirectionalLight, PointLight, SpotLight},
+    pbr::StandardMaterial,
+    prelude::*,
+    render::render_resource::Face,
+};
+
+use super::gltf::spot_exponent_for_cones;
+use crate::{
+    PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
+    light::DEFAULT_SPOT_EXPONENT, sanitize::Sanitizer,
+};
+
+const PI: f32 = core::f32::consts::PI;
+
+/// A point or spot light's range for Bevy when the Phong light has none:
+/// where `I0 / d²` falls to 1/255, at least 1.
+fn range_or_reach(range: Option<f32>, intensity: f32) -> f32 {
+    match range {
+        Some(r) if r.is_finite() && r > 0.0 => r,
+        _ => (255.0 * intensity).sqrt().max(1.0),
+    }
+}
+
+/// Lumens of a Bevy point or spot light that lights a surface as a Phong
+/// light of intensity `i0` does at distance 1 under exposure `exposure`.
+fn lumens(i0: f32, exposure: f32) -> f32 {
+    4.0 * PI * PI * i0 / exposure.max(f32::MIN_POSITIVE)
+}
+
+/// A light's diffuse colour and intensity as the shader takes them (bad
+/// values become the documented fallbacks of [`crate::sanitize`]).
+fn diffuse_and_intensity(color: Color, diffuse: Option<Color>, intensity: f32) -> (Color, f32) {
+    let mut s = Sanitizer::new();
+    let c = diffuse.unwrap_or(color).to_linear();
+    let c = s.color("diffuse", Vec3::new(c.red, c.green, c.blue));
+    let i0 = s.non_negative("intensity", intensity, 0.0);
+    (Color::linear_rgb(c.x, c.y, c.z), i0)
+}
+
+/// Bevy's point light for `light` under `exposure` (see the module docs).
+pub fn bevy_point_light(light: &PhongPointLight, exposure: f32) -> PointLight {
+    let (color, i0) = diffuse_and_intensity(light.color, light.diffuse_color, light.intensity);
+    PointLight {
+        color,
+        intensity: lumens(i0, exposure),
+        range: range_or_reach(light.range, i0),
+        radius: 0.0,
+        ..default()
+    }
+}
+
+/// The inner cone angle whose falloff [`spot_exponent_for_cones`] fits
+/// closest to `exponent` inside the outer cone `outer`: searched over 256
+/// angles from 0 to `outer` (the fit has no closed-form inverse, and only a
+/// band of exponents has a match).
+pub fn inner_angle_for_exponent(exponent: f32, outer: f32) -> f32 {
+    const STEPS: u32 = 256;
+    let miss = |inner: f32| (spot_exponent_for_cones(inner, outer) - exponent).abs();
+    (0..=STEPS)
+        .map(|k| outer * k as f32 / STEPS as f32)
+        .min_by(|a, b| miss(*a).total_cmp(&miss(*b)))
+        .unwrap_or(0.0)
+}
+
+/// Bevy's spot light for `light` under `exposure` (see the module docs).
+pub fn bevy_spot_light(light: &PhongSpotLight, exposure: f32) -> SpotLight {
+    let (color, i0) = diffuse_and_intensity(light.color, light.diffuse_color, light.intensity);
+    let mut s = Sanitizer::new();
+    let outer = s.spot_cos_cutoff("cutoff_angle", light.cutoff_angle).acos();
+    let exponent = s.non_negative("exponent", light.exponent, DEFAULT_SPOT_EXPONENT);
+    SpotLight {
+        color,
+        intensity: lumens(i0, exposure),
+        range: range_or_reach(light.range, i0),
+        radius: 0.0,
+        outer_angle: outer,
+        inner_angle: inner_angle_for_exponent(exponent, outer),
+        ..default()
+    }
+}
+
+/// Bevy's directional light for `light` under `exposure`.
+pub fn bevy_directional_light(light: &PhongDirectionalLight, exposure: f32) -> DirectionalLight {
+    let (color, i0) = diffuse_and_intensity(light.color, light.diffuse_color, light.intensity);
+    DirectionalLight {
+        color,
+        illuminance: PI * i0 / exposure.max(f32::MIN_POSITIVE),
+        ..default()
+    }
+}
+
+/// Bevy's ambient light (`color`, `brightness`) for the global ambient light
+/// `ambient` (`I_AL`) under `exposure`.
+pub fn bevy_ambient(ambient: Color, exposure: f32) -> (Color, f32) {
+    (ambient, 1.0 / exposure.max(f32::MIN_POSITIVE))
+}
+
+/// The `StandardMaterial` nearest to `m` under `exposure` (see the module
+/// docs); its maps are shared.
+pub fn standard_material_like(m: &PhongMaterial, exposure: f32) -> StandardMaterial {
+    // The values as the shader sees them: finite, in range (NaN and the like
+    // take their documented fallbacks), linear.
+    let r = m.to_reference(PhongColorSpace::Linear, &mut Sanitizer::new());
+    let n = r.shininess;
+    let f0 = r.specular * 8.0 / (n + 8.0);
+    let f0_max = f0.max_element();
+    let tint = if f0_max > 0.0 { f0 / f0_max } else { Vec3::ONE };
+    let emissive = r.emissive / exposure.max(f32::MIN_POSITIVE);
+    StandardMaterial {
+        base_color: Color::linear_rgba(r.diffuse.x, r.diffuse.y, r.diffuse.z, m.alpha()),
+        base_color_texture: m.diffuse_texture.clone(),
+        perceptual_roughness: (2.0 / (n + 2.0)).powf(0.25).clamp(0.089, 1.0),
+        metallic: 0.0,
+        reflectance: (f0_max / 0.16).sqrt().min(1.0),
+        specular_tint: Color::linear_rgb(tint.x, tint.y, tint.z),
+        // Alpha 1: Bevy multiplies the emission by the exposure.
+        emissive: LinearRgba::new(emissive.x, emissive.y, emissive.z, 1.0),
+        emissive_texture: m.emissive_texture.clone(),
+        normal_map_texture: m.normal_map.clone(),
+        double_sided: m.double_sided,
+        cull_mode: (!m.double_sided).then_some(Face::Back),
+        alpha_mode: match m.alpha_cutoff {
+            Some(cutoff) => AlphaMode::Mask(cutoff),
+            None => AlphaMode::Opaque,
+        },
+        ..default()
+    }
+}
