@@ -68,6 +68,9 @@ fi
 "$room" --gizmos --screenshot "$out/room_gizmos.png"
 "$room" --probe 780,480 --screenshot "$out/room_probe.png"
 "$room" --view spheres --side-by-side gouraud-phong --screenshot "$out/side_by_side.png"
+"$room" --view spheres --side-by-side local-infinite --screenshot "$out/side_by_side_viewer.png"
+"$room" --view floor --shading gouraud --side-by-side linear-perspective --screenshot "$out/side_by_side_perspective.png"
+"$room" --side-by-side phong-standard --screenshot "$out/side_by_side_standard.png"
 "$room" --view spheres --screenshot docs/shading_modes.png
 "$room" --view floor --shading gouraud --interpolation linear --screenshot "$out/floor_gouraud_linear.png"
 "$room" --view floor --shading gouraud --interpolation perspective --screenshot "$out/floor_gouraud_perspective.png"

@@ -69,23 +69,28 @@ impl Comparison {
         }
     }
 
+    /// What the overlay calls it.
+    pub fn short_label(self) -> &'static str {
+        match self {
+            Self::GouraudPhong => "Gouraud | Phong",
+            Self::PhongBlinn => "Phong | Blinn",
+            Self::LocalInfinite => "local | infinite viewer",
+            Self::ScreenPerspective => "linear | perspective",
+            Self::PhongStandard => "Phong | StandardMaterial",
+        }
+    }
+
     /// The halves' labels.
     fn labels(self) -> [&'static str; 2] {
         match self {
             Self::GouraudPhong => ["Gouraud shading", "Phong shading"],
             Self::PhongBlinn => ["Phong specular (V.R)^n", "Blinn specular (N.H)^n"],
             Self::LocalInfinite => [
-                "local viewer: V = eye - P",
-                "infinite viewer: V = view axis (OpenGL's default)",
+                "local viewer (V = eye - P)",
+                "infinite viewer (OpenGL's default)",
             ],
-            Self::ScreenPerspective => [
-                "screen-linear interpolation (the slides)",
-                "perspective-correct interpolation",
-            ],
-            Self::PhongStandard => [
-                "bevy_phong PhongMaterial",
-                "Bevy StandardMaterial (PBR), the lights converted",
-            ],
+            Self::ScreenPerspective => ["screen-linear (the slides)", "perspective-correct"],
+            Self::PhongStandard => ["bevy_phong PhongMaterial", "Bevy StandardMaterial (PBR)"],
         }
     }
 
@@ -229,9 +234,7 @@ pub fn copy_new_meshes(
                 let handle = made
                     .standard
                     .entry(material.0.id())
-                    .or_insert_with(|| {
-                        standard.add(to_bevy::standard_material_like(&values, right_exposure()))
-                    })
+                    .or_insert_with(|| standard.add(to_bevy::standard_material_like(&values)))
                     .clone();
                 copy.insert(MeshMaterial3d(handle));
             } else {
@@ -477,7 +480,7 @@ pub fn follow(
             && converted.get(&material.0.id()) != Some(&values)
             && let Some(mut m) = standard.get_mut(&material.0)
         {
-            *m = to_bevy::standard_material_like(&values, right_exposure());
+            *m = to_bevy::standard_material_like(&values);
             converted.insert(material.0.id(), values);
         }
     }

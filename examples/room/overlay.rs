@@ -31,9 +31,14 @@ pub fn update_overlay(
     toggles: Res<LightingToggles>,
     shading: Res<PhongShading>,
     bindings: Res<PhongKeyBindings>,
+    side: Res<crate::compare::SideBySide>,
     mut overlay: Query<&mut Text, With<Overlay>>,
 ) {
-    if !toggles.is_changed() && !shading.is_changed() && !bindings.is_changed() {
+    if !toggles.is_changed()
+        && !shading.is_changed()
+        && !bindings.is_changed()
+        && !side.is_changed()
+    {
         return;
     }
     let keys_for = |action| {
@@ -72,7 +77,10 @@ pub fn update_overlay(
         shading.debug_view.label()
     ));
     text.push_str("[P] the equation under the cursor\n");
-    text.push_str("[C] side by side\n");
+    text.push_str(&format!(
+        "[C] side by side      {}\n",
+        side.comparison.map_or("off", |c| c.short_label())
+    ));
     text.push_str("[L] light gizmos\n");
     text.push_str("\nW A S D, E/Q: move   drag mouse: look");
     for mut overlay in &mut overlay {

@@ -17,7 +17,7 @@
 //! | `base_color` | `K_D` (alpha kept), `base_color_texture` the diffuse texture (each value sanitized as the shader's) |
 //! | `perceptual_roughness` | `(2 / (n + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n` |
 //! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `F0 / max F0` |
-//! | `emissive` | `I_E / E` (Bevy multiplies it by the exposure) |
+//! | `emissive` | `I_E`, with `emissive_exposure_weight` 0 (not scaled by the exposure) |
 //!
 //! What cannot be the same: Bevy's inverse-square falloff replaces
 //! `1 / (kc + kl d + kq d²)`, its spot falloff lies between two cones
@@ -124,9 +124,9 @@ pub fn bevy_ambient(ambient: Color, exposure: f32) -> (Color, f32) {
     (ambient, 1.0 / exposure.max(f32::MIN_POSITIVE))
 }
 
-/// The `StandardMaterial` nearest to `m` under `exposure` (see the module
-/// docs); its maps are shared.
-pub fn standard_material_like(m: &PhongMaterial, exposure: f32) -> StandardMaterial {
+/// The `StandardMaterial` nearest to `m` (see the module docs); its maps
+/// are shared.
+pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
     // The values as the shader sees them: finite, in range (NaN and the like
     // take their documented fallbacks), linear.
     let r = m.to_reference(PhongColorSpace::Linear, &mut Sanitizer::new());
@@ -134,7 +134,6 @@ pub fn standard_material_like(m: &PhongMaterial, exposure: f32) -> StandardMater
     let f0 = r.specular * 8.0 / (n + 8.0);
     let f0_max = f0.max_element();
     let tint = if f0_max > 0.0 { f0 / f0_max } else { Vec3::ONE };
-    let emissive = r.emissive / exposure.max(f32::MIN_POSITIVE);
     StandardMaterial {
         base_color: Color::linear_rgba(r.diffuse.x, r.diffuse.y, r.diffuse.z, m.alpha()),
         base_color_texture: m.diffuse_texture.clone(),
@@ -142,8 +141,9 @@ pub fn standard_material_like(m: &PhongMaterial, exposure: f32) -> StandardMater
         metallic: 0.0,
         reflectance: (f0_max / 0.16).sqrt().min(1.0),
         specular_tint: Color::linear_rgb(tint.x, tint.y, tint.z),
-        // Alpha 1: Bevy multiplies the emission by the exposure.
-        emissive: LinearRgba::new(emissive.x, emissive.y, emissive.z, 1.0),
+        // With an exposure weight of 0, Bevy adds the emission as it is.
+        emissive: LinearRgba::rgb(r.emissive.x, r.emissive.y, r.emissive.z),
+        emissive_exposure_weight: 0.0,
         emissive_texture: m.emissive_texture.clone(),
         normal_map_texture: m.normal_map.clone(),
         double_sided: m.double_sided,

@@ -149,27 +149,25 @@ fn phong_lights_and_materials_convert_to_bevy_as_documented() {
     // F0 = 0.214041 x 8 / 40 = 0.0428082, reflectance sqrt(F0 / 0.16) =
     // 0.517254; perceptual roughness (2 / 34)^(1/4) = 0.492479 (squared,
     // Beckmann's alpha 0.242536, whose 2 / alpha^2 - 2 is n = 32 again);
-    // I_E linear (0.2, 0.1, 0) over E = 0.5 is (0.4, 0.2, 0).
+    // I_E linear (0.2, 0.1, 0) is added as it is (exposure weight 0).
     let m = PhongMaterial {
         emissive: Color::linear_rgb(0.2, 0.1, 0.0),
         ..PhongMaterial::from(Color::srgb(0.8, 0.7, 0.6))
     };
-    let standard = to_bevy::standard_material_like(&m, e);
+    let standard = to_bevy::standard_material_like(&m);
     assert_close(standard.reflectance, 0.517_254, 1e-5);
     assert_close(standard.perceptual_roughness, 0.492_479, 1e-5);
     assert_close(standard.base_color.to_srgba().green, 0.7, 1e-6);
     assert_eq!(standard.specular_tint, Color::linear_rgb(1.0, 1.0, 1.0));
-    assert_close(standard.emissive.red, 0.4, 1e-6);
-    assert_close(standard.emissive.green, 0.2, 1e-6);
+    assert_close(standard.emissive.red, 0.2, 1e-6);
+    assert_close(standard.emissive.green, 0.1, 1e-6);
+    assert_eq!(standard.emissive_exposure_weight, 0.0);
     assert_eq!(standard.metallic, 0.0);
     // A shininess the material cannot have (NaN) takes the default 32.
-    let bad = to_bevy::standard_material_like(
-        &PhongMaterial {
-            shininess: f32::NAN,
-            ..m.clone()
-        },
-        e,
-    );
+    let bad = to_bevy::standard_material_like(&PhongMaterial {
+        shininess: f32::NAN,
+        ..m.clone()
+    });
     assert_eq!(bad.perceptual_roughness, standard.perceptual_roughness);
 }
 
