@@ -99,7 +99,7 @@ impl PhongShading {
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
 )]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
-#[serde(default)]
+#[serde(deny_unknown_fields, default)]
 pub struct PinnedShading {
     /// The local or infinite viewer instead of
     /// [`PhongGlobalLighting::viewer`](crate::PhongGlobalLighting::viewer)
