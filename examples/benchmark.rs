@@ -81,9 +81,15 @@ fn count_batches(phases: Res<ViewBinnedRenderPhases<Opaque3d>>) {
 }
 
 use bevy::{
-    core_pipeline::core_3d::Opaque3d,
+    core_pipeline::{
+        core_3d::Opaque3d,
+        tonemapping::{DebandDither, Tonemapping},
+    },
     diagnostic::DiagnosticsStore,
-    light::PointLight as BevyPointLight,
+    light::{
+        PointLight as BevyPointLight,
+        cluster::{ClusterableObjects, Clusters},
+    },
     prelude::*,
     render::{
         Render, RenderApp, RenderSystems, diagnostic::RenderDiagnosticsPlugin,
@@ -95,9 +101,15 @@ use bevy_phong::{
     reference::Light, render::LightGrid,
 };
 
-/// The material of one configuration.
+/// What one run draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Kind {
+    /// Nothing: the camera clears its target (the frame's fixed cost).
+    Clear,
+    /// The objects in Bevy's unlit `StandardMaterial` (a constant colour
+    /// through the same mesh pipeline), no light: the floor under every
+    /// lit material.
+    Floor,
     Standard,
     Phong,
     Gouraud,
@@ -105,17 +117,35 @@ enum Kind {
 }
 
 impl Kind {
+    /// Every kind, in the order of a configuration's first repetition (the
+    /// later ones rotate it, so that no kind always runs first or last).
+    const ALL: [Self; 6] = [
+        Self::Clear,
+        Self::Floor,
+        Self::Standard,
+        Self::Phong,
+        Self::Gouraud,
+        Self::Flat,
+    ];
+
     fn label(self) -> &'static str {
         match self {
+            Self::Clear => "clear",
+            Self::Floor => "floor",
             Self::Standard => "standard",
             Self::Phong => "phong",
             Self::Gouraud => "gouraud",
             Self::Flat => "flat",
         }
     }
+
+    /// Whether it is lit (and has lights to walk).
+    fn lit(self) -> bool {
+        !matches!(self, Self::Clear | Self::Floor)
+    }
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Config {
     lights: usize,
     objects: usize,
@@ -124,6 +154,19 @@ struct Config {
     /// Whether the lights have a range (three grid spacings); without one
     /// every light reaches every pixel, the textbook model.
     ranged: bool,
+    /// Whether every light moves every frame.
+    moving: bool,
+    /// Bevy's camera defaults (MSAA ×4, TonyMcMapface tonemapping,
+    /// debanding) instead of none of them.
+    bevy_defaults: bool,
+}
+
+impl Config {
+    /// The light capacity the configuration needs (`PhongPlugin::max_lights`
+    /// and the light buffer).
+    fn max_lights(&self) -> usize {
+        self.lights.max(1024)
+    }
 }
 
 #[derive(Component)]
@@ -136,32 +179,49 @@ fn configs(quick: bool) -> Vec<Config> {
         width: 1280,
         height: 720,
         ranged: true,
+        moving: false,
+        bevy_defaults: false,
     };
     if quick {
         return vec![base];
     }
-    let mut out = vec![base];
-    for lights in [1, 64, 256, 1024] {
-        out.push(Config {
-            lights,
-            width: 640,
-            height: 360,
-            ..base
-        });
-    }
-    // The base again at 640×360, so that the lights sweep has its 8.
-    out.push(Config {
+    let small = Config {
         width: 640,
         height: 360,
         ..base
-    });
+    };
+    let mut out = vec![
+        base,
+        // What users run: Bevy's camera defaults, for both materials.
+        Config {
+            bevy_defaults: true,
+            ..base
+        },
+    ];
+    for lights in [1, 8, 64, 256, 1024] {
+        out.push(Config { lights, ..small });
+    }
+    // Moving lights, against the still ones of the sweep above (and 10 000
+    // of each, with the light buffer raised to hold them).
+    for lights in [64, 1024] {
+        out.push(Config {
+            lights,
+            moving: true,
+            ..small
+        });
+    }
+    for moving in [false, true] {
+        out.push(Config {
+            lights: 10_000,
+            moving,
+            ..small
+        });
+    }
     // What the light grid saves: the most lights, without a range.
     out.push(Config {
         lights: 1024,
-        width: 640,
-        height: 360,
         ranged: false,
-        ..base
+        ..small
     });
     for objects in [1, 10_000] {
         out.push(Config { objects, ..base });
@@ -186,6 +246,25 @@ fn grid(i: usize, count: usize, size: f32) -> Vec2 {
     )
 }
 
+/// A light that circles its place: a quarter of the grid spacing away,
+/// once every 64 frames, each light at its own phase.
+#[derive(Component)]
+struct Orbit {
+    home: Vec3,
+    radius: f32,
+    phase: f32,
+}
+
+/// Moves every orbiting light one step (every frame: each light changes).
+fn move_lights(mut lights: Query<(&Orbit, &mut Transform)>, mut frame: Local<u32>) {
+    *frame = frame.wrapping_add(1);
+    let t = *frame as f32 * core::f32::consts::TAU / 64.0;
+    for (orbit, mut transform) in &mut lights {
+        let a = t + orbit.phase;
+        transform.translation = orbit.home + orbit.radius * Vec3::new(a.cos(), 0.0, a.sin());
+    }
+}
+
 fn spawn(world: &mut World, config: Config, kind: Kind) {
     let stale: Vec<Entity> = world
         .query_filtered::<Entity, With<BenchEntity>>()
@@ -194,21 +273,28 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     for e in stale {
         world.despawn(e);
     }
+    if kind == Kind::Clear {
+        return;
+    }
     const AREA: f32 = 20.0;
     let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
     let mesh = world
         .resource_mut::<Assets<Mesh>>()
         .add(Sphere::new(radius).mesh().uv(32, 16));
+    let color = Color::srgb(0.7, 0.5, 0.3);
     let phong = world
         .resource_mut::<Assets<PhongMaterial>>()
-        .add(PhongMaterial::from(Color::srgb(0.7, 0.5, 0.3)).with_specular(Color::WHITE, 32.0));
+        .add(PhongMaterial::from(color).with_specular(Color::WHITE, 32.0));
     let standard = world
         .resource_mut::<Assets<StandardMaterial>>()
-        .add(StandardMaterial::from(Color::srgb(0.7, 0.5, 0.3)));
+        .add(StandardMaterial {
+            unlit: kind == Kind::Floor,
+            ..StandardMaterial::from(color)
+        });
     for i in 0..config.objects {
         let p = grid(i, config.objects, AREA);
         let transform = Transform::from_xyz(p.x, radius, p.y);
-        if kind == Kind::Standard {
+        if matches!(kind, Kind::Standard | Kind::Floor) {
             world.spawn((
                 BenchEntity,
                 Mesh3d(mesh.clone()),
@@ -224,6 +310,9 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             ));
         }
     }
+    if !kind.lit() {
+        return;
+    }
     // Lights on a grid of spacing `s`, `s` above the spheres' tops, reaching
     // three spacings: about the same number of lights reach each point
     // whatever their count, as in any many-lights scene. The attenuation
@@ -235,7 +324,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     for i in 0..config.lights {
         let p = grid(i, config.lights, AREA);
         let transform = Transform::from_xyz(p.x, 2.0 * radius + spacing, p.y);
-        if kind == Kind::Standard {
+        let mut light = if kind == Kind::Standard {
             world.spawn((
                 BenchEntity,
                 BevyPointLight {
@@ -246,7 +335,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
                     ..default()
                 },
                 transform,
-            ));
+            ))
         } else {
             world.spawn((
                 BenchEntity,
@@ -257,45 +346,79 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
                     ..default()
                 },
                 transform,
-            ));
+            ))
+        };
+        if config.moving {
+            light.insert(Orbit {
+                home: transform.translation,
+                radius: 0.25 * spacing,
+                phase: i as f32 * 0.7,
+            });
         }
     }
     world.resource_mut::<PhongShading>().override_mode = match kind {
-        Kind::Standard | Kind::Phong => Some(ShadingMode::Phong),
         Kind::Gouraud => Some(ShadingMode::Gouraud),
         Kind::Flat => Some(ShadingMode::Flat),
+        _ => Some(ShadingMode::Phong),
     };
 }
 
-/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged]`, e.g. `1024,100,640x360`.
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults]`, e.g.
+/// `1024,100,640x360,moving`.
 fn parse_config(text: &str) -> Option<Config> {
     let parts: Vec<&str> = text.split(',').collect();
     let (width, height) = parts.get(2)?.split_once('x')?;
-    let ranged = match parts.get(3) {
-        None => true,
-        Some(&"unranged") => false,
-        Some(_) => return None,
-    };
-    (parts.len() <= 4).then_some(())?;
-    Some(Config {
+    let mut config = Config {
         lights: parts[0].parse().ok()?,
         objects: parts[1].parse().ok()?,
         width: width.parse().ok().filter(|&w| w > 0)?,
         height: height.parse().ok().filter(|&h| h > 0)?,
-        ranged,
-    })
+        ranged: true,
+        moving: false,
+        bevy_defaults: false,
+    };
+    for flag in &parts[3..] {
+        match *flag {
+            "unranged" => config.ranged = false,
+            "moving" => config.moving = true,
+            "defaults" => config.bevy_defaults = true,
+            _ => return None,
+        }
+    }
+    Some(config)
 }
 
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    sorted[((sorted.len() as f64 * p) as usize).min(sorted.len() - 1)]
+/// The `p` quantile of `sorted` by nearest rank: the smallest sample with at
+/// least a share `p` of the samples at or below it (rank `ceil(p n)`).
+fn nearest_rank(sorted: &[f64], p: f64) -> f64 {
+    let rank = ((p * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
 }
 
-/// Median and 95th percentile, in milliseconds, of one configuration.
+/// The median of `sorted` (the mean of the middle two of an even count).
+fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    if n % 2 == 1 {
+        sorted[n / 2]
+    } else {
+        0.5 * (sorted[n / 2 - 1] + sorted[n / 2])
+    }
+}
+
+fn sorted(mut values: Vec<f64>) -> Vec<f64> {
+    values.sort_by(f64::total_cmp);
+    values
+}
+
+/// The frames of one run of one configuration and kind, in milliseconds.
+#[derive(Default)]
 struct Timing {
     /// Wall time per frame.
-    wall: (f64, f64),
+    wall: Vec<f64>,
     /// GPU time per frame, where the device reports timestamps.
-    gpu: Option<(f64, f64)>,
+    gpu: Vec<f64>,
+    /// Warnings logged during the run (warm-up included).
+    warnings: usize,
 }
 
 /// GPU time of the latest frame whose timestamps came back, in milliseconds,
@@ -323,31 +446,83 @@ fn gpu_frame_ms(world: &World, since: Instant) -> Option<(f64, Instant)> {
     total
 }
 
-fn median_and_p95(mut times: Vec<f64>) -> (f64, f64) {
-    times.sort_by(f64::total_cmp);
-    (percentile(&times, 0.5), percentile(&times, 0.95))
+/// How long one run lasts: at least `warmup` frames shown and `frames`
+/// timed, each cut short once `budget` has passed (but never below 3
+/// warm-up and 10 timed frames), for the configurations whose frames take
+/// seconds on a software renderer.
+#[derive(Clone, Copy)]
+struct RunLength {
+    warmup: usize,
+    frames: usize,
+    budget: Option<Duration>,
 }
 
-/// Shows `warmup` frames, then times `frames`.
-fn time_frames(r: &mut HeadlessRenderer, warmup: usize, frames: usize) -> Timing {
-    for _ in 0..warmup {
+/// Shows the warm-up frames, then times frames, as `length` says.
+fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
+    let warnings = WARNINGS.load(Ordering::Relaxed);
+    let over = |start: Instant, done: usize, least: usize| {
+        done >= least && length.budget.is_some_and(|b| start.elapsed() > b)
+    };
+    let start = Instant::now();
+    for done in 0..length.warmup {
+        if over(start, done, 3) {
+            break;
+        }
         r.app_mut().update();
     }
     let mut since = Instant::now();
-    let (mut wall, mut gpu) = (Vec::new(), Vec::new());
-    for _ in 0..frames {
-        let start = Instant::now();
+    let mut timing = Timing::default();
+    let start = Instant::now();
+    for done in 0..length.frames {
+        if over(start, done, 10) {
+            break;
+        }
+        let frame = Instant::now();
         r.app_mut().update();
-        wall.push(start.elapsed().as_secs_f64() * 1000.0);
+        timing.wall.push(frame.elapsed().as_secs_f64() * 1000.0);
         // Timestamps come back a frame or two late: each is counted once.
         if let Some((ms, at)) = gpu_frame_ms(r.world(), since) {
-            gpu.push(ms);
+            timing.gpu.push(ms);
             since = at;
         }
     }
-    Timing {
-        wall: median_and_p95(wall),
-        gpu: (!gpu.is_empty()).then(|| median_and_p95(gpu)),
+    timing.warnings = WARNINGS.load(Ordering::Relaxed) - warnings;
+    timing
+}
+
+/// Counts the warnings and errors logged (Bevy's among them), to show that
+/// no run logged one (a cluster overflow, a lost device).
+struct WarningCounter;
+
+static WARNINGS: AtomicUsize = AtomicUsize::new(0);
+
+impl<S: tracing::Subscriber> bevy::log::tracing_subscriber::Layer<S> for WarningCounter {
+    fn on_event(
+        &self,
+        event: &tracing::Event<'_>,
+        _: bevy::log::tracing_subscriber::layer::Context<'_, S>,
+    ) {
+        if *event.metadata().level() <= tracing::Level::WARN {
+            WARNINGS.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+}
+
+/// Logs warnings and errors to stderr and counts them (the headless
+/// renderer then leaves Bevy's `LogPlugin` out).
+fn log_and_count_warnings() {
+    use bevy::log::tracing_subscriber::{
+        Layer, filter::LevelFilter, fmt, layer::SubscriberExt, registry,
+    };
+    let subscriber = registry()
+        .with(
+            fmt::layer()
+                .with_writer(std::io::stderr)
+                .with_filter(LevelFilter::WARN),
+        )
+        .with(WarningCounter);
+    if tracing::subscriber::set_global_default(subscriber).is_err() {
+        eprintln!("benchmark: a logger is already set; warnings are not counted");
     }
 }
 
@@ -386,18 +561,35 @@ fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
 
 /// CPU time and heap allocations per frame of gathering `count` lights: the
 /// median of `frames` updates of an app with only the lighting plugin, minus
-/// the same app with no light (Bevy's own per-frame work).
-fn gather_cost(count: usize, frames: usize) -> (Duration, f64) {
-    let run = |lights: usize| {
+/// the same app without what is measured. Still lights: minus the plugin
+/// with no light (Bevy's own per-frame work). Moving lights (every light
+/// moves every frame): minus the same lights moving without the plugin, so
+/// what is left is what a change costs the crate in the main world
+/// (gathering, sanitizing, encoding the light buffer).
+fn gather_cost(count: usize, frames: usize, moving: bool) -> (Duration, f64) {
+    let run = |lights: usize, plugin: bool| {
         let mut app = App::new();
-        app.add_plugins((MinimalPlugins, PhongLightingPlugin { max_lights: count }));
+        app.add_plugins(MinimalPlugins);
+        if plugin {
+            app.add_plugins(PhongLightingPlugin { max_lights: count });
+        }
+        app.add_systems(Update, move_lights);
         for i in 0..lights {
             let p = grid(i, lights, 100.0);
-            app.world_mut().spawn((
+            let home = Vec3::new(p.x, 3.0, p.y);
+            let mut light = app.world_mut().spawn((
                 PhongPointLight::default(),
-                GlobalTransform::from_xyz(p.x, 3.0, p.y),
+                Transform::from_translation(home),
+                GlobalTransform::from_translation(home),
                 InheritedVisibility::VISIBLE,
             ));
+            if moving {
+                light.insert(Orbit {
+                    home,
+                    radius: 0.5,
+                    phase: i as f32 * 0.7,
+                });
+            }
         }
         for _ in 0..10 {
             app.update();
@@ -414,148 +606,410 @@ fn gather_cost(count: usize, frames: usize) -> (Duration, f64) {
         times.sort();
         (times[times.len() / 2], allocations)
     };
-    let (with, with_allocations) = run(count);
-    let (without, without_allocations) = run(0);
+    let (with, with_allocations) = run(count, true);
+    let (without, without_allocations) = if moving {
+        run(count, false)
+    } else {
+        run(0, true)
+    };
     (
         with.saturating_sub(without),
         with_allocations - without_allocations,
     )
 }
 
+/// Lights walked against lights that reach, per surface point: for this
+/// crate, the lights the grid lists where a point is (what the shader
+/// walks) and those whose reach includes it, averaged over points on the
+/// spheres' upper halves (the top and four points at 45 degrees).
+fn grid_walk(world: &World, config: Config) -> (f64, f64) {
+    let gathered = world.resource::<PhongGatheredLights>();
+    let (mut light_grid, mut scratch) = (LightGrid::default(), Vec::new());
+    gathered.build_grid(&mut light_grid, &mut scratch);
+    const AREA: f32 = 20.0;
+    let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
+    let (mut walked, mut reaching, mut points) = (0usize, 0usize, 0usize);
+    let s = core::f32::consts::FRAC_1_SQRT_2;
+    let directions = [
+        Vec3::Y,
+        Vec3::new(s, s, 0.0),
+        Vec3::new(-s, s, 0.0),
+        Vec3::new(0.0, s, s),
+        Vec3::new(0.0, s, -s),
+    ];
+    // At most ~2000 points: a sample of the spheres when there are many.
+    let step = (config.objects / 400).max(1);
+    for i in (0..config.objects).step_by(step) {
+        let p = grid(i, config.objects, AREA);
+        let centre = Vec3::new(p.x, radius, p.y);
+        for d in directions {
+            let point = centre + radius * d;
+            walked += light_grid.lights_at(point).len();
+            reaching += gathered
+                .lights()
+                .iter()
+                .filter(|l| l.position.distance(point) < gathered.reach(l))
+                .count();
+            points += 1;
+        }
+    }
+    let points = points.max(1) as f64;
+    (walked as f64 / points, reaching as f64 / points)
+}
+
+/// For Bevy: the mean number of lights in the clusters of the camera that
+/// hold any (what a fragment in them walks), and the cluster grid's size.
+fn cluster_walk(world: &mut World) -> Option<(f64, UVec3)> {
+    let mut clusters = world.query::<&Clusters>();
+    let clusters = clusters.iter(world).next()?;
+    let ClusterableObjects::Cpu(cells) = &clusters.clusterable_objects else {
+        // GPU clustering: the CPU does not know the lists.
+        eprintln!("benchmark: Bevy clusters on the GPU; no light counts per cluster");
+        return None;
+    };
+    let counts: Vec<u32> = cells
+        .iter()
+        .map(|c| c.counts.point_lights + c.counts.spot_lights)
+        .filter(|&n| n > 0)
+        .collect();
+    let mean = counts.iter().map(|&n| n as f64).sum::<f64>() / counts.len().max(1) as f64;
+    Some((mean, clusters.dimensions))
+}
+
+/// What is printed for one configuration and kind, over its repetitions.
+struct Row {
+    config: Config,
+    kind: Kind,
+    /// One timing per repetition.
+    runs: Vec<Timing>,
+    /// Lights walked and reaching per surface point (see [`grid_walk`] and
+    /// [`cluster_walk`]).
+    walk: Option<(f64, f64)>,
+    /// Bevy's cluster grid, for `standard`.
+    clusters: Option<UVec3>,
+    batch_sets: usize,
+    unbatched: usize,
+}
+
+impl Row {
+    /// The median of the repetitions' medians, and their spread (max - min)
+    /// over it, in percent.
+    fn median_and_spread(&self, gpu: bool) -> Option<(f64, f64)> {
+        let medians: Vec<f64> = self
+            .runs
+            .iter()
+            .map(|t| if gpu { &t.gpu } else { &t.wall })
+            .filter(|v| !v.is_empty())
+            .map(|v| median(&sorted(v.clone())))
+            .collect();
+        if medians.is_empty() {
+            return None;
+        }
+        let medians = sorted(medians);
+        let m = median(&medians);
+        let spread = (medians[medians.len() - 1] - medians[0]) / m * 100.0;
+        Some((m, spread))
+    }
+
+    /// The 95th percentile by nearest rank over every timed frame, and how
+    /// many there were.
+    fn p95(&self, gpu: bool) -> (f64, usize) {
+        let all: Vec<f64> = self
+            .runs
+            .iter()
+            .flat_map(|t| if gpu { t.gpu.clone() } else { t.wall.clone() })
+            .collect();
+        let n = all.len();
+        if n == 0 {
+            return (f64::NAN, 0);
+        }
+        (nearest_rank(&sorted(all), 0.95), n)
+    }
+}
+
+const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,objects,width,height,\
+samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,\
+gpu_samples,gpu_median_ms,gpu_p95_ms,gpu_spread_pct,gpu_ratio_to_standard,\
+batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
+
+const USAGE: &str =
+    "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR]";
+
 fn main() {
     let mut args = std::env::args().skip(1);
-    let (mut frames, mut warmup, mut quick) = (30usize, 10usize, false);
+    let mut length = RunLength {
+        warmup: 30,
+        frames: 100,
+        budget: None,
+    };
+    let (mut repeat, mut quick) = (3usize, false);
     let mut save: Option<std::path::PathBuf> = None;
     let mut chosen: Vec<Config> = Vec::new();
     while let Some(arg) = args.next() {
-        let mut number = |name: &str| -> usize {
-            args.next().and_then(|v| v.parse().ok()).unwrap_or_else(|| {
-                eprintln!("benchmark: {name} needs a number");
+        let mut value = |name: &str| -> String {
+            args.next().unwrap_or_else(|| {
+                eprintln!("benchmark: {name} needs a value\n{USAGE}");
                 std::process::exit(2)
             })
         };
+        let mut number = |name: &str| -> f64 {
+            let text = value(name);
+            text.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v >= 0.0)
+                .unwrap_or_else(|| {
+                    eprintln!("benchmark: {name} needs a number, not `{text}`\n{USAGE}");
+                    std::process::exit(2)
+                })
+        };
         match arg.as_str() {
-            "--frames" => frames = number("--frames").max(1),
-            "--warmup" => warmup = number("--warmup"),
+            "--frames" => length.frames = (number("--frames") as usize).max(1),
+            "--warmup" => length.warmup = number("--warmup") as usize,
+            "--repeat" => repeat = (number("--repeat") as usize).max(1),
+            "--budget" => length.budget = Some(Duration::from_secs_f64(number("--budget"))),
             "--quick" => quick = true,
             "--config" => {
-                let text = args.next().unwrap_or_default();
+                let text = value("--config");
                 chosen.push(parse_config(&text).unwrap_or_else(|| {
-                    eprintln!(
-                        "benchmark: --config needs LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged], not `{text}`"
-                    );
+                    eprintln!("benchmark: bad --config `{text}`\n{USAGE}");
                     std::process::exit(2)
                 }));
             }
-            "--save" => save = args.next().map(Into::into),
+            "--save" => save = Some(value("--save").into()),
             other => {
-                eprintln!("benchmark: unknown argument `{other}`");
+                eprintln!("benchmark: unknown argument `{other}`\n{USAGE}");
                 std::process::exit(2);
             }
         }
     }
+    log_and_count_warnings();
+    let started = Instant::now();
 
     // The CPU side first, while no renderer (no render thread, no pending
     // GPU readback on the shared task pools) is running.
-    let (time, allocations) = gather_cost(10_000, 50);
+    let (time, allocations) = gather_cost(10_000, 50, false);
     println!(
-        "# gathering 10000 lights: {:.3} ms of CPU per frame (median of 50), \
+        "# gathering 10000 still lights: {:.3} ms of CPU per frame (median of 50), \
          {allocations:.1} heap allocations per frame",
         time.as_secs_f64() * 1000.0
     );
     for count in [1024, 10_000] {
-        let (time, per_cell) = grid_cost(count, 20);
+        let (gather, allocations) = gather_cost(count, 50, true);
+        let (build, per_cell) = grid_cost(count, 20);
         println!(
-            "# building the light grid for {count} moving lights: {:.3} ms of CPU per change \
-             (median of 20), {per_cell:.1} lights listed per cell",
-            time.as_secs_f64() * 1000.0
+            "# {count} moving lights, CPU per frame: gathering and encoding {:.3} ms \
+             ({allocations:.1} heap allocations), building the light grid {:.3} ms \
+             ({per_cell:.1} lights listed per cell); medians of 50 and 20",
+            gather.as_secs_f64() * 1000.0,
+            build.as_secs_f64() * 1000.0,
         );
     }
-    println!(
-        "material,lights,ranged,objects,width,height,frames,median_ms,p95_ms,ratio_to_standard,gpu_median_ms,gpu_p95_ms,gpu_ratio_to_standard,batch_sets,unbatched"
-    );
-    let mut renderer: Option<(u32, u32, HeadlessRenderer)> = None;
+
     let run = if chosen.is_empty() {
         configs(quick)
     } else {
         chosen
     };
-    for config in run {
-        let size = (config.width, config.height);
-        if renderer.as_ref().map(|(w, h, _)| (*w, *h)) != Some(size) {
-            let plugin = PhongPlugin { max_lights: 1024 };
-            let r = HeadlessRenderer::with_setup(size.0, size.1, plugin, |app| {
-                // GPU time per render pass, where the device has timestamp queries.
-                app.add_plugins(RenderDiagnosticsPlugin);
-                app.sub_app_mut(RenderApp).add_systems(
-                    Render,
-                    count_batches
-                        .after(RenderSystems::QueueSweep)
-                        .before(RenderSystems::PhaseSort),
-                );
+    let mut rows: Vec<Row> = run
+        .iter()
+        .flat_map(|&config| {
+            Kind::ALL.map(|kind| Row {
+                config,
+                kind,
+                runs: Vec::new(),
+                walk: None,
+                clusters: None,
+                batch_sets: 0,
+                unbatched: 0,
             })
-            .unwrap_or_else(|e| {
-                eprintln!("benchmark: {e}");
-                std::process::exit(1)
-            });
-            if renderer.is_none() {
-                let features = r.world().resource::<RenderDevice>().features();
-                let inside_passes =
-                    WgpuFeatures::TIMESTAMP_QUERY | WgpuFeatures::TIMESTAMP_QUERY_INSIDE_PASSES;
-                println!(
-                    "# GPU timestamps inside render passes: {}",
-                    if features.contains(inside_passes) {
-                        "yes (gpu_* columns: Bevy's render diagnostics)"
-                    } else {
-                        "not supported by this device (gpu_* columns empty)"
-                    }
-                );
-            }
-            renderer = Some((size.0, size.1, r));
-        }
-        let r = &mut renderer.as_mut().unwrap().2;
-        let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
-        let (mut standard_median, mut standard_gpu) = (f64::NAN, f64::NAN);
-        for kind in [Kind::Standard, Kind::Phong, Kind::Gouraud, Kind::Flat] {
-            spawn(r.world_mut(), config, kind);
-            let camera = r.camera_bundle(eye);
-            r.world_mut().spawn((BenchEntity, camera));
-            let timing = time_frames(r, warmup, frames);
-            let (median, p95) = timing.wall;
-            if let Some(dir) = &save {
-                let name = format!(
-                    "{}_{}{}lights_{}objects_{}x{}.png",
-                    kind.label(),
-                    if config.ranged { "" } else { "unranged_" },
-                    config.lights,
-                    config.objects,
-                    config.width,
-                    config.height
-                );
-                let saved = r.capture().and_then(|f| f.save_png(dir.join(name)));
-                if let Err(e) = saved {
+        })
+        .collect();
+    let mut renderer: Option<((u32, u32, usize), HeadlessRenderer)> = None;
+    let mut timestamps_reported = false;
+    let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
+    // Every configuration once per repetition, its kinds in an order that
+    // rotates with the repetition: slow drift of the machine (heat, other
+    // work) falls on every kind alike.
+    for repetition in 0..repeat {
+        for (c, config) in run.iter().enumerate() {
+            let key = (config.width, config.height, config.max_lights());
+            if renderer.as_ref().map(|(k, _)| *k) != Some(key) {
+                // The old renderer goes first (its device and frames).
+                drop(renderer.take());
+                let plugin = PhongPlugin {
+                    max_lights: config.max_lights(),
+                };
+                let r = HeadlessRenderer::with_setup(key.0, key.1, plugin, |app| {
+                    // GPU time per render pass, where the device has timestamp queries.
+                    app.add_plugins(RenderDiagnosticsPlugin)
+                        .add_systems(Update, move_lights);
+                    app.sub_app_mut(RenderApp).add_systems(
+                        Render,
+                        count_batches
+                            .after(RenderSystems::QueueSweep)
+                            .before(RenderSystems::PhaseSort),
+                    );
+                })
+                .unwrap_or_else(|e| {
                     eprintln!("benchmark: {e}");
+                    std::process::exit(1)
+                });
+                if !timestamps_reported {
+                    timestamps_reported = true;
+                    let features = r.world().resource::<RenderDevice>().features();
+                    let inside_passes =
+                        WgpuFeatures::TIMESTAMP_QUERY | WgpuFeatures::TIMESTAMP_QUERY_INSIDE_PASSES;
+                    println!(
+                        "# GPU timestamps inside render passes: {}",
+                        if features.contains(inside_passes) {
+                            "yes (gpu_* columns: Bevy's render diagnostics)"
+                        } else {
+                            "not supported by this device (gpu_* columns empty)"
+                        }
+                    );
+                }
+                renderer = Some((key, r));
+            }
+            let r = &mut renderer.as_mut().unwrap().1;
+            let mut kinds = Kind::ALL;
+            kinds.rotate_left(repetition % Kind::ALL.len());
+            for kind in kinds {
+                eprintln!(
+                    "[{:6.0} s] repetition {}/{repeat}, configuration {}/{}, {}",
+                    started.elapsed().as_secs_f64(),
+                    repetition + 1,
+                    c + 1,
+                    run.len(),
+                    kind.label()
+                );
+                spawn(r.world_mut(), *config, kind);
+                let camera = r.camera_bundle(eye);
+                // The camera is where shadow LODs are measured from (Bevy
+                // warns when no camera renders to a window and none is).
+                let mut camera =
+                    r.world_mut()
+                        .spawn((BenchEntity, camera, bevy::camera::ShadowLodOrigin));
+                if config.bevy_defaults {
+                    camera.insert((
+                        Msaa::Sample4,
+                        Tonemapping::TonyMcMapface,
+                        DebandDither::Enabled,
+                    ));
+                }
+                let timing = time_frames(r, length);
+                let row = &mut rows
+                    [c * Kind::ALL.len() + Kind::ALL.iter().position(|k| *k == kind).unwrap()];
+                row.runs.push(timing);
+                row.batch_sets = OPAQUE_BATCH_SETS.load(Ordering::Relaxed);
+                row.unbatched = OPAQUE_UNBATCHED.load(Ordering::Relaxed);
+                if repetition == 0 {
+                    match kind {
+                        Kind::Phong | Kind::Gouraud | Kind::Flat => {
+                            row.walk = Some(grid_walk(r.world(), *config));
+                        }
+                        Kind::Standard => {
+                            if let Some((walked, dims)) = cluster_walk(r.world_mut()) {
+                                let reaching = grid_walk(r.world(), *config).1;
+                                row.walk = Some((walked, reaching));
+                                row.clusters = Some(dims);
+                            }
+                        }
+                        _ => {}
+                    }
+                    if let Some(dir) = &save {
+                        let name = format!(
+                            "{}_{}{}{}{}lights_{}objects_{}x{}.png",
+                            kind.label(),
+                            if config.ranged { "" } else { "unranged_" },
+                            if config.moving { "moving_" } else { "" },
+                            if config.bevy_defaults {
+                                "defaults_"
+                            } else {
+                                ""
+                            },
+                            config.lights,
+                            config.objects,
+                            config.width,
+                            config.height
+                        );
+                        let saved = r.capture().and_then(|f| f.save_png(dir.join(name)));
+                        if let Err(e) = saved {
+                            eprintln!("benchmark: {e}");
+                        }
+                    }
                 }
             }
-            if kind == Kind::Standard {
-                standard_median = median;
-                standard_gpu = timing.gpu.map_or(f64::NAN, |(m, _)| m);
-            }
-            let gpu = match timing.gpu {
-                Some((m, p)) => format!("{m:.3},{p:.3},{:.3}", m / standard_gpu),
-                None => ",,".to_string(),
+        }
+    }
+    print_rows(&rows);
+    println!(
+        "# {} configurations x {} kinds x {repeat} repetitions in {:.0} s",
+        run.len(),
+        Kind::ALL.len(),
+        started.elapsed().as_secs_f64()
+    );
+}
+
+/// The CSV: one line per configuration and kind.
+fn print_rows(rows: &[Row]) {
+    println!("{HEADER}");
+    for chunk in rows.chunks(Kind::ALL.len()) {
+        let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
+        let wall = |kind: Kind| {
+            of(kind)
+                .and_then(|r| r.median_and_spread(false))
+                .map(|m| m.0)
+        };
+        let gpu = |kind: Kind| {
+            of(kind)
+                .and_then(|r| r.median_and_spread(true))
+                .map(|m| m.0)
+        };
+        let (standard, floor) = (wall(Kind::Standard), wall(Kind::Floor));
+        let standard_gpu = gpu(Kind::Standard);
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.3}"));
+        for row in chunk {
+            let c = row.config;
+            let Some((median, spread)) = row.median_and_spread(false) else {
+                continue;
             };
+            let (p95, samples) = row.p95(false);
+            let above = floor.filter(|_| row.kind.lit()).map(|f| median - f);
+            let lighting = match (row.kind.lit(), standard, floor) {
+                (true, Some(s), Some(f)) => Some((median - f) / (s - f)),
+                _ => None,
+            };
+            let (gpu_p95, gpu_samples) = row.p95(true);
+            let gpu_columns = match row.median_and_spread(true) {
+                Some((m, sp)) => format!(
+                    "{gpu_samples},{m:.3},{gpu_p95:.3},{sp:.1},{}",
+                    opt(standard_gpu.map(|s| m / s))
+                ),
+                None => "0,,,,".to_string(),
+            };
+            let (walked, reaching) = row.walk.map_or((String::new(), String::new()), |(w, r)| {
+                (format!("{w:.1}"), format!("{r:.1}"))
+            });
+            let clusters = row
+                .clusters
+                .map_or(String::new(), |d| format!("{}x{}x{}", d.x, d.y, d.z));
             println!(
-                "{},{},{},{},{},{},{frames},{median:.3},{p95:.3},{:.3},{gpu},{},{}",
-                kind.label(),
-                config.lights,
-                config.ranged,
-                config.objects,
-                config.width,
-                config.height,
-                median / standard_median,
-                OPAQUE_BATCH_SETS.load(Ordering::Relaxed),
-                OPAQUE_UNBATCHED.load(Ordering::Relaxed),
+                "{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
+                row.kind.label(),
+                c.lights,
+                c.ranged,
+                c.moving,
+                c.bevy_defaults,
+                c.objects,
+                c.width,
+                c.height,
+                opt(standard.map(|s| median / s)),
+                opt(above),
+                opt(lighting),
+                row.batch_sets,
+                row.unbatched,
+                row.runs.iter().map(|t| t.warnings).sum::<usize>(),
             );
         }
     }

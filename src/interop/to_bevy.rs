@@ -95,7 +95,11 @@ pub fn inner_angle_for_exponent(exponent: f32, outer: f32) -> f32 {
 pub fn bevy_spot_light(light: &PhongSpotLight, exposure: f32) -> SpotLight {
     let (color, i0) = diffuse_and_intensity(light.color, light.diffuse_color, light.intensity);
     let mut s = Sanitizer::new();
-    let outer = s.spot_cos_cutoff("cutoff_angle", light.cutoff_angle).acos();
+    // Bevy's spot needs `outer_angle < π/2` (it clamps, with a warning).
+    let outer = s
+        .spot_cos_cutoff("cutoff_angle", light.cutoff_angle)
+        .acos()
+        .min(core::f32::consts::FRAC_PI_2 - 1e-4);
     let exponent = s.non_negative("exponent", light.exponent, DEFAULT_SPOT_EXPONENT);
     SpotLight {
         color,

@@ -134,7 +134,8 @@ fn phong_lights_and_materials_convert_to_bevy_as_documented() {
         e,
     );
     assert_eq!(bad.intensity, 0.0);
-    assert_close(bad.outer_angle, core::f32::consts::FRAC_PI_2, 1e-6);
+    // (just below 90 degrees: Bevy's spot needs outer_angle < pi/2).
+    assert_close(bad.outer_angle, core::f32::consts::FRAC_PI_2 - 1e-4, 1e-6);
     assert!(bad.inner_angle.is_finite() && bad.range >= 1.0);
     // Exponent 0 lights the whole cone evenly: a hard edge, inner = outer.
     assert_close(to_bevy::inner_angle_for_exponent(0.0, 0.6), 0.6, 0.0);
