@@ -92,8 +92,11 @@ use bevy::{
     },
     prelude::*,
     render::{
-        Render, RenderApp, RenderSystems, diagnostic::RenderDiagnosticsPlugin,
-        render_phase::ViewBinnedRenderPhases, renderer::RenderDevice, settings::WgpuFeatures,
+        Render, RenderApp, RenderSystems,
+        diagnostic::RenderDiagnosticsPlugin,
+        render_phase::ViewBinnedRenderPhases,
+        renderer::{RenderAdapterInfo, RenderDevice},
+        settings::WgpuFeatures,
     },
 };
 use bevy_phong::{
@@ -447,8 +450,8 @@ fn gpu_frame_ms(world: &World, since: Instant) -> Option<(f64, Instant)> {
 }
 
 /// How long one run lasts: at least `warmup` frames shown and `frames`
-/// timed, each cut short once `budget` has passed (but never below 3
-/// warm-up and 10 timed frames), for the configurations whose frames take
+/// timed, each cut short once `budget` has passed (but never below 2
+/// warm-up and 5 timed frames), for the configurations whose frames take
 /// seconds on a software renderer.
 #[derive(Clone, Copy)]
 struct RunLength {
@@ -465,7 +468,7 @@ fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
     };
     let start = Instant::now();
     for done in 0..length.warmup {
-        if over(start, done, 3) {
+        if over(start, done, 2) {
             break;
         }
         r.app_mut().update();
@@ -474,7 +477,7 @@ fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
     let mut timing = Timing::default();
     let start = Instant::now();
     for done in 0..length.frames {
-        if over(start, done, 10) {
+        if over(start, done, 5) {
             break;
         }
         let frame = Instant::now();
@@ -734,7 +737,7 @@ batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
 
 const USAGE: &str =
     "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
-    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR]";
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR] [--markdown FILE]";
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -745,6 +748,7 @@ fn main() {
     };
     let (mut repeat, mut quick) = (3usize, false);
     let mut save: Option<std::path::PathBuf> = None;
+    let mut markdown: Option<std::path::PathBuf> = None;
     let mut chosen: Vec<Config> = Vec::new();
     while let Some(arg) = args.next() {
         let mut value = |name: &str| -> String {
@@ -777,6 +781,7 @@ fn main() {
                 }));
             }
             "--save" => save = Some(value("--save").into()),
+            "--markdown" => markdown = Some(value("--markdown").into()),
             other => {
                 eprintln!("benchmark: unknown argument `{other}`\n{USAGE}");
                 std::process::exit(2);
@@ -788,22 +793,27 @@ fn main() {
 
     // The CPU side first, while no renderer (no render thread, no pending
     // GPU readback on the shared task pools) is running.
+    let mut notes: Vec<String> = Vec::new();
+    let mut note = |line: String| {
+        println!("# {line}");
+        notes.push(line);
+    };
     let (time, allocations) = gather_cost(10_000, 50, false);
-    println!(
-        "# gathering 10000 still lights: {:.3} ms of CPU per frame (median of 50), \
+    note(format!(
+        "gathering 10000 still lights: {:.3} ms of CPU per frame (median of 50), \
          {allocations:.1} heap allocations per frame",
         time.as_secs_f64() * 1000.0
-    );
+    ));
     for count in [1024, 10_000] {
         let (gather, allocations) = gather_cost(count, 50, true);
         let (build, per_cell) = grid_cost(count, 20);
-        println!(
-            "# {count} moving lights, CPU per frame: gathering and encoding {:.3} ms \
+        note(format!(
+            "{count} moving lights, CPU per frame: gathering and encoding {:.3} ms \
              ({allocations:.1} heap allocations), building the light grid {:.3} ms \
              ({per_cell:.1} lights listed per cell); medians of 50 and 20",
             gather.as_secs_f64() * 1000.0,
             build.as_secs_f64() * 1000.0,
-        );
+        ));
     }
 
     let run = if chosen.is_empty() {
@@ -860,14 +870,23 @@ fn main() {
                     let features = r.world().resource::<RenderDevice>().features();
                     let inside_passes =
                         WgpuFeatures::TIMESTAMP_QUERY | WgpuFeatures::TIMESTAMP_QUERY_INSIDE_PASSES;
-                    println!(
-                        "# GPU timestamps inside render passes: {}",
+                    note(format!(
+                        "GPU timestamps inside render passes: {}",
                         if features.contains(inside_passes) {
                             "yes (gpu_* columns: Bevy's render diagnostics)"
                         } else {
                             "not supported by this device (gpu_* columns empty)"
                         }
-                    );
+                    ));
+                    let adapter = r.world().resource::<RenderAdapterInfo>();
+                    note(format!(
+                        "adapter: {} ({}, {}); CPU: {}, {} threads",
+                        adapter.name,
+                        adapter.driver,
+                        adapter.driver_info,
+                        cpu_model(),
+                        std::thread::available_parallelism().map_or(0, |n| n.get()),
+                    ));
                 }
                 renderer = Some((key, r));
             }
@@ -943,12 +962,97 @@ fn main() {
         }
     }
     print_rows(&rows);
-    println!(
-        "# {} configurations x {} kinds x {repeat} repetitions in {:.0} s",
+    note(format!(
+        "{} configurations x {} kinds x {repeat} repetitions in {:.0} s (warm-up {} frames, \
+         {} timed{})",
         run.len(),
         Kind::ALL.len(),
-        started.elapsed().as_secs_f64()
+        started.elapsed().as_secs_f64(),
+        length.warmup,
+        length.frames,
+        length.budget.map_or(String::new(), |b| format!(
+            ", each cut at {:.0} s",
+            b.as_secs_f64()
+        )),
+    ));
+    if let Some(path) = markdown
+        && let Err(e) = std::fs::write(&path, markdown_tables(&rows, &notes))
+    {
+        eprintln!("benchmark: {}: {e}", path.display());
+        std::process::exit(1);
+    }
+}
+
+/// The CPU's model name (Linux), or "unknown".
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|text| {
+            text.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, name)| name.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// The run as Markdown tables for `docs/PERFORMANCE.md`: the notes, then one
+/// line per configuration.
+fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
+    let mut out = String::new();
+    for line in notes {
+        out.push_str(&format!("    {line}\n"));
+    }
+    out.push_str(
+        "\n| lights | range | moving | camera | objects | size | clear | floor | standard | \
+         phong (ratio) | gouraud (ratio) | flat (ratio) | lighting: phong / gouraud / flat | \
+         spread % (standard / phong) | frames | lights walked / reaching |\n",
     );
+    out.push_str("|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n");
+    for chunk in rows.chunks(Kind::ALL.len()) {
+        let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
+        let stats = |kind: Kind| of(kind).and_then(|r| r.median_and_spread(false));
+        let ms = |kind: Kind| stats(kind).map_or("-".to_string(), |(m, _)| format!("{m:.1}"));
+        let (Some(c), Some((standard, standard_spread))) =
+            (of(Kind::Standard).map(|r| r.config), stats(Kind::Standard))
+        else {
+            continue;
+        };
+        let floor = stats(Kind::Floor).map(|s| s.0);
+        let with_ratio = |kind: Kind| {
+            stats(kind).map_or("-".to_string(), |(m, _)| {
+                format!("{m:.1} ({:.2})", m / standard)
+            })
+        };
+        let lighting = [Kind::Phong, Kind::Gouraud, Kind::Flat]
+            .map(|k| match (stats(k), floor) {
+                (Some((m, _)), Some(f)) => format!("{:.2}", (m - f) / (standard - f)),
+                _ => "-".into(),
+            })
+            .join(" / ");
+        let phong_spread = stats(Kind::Phong).map_or(f64::NAN, |s| s.1);
+        let frames = of(Kind::Phong).map_or(0, |r| r.p95(false).1);
+        let walk = of(Kind::Phong)
+            .and_then(|r| r.walk)
+            .map_or("-".to_string(), |(w, r)| format!("{w:.1} / {r:.1}"));
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {lighting} | \
+             {standard_spread:.0} / {phong_spread:.0} | {frames} | {walk} |\n",
+            c.lights,
+            if c.ranged { "3 spacings" } else { "none" },
+            if c.moving { "yes" } else { "no" },
+            if c.bevy_defaults { "Bevy's defaults" } else { "bare" },
+            c.objects,
+            c.width,
+            c.height,
+            ms(Kind::Clear),
+            ms(Kind::Floor),
+            with_ratio(Kind::Phong),
+            with_ratio(Kind::Gouraud),
+            with_ratio(Kind::Flat),
+        ));
+    }
+    out
 }
 
 /// The CSV: one line per configuration and kind.

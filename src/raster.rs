@@ -3,7 +3,7 @@
 //! a [`RasterScene`] to render on the CPU and compare with the GPU.
 //!
 //! What is taken from the world: every visible entity with a `Mesh3d` and a
-//! `MeshMaterial3d<PhongMaterial>` (triangle lists; skinned meshes are
+//! `MeshMaterial3d<PhongMaterial>` on a render layer the camera sees (triangle lists; skinned meshes are
 //! skinned on the CPU as Bevy's shader skins them), the material as the
 //! shader sees it (sanitized, in the working colour space, with the
 //! scene-wide shading resolved), its texture and sampler, the lights of
@@ -13,7 +13,7 @@
 //! after an update, when the lights are gathered and the materials resolved.
 
 use bevy::{
-    camera::{ClearColorConfig, Projection},
+    camera::{ClearColorConfig, Projection, visibility::RenderLayers},
     image::{ImageAddressMode, ImageFilterMode, ImageSampler},
     mesh::{
         Indices, PrimitiveTopology, VertexAttributeValues,
@@ -77,6 +77,12 @@ pub fn scene_from_world(
             .working_colors(space, &mut Sanitizer::new())
     });
 
+    // What the camera's render layers see (the default layer 0 for both
+    // without any).
+    let camera_layers = world
+        .get::<RenderLayers>(camera_entity)
+        .cloned()
+        .unwrap_or_default();
     let mut drawn = world.query::<(
         Entity,
         &Mesh3d,
@@ -84,6 +90,7 @@ pub fn scene_from_world(
         &GlobalTransform,
         Option<&InheritedVisibility>,
         Option<&SkinnedMesh>,
+        Option<&RenderLayers>,
     )>();
     let mut scene = RasterScene {
         meshes: Vec::new(),
@@ -105,8 +112,10 @@ pub fn scene_from_world(
     let images = world.resource::<Assets<Image>>();
     let materials = world.resource::<Assets<PhongMaterial>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
-    for (entity, mesh, material, transform, visibility, skin) in drawn.iter(world) {
-        if visibility.is_some_and(|v| !v.get()) {
+    for (entity, mesh, material, transform, visibility, skin, layers) in drawn.iter(world) {
+        if visibility.is_some_and(|v| !v.get())
+            || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
+        {
             continue;
         }
         let (Some(data), Some(material)) = (meshes.get(&mesh.0), materials.get(&material.0)) else {

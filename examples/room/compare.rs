@@ -24,7 +24,7 @@ use bevy::{
     prelude::*,
     window::PrimaryWindow,
 };
-use bevy_phong::{interop::to_bevy, prelude::*};
+use bevy_phong::{interop::to_bevy, prelude::*, reference::Toggles};
 
 use crate::camera::FlyCamera;
 
@@ -200,6 +200,7 @@ pub fn copy_new_meshes(
     (copies, copied): (CopiesOf, Query<(), With<Copied>>),
     (mut phong, mut standard): MaterialAssets,
     mut made: Local<MadeMaterials>,
+    toggles: Res<LightingToggles>,
 ) {
     let made = &mut *made;
     if made.for_comparison != side.comparison {
@@ -234,7 +235,7 @@ pub fn copy_new_meshes(
                 let handle = made
                     .standard
                     .entry(material.0.id())
-                    .or_insert_with(|| standard.add(to_bevy::standard_material_like(&values)))
+                    .or_insert_with(|| standard.add(standard_with_toggles(&values, toggles.0)))
                     .clone();
                 copy.insert(MeshMaterial3d(handle));
             } else {
@@ -409,7 +410,7 @@ pub fn follow(
     originals: Query<(&GlobalTransform, &MeshMaterial3d<PhongMaterial>), Without<Copy>>,
     (mut phong, mut standard): MaterialAssets,
     (lighting, toggles): (Res<PhongGlobalLighting>, Res<LightingToggles>),
-    mut converted: Local<HashMap<AssetId<StandardMaterial>, PhongMaterial>>,
+    mut converted: Local<HashMap<AssetId<StandardMaterial>, (PhongMaterial, Toggles)>>,
 ) {
     let Some(comparison) = side.comparison else {
         converted.clear();
@@ -476,14 +477,32 @@ pub fn follow(
                 };
             }
         }
+        let made_from = (values, toggles.0);
         if let Some(material) = standard_copy
-            && converted.get(&material.0.id()) != Some(&values)
+            && converted.get(&material.0.id()) != Some(&made_from)
             && let Some(mut m) = standard.get_mut(&material.0)
         {
-            *m = to_bevy::standard_material_like(&values);
-            converted.insert(material.0.id(), values);
+            *m = standard_with_toggles(&made_from.0, toggles.0);
+            converted.insert(material.0.id(), made_from);
         }
     }
+}
+
+/// The `StandardMaterial` of `m` with the equation's terms that are off
+/// taken out as PBR allows: no diffuse colour, no specular reflectance, no
+/// emission (the ambient toggle sets the right camera's ambient light).
+fn standard_with_toggles(m: &PhongMaterial, toggles: Toggles) -> StandardMaterial {
+    let mut standard = to_bevy::standard_material_like(m);
+    if !toggles.diffuse {
+        standard.base_color = Color::BLACK.with_alpha(standard.base_color.alpha());
+    }
+    if !toggles.specular {
+        standard.reflectance = 0.0;
+    }
+    if !toggles.emissive {
+        standard.emissive = LinearRgba::BLACK;
+    }
+    standard
 }
 
 /// Whether two materials are the same but for the resolved shading.
@@ -572,6 +591,11 @@ pub fn follow_lights(
         if has_light && !changed {
             continue;
         }
+        // One Bevy light per stand-in: a Phong light that changed kind
+        // leaves no light of its old kind behind.
+        commands
+            .entity(copy)
+            .remove::<(PointLight, SpotLight, DirectionalLight)>();
         if let Some(point) = point {
             commands
                 .entity(copy)

@@ -143,6 +143,23 @@ pub fn trace_cursor(world: &mut World) {
     let Some(pixel) = probed_pixel(window, fixed) else {
         return;
     };
+    if world
+        .resource::<crate::compare::SideBySide>()
+        .comparison
+        .is_some()
+    {
+        // Two half-width views, each of its own copies: the trace is of the
+        // one whole view.
+        let mut probe = world.resource_mut::<Probe>();
+        let text = "the probe traces the one view: press C until side by side is off";
+        if probe.trace != text {
+            probe.trace = text.to_string();
+            probe.pixel = None;
+            probe.reference = None;
+            probe.gpu = None;
+        }
+        return;
+    }
     let since = last.1.map(|t| now - t);
     if since.is_some_and(|s| s < PROBE_INTERVAL)
         || (last.0 == Some(pixel) && since.is_some_and(|s| s < PROBE_REFRESH))

@@ -12,11 +12,11 @@
 //! | `SpotLight::outer_angle`, `inner_angle` | `cutoff_angle`; the inner cone whose falloff [`spot_exponent_for_cones`] fits closest to `exponent` |
 //! | `DirectionalLight::illuminance` (lux) | `π × I0 / E` |
 //! | `range` | `range`, or where `I0 / d²` falls to 1/255 (Bevy's lights need one) |
-//! | light `color` | the light's diffuse colour |
+//! | light `color` | the light's diffuse colour (its specular and ambient colours have no counterpart) |
 //! | ambient `color`, `brightness` | `I_AL`, `1 / E` |
 //! | `base_color` | `K_D` (alpha kept), `base_color_texture` the diffuse texture (each value sanitized as the shader's) |
-//! | `perceptual_roughness` | `(2 / (n + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n` |
-//! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `F0 / max F0` |
+//! | `perceptual_roughness` | `(2 / (n' + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n'`: `n' = n` for Blinn's `(N·H)^n`, `4n` for Phong's `(V·R)^n` (about `(N·H)^4n`) |
+//! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n' + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `√(F0 / max F0)` (Bevy's `F0 = 0.16 (tint × reflectance)²`) |
 //! | `emissive` | `I_E`, with `emissive_exposure_weight` 0 (not scaled by the exposure) |
 //!
 //! What cannot be the same: Bevy's inverse-square falloff replaces
@@ -36,7 +36,7 @@ use bevy::{
 use super::gltf::spot_exponent_for_cones;
 use crate::{
     PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
-    light::DEFAULT_SPOT_EXPONENT, sanitize::Sanitizer,
+    SpecularModel, light::DEFAULT_SPOT_EXPONENT, sanitize::Sanitizer,
 };
 
 const PI: f32 = core::f32::consts::PI;
@@ -81,7 +81,10 @@ pub fn bevy_point_light(light: &PhongPointLight, exposure: f32) -> PointLight {
 /// The inner cone angle whose falloff [`spot_exponent_for_cones`] fits
 /// closest to `exponent` inside the outer cone `outer`: searched over 256
 /// angles from 0 to `outer` (the fit has no closed-form inverse, and only a
-/// band of exponents has a match).
+/// band of exponents has a match). The inner cone at the outer one, a hard
+/// edge, counts as exponent 1 (the fit's value there): the nearest for the
+/// small exponents below the band, whose `(cos θ)^e` hardly falls inside
+/// the cone.
 pub fn inner_angle_for_exponent(exponent: f32, outer: f32) -> f32 {
     const STEPS: u32 = 256;
     let miss = |inner: f32| (spot_exponent_for_cones(inner, outer) - exponent).abs();
@@ -134,10 +137,20 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
     // The values as the shader sees them: finite, in range (NaN and the like
     // take their documented fallbacks), linear.
     let r = m.to_reference(PhongColorSpace::Linear, &mut Sanitizer::new());
-    let n = r.shininess;
+    // The mapping is Blinn-Phong's: Phong's (V.R)^n is about (N.H)^(4n).
+    let n = match m.specular_model {
+        SpecularModel::Blinn => r.shininess,
+        SpecularModel::Phong => 4.0 * r.shininess,
+    };
     let f0 = r.specular * 8.0 / (n + 8.0);
     let f0_max = f0.max_element();
-    let tint = if f0_max > 0.0 { f0 / f0_max } else { Vec3::ONE };
+    // Bevy's F0 is 0.16 (tint × reflectance)² per channel: the tint is the
+    // square root of each channel's share.
+    let tint = if f0_max > 0.0 {
+        (f0 / f0_max).map(f32::sqrt)
+    } else {
+        Vec3::ONE
+    };
     StandardMaterial {
         base_color: Color::linear_rgba(r.diffuse.x, r.diffuse.y, r.diffuse.z, m.alpha()),
         base_color_texture: m.diffuse_texture.clone(),

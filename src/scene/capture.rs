@@ -164,7 +164,8 @@ impl PhongScene {
     }
 
     /// The scene as a `.phong.ron` file that [`from_ron`](Self::from_ron)
-    /// reads back as it is (every field written out).
+    /// reads back as it is (every field written out, but a material's
+    /// `pinned` settings where it pins none).
     pub fn to_ron(&self) -> Result<String, ron::Error> {
         let config = ron::ser::PrettyConfig::new()
             .extensions(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)

@@ -146,13 +146,15 @@ fn phong_lights_and_materials_convert_to_bevy_as_documented() {
     let inner = to_bevy::inner_angle_for_exponent(12.0, outer);
     assert_close(spot_exponent_for_cones(inner, outer), 12.0, 0.1);
 
-    // The material: K_S = srgb 0.5 = linear 0.214041, n = 32:
-    // F0 = 0.214041 x 8 / 40 = 0.0428082, reflectance sqrt(F0 / 0.16) =
-    // 0.517254; perceptual roughness (2 / 34)^(1/4) = 0.492479 (squared,
-    // Beckmann's alpha 0.242536, whose 2 / alpha^2 - 2 is n = 32 again);
-    // I_E linear (0.2, 0.1, 0) is added as it is (exposure weight 0).
+    // The material, Blinn's (N.H)^n: K_S = srgb 0.5 = linear 0.214041,
+    // n = 32: F0 = 0.214041 x 8 / 40 = 0.0428082, reflectance
+    // sqrt(F0 / 0.16) = 0.517254; perceptual roughness (2 / 34)^(1/4) =
+    // 0.492479 (squared, Beckmann's alpha 0.242536, whose 2 / alpha^2 - 2
+    // is n = 32 again); I_E linear (0.2, 0.1, 0) is added as it is
+    // (exposure weight 0).
     let m = PhongMaterial {
         emissive: Color::linear_rgb(0.2, 0.1, 0.0),
+        specular_model: SpecularModel::Blinn,
         ..PhongMaterial::from(Color::srgb(0.8, 0.7, 0.6))
     };
     let standard = to_bevy::standard_material_like(&m);
@@ -164,6 +166,31 @@ fn phong_lights_and_materials_convert_to_bevy_as_documented() {
     assert_close(standard.emissive.green, 0.1, 1e-6);
     assert_eq!(standard.emissive_exposure_weight, 0.0);
     assert_eq!(standard.metallic, 0.0);
+    // Phong's (V.R)^n is about Blinn's (N.H)^(4n): n' = 128, F0 = 0.214041
+    // x 8 / 136 = 0.0125907, reflectance 0.280520, roughness (2 / 130)^(1/4)
+    // = 0.352186.
+    let phong_model = to_bevy::standard_material_like(&PhongMaterial {
+        specular_model: SpecularModel::Phong,
+        ..m.clone()
+    });
+    assert_close(phong_model.reflectance, 0.280_520, 1e-5);
+    assert_close(phong_model.perceptual_roughness, 0.352_186, 1e-5);
+    // A coloured K_S, linear (0.4, 0.1, 0), Blinn n = 32: F0 = (0.08, 0.02,
+    // 0), reflectance sqrt(0.08 / 0.16) = 0.707107, tint sqrt(F0 / 0.08) =
+    // (1, 0.5, 0), so that Bevy's 0.16 (tint x reflectance)^2 is F0 again.
+    let coloured = to_bevy::standard_material_like(&PhongMaterial {
+        specular: Color::linear_rgb(0.4, 0.1, 0.0),
+        ..m.clone()
+    });
+    assert_close(coloured.reflectance, core::f32::consts::FRAC_1_SQRT_2, 1e-5);
+    let tint = coloured.specular_tint.to_linear();
+    assert_close(tint.green, 0.5, 1e-6);
+    assert_close(
+        0.16 * (tint.green * coloured.reflectance).powi(2),
+        0.02,
+        1e-6,
+    );
+    assert_close(tint.blue, 0.0, 0.0);
     // A shininess the material cannot have (NaN) takes the default 32.
     let bad = to_bevy::standard_material_like(&PhongMaterial {
         shininess: f32::NAN,

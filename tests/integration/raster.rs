@@ -254,6 +254,53 @@ mod walk {
     }
 
     #[test]
+    fn a_pinned_interpolation_draws_as_the_scene_wide_one() {
+        // A Gouraud triangle from depth 1 to depth 4 under a point light by
+        // its near corner: the vertices' colours differ, and so do their
+        // screen-linear and perspective-correct interpolations inside (the
+        // case checks that it tells them apart). A material that pins one
+        // under a scene set to the other draws exactly as the scene-wide one.
+        let triangle = [
+            world(Vec2::new(1.0, 1.0), 1.0),
+            world(Vec2::new(15.0, 2.0), 4.0),
+            world(Vec2::new(3.0, 15.0), 1.5),
+        ];
+        let diffuse_only = Material {
+            diffuse: Vec3::ONE,
+            emissive: Vec3::ZERO,
+            ..glowing()
+        };
+        let mut s = scene(&[triangle], diffuse_only, ShadingMode::Gouraud);
+        s.lights = vec![Light {
+            kind: LightKind::Point,
+            position: triangle[0] + Vec3::new(0.0, 0.0, 0.5),
+            diffuse: Vec3::ONE,
+            attenuation: Vec3::new(1.0, 0.0, 1.0),
+            ..Default::default()
+        }];
+        let (linear, perspective) = (
+            PhongInterpolation::ScreenLinear,
+            PhongInterpolation::Perspective,
+        );
+        s.interpolation = linear;
+        let scene_linear = render(&s, 2);
+        s.interpolation = perspective;
+        let scene_perspective = render(&s, 2);
+        let differing = scene_linear
+            .pixels
+            .iter()
+            .zip(&scene_perspective.pixels)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(differing > 20, "{differing} pixels differ");
+        s.objects[0].material.interpolation = Some(linear);
+        assert_eq!(render(&s, 2), scene_linear, "pinned screen-linear");
+        s.interpolation = linear;
+        s.objects[0].material.interpolation = Some(perspective);
+        assert_eq!(render(&s, 2), scene_perspective, "pinned perspective");
+    }
+
+    #[test]
     fn the_infinite_viewer_gives_a_flat_mirror_one_highlight_value() {
         // A quad facing the camera at z = -1 (N = +Z) fills the screen; a
         // sun travelling (0, -1, -1)/sqrt 2, so L = (0, 1, 1)/sqrt 2 and
