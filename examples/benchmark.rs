@@ -971,7 +971,7 @@ fn main() {
         length.warmup,
         length.frames,
         length.budget.map_or(String::new(), |b| format!(
-            ", each cut at {:.0} s",
+            ", each cut at {:.1} s",
             b.as_secs_f64()
         )),
     ));
