@@ -268,6 +268,8 @@ pub fn update_probe_panel(
             ));
         }
         (_, Some(g)) => out.push_str(&format!("the GPU wrote ({}, {}, {})", g[0], g[1], g[2])),
+        // Nothing traced (side by side): no pixel is read back either.
+        (None, None) if probe.pixel.is_none() => {}
         (_, None) => out.push_str("the GPU's pixel: reading back..."),
     }
     text.0 = out;
