@@ -70,7 +70,10 @@ use bevy::{
     camera::visibility::VisibilitySystems,
     pbr::{MaterialPlugin, MeshMaterial3d},
     prelude::*,
-    render::{RenderPlugin, erased_render_asset::ErasedRenderAssetPlugin, storage::ShaderBuffer},
+    render::{
+        ExtractSchedule, Render, RenderApp, RenderPlugin, RenderSystems,
+        erased_render_asset::ErasedRenderAssetPlugin, storage::ShaderBuffer,
+    },
     transform::TransformSystems,
 };
 
@@ -210,7 +213,7 @@ pub struct PhongPlugin {
     /// warning. Default [`DEFAULT_MAX_LIGHTS`] (1024, 96 bytes each). The
     /// light grid's buffer is sized from it too
     /// ([`LightGridLimits::for_lights`](render::LightGridLimits::for_lights):
-    /// about 390 KiB for 1024 lights).
+    /// about 1.5 MiB for 1024 lights).
     pub max_lights: usize,
 }
 
@@ -227,6 +230,7 @@ impl Plugin for PhongPlugin {
         app.add_plugins(PhongLightingPlugin {
             max_lights: self.max_lights,
         })
+        .init_resource::<render::PhongLightUpload>()
         .configure_sets(
             PostUpdate,
             PhongSystems::ValidateMaterials.before(AssetEventSystems),
@@ -312,6 +316,17 @@ impl PhongPlugin {
             buffers
                 .insert(handle, buffer)
                 .expect("a UUID asset id is always valid");
+        }
+        // Changed lights are written into those buffers in place, only what
+        // is in use.
+        if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
+            render_app
+                .init_resource::<render::PendingLightUpload>()
+                .add_systems(ExtractSchedule, render::extract_phong_light_upload)
+                .add_systems(
+                    Render,
+                    render::write_phong_light_upload.in_set(RenderSystems::PrepareResources),
+                );
         }
     }
 }

@@ -1,6 +1,16 @@
 //! Gathering light components into [`PhongGatheredLights`] and the GPU buffer.
 
-use bevy::{ecs::entity::EntityHashSet, prelude::*, render::storage::ShaderBuffer};
+use bevy::{
+    ecs::entity::EntityHashSet,
+    prelude::*,
+    render::{
+        Extract,
+        render_asset::RenderAssets,
+        render_resource::encase,
+        renderer::RenderQueue,
+        storage::{GpuShaderBuffer, ShaderBuffer},
+    },
+};
 
 use super::{
     gpu_types::{GpuPhongLight, GpuPhongLights, flags},
@@ -104,9 +114,20 @@ impl PhongGatheredLights {
         self.dropped
     }
 
-    /// The light buffer's contents, for these lights and their `grid`
-    /// (built by [`build_grid`](Self::build_grid)).
+    /// The light buffer's whole contents (all [`capacity`](Self::capacity)
+    /// entries), for these lights and their `grid` (built by
+    /// [`build_grid`](Self::build_grid)).
     pub fn to_gpu(&self, grid: &LightGrid) -> GpuPhongLights {
+        let mut out = GpuPhongLights::default();
+        self.write_gpu_in_use(grid, &mut out);
+        out.lights
+            .resize(self.capacity.max(1), GpuPhongLight::default());
+        out
+    }
+
+    /// The part of the light buffer in use: as [`to_gpu`](Self::to_gpu) but
+    /// with only the lights gathered, written into `out` (its storage reused).
+    pub fn write_gpu_in_use(&self, grid: &LightGrid, out: &mut GpuPhongLights) {
         let t = &self.lighting.toggles;
         let mut bits = 0;
         for (on, bit) in [
@@ -128,23 +149,21 @@ impl PhongGatheredLights {
                 bits |= bit;
             }
         }
-        let mut lights: Vec<GpuPhongLight> = self
-            .lights
-            .iter()
-            .map(|light| GpuPhongLight::new(light, self.reach(light)))
-            .collect();
-        lights.resize(self.capacity.max(1), GpuPhongLight::default());
-        GpuPhongLights {
-            ambient: self.lighting.global_ambient,
-            count: self.lights.len() as u32,
-            grid_origin: grid.origin,
-            grid_inverse_cell_size: grid.inverse_cell_size,
-            grid_dims: grid.dims,
-            flags: bits,
-            grid_global_offset: grid.global_offset(),
-            grid_global_count: grid.global.len() as u32,
-            lights,
-        }
+        out.lights.clear();
+        out.lights.extend(
+            self.lights
+                .iter()
+                .map(|light| GpuPhongLight::new(light, self.reach(light))),
+        );
+        out.ambient = self.lighting.global_ambient;
+        out.count = self.lights.len() as u32;
+        out.grid_origin = grid.origin;
+        out.grid_inverse_cell_size = grid.inverse_cell_size;
+        out.grid_dims = grid.dims;
+        out.flags = bits;
+        out.grid_reach_offset = grid.reach_records_offset();
+        out.grid_global_offset = grid.global_offset();
+        out.grid_global_count = grid.global.len() as u32;
     }
 
     /// How far from a light the GPU evaluates it: its
@@ -309,53 +328,133 @@ pub fn gather_phong_lights(
     }
 }
 
+/// What the render world writes to the start of the two shared buffers
+/// (the light buffer and the grid buffer) when the lights change: only what
+/// is in use. The buffers keep their full, fixed size; the shader reads
+/// nothing past these bytes (the count and the grid's offsets say where they
+/// end).
+#[derive(Resource, Debug, Clone, Default, PartialEq)]
+pub struct PhongLightUpload {
+    /// The light buffer's header and the gathered lights, in the WGSL
+    /// (std430) layout of `PhongLights`.
+    pub lights: Vec<u8>,
+    /// The grid words in use ([`LightGrid::to_words`]).
+    pub grid: Vec<u32>,
+}
+
 /// What [`upload_phong_lights`] keeps from frame to frame, so that a change of
 /// lights allocates only when the lights outgrow what was there.
 #[derive(Default)]
 pub struct UploadScratch {
     grid: LightGrid,
     spheres: Vec<(Vec3, f32)>,
-    words: Vec<u32>,
+    lights: GpuPhongLights,
 }
 
 impl UploadScratch {
-    /// Rebuilds the light grid of `gathered` and returns what the two shared
-    /// buffers hold: the light buffer's contents and the grid as words
-    /// ([`LightGrid::to_words`], always the buffer's full size).
-    pub(crate) fn prepare(&mut self, gathered: &PhongGatheredLights) -> (GpuPhongLights, &[u32]) {
+    /// Rebuilds the light grid of `gathered` and writes what is in use of the
+    /// two buffers into `upload` (its storage reused).
+    pub(crate) fn prepare(
+        &mut self,
+        gathered: &PhongGatheredLights,
+        upload: &mut PhongLightUpload,
+    ) {
         gathered.build_grid(&mut self.grid, &mut self.spheres);
-        let limits = LightGridLimits::for_lights(gathered.capacity);
-        self.grid.to_words(limits, &mut self.words);
-        (gathered.to_gpu(&self.grid), &self.words)
+        self.grid.to_words(&mut upload.grid);
+        gathered.write_gpu_in_use(&self.grid, &mut self.lights);
+        upload.lights.clear();
+        let mut writer = encase::StorageBuffer::new(core::mem::take(&mut upload.lights));
+        writer
+            .write(&self.lights)
+            .expect("a Vec<u8> grows to whatever is written");
+        upload.lights = writer.into_inner();
     }
 }
 
-/// Writes [`PhongGatheredLights`] and its [`LightGrid`] into the shared light
-/// and grid buffers when the lights changed.
+/// Encodes [`PhongGatheredLights`] and its [`LightGrid`] into
+/// [`PhongLightUpload`] when the lights changed; the render world then writes
+/// it into the shared buffers ([`write_phong_light_upload`]).
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
 /// after [`gather_phong_lights`].
 pub fn upload_phong_lights(
     gathered: Res<PhongGatheredLights>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut upload: ResMut<PhongLightUpload>,
     mut scratch: Local<UploadScratch>,
 ) {
     if !gathered.is_changed() {
         return;
     }
-    let (lights, words) = scratch.prepare(&gathered);
-    if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHT_GRID_BUFFER) {
-        buffer.set_data(words);
+    scratch.prepare(&gathered, &mut upload);
+}
+
+/// The render world's copy of [`PhongLightUpload`], and whether it still has
+/// to be written (the buffers may not be on the GPU yet).
+#[derive(Resource, Default)]
+pub(crate) struct PendingLightUpload {
+    lights: Vec<u8>,
+    grid: Vec<u8>,
+    pending: bool,
+}
+
+/// Copies a changed [`PhongLightUpload`] into the render world (into storage
+/// kept from frame to frame).
+pub(crate) fn extract_phong_light_upload(
+    main: Extract<Res<PhongLightUpload>>,
+    render: ResMut<PendingLightUpload>,
+) {
+    if main.is_changed() {
+        let render = render.into_inner();
+        render.lights.clone_from(&main.lights);
+        render.grid.clear();
+        render
+            .grid
+            .extend(main.grid.iter().flat_map(|word| word.to_le_bytes()));
+        render.pending = true;
     }
-    if let Some(mut buffer) = buffers.get_mut(&PHONG_LIGHTS_BUFFER) {
-        buffer.set_data(lights);
+}
+
+/// Writes the extracted upload to the start of the light and grid buffers,
+/// in place, once they are on the GPU.
+pub(crate) fn write_phong_light_upload(
+    mut pending: ResMut<PendingLightUpload>,
+    buffers: Res<RenderAssets<GpuShaderBuffer>>,
+    queue: Res<RenderQueue>,
+) {
+    if !pending.pending {
+        return;
     }
+    let (Some(lights), Some(grid)) = (
+        buffers.get(&PHONG_LIGHTS_BUFFER),
+        buffers.get(&PHONG_LIGHT_GRID_BUFFER),
+    ) else {
+        return;
+    };
+    // Both fit by construction (at most `capacity` lights, at most the
+    // limits' words); a write past the end would be a wgpu validation error.
+    if pending.lights.len() as u64 <= lights.buffer.size()
+        && pending.grid.len() as u64 <= grid.buffer.size()
+    {
+        queue.write_buffer(&lights.buffer, 0, &pending.lights);
+        queue.write_buffer(&grid.buffer, 0, &pending.grid);
+    }
+    pending.pending = false;
 }
 
 /// The two shared buffers as they start: `gathered`'s lights (none yet) and
 /// their grid, at their full, fixed size.
 pub(crate) fn initial_buffers(gathered: &PhongGatheredLights) -> (ShaderBuffer, ShaderBuffer) {
-    let mut scratch = UploadScratch::default();
-    let (lights, words) = scratch.prepare(gathered);
-    (ShaderBuffer::from(lights), ShaderBuffer::from(words))
+    let (mut grid, mut spheres, mut words) = (LightGrid::default(), Vec::new(), Vec::new());
+    gathered.build_grid(&mut grid, &mut spheres);
+    grid.to_words(&mut words);
+    words.resize(
+        LightGridLimits::for_lights(gathered.capacity)
+            .buffer_words()
+            .max(1),
+        0,
+    );
+    (
+        ShaderBuffer::from(gathered.to_gpu(&grid)),
+        ShaderBuffer::from(words),
+    )
 }

@@ -8,13 +8,17 @@
 //! Lights without a finite reach (directional lights, unattenuated bulbs
 //! without a range) are on the *global* list that every point considers.
 //!
+//! Next to the lists, the grid buffer holds each light's reach as a compact
+//! record (position and squared reach, 16 bytes), so that the shader tests a
+//! listed light with one squared distance before it loads the whole light.
+//!
 //! The grid does not depend on the view: it is rebuilt only when the lights
 //! change, in the main world, into buffers of fixed size ([`LightGridLimits`]).
 
 use bevy::math::{UVec3, Vec3};
 
 /// How big the grid may get, in cells and in light indices; the GPU buffer
-/// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
+/// holds `2 * max_cells + 5 * max_lights + max_indices` 32-bit words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LightGridLimits {
     /// Most cells (each an offset and a count).
@@ -29,14 +33,17 @@ pub struct LightGridLimits {
 }
 
 impl LightGridLimits {
-    /// The limits used for a light buffer of `max_lights` lights: 16 384
-    /// cells, 64 indices per light (at least 65 536), a grid from 16 lights
-    /// with a finite reach.
+    /// The limits used for a light buffer of `max_lights` lights: 64 cells
+    /// per light (16 384 to 1 048 576), 256 indices per light (at least
+    /// 65 536), a grid from 16 lights with a finite reach. A light's sphere
+    /// touches about 200 cells a quarter of its reach wide, the finest cells
+    /// the grid makes (a cell lists lights that touch it, not only those that
+    /// reach each of its points: the finer, the closer the two).
     pub fn for_lights(max_lights: usize) -> Self {
         let max_lights = u32::try_from(max_lights).unwrap_or(u32::MAX / 256);
         Self {
-            max_cells: 16_384,
-            max_indices: max_lights.saturating_mul(64).max(65_536),
+            max_cells: max_lights.saturating_mul(64).clamp(16_384, 1 << 20),
+            max_indices: max_lights.saturating_mul(384).max(65_536),
             max_lights,
             min_bounded_lights: 16,
         }
@@ -44,13 +51,16 @@ impl LightGridLimits {
 
     /// Length in 32-bit words of the GPU buffer holding a grid.
     pub fn buffer_words(&self) -> usize {
-        2 * self.max_cells as usize + self.max_lights as usize + self.max_indices as usize
+        2 * self.max_cells as usize + 5 * self.max_lights as usize + self.max_indices as usize
     }
 }
 
 /// Cells are never made smaller than this fraction of the mean reach: smaller
-/// cells would list each light in many more cells for little gain.
-const MIN_CELL_PER_REACH: f32 = 0.5;
+/// cells would list each light in many more cells for little gain. At a
+/// quarter, a point walks about 1.7 times the lights that reach it (the
+/// volume of a cube of side `R/4` grown by `R`, over the ball's: Steiner's
+/// formula `c³ + 6c²R + 3πcR² + 4πR³/3` over `4πR³/3`).
+const MIN_CELL_PER_REACH: f32 = 0.25;
 
 /// The grid of one set of lights.
 ///
@@ -72,6 +82,9 @@ pub struct LightGrid {
     pub cells: Vec<[u32; 2]>,
     /// The cells' lists of light indices, one after the other.
     pub indices: Vec<u32>,
+    /// Per light: its position and its reach squared (`f32::INFINITY`:
+    /// everywhere; `-1`: nowhere), what the shader tests first.
+    pub reach_records: Vec<[f32; 4]>,
 }
 
 impl LightGrid {
@@ -91,6 +104,12 @@ impl LightGrid {
         self.global.clear();
         self.cells.clear();
         self.indices.clear();
+        self.reach_records.clear();
+        self.reach_records.extend(
+            lights
+                .iter()
+                .map(|&(p, r)| [p.x, p.y, p.z, squared_reach(r)]),
+        );
         self.dims = UVec3::ZERO;
         self.origin = Vec3::ZERO;
         self.inverse_cell_size = 0.0;
@@ -133,8 +152,10 @@ impl LightGrid {
                 return;
             }
             if cells <= u64::from(limits.max_cells) {
-                // Upper bound of the lists' length: the cells of each
-                // light's bounding box.
+                // The lists' length: at most the cells of each light's
+                // bounding box; a sphere touches only about half of them, so
+                // where the boxes do not fit but could, count exactly (the
+                // count costs at most four times the cap).
                 let bound: u64 = lights
                     .iter()
                     .filter(|&&(_, r)| is_bounded(r))
@@ -144,7 +165,14 @@ impl LightGrid {
                         u64::from(n.x) * u64::from(n.y) * u64::from(n.z)
                     })
                     .sum();
-                if bound <= u64::from(limits.max_indices) {
+                let cap = u64::from(limits.max_indices);
+                let fits = bound <= cap
+                    || (bound <= 4 * cap && {
+                        let mut total = 0u64;
+                        for_each_overlap(lights, origin, cell, dims, margin, |_, _| total += 1);
+                        total <= cap
+                    });
+                if fits {
                     self.fill(lights, origin, cell, dims, margin);
                     return;
                 }
@@ -205,29 +233,47 @@ impl LightGrid {
     }
 
     /// The grid as the shader reads it: the cell table (offset, count; offsets
-    /// counted from the start of the buffer), the global list, the cells'
-    /// lists, padded with zeros to `limits.buffer_words()`.
-    pub fn to_words(&self, limits: LightGridLimits, words: &mut Vec<u32>) {
+    /// counted from the start of the buffer), the reach records (four words
+    /// each, the `f32`s' bits), the global list, the cells' lists. Only the
+    /// words in use: the buffer (`limits.buffer_words()` long) is written
+    /// from its start, and the shader reads nothing past them.
+    pub fn to_words(&self, words: &mut Vec<u32>) {
         words.clear();
-        let table = 2 * self.cells.len() as u32;
-        let lists = table + self.global.len() as u32;
+        let lists = self.global_offset() + self.global.len() as u32;
         for [start, len] in &self.cells {
             words.extend([lists + start, *len]);
         }
+        words.extend(self.reach_records.iter().flatten().map(|f| f.to_bits()));
         words.extend_from_slice(&self.global);
         words.extend_from_slice(&self.indices);
-        words.resize(limits.buffer_words().max(1), 0);
+    }
+
+    /// Where the reach records start in [`to_words`](Self::to_words)' output.
+    pub fn reach_records_offset(&self) -> u32 {
+        2 * self.cells.len() as u32
     }
 
     /// Where the global list starts in [`to_words`](Self::to_words)' output.
     pub fn global_offset(&self) -> u32 {
-        2 * self.cells.len() as u32
+        self.reach_records_offset() + 4 * self.reach_records.len() as u32
     }
 }
 
 /// Whether a reach stands for "everywhere".
 fn is_everywhere(reach: f32) -> bool {
     !reach.is_finite() || reach == f32::MAX
+}
+
+/// A reach as its record holds it: squared, `INFINITY` for everywhere, `-1`
+/// for nowhere (no squared distance is below it).
+fn squared_reach(reach: f32) -> f32 {
+    if is_everywhere(reach) {
+        f32::INFINITY
+    } else if reach > 0.0 {
+        reach * reach
+    } else {
+        -1.0
+    }
 }
 
 /// Whether a light with this reach goes into the cells: it lights something,

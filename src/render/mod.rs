@@ -14,8 +14,10 @@ mod gpu_types;
 mod light_grid;
 mod palette;
 
-pub(crate) use gather::initial_buffers;
-pub use gather::{PhongGatheredLights, gather_phong_lights, upload_phong_lights};
+pub(crate) use gather::{
+    PendingLightUpload, extract_phong_light_upload, initial_buffers, write_phong_light_upload,
+};
+pub use gather::{PhongGatheredLights, PhongLightUpload, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{
     GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT,
     KIND_SPOT, debug_view_id, flags, shader_constant_defs,

@@ -1,15 +1,11 @@
 //! The plugin the Bevy way: an `App`, key presses, `app.update()`, resources.
 
-use bevy::{
-    asset::AssetPlugin, camera::visibility::VisibilityPlugin, prelude::*,
-    render::storage::ShaderBuffer,
-};
+use bevy::{asset::AssetPlugin, camera::visibility::VisibilityPlugin, prelude::*};
 use bevy_phong::{
     PhongGatheredLights,
-    material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
     prelude::*,
     reference::LightKind,
-    render::{LightGrid, flags, upload_phong_lights},
+    render::{LightGrid, PhongLightUpload, flags, upload_phong_lights},
 };
 
 use crate::{assert_close, assert_close3};
@@ -334,11 +330,11 @@ fn read_u32(bytes: &[u8], offset: usize) -> u32 {
     u32::from_le_bytes(bytes[offset..offset + 4].try_into().unwrap())
 }
 
-/// An app that also uploads the gathered lights (the render side of
-/// `PhongPlugin` without a renderer); the buffers are for the test to insert.
+/// An app that also encodes the gathered lights for the GPU (what
+/// `PhongPlugin` adds to the main world, without a renderer).
 fn upload_app(max_lights: usize) -> App {
     let mut app = app_with(PhongLightingPlugin { max_lights });
-    app.init_asset::<ShaderBuffer>().add_systems(
+    app.init_resource::<PhongLightUpload>().add_systems(
         PostUpdate,
         upload_phong_lights.after(PhongSystems::GatherLights),
     );
@@ -351,21 +347,13 @@ fn upload_writes_the_wgsl_layout() {
     // out by hand from `phong_types.wgsl`:
     // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
     // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
-    // grid_global_offset @48, grid_global_count @52, lights @64 (array of a
-    // 16-aligned struct, after 56 bytes). PhongLight, stride 96: position @0,
+    // grid_reach_offset @48, grid_global_offset @52, grid_global_count @56,
+    // lights @64 (array of a 16-aligned struct, after 60 bytes). PhongLight, stride 96: position @0,
     // kind @12, direction @16, spot_exponent @28, ambient @32,
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
     // linear @76, quadratic @80, range @84, window_inverse_range @88 (size 92,
     // rounded up to 96).
     let mut app = upload_app(4);
-    let initial = app
-        .world()
-        .resource::<PhongGatheredLights>()
-        .to_gpu(&LightGrid::default());
-    app.world_mut()
-        .resource_mut::<Assets<ShaderBuffer>>()
-        .insert(&PHONG_LIGHTS_BUFFER, ShaderBuffer::from(initial))
-        .unwrap();
     app.world_mut().spawn((
         PhongSpotLight {
             color: Color::linear_rgb(0.25, 0.5, 0.75),
@@ -377,14 +365,9 @@ fn upload_writes_the_wgsl_layout() {
     ));
     app.update();
 
-    let buffers = app.world().resource::<Assets<ShaderBuffer>>();
-    let bytes = buffers
-        .get(&PHONG_LIGHTS_BUFFER)
-        .unwrap()
-        .data
-        .clone()
-        .unwrap();
-    assert_eq!(bytes.len(), 64 + 4 * 96, "header plus capacity 4 lights");
+    let bytes = &app.world().resource::<PhongLightUpload>().lights;
+    // Only what is in use is uploaded: not the 4 lights of the capacity.
+    assert_eq!(bytes.len(), 64 + 96, "header plus the one light");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
     assert_eq!(
         read_u32(&bytes, 44),
@@ -394,7 +377,7 @@ fn upload_writes_the_wgsl_layout() {
     // One light (fewer than 16 with a finite reach): no grid, the global
     // list holds every light.
     assert_eq!(read_u32(&bytes, 32), 0, "no grid");
-    assert_eq!(read_u32(&bytes, 52), 1, "global count");
+    assert_eq!(read_u32(&bytes, 56), 1, "global count");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
     let light = 64;
@@ -428,25 +411,20 @@ fn upload_writes_the_wgsl_layout() {
     crate::assert_close(read_f32(&bytes, light + 84), 197.827, 1e-2);
     // window_inverse_range @88: the light does not fade out.
     assert_eq!(read_f32(&bytes, light + 88), 0.0);
-    // The second slot is unused padding.
-    assert_eq!(read_f32(&bytes, light + 96), 0.0);
 }
 
 #[test]
 fn upload_writes_the_light_grid() {
     // 16 bulbs of range 1 at x = 0, 4, ..., 60 and a sun, worked out by hand:
     // the box the bulbs reach is (-1, -1, -1) to (61, 1, 1), volume 248; 16 384
-    // cells would have side cbrt(248 / 16384) = 0.247, less than half the
-    // mean reach: side 0.5. Margin m = 1e-3 * 0.5 + 1e-5 * 61 = 0.00111.
-    // Origin -1 - m per axis; ceil((62 + 2m) / 0.5) = 125 by
-    // ceil((2 + 2m) / 0.5) = 5 by 5 = 3125 cells, the table 6250 words long.
+    // cells would have side cbrt(248 / 16384) = 0.247, less than a quarter of
+    // the mean reach: side 0.25, margin 1e-3 * 0.25 + 1e-5 * 61 = 0.00086,
+    // ceil(62.0017 / 0.25) = 249 by ceil(2.0017 / 0.25) = 9 by 9 = 20 169
+    // cells: too many. Side 0.375, margin m = 0.000375 + 0.00061 = 0.000985:
+    // ceil(62.002 / 0.375) = 166 by ceil(2.002 / 0.375) = 6 by 6 = 5976 cells,
+    // the table 11 952 words long; the bulbs' boxes (at most 7 x 6 x 6 cells
+    // each, 4032 in all) fit the 65 536 indices.
     let mut app = upload_app(32);
-    {
-        let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
-        for handle in [&PHONG_LIGHTS_BUFFER, &PHONG_LIGHT_GRID_BUFFER] {
-            buffers.insert(handle, ShaderBuffer::default()).unwrap();
-        }
-    }
     for i in 0..16 {
         app.world_mut().spawn((
             PhongPointLight {
@@ -459,48 +437,47 @@ fn upload_writes_the_light_grid() {
     app.world_mut().spawn(PhongDirectionalLight::default());
     app.update();
 
-    let buffers = app.world().resource::<Assets<ShaderBuffer>>();
-    let header = buffers
-        .get(&PHONG_LIGHTS_BUFFER)
-        .unwrap()
-        .data
-        .clone()
-        .unwrap();
-    assert_eq!(read_u32(&header, 12), 17, "count");
+    let upload = app.world().resource::<PhongLightUpload>();
+    let header = &upload.lights;
+    assert_eq!(read_u32(header, 12), 17, "count");
     for axis in 0..3 {
-        assert_close(read_f32(&header, 16 + 4 * axis), -1.00111, 1e-5);
+        assert_close(read_f32(header, 16 + 4 * axis), -1.000985, 1e-5);
     }
-    assert_close(read_f32(&header, 28), 2.0, 1e-6);
+    assert_close(read_f32(header, 28), 1.0 / 0.375, 1e-5);
     assert_eq!(
         [
-            read_u32(&header, 32),
-            read_u32(&header, 36),
-            read_u32(&header, 40)
+            read_u32(header, 32),
+            read_u32(header, 36),
+            read_u32(header, 40)
         ],
-        [125, 5, 5]
+        [166, 6, 6]
     );
-    // The global list (the sun, gathered after the point lights: index 16)
-    // right after the table.
-    assert_eq!(read_u32(&header, 48), 6250, "global offset");
-    assert_eq!(read_u32(&header, 52), 1, "global count");
+    // The reach records right after the table, 4 words for each of the 17
+    // lights; the global list (the sun, gathered after the point lights:
+    // index 16) after them.
+    assert_eq!(read_u32(header, 48), 11_952, "reach records offset");
+    assert_eq!(read_u32(header, 52), 11_952 + 68, "global offset");
+    assert_eq!(read_u32(header, 56), 1, "global count");
 
-    let bytes = buffers
-        .get(&PHONG_LIGHT_GRID_BUFFER)
-        .unwrap()
-        .data
-        .clone()
-        .unwrap();
-    let word = |i: usize| read_u32(&bytes, 4 * i);
-    // 2 * 16384 table words + 32 lights + max(64 * 32, 65536) indices.
-    assert_eq!(bytes.len(), 4 * (2 * 16_384 + 32 + 65_536));
-    assert_eq!(word(6250), 16, "the sun");
-    // The origin (0, 0, 0) is in cell floor(1.00111 * 2) = 2 along each axis:
-    // index 2 + 125 * (2 + 5 * 2) = 1502, table words 3004 and 3005. Only bulb
-    // 0 reaches it (bulb 1 is 3.5 units from the cell).
-    let (start, len) = (word(3004) as usize, word(3005));
+    let word = |i: usize| upload.grid[i];
+    let float = |i: usize| f32::from_bits(upload.grid[i]);
+    // Bulb 1: at (4, 0, 0), reach 1 (its range), squared 1.
+    assert_eq!(
+        [float(11_956), float(11_957), float(11_958), float(11_959)],
+        [4.0, 0.0, 0.0, 1.0]
+    );
+    // The sun reaches everywhere.
+    assert_eq!(float(11_952 + 4 * 16 + 3), f32::INFINITY);
+    assert_eq!(word(12_020), 16, "the sun");
+    // The origin (0, 0, 0) is in cell floor(1.000985 / 0.375) = 2 along each
+    // axis: index 2 + 166 * (2 + 6 * 2) = 2326, table words 4652 and 4653.
+    // Only bulb 0 reaches it (the cell ends at x = 0.124; bulb 1 is 3.876
+    // units from it).
+    let (start, len) = (word(4652) as usize, word(4653));
     assert_eq!(len, 1);
     assert_eq!(word(start), 0);
-    // x = 30 is halfway between bulbs 7 and 8 (2 units from each): cell
-    // floor(31.00111 * 2) = 62, index 62 + 1500 = 1562: empty.
-    assert_eq!(word(2 * 1562 + 1), 0);
+    // x = 30 is halfway between bulbs 7 and 8: cell floor(31.000985 / 0.375)
+    // = 82, x in [29.749, 30.124], 1.749 and 1.876 from them: index
+    // 82 + 2324 = 2406, empty.
+    assert_eq!(word(2 * 2406 + 1), 0);
 }

@@ -168,8 +168,8 @@ fn a_grid_that_would_overflow_its_buffer_gets_coarser_and_stays_complete() {
     );
     assert_complete(&grid, &lights, &mut rng, -15.0, 15.0, 5_000);
     let mut words = Vec::new();
-    grid.to_words(limits, &mut words);
-    assert_eq!(words.len(), limits.buffer_words());
+    grid.to_words(&mut words);
+    assert!(words.len() <= limits.buffer_words());
 }
 
 #[test]
@@ -189,20 +189,86 @@ fn the_buffer_layout_by_hand() {
     grid.rebuild(&lights, limits);
     // Box (-1, -1, -1) to (11, 1, 1) (plus a margin m = 1e-3 * side + 1e-5 * 11,
     // under 0.003), volume 12 * 2 * 2 = 48, 8 cells: side cbrt(6) = 1.817
-    // (more than half the mean reach, 0.5), so ceil(12.006 / 1.817) = 7 by
-    // ceil(2.006 / 1.817) = 2 by 2 = 28 cells: too many; side * 1.5 = 2.726:
+    // (more than a quarter of the mean reach, 0.25), so ceil(12.006 / 1.817) = 7
+    // by ceil(2.006 / 1.817) = 2 by 2 = 28 cells: too many; side * 1.5 = 2.726:
     // 5 x 1 x 1 cells. Measured from the origin (-1 - m), bulb 0 spans
     // [0, 2 + 2m]: cell 0; bulb 1 spans [10 + m, 12 + m], cells 3
     // ([8.18, 10.90)) and 4.
     assert_eq!(grid.dims, UVec3::new(5, 1, 1));
     let mut words = Vec::new();
-    grid.to_words(limits, &mut words);
-    // 2 * 8 cells + 3 lights + 16 indices = 35 words.
-    assert_eq!(words.len(), 35);
+    grid.to_words(&mut words);
+    // The words in use: the table (2 * 5), the reach records (4 * 3), the
+    // global list (1), the cells' lists (1 + 1 + 1) = 26, under the buffer's
+    // 2 * 8 cells + 5 * 3 lights + 16 indices = 47 words.
+    assert_eq!(limits.buffer_words(), 47);
+    assert_eq!(words.len(), 26);
     // Cell table (offset, count) of the 5 cells, offsets from the buffer's
-    // start: the global list at 10, then the lists of cells 0, 3 and 4.
-    assert_eq!(&words[..10], &[11, 1, 12, 0, 12, 0, 12, 1, 13, 1]);
-    assert_eq!(grid.global_offset(), 10);
-    assert_eq!(&words[10..14], &[2, 0, 1, 1]);
-    assert!(words[14..].iter().all(|&w| w == 0));
+    // start: the records at 10, the global list at 22, then the lists of
+    // cells 0, 3 and 4.
+    assert_eq!(&words[..10], &[23, 1, 24, 0, 24, 0, 24, 1, 25, 1]);
+    assert_eq!(grid.reach_records_offset(), 10);
+    assert_eq!(grid.global_offset(), 22);
+    // Records: position and reach squared, as f32 bits (the sun's reach
+    // squared is infinite).
+    let record =
+        |i: usize| -> [f32; 4] { core::array::from_fn(|k| f32::from_bits(words[10 + 4 * i + k])) };
+    assert_eq!(record(0), [0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(record(1), [10.0, 0.0, 0.0, 1.0]);
+    assert_eq!(record(2), [0.0, 0.0, 0.0, f32::INFINITY]);
+    assert_eq!(&words[22..26], &[2, 0, 1, 1]);
+}
+
+/// Lights walked against lights that reach, per point, for bulbs laid out as
+/// the benchmark's (a square grid of spacing `s` over 20 × 20 at height
+/// `s + 0.8`, reaching `3 s`), at random points of the slab under them
+/// (0 ≤ y ≤ 0.8, where the benchmark's spheres are): the grid's lists against
+/// a brute-force distance test.
+fn walked_and_reaching(count: usize) -> (f64, f64) {
+    let side = (count as f32).sqrt().ceil();
+    let spacing = 20.0 / side;
+    let reach = 3.0 * spacing;
+    let lights: Vec<(Vec3, f32)> = (0..count)
+        .map(|i| {
+            let (x, z) = ((i % side as usize) as f32, (i / side as usize) as f32);
+            let p = Vec3::new(
+                -10.0 + spacing * (x + 0.5),
+                0.8 + spacing,
+                -10.0 + spacing * (z + 0.5),
+            );
+            (p, reach)
+        })
+        .collect();
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, LightGridLimits::for_lights(count.max(1024)));
+    let mut rng = Lcg(7);
+    let (mut walked, mut reaching, samples) = (0usize, 0usize, 4000);
+    for _ in 0..samples {
+        let p = Vec3::new(
+            rng.range(-10.0, 10.0),
+            rng.range(0.0, 0.8),
+            rng.range(-10.0, 10.0),
+        );
+        walked += grid.lights_at(p).len();
+        reaching += lights.iter().filter(|(l, r)| l.distance(p) <= *r).count();
+    }
+    (
+        walked as f64 / samples as f64,
+        reaching as f64 / samples as f64,
+    )
+}
+
+#[test]
+fn a_point_walks_at_most_twice_the_lights_that_reach_it() {
+    // Issue 12's bound for the benchmark's layout. With cells half the reach
+    // wide and 64 indices per light (the grid before it) 1024 lights gave
+    // 50.7 walked for 18.2 reaching (2.8 times); cells down to a quarter of
+    // the reach, 64 cells and 256 indices per light: 33.8 for 18.2.
+    for count in [64, 256, 1024] {
+        let (walked, reaching) = walked_and_reaching(count);
+        assert!(reaching > 5.0, "{count} lights: {reaching} reach a point");
+        assert!(
+            walked <= 2.0 * reaching,
+            "{count} lights: {walked:.1} walked for {reaching:.1} reaching"
+        );
+    }
 }
