@@ -365,7 +365,7 @@ fn upload_writes_the_wgsl_layout() {
     ));
     app.update();
 
-    let bytes = &app.world().resource::<PhongLightUpload>().lights;
+    let bytes = app.world().resource::<PhongLightUpload>().lights.clone();
     // Only what is in use is uploaded: not the 4 lights of the capacity.
     assert_eq!(bytes.len(), 64 + 96, "header plus the one light");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
