@@ -81,6 +81,7 @@ fn count_batches(phases: Res<ViewBinnedRenderPhases<Opaque3d>>) {
 }
 
 use bevy::{
+    asset::uuid_handle,
     core_pipeline::{
         core_3d::Opaque3d,
         tonemapping::{DebandDither, Tonemapping},
@@ -88,20 +89,29 @@ use bevy::{
     diagnostic::DiagnosticsStore,
     light::{
         PointLight as BevyPointLight,
-        cluster::{ClusterableObjects, Clusters},
+        cluster::{ClusterableObjects, Clusters, GlobalClusterSettings},
+    },
+    pbr::{
+        GPU_CLUSTERING_INITIAL_INDEX_LIST_CAPACITY, GPU_CLUSTERING_INITIAL_Z_SLICE_LIST_CAPACITY,
+        Material, MaterialPlugin,
     },
     prelude::*,
     render::{
         Render, RenderApp, RenderSystems,
         diagnostic::RenderDiagnosticsPlugin,
         render_phase::ViewBinnedRenderPhases,
+        render_resource::AsBindGroup,
         renderer::{RenderAdapterInfo, RenderDevice},
         settings::WgpuFeatures,
     },
+    shader::{Shader, ShaderRef},
 };
 use bevy_phong::{
-    PhongGatheredLights, PhongLightingPlugin, PhongPlugin, headless::HeadlessRenderer, prelude::*,
-    reference::Light, render::LightGrid,
+    PhongGatheredLights, PhongLightingPlugin, PhongPlugin,
+    headless::HeadlessRenderer,
+    prelude::*,
+    reference::Light,
+    render::{LightGrid, PhongLightUpload, upload_phong_lights},
 };
 
 /// What one run draws.
@@ -109,9 +119,8 @@ use bevy_phong::{
 enum Kind {
     /// Nothing: the camera clears its target (the frame's fixed cost).
     Clear,
-    /// The objects in Bevy's unlit `StandardMaterial` (a constant colour
-    /// through the same mesh pipeline), no light: the floor under every
-    /// lit material.
+    /// The objects in [`FloorMaterial`] (a constant colour through Bevy's
+    /// mesh pipeline), no light: the floor under every lit material.
     Floor,
     Standard,
     Phong,
@@ -174,6 +183,36 @@ impl Config {
 
 #[derive(Component)]
 struct BenchEntity;
+
+/// The floor: one constant colour, through Bevy's mesh pipeline (its vertex
+/// shader, the same bindings and draw path as any mesh material) and a
+/// fragment shader that only returns it. Bevy's unlit `StandardMaterial` is
+/// no floor: on lavapipe it costs more than the lit `PhongMaterial` (191.6
+/// against 158.7 ms at the base configuration, `bash docs/benchmark.sh
+/// --budget 1.5` of 2026-12-14), all of its PBR shader but the lights.
+#[derive(Asset, TypePath, AsBindGroup, Clone)]
+struct FloorMaterial {
+    #[uniform(0)]
+    color: LinearRgba,
+}
+
+/// `FloorMaterial`'s fragment shader.
+const FLOOR_SHADER: Handle<Shader> = uuid_handle!("5b0e2c1a-8f47-4d3b-9e61-2a7c4f9d0b13");
+
+const FLOOR_WGSL: &str = "
+#import bevy_pbr::forward_io::VertexOutput
+@group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> color: vec4<f32>;
+@fragment
+fn fragment(in: VertexOutput) -> @location(0) vec4<f32> {
+    return color;
+}
+";
+
+impl Material for FloorMaterial {
+    fn fragment_shader() -> ShaderRef {
+        FLOOR_SHADER.into()
+    }
+}
 
 fn configs(quick: bool) -> Vec<Config> {
     let base = Config {
@@ -290,18 +329,27 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
         .add(PhongMaterial::from(color).with_specular(Color::WHITE, 32.0));
     let standard = world
         .resource_mut::<Assets<StandardMaterial>>()
-        .add(StandardMaterial {
-            unlit: kind == Kind::Floor,
-            ..StandardMaterial::from(color)
+        .add(StandardMaterial::from(color));
+    let floor = world
+        .resource_mut::<Assets<FloorMaterial>>()
+        .add(FloorMaterial {
+            color: color.into(),
         });
     for i in 0..config.objects {
         let p = grid(i, config.objects, AREA);
         let transform = Transform::from_xyz(p.x, radius, p.y);
-        if matches!(kind, Kind::Standard | Kind::Floor) {
+        if kind == Kind::Standard {
             world.spawn((
                 BenchEntity,
                 Mesh3d(mesh.clone()),
                 MeshMaterial3d(standard.clone()),
+                transform,
+            ));
+        } else if kind == Kind::Floor {
+            world.spawn((
+                BenchEntity,
+                Mesh3d(mesh.clone()),
+                MeshMaterial3d(floor.clone()),
                 transform,
             ));
         } else {
@@ -389,6 +437,32 @@ fn parse_config(text: &str) -> Option<Config> {
         }
     }
     Some(config)
+}
+
+/// Sizes Bevy's GPU clustering lists for a camera about to be spawned (each
+/// view starts with the sizes set when it appears). They start at 1024 Z
+/// slices and 65 536 indices; when a frame overflows them, Bevy warns and
+/// grows them ("the scene lighting may have been corrupted for a few
+/// frames", `bevy_pbr::cluster::gpu`), as it does from 256 lights here. From
+/// 256 lights they are sized up front, as that warning advises; below, left
+/// at Bevy's defaults.
+fn size_bevy_clustering(world: &mut World, lights: usize) {
+    let Some(mut settings) = world.get_resource_mut::<GlobalClusterSettings>() else {
+        return;
+    };
+    if let Some(gpu) = settings.gpu_clustering.as_mut() {
+        let many = lights >= 256;
+        gpu.initial_z_slice_list_capacity = if many {
+            1 << 16
+        } else {
+            GPU_CLUSTERING_INITIAL_Z_SLICE_LIST_CAPACITY
+        };
+        gpu.initial_index_list_capacity = if many {
+            1 << 20
+        } else {
+            GPU_CLUSTERING_INITIAL_INDEX_LIST_CAPACITY
+        };
+    }
 }
 
 /// The `p` quantile of `sorted` by nearest rank: the smallest sample with at
@@ -563,18 +637,26 @@ fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
 }
 
 /// CPU time and heap allocations per frame of gathering `count` lights: the
-/// median of `frames` updates of an app with only the lighting plugin, minus
+/// median of `frames` updates of an app with the lighting plugin and the
+/// main-world half of the upload, minus
 /// the same app without what is measured. Still lights: minus the plugin
 /// with no light (Bevy's own per-frame work). Moving lights (every light
 /// moves every frame): minus the same lights moving without the plugin, so
 /// what is left is what a change costs the crate in the main world
-/// (gathering, sanitizing, encoding the light buffer).
+/// (gathering, sanitizing, building the grid, encoding what is uploaded).
 fn gather_cost(count: usize, frames: usize, moving: bool) -> (Duration, f64) {
     let run = |lights: usize, plugin: bool| {
         let mut app = App::new();
         app.add_plugins(MinimalPlugins);
         if plugin {
-            app.add_plugins(PhongLightingPlugin { max_lights: count });
+            // The lighting and what `PhongPlugin` adds to the main world for
+            // the GPU: the grid and the encoded bytes of a change.
+            app.add_plugins(PhongLightingPlugin { max_lights: count })
+                .init_resource::<PhongLightUpload>()
+                .add_systems(
+                    PostUpdate,
+                    upload_phong_lights.after(PhongSystems::GatherLights),
+                );
         }
         app.add_systems(Update, move_lights);
         for i in 0..lights {
@@ -808,9 +890,10 @@ fn main() {
         let (gather, allocations) = gather_cost(count, 50, true);
         let (build, per_cell) = grid_cost(count, 20);
         note(format!(
-            "{count} moving lights, CPU per frame: gathering and encoding {:.3} ms \
-             ({allocations:.1} heap allocations), building the light grid {:.3} ms \
-             ({per_cell:.1} lights listed per cell); medians of 50 and 20",
+            "{count} moving lights, CPU per frame: gathering, building the grid and \
+             encoding the upload {:.3} ms ({allocations:.1} heap allocations), of which \
+             building the light grid alone {:.3} ms ({per_cell:.1} lights listed per cell); \
+             medians of 50 and 20",
             gather.as_secs_f64() * 1000.0,
             build.as_secs_f64() * 1000.0,
         ));
@@ -852,8 +935,15 @@ fn main() {
                 };
                 let r = HeadlessRenderer::with_setup(key.0, key.1, plugin, |app| {
                     // GPU time per render pass, where the device has timestamp queries.
-                    app.add_plugins(RenderDiagnosticsPlugin)
-                        .add_systems(Update, move_lights);
+                    app.add_plugins((
+                        RenderDiagnosticsPlugin,
+                        MaterialPlugin::<FloorMaterial>::default(),
+                    ))
+                    .add_systems(Update, move_lights);
+                    app.world_mut()
+                        .resource_mut::<Assets<Shader>>()
+                        .insert(&FLOOR_SHADER, Shader::from_wgsl(FLOOR_WGSL, "floor.wgsl"))
+                        .expect("a UUID asset id is always valid");
                     app.sub_app_mut(RenderApp).add_systems(
                         Render,
                         count_batches
@@ -903,6 +993,7 @@ fn main() {
                     kind.label()
                 );
                 spawn(r.world_mut(), *config, kind);
+                size_bevy_clustering(r.world_mut(), config.lights);
                 let camera = r.camera_bundle(eye);
                 // The camera is where shadow LODs are measured from (Bevy
                 // warns when no camera renders to a window and none is).

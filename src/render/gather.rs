@@ -161,7 +161,6 @@ impl PhongGatheredLights {
         out.grid_inverse_cell_size = grid.inverse_cell_size;
         out.grid_dims = grid.dims;
         out.flags = bits;
-        out.grid_reach_offset = grid.reach_records_offset();
         out.grid_global_offset = grid.global_offset();
         out.grid_global_count = grid.global.len() as u32;
     }

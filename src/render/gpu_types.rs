@@ -242,8 +242,6 @@ pub struct GpuPhongLights {
     pub grid_dims: UVec3,
     /// [`flags`] bits.
     pub flags: u32,
-    /// Where the lights' reach records start in the grid buffer.
-    pub grid_reach_offset: u32,
     /// Where the global light list starts in the grid buffer.
     pub grid_global_offset: u32,
     /// How many lights are on the global list.

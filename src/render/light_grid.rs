@@ -8,17 +8,13 @@
 //! Lights without a finite reach (directional lights, unattenuated bulbs
 //! without a range) are on the *global* list that every point considers.
 //!
-//! Next to the lists, the grid buffer holds each light's reach as a compact
-//! record (position and squared reach, 16 bytes), so that the shader tests a
-//! listed light with one squared distance before it loads the whole light.
-//!
 //! The grid does not depend on the view: it is rebuilt only when the lights
 //! change, in the main world, into buffers of fixed size ([`LightGridLimits`]).
 
 use bevy::math::{UVec3, Vec3};
 
 /// How big the grid may get, in cells and in light indices; the GPU buffer
-/// holds `2 * max_cells + 5 * max_lights + max_indices` 32-bit words.
+/// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LightGridLimits {
     /// Most cells (each an offset and a count).
@@ -51,7 +47,7 @@ impl LightGridLimits {
 
     /// Length in 32-bit words of the GPU buffer holding a grid.
     pub fn buffer_words(&self) -> usize {
-        2 * self.max_cells as usize + 5 * self.max_lights as usize + self.max_indices as usize
+        2 * self.max_cells as usize + self.max_lights as usize + self.max_indices as usize
     }
 }
 
@@ -82,9 +78,6 @@ pub struct LightGrid {
     pub cells: Vec<[u32; 2]>,
     /// The cells' lists of light indices, one after the other.
     pub indices: Vec<u32>,
-    /// Per light: its position and its reach squared (`f32::INFINITY`:
-    /// everywhere; `-1`: nowhere), what the shader tests first.
-    pub reach_records: Vec<[f32; 4]>,
 }
 
 impl LightGrid {
@@ -94,7 +87,7 @@ impl LightGrid {
     /// grid's storage.
     ///
     /// Cells are sized to `max_cells` over the box the lights reach, but no
-    /// smaller than half the mean reach, and grown until the lists fit
+    /// smaller than a quarter of the mean reach, and grown until the lists fit
     /// `max_indices`. With one cell, or fewer bounded lights than
     /// `min_bounded_lights`, there is no grid. Lights past
     /// `limits.max_lights` are left out (the gathered lights never are).
@@ -104,18 +97,14 @@ impl LightGrid {
         self.global.clear();
         self.cells.clear();
         self.indices.clear();
-        self.reach_records.clear();
-        self.reach_records.extend(
-            lights
-                .iter()
-                .map(|&(p, r)| [p.x, p.y, p.z, squared_reach(r)]),
-        );
         self.dims = UVec3::ZERO;
         self.origin = Vec3::ZERO;
         self.inverse_cell_size = 0.0;
 
         let (mut low, mut high) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
         let (mut bounded, mut reach_sum) = (0usize, 0.0f64);
+        // The sums of the reaches' squares and cubes, for the estimate below.
+        let (mut reach_sum2, mut reach_sum3) = (0.0f64, 0.0f64);
         for (i, &(p, r)) in lights.iter().enumerate() {
             if is_everywhere(r) {
                 self.global.push(i as u32);
@@ -124,6 +113,8 @@ impl LightGrid {
                 high = high.max(p + r);
                 bounded += 1;
                 reach_sum += f64::from(r);
+                reach_sum2 += f64::from(r).powi(2);
+                reach_sum3 += f64::from(r).powi(3);
             }
             // A reach of 0 (or less) lights nothing: in no list at all.
         }
@@ -138,6 +129,21 @@ impl LightGrid {
         let mut cell = (extent.x * extent.y * extent.z / limits.max_cells as f32)
             .cbrt()
             .max(MIN_CELL_PER_REACH * (reach_sum / bounded as f64) as f32);
+        // A ball of radius R touches about (c³ + 6c²R + 3πcR² + 4πR³/3) / c³
+        // cubes of side c (Steiner's formula for the ball grown by a cube):
+        // grow the cells until the lists' estimated length fits the cap, so
+        // that the exact count below seldom has to be redone.
+        let cap = f64::from(limits.max_indices);
+        let estimate = |c: f64| {
+            use core::f64::consts::PI;
+            bounded as f64
+                + 6.0 * reach_sum / c
+                + 3.0 * PI * reach_sum2 / (c * c)
+                + 4.0 / 3.0 * PI * reach_sum3 / (c * c * c)
+        };
+        while estimate(f64::from(cell)) > 0.9 * cap {
+            cell *= 1.1;
+        }
         loop {
             let margin = 1e-3 * cell + 1e-5 * magnitude;
             let origin = low - margin;
@@ -152,10 +158,10 @@ impl LightGrid {
                 return;
             }
             if cells <= u64::from(limits.max_cells) {
-                // The lists' length: at most the cells of each light's
-                // bounding box; a sphere touches only about half of them, so
-                // where the boxes do not fit but could, count exactly (the
-                // count costs at most four times the cap).
+                // The lists' length is at most the cells of each light's
+                // bounding box, and a sphere touches about half of them:
+                // where the boxes could fit, count exactly (a count costs at
+                // most four times the cap).
                 let bound: u64 = lights
                     .iter()
                     .filter(|&&(_, r)| is_bounded(r))
@@ -166,13 +172,7 @@ impl LightGrid {
                     })
                     .sum();
                 let cap = u64::from(limits.max_indices);
-                let fits = bound <= cap
-                    || (bound <= 4 * cap && {
-                        let mut total = 0u64;
-                        for_each_overlap(lights, origin, cell, dims, margin, |_, _| total += 1);
-                        total <= cap
-                    });
-                if fits {
+                if bound <= 4 * cap && self.count(lights, origin, cell, dims, margin) <= cap {
                     self.fill(lights, origin, cell, dims, margin);
                     return;
                 }
@@ -183,32 +183,53 @@ impl LightGrid {
 
     /// No grid: every light (lighting nothing or not) is on the global list.
     fn global_is_every_light(&mut self, count: usize) {
+        // A count of a grid that did not fit may have been left.
+        self.cells.clear();
         self.global.clear();
         self.global.extend(0..count as u32);
     }
 
+    /// Counts, per cell (in `cells[c][1]`), the lights whose sphere touches
+    /// it; returns the total.
+    fn count(
+        &mut self,
+        lights: &[(Vec3, f32)],
+        origin: Vec3,
+        cell: f32,
+        dims: UVec3,
+        margin: f32,
+    ) -> u64 {
+        let count = (dims.x * dims.y * dims.z) as usize;
+        self.cells.clear();
+        self.cells.resize(count, [0, 0]);
+        let mut total = 0u64;
+        for_each_overlapping_row(lights, origin, cell, dims, margin, |first, len, _| {
+            for entry in &mut self.cells[first..first + len] {
+                entry[1] += 1;
+            }
+            total += len as u64;
+        });
+        total
+    }
+
+    /// Lays out the lists counted by [`count`](Self::count) and fills them.
     fn fill(&mut self, lights: &[(Vec3, f32)], origin: Vec3, cell: f32, dims: UVec3, margin: f32) {
         self.origin = origin;
         self.inverse_cell_size = 1.0 / cell;
         self.dims = dims;
-        let count = (dims.x * dims.y * dims.z) as usize;
-        // First pass: how many lights each cell lists (kept in `[1]`).
-        self.cells.resize(count, [0, 0]);
-        for_each_overlap(lights, origin, cell, dims, margin, |c, _| {
-            self.cells[c][1] += 1;
-        });
         let mut offset = 0;
         for entry in &mut self.cells {
             entry[0] = offset;
             offset += entry[1];
             entry[1] = 0;
         }
-        // Second pass: the indices, in light order within each cell.
+        // The indices, in light order within each cell.
         self.indices.resize(offset as usize, 0);
-        for_each_overlap(lights, origin, cell, dims, margin, |c, light| {
-            let [start, len] = &mut self.cells[c];
-            self.indices[(*start + *len) as usize] = light;
-            *len += 1;
+        for_each_overlapping_row(lights, origin, cell, dims, margin, |first, len, light| {
+            for [start, count] in &mut self.cells[first..first + len] {
+                self.indices[(*start + *count) as usize] = light;
+                *count += 1;
+            }
         });
     }
 
@@ -233,8 +254,8 @@ impl LightGrid {
     }
 
     /// The grid as the shader reads it: the cell table (offset, count; offsets
-    /// counted from the start of the buffer), the reach records (four words
-    /// each, the `f32`s' bits), the global list, the cells' lists. Only the
+    /// counted from the start of the buffer), the global list, the cells'
+    /// lists. Only the
     /// words in use: the buffer (`limits.buffer_words()` long) is written
     /// from its start, and the shader reads nothing past them.
     pub fn to_words(&self, words: &mut Vec<u32>) {
@@ -243,37 +264,19 @@ impl LightGrid {
         for [start, len] in &self.cells {
             words.extend([lists + start, *len]);
         }
-        words.extend(self.reach_records.iter().flatten().map(|f| f.to_bits()));
         words.extend_from_slice(&self.global);
         words.extend_from_slice(&self.indices);
     }
 
-    /// Where the reach records start in [`to_words`](Self::to_words)' output.
-    pub fn reach_records_offset(&self) -> u32 {
-        2 * self.cells.len() as u32
-    }
-
     /// Where the global list starts in [`to_words`](Self::to_words)' output.
     pub fn global_offset(&self) -> u32 {
-        self.reach_records_offset() + 4 * self.reach_records.len() as u32
+        2 * self.cells.len() as u32
     }
 }
 
 /// Whether a reach stands for "everywhere".
 fn is_everywhere(reach: f32) -> bool {
     !reach.is_finite() || reach == f32::MAX
-}
-
-/// A reach as its record holds it: squared, `INFINITY` for everywhere, `-1`
-/// for nowhere (no squared distance is below it).
-fn squared_reach(reach: f32) -> f32 {
-    if is_everywhere(reach) {
-        f32::INFINITY
-    } else if reach > 0.0 {
-        reach * reach
-    } else {
-        -1.0
-    }
 }
 
 /// Whether a light with this reach goes into the cells: it lights something,
@@ -303,15 +306,19 @@ fn cell_span(p: Vec3, r: f32, origin: Vec3, cell: f32, dims: UVec3) -> (UVec3, U
     (a, b)
 }
 
-/// Calls `visit(cell, light)` for every cell a bounded light's sphere (grown by
-/// `margin`) touches, lights in order.
-fn for_each_overlap(
+/// Calls `visit(first, len, light)` for every row of cells (along x) that a
+/// bounded light's sphere (grown by `margin`) touches: the cells `first ..
+/// first + len` of the table, lights in order. A cell touches the sphere when
+/// its nearest point is within the radius: in a row `dy`, `dz` from the
+/// centre (0 inside), the cells whose x interval meets `p.x ± w`,
+/// `w = sqrt(r² - dy² - dz²)`; no test per cell.
+fn for_each_overlapping_row(
     lights: &[(Vec3, f32)],
     origin: Vec3,
     cell: f32,
     dims: UVec3,
     margin: f32,
-    mut visit: impl FnMut(usize, u32),
+    mut visit: impl FnMut(usize, usize, u32),
 ) {
     for (i, &(p, r)) in lights.iter().enumerate() {
         if !is_bounded(r) {
@@ -320,15 +327,30 @@ fn for_each_overlap(
         let r = r + margin;
         let (a, b) = cell_span(p, r, origin, cell, dims);
         for z in a.z..=b.z {
+            let dz = gap(p.z, origin.z + z as f32 * cell, cell);
             for y in a.y..=b.y {
-                for x in a.x..=b.x {
-                    let low = origin + UVec3::new(x, y, z).as_vec3() * cell;
-                    let nearest = p.clamp(low, low + cell);
-                    if nearest.distance_squared(p) <= r * r {
-                        visit(cell_index(UVec3::new(x, y, z), dims), i as u32);
-                    }
+                let dy = gap(p.y, origin.y + y as f32 * cell, cell);
+                let rest = r * r - dy * dy - dz * dz;
+                if rest < 0.0 {
+                    continue;
+                }
+                let w = rest.sqrt();
+                let low = ((p.x - w - origin.x) / cell).floor();
+                let high = ((p.x + w - origin.x) / cell).floor();
+                if high < 0.0 {
+                    continue;
+                }
+                let (x0, x1) = ((low.max(0.0) as u32).max(a.x), (high as u32).min(b.x));
+                if x0 <= x1 {
+                    let first = cell_index(UVec3::new(x0, y, z), dims);
+                    visit(first, (x1 - x0 + 1) as usize, i as u32);
                 }
             }
         }
     }
+}
+
+/// How far `p` is from the interval `[low, low + side]` (0 inside it).
+fn gap(p: f32, low: f32, side: f32) -> f32 {
+    (low - p).max(p - (low + side)).max(0.0)
 }

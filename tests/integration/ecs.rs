@@ -347,8 +347,8 @@ fn upload_writes_the_wgsl_layout() {
     // out by hand from `phong_types.wgsl`:
     // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
     // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
-    // grid_reach_offset @48, grid_global_offset @52, grid_global_count @56,
-    // lights @64 (array of a 16-aligned struct, after 60 bytes). PhongLight, stride 96: position @0,
+    // grid_global_offset @48, grid_global_count @52, lights @64 (array of a
+    // 16-aligned struct, after 56 bytes). PhongLight, stride 96: position @0,
     // kind @12, direction @16, spot_exponent @28, ambient @32,
     // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
     // linear @76, quadratic @80, range @84, window_inverse_range @88 (size 92,
@@ -377,7 +377,7 @@ fn upload_writes_the_wgsl_layout() {
     // One light (fewer than 16 with a finite reach): no grid, the global
     // list holds every light.
     assert_eq!(read_u32(&bytes, 32), 0, "no grid");
-    assert_eq!(read_u32(&bytes, 56), 1, "global count");
+    assert_eq!(read_u32(&bytes, 52), 1, "global count");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
     let light = 64;
@@ -452,23 +452,13 @@ fn upload_writes_the_light_grid() {
         ],
         [166, 6, 6]
     );
-    // The reach records right after the table, 4 words for each of the 17
-    // lights; the global list (the sun, gathered after the point lights:
-    // index 16) after them.
-    assert_eq!(read_u32(header, 48), 11_952, "reach records offset");
-    assert_eq!(read_u32(header, 52), 11_952 + 68, "global offset");
-    assert_eq!(read_u32(header, 56), 1, "global count");
+    // The global list (the sun, gathered after the point lights: index 16)
+    // right after the table.
+    assert_eq!(read_u32(header, 48), 11_952, "global offset");
+    assert_eq!(read_u32(header, 52), 1, "global count");
 
     let word = |i: usize| upload.grid[i];
-    let float = |i: usize| f32::from_bits(upload.grid[i]);
-    // Bulb 1: at (4, 0, 0), reach 1 (its range), squared 1.
-    assert_eq!(
-        [float(11_956), float(11_957), float(11_958), float(11_959)],
-        [4.0, 0.0, 0.0, 1.0]
-    );
-    // The sun reaches everywhere.
-    assert_eq!(float(11_952 + 4 * 16 + 3), f32::INFINITY);
-    assert_eq!(word(12_020), 16, "the sun");
+    assert_eq!(word(11_952), 16, "the sun");
     // The origin (0, 0, 0) is in cell floor(1.000985 / 0.375) = 2 along each
     // axis: index 2 + 166 * (2 + 6 * 2) = 2326, table words 4652 and 4653.
     // Only bulb 0 reaches it (the cell ends at x = 0.124; bulb 1 is 3.876

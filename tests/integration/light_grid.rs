@@ -188,34 +188,27 @@ fn the_buffer_layout_by_hand() {
     let mut grid = LightGrid::default();
     grid.rebuild(&lights, limits);
     // Box (-1, -1, -1) to (11, 1, 1) (plus a margin m = 1e-3 * side + 1e-5 * 11,
-    // under 0.003), volume 12 * 2 * 2 = 48, 8 cells: side cbrt(6) = 1.817
-    // (more than a quarter of the mean reach, 0.25), so ceil(12.006 / 1.817) = 7
-    // by ceil(2.006 / 1.817) = 2 by 2 = 28 cells: too many; side * 1.5 = 2.726:
-    // 5 x 1 x 1 cells. Measured from the origin (-1 - m), bulb 0 spans
-    // [0, 2 + 2m]: cell 0; bulb 1 spans [10 + m, 12 + m], cells 3
-    // ([8.18, 10.90)) and 4.
+    // under 0.004), volume 12 * 2 * 2 = 48, 8 cells: side cbrt(6) = 1.817
+    // (more than a quarter of the mean reach, 0.25). The estimated lists,
+    // 2 balls of radius 1: 2 + 6 * 2 / c + 3 pi * 2 / c^2 + (4 pi / 3) * 2 / c^3,
+    // are 15.7 at c = 1.817, over 0.9 * 16 = 14.4; 13.8 at c * 1.1 = 1.999.
+    // Then ceil(12.006 / 1.999) = 7 by ceil(2.006 / 1.999) = 2 by 2 = 28 cells:
+    // too many; side * 1.5 = 2.998: 5 x 1 x 1 cells. Measured from the origin
+    // (-1 - m), bulb 0 spans [0, 2 + 2m]: cell 0; bulb 1 spans [10 + m,
+    // 12 + m], cells 3 ([8.99, 11.99)) and 4.
     assert_eq!(grid.dims, UVec3::new(5, 1, 1));
     let mut words = Vec::new();
     grid.to_words(&mut words);
-    // The words in use: the table (2 * 5), the reach records (4 * 3), the
-    // global list (1), the cells' lists (1 + 1 + 1) = 26, under the buffer's
-    // 2 * 8 cells + 5 * 3 lights + 16 indices = 47 words.
-    assert_eq!(limits.buffer_words(), 47);
-    assert_eq!(words.len(), 26);
+    // The words in use: the table (2 * 5), the global list (1), the cells'
+    // lists (1 + 1 + 1) = 14, under the buffer's 2 * 8 cells + 3 lights + 16
+    // indices = 35 words.
+    assert_eq!(limits.buffer_words(), 35);
+    assert_eq!(words.len(), 14);
     // Cell table (offset, count) of the 5 cells, offsets from the buffer's
-    // start: the records at 10, the global list at 22, then the lists of
-    // cells 0, 3 and 4.
-    assert_eq!(&words[..10], &[23, 1, 24, 0, 24, 0, 24, 1, 25, 1]);
-    assert_eq!(grid.reach_records_offset(), 10);
-    assert_eq!(grid.global_offset(), 22);
-    // Records: position and reach squared, as f32 bits (the sun's reach
-    // squared is infinite).
-    let record =
-        |i: usize| -> [f32; 4] { core::array::from_fn(|k| f32::from_bits(words[10 + 4 * i + k])) };
-    assert_eq!(record(0), [0.0, 0.0, 0.0, 1.0]);
-    assert_eq!(record(1), [10.0, 0.0, 0.0, 1.0]);
-    assert_eq!(record(2), [0.0, 0.0, 0.0, f32::INFINITY]);
-    assert_eq!(&words[22..26], &[2, 0, 1, 1]);
+    // start: the global list at 10, then the lists of cells 0, 3 and 4.
+    assert_eq!(&words[..10], &[11, 1, 12, 0, 12, 0, 12, 1, 13, 1]);
+    assert_eq!(grid.global_offset(), 10);
+    assert_eq!(&words[10..14], &[2, 0, 1, 1]);
 }
 
 /// Lights walked against lights that reach, per point, for bulbs laid out as

@@ -629,7 +629,6 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         grid_inverse_cell_size: 38.0,
         grid_dims: UVec3::new(139, 140, 141),
         flags: 142,
-        grid_reach_offset: 145,
         grid_global_offset: 143,
         grid_global_count: 144,
         lights: vec![light, GpuPhongLight::default()],
@@ -648,7 +647,6 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("grid_inverse_cell_size", f(&[38.0])),
             ("grid_dims", vec![139, 140, 141]),
             ("flags", vec![142]),
-            ("grid_reach_offset", vec![145]),
             ("grid_global_offset", vec![143]),
             ("grid_global_count", vec![144]),
             // The array starts with the first light's position.

@@ -96,7 +96,13 @@ fn light_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
         return out;
     }
     let to_light = light.position - position;
-    let distance = length(to_light);
+    // Beyond its reach (most of a grid cell's lights, for most points),
+    // told from the squared distance, before any square root.
+    let distance_squared = dot(to_light, to_light);
+    if distance_squared > light.range * light.range {
+        return out;
+    }
+    let distance = sqrt(distance_squared);
     // Nothing there, or less than its share of the cut-off.
     if distance < min_distance() || distance > light.range {
         return out;

@@ -4,14 +4,13 @@
 // The fragment stage calls it for Phong shading; a vertex stage can call it too.
 
 #import bevy_phong::types::{
-    Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
+    PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
     DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
 }
 #import bevy_phong::bindings::{material, lights, light_grid, palette}
 #import bevy_phong::lighting::{
     light_arrival, light_contribution, normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
-    is_non_finite,
 }
 
 fn has_flag(flag: u32) -> bool {
@@ -157,11 +156,7 @@ fn light_sums(position: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -
     sums.specular = vec3(0.0);
     let walk = light_walk(position);
     for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let index = walked_index(walk, k);
-        if !may_reach(index, position) {
-            continue;
-        }
-        let c = light_contribution(lights.lights[index], position, n, v, shininess);
+        let c = light_contribution(walked_light(walk, k), position, n, v, shininess);
         sums.ambient += c.ambient;
         sums.diffuse += c.diffuse;
         sums.specular += c.specular;
@@ -200,31 +195,10 @@ fn walk_len(walk: LightWalk) -> u32 {
     return walk.global_len + walk.cell_len;
 }
 
-// The index in `lights.lights` of the walk's light number `k` (below
-// `walk_len`).
-fn walked_index(walk: LightWalk, k: u32) -> u32 {
+// The walk's light number `k` (below `walk_len`).
+fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
     let at = select(walk.cell_start + (k - walk.global_len), walk.global_start + k, k < walk.global_len);
-    return light_grid[at];
-}
-
-// Whether light `index` may reach `position`, from its 16-byte reach record
-// (position, reach squared; `LightGrid::reach_records`): one squared
-// distance before the whole light is loaded. A light it keeps is tested
-// again, exactly, by `light_arrival`; one it drops is beyond its reach, where
-// `light_arrival` drops it too. A directional light's reach is infinite.
-fn may_reach(index: u32, position: vec3<f32>) -> bool {
-    let at = lights.grid_reach_offset + 4u * index;
-    let reach_squared = bitcast<f32>(light_grid[at + 3u]);
-    if is_non_finite(reach_squared) {
-        return true;
-    }
-    let centre = vec3(
-        bitcast<f32>(light_grid[at]),
-        bitcast<f32>(light_grid[at + 1u]),
-        bitcast<f32>(light_grid[at + 2u]),
-    );
-    let d = centre - position;
-    return dot(d, d) <= reach_squared;
+    return lights.lights[light_grid[at]];
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the
@@ -358,7 +332,7 @@ fn debug_color(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewe
     var attenuation = 0.0;
     var specular = 0.0;
     for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let light = lights.lights[walked_index(walk, k)];
+        let light = walked_light(walk, k);
         let arrival = light_arrival(light, position);
         if !arrival.reaches {
             continue;

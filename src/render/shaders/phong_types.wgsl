@@ -64,9 +64,6 @@ struct PhongLights {
     grid_inverse_cell_size: f32,
     grid_dims: vec3<u32>,
     flags: u32,
-    // Where the lights' reach records (position, reach squared) start in
-    // `light_grid`.
-    grid_reach_offset: u32,
     // Where the global list starts in `light_grid`, and its length.
     grid_global_offset: u32,
     grid_global_count: u32,
