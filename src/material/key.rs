@@ -8,17 +8,21 @@ use bevy::{prelude::*, shader::ShaderDefVal};
 
 use super::PhongMaterial;
 use crate::{
+    PhongGlobalLighting,
     reference::{SpecularModel, ViewerModel},
     shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode},
 };
 
-/// The scene-wide [`PhongShading`] as the plugin resolved it into one
+/// The scene-wide [`PhongShading`] and two-sided lighting
+/// ([`PhongGlobalLighting::two_sided`]) as the plugin resolved them into one
 /// material ([`PhongMaterial::computed`]). Only the plugin writes it
-/// ([`resolve_phong_shading`]); its default is "no override, screen-linear".
+/// ([`resolve_phong_shading`]); its default is "no override, screen-linear,
+/// one-sided".
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
 pub struct ComputedPhongShading {
     shading: PhongShading,
+    two_sided: bool,
 }
 
 impl ComputedPhongShading {
@@ -36,15 +40,29 @@ impl ComputedPhongShading {
     pub fn shading(&self) -> PhongShading {
         self.shading
     }
-}
 
-impl From<PhongShading> for ComputedPhongShading {
-    fn from(shading: PhongShading) -> Self {
-        Self { shading }
+    /// Whether back faces are lit with the normal reversed (a pipeline key:
+    /// Gouraud shading then sends a colour per face side).
+    pub fn two_sided(&self) -> bool {
+        self.two_sided
+    }
+
+    /// The resolved settings of a scene with `shading` and two-sided
+    /// lighting `two_sided`.
+    pub fn new(shading: PhongShading, two_sided: bool) -> Self {
+        Self { shading, two_sided }
     }
 }
 
-/// Writes the current [`PhongShading`] into every [`PhongMaterial`] whose
+impl From<PhongShading> for ComputedPhongShading {
+    /// `shading`, one-sided.
+    fn from(shading: PhongShading) -> Self {
+        Self::new(shading, false)
+    }
+}
+
+/// Writes the current [`PhongShading`] and [`PhongGlobalLighting::two_sided`]
+/// into every [`PhongMaterial`] whose
 /// [`computed`](PhongMaterial::computed) shading differs: new materials on
 /// the frame they are added, every material once when the resource changes.
 /// Each material it writes is re-specialized; the others are not touched
@@ -55,10 +73,13 @@ impl From<PhongShading> for ComputedPhongShading {
 /// with the right key from its first frame on.
 pub fn resolve_phong_shading(
     shading: Res<PhongShading>,
+    lighting: Option<Res<PhongGlobalLighting>>,
     mut materials: ResMut<Assets<PhongMaterial>>,
     mut stale: Local<Vec<AssetId<PhongMaterial>>>,
 ) {
-    let wanted = ComputedPhongShading::from(*shading);
+    // Without the lighting resource (no `PhongLightingPlugin`): one-sided.
+    let two_sided = lighting.is_some_and(|l| l.two_sided);
+    let wanted = ComputedPhongShading::new(*shading, two_sided);
     stale.clear();
     stale.extend(
         materials
@@ -81,6 +102,9 @@ pub struct PhongMaterialKey {
     pub specular_model: SpecularModel,
     /// No back-face culling.
     pub double_sided: bool,
+    /// Two-sided lighting, the scene's (`PHONG_TWO_SIDED`): Gouraud shading
+    /// evaluates and sends a back-face colour only with it.
+    pub two_sided: bool,
     /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
     pub textured: bool,
     /// A normal map is bound (`PHONG_NORMAL_MAP`; used with mesh tangents).
@@ -129,6 +153,7 @@ impl PhongMaterialKey {
             defs.push("PHONG_SPECULAR_BLINN".into());
         }
         for (on, def) in [
+            (self.two_sided, "PHONG_TWO_SIDED"),
             (self.textured, "PHONG_DIFFUSE_TEXTURE"),
             (self.normal_mapped, "PHONG_NORMAL_MAP"),
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
@@ -138,6 +163,14 @@ impl PhongMaterialKey {
             if on {
                 defs.push(def.into());
             }
+        }
+        // What the fragment stage reads of the vertex stage's world position
+        // and normal (the position also for fog): only what it reads is sent.
+        if self.shading != ShadingMode::Gouraud {
+            defs.push("PHONG_FRAGMENT_POSITION".into());
+        }
+        if self.shading == ShadingMode::Phong {
+            defs.push("PHONG_FRAGMENT_NORMAL".into());
         }
         match self.shading {
             ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),

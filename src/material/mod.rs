@@ -214,6 +214,8 @@ impl PhongMaterial {
         PhongMaterialKey {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
+            // Culled back faces need no colour of their own.
+            two_sided: self.double_sided && self.computed.two_sided(),
             textured: self.diffuse_texture.is_some(),
             normal_mapped: self.normal_map.is_some(),
             emissive_textured: self.emissive_texture.is_some(),

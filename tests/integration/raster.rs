@@ -94,6 +94,49 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
     }
 }
 
+/// Three double-sided planes, flat, Gouraud and Phong, seen from below with
+/// a bulb below them: only two-sided lighting lights what the camera sees
+/// (the back faces), with the normal reversed.
+const TWO_SIDED_PLANES: &str = r#"(
+    camera: (position: (0.0, -3.0, 3.0), target: (0.0, 0.0, 0.0), size: (320, 180)),
+    lighting: (ambient: (0.05, 0.05, 0.05), two_sided: true, color_space: Linear),
+    materials: {
+        "flat": (diffuse: (0.8, 0.6, 0.4), specular: (0.5, 0.5, 0.5), shininess: 20.0, shading: Flat, double_sided: true),
+        "gouraud": (diffuse: (0.8, 0.6, 0.4), specular: (0.5, 0.5, 0.5), shininess: 20.0, shading: Gouraud, double_sided: true),
+        "phong": (diffuse: (0.8, 0.6, 0.4), specular: (0.5, 0.5, 0.5), shininess: 20.0, shading: Phong, double_sided: true),
+    },
+    objects: [
+        (mesh: Plane(size: (1.8, 3.0), subdivisions: 3), material: "flat", transform: (translation: (-2.0, 0.0, 0.0))),
+        (mesh: Plane(size: (1.8, 3.0), subdivisions: 3), material: "gouraud"),
+        (mesh: Plane(size: (1.8, 3.0), subdivisions: 3), material: "phong", transform: (translation: (2.0, 0.0, 0.0))),
+    ],
+    lights: [
+        Point(position: (0.0, -1.2, 0.5), intensity: 1.5, attenuation: (1.0, 0.3, 0.2)),
+    ],
+)"#;
+
+#[test]
+fn two_sided_back_faces_agree_on_the_gpu_and_the_cpu_in_every_mode() {
+    // Two-sided lighting is a pipeline key of double-sided materials
+    // (`PHONG_TWO_SIDED`): Gouraud sends the back face's colour only with it.
+    let Some((gpu, cpu)) = both(TWO_SIDED_PLANES, 320, 180) else {
+        return;
+    };
+    let c = gpu.compare(&cpu);
+    println!("two-sided planes: {c}");
+    let dir = std::env::temp_dir().join("bevy_phong_raster");
+    std::fs::create_dir_all(&dir).ok();
+    gpu.save_png(dir.join("two_sided_gpu.png")).ok();
+    assert!(c.within_one >= 0.999, "{c}");
+    // The back faces are lit: the middle of each plane is brighter than the
+    // ambient alone (0.05 * 0.8 = 0.04, byte 10 in linear space after the
+    // sRGB encoding: 56).
+    for x in [60, 160, 260] {
+        let [r, _, _, _] = gpu.pixel(x, 90);
+        assert!(r > 90, "pixel ({x}, 90): red {r}");
+    }
+}
+
 #[test]
 fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
     use bevy::image::{CompressedImageFormatSupport, CompressedImageFormats};

@@ -236,6 +236,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         keys.push(PhongMaterialKey {
                             specular_model,
                             double_sided,
+                            two_sided: double_sided,
                             textured,
                             normal_mapped,
                             emissive_textured,
@@ -264,6 +265,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Blinn,
                         double_sided,
+                        two_sided: double_sided,
                         textured: all_maps,
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
@@ -287,6 +289,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                 keys.push(PhongMaterialKey {
                     specular_model: SpecularModel::Phong,
                     double_sided: true,
+                    two_sided: true,
                     textured: all_maps,
                     normal_mapped: all_maps,
                     emissive_textured: all_maps,
@@ -314,6 +317,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Phong,
                         double_sided: true,
+                        two_sided: true,
                         textured: all_maps,
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
@@ -504,6 +508,93 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             );
         }
     }
+}
+
+/// The locations the vertex stage writes (its outputs but the position).
+fn vertex_output_locations(module: &naga::Module) -> Vec<u32> {
+    let vertex = &module.entry_points[0].function;
+    let result = vertex.result.as_ref().expect("the vertex stage returns");
+    let naga::TypeInner::Struct { members, .. } = &module.types[result.ty].inner else {
+        panic!("the vertex stage returns a struct");
+    };
+    let mut locations: Vec<u32> = members
+        .iter()
+        .filter_map(|m| match m.binding {
+            Some(naga::Binding::Location { location, .. }) => Some(location),
+            _ => None,
+        })
+        .collect();
+    locations.sort_unstable();
+    locations
+}
+
+#[test]
+fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let shaders = app_shaders();
+    let source = shaders.material.source.as_str();
+    let base = PhongMaterialKey {
+        specular_model: SpecularModel::Phong,
+        double_sided: false,
+        two_sided: false,
+        textured: false,
+        normal_mapped: false,
+        emissive_textured: false,
+        specular_textured: false,
+        alpha_mask: false,
+        shading: ShadingMode::Gouraud,
+        interpolation: PhongInterpolation::ScreenLinear,
+        viewer: None,
+        color_mode: ColorMode::Rgba,
+        debug_view: DebugView::Off,
+    };
+    let outputs = |key: PhongMaterialKey, fog: bool| {
+        let (mut names, mut values) = key_defs(&key);
+        values.extend([
+            ("MATERIAL_BIND_GROUP", 3),
+            ("MAX_DIRECTIONAL_LIGHTS", 10),
+            ("MAX_CASCADES_PER_LIGHT", 4),
+            ("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8),
+        ]);
+        names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS"].map(String::from));
+        if fog {
+            names.push("DISTANCE_FOG".into());
+        }
+        let module = compose_and_validate(
+            shaders,
+            source,
+            &shaders.material.path,
+            def_values(&names, &values),
+            capabilities,
+        );
+        vertex_output_locations(&module)
+    };
+    // Locations (see `PhongVertexOutput`): 0 world position, 1 world normal,
+    // 3 front colour, 4 back colour, 7 flat position, 8 clip w.
+    // Gouraud, one-sided, no fog: the front colour and w, nothing else.
+    assert_eq!(outputs(base, false), [3, 8]);
+    // Two-sided: the back colour too; with fog, the world position.
+    let two_sided = PhongMaterialKey {
+        double_sided: true,
+        two_sided: true,
+        ..base
+    };
+    assert_eq!(outputs(two_sided, false), [3, 4, 8]);
+    assert_eq!(outputs(base, true), [0, 3, 8]);
+    // Flat: the position (for the face normal) and the provoking vertex's.
+    let flat = PhongMaterialKey {
+        shading: ShadingMode::Flat,
+        ..base
+    };
+    assert_eq!(outputs(flat, false), [0, 7, 8]);
+    // Phong: the position and the normal.
+    let phong = PhongMaterialKey {
+        shading: ShadingMode::Phong,
+        ..base
+    };
+    assert_eq!(outputs(phong, false), [0, 1, 8]);
 }
 
 /// Uses each struct the crate's buffers fill, so that naga lays them out.

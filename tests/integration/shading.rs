@@ -432,6 +432,30 @@ fn the_override_respecializes_every_material() {
     app.update();
     assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
     assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
+
+    // Two-sided lighting is a key of the double-sided materials only (the
+    // others' back faces are culled): turning it on re-specializes one.
+    let double_sided = app
+        .world_mut()
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial {
+            double_sided: true,
+            ..default()
+        });
+    app.update();
+    assert!(!key(&app, &double_sided).two_sided);
+    app.world_mut()
+        .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
+        .clear();
+    app.insert_resource(PhongGlobalLighting {
+        two_sided: true,
+        ..default()
+    });
+    app.update();
+    assert!(key(&app, &double_sided).two_sided);
+    assert!(!key(&app, &phong).two_sided);
+    let defs = format!("{:?}", key(&app, &double_sided).shader_defs());
+    assert!(defs.contains("PHONG_TWO_SIDED"), "{defs}");
 }
 
 #[test]

@@ -3,7 +3,8 @@
 // - Phong (no def): the vertex stage places the mesh, the fragment stage
 //   interpolates the normal, renormalizes it and evaluates the equation.
 // - PHONG_SHADING_GOURAUD: the vertex stage evaluates the whole equation (both
-//   faces under two-sided lighting) and clamps what it outputs; the fragment
+//   faces under two-sided lighting, PHONG_TWO_SIDED) and clamps what it
+//   outputs; the fragment
 //   stage only picks the face's interpolated colour. With a texture map, the
 //   vertex sends the equation's three parts (ambient + diffuse, emissive,
 //   specular), each clamped; the fragment stage multiplies each by its map's
@@ -49,6 +50,9 @@
 
 // Set from Rust (`PhongMaterialKey`): PHONG_GOURAUD_PARTS, Gouraud shading
 // with any texture map, sends the three parts of the equation;
+// PHONG_FRAGMENT_POSITION (flat and Phong shading) and PHONG_FRAGMENT_NORMAL
+// (Phong shading): the fragment stage reads the world position (also with
+// fog) and normal, else they are not sent;
 // PHONG_APPLY_NORMAL_MAP, a normal map in Phong shading on a mesh with
 // tangents, perturbs the normal.
 
@@ -62,22 +66,33 @@
 struct PhongVertexOutput {
     @builtin(position) position: vec4<f32>,
     // World positions are always interpolated perspective-correctly.
+#ifdef PHONG_FRAGMENT_POSITION
     @location(0) world_position: vec3<f32>,
+#else ifdef DISTANCE_FOG
+    @location(0) world_position: vec3<f32>,
+#endif
+#ifdef PHONG_FRAGMENT_NORMAL
     // Times w in screen-linear mode.
     @location(1) world_normal: vec3<f32>,
+#endif
 #ifdef VERTEX_UVS_A
     @location(2) uv: vec2<f32>,
 #endif
 #ifdef PHONG_SHADING_GOURAUD
     // Times w in screen-linear mode. With texture maps: the ambient + diffuse
     // part, then the specular and emissive parts.
+    // The back face's only with two-sided lighting.
     @location(3) front_color: vec3<f32>,
+#ifdef PHONG_TWO_SIDED
     @location(4) back_color: vec3<f32>,
+#endif
 #ifdef PHONG_GOURAUD_PARTS
     @location(5) front_specular: vec3<f32>,
-    @location(6) back_specular: vec3<f32>,
     @location(10) front_emissive: vec3<f32>,
+#ifdef PHONG_TWO_SIDED
+    @location(6) back_specular: vec3<f32>,
     @location(11) back_emissive: vec3<f32>,
+#endif
 #endif
 #endif
 #ifdef PHONG_SHADING_FLAT
@@ -108,18 +123,25 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
         world_from_local,
         vec4(vertex.position, 1.0),
     );
-    out.world_position = world_position.xyz;
     out.position = position_world_to_clip(world_position.xyz);
 #ifdef VERTEX_NORMALS
 #ifdef SKINNED
-    out.world_normal = skinning::skin_normals(world_from_local, vertex.normal);
+    let world_normal = skinning::skin_normals(world_from_local, vertex.normal);
 #else
-    out.world_normal = mesh_functions::mesh_normal_local_to_world(vertex.normal, vertex.instance_index);
+    let world_normal = mesh_functions::mesh_normal_local_to_world(vertex.normal, vertex.instance_index);
 #endif
 #else
     // No vertex normals: Phong and flat shading use the face normal; Gouraud
     // falls back to the view vector.
-    out.world_normal = vec3(0.0);
+    let world_normal = vec3(0.0);
+#endif
+#ifdef PHONG_FRAGMENT_POSITION
+    out.world_position = world_position.xyz;
+#else ifdef DISTANCE_FOG
+    out.world_position = world_position.xyz;
+#endif
+#ifdef PHONG_FRAGMENT_NORMAL
+    out.world_normal = world_normal;
 #endif
 #ifdef VERTEX_UVS_A
     out.uv = vertex.uv;
@@ -133,68 +155,70 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 
 #ifdef PHONG_SHADING_GOURAUD
-    // The whole equation at the vertex, with the vertex normal.
+    // The whole equation at the vertex, with the vertex normal; for the back
+    // face too under two-sided lighting.
     let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
+    let p = world_position.xyz;
 #ifdef PHONG_DEBUG_VIEW
     // A debug view: its colour at the vertex, interpolated.
-    out.front_color = shading::debug_color(out.world_position, out.world_normal, true, viewer);
-    out.back_color = out.front_color;
-    if shading::two_sided() {
-        out.back_color = shading::debug_color(out.world_position, out.world_normal, false, viewer);
-    }
+    out.front_color = shading::debug_color(p, world_normal, true, viewer);
+#ifdef PHONG_TWO_SIDED
+    out.back_color = shading::debug_color(p, world_normal, false, viewer);
+#endif
 #else ifdef PHONG_COLOR_INDEX
     // Colour-index mode: the vertex's lit index, interpolated (in `x`) and
     // rounded per pixel.
-    out.front_color = vec3(shading::color_index(out.world_position, out.world_normal, true, viewer), 0.0, 0.0);
-    out.back_color = out.front_color;
-    if shading::two_sided() {
-        out.back_color = vec3(shading::color_index(out.world_position, out.world_normal, false, viewer), 0.0, 0.0);
-    }
+    out.front_color = vec3(shading::color_index(p, world_normal, true, viewer), 0.0, 0.0);
+#ifdef PHONG_TWO_SIDED
+    out.back_color = vec3(shading::color_index(p, world_normal, false, viewer), 0.0, 0.0);
+#endif
 #else ifdef PHONG_GOURAUD_PARTS
     // Textured: the parts the maps multiply, apart, each clamped here, at the
     // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
-    let front = shading::shade_terms(r, out.world_position, out.world_normal, true, viewer);
+    let front = shading::shade_terms(r, p, world_normal, true, viewer);
     out.front_color = saturate(front.ambient_diffuse);
     out.front_emissive = saturate(front.emissive);
     out.front_specular = saturate(front.specular);
-    out.back_color = out.front_color;
-    out.back_emissive = out.front_emissive;
-    out.back_specular = out.front_specular;
-    if shading::two_sided() {
-        let back = shading::shade_terms(r, out.world_position, out.world_normal, false, viewer);
-        out.back_color = saturate(back.ambient_diffuse);
-        out.back_emissive = saturate(back.emissive);
-        out.back_specular = saturate(back.specular);
-    }
+#ifdef PHONG_TWO_SIDED
+    let back = shading::shade_terms(r, p, world_normal, false, viewer);
+    out.back_color = saturate(back.ambient_diffuse);
+    out.back_emissive = saturate(back.emissive);
+    out.back_specular = saturate(back.specular);
+#endif
 #else
-    out.front_color = shading::shade(r, out.world_position, out.world_normal, true, viewer);
-    out.back_color = out.front_color;
-    if shading::two_sided() {
-        out.back_color = shading::shade(r, out.world_position, out.world_normal, false, viewer);
-    }
+    out.front_color = shading::shade(r, p, world_normal, true, viewer);
+#ifdef PHONG_TWO_SIDED
+    out.back_color = shading::shade(r, p, world_normal, false, viewer);
+#endif
 #endif
 #endif
 
 #ifdef PHONG_SHADING_FLAT
-    out.flat_position = out.world_position;
+    out.flat_position = world_position.xyz;
 #endif
 
 #ifndef PHONG_INTERPOLATE_PERSPECTIVE
     let w = out.position.w;
     out.clip_w = w;
+#ifdef PHONG_FRAGMENT_NORMAL
     out.world_normal *= w;
+#endif
 #ifdef PHONG_APPLY_NORMAL_MAP
     out.world_tangent *= w;
 #endif
 #ifdef PHONG_SHADING_GOURAUD
     out.front_color *= w;
-    out.back_color *= w;
 #ifdef PHONG_GOURAUD_PARTS
     out.front_emissive *= w;
-    out.back_emissive *= w;
     out.front_specular *= w;
+#endif
+#ifdef PHONG_TWO_SIDED
+    out.back_color *= w;
+#ifdef PHONG_GOURAUD_PARTS
+    out.back_emissive *= w;
     out.back_specular *= w;
+#endif
 #endif
 #endif
 #endif
@@ -290,15 +314,30 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 
 #ifdef PHONG_SHADING_GOURAUD
+    // The face's side: its own colours under two-sided lighting, else the
+    // front's for both.
+#ifdef PHONG_TWO_SIDED
+    let side_color = select(in.back_color, in.front_color, is_front);
+#ifdef PHONG_GOURAUD_PARTS
+    let side_emissive = select(in.back_emissive, in.front_emissive, is_front);
+    let side_specular = select(in.back_specular, in.front_specular, is_front);
+#endif
+#else
+    let side_color = in.front_color;
+#ifdef PHONG_GOURAUD_PARTS
+    let side_emissive = in.front_emissive;
+    let side_specular = in.front_specular;
+#endif
+#endif
 #ifdef PHONG_DEBUG_VIEW
-    let color = select(in.back_color, in.front_color, is_front) * unscale;
+    let color = side_color * unscale;
 #else ifdef PHONG_COLOR_INDEX
-    let color = shading::palette_color(select(in.back_color, in.front_color, is_front).x * unscale);
+    let color = shading::palette_color(side_color.x * unscale);
 #else ifdef PHONG_GOURAUD_PARTS
     var terms: shading::ShadedTerms;
-    terms.ambient_diffuse = select(in.back_color, in.front_color, is_front) * unscale;
-    terms.emissive = select(in.back_emissive, in.front_emissive, is_front) * unscale;
-    terms.specular = select(in.back_specular, in.front_specular, is_front) * unscale;
+    terms.ambient_diffuse = side_color * unscale;
+    terms.emissive = side_emissive * unscale;
+    terms.specular = side_specular * unscale;
     let color = shading::combine(
         terms,
         shading::working_texel(diffuse_texel),
@@ -306,7 +345,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         shading::working_texel(specular_texel),
     );
 #else
-    let color = select(in.back_color, in.front_color, is_front) * unscale;
+    let color = side_color * unscale;
 #endif
 #else
 #ifdef PHONG_SHADING_FLAT
@@ -349,6 +388,10 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // As computed, byte = round(255 v), no fog.
     return shading::encode_display(color);
 #else
+#ifdef DISTANCE_FOG
     return shading::encode_output(fogged(color, in.world_position));
+#else
+    return shading::encode_output(color);
+#endif
 #endif
 }
