@@ -109,6 +109,7 @@ use bevy::{
 use bevy_phong::{
     PhongGatheredLights, PhongLightingPlugin, PhongPlugin,
     headless::HeadlessRenderer,
+    normals::with_face_normals,
     prelude::*,
     reference::Light,
     render::{LightGrid, PhongLightUpload, upload_phong_lights},
@@ -125,19 +126,25 @@ enum Kind {
     Standard,
     Phong,
     Gouraud,
+    /// Flat shading per vertex: the spheres' face-normal copy
+    /// (`normals::with_face_normals`) and `flat_vertex_normals`.
     Flat,
+    /// Flat shading per pixel: the indexed spheres, the face normal from the
+    /// position's derivatives.
+    FlatPerPixel,
 }
 
 impl Kind {
     /// Every kind, in the order of a configuration's first repetition (the
     /// later ones rotate it, so that no kind always runs first or last).
-    const ALL: [Self; 6] = [
+    const ALL: [Self; 7] = [
         Self::Clear,
         Self::Floor,
         Self::Standard,
         Self::Phong,
         Self::Gouraud,
         Self::Flat,
+        Self::FlatPerPixel,
     ];
 
     fn label(self) -> &'static str {
@@ -148,6 +155,7 @@ impl Kind {
             Self::Phong => "phong",
             Self::Gouraud => "gouraud",
             Self::Flat => "flat",
+            Self::FlatPerPixel => "flat_per_pixel",
         }
     }
 
@@ -320,13 +328,20 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     }
     const AREA: f32 = 20.0;
     let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
-    let mesh = world
-        .resource_mut::<Assets<Mesh>>()
-        .add(Sphere::new(radius).mesh().uv(32, 16));
+    let sphere = Sphere::new(radius).mesh().uv(32, 16);
+    let sphere = if kind == Kind::Flat {
+        with_face_normals(&sphere).expect("a sphere is a triangle list")
+    } else {
+        sphere
+    };
+    let mesh = world.resource_mut::<Assets<Mesh>>().add(sphere);
     let color = Color::srgb(0.7, 0.5, 0.3);
     let phong = world
         .resource_mut::<Assets<PhongMaterial>>()
-        .add(PhongMaterial::from(color).with_specular(Color::WHITE, 32.0));
+        .add(PhongMaterial {
+            flat_vertex_normals: kind == Kind::Flat,
+            ..PhongMaterial::from(color).with_specular(Color::WHITE, 32.0)
+        });
     let standard = world
         .resource_mut::<Assets<StandardMaterial>>()
         .add(StandardMaterial::from(color));
@@ -409,7 +424,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     }
     world.resource_mut::<PhongShading>().override_mode = match kind {
         Kind::Gouraud => Some(ShadingMode::Gouraud),
-        Kind::Flat => Some(ShadingMode::Flat),
+        Kind::Flat | Kind::FlatPerPixel => Some(ShadingMode::Flat),
         _ => Some(ShadingMode::Phong),
     };
 }
@@ -1015,7 +1030,7 @@ fn main() {
                 row.unbatched = OPAQUE_UNBATCHED.load(Ordering::Relaxed);
                 if repetition == 0 {
                     match kind {
-                        Kind::Phong | Kind::Gouraud | Kind::Flat => {
+                        Kind::Phong | Kind::Gouraud | Kind::Flat | Kind::FlatPerPixel => {
                             row.walk = Some(grid_walk(r.world(), *config));
                         }
                         Kind::Standard => {

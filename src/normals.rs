@@ -235,3 +235,33 @@ pub fn insert_vertex_normals(
     mesh.insert_attribute(Mesh::ATTRIBUTE_NORMAL, normals);
     Ok(())
 }
+
+/// A copy of the triangle-list `mesh` for flat shading per vertex
+/// ([`PhongMaterial::flat_vertex_normals`](crate::PhongMaterial::flat_vertex_normals)):
+/// no indices, each triangle its own three vertices (every attribute
+/// copied), whose `Mesh::ATTRIBUTE_NORMAL` is the triangle's unit normal
+/// `(b - a) × (c - a)` (front faces wind counter-clockwise). A degenerate
+/// triangle's normal is zero (the shader then falls back to the view vector),
+/// never NaN.
+pub fn with_face_normals(mesh: &Mesh) -> Result<Mesh, NormalsError> {
+    if mesh.primitive_topology() != PrimitiveTopology::TriangleList {
+        return Err(NormalsError::NotTriangleList(mesh.primitive_topology()));
+    }
+    let mut flat = mesh.clone();
+    if flat.indices().is_some() {
+        flat.duplicate_vertices();
+    }
+    let positions: Vec<Vec3> = match flat.attribute(Mesh::ATTRIBUTE_POSITION) {
+        None => return Err(NormalsError::NoPositions),
+        Some(VertexAttributeValues::Float32x3(p)) => p.iter().copied().map(Vec3::from).collect(),
+        Some(_) => return Err(NormalsError::PositionsNotFloat32x3),
+    };
+    let mut normals = vec![[0.0; 3]; positions.len()];
+    for (triangle, out) in positions.chunks_exact(3).zip(normals.chunks_exact_mut(3)) {
+        let [a, b, c] = [triangle[0], triangle[1], triangle[2]];
+        let n = (b - a).cross(c - a).normalize_or_zero().to_array();
+        out.fill(n);
+    }
+    flat.insert_attribute(Mesh::ATTRIBUTE_NORMAL, normals);
+    Ok(flat)
+}

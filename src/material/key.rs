@@ -117,6 +117,9 @@ pub struct PhongMaterialKey {
     pub alpha_mask: bool,
     /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
     pub shading: ShadingMode,
+    /// The mesh's vertex normals are its faces' ([`PhongMaterial::flat_vertex_normals`]):
+    /// flat shading evaluates the equation per vertex (`PHONG_FLAT_PER_VERTEX`).
+    pub flat_vertex_normals: bool,
     /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`),
     /// the material's pinned one or the scene's.
     pub interpolation: PhongInterpolation,
@@ -139,6 +142,16 @@ impl PhongMaterialKey {
     /// [`ShadingMode::Gouraud`]).
     pub fn any_map(&self) -> bool {
         self.textured || self.emissive_textured || self.specular_textured
+    }
+
+    /// Whether the vertex stage evaluates the equation: Gouraud shading, and
+    /// flat shading of a mesh whose normals are its faces'.
+    pub fn vertex_lighting(&self) -> bool {
+        match self.shading {
+            ShadingMode::Gouraud => true,
+            ShadingMode::Flat => self.flat_vertex_normals,
+            ShadingMode::Phong => false,
+        }
     }
 
     /// Whether the lighting computes colour indices.
@@ -166,21 +179,27 @@ impl PhongMaterialKey {
         }
         // What the fragment stage reads of the vertex stage's world position
         // and normal (the position also for fog): only what it reads is sent.
-        if self.shading != ShadingMode::Gouraud {
+        if !self.vertex_lighting() {
             defs.push("PHONG_FRAGMENT_POSITION".into());
         }
         if self.shading == ShadingMode::Phong {
             defs.push("PHONG_FRAGMENT_NORMAL".into());
         }
         match self.shading {
-            ShadingMode::Flat => defs.push("PHONG_SHADING_FLAT".into()),
-            ShadingMode::Gouraud => {
-                defs.push("PHONG_SHADING_GOURAUD".into());
-                if self.any_map() && !self.color_index() && self.debug_view == DebugView::Off {
-                    defs.push("PHONG_GOURAUD_PARTS".into());
+            ShadingMode::Flat => {
+                defs.push("PHONG_SHADING_FLAT".into());
+                if self.flat_vertex_normals {
+                    defs.push("PHONG_FLAT_PER_VERTEX".into());
                 }
             }
+            ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
             ShadingMode::Phong => {}
+        }
+        if self.vertex_lighting() {
+            defs.push("PHONG_VERTEX_LIGHTING".into());
+            if self.any_map() && !self.color_index() && self.debug_view == DebugView::Off {
+                defs.push("PHONG_VERTEX_PARTS".into());
+            }
         }
         if self.interpolation == PhongInterpolation::Perspective {
             defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());

@@ -120,6 +120,16 @@ pub struct PhongMaterial {
     /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
     /// replaces it for the whole scene.
     pub shading: ShadingMode,
+    /// The mesh's vertex normals are its faces' normals: each vertex belongs
+    /// to one triangle, whose normal it carries (a non-indexed mesh with flat
+    /// normals: [`crate::normals::with_face_normals`], or Bevy's
+    /// `Mesh::with_duplicated_vertices` then `compute_flat_normals`). Flat
+    /// shading then evaluates the equation once per vertex instead of once
+    /// per pixel, and a face shows its first (provoking) vertex's value: the
+    /// same picture, at about Gouraud's cost. On any other mesh it would
+    /// shade each face with a vertex normal instead of the face's: leave it
+    /// `false` (the default) there.
+    pub flat_vertex_normals: bool,
     /// Scene-wide settings this material keeps its own value of (the viewer
     /// model, the interpolation); default: none, the scene's everywhere.
     pub pinned: PinnedShading,
@@ -147,6 +157,7 @@ impl Default for PhongMaterial {
             double_sided: false,
             color_indices: ColorIndices::default(),
             shading: ShadingMode::Phong,
+            flat_vertex_normals: false,
             pinned: PinnedShading::default(),
             computed: ComputedPhongShading::default(),
         }
@@ -222,6 +233,7 @@ impl PhongMaterial {
             specular_textured: self.specular_texture.is_some(),
             alpha_mask: self.alpha_cutoff.is_some(),
             shading: self.computed.effective_mode(self.shading),
+            flat_vertex_normals: self.flat_vertex_normals,
             interpolation: self.pinned.interpolation_or(self.computed.interpolation()),
             viewer: self.pinned.viewer,
             color_mode: self.computed.shading().color_mode,

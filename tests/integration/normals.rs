@@ -211,3 +211,45 @@ fn insert_vertex_normals_writes_the_attribute() {
             .all(|c| (c.abs() - 1.0 / 3f32.sqrt()).abs() < 1e-6)
     );
 }
+
+#[test]
+fn face_normal_copies_by_hand() {
+    // An indexed square in the xy plane (counter-clockwise from +z: normal
+    // +z), a triangle tilted about x, and a degenerate one (three points on
+    // a line): 4 triangles, 12 vertices, no indices after the copy.
+    // Tilted: (0,0,0), (1,0,0), (0,1,1): (1,0,0) x (0,1,1) = (0,-1,1)/sqrt 2.
+    let positions: Vec<[f32; 3]> = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 1.0, 1.0],
+        [2.0, 0.0, 0.0],
+    ];
+    let mut mesh = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    );
+    mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, positions);
+    mesh.insert_indices(Indices::U32(vec![0, 1, 2, 0, 2, 3, 0, 1, 4, 0, 1, 5]));
+    let flat = with_face_normals(&mesh).unwrap();
+    assert!(flat.indices().is_none());
+    let Some(bevy::mesh::VertexAttributeValues::Float32x3(normals)) =
+        flat.attribute(Mesh::ATTRIBUTE_NORMAL)
+    else {
+        panic!("normals");
+    };
+    assert_eq!(normals.len(), 12);
+    let s = core::f32::consts::FRAC_1_SQRT_2;
+    for (i, n) in normals.iter().enumerate() {
+        let expected = match i / 3 {
+            0 | 1 => Vec3::Z,
+            2 => Vec3::new(0.0, -s, s),
+            _ => Vec3::ZERO,
+        };
+        assert_close3(Vec3::from(*n), expected, 1e-6);
+    }
+    // Not a triangle list: an error, not a panic.
+    let lines = Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default());
+    assert!(with_face_normals(&lines).is_err());
+}

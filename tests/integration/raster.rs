@@ -138,6 +138,56 @@ fn two_sided_back_faces_agree_on_the_gpu_and_the_cpu_in_every_mode() {
 }
 
 #[test]
+fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
+    // The room in flat shading, evaluated per pixel (the face normal from
+    // the position's derivatives), then with every mesh swapped for its
+    // face-normal copy and every material's `flat_vertex_normals` set (the
+    // equation per vertex, the provoking vertex's value across the face):
+    // the same picture, and the CPU's.
+    use bevy_phong::{PhongMaterial, PhongShading, ShadingMode, normals::with_face_normals};
+    let (width, height) = (320, 180);
+    let Some(mut r) = crate::parity::renderer_of_size(width, height) else {
+        return;
+    };
+    let scene = PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    let (_, camera) = spawn_with_camera(&mut r, &scene, width, height);
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Flat);
+    let per_pixel = r.render().expect("a frame");
+
+    let world = r.world_mut();
+    let meshes: Vec<(Entity, Handle<Mesh>)> = world
+        .query::<(Entity, &Mesh3d)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    assert!(meshes.len() > 5, "the room's objects");
+    for (entity, handle) in meshes {
+        let mut assets = world.resource_mut::<Assets<Mesh>>();
+        let flat = with_face_normals(assets.get(&handle).unwrap()).unwrap();
+        let flat = assets.add(flat);
+        world.entity_mut(entity).insert(Mesh3d(flat));
+    }
+    for (_, material) in world.resource_mut::<Assets<PhongMaterial>>().iter_mut() {
+        material.flat_vertex_normals = true;
+    }
+    let per_vertex = r.render().expect("a frame");
+    let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
+    let cpu = Frame::from(render(&raster, 2));
+
+    let dir = std::env::temp_dir().join("bevy_phong_raster");
+    std::fs::create_dir_all(&dir).ok();
+    per_pixel.save_png(dir.join("flat_per_pixel.png")).ok();
+    per_vertex.save_png(dir.join("flat_per_vertex.png")).ok();
+    let same = per_vertex.compare(&per_pixel);
+    println!("flat per vertex against per pixel: {same}");
+    let reference = per_vertex.compare(&cpu);
+    println!("flat per vertex against the CPU: {reference}");
+    // As the other scenes: what differs beyond 1/255 is on hard edges.
+    assert!(same.within_one >= 0.999, "{same}");
+    assert!(reference.within_one >= 0.999, "{reference}");
+}
+
+#[test]
 fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
     use bevy::image::{CompressedImageFormatSupport, CompressedImageFormats};
     use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, headless::cpu_only_plugins};

@@ -243,6 +243,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             specular_textured,
                             alpha_mask,
                             shading,
+                            flat_vertex_normals: specular_model == SpecularModel::Blinn,
                             interpolation,
                             viewer: None,
                             color_mode: ColorMode::Rgba,
@@ -272,6 +273,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
                         shading,
+                        flat_vertex_normals: all_maps,
                         interpolation,
                         viewer: None,
                         color_mode: ColorMode::Index,
@@ -296,6 +298,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     specular_textured: all_maps,
                     alpha_mask: all_maps,
                     shading,
+                    flat_vertex_normals: all_maps,
                     interpolation: PhongInterpolation::ScreenLinear,
                     viewer: None,
                     color_mode: ColorMode::Rgba,
@@ -324,6 +327,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
                         shading,
+                        flat_vertex_normals: all_maps,
                         interpolation: PhongInterpolation::Perspective,
                         viewer: Some(viewer),
                         color_mode,
@@ -545,6 +549,7 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
         specular_textured: false,
         alpha_mask: false,
         shading: ShadingMode::Gouraud,
+        flat_vertex_normals: false,
         interpolation: PhongInterpolation::ScreenLinear,
         viewer: None,
         color_mode: ColorMode::Rgba,
@@ -589,6 +594,12 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
         ..base
     };
     assert_eq!(outputs(flat, false), [0, 7, 8]);
+    // Flat per vertex: the provoking vertex's colour (and w, unread).
+    let flat_per_vertex = PhongMaterialKey {
+        flat_vertex_normals: true,
+        ..flat
+    };
+    assert_eq!(outputs(flat_per_vertex, false), [3, 8]);
     // Phong: the position and the normal.
     let phong = PhongMaterialKey {
         shading: ShadingMode::Phong,

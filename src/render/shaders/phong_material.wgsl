@@ -11,6 +11,11 @@
 //   texel and clamps the sum.
 // - PHONG_SHADING_FLAT: the equation with the face normal at the face's first
 //   (provoking) vertex, constant across the face but for the texture maps.
+//   With PHONG_FLAT_PER_VERTEX (the material says the mesh's normals are its
+//   faces', `PhongMaterial::flat_vertex_normals`) the vertex stage evaluates
+//   it, as Gouraud does, and the face shows its provoking vertex's value
+//   (`@interpolate(flat)`); else the fragment stage evaluates it with the
+//   normal from the position's derivatives.
 // - PHONG_INTERPOLATE_PERSPECTIVE: perspective-correct interpolation of
 //   colours and normals instead of the course's screen-linear interpolation
 //   (see `PhongVertexOutput`).
@@ -48,8 +53,9 @@
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
 }
 
-// Set from Rust (`PhongMaterialKey`): PHONG_GOURAUD_PARTS, Gouraud shading
-// with any texture map, sends the three parts of the equation;
+// Set from Rust (`PhongMaterialKey`): PHONG_VERTEX_LIGHTING, the vertex stage
+// evaluates the equation (Gouraud, flat per vertex); PHONG_VERTEX_PARTS, it
+// does with any texture map and sends the three parts of the equation;
 // PHONG_FRAGMENT_POSITION (flat and Phong shading) and PHONG_FRAGMENT_NORMAL
 // (Phong shading): the fragment stage reads the world position (also with
 // fog) and normal, else they are not sent;
@@ -78,15 +84,29 @@ struct PhongVertexOutput {
 #ifdef VERTEX_UVS_A
     @location(2) uv: vec2<f32>,
 #endif
-#ifdef PHONG_SHADING_GOURAUD
-    // Times w in screen-linear mode. With texture maps: the ambient + diffuse
-    // part, then the specular and emissive parts.
-    // The back face's only with two-sided lighting.
+    // The equation evaluated per vertex. With texture maps: the ambient +
+    // diffuse part, then the specular and emissive parts. The back face's
+    // only with two-sided lighting. Gouraud: interpolated, times w in
+    // screen-linear mode; flat: the provoking vertex's.
+#ifdef PHONG_FLAT_PER_VERTEX
+    @location(3) @interpolate(flat) front_color: vec3<f32>,
+#ifdef PHONG_TWO_SIDED
+    @location(4) @interpolate(flat) back_color: vec3<f32>,
+#endif
+#ifdef PHONG_VERTEX_PARTS
+    @location(5) @interpolate(flat) front_specular: vec3<f32>,
+    @location(10) @interpolate(flat) front_emissive: vec3<f32>,
+#ifdef PHONG_TWO_SIDED
+    @location(6) @interpolate(flat) back_specular: vec3<f32>,
+    @location(11) @interpolate(flat) back_emissive: vec3<f32>,
+#endif
+#endif
+#else ifdef PHONG_SHADING_GOURAUD
     @location(3) front_color: vec3<f32>,
 #ifdef PHONG_TWO_SIDED
     @location(4) back_color: vec3<f32>,
 #endif
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_VERTEX_PARTS
     @location(5) front_specular: vec3<f32>,
     @location(10) front_emissive: vec3<f32>,
 #ifdef PHONG_TWO_SIDED
@@ -96,7 +116,9 @@ struct PhongVertexOutput {
 #endif
 #endif
 #ifdef PHONG_SHADING_FLAT
+#ifndef PHONG_FLAT_PER_VERTEX
     @location(7) @interpolate(flat) flat_position: vec3<f32>,
+#endif
 #endif
 #ifndef PHONG_INTERPOLATE_PERSPECTIVE
     @location(8) clip_w: f32,
@@ -154,7 +176,7 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     );
 #endif
 
-#ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_VERTEX_LIGHTING
     // The whole equation at the vertex, with the vertex normal; for the back
     // face too under two-sided lighting.
     let viewer = camera_viewer();
@@ -173,18 +195,17 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #ifdef PHONG_TWO_SIDED
     out.back_color = vec3(shading::color_index(p, world_normal, false, viewer), 0.0, 0.0);
 #endif
-#else ifdef PHONG_GOURAUD_PARTS
-    // Textured: the parts the maps multiply, apart, each clamped here, at the
-    // vertex, as the untextured colour is (`reference::gouraud_textured_vertex_terms`).
+#else ifdef PHONG_VERTEX_PARTS
+    // Textured: the parts the maps multiply, apart (see `vertex_part`).
     let front = shading::shade_terms(r, p, world_normal, true, viewer);
-    out.front_color = saturate(front.ambient_diffuse);
-    out.front_emissive = saturate(front.emissive);
-    out.front_specular = saturate(front.specular);
+    out.front_color = vertex_part(front.ambient_diffuse);
+    out.front_emissive = vertex_part(front.emissive);
+    out.front_specular = vertex_part(front.specular);
 #ifdef PHONG_TWO_SIDED
     let back = shading::shade_terms(r, p, world_normal, false, viewer);
-    out.back_color = saturate(back.ambient_diffuse);
-    out.back_emissive = saturate(back.emissive);
-    out.back_specular = saturate(back.specular);
+    out.back_color = vertex_part(back.ambient_diffuse);
+    out.back_emissive = vertex_part(back.emissive);
+    out.back_specular = vertex_part(back.specular);
 #endif
 #else
     out.front_color = shading::shade(r, p, world_normal, true, viewer);
@@ -195,7 +216,9 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 
 #ifdef PHONG_SHADING_FLAT
+#ifndef PHONG_FLAT_PER_VERTEX
     out.flat_position = world_position.xyz;
+#endif
 #endif
 
 #ifndef PHONG_INTERPOLATE_PERSPECTIVE
@@ -209,13 +232,13 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 #ifdef PHONG_SHADING_GOURAUD
     out.front_color *= w;
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_VERTEX_PARTS
     out.front_emissive *= w;
     out.front_specular *= w;
 #endif
 #ifdef PHONG_TWO_SIDED
     out.back_color *= w;
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_VERTEX_PARTS
     out.back_emissive *= w;
     out.back_specular *= w;
 #endif
@@ -223,6 +246,19 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 #endif
     return out;
+}
+
+// A part of the equation as the vertex sends it with texture maps: Gouraud
+// clamps each at the vertex, as the untextured colour is
+// (`reference::gouraud_textured_vertex_terms`); flat sends it as it is, for
+// the fragment stage to multiply by the texels and clamp the sum, what the
+// per-fragment equation gives.
+fn vertex_part(part: vec3<f32>) -> vec3<f32> {
+#ifdef PHONG_FLAT_PER_VERTEX
+    return part;
+#else
+    return saturate(part);
+#endif
 }
 
 // The camera as the equation's viewer: its position, or under the infinite
@@ -309,22 +345,24 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 
 #ifdef PHONG_INTERPOLATE_PERSPECTIVE
     let unscale = 1.0;
+#else ifdef PHONG_FLAT_PER_VERTEX
+    let unscale = 1.0;
 #else
     let unscale = 1.0 / in.clip_w;
 #endif
 
-#ifdef PHONG_SHADING_GOURAUD
+#ifdef PHONG_VERTEX_LIGHTING
     // The face's side: its own colours under two-sided lighting, else the
     // front's for both.
 #ifdef PHONG_TWO_SIDED
     let side_color = select(in.back_color, in.front_color, is_front);
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_VERTEX_PARTS
     let side_emissive = select(in.back_emissive, in.front_emissive, is_front);
     let side_specular = select(in.back_specular, in.front_specular, is_front);
 #endif
 #else
     let side_color = in.front_color;
-#ifdef PHONG_GOURAUD_PARTS
+#ifdef PHONG_VERTEX_PARTS
     let side_emissive = in.front_emissive;
     let side_specular = in.front_specular;
 #endif
@@ -333,7 +371,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let color = side_color * unscale;
 #else ifdef PHONG_COLOR_INDEX
     let color = shading::palette_color(side_color.x * unscale);
-#else ifdef PHONG_GOURAUD_PARTS
+#else ifdef PHONG_VERTEX_PARTS
     var terms: shading::ShadedTerms;
     terms.ambient_diffuse = side_color * unscale;
     terms.emissive = side_emissive * unscale;
