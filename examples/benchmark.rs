@@ -1,36 +1,27 @@
-//! Frame times of PhongMaterial (Phong, Gouraud, flat) against Bevy's own
-//! `StandardMaterial` lit by Bevy's lights at the same positions, rendered
-//! headless in one process run, one CSV line per configuration.
+//! Frame times of PhongMaterial (Phong, Gouraud, flat per vertex and per
+//! pixel) against Bevy's own `StandardMaterial` lit by Bevy's lights at the
+//! same positions, next to a constant-colour floor and a clear-only frame,
+//! rendered headless in one process run, one CSV line per configuration and
+//! kind. `docs/PERFORMANCE.md` explains the columns; `bash docs/benchmark.sh`
+//! regenerates it and `docs/benchmark.csv`.
 //!
 //! ```text
-//! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--quick]
-//!     [--config LIGHTS,OBJECTS,WxH[,unranged]]... [--save DIR]
+//! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--repeat R]
+//!     [--budget SECONDS] [--quick] [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]...
+//!     [--save DIR] [--markdown FILE]
 //! ```
 //!
 //! Configurations vary one factor at a time around a base of 8 lights, 100
 //! objects (spheres sharing one mesh and one material) and 1280×720: the
-//! number of lights (1, 8, 64, 256, 1024, at 640×360 to keep the software
-//! renderer's run short), of objects (1, 100, 10 000), and the resolution
-//! (640×360, 1280×720, 1920×1080), and once 1024 lights without a range.
-//! The lights sit on a grid over the spheres and reach three grid spacings
-//! (Bevy's lights get the same `range`), so that about as many lights reach
-//! each point whatever their number; `ranged` is false for the row whose
-//! lights reach everywhere. Each is shown for `W` frames, then `N`
-//! frames are timed (wall time per frame: `App::update`, which waits for the
-//! previous frame's rendering). `ratio_to_standard` divides by the
-//! `StandardMaterial` time of the same configuration. Where the device has
-//! timestamp queries inside passes (Mesa's lavapipe has), the `gpu_*` columns
-//! give the same from the GPU's clock: the sum of Bevy's top-level render
-//! passes (`RenderDiagnosticsPlugin`), each frame counted once when its
-//! timestamps come back; they are empty elsewhere. `batch_sets` is the
-//! number of multi-draw batch sets (draw calls) Bevy's opaque phase held in
-//! the last frame and `unbatched` the entities it drew one by one. `--quick`
-//! runs only the base configuration; `--config LIGHTS,OBJECTS,WxH[,unranged]`
-//! (repeatable) runs the configurations given instead.
-//!
-//! It first measures the CPU side: the time and the heap allocations per
-//! frame of gathering 10 000 lights. `--save DIR` writes the last frame of each
-//! configuration as a PNG, to check what was timed.
+//! number of lights (1 to 1024 at 640×360, and 10 000), still or moving, of
+//! objects (1, 100, 10 000), the resolution, Bevy's camera defaults, and
+//! 1024 lights without a range. Each run shows `W` frames, then times `N`
+//! (wall time per frame, `App::update`, which waits for the previous frame's
+//! rendering; and the GPU's own clock where the device has timestamp queries
+//! inside passes), or what fits `--budget` seconds; the whole run is repeated
+//! `R` times with the kinds' order rotated. It first measures the CPU side of
+//! a change of lights. `--save DIR` writes the last frame of each
+//! configuration and kind as a PNG, to check what was timed.
 
 use std::{
     alloc::{GlobalAlloc, Layout, System},
@@ -1111,10 +1102,11 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
     }
     out.push_str(
         "\n| lights | range | moving | camera | objects | size | clear | floor | standard | \
-         phong (ratio) | gouraud (ratio) | flat (ratio) | lighting: phong / gouraud / flat | \
+         phong (ratio) | gouraud (ratio) | flat (ratio) | flat per pixel (ratio) | \
+         lighting: phong / gouraud / flat | \
          spread % (standard / phong) | frames | lights walked / reaching |\n",
     );
-    out.push_str("|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n");
+    out.push_str("|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n");
     for chunk in rows.chunks(Kind::ALL.len()) {
         let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
         let stats = |kind: Kind| of(kind).and_then(|r| r.median_and_spread(false));
@@ -1142,7 +1134,7 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             .and_then(|r| r.walk)
             .map_or("-".to_string(), |(w, r)| format!("{w:.1} / {r:.1}"));
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {lighting} | \
+            "| {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
              {standard_spread:.0} / {phong_spread:.0} | {frames} | {walk} |\n",
             c.lights,
             if c.ranged { "3 spacings" } else { "none" },
@@ -1156,6 +1148,7 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             with_ratio(Kind::Phong),
             with_ratio(Kind::Gouraud),
             with_ratio(Kind::Flat),
+            with_ratio(Kind::FlatPerPixel),
         ));
     }
     out
