@@ -464,7 +464,9 @@ fn size_bevy_clustering(world: &mut World, lights: usize) {
             GPU_CLUSTERING_INITIAL_Z_SLICE_LIST_CAPACITY
         };
         gpu.initial_index_list_capacity = if many {
-            1 << 20
+            // 1 << 20 overflowed for 1024 lights without a range (Bevy's
+            // warning asked for 4 194 304).
+            1 << 22
         } else {
             GPU_CLUSTERING_INITIAL_INDEX_LIST_CAPACITY
         };
@@ -1106,7 +1108,9 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
          lighting: phong / gouraud / flat | \
          spread % (standard / phong) | frames | lights walked / reaching |\n",
     );
-    out.push_str("|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n");
+    out.push_str(
+        "|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n",
+    );
     for chunk in rows.chunks(Kind::ALL.len()) {
         let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
         let stats = |kind: Kind| of(kind).and_then(|r| r.median_and_spread(false));

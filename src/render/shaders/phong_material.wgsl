@@ -33,6 +33,7 @@
 
 #import bevy_pbr::{
     forward_io::Vertex,
+    mesh_bindings,
     mesh_functions,
     mesh_view_bindings::view,
     view_transformations::position_world_to_clip,
@@ -130,7 +131,12 @@ struct PhongVertexOutput {
 }
 
 @vertex
-fn vertex(vertex: Vertex) -> PhongVertexOutput {
+fn vertex(
+    vertex: Vertex,
+#ifdef PHONG_FLAT_PER_VERTEX
+    @builtin(vertex_index) vertex_index: u32,
+#endif
+) -> PhongVertexOutput {
     var out: PhongVertexOutput;
 #ifdef SKINNED
     let world_from_local = skinning::skin_model(
@@ -177,8 +183,18 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
 #endif
 
 #ifdef PHONG_VERTEX_LIGHTING
+#ifdef PHONG_FLAT_PER_VERTEX
+    // Only a triangle's first (provoking) vertex is seen: in a mesh without
+    // indices, every third from the mesh's first; the others skip the
+    // equation.
+    let first = mesh_bindings::mesh[vertex.instance_index].first_vertex_index;
+    let seen = (vertex_index - first) % 3u == 0u;
+#else
+    let seen = true;
+#endif
     // The whole equation at the vertex, with the vertex normal; for the back
     // face too under two-sided lighting.
+    if seen {
     let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
     let p = world_position.xyz;
@@ -213,6 +229,7 @@ fn vertex(vertex: Vertex) -> PhongVertexOutput {
     out.back_color = shading::shade(r, p, world_normal, false, viewer);
 #endif
 #endif
+    }
 #endif
 
 #ifdef PHONG_SHADING_FLAT
