@@ -453,6 +453,15 @@ fn blinn_def_changes_the_shader() {
     );
 }
 
+/// The valued defs Bevy's mesh pipeline passes; the defs Bevy's modules
+/// carry themselves (e.g. `MAX_RECT_LIGHTS`) come with them.
+const MESH_PIPELINE_VALUES: [(&str, u32); 4] = [
+    ("MATERIAL_BIND_GROUP", 3),
+    ("MAX_DIRECTIONAL_LIGHTS", 10),
+    ("MAX_CASCADES_PER_LIGHT", 4),
+    ("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8),
+];
+
 #[test]
 fn material_shader_composes_with_bevy_modules_for_every_variant() {
     let Some(capabilities) = device_capabilities() else {
@@ -481,18 +490,10 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             "DISTANCE_FOG",
         ],
     ];
-    // What Bevy's mesh pipeline passes; the defs Bevy's modules carry
-    // themselves (e.g. `MAX_RECT_LIGHTS`) come with them.
-    let base_values = [
-        ("MATERIAL_BIND_GROUP", 3),
-        ("MAX_DIRECTIONAL_LIGHTS", 10),
-        ("MAX_CASCADES_PER_LIGHT", 4),
-        ("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8),
-    ];
     for key in all_keys() {
         for mesh in mesh_variants {
             let (mut names, mut values) = key_defs(&key);
-            values.extend(base_values);
+            values.extend(MESH_PIPELINE_VALUES);
             names.extend(mesh.iter().map(|s| s.to_string()));
             // As `PhongMaterial::specialize` adds them for this mesh.
             names.extend(super::shaders::names(
@@ -557,12 +558,7 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
     };
     let outputs = |key: PhongMaterialKey, fog: bool| {
         let (mut names, mut values) = key_defs(&key);
-        values.extend([
-            ("MATERIAL_BIND_GROUP", 3),
-            ("MAX_DIRECTIONAL_LIGHTS", 10),
-            ("MAX_CASCADES_PER_LIGHT", 4),
-            ("AVAILABLE_STORAGE_BUFFER_BINDINGS", 8),
-        ]);
+        values.extend(MESH_PIPELINE_VALUES);
         names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS"].map(String::from));
         if fog {
             names.push("DISTANCE_FOG".into());
