@@ -372,7 +372,7 @@ impl UploadScratch {
 
 /// Encodes [`PhongGatheredLights`] and its [`LightGrid`] into
 /// [`PhongLightUpload`] when the lights changed; the render world then writes
-/// it into the shared buffers ([`write_phong_light_upload`]).
+/// it into the shared buffers (a system of the render world's `Prepare` step).
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
 /// after [`gather_phong_lights`].
