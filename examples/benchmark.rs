@@ -96,6 +96,7 @@ use bevy::{
         settings::WgpuFeatures,
     },
     shader::{Shader, ShaderRef},
+    tasks::ComputeTaskPool,
 };
 use bevy_phong::{
     PhongGatheredLights, PhongLightingPlugin, PhongPlugin,
@@ -103,7 +104,7 @@ use bevy_phong::{
     normals::with_face_normals,
     prelude::*,
     reference::Light,
-    render::{LightGrid, PhongLightUpload, upload_phong_lights},
+    render::{LightGrid, LightGridLimits, PhongLightUpload, upload_phong_lights},
 };
 
 /// What one run draws.
@@ -613,9 +614,10 @@ fn log_and_count_warnings() {
 
 /// CPU time of building the light grid for `count` ranged point lights
 /// spread like the benchmark's (what a frame pays when lights move): the
-/// median of `runs` builds, after one that sizes the buffers, and the mean
+/// medians of `runs` builds as the plugin makes them (in parallel from 256
+/// lights) and on one thread, after one that sizes the buffers, and the mean
 /// number of lights listed per cell.
-fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
+fn grid_cost(count: usize, runs: usize) -> (Duration, Duration, f64) {
     let side = (count as f32).sqrt().ceil();
     let reach = 3.0 * 20.0 / side;
     let lights = (0..count)
@@ -630,18 +632,28 @@ fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
         })
         .collect();
     let gathered = PhongGatheredLights::from_lights(lights, default(), default(), count);
-    let (mut light_grid, mut scratch) = (LightGrid::default(), Vec::new());
-    gathered.build_grid(&mut light_grid, &mut scratch);
-    let mut times: Vec<Duration> = (0..runs)
-        .map(|_| {
-            let start = Instant::now();
-            gathered.build_grid(&mut light_grid, &mut scratch);
-            start.elapsed()
-        })
-        .collect();
-    times.sort();
+    let (mut light_grid, mut spheres) = (LightGrid::default(), Vec::new());
+    // Leaves each light's (position, reach) in `spheres`.
+    gathered.build_grid(&mut light_grid, &mut spheres);
+    let limits = LightGridLimits::for_lights(count);
+    let mut median = |limits: LightGridLimits| {
+        let mut times: Vec<Duration> = (0..runs)
+            .map(|_| {
+                let start = Instant::now();
+                light_grid.rebuild(&spheres, limits);
+                start.elapsed()
+            })
+            .collect();
+        times.sort();
+        times[times.len() / 2]
+    };
+    let parallel = median(limits);
+    let one_thread = median(LightGridLimits {
+        min_parallel_lights: u32::MAX,
+        ..limits
+    });
     let per_cell = light_grid.indices.len() as f64 / light_grid.cells.len().max(1) as f64;
-    (times[times.len() / 2], per_cell)
+    (parallel, one_thread, per_cell)
 }
 
 /// CPU time and heap allocations per frame of gathering `count` lights: the
@@ -655,7 +667,8 @@ fn grid_cost(count: usize, runs: usize) -> (Duration, f64) {
 fn gather_cost(count: usize, frames: usize, moving: bool) -> (Duration, f64) {
     let run = |lights: usize, plugin: bool| {
         let mut app = App::new();
-        app.add_plugins(MinimalPlugins);
+        // Transforms propagate, so that a moved light changes what is gathered.
+        app.add_plugins((MinimalPlugins, TransformPlugin));
         if plugin {
             // The lighting and what `PhongPlugin` adds to the main world for
             // the GPU: the grid and the encoded bytes of a change.
@@ -667,11 +680,16 @@ fn gather_cost(count: usize, frames: usize, moving: bool) -> (Duration, f64) {
                 );
         }
         app.add_systems(Update, move_lights);
+        // Ranged as in `grid_cost`, so that a change rebuilds the grid.
+        let reach = 3.0 * 100.0 / (lights as f32).sqrt().ceil();
         for i in 0..lights {
             let p = grid(i, lights, 100.0);
             let home = Vec3::new(p.x, 3.0, p.y);
             let mut light = app.world_mut().spawn((
-                PhongPointLight::default(),
+                PhongPointLight {
+                    range: Some(reach),
+                    ..default()
+                },
                 Transform::from_translation(home),
                 GlobalTransform::from_translation(home),
                 InheritedVisibility::VISIBLE,
@@ -896,14 +914,16 @@ fn main() {
     ));
     for count in [1024, 10_000] {
         let (gather, allocations) = gather_cost(count, 50, true);
-        let (build, per_cell) = grid_cost(count, 20);
+        let (build, one_thread, per_cell) = grid_cost(count, 20);
         note(format!(
             "{count} moving lights, CPU per frame: gathering, building the grid and \
              encoding the upload {:.3} ms ({allocations:.1} heap allocations), of which \
-             building the light grid alone {:.3} ms ({per_cell:.1} lights listed per cell); \
-             medians of 50 and 20",
+             building the light grid alone {:.3} ms on {threads} threads, {:.3} ms on one \
+             ({per_cell:.1} lights listed per cell); medians of 50 and 20",
             gather.as_secs_f64() * 1000.0,
             build.as_secs_f64() * 1000.0,
+            one_thread.as_secs_f64() * 1000.0,
+            threads = ComputeTaskPool::get().thread_num() + 1,
         ));
     }
 

@@ -213,7 +213,7 @@ pub struct PhongPlugin {
     /// warning. Default [`DEFAULT_MAX_LIGHTS`] (1024, 96 bytes each). The
     /// light grid's buffer is sized from it too
     /// ([`LightGridLimits::for_lights`](render::LightGridLimits::for_lights):
-    /// about 1.5 MiB for 1024 lights).
+    /// about 2 MiB for 1024 lights, of which only the words in use are written).
     pub max_lights: usize,
 }
 

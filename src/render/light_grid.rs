@@ -10,8 +10,16 @@
 //!
 //! The grid does not depend on the view: it is rebuilt only when the lights
 //! change, in the main world, into buffers of fixed size ([`LightGridLimits`]).
+//! Many lights are built in parallel on Bevy's [`ComputeTaskPool`]: cells are
+//! stored z-major, so a slab of z layers is a contiguous range of the cell
+//! table and of the lists, and each slab is counted and filled by one task
+//! that walks the lights whose sphere meets it (in light order, so the lists
+//! are the same however many tasks there are).
+
+use core::ops::Range;
 
 use bevy::math::{UVec3, Vec3};
+use bevy::tasks::{ComputeTaskPool, TaskPool};
 
 /// How big the grid may get, in cells and in light indices; the GPU buffer
 /// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
@@ -26,11 +34,15 @@ pub struct LightGridLimits {
     /// Fewest lights with a finite reach that get a grid: below this many,
     /// testing the distance to each costs about what a cell lookup saves.
     pub min_bounded_lights: u32,
+    /// Fewest lights with a finite reach whose grid is built in parallel, in
+    /// slabs on Bevy's [`ComputeTaskPool`]; fewer are built on the calling
+    /// thread (`u32::MAX`: always). The grid is the same either way.
+    pub min_parallel_lights: u32,
 }
 
 impl LightGridLimits {
     /// The limits used for a light buffer of `max_lights` lights: 64 cells
-    /// per light (16 384 to 1 048 576), 256 indices per light (at least
+    /// per light (16 384 to 1 048 576), 384 indices per light (at least
     /// 65 536), a grid from 16 lights with a finite reach. A light's sphere
     /// touches about 200 cells a quarter of its reach wide, the finest cells
     /// the grid makes (a cell lists lights that touch it, not only those that
@@ -42,6 +54,7 @@ impl LightGridLimits {
             max_indices: max_lights.saturating_mul(384).max(65_536),
             max_lights,
             min_bounded_lights: 16,
+            min_parallel_lights: MIN_PARALLEL_LIGHTS,
         }
     }
 
@@ -57,6 +70,15 @@ impl LightGridLimits {
 /// volume of a cube of side `R/4` grown by `R`, over the ball's: Steiner's
 /// formula `c³ + 6c²R + 3πcR² + 4πR³/3` over `4πR³/3`).
 const MIN_CELL_PER_REACH: f32 = 0.25;
+
+/// Fewest bounded lights whose grid is built in parallel by default: below
+/// this, handing slabs to the task pool costs about what it saves.
+const MIN_PARALLEL_LIGHTS: u32 = 256;
+
+/// Slabs per thread of the task pool: more slabs than threads, so that a
+/// thread that finishes early takes another (lights are seldom spread evenly
+/// over z).
+const SLABS_PER_THREAD: u32 = 4;
 
 /// The grid of one set of lights.
 ///
@@ -144,6 +166,13 @@ impl LightGrid {
         while estimate(f64::from(cell)) > 0.9 * cap {
             cell *= 1.1;
         }
+        // The pool's threads and the calling one, which helps while it waits.
+        let slabs = if bounded >= limits.min_parallel_lights as usize {
+            (ComputeTaskPool::get_or_init(TaskPool::default).thread_num() as u32 + 1)
+                * SLABS_PER_THREAD
+        } else {
+            1
+        };
         loop {
             let margin = 1e-3 * cell + 1e-5 * magnitude;
             let origin = low - margin;
@@ -151,6 +180,12 @@ impl LightGrid {
                 .ceil()
                 .max(Vec3::ONE)
                 .as_uvec3();
+            let at = Placement {
+                origin,
+                cell,
+                dims,
+                margin,
+            };
             let cells = u64::from(dims.x) * u64::from(dims.y) * u64::from(dims.z);
             if cells <= 1 {
                 // One cell would list every light: that is no grid.
@@ -166,15 +201,20 @@ impl LightGrid {
                     .iter()
                     .filter(|&&(_, r)| is_bounded(r))
                     .map(|&(p, r)| {
-                        let (a, b) = cell_span(p, r + margin, origin, cell, dims);
+                        let (a, b) = at.span(p, r + margin);
                         let n = b - a + UVec3::ONE;
                         u64::from(n.x) * u64::from(n.y) * u64::from(n.z)
                     })
                     .sum();
                 let cap = u64::from(limits.max_indices);
-                if bound <= 4 * cap && self.count(lights, origin, cell, dims, margin) <= cap {
-                    self.fill(lights, origin, cell, dims, margin);
-                    return;
+                if bound <= 4 * cap {
+                    // Slabs of whole z layers, a few per thread.
+                    let layers_per_slab = dims.z.div_ceil(slabs.min(dims.z));
+                    let totals = self.count(lights, at, layers_per_slab);
+                    if totals.iter().sum::<u64>() <= cap {
+                        self.fill(lights, at, layers_per_slab, &totals);
+                        return;
+                    }
                 }
             }
             cell *= 1.5;
@@ -190,45 +230,92 @@ impl LightGrid {
     }
 
     /// Counts, per cell (in `cells[c][1]`), the lights whose sphere touches
-    /// it; returns the total.
-    fn count(
-        &mut self,
-        lights: &[(Vec3, f32)],
-        origin: Vec3,
-        cell: f32,
-        dims: UVec3,
-        margin: f32,
-    ) -> u64 {
-        let count = (dims.x * dims.y * dims.z) as usize;
+    /// it, slab by slab of `layers_per_slab` z layers; returns each slab's
+    /// total.
+    fn count(&mut self, lights: &[(Vec3, f32)], at: Placement, layers_per_slab: u32) -> Vec<u64> {
+        let layer = (at.dims.x * at.dims.y) as usize;
         self.cells.clear();
-        self.cells.resize(count, [0, 0]);
-        let mut total = 0u64;
-        for_each_overlapping_row(lights, origin, cell, dims, margin, |first, len, _| {
-            for entry in &mut self.cells[first..first + len] {
-                entry[1] += 1;
+        self.cells.resize(layer * at.dims.z as usize, [0, 0]);
+        let count_slab = |slab: usize, cells: &mut [[u32; 2]]| {
+            let (base, layers) = slab_layers(slab, layers_per_slab, layer, cells.len());
+            // Each row adds one at its first cell and takes one away past its
+            // last; the running sum is then every cell's count (wrapping: a
+            // partial sum may dip below zero, no count does).
+            let mut total = 0u64;
+            for_each_overlapping_row(lights, at, layers, |first, len, _| {
+                let first = first - base;
+                cells[first][1] = cells[first][1].wrapping_add(1);
+                if let Some(past) = cells.get_mut(first + len) {
+                    past[1] = past[1].wrapping_sub(1);
+                }
+                total += len as u64;
+            });
+            let mut running = 0u32;
+            for entry in cells {
+                running = running.wrapping_add(entry[1]);
+                entry[1] = running;
             }
-            total += len as u64;
-        });
-        total
+            total
+        };
+        let slab_cells = layer * layers_per_slab as usize;
+        if slab_cells >= self.cells.len() {
+            return vec![count_slab(0, &mut self.cells)];
+        }
+        let count_slab = &count_slab;
+        ComputeTaskPool::get_or_init(TaskPool::default).scope(|scope| {
+            for (slab, cells) in self.cells.chunks_mut(slab_cells).enumerate() {
+                scope.spawn(async move { count_slab(slab, cells) });
+            }
+        })
     }
 
-    /// Lays out the lists counted by [`count`](Self::count) and fills them.
-    fn fill(&mut self, lights: &[(Vec3, f32)], origin: Vec3, cell: f32, dims: UVec3, margin: f32) {
-        self.origin = origin;
-        self.inverse_cell_size = 1.0 / cell;
-        self.dims = dims;
-        let mut offset = 0;
-        for entry in &mut self.cells {
-            entry[0] = offset;
-            offset += entry[1];
-            entry[1] = 0;
+    /// Lays out the lists counted by [`count`](Self::count) (`totals`: each
+    /// slab's) and fills them, slab by slab.
+    fn fill(
+        &mut self,
+        lights: &[(Vec3, f32)],
+        at: Placement,
+        layers_per_slab: u32,
+        totals: &[u64],
+    ) {
+        self.origin = at.origin;
+        self.inverse_cell_size = 1.0 / at.cell;
+        self.dims = at.dims;
+        let layer = (at.dims.x * at.dims.y) as usize;
+        self.indices.clear();
+        self.indices.resize(totals.iter().sum::<u64>() as usize, 0);
+        // `indices` holds this slab's lists, which start at `offset` in the
+        // whole grid's.
+        let fill_slab = |slab: usize, offset: u32, cells: &mut [[u32; 2]], indices: &mut [u32]| {
+            let (base, layers) = slab_layers(slab, layers_per_slab, layer, cells.len());
+            let mut start = offset;
+            for entry in cells.iter_mut() {
+                let count = entry[1];
+                *entry = [start, 0];
+                start += count;
+            }
+            // The indices, in light order within each cell.
+            for_each_overlapping_row(lights, at, layers, |first, len, light| {
+                for [start, count] in &mut cells[first - base..first - base + len] {
+                    indices[(*start - offset + *count) as usize] = light;
+                    *count += 1;
+                }
+            });
+        };
+        let slab_cells = layer * layers_per_slab as usize;
+        if slab_cells >= self.cells.len() {
+            fill_slab(0, 0, &mut self.cells, &mut self.indices);
+            return;
         }
-        // The indices, in light order within each cell.
-        self.indices.resize(offset as usize, 0);
-        for_each_overlapping_row(lights, origin, cell, dims, margin, |first, len, light| {
-            for [start, count] in &mut self.cells[first..first + len] {
-                self.indices[(*start + *count) as usize] = light;
-                *count += 1;
+        let fill_slab = &fill_slab;
+        ComputeTaskPool::get_or_init(TaskPool::default).scope(|scope| {
+            let (mut rest, mut offset) = (&mut self.indices[..], 0u32);
+            for ((slab, cells), &total) in self.cells.chunks_mut(slab_cells).enumerate().zip(totals)
+            {
+                let (indices, after) = core::mem::take(&mut rest).split_at_mut(total as usize);
+                rest = after;
+                scope.spawn(async move { fill_slab(slab, offset, cells, indices) });
+                offset += total as u32;
             }
         });
     }
@@ -290,43 +377,72 @@ fn cell_index(c: UVec3, dims: UVec3) -> usize {
     (c.x + dims.x * (c.y + dims.y * c.z)) as usize
 }
 
-/// The first and last cell (clamped to the grid) of the box around a sphere.
-fn cell_span(p: Vec3, r: f32, origin: Vec3, cell: f32, dims: UVec3) -> (UVec3, UVec3) {
-    let last = dims - UVec3::ONE;
-    let a = ((p - r - origin) / cell)
-        .floor()
-        .max(Vec3::ZERO)
-        .as_uvec3()
-        .min(last);
-    let b = ((p + r - origin) / cell)
-        .floor()
-        .max(Vec3::ZERO)
-        .as_uvec3()
-        .min(last);
-    (a, b)
-}
-
-/// Calls `visit(first, len, light)` for every row of cells (along x) that a
-/// bounded light's sphere (grown by `margin`) touches: the cells `first ..
-/// first + len` of the table, lights in order. A cell touches the sphere when
-/// its nearest point is within the radius: in a row `dy`, `dz` from the
-/// centre (0 inside), the cells whose x interval meets `p.x ± w`,
-/// `w = sqrt(r² - dy² - dz²)`; no test per cell.
-fn for_each_overlapping_row(
-    lights: &[(Vec3, f32)],
+/// Where a grid lies: its cells are cubes of side `cell` from `origin`,
+/// `dims` of them, and every reach is grown by `margin`.
+#[derive(Debug, Clone, Copy)]
+struct Placement {
     origin: Vec3,
     cell: f32,
     dims: UVec3,
     margin: f32,
+}
+
+impl Placement {
+    /// The first and last cell (clamped to the grid) of the box around a
+    /// sphere.
+    fn span(&self, p: Vec3, r: f32) -> (UVec3, UVec3) {
+        let last = self.dims - UVec3::ONE;
+        // Truncating a non-negative value is its floor (and, unlike `floor`
+        // on x86-64's baseline, needs no call into libm).
+        let corner = |q: Vec3| {
+            ((q - self.origin) / self.cell)
+                .max(Vec3::ZERO)
+                .as_uvec3()
+                .min(last)
+        };
+        (corner(p - r), corner(p + r))
+    }
+}
+
+/// Where slab `slab` of `cells` cells starts in the cell table, and its z
+/// layers (`layers_per_slab` of `layer` cells each; the last slab may be
+/// shorter).
+fn slab_layers(
+    slab: usize,
+    layers_per_slab: u32,
+    layer: usize,
+    cells: usize,
+) -> (usize, Range<u32>) {
+    let first = slab as u32 * layers_per_slab;
+    let base = first as usize * layer;
+    (base, first..first + (cells / layer) as u32)
+}
+
+/// Calls `visit(first, len, light)` for every row of cells (along x) in the
+/// z layers `layers` that a bounded light's sphere (grown by the margin)
+/// touches: the cells `first .. first + len` of the table, lights in order.
+/// A cell touches the sphere when its nearest point is within the radius: in
+/// a row `dy`, `dz` from the centre (0 inside), the cells whose x interval
+/// meets `p.x ± w`, `w = sqrt(r² - dy² - dz²)`; no test per cell.
+fn for_each_overlapping_row(
+    lights: &[(Vec3, f32)],
+    at: Placement,
+    layers: Range<u32>,
     mut visit: impl FnMut(usize, usize, u32),
 ) {
+    let Placement {
+        origin,
+        cell,
+        dims,
+        margin,
+    } = at;
     for (i, &(p, r)) in lights.iter().enumerate() {
         if !is_bounded(r) {
             continue;
         }
         let r = r + margin;
-        let (a, b) = cell_span(p, r, origin, cell, dims);
-        for z in a.z..=b.z {
+        let (a, b) = at.span(p, r);
+        for z in a.z.max(layers.start)..=b.z.min(layers.end.saturating_sub(1)) {
             let dz = gap(p.z, origin.z + z as f32 * cell, cell);
             for y in a.y..=b.y {
                 let dy = gap(p.y, origin.y + y as f32 * cell, cell);
@@ -335,8 +451,9 @@ fn for_each_overlapping_row(
                     continue;
                 }
                 let w = rest.sqrt();
-                let low = ((p.x - w - origin.x) / cell).floor();
-                let high = ((p.x + w - origin.x) / cell).floor();
+                // In cells from the grid's start; truncated once non-negative.
+                let low = (p.x - w - origin.x) / cell;
+                let high = (p.x + w - origin.x) / cell;
                 if high < 0.0 {
                     continue;
                 }

@@ -255,7 +255,7 @@ fn a_point_walks_at_most_twice_the_lights_that_reach_it() {
     // Issue 12's bound for the benchmark's layout. With cells half the reach
     // wide and 64 indices per light (the grid before it) 1024 lights gave
     // 50.7 walked for 18.2 reaching (2.8 times); cells down to a quarter of
-    // the reach, 64 cells and 256 indices per light: 33.8 for 18.2.
+    // the reach, 64 cells and 384 indices per light: 33.8 for 18.2.
     for count in [64, 256, 1024] {
         let (walked, reaching) = walked_and_reaching(count);
         assert!(reaching > 5.0, "{count} lights: {reaching} reach a point");
@@ -264,4 +264,105 @@ fn a_point_walks_at_most_twice_the_lights_that_reach_it() {
             "{count} lights: {walked:.1} walked for {reaching:.1} reaching"
         );
     }
+}
+
+/// Every cell's list against a brute-force test of that cell: it holds each
+/// light whose sphere touches the cell's box, holds none whose sphere
+/// (grown by a hundredth of a cell, the grid's float margin) misses it, and
+/// is in light order. Enough lights that the grid is built in slabs of z
+/// layers on the task pool, so that a slab's lists put at another slab's
+/// place, or a light cut off at a slab's edge, fail here.
+fn assert_every_cell_exact(grid: &LightGrid, lights: &[(Vec3, f32)]) {
+    assert_ne!(grid.dims, UVec3::ZERO, "no grid");
+    let side = 1.0 / grid.inverse_cell_size;
+    let slack = 0.01 * side;
+    let d = grid.dims;
+    let mut listed_total = 0;
+    for z in 0..d.z {
+        for y in 0..d.y {
+            for x in 0..d.x {
+                let low = grid.origin + UVec3::new(x, y, z).as_vec3() * side;
+                let high = low + Vec3::splat(side);
+                let c = (x + d.x * (y + d.y * z)) as usize;
+                let [start, len] = grid.cells[c];
+                let list = &grid.indices[start as usize..(start + len) as usize];
+                listed_total += list.len();
+                assert!(
+                    list.windows(2).all(|w| w[0] < w[1]),
+                    "cell {c}: not in light order: {list:?}"
+                );
+                for (i, &(p, r)) in lights.iter().enumerate() {
+                    // The distance from the light to the box's nearest point.
+                    let gap = p.clamp(low, high).distance(p);
+                    // Suns (an infinite or `f32::MAX` reach) are on the global
+                    // list, not in the cells.
+                    let bounded = r > 0.0 && r.is_finite() && r != f32::MAX;
+                    let touches = bounded && gap <= r;
+                    let near = bounded && gap <= r + slack;
+                    let on_list = list.contains(&(i as u32));
+                    assert!(
+                        !touches || on_list,
+                        "cell {c} ({x}, {y}, {z}): light {i} touches it, not listed"
+                    );
+                    assert!(
+                        near || !on_list,
+                        "cell {c} ({x}, {y}, {z}): light {i} listed, {gap} away, reach {r}"
+                    );
+                }
+            }
+        }
+    }
+    // The lists are the cells' lists, one after the other, and nothing else.
+    assert_eq!(listed_total, grid.indices.len());
+}
+
+#[test]
+fn a_grid_built_in_slabs_lists_exactly_the_lights_touching_each_cell() {
+    let mut rng = Lcg(23);
+    // 600 bulbs in a flat box (few z layers: fewer layers than slabs), and
+    // 600 spread over a tall one (many layers, most slabs hold several),
+    // each with a few suns and dark bulbs among them.
+    let mut flat: Vec<(Vec3, f32)> = (0..600)
+        .map(|_| {
+            let p = rng.point(-30.0, 30.0);
+            (Vec3::new(p.x, p.y, 0.1 * p.z), rng.range(0.5, 2.5))
+        })
+        .collect();
+    flat.extend((0..3).map(|_| (rng.point(-1.0, 1.0), f32::INFINITY)));
+    flat.extend((0..3).map(|_| (rng.point(-1.0, 1.0), 0.0)));
+    let mut tall: Vec<(Vec3, f32)> = (0..600)
+        .map(|_| {
+            let p = rng.point(-10.0, 10.0);
+            (Vec3::new(p.x, p.y, 4.0 * p.z), rng.range(0.5, 3.0))
+        })
+        .collect();
+    tall.push((Vec3::ZERO, f32::MAX));
+    let mut grid = LightGrid::default();
+    for lights in [&flat, &tall] {
+        grid.rebuild(lights, LightGridLimits::for_lights(lights.len()));
+        println!(
+            "{} lights: {} cells, {} indices",
+            lights.len(),
+            grid.cells.len(),
+            grid.indices.len()
+        );
+        assert_every_cell_exact(&grid, lights);
+        let global: Vec<u32> = lights
+            .iter()
+            .enumerate()
+            .filter(|(_, (_, r))| !r.is_finite() || *r == f32::MAX)
+            .map(|(i, _)| i as u32)
+            .collect();
+        assert_eq!(grid.global, global);
+    }
+    // Rebuilt into the same storage, then from scratch on one thread: the
+    // same grid.
+    grid.rebuild(&flat, LightGridLimits::for_lights(flat.len()));
+    let mut one_thread = LightGrid::default();
+    let limits = LightGridLimits {
+        min_parallel_lights: u32::MAX,
+        ..LightGridLimits::for_lights(flat.len())
+    };
+    one_thread.rebuild(&flat, limits);
+    assert_eq!(grid, one_thread);
 }
