@@ -72,13 +72,19 @@ use bevy::{
     prelude::*,
     render::{
         ExtractSchedule, Render, RenderApp, RenderPlugin, RenderSystems,
-        erased_render_asset::ErasedRenderAssetPlugin, storage::ShaderBuffer,
+        erased_render_asset::ErasedRenderAssetPlugin, render_resource::encase,
+        storage::ShaderBuffer,
     },
     transform::TransformSystems,
 };
 
-/// How many lights the GPU buffer holds by default.
-pub const DEFAULT_MAX_LIGHTS: usize = 1024;
+/// How many lights the GPU buffer holds by default: 1024, or
+/// [`render::UNIFORM_MAX_LIGHTS`] (128) with the `uniform_buffers` feature.
+pub const DEFAULT_MAX_LIGHTS: usize = if render::UNIFORM_BUFFERS {
+    render::UNIFORM_MAX_LIGHTS
+} else {
+    1024
+};
 
 /// The system sets of the plugin, for ordering your systems against them.
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -214,6 +220,9 @@ pub struct PhongPlugin {
     /// light grid's buffer is sized from it too
     /// ([`LightGridLimits::for_lights`](render::LightGridLimits::for_lights):
     /// about 2 MiB for 1024 lights, of which only the words in use are written).
+    /// With the `uniform_buffers` feature at most
+    /// [`UNIFORM_MAX_LIGHTS`](render::UNIFORM_MAX_LIGHTS) (128; more is
+    /// lowered to it with a warning).
     pub max_lights: usize,
 }
 
@@ -227,44 +236,51 @@ impl Default for PhongPlugin {
 
 impl Plugin for PhongPlugin {
     fn build(&self, app: &mut App) {
-        app.add_plugins(PhongLightingPlugin {
-            max_lights: self.max_lights,
-        })
-        .init_resource::<render::PhongLightUpload>()
-        .configure_sets(
-            PostUpdate,
-            PhongSystems::ValidateMaterials.before(AssetEventSystems),
-        )
-        .add_systems(
-            Update,
-            (
-                scene::report_failed_phong_scenes,
-                scene::mark_reloaded_phong_scenes,
-                scene::spawn_phong_scenes,
+        let mut max_lights = self.max_lights;
+        if render::UNIFORM_BUFFERS && max_lights > render::UNIFORM_MAX_LIGHTS {
+            warn!(
+                "bevy_phong: PhongPlugin::max_lights is {max_lights}, but the uniform buffers \
+                 of the `uniform_buffers` feature hold {}; using that",
+                render::UNIFORM_MAX_LIGHTS
+            );
+            max_lights = render::UNIFORM_MAX_LIGHTS;
+        }
+        app.add_plugins(PhongLightingPlugin { max_lights })
+            .init_resource::<render::PhongLightUpload>()
+            .configure_sets(
+                PostUpdate,
+                PhongSystems::ValidateMaterials.before(AssetEventSystems),
             )
-                .chain()
-                .in_set(PhongSystems::Scenes),
-        )
-        .add_systems(
-            PostUpdate,
-            (
-                render::upload_phong_lights.after(render::gather_phong_lights),
-                render::upload_phong_palette,
+            .add_systems(
+                Update,
+                (
+                    scene::report_failed_phong_scenes,
+                    scene::mark_reloaded_phong_scenes,
+                    scene::spawn_phong_scenes,
+                )
+                    .chain()
+                    .in_set(PhongSystems::Scenes),
             )
-                .in_set(PhongSystems::GatherLights),
-        )
-        .add_systems(
-            PostUpdate,
-            (
-                material::resolve_phong_shading,
-                material::warn_invalid_phong_materials,
-                material::drop_failed_textures,
-                material::drop_oversized_textures,
-                checks::warn_degenerate_geometry,
+            .add_systems(
+                PostUpdate,
+                (
+                    render::upload_phong_lights.after(render::gather_phong_lights),
+                    render::upload_phong_palette,
+                )
+                    .in_set(PhongSystems::GatherLights),
             )
-                .chain()
-                .in_set(PhongSystems::ValidateMaterials),
-        );
+            .add_systems(
+                PostUpdate,
+                (
+                    material::resolve_phong_shading,
+                    material::warn_invalid_phong_materials,
+                    material::drop_failed_textures,
+                    material::drop_oversized_textures,
+                    checks::warn_degenerate_geometry,
+                )
+                    .chain()
+                    .in_set(PhongSystems::ValidateMaterials),
+            );
         // Added after Bevy's asset and render plugins, the rest can be set up
         // now; added before them, it waits for `finish`.
         if app.is_plugin_added::<RenderPlugin>() {
@@ -302,11 +318,15 @@ impl PhongPlugin {
         // The buffers at their full, fixed size from the start.
         let (lights, words) =
             render::initial_buffers(app.world().resource::<PhongGatheredLights>());
-        let palette = ShaderBuffer::from(render::palette_buffer(
-            app.world().resource::<ColorIndexPalette>(),
-            app.world().resource::<PhongGlobalLighting>().color_space,
-            &mut sanitize::Sanitizer::new(),
-        ));
+        let mut palette = encase::StorageBuffer::new(Vec::new());
+        palette
+            .write(&render::palette_buffer(
+                app.world().resource::<ColorIndexPalette>(),
+                app.world().resource::<PhongGlobalLighting>().color_space,
+                &mut sanitize::Sanitizer::new(),
+            ))
+            .expect("a Vec<u8> grows to whatever is written");
+        let palette = render::shared_buffer(palette.into_inner(), 0);
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
             (&material::PHONG_LIGHTS_BUFFER, lights),

@@ -12,9 +12,15 @@ use crate::{
     settings::PhongColorSpace,
 };
 
-/// How many entries the GPU palette holds (OpenGL's 12-bit colour indices);
-/// entries past it are left out with a warning.
-pub const PALETTE_CAPACITY: usize = 4096;
+/// How many entries the GPU palette holds (OpenGL's 12-bit colour indices;
+/// [`UNIFORM_PALETTE_CAPACITY`](crate::render::UNIFORM_PALETTE_CAPACITY),
+/// 1023, with the `uniform_buffers` feature); entries past it are left out
+/// with a warning.
+pub const PALETTE_CAPACITY: usize = if crate::render::UNIFORM_BUFFERS {
+    crate::render::UNIFORM_PALETTE_CAPACITY
+} else {
+    4096
+};
 
 /// The steps of the ramp a scene file gives each material that names no
 /// colour indices: 32 from unlit to full diffuse light, 16 from there to a

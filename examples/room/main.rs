@@ -6,6 +6,9 @@
 //! cargo run --release --example room
 //! ```
 //!
+//! In a browser (WebGL2 or WebGPU): `bash web/build.sh` builds the page
+//! (see the README's "In the browser").
+//!
 //! Keys: `1` directional, `2` point, `3` spot, `4` ambient, `5` diffuse,
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
 //! `V` debug views, `P` the equation under the cursor, `L` light gizmos;
@@ -81,13 +84,23 @@ fn main() -> AppExit {
                     primary_window: Some(Window {
                         title: "bevy_phong — the room".into(),
                         resolution: WindowResolution::new(1280, 720),
+                        // In a browser: the page's canvas, filling its box.
+                        #[cfg(target_arch = "wasm32")]
+                        canvas: Some("#room".into()),
+                        #[cfg(target_arch = "wasm32")]
+                        fit_canvas_to_parent: true,
                         ..default()
                     }),
                     ..default()
                 })
                 .set(AssetPlugin {
-                    // The scene file, wherever the binary is started from.
-                    file_path: concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into(),
+                    // The scene file, wherever the binary is started from;
+                    // in a browser, the page's `assets/` folder.
+                    file_path: if cfg!(target_arch = "wasm32") {
+                        "assets".into()
+                    } else {
+                        concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into()
+                    },
                     ..default()
                 })
                 .set(RenderPlugin {

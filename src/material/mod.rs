@@ -340,7 +340,10 @@ impl AsBindGroup for PhongMaterial {
         render_device: &RenderDevice,
         force_no_bindless: bool,
     ) -> Vec<BindGroupLayoutEntry> {
-        PhongMaterialBindings::bind_group_layout_entries(render_device, force_no_bindless)
+        let mut entries =
+            PhongMaterialBindings::bind_group_layout_entries(render_device, force_no_bindless);
+        crate::render::adapt_layout(&mut entries);
+        entries
     }
 }
 

@@ -15,6 +15,7 @@ use bevy::{
 use super::{
     gpu_types::{GpuPhongLight, GpuPhongLights, flags},
     light_grid::{LightGrid, LightGridLimits},
+    shared_buffers::{UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES, shared_buffer},
 };
 use crate::{
     PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
@@ -187,7 +188,7 @@ impl PhongGatheredLights {
     pub fn build_grid(&self, grid: &mut LightGrid, scratch: &mut Vec<(Vec3, f32)>) {
         scratch.clear();
         scratch.extend(self.lights.iter().map(|l| (l.position, self.reach(l))));
-        grid.rebuild(scratch, LightGridLimits::for_lights(self.capacity));
+        grid.rebuild(scratch, LightGridLimits::for_shared_buffer(self.capacity));
     }
 }
 
@@ -441,19 +442,32 @@ pub(crate) fn write_phong_light_upload(
 }
 
 /// The two shared buffers as they start: `gathered`'s lights (none yet) and
-/// their grid, at their full, fixed size.
+/// their grid, at their full, fixed size (on the uniform path, the size the
+/// shader declares).
 pub(crate) fn initial_buffers(gathered: &PhongGatheredLights) -> (ShaderBuffer, ShaderBuffer) {
     let (mut grid, mut spheres, mut words) = (LightGrid::default(), Vec::new(), Vec::new());
     gathered.build_grid(&mut grid, &mut spheres);
     grid.to_words(&mut words);
     words.resize(
-        LightGridLimits::for_lights(gathered.capacity)
+        LightGridLimits::for_shared_buffer(gathered.capacity)
             .buffer_words()
             .max(1),
         0,
     );
+    let mut lights = encase::StorageBuffer::new(Vec::new());
+    lights
+        .write(&gathered.to_gpu(&grid))
+        .expect("a Vec<u8> grows to whatever is written");
+    let (lights_len, grid_len) = if UNIFORM_BUFFERS {
+        (UNIFORM_LIGHTS_BYTES, 4 * UNIFORM_GRID_WORDS)
+    } else {
+        (0, 0)
+    };
     (
-        ShaderBuffer::from(gathered.to_gpu(&grid)),
-        ShaderBuffer::from(words),
+        shared_buffer(lights.into_inner(), lights_len),
+        shared_buffer(
+            words.iter().flat_map(|word| word.to_le_bytes()).collect(),
+            grid_len,
+        ),
     )
 }

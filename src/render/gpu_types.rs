@@ -8,6 +8,9 @@ use bevy::{
     shader::ShaderDefVal,
 };
 
+use super::shared_buffers::{
+    UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
+};
 use crate::reference::{self, Light, LightKind, debug::DebugView};
 
 /// Bits of [`GpuPhongLights::flags`]; `phong_types.wgsl` gets them as shader
@@ -60,7 +63,7 @@ pub const KIND_SPOT: u32 = 2;
 /// the same values.
 pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
     let uint = |name: &str, value: u32| ShaderDefVal::UInt(name.into(), value);
-    vec![
+    let mut defs = vec![
         uint("PHONG_KIND_POINT", KIND_POINT),
         uint("PHONG_KIND_DIRECTIONAL", KIND_DIRECTIONAL),
         uint("PHONG_KIND_SPOT", KIND_SPOT),
@@ -91,7 +94,18 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
             reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
         ),
-    ]
+        // The uniform path's array lengths (`render::UNIFORM_*`).
+        uint("PHONG_UNIFORM_MAX_LIGHTS", UNIFORM_MAX_LIGHTS as u32),
+        uint("PHONG_UNIFORM_GRID_VEC4S", UNIFORM_GRID_WORDS as u32 / 4),
+        uint(
+            "PHONG_UNIFORM_PALETTE_CAPACITY",
+            UNIFORM_PALETTE_CAPACITY as u32,
+        ),
+    ];
+    if UNIFORM_BUFFERS {
+        defs.push(ShaderDefVal::Bool("PHONG_UNIFORM_BUFFERS".into(), true));
+    }
+    defs
 }
 
 /// A [`PhongMaterial`](crate::PhongMaterial)'s uniform: its sanitized

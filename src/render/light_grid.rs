@@ -21,6 +21,10 @@ use core::ops::Range;
 use bevy::math::{UVec3, Vec3};
 use bevy::tasks::{ComputeTaskPool, TaskPool};
 
+use super::shared_buffers::{
+    UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS,
+};
+
 /// How big the grid may get, in cells and in light indices; the GPU buffer
 /// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +59,33 @@ impl LightGridLimits {
             max_lights,
             min_bounded_lights: 16,
             min_parallel_lights: MIN_PARALLEL_LIGHTS,
+        }
+    }
+
+    /// The limits of the uniform path's grid (the `uniform_buffers`
+    /// feature), which must fit [`UNIFORM_GRID_WORDS`] words:
+    /// [`UNIFORM_GRID_CELLS`] cells, the rest for the lists (at most
+    /// [`UNIFORM_MAX_LIGHTS`] lights).
+    pub fn for_uniform_buffer(max_lights: usize) -> Self {
+        let max_lights = max_lights.min(UNIFORM_MAX_LIGHTS) as u32;
+        Self {
+            max_cells: UNIFORM_GRID_CELLS,
+            max_indices: UNIFORM_GRID_WORDS as u32 - 2 * UNIFORM_GRID_CELLS - max_lights,
+            max_lights,
+            min_bounded_lights: 16,
+            min_parallel_lights: MIN_PARALLEL_LIGHTS,
+        }
+    }
+
+    /// The limits of the grid in the plugin's shared buffer: those of
+    /// [`for_uniform_buffer`](Self::for_uniform_buffer) with the
+    /// `uniform_buffers` feature, of [`for_lights`](Self::for_lights)
+    /// without.
+    pub fn for_shared_buffer(max_lights: usize) -> Self {
+        if UNIFORM_BUFFERS {
+            Self::for_uniform_buffer(max_lights)
+        } else {
+            Self::for_lights(max_lights)
         }
     }
 

@@ -1,5 +1,6 @@
 //! The GPU side: lights gathered once per frame into one storage buffer that
-//! every [`PhongMaterial`](crate::PhongMaterial) shares, and the embedded WGSL.
+//! every [`PhongMaterial`](crate::PhongMaterial) shares (a uniform buffer with
+//! the `uniform_buffers` feature: [`UNIFORM_BUFFERS`]), and the embedded WGSL.
 //!
 //! The buffer has a fixed capacity, set by
 //! [`PhongPlugin::max_lights`](crate::PhongPlugin::max_lights), so its GPU
@@ -13,6 +14,7 @@ mod gather;
 mod gpu_types;
 mod light_grid;
 mod palette;
+mod shared_buffers;
 
 pub(crate) use gather::{
     PendingLightUpload, extract_phong_light_upload, initial_buffers, write_phong_light_upload,
@@ -25,6 +27,11 @@ pub use gpu_types::{
 pub use light_grid::{LightGrid, LightGridLimits};
 pub(crate) use palette::palette_buffer;
 pub use palette::upload_phong_palette;
+pub use shared_buffers::{
+    UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES,
+    UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
+};
+pub(crate) use shared_buffers::{adapt_layout, shared_buffer};
 
 use bevy::{
     app::App,
@@ -50,7 +57,11 @@ pub(crate) fn embed_shaders(app: &mut App) {
         "shaders/phong_types.wgsl",
         |settings: &mut ShaderSettings| settings.shader_defs = shader_constant_defs()
     );
-    load_shader_library!(app, "shaders/phong_bindings.wgsl");
+    load_shader_library!(
+        app,
+        "shaders/phong_bindings.wgsl",
+        |settings: &mut ShaderSettings| settings.shader_defs = shader_constant_defs()
+    );
     load_shader_library!(app, "shaders/phong_lighting.wgsl");
     load_shader_library!(app, "shaders/phong_shading.wgsl");
     embedded_asset!(app, "shaders/phong_material.wgsl");

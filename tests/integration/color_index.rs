@@ -380,5 +380,14 @@ fn a_scene_file_gives_ramps_to_materials_without_indices() {
         "(0, 0, 0),".repeat(PALETTE_CAPACITY + 1)
     );
     let error = PhongScene::from_ron(&long).unwrap_err().to_string();
-    assert!(error.contains("palette has 4097 entries"), "{error}");
+    // 4096 + 1 entries; 1023 + 1 in the uniform buffer of `uniform_buffers`.
+    let entries = if bevy_phong::render::UNIFORM_BUFFERS {
+        1024
+    } else {
+        4097
+    };
+    assert!(
+        error.contains(&format!("palette has {entries} entries")),
+        "{error}"
+    );
 }

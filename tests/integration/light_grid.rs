@@ -366,3 +366,33 @@ fn a_grid_built_in_slabs_lists_exactly_the_lights_touching_each_cell() {
     one_thread.rebuild(&flat, limits);
     assert_eq!(grid, one_thread);
 }
+
+#[test]
+fn the_uniform_buffers_grid_fits_its_16_kib() {
+    // 1024 cells (2048 words), 128 lights on the global list at most, and
+    // 4096 - 2048 - 128 = 1920 indices: 4096 words, 16 384 bytes.
+    let limits = LightGridLimits::for_uniform_buffer(128);
+    assert_eq!(
+        (limits.max_cells, limits.max_lights, limits.max_indices),
+        (1024, 128, 1920)
+    );
+    assert_eq!(limits.buffer_words(), 4096);
+    // More lights than the buffer holds: 128 of them.
+    assert_eq!(LightGridLimits::for_uniform_buffer(1000), limits);
+    // 128 bulbs on an 8 x 4 x 4 lattice 2 apart, reach 1.5: a grid, within
+    // the limits, and complete.
+    let lights: Vec<(Vec3, f32)> = (0..128)
+        .map(|i| {
+            let at = Vec3::new((i % 8) as f32, (i / 8 % 4) as f32, (i / 32) as f32);
+            (2.0 * at, 1.5)
+        })
+        .collect();
+    let mut grid = LightGrid::default();
+    grid.rebuild(&lights, limits);
+    assert_ne!(grid.dims, UVec3::ZERO);
+    assert!(grid.cells.len() <= 1024 && grid.indices.len() <= 1920);
+    let mut words = Vec::new();
+    grid.to_words(&mut words);
+    assert!(words.len() <= 4096);
+    assert_complete(&grid, &lights, &mut Lcg(5), -2.0, 16.0, 5_000);
+}

@@ -508,6 +508,10 @@ fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
 }
 
 #[test]
+#[cfg_attr(
+    feature = "uniform_buffers",
+    ignore = "400 bulbs; the uniform buffers hold 128"
+)]
 fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
     let text = include_str!("../../assets/scenes/many_lights.phong.ron");
     let scene = PhongScene::from_ron(text).expect("valid");

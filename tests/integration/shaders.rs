@@ -819,10 +819,15 @@ fn wgsl_constants_are_the_rust_values() {
         .iter()
         .map(|d| match d {
             ShaderDefVal::UInt(name, v) => (name.clone(), *v),
+            ShaderDefVal::Bool(name, true) if name == "PHONG_UNIFORM_BUFFERS" => (name.clone(), 1),
             other => panic!("unexpected def {other:?}"),
         })
         .collect();
     use bevy_phong::{reference, render};
+    assert_eq!(
+        defs.contains_key("PHONG_UNIFORM_BUFFERS"),
+        render::UNIFORM_BUFFERS
+    );
     for (name, value) in [
         ("PHONG_KIND_POINT", render::KIND_POINT),
         ("PHONG_KIND_DIRECTIONAL", render::KIND_DIRECTIONAL),
@@ -863,19 +868,119 @@ fn wgsl_constants_are_the_rust_values() {
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
             reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
         ),
+        // The uniform path's arrays: 128 lights, 4096 / 4 grid vec4s, 1023
+        // palette entries (16 KiB blocks at most, WebGL2's guarantee).
+        ("PHONG_UNIFORM_MAX_LIGHTS", 128),
+        ("PHONG_UNIFORM_GRID_VEC4S", 1024),
+        ("PHONG_UNIFORM_PALETTE_CAPACITY", 1023),
     ] {
         assert_eq!(defs.get(name), Some(&value), "{name}");
     }
-    assert_eq!(defs.len(), 18, "every def the module gets is checked");
+    // And the switch itself, with the `uniform_buffers` feature.
+    let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
+    assert_eq!(
+        defs.len() + 1 - uniform,
+        22,
+        "every def the module gets is checked"
+    );
     // The debug views' numbers tell them apart, and none is 0 (no view).
     let mut ids: Vec<u32> = DebugView::ALL.map(render::debug_view_id).to_vec();
     ids.sort();
     ids.dedup();
     assert_eq!(ids, [0, 1, 2, 3, 4, 5]);
     assert_eq!(render::debug_view_id(DebugView::Off), 0);
-    // And the WGSL uses every one of them.
-    let source = types.source.as_str();
+    // The bindings module gets the same, and the two use every one of them.
+    let bindings = &app_shaders().modules["bevy_phong::bindings"];
+    assert_eq!(bindings.shader_defs, types.shader_defs);
+    let source = format!("{}{}", types.source.as_str(), bindings.source.as_str());
     for name in defs.keys() {
-        assert!(source.contains(&format!("#{{{name}}}")), "{name} is unused");
+        assert!(
+            source.contains(&format!("#{{{name}}}")) || source.contains(&format!("#ifdef {name}")),
+            "{name} is unused"
+        );
     }
+}
+
+/// The app's shaders as the `uniform_buffers` feature loads them: the
+/// crate's `types` and `bindings` modules with `PHONG_UNIFORM_BUFFERS` on
+/// (whichever way this test binary was built).
+fn uniform_path_shaders() -> AppShaders {
+    let shaders = app_shaders();
+    let mut modules = shaders.modules.clone();
+    for path in ["bevy_phong::types", "bevy_phong::bindings"] {
+        let shader = modules.get_mut(path).expect("the crate's module");
+        shader.shader_defs.retain(
+            |d| !matches!(d, ShaderDefVal::Bool(name, _) if name == "PHONG_UNIFORM_BUFFERS"),
+        );
+        shader
+            .shader_defs
+            .push(ShaderDefVal::Bool("PHONG_UNIFORM_BUFFERS".into(), true));
+    }
+    AppShaders {
+        modules,
+        material: shaders.material.clone(),
+    }
+}
+
+#[test]
+fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let shaders = uniform_path_shaders();
+    // Every variant of the material, with the mesh Bevy's pipeline gives a
+    // mesh with normals and UVs: composes and validates.
+    let source = shaders.material.source.as_str();
+    let mut module = None;
+    for key in all_keys() {
+        let (mut names, mut values) = key_defs(&key);
+        values.extend(MESH_PIPELINE_VALUES);
+        names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"].map(String::from));
+        names.extend(super::shaders::names(key.mesh_shader_defs(false)));
+        module = Some(compose_and_validate(
+            &shaders,
+            source,
+            &shaders.material.path,
+            def_values(&names, &values),
+            capabilities,
+        ));
+    }
+    let module = module.expect("at least one key");
+    // The three shared buffers are uniform blocks, as long as the buffers
+    // the plugin makes for them: 64 + 96 * 128 = 12 352 bytes of lights,
+    // 4 * 4096 = 16 384 of grid, 16 + 16 * 1023 = 16 384 of palette (WebGL2
+    // guarantees 16 384 per block).
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    // The crate's bindings, by their names as naga_oil decorates them.
+    let ours = Composer::decorated_name(Some("bevy_phong::bindings"), "");
+    let crate_globals: Vec<(String, naga::AddressSpace, u32)> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, v)| {
+            let name = v.name.as_deref()?.strip_suffix(ours.as_str())?;
+            Some((name.to_string(), v.space, layouter[v.ty].size))
+        })
+        .collect();
+    let block = |name: &str| {
+        let (_, space, size) = crate_globals
+            .iter()
+            .find(|(n, _, _)| n == name)
+            .unwrap_or_else(|| panic!("no binding {name} among {crate_globals:?}"));
+        assert_eq!(*space, naga::AddressSpace::Uniform, "{name}");
+        *size
+    };
+    assert_eq!(block("lights"), 12_352);
+    assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_352);
+    assert_eq!(block("light_grid"), 16_384);
+    assert_eq!(4 * bevy_phong::render::UNIFORM_GRID_WORDS, 16_384);
+    assert_eq!(block("palette"), 16_384);
+    assert_eq!(bevy_phong::render::UNIFORM_PALETTE_CAPACITY, 1023);
+    // No storage buffer of the crate's is left (WebGL2 has none).
+    assert!(
+        !crate_globals
+            .iter()
+            .any(|(_, space, _)| matches!(space, naga::AddressSpace::Storage { .. })),
+        "a storage buffer on the uniform path: {crate_globals:?}"
+    );
 }

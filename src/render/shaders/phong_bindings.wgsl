@@ -6,10 +6,19 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> material: PhongMaterial;
 @group(#{MATERIAL_BIND_GROUP}) @binding(1) var diffuse_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(2) var diffuse_sampler: sampler;
-@group(#{MATERIAL_BIND_GROUP}) @binding(3) var<storage, read> lights: PhongLights;
+// The shared buffers (3, 4 and 11) are storage buffers, or uniform buffers of
+// fixed size with PHONG_UNIFORM_BUFFERS (`render::shared_buffers`: WebGL2).
 // The light grid: per cell (offset, count) into this same array, then the
-// global list and the cells' lists of indices into `lights.lights`.
+// global list and the cells' lists of indices into `lights.lights`; read
+// through `grid_word`.
+#ifdef PHONG_UNIFORM_BUFFERS
+@group(#{MATERIAL_BIND_GROUP}) @binding(3) var<uniform> lights: PhongLights;
+// A uniform array's stride is 16 bytes: the words four by four.
+@group(#{MATERIAL_BIND_GROUP}) @binding(4) var<uniform> light_grid: array<vec4<u32>, #{PHONG_UNIFORM_GRID_VEC4S}u>;
+#else
+@group(#{MATERIAL_BIND_GROUP}) @binding(3) var<storage, read> lights: PhongLights;
 @group(#{MATERIAL_BIND_GROUP}) @binding(4) var<storage, read> light_grid: array<u32>;
+#endif
 // The texture maps: tangent-space normals (linear), emission and specular
 // reflectivity (sRGB).
 @group(#{MATERIAL_BIND_GROUP}) @binding(5) var normal_map: texture_2d<f32>;
@@ -19,4 +28,17 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(9) var specular_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(10) var specular_sampler: sampler;
 // The palette colour-index mode shows its indices through.
+#ifdef PHONG_UNIFORM_BUFFERS
+@group(#{MATERIAL_BIND_GROUP}) @binding(11) var<uniform> palette: PhongPalette;
+#else
 @group(#{MATERIAL_BIND_GROUP}) @binding(11) var<storage, read> palette: PhongPalette;
+#endif
+
+// Word `i` of the light grid (`LightGrid::to_words`).
+fn grid_word(i: u32) -> u32 {
+#ifdef PHONG_UNIFORM_BUFFERS
+    return light_grid[i / 4u][i % 4u];
+#else
+    return light_grid[i];
+#endif
+}

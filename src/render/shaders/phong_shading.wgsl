@@ -8,7 +8,7 @@
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
     DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
 }
-#import bevy_phong::bindings::{material, lights, light_grid, palette}
+#import bevy_phong::bindings::{material, lights, grid_word, palette}
 #import bevy_phong::lighting::{
     light_arrival, light_contribution, normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
 }
@@ -184,8 +184,8 @@ fn light_walk(position: vec3<f32>) -> LightWalk {
     walk.cell_len = 0u;
     let cell = grid_cell(position);
     if cell >= 0 {
-        walk.cell_start = light_grid[2 * cell];
-        walk.cell_len = light_grid[2 * cell + 1];
+        walk.cell_start = grid_word(2u * u32(cell));
+        walk.cell_len = grid_word(2u * u32(cell) + 1u);
     }
     return walk;
 }
@@ -198,7 +198,7 @@ fn walk_len(walk: LightWalk) -> u32 {
 // The walk's light number `k` (below `walk_len`).
 fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
     let at = select(walk.cell_start + (k - walk.global_len), walk.global_start + k, k < walk.global_len);
-    return lights.lights[light_grid[at]];
+    return lights.lights[grid_word(at)];
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the

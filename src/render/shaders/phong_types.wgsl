@@ -67,7 +67,11 @@ struct PhongLights {
     // Where the global list starts in `light_grid`, and its length.
     grid_global_offset: u32,
     grid_global_count: u32,
+#ifdef PHONG_UNIFORM_BUFFERS
+    lights: array<PhongLight, #{PHONG_UNIFORM_MAX_LIGHTS}u>,
+#else
     lights: array<PhongLight>,
+#endif
 }
 
 struct PhongMaterial {
@@ -92,7 +96,11 @@ struct PhongMaterial {
 // colour space: `count` entries in use.
 struct PhongPalette {
     count: u32,
+#ifdef PHONG_UNIFORM_BUFFERS
+    colors: array<vec4<f32>, #{PHONG_UNIFORM_PALETTE_CAPACITY}u>,
+#else
     colors: array<vec4<f32>>,
+#endif
 }
 
 // The material's reflectivities in the working colour space.

@@ -1,0 +1,90 @@
+//! What kind of GPU buffer the three shared buffers (lights, light grid,
+//! palette) are: storage buffers by default, uniform buffers with the crate
+//! feature `uniform_buffers`.
+//!
+//! WebGL2 has no storage buffers, so a WebGL2 build needs the uniform path;
+//! it runs natively too, so the same pixels are tested on any adapter. A
+//! uniform block has a fixed size (WebGL2 guarantees 16 KiB each), so the
+//! path holds at most [`UNIFORM_MAX_LIGHTS`] lights, a grid of
+//! [`UNIFORM_GRID_WORDS`] words and [`UNIFORM_PALETTE_CAPACITY`] palette
+//! entries. The bytes are the same either way: every array the shader reads
+//! has a 16-byte stride in both layouts (the grid's words are read as
+//! `vec4<u32>`s), so only the declarations in `phong_bindings.wgsl` and
+//! `phong_types.wgsl` and the buffers' usage change.
+
+use bevy::render::{
+    render_resource::{
+        BindGroupLayoutEntry, BindingType, BufferBindingType, BufferUsages, ShaderStages,
+    },
+    storage::ShaderBuffer,
+};
+
+/// Whether the shared buffers are uniform buffers (the `uniform_buffers`
+/// feature).
+pub const UNIFORM_BUFFERS: bool = cfg!(feature = "uniform_buffers");
+
+/// Most lights the uniform path holds: the header and 128 lights of 96 bytes
+/// are 12 352 bytes, under WebGL2's 16 KiB per uniform block.
+pub const UNIFORM_MAX_LIGHTS: usize = 128;
+
+/// Length in bytes of the uniform path's light buffer: the header of
+/// `PhongLights` (64 bytes: ambient and count, the grid's origin and cell
+/// size, its dimensions and the flags, the global list's offset and length,
+/// padded to the lights' 16-byte alignment) and [`UNIFORM_MAX_LIGHTS`]
+/// lights of 96 bytes.
+pub const UNIFORM_LIGHTS_BYTES: usize = 64 + 96 * UNIFORM_MAX_LIGHTS;
+
+/// Length of the uniform path's light grid in 32-bit words: 16 KiB.
+pub const UNIFORM_GRID_WORDS: usize = 4096;
+
+/// Cells of the uniform path's light grid at most (two words each); the rest
+/// of [`UNIFORM_GRID_WORDS`] holds the global list and the cells' lists.
+pub const UNIFORM_GRID_CELLS: u32 = 1024;
+
+/// Palette entries the uniform path holds: the count and 1023 entries of 16
+/// bytes are 16 KiB.
+pub const UNIFORM_PALETTE_CAPACITY: usize = 1023;
+
+/// The bindings of the shared buffers in the material's bind group (mirrors
+/// `phong_bindings.wgsl`).
+pub(crate) const SHARED_BINDINGS: [u32; 3] = [3, 4, PALETTE_BINDING];
+
+/// The palette's binding.
+const PALETTE_BINDING: u32 = 11;
+
+/// A shared buffer holding `data`, at least `min_len` bytes long (a uniform
+/// block must be as long as the shader declares it), with the usage of the
+/// path in use. Its contents are rewritten in place (`COPY_DST`).
+pub(crate) fn shared_buffer(mut data: Vec<u8>, min_len: usize) -> ShaderBuffer {
+    if data.len() < min_len {
+        data.resize(min_len, 0);
+    }
+    let mut buffer = ShaderBuffer::new(&data, Default::default());
+    if UNIFORM_BUFFERS {
+        buffer.buffer_description.usage =
+            BufferUsages::UNIFORM | BufferUsages::COPY_DST | BufferUsages::COPY_SRC;
+    }
+    buffer
+}
+
+/// Turns the storage bindings of the shared buffers in a layout derived for
+/// storage buffers into uniform bindings, on the uniform path.
+pub(crate) fn adapt_layout(entries: &mut [BindGroupLayoutEntry]) {
+    if !UNIFORM_BUFFERS {
+        return;
+    }
+    for entry in entries {
+        // Only the fragment stage reads the palette: one uniform block fewer
+        // for the vertex stage (WebGL2 guarantees 12 per stage).
+        if entry.binding == PALETTE_BINDING {
+            entry.visibility = ShaderStages::FRAGMENT;
+        }
+        if SHARED_BINDINGS.contains(&entry.binding) {
+            entry.ty = BindingType::Buffer {
+                ty: BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            };
+        }
+    }
+}

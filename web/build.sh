@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Builds the room for the browser: a folder with index.html, the room as
+# WebAssembly and its assets, which any static file server can serve.
+#
+#   bash web/build.sh [webgl2|webgpu]      # default webgl2
+#   python3 -m http.server 8000 --bind 127.0.0.1 --directory target/web/webgl2
+#
+# then open http://127.0.0.1:8000/. The WebGL2 build lights through uniform
+# buffers (the `uniform_buffers` feature: at most 128 lights); WebGPU's keeps
+# the storage buffers. It adds the wasm32 target with rustup and installs
+# wasm-bindgen-cli (at the version of the `wasm-bindgen` crate in
+# Cargo.lock) into the target directory's web-tools/, if they are missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+backend=${1:-webgl2}
+case "$backend" in
+webgl2) features="uniform_buffers,bevy/webgl2,bevy/web" ;;
+webgpu) features="bevy/webgpu,bevy/web" ;;
+*)
+    echo "usage: bash web/build.sh [webgl2|webgpu]" >&2
+    exit 2
+    ;;
+esac
+target_dir=${CARGO_TARGET_DIR:-$PWD/target}
+out="$PWD/target/web/$backend"
+
+if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
+    rustup target add wasm32-unknown-unknown
+fi
+version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+tools="$target_dir/web-tools"
+bindgen="$tools/bin/wasm-bindgen"
+if ! "$bindgen" --version 2>/dev/null | grep -qF " $version"; then
+    # Not --locked: the CLI's own lock file names versions the registry may not
+    # hold (webpki-roots 1.0.11 once).
+    cargo install --quiet wasm-bindgen-cli --version "$version" --root "$tools"
+fi
+
+# The WebAssembly of the room example.
+cargo build --release --example room --target wasm32-unknown-unknown --features "$features"
+rm -rf "$out"
+mkdir -p "$out"
+"$bindgen" --target web --no-typescript --out-dir "$out/pkg" --out-name room \
+    "$target_dir/wasm32-unknown-unknown/release/examples/room.wasm"
+sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
+cp -r assets "$out/assets"
+rm -f "$out/assets/scenes/room.edited.phong.ron"
+echo "web/build.sh: $out ($(du -sh "$out" | cut -f1); the wasm $(du -h "$out/pkg/room_bg.wasm" | cut -f1))"

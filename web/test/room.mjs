@@ -1,0 +1,103 @@
+// The room's web build in a real browser: opens the page in the system's
+// headless Chromium (through the DevTools protocol, with Playwright), waits
+// for the picture to settle, clicks the canvas (as a user gives it the
+// keyboard), presses keys 2 (the point light) and 5 (diffuse), and fails
+// unless the picture changed and nothing reached the console as an error.
+// It also measures the mean interval of animation frames (the room renders
+// one frame per interval).
+//
+//   node web/test/room.mjs http://127.0.0.1:8000/ OUT_DIR
+//
+// Writes OUT_DIR/before.png and OUT_DIR/after.png.
+import { chromium } from "playwright-core";
+import { mkdirSync, writeFileSync } from "node:fs";
+
+const [url, out = "."] = process.argv.slice(2);
+if (!url) {
+  console.error("usage: node web/test/room.mjs URL [OUT_DIR]");
+  process.exit(2);
+}
+mkdirSync(out, { recursive: true });
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
+  headless: true,
+  args: [
+    "--no-sandbox",
+    // WebGL2 on the CPU: ANGLE on SwiftShader.
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--ignore-gpu-blocklist",
+    // No connection attempts to the outside (this machine has no network).
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+  ],
+});
+const errors = [];
+let failed = false;
+try {
+  const page = await browser.newPage({ viewport: { width: 960, height: 540 } });
+  page.on("console", (m) => {
+    if (m.type() === "error") errors.push(`console: ${m.text()}`);
+  });
+  page.on("pageerror", (e) => errors.push(`page: ${e.message}`));
+  await page.goto(url);
+  const canvas = page.locator("#room");
+
+  // The picture once two screenshots two seconds apart are equal (loading,
+  // shader compilation and the first frames are over), within `limit` ms.
+  async function settled(limit) {
+    const start = Date.now();
+    let last = await canvas.screenshot();
+    while (Date.now() - start < limit) {
+      await page.waitForTimeout(2000);
+      const now = await canvas.screenshot();
+      if (now.equals(last)) return now;
+      last = now;
+    }
+    throw new Error(`the picture did not settle in ${limit / 1000} s`);
+  }
+
+  const before = await settled(240_000);
+  writeFileSync(`${out}/before.png`, before);
+  // The mean interval of 60 animation frames.
+  const frameMs = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const times = [];
+        const step = (t) => {
+          times.push(t);
+          if (times.length === 61) resolve((times[60] - times[0]) / 60);
+          else requestAnimationFrame(step);
+        };
+        requestAnimationFrame(step);
+      }),
+  );
+  console.log(`room.mjs: frame interval ${frameMs.toFixed(1)} ms (mean of 60)`);
+
+  await canvas.click({ position: { x: 20, y: 500 } });
+  for (const key of ["2", "5"]) {
+    await page.keyboard.press(key);
+    await page.waitForTimeout(500);
+  }
+  const after = await settled(120_000);
+  writeFileSync(`${out}/after.png`, after);
+  if (after.equals(before)) {
+    console.error("room.mjs: FAIL: pressing 2 and 5 did not change the picture");
+    failed = true;
+  } else {
+    console.log("room.mjs: keys 2 and 5 changed the picture");
+  }
+} catch (e) {
+  console.error(`room.mjs: FAIL: ${e.message}`);
+  failed = true;
+} finally {
+  await browser.close();
+}
+if (errors.length > 0) {
+  console.error("room.mjs: FAIL: errors reached the browser:\n  " + errors.join("\n  "));
+  failed = true;
+}
+process.exit(failed ? 1 : 0);
