@@ -40,7 +40,8 @@ fi
 cargo build --release --example room --target wasm32-unknown-unknown --features "$features"
 rm -rf "$out"
 mkdir -p "$out"
-"$bindgen" --target web --no-typescript --out-dir "$out/pkg" --out-name room \
+"$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
+    --out-dir "$out/pkg" --out-name room \
     "$target_dir/wasm32-unknown-unknown/release/examples/room.wasm"
 sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
 cp -r assets "$out/assets"

@@ -64,7 +64,9 @@ mod models;
 mod overlay;
 mod probe;
 
-use bevy::{prelude::*, render::RenderPlugin, window::WindowResolution};
+use bevy::{
+    asset::AssetMetaCheck, prelude::*, render::RenderPlugin, window::WindowResolution,
+};
 use bevy_phong::{gizmos::PhongLightGizmoPlugin, interop::PhongGltfPlugin, prelude::*};
 
 /// Exits with the app's status: an error exit when an automated run failed.
@@ -101,6 +103,9 @@ fn main() -> AppExit {
                     } else {
                         concat!(env!("CARGO_MANIFEST_DIR"), "/assets").into()
                     },
+                    // No `.meta` files: a server would answer 404 for each
+                    // asset (logged as errors by the browser).
+                    meta_check: AssetMetaCheck::Never,
                     ..default()
                 })
                 .set(RenderPlugin {

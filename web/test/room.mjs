@@ -1,7 +1,7 @@
 // The room's web build in a real browser: opens the page in the system's
 // headless Chromium (through the DevTools protocol, with Playwright), waits
-// for the picture to settle, clicks the canvas (as a user gives it the
-// keyboard), presses keys 2 (the point light) and 5 (diffuse), and fails
+// for the picture to settle, focuses the canvas (as a click or Tab gives it
+// the keyboard), presses keys 2 (the point light) and 5 (diffuse), and fails
 // unless the picture changed and nothing reached the console as an error.
 // It also measures the mean interval of animation frames (the room renders
 // one frame per interval).
@@ -38,7 +38,8 @@ const browser = await chromium.launch({
 const errors = [];
 let failed = false;
 try {
-  const page = await browser.newPage({ viewport: { width: 960, height: 540 } });
+  // The native room's window size, so that frame times compare.
+  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
   page.on("console", (m) => {
     if (m.type() === "error") errors.push(`console: ${m.text()}`);
   });
@@ -77,7 +78,9 @@ try {
   );
   console.log(`room.mjs: frame interval ${frameMs.toFixed(1)} ms (mean of 60)`);
 
-  await canvas.click({ position: { x: 20, y: 500 } });
+  // The keyboard goes to the focused canvas (a click would also select the
+  // object under it).
+  await canvas.focus();
   for (const key of ["2", "5"]) {
     await page.keyboard.press(key);
     await page.waitForTimeout(500);
