@@ -64,9 +64,7 @@ mod models;
 mod overlay;
 mod probe;
 
-use bevy::{
-    asset::AssetMetaCheck, prelude::*, render::RenderPlugin, window::WindowResolution,
-};
+use bevy::{asset::AssetMetaCheck, prelude::*, render::RenderPlugin, window::WindowResolution};
 use bevy_phong::{gizmos::PhongLightGizmoPlugin, interop::PhongGltfPlugin, prelude::*};
 
 /// Exits with the app's status: an error exit when an automated run failed.

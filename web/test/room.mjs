@@ -7,6 +7,7 @@
 // one frame per interval).
 //
 //   node web/test/room.mjs http://127.0.0.1:8000/ OUT_DIR
+//   DISPLAY=:99 ROOM_BACKEND=webgpu node web/test/room.mjs URL OUT_DIR
 //
 // Writes OUT_DIR/before.png and OUT_DIR/after.png.
 import { chromium } from "playwright-core";
@@ -19,15 +20,36 @@ if (!url) {
 }
 mkdirSync(out, { recursive: true });
 
+// `ROOM_BACKEND=webgpu`: the WebGPU build. Headless Chromium loses its
+// WebGPU device within seconds ("A valid external Instance reference no
+// longer exists", for a plain Bevy scene too); a headed Chromium on an X
+// display (Xvfb) with Vulkan on SwiftShader keeps it, so that build runs
+// headed and needs DISPLAY.
+const webgpu = process.env.ROOM_BACKEND === "webgpu";
+const backendArgs = webgpu
+  ? [
+      "--enable-unsafe-webgpu",
+      "--enable-features=Vulkan",
+      "--use-vulkan=swiftshader",
+      "--use-webgpu-adapter=swiftshader",
+      "--use-angle=vulkan",
+      "--disable-vulkan-surface",
+      "--ozone-platform=x11",
+      "--disable-gpu-watchdog",
+      "--disable-dev-shm-usage",
+    ]
+  : [
+      // WebGL2 on the CPU: ANGLE on SwiftShader.
+      "--use-angle=swiftshader",
+      "--enable-unsafe-swiftshader",
+      "--ignore-gpu-blocklist",
+    ];
 const browser = await chromium.launch({
   executablePath: process.env.CHROMIUM ?? "/usr/bin/chromium",
-  headless: true,
+  headless: !webgpu,
   args: [
     "--no-sandbox",
-    // WebGL2 on the CPU: ANGLE on SwiftShader.
-    "--use-angle=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--ignore-gpu-blocklist",
+    ...backendArgs,
     // No connection attempts to the outside (this machine has no network).
     "--disable-background-networking",
     "--disable-component-update",
@@ -40,8 +62,11 @@ let failed = false;
 try {
   // The native room's window size, so that frame times compare.
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  // Bevy logs through `console.log` with the level in the text (`%cERROR%c`).
   page.on("console", (m) => {
-    if (m.type() === "error") errors.push(`console: ${m.text()}`);
+    if (m.type() === "error" || /%cERROR%c|panicked/.test(m.text())) {
+      errors.push(`console: ${m.text().slice(0, 400)}`);
+    }
   });
   page.on("pageerror", (e) => errors.push(`page: ${e.message}`));
   await page.goto(url);
