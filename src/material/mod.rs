@@ -23,7 +23,7 @@ use bevy::{
         storage::{GpuShaderBuffer, ShaderBuffer},
         texture::{FallbackImage, GpuImage},
     },
-    shader::ShaderRef,
+    shader::{ShaderDefVal, ShaderRef},
 };
 
 use crate::{
@@ -369,6 +369,12 @@ impl Material for PhongMaterial {
         let mut defs = key.shader_defs();
         defs.extend(key.mesh_shader_defs(layout.0.contains(Mesh::ATTRIBUTE_TANGENT)));
         descriptor.vertex.shader_defs.extend(defs.iter().cloned());
+        // Which stage a module is composed for (the uniform path's vertex
+        // stage walks every light, `phong_shading.wgsl`'s `light_walk`).
+        descriptor
+            .vertex
+            .shader_defs
+            .push(ShaderDefVal::Bool("PHONG_VERTEX_STAGE".into(), true));
         if let Some(fragment) = descriptor.fragment.as_mut() {
             fragment.shader_defs.extend(defs);
         }

@@ -339,10 +339,6 @@ fn the_heat_map_shows_the_light_grid_s_lists() {
 }
 
 #[test]
-#[cfg_attr(
-    feature = "uniform_buffers",
-    ignore = "lavapipe (Mesa 22.3.6) aborts (stack smashing) compiling vertex-stage lighting from uniform buffers"
-)]
 fn the_gpu_and_the_cpu_renderer_agree_on_every_view_and_mode() {
     // The exercise scenes' lights are unattenuated, so the GPU walks them
     // everywhere: every view but the light count (which the CPU renderer

@@ -797,10 +797,6 @@ fn clear_and_light(r: &mut HeadlessRenderer, eye: &Eye, shading: PhongShading) {
 }
 
 #[test]
-#[cfg_attr(
-    feature = "uniform_buffers",
-    ignore = "lavapipe (Mesa 22.3.6) aborts (stack smashing) compiling vertex-stage lighting from uniform buffers"
-)]
 fn gouraud_triangle_matches_the_scanline_interpolation() {
     let Some(mut r) = renderer() else {
         return;

@@ -54,10 +54,6 @@ pub(crate) fn both_of(
 }
 
 #[test]
-#[cfg_attr(
-    feature = "uniform_buffers",
-    ignore = "lavapipe (Mesa 22.3.6) aborts (stack smashing) compiling vertex-stage lighting from uniform buffers"
-)]
 fn gpu_and_cpu_agree_on_every_committed_scene() {
     for (name, text) in [
         ("room", include_str!("../../assets/scenes/room.phong.ron")),

@@ -933,17 +933,22 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
     let source = shaders.material.source.as_str();
     let mut module = None;
     for key in all_keys() {
-        let (mut names, mut values) = key_defs(&key);
-        values.extend(MESH_PIPELINE_VALUES);
-        names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"].map(String::from));
-        names.extend(super::shaders::names(key.mesh_shader_defs(false)));
-        module = Some(compose_and_validate(
-            &shaders,
-            source,
-            &shaders.material.path,
-            def_values(&names, &values),
-            capabilities,
-        ));
+        // As the fragment stage and (with PHONG_VERTEX_STAGE, which makes
+        // the vertex stage walk every light) the vertex stage get it.
+        for stage in [None, Some("PHONG_VERTEX_STAGE")] {
+            let (mut names, mut values) = key_defs(&key);
+            values.extend(MESH_PIPELINE_VALUES);
+            names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"].map(String::from));
+            names.extend(super::shaders::names(key.mesh_shader_defs(false)));
+            names.extend(stage.map(String::from));
+            module = Some(compose_and_validate(
+                &shaders,
+                source,
+                &shaders.material.path,
+                def_values(&names, &values),
+                capabilities,
+            ));
+        }
     }
     let module = module.expect("at least one key");
     // The three shared buffers are uniform blocks, as long as the buffers

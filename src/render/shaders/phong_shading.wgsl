@@ -178,6 +178,19 @@ struct LightWalk {
 
 fn light_walk(position: vec3<f32>) -> LightWalk {
     var walk: LightWalk;
+#ifdef PHONG_UNIFORM_BUFFERS
+#ifdef PHONG_VERTEX_STAGE
+    // The uniform path's vertex stage walks every light (at most 128), not
+    // the grid: lavapipe (Mesa 22.3.6) aborts compiling a vertex stage that
+    // reads the grid's uniform block. The grid only skips lights that reach
+    // nowhere near, which `light_arrival` skips too: the same colours.
+    walk.global_start = 0u;
+    walk.global_len = lights.count;
+    walk.cell_start = 0u;
+    walk.cell_len = 0u;
+    return walk;
+#endif
+#endif
     walk.global_start = lights.grid_global_offset;
     walk.global_len = lights.grid_global_count;
     walk.cell_start = 0u;
@@ -197,6 +210,11 @@ fn walk_len(walk: LightWalk) -> u32 {
 
 // The walk's light number `k` (below `walk_len`).
 fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
+#ifdef PHONG_UNIFORM_BUFFERS
+#ifdef PHONG_VERTEX_STAGE
+    return lights.lights[k];
+#endif
+#endif
     let at = select(walk.cell_start + (k - walk.global_len), walk.global_start + k, k < walk.global_len);
     return lights.lights[grid_word(at)];
 }
