@@ -10,7 +10,11 @@
 //! entries. The bytes are the same either way: every array the shader reads
 //! has a 16-byte stride in both layouts (the grid's words are read as
 //! `vec4<u32>`s), so only the declarations in `phong_bindings.wgsl` and
-//! `phong_types.wgsl` and the buffers' usage change.
+//! `phong_types.wgsl` and the buffers' usage change. One difference in the
+//! work, none in the colours: on this path the vertex stage (Gouraud, flat
+//! per vertex) walks every light instead of its grid cell's, since lavapipe
+//! (Mesa 22.3.6) aborts compiling a vertex stage that reads the grid's
+//! uniform block.
 
 use bevy::render::{
     render_resource::{
