@@ -8,7 +8,7 @@
 //! ```text
 //! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--repeat R]
 //!     [--budget SECONDS] [--quick] [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]...
-//!     [--save DIR] [--markdown FILE]
+//!     [--save DIR] [--markdown FILE] [--key-change OBJECTS]
 //! ```
 //!
 //! Configurations vary one factor at a time around a base of 8 lights, 100
@@ -20,7 +20,9 @@
 //! rendering; and the GPU's own clock where the device has timestamp queries
 //! inside passes), or what fits `--budget` seconds; the whole run is repeated
 //! `R` times with the kinds' order rotated. It first measures the CPU side of
-//! a change of lights. `--save DIR` writes the last frame of each
+//! a change of lights. `--key-change OBJECTS` measures only the frame of a
+//! scene-wide shading change (key `G`) on that many objects, against the
+//! frames around it and against a `StandardMaterial` key change. `--save DIR` writes the last frame of each
 //! configuration and kind as a PNG, to check what was timed.
 
 use std::{
@@ -845,7 +847,8 @@ batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
 
 const USAGE: &str =
     "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
-    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR] [--markdown FILE]";
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR] [--markdown FILE]
+    [--key-change OBJECTS]";
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -890,6 +893,10 @@ fn main() {
             }
             "--save" => save = Some(value("--save").into()),
             "--markdown" => markdown = Some(value("--markdown").into()),
+            "--key-change" => {
+                key_change(number("--key-change") as usize);
+                return;
+            }
             other => {
                 eprintln!("benchmark: unknown argument `{other}`\n{USAGE}");
                 std::process::exit(2);
@@ -1099,6 +1106,136 @@ fn main() {
     {
         eprintln!("benchmark: {}: {e}", path.display());
         std::process::exit(1);
+    }
+}
+
+/// What a scene-wide key change costs the frame it happens in: `objects`
+/// cubes (the spheres' places, a small mesh so that the GPU's share of the
+/// frame stays small) at 320×180 with 8 lights, the shading override
+/// flipped between Phong and Gouraud (key `G`) 20 times, each after 4
+/// steady frames (both
+/// pipelines are compiled in the warm-up, so the press frame pays for
+/// re-specializing and whatever else the change touches, not for a
+/// compilation). Printed for one material shared by every sphere and for a
+/// material per sphere, with a `StandardMaterial` key change (its `unlit`
+/// flipped on every material) in the same run for scale.
+fn key_change(objects: usize) {
+    log_and_count_warnings();
+    const PRESSES: usize = 20;
+    const STEADY: usize = 4;
+    let mut r = HeadlessRenderer::new(320, 180).unwrap_or_else(|e| {
+        eprintln!("benchmark: {e}");
+        std::process::exit(1)
+    });
+    let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
+    let config = Config {
+        lights: 8,
+        objects,
+        width: 320,
+        height: 180,
+        ranged: true,
+        moving: false,
+        bevy_defaults: false,
+    };
+    for kind in [Kind::Phong, Kind::Standard] {
+        for own_materials in [false, true] {
+            spawn(r.world_mut(), config, kind);
+            let cube = r
+                .world_mut()
+                .query::<&Mesh3d>()
+                .iter(r.world())
+                .next()
+                .map(|m| m.id());
+            if let Some(id) = cube {
+                r.world_mut()
+                    .resource_mut::<Assets<Mesh>>()
+                    .insert(id, Cuboid::new(0.3, 0.3, 0.3).into())
+                    .expect("the spheres' mesh id is valid");
+            }
+            if own_materials {
+                give_each_object_its_material(r.world_mut());
+            }
+            let camera = r.camera_bundle(eye);
+            r.world_mut().spawn((BenchEntity, camera));
+            let flip = |world: &mut World, on: bool| match kind {
+                Kind::Standard => {
+                    let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
+                    for (_, material) in materials.iter_mut() {
+                        material.unlit = on;
+                    }
+                }
+                _ => {
+                    world.resource_mut::<PhongShading>().override_mode = Some(if on {
+                        ShadingMode::Gouraud
+                    } else {
+                        ShadingMode::Phong
+                    });
+                }
+            };
+            // Both variants compiled and in use before anything is timed.
+            for on in [true, false, true, false] {
+                flip(r.world_mut(), on);
+                for _ in 0..20 {
+                    r.app_mut().update();
+                }
+            }
+            let (mut press, mut steady) = (Vec::new(), Vec::new());
+            for i in 0..PRESSES {
+                flip(r.world_mut(), i % 2 == 0);
+                let start = Instant::now();
+                r.app_mut().update();
+                press.push(start.elapsed().as_secs_f64() * 1000.0);
+                for _ in 0..STEADY {
+                    let start = Instant::now();
+                    r.app_mut().update();
+                    steady.push(start.elapsed().as_secs_f64() * 1000.0);
+                }
+            }
+            let (press, steady) = (median(&sorted(press)), median(&sorted(steady)));
+            println!(
+                "# key change, {} with {objects} objects and {}: {press:.2} ms the frame \
+                 of the change, {steady:.2} ms the frames after ({:.2}x; medians of \
+                 {PRESSES} and {})",
+                if kind == Kind::Standard {
+                    "StandardMaterial (unlit flipped)"
+                } else {
+                    "PhongMaterial (G: Phong | Gouraud)"
+                },
+                if own_materials {
+                    "a material each"
+                } else {
+                    "one material"
+                },
+                press / steady,
+                PRESSES * STEADY,
+            );
+        }
+    }
+}
+
+/// Gives every benchmark object a copy of its material of its own.
+fn give_each_object_its_material(world: &mut World) {
+    let phong: Vec<(Entity, Handle<PhongMaterial>)> = world
+        .query::<(Entity, &MeshMaterial3d<PhongMaterial>)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    for (entity, handle) in phong {
+        let mut materials = world.resource_mut::<Assets<PhongMaterial>>();
+        let copy = materials.get(&handle).cloned().unwrap_or_default();
+        let own = materials.add(copy);
+        world.entity_mut(entity).insert(MeshMaterial3d(own));
+    }
+    let standard: Vec<(Entity, Handle<StandardMaterial>)> = world
+        .query::<(Entity, &MeshMaterial3d<StandardMaterial>)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    for (entity, handle) in standard {
+        let mut materials = world.resource_mut::<Assets<StandardMaterial>>();
+        let copy = materials.get(&handle).cloned().unwrap_or_default();
+        let own = materials.add(copy);
+        world.entity_mut(entity).insert(MeshMaterial3d(own));
     }
 }
 
