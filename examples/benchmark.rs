@@ -968,28 +968,7 @@ fn main() {
                 let plugin = PhongPlugin {
                     max_lights: config.max_lights(),
                 };
-                let r = HeadlessRenderer::with_setup(key.0, key.1, plugin, |app| {
-                    // GPU time per render pass, where the device has timestamp queries.
-                    app.add_plugins((
-                        RenderDiagnosticsPlugin,
-                        MaterialPlugin::<FloorMaterial>::default(),
-                    ))
-                    .add_systems(Update, move_lights);
-                    app.world_mut()
-                        .resource_mut::<Assets<Shader>>()
-                        .insert(&FLOOR_SHADER, Shader::from_wgsl(FLOOR_WGSL, "floor.wgsl"))
-                        .expect("a UUID asset id is always valid");
-                    app.sub_app_mut(RenderApp).add_systems(
-                        Render,
-                        count_batches
-                            .after(RenderSystems::QueueSweep)
-                            .before(RenderSystems::PhaseSort),
-                    );
-                })
-                .unwrap_or_else(|e| {
-                    eprintln!("benchmark: {e}");
-                    std::process::exit(1)
-                });
+                let r = bench_renderer(key.0, key.1, plugin);
                 if !timestamps_reported {
                     timestamps_reported = true;
                     let features = r.world().resource::<RenderDevice>().features();
@@ -1123,10 +1102,7 @@ fn key_change(objects: usize) {
     log_and_count_warnings();
     const PRESSES: usize = 20;
     const STEADY: usize = 4;
-    let mut r = HeadlessRenderer::new(320, 180).unwrap_or_else(|e| {
-        eprintln!("benchmark: {e}");
-        std::process::exit(1)
-    });
+    let mut r = bench_renderer(320, 180, PhongPlugin::default());
     let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
     let config = Config {
         lights: 8,
@@ -1211,6 +1187,33 @@ fn key_change(objects: usize) {
             );
         }
     }
+}
+
+/// The renderer every run uses: the floor material, the GPU time per
+/// render pass (where the device has timestamp queries), the moving lights
+/// and the batch counts.
+fn bench_renderer(width: u32, height: u32, plugin: PhongPlugin) -> HeadlessRenderer {
+    HeadlessRenderer::with_setup(width, height, plugin, |app| {
+        app.add_plugins((
+            RenderDiagnosticsPlugin,
+            MaterialPlugin::<FloorMaterial>::default(),
+        ))
+        .add_systems(Update, move_lights);
+        app.world_mut()
+            .resource_mut::<Assets<Shader>>()
+            .insert(&FLOOR_SHADER, Shader::from_wgsl(FLOOR_WGSL, "floor.wgsl"))
+            .expect("a UUID asset id is always valid");
+        app.sub_app_mut(RenderApp).add_systems(
+            Render,
+            count_batches
+                .after(RenderSystems::QueueSweep)
+                .before(RenderSystems::PhaseSort),
+        );
+    })
+    .unwrap_or_else(|e| {
+        eprintln!("benchmark: {e}");
+        std::process::exit(1)
+    })
 }
 
 /// Gives every benchmark object a copy of its material of its own.
