@@ -1089,8 +1089,9 @@ fn main() {
 }
 
 /// What a scene-wide key change costs the frame it happens in: `objects`
-/// cubes (the spheres' places, a small mesh so that the GPU's share of the
-/// frame stays small) at 320×180 with 8 lights, the shading override
+/// triangles (at the spheres' places: one triangle each, so that the frame
+/// is Bevy's and the crate's CPU work, not the GPU's) at 320×180 with 8
+/// lights, the shading override
 /// flipped between Phong and Gouraud (key `G`) 20 times, each after 4
 /// steady frames (both
 /// pipelines are compiled in the warm-up, so the press frame pays for
@@ -1125,7 +1126,15 @@ fn key_change(objects: usize) {
             if let Some(id) = cube {
                 r.world_mut()
                     .resource_mut::<Assets<Mesh>>()
-                    .insert(id, Cuboid::new(0.3, 0.3, 0.3).into())
+                    .insert(
+                        id,
+                        Triangle3d::new(
+                            Vec3::new(-0.2, 0.0, 0.0),
+                            Vec3::new(0.2, 0.0, 0.0),
+                            Vec3::new(0.0, 0.3, 0.0),
+                        )
+                        .into(),
+                    )
                     .expect("the spheres' mesh id is valid");
             }
             if own_materials {
