@@ -1092,7 +1092,7 @@ fn main() {
 /// triangles (at the spheres' places: one triangle each, so that the frame
 /// is Bevy's and the crate's CPU work, not the GPU's) at 320×180 with 8
 /// lights, the shading override
-/// flipped between Phong and Gouraud (key `G`) 20 times, each after 4
+/// flipped between Phong and Gouraud (key `G`) 10 times, each followed by 3
 /// steady frames (both
 /// pipelines are compiled in the warm-up, so the press frame pays for
 /// re-specializing and whatever else the change touches, not for a
@@ -1101,8 +1101,8 @@ fn main() {
 /// flipped on every material) in the same run for scale.
 fn key_change(objects: usize) {
     log_and_count_warnings();
-    const PRESSES: usize = 20;
-    const STEADY: usize = 4;
+    const PRESSES: usize = 10;
+    const STEADY: usize = 3;
     let mut r = bench_renderer(320, 180, PhongPlugin::default());
     let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
     let config = Config {
@@ -1158,12 +1158,17 @@ fn key_change(objects: usize) {
                 }
             };
             // Both variants compiled and in use before anything is timed.
+            let warm = Instant::now();
             for on in [true, false, true, false] {
                 flip(r.world_mut(), on);
-                for _ in 0..20 {
+                for _ in 0..5 {
                     r.app_mut().update();
                 }
             }
+            eprintln!(
+                "key change: warm-up {:.1} s",
+                warm.elapsed().as_secs_f64()
+            );
             let (mut press, mut steady) = (Vec::new(), Vec::new());
             for i in 0..PRESSES {
                 flip(r.world_mut(), i % 2 == 0);
