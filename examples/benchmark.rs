@@ -1165,10 +1165,7 @@ fn key_change(objects: usize) {
                     r.app_mut().update();
                 }
             }
-            eprintln!(
-                "key change: warm-up {:.1} s",
-                warm.elapsed().as_secs_f64()
-            );
+            eprintln!("key change: warm-up {:.1} s", warm.elapsed().as_secs_f64());
             let (mut press, mut steady) = (Vec::new(), Vec::new());
             for i in 0..PRESSES {
                 flip(r.world_mut(), i % 2 == 0);

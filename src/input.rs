@@ -63,6 +63,7 @@ impl Default for PhongKeyBindings {
             KeyCode::Digit5,
             KeyCode::Digit6,
             KeyCode::Digit7,
+            KeyCode::KeyH,
         ];
         let mut bindings: Vec<KeyBinding> = keys
             .into_iter()

@@ -42,7 +42,7 @@ pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
     Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
 };
-pub use material::{ComputedPhongShading, PhongMaterial, PhongMaterialKey, SpecularModel};
+pub use material::{PhongMaterial, PhongMaterialKey, PhongSceneKey, SpecularModel};
 pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
@@ -68,11 +68,12 @@ pub mod prelude {
 use bevy::{
     asset::AssetEventSystems,
     camera::visibility::VisibilitySystems,
-    pbr::{MaterialPlugin, MeshMaterial3d},
+    pbr::{MaterialPlugin, MeshMaterial3d, check_entities_needing_specialization},
     prelude::*,
     render::{
         ExtractSchedule, Render, RenderApp, RenderPlugin, RenderSystems,
-        erased_render_asset::ErasedRenderAssetPlugin, render_resource::encase,
+        erased_render_asset::{ErasedRenderAssetPlugin, prepare_erased_assets},
+        render_resource::encase,
         storage::ShaderBuffer,
     },
     transform::TransformSystems,
@@ -101,10 +102,8 @@ pub enum PhongSystems {
     /// copy ([`scene::mark_reloaded_phong_scenes`],
     /// [`scene::spawn_phong_scenes`]).
     Scenes,
-    /// `PostUpdate`, before Bevy sends this frame's asset events: the
-    /// scene-wide [`PhongShading`] is resolved into every material
-    /// ([`material::resolve_phong_shading`]), invalid materials are reported,
-    /// failed and oversized textures dropped
+    /// `PostUpdate`, before Bevy sends this frame's asset events: invalid
+    /// materials are reported, failed and oversized textures dropped
     /// ([`material::warn_invalid_phong_materials`],
     /// [`material::drop_failed_textures`], [`material::drop_oversized_textures`]),
     /// and degenerate meshes and transforms reported
@@ -197,10 +196,14 @@ impl Plugin for PhongLightingPlugin {
 /// - `PostUpdate`, [`PhongSystems::GatherLights`], after gathering:
 ///   [`render::upload_phong_lights`] (rewrites the light buffers when lights,
 ///   toggles or settings changed);
+/// - `PostUpdate`, after Bevy's `check_entities_needing_specialization`: a
+///   change of the scene-wide settings ([`PhongShading`], two-sided
+///   lighting) marks the meshes drawn with a [`PhongMaterial`] for
+///   re-specialization; the render world resolves the settings into the
+///   prepared materials' keys (see [`material::PhongSceneKey`]) and no
+///   material asset is touched;
 /// - `PostUpdate`, [`PhongSystems::ValidateMaterials`] (before Bevy's
-///   `AssetEventSystems`): [`material::resolve_phong_shading`] (re-specializes
-///   the materials whose resolved shading differs from [`PhongShading`]),
-///   [`material::warn_invalid_phong_materials`],
+///   `AssetEventSystems`): [`material::warn_invalid_phong_materials`],
 ///   [`material::drop_failed_textures`], [`material::drop_oversized_textures`]
 ///   and [`checks::warn_degenerate_geometry`].
 ///
@@ -247,6 +250,8 @@ impl Plugin for PhongPlugin {
         }
         app.add_plugins(PhongLightingPlugin { max_lights })
             .init_resource::<render::PhongLightUpload>()
+            .init_resource::<render::ShadowStandInMap>()
+            .register_type::<light::PhongShadowStandIn>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::ValidateMaterials.before(AssetEventSystems),
@@ -271,8 +276,11 @@ impl Plugin for PhongPlugin {
             )
             .add_systems(
                 PostUpdate,
+                light::shadows::sync_shadow_stand_ins.before(TransformSystems::Propagate),
+            )
+            .add_systems(
+                PostUpdate,
                 (
-                    material::resolve_phong_shading,
                     material::warn_invalid_phong_materials,
                     material::drop_failed_textures,
                     material::drop_oversized_textures,
@@ -312,6 +320,12 @@ impl PhongPlugin {
         render::embed_shaders(app);
         app.add_plugins(MaterialPlugin::<PhongMaterial>::default())
             .register_asset_reflect::<PhongMaterial>()
+            .add_systems(
+                PostUpdate,
+                material::respecialize_on_scene_change
+                    .after(PhongSystems::GatherLights)
+                    .after(check_entities_needing_specialization::<PhongMaterial>),
+            )
             .init_asset::<PhongScene>()
             .init_asset_loader::<scene::PhongSceneLoader>();
 
@@ -342,10 +356,26 @@ impl PhongPlugin {
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app
                 .init_resource::<render::PendingLightUpload>()
-                .add_systems(ExtractSchedule, render::extract_phong_light_upload)
+                .init_resource::<material::PhongSceneKey>()
+                .init_resource::<render::ShadowSources>()
+                .add_systems(
+                    ExtractSchedule,
+                    (
+                        render::extract_phong_light_upload,
+                        material::extract_phong_scene_key,
+                        render::extract_shadow_sources,
+                    ),
+                )
                 .add_systems(
                     Render,
-                    render::write_phong_light_upload.in_set(RenderSystems::PrepareResources),
+                    (
+                        material::resolve_phong_material_keys
+                            .in_set(RenderSystems::PrepareAssets)
+                            .after(prepare_erased_assets::<MeshMaterial3d<PhongMaterial>>),
+                        (render::write_phong_light_upload, render::write_shadow_words)
+                            .chain()
+                            .in_set(RenderSystems::PrepareResources),
+                    ),
                 );
         }
     }

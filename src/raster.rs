@@ -15,6 +15,7 @@
 use bevy::{
     camera::{ClearColorConfig, Projection, visibility::RenderLayers},
     image::{ImageAddressMode, ImageFilterMode, ImageSampler},
+    light::{NotShadowCaster, NotShadowReceiver},
     mesh::{
         Indices, PrimitiveTopology, VertexAttributeValues,
         skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
@@ -30,6 +31,7 @@ use crate::{
         RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
         TextureAddress,
     },
+    reference::visibility::{OccluderId, Occluders},
     reference::{self, fog::Fog},
     sanitize::Sanitizer,
     settings::PhongColorSpace,
@@ -91,7 +93,13 @@ pub fn scene_from_world(
         Option<&InheritedVisibility>,
         Option<&SkinnedMesh>,
         Option<&RenderLayers>,
+        Has<NotShadowReceiver>,
     )>();
+    let occluders = if gathered.casts_shadows() {
+        occluders(world, &camera_layers)?
+    } else {
+        (Occluders::default(), Vec::new())
+    };
     let mut scene = RasterScene {
         meshes: Vec::new(),
         textures: Vec::new(),
@@ -105,6 +113,8 @@ pub fn scene_from_world(
         palette,
         debug_view: shading.debug_view,
         camera,
+        occluders: occluders.0,
+        occluder_names: occluders.1,
     };
     let mut mesh_index: HashMap<AssetId<Mesh>, usize> = HashMap::default();
     let mut texture_index: HashMap<AssetId<Image>, usize> = HashMap::default();
@@ -112,7 +122,9 @@ pub fn scene_from_world(
     let images = world.resource::<Assets<Image>>();
     let materials = world.resource::<Assets<PhongMaterial>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
-    for (entity, mesh, material, transform, visibility, skin, layers) in drawn.iter(world) {
+    for (entity, mesh, material, transform, visibility, skin, layers, not_receiver) in
+        drawn.iter(world)
+    {
         if visibility.is_some_and(|v| !v.get())
             || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
         {
@@ -140,7 +152,7 @@ pub fn scene_from_world(
             alpha: material.alpha(),
             alpha_cutoff: material.alpha_cutoff.map(|_| material.sanitized_cutoff()),
             double_sided: material.double_sided,
-            shading: material.key().shading,
+            shading: shading.effective_mode(material.shading),
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
@@ -149,21 +161,7 @@ pub fn scene_from_world(
             // Skinned: the vertices in world space, per vertex as Bevy's
             // `skin_model` blends the joints' matrices.
             Some(skin) => {
-                let joints: Vec<Mat4> = skin
-                    .joints
-                    .iter()
-                    .zip(
-                        bindposes
-                            .get(&skin.inverse_bindposes)
-                            .map_or(&[][..], |b| &b[..]),
-                    )
-                    .map(|(&joint, inverse)| {
-                        let global = world
-                            .get::<GlobalTransform>(joint)
-                            .map_or(Mat4::IDENTITY, GlobalTransform::to_matrix);
-                        global * *inverse
-                    })
-                    .collect();
+                let joints = joint_matrices(world, skin, bindposes);
                 let skinned =
                     skinned_mesh(data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
                 scene.meshes.push(skinned);
@@ -187,9 +185,97 @@ pub fn scene_from_world(
             mesh,
             world_from_local,
             material: raster_material,
+            receive_shadows: !not_receiver,
         });
     }
     Ok(scene)
+}
+
+/// Each joint's world matrix times its inverse bind pose, as Bevy's
+/// `skin_model` blends them.
+fn joint_matrices(
+    world: &World,
+    skin: &SkinnedMesh,
+    bindposes: &Assets<SkinnedMeshInverseBindposes>,
+) -> Vec<Mat4> {
+    skin.joints
+        .iter()
+        .zip(
+            bindposes
+                .get(&skin.inverse_bindposes)
+                .map_or(&[][..], |b| &b[..]),
+        )
+        .map(|(&joint, inverse)| {
+            let global = world
+                .get::<GlobalTransform>(joint)
+                .map_or(Mat4::IDENTITY, GlobalTransform::to_matrix);
+            global * *inverse
+        })
+        .collect()
+}
+
+/// Every triangle that casts shadows, in world space: of each visible mesh
+/// (whatever its material) on a layer `camera_layers` sees, without
+/// `NotShadowCaster`; and each casting object's name (its `Name`, else its
+/// entity), numbered as the [`OccluderId`]s number them.
+fn occluders(
+    world: &mut World,
+    camera_layers: &RenderLayers,
+) -> Result<(Occluders, Vec<String>), RasterError> {
+    let mut casters = world.query_filtered::<(
+        Entity,
+        &Mesh3d,
+        &GlobalTransform,
+        Option<&InheritedVisibility>,
+        Option<&SkinnedMesh>,
+        Option<&RenderLayers>,
+        Option<&Name>,
+    ), Without<NotShadowCaster>>();
+    let meshes = world.resource::<Assets<Mesh>>();
+    let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
+    let (mut triangles, mut names) = (Vec::new(), Vec::new());
+    for (entity, mesh, transform, visibility, skin, layers, name) in casters.iter(world) {
+        if visibility.is_some_and(|v| !v.get())
+            || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
+        {
+            continue;
+        }
+        let Some(data) = meshes.get(&mesh.0) else {
+            continue;
+        };
+        let (raster, world_from_local) = match skin {
+            Some(skin) => {
+                let joints = joint_matrices(world, skin, bindposes);
+                let skinned =
+                    skinned_mesh(data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
+                (skinned, Mat4::IDENTITY)
+            }
+            None => (
+                raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?,
+                transform.to_matrix(),
+            ),
+        };
+        let object = names.len() as u32;
+        names.push(name.map_or_else(|| format!("{entity}"), |n| format!("{n} ({entity})")));
+        let corner = |i: u32| {
+            raster
+                .positions
+                .get(i as usize)
+                .map(|&p| world_from_local.transform_point3(p))
+        };
+        for (t, tri) in raster.indices.chunks_exact(3).enumerate() {
+            if let (Some(a), Some(b), Some(c)) = (corner(tri[0]), corner(tri[1]), corner(tri[2])) {
+                triangles.push((
+                    [a, b, c],
+                    OccluderId {
+                        object,
+                        triangle: t as u32,
+                    },
+                ));
+            }
+        }
+    }
+    Ok((Occluders::new(triangles), names))
 }
 
 /// The equation at pixel `(x, y)` of a `width` × `height` image of what

@@ -14,11 +14,12 @@ pub use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
 /// Scene-wide shading: an override of every material's [`ShadingMode`], the
 /// interpolation and the colour mode.
 ///
-/// Changing it re-specializes every [`PhongMaterial`](crate::PhongMaterial)
-/// once: the plugin resolves it into each material's
-/// [`computed`](crate::PhongMaterial::computed) shading, which the pipeline
-/// key reads ([`resolve_phong_shading`](crate::material::resolve_phong_shading)).
-/// Each app has its own: two apps in one process do not share it.
+/// Changing it re-specializes the meshes drawn with a
+/// [`PhongMaterial`](crate::PhongMaterial) once; the render world resolves it
+/// into the prepared materials' pipeline keys
+/// ([`PhongSceneKey`](crate::PhongSceneKey)) and no material asset is
+/// modified, so no bind group is prepared again. Each app has its own: two
+/// apps in one process do not share it.
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
 #[reflect(Resource, Default, Debug, Clone, PartialEq, Hash)]
 pub struct PhongShading {

@@ -22,11 +22,14 @@ pub enum LightingToggle {
     Specular,
     /// The emissive term `I_E`.
     Emissive,
+    /// Shadows: the visibility `S` of the lights whose `shadows` is on
+    /// (off: every light reaches everywhere, as in the course).
+    Shadows,
 }
 
 impl LightingToggle {
-    /// Every toggle, in the order of the default keys `1` to `7`.
-    pub const ALL: [Self; 7] = [
+    /// Every toggle, in the order of the default keys `1` to `7`, then `H`.
+    pub const ALL: [Self; 8] = [
         Self::Directional,
         Self::Point,
         Self::Spot,
@@ -34,6 +37,7 @@ impl LightingToggle {
         Self::Diffuse,
         Self::Specular,
         Self::Emissive,
+        Self::Shadows,
     ];
 
     /// A short human-readable name ("directional light", "ambient", ...).
@@ -46,6 +50,7 @@ impl LightingToggle {
             Self::Diffuse => "diffuse",
             Self::Specular => "specular",
             Self::Emissive => "emissive",
+            Self::Shadows => "shadows",
         }
     }
 }
@@ -90,6 +95,7 @@ impl LightingToggles {
             LightingToggle::Diffuse => t.diffuse,
             LightingToggle::Specular => t.specular,
             LightingToggle::Emissive => t.emissive,
+            LightingToggle::Shadows => t.shadows,
         }
     }
 
@@ -104,6 +110,7 @@ impl LightingToggles {
             LightingToggle::Diffuse => &mut t.diffuse,
             LightingToggle::Specular => &mut t.specular,
             LightingToggle::Emissive => &mut t.emissive,
+            LightingToggle::Shadows => &mut t.shadows,
         };
         *field = on;
     }

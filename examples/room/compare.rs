@@ -467,14 +467,9 @@ pub fn follow(
         };
         if let Some(material) = phong_copy {
             let wanted = comparison.material(copy.half, &values);
-            let differs = phong
-                .get(&material.0)
-                .is_some_and(|m| !same_values(m, &wanted));
+            let differs = phong.get(&material.0).is_some_and(|m| *m != wanted);
             if differs && let Some(mut m) = phong.get_mut(&material.0) {
-                *m = PhongMaterial {
-                    computed: m.computed,
-                    ..wanted
-                };
+                *m = wanted;
             }
         }
         let made_from = (values, toggles.0);
@@ -503,14 +498,6 @@ fn standard_with_toggles(m: &PhongMaterial, toggles: Toggles) -> StandardMateria
         standard.emissive = LinearRgba::BLACK;
     }
     standard
-}
-
-/// Whether two materials are the same but for the resolved shading.
-fn same_values(a: &PhongMaterial, b: &PhongMaterial) -> bool {
-    PhongMaterial {
-        computed: b.computed,
-        ..a.clone()
-    } == *b
 }
 
 /// A Bevy light standing in for a Phong light on the `StandardMaterial`

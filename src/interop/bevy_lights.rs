@@ -31,8 +31,10 @@
 //! | `I_AL` | `E × color × brightness` |
 //!
 //! What is not the same: Bevy's spot falloff between the cones (a squared
-//! ramp in `cos θ`, here `(D.L')^e`), its specular term (GGX, not Phong), its
-//! light radius and shadows.
+//! ramp in `cos θ`, here `(D.L')^e`), its specular term (GGX, not Phong) and
+//! its light radius. Shadows are: a Bevy light's `shadow_maps_enabled` and
+//! biases become the Phong light's, and its own shadow map is the one the
+//! Phong light samples ([`shadows`](crate::light::shadows)).
 
 use bevy::{
     camera::{Exposure, visibility::RenderLayers},
@@ -43,7 +45,7 @@ use bevy::{
 use super::gltf::spot_exponent_for_cones;
 use crate::{
     Attenuation, PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
-    PhongSystems, RangeFalloff,
+    PhongSystems, RangeFalloff, light::PhongShadowStandIn,
 };
 
 /// The exposure Bevy's camera applies (`2^-ev100 / 1.2`).
@@ -60,6 +62,9 @@ pub fn phong_point_light(light: &PointLight, exposure: f32) -> PhongPointLight {
         attenuation: Attenuation::INVERSE_SQUARE,
         range: Some(light.range),
         range_falloff: RangeFalloff::Smooth,
+        shadows: light.shadow_maps_enabled,
+        shadow_depth_bias: light.shadow_depth_bias,
+        shadow_normal_bias: light.shadow_normal_bias,
         ..default()
     }
 }
@@ -74,6 +79,9 @@ pub fn phong_spot_light(light: &SpotLight, exposure: f32) -> PhongSpotLight {
         range_falloff: RangeFalloff::Smooth,
         exponent: spot_exponent_for_cones(light.inner_angle, light.outer_angle),
         cutoff_angle: light.outer_angle,
+        shadows: light.shadow_maps_enabled,
+        shadow_depth_bias: light.shadow_depth_bias,
+        shadow_normal_bias: light.shadow_normal_bias,
         ..default()
     }
 }
@@ -83,6 +91,9 @@ pub fn phong_directional_light(light: &DirectionalLight, exposure: f32) -> Phong
     PhongDirectionalLight {
         color: light.color,
         intensity: light.illuminance * exposure / core::f32::consts::PI,
+        shadows: light.shadow_maps_enabled,
+        shadow_depth_bias: light.shadow_depth_bias,
+        shadow_normal_bias: light.shadow_normal_bias,
         ..default()
     }
 }
@@ -150,7 +161,10 @@ type BevyLights<'w, 's> = Query<
         Option<Ref<'static, DirectionalLight>>,
         Option<&'static RenderLayers>,
     ),
-    Or<(With<PointLight>, With<SpotLight>, With<DirectionalLight>)>,
+    (
+        Or<(With<PointLight>, With<SpotLight>, With<DirectionalLight>)>,
+        Without<PhongShadowStandIn>,
+    ),
 >;
 
 /// Keeps a Phong light beside every Bevy light, converted under the first

@@ -1,4 +1,4 @@
-use bevy::prelude::*;
+use bevy::{light::DirectionalLight, prelude::*};
 
 use super::{DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors};
 use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
@@ -21,6 +21,19 @@ pub struct PhongDirectionalLight {
     pub diffuse_color: Option<Color>,
     /// Colour used by the specular term instead of `color`. Default `None`.
     pub specular_color: Option<Color>,
+    /// Whether the light casts shadows: its visibility `S` (0 where
+    /// something lies between it and the point) scales its diffuse and
+    /// specular terms, `SPEC.md` §7. Estimated from the cascaded shadow maps Bevy renders for a stand-in light ([`shadows`](super::shadows); a `CascadeShadowConfig` on the light's entity sets the cascades).
+    /// Default `false`: the course's model has no shadows.
+    pub shadows: bool,
+    /// How far (world units) the shadow-map lookup moves the point towards
+    /// the light, against shadow acne (Bevy's `shadow_depth_bias`). Default
+    /// 0.02 (`bevy::light::DirectionalLight::DEFAULT_SHADOW_DEPTH_BIAS`).
+    pub shadow_depth_bias: f32,
+    /// How far the lookup moves the point along its normal, in shadow-map
+    /// texels at the point (Bevy's `shadow_normal_bias`). Default 1.8
+    /// (`bevy::light::DirectionalLight::DEFAULT_SHADOW_NORMAL_BIAS`).
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for PhongDirectionalLight {
@@ -31,6 +44,9 @@ impl Default for PhongDirectionalLight {
             ambient_color: DEFAULT_LIGHT_AMBIENT,
             diffuse_color: None,
             specular_color: None,
+            shadows: false,
+            shadow_depth_bias: DirectionalLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            shadow_normal_bias: DirectionalLight::DEFAULT_SHADOW_NORMAL_BIAS,
         }
     }
 }
@@ -65,6 +81,7 @@ impl PhongDirectionalLight {
                 spot_cos_cutoff: -1.0,
                 range: f32::INFINITY,
                 smooth_range: false,
+                shadows: self.shadows,
             },
             s,
         )

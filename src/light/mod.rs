@@ -8,11 +8,13 @@
 mod attenuation;
 mod directional;
 mod point;
+pub mod shadows;
 mod spot;
 
 pub use attenuation::Attenuation;
 pub use directional::PhongDirectionalLight;
 pub use point::PhongPointLight;
+pub use shadows::PhongShadowStandIn;
 pub use spot::PhongSpotLight;
 
 use bevy::prelude::*;

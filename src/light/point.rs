@@ -1,4 +1,4 @@
-use bevy::prelude::*;
+use bevy::{light::PointLight, prelude::*};
 
 use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors,
@@ -38,6 +38,19 @@ pub struct PhongPointLight {
     /// Colour used by the specular term instead of `color` (`GL_SPECULAR`).
     /// Default `None`: `color`.
     pub specular_color: Option<Color>,
+    /// Whether the light casts shadows: its visibility `S` (0 where
+    /// something lies between it and the point) scales its diffuse and
+    /// specular terms, `SPEC.md` §7. Estimated from a cube shadow map that Bevy renders for a stand-in light ([`shadows`](super::shadows)).
+    /// Default `false`: the course's model has no shadows.
+    pub shadows: bool,
+    /// How far (world units) the shadow-map lookup moves the point towards
+    /// the light, against shadow acne (Bevy's `shadow_depth_bias`). Default
+    /// 0.08 (`bevy::light::PointLight::DEFAULT_SHADOW_DEPTH_BIAS`).
+    pub shadow_depth_bias: f32,
+    /// How far the lookup moves the point along its normal, in shadow-map
+    /// texels at the point (Bevy's `shadow_normal_bias`). Default 0.6
+    /// (`bevy::light::PointLight::DEFAULT_SHADOW_NORMAL_BIAS`).
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for PhongPointLight {
@@ -51,6 +64,9 @@ impl Default for PhongPointLight {
             ambient_color: DEFAULT_LIGHT_AMBIENT,
             diffuse_color: None,
             specular_color: None,
+            shadows: false,
+            shadow_depth_bias: PointLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            shadow_normal_bias: PointLight::DEFAULT_SHADOW_NORMAL_BIAS,
         }
     }
 }
@@ -85,6 +101,7 @@ impl PhongPointLight {
                 spot_cos_cutoff: -1.0,
                 range: s.range("range", self.range),
                 smooth_range: self.range_falloff == RangeFalloff::Smooth,
+                shadows: self.shadows,
             },
             s,
         )

@@ -1,4 +1,4 @@
-use bevy::prelude::*;
+use bevy::{light::SpotLight, prelude::*};
 
 use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY,
@@ -45,6 +45,19 @@ pub struct PhongSpotLight {
     pub diffuse_color: Option<Color>,
     /// Colour used by the specular term instead of `color`. Default `None`.
     pub specular_color: Option<Color>,
+    /// Whether the light casts shadows: its visibility `S` (0 where
+    /// something lies between it and the point) scales its diffuse and
+    /// specular terms, `SPEC.md` §7. Estimated from a shadow map that Bevy renders for a stand-in light (a cube map beyond a 60° cut-off, see [`shadows`](super::shadows)).
+    /// Default `false`: the course's model has no shadows.
+    pub shadows: bool,
+    /// How far (world units) the shadow-map lookup moves the point towards
+    /// the light, against shadow acne (Bevy's `shadow_depth_bias`). Default
+    /// 0.02 (`bevy::light::SpotLight::DEFAULT_SHADOW_DEPTH_BIAS`).
+    pub shadow_depth_bias: f32,
+    /// How far the lookup moves the point along its normal, in shadow-map
+    /// texels at the point (Bevy's `shadow_normal_bias`). Default 1.8
+    /// (`bevy::light::SpotLight::DEFAULT_SHADOW_NORMAL_BIAS`).
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for PhongSpotLight {
@@ -60,6 +73,9 @@ impl Default for PhongSpotLight {
             ambient_color: DEFAULT_LIGHT_AMBIENT,
             diffuse_color: None,
             specular_color: None,
+            shadows: false,
+            shadow_depth_bias: SpotLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            shadow_normal_bias: SpotLight::DEFAULT_SHADOW_NORMAL_BIAS,
         }
     }
 }
@@ -95,6 +111,7 @@ impl PhongSpotLight {
                 spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
                 range: s.range("range", self.range),
                 smooth_range: self.range_falloff == RangeFalloff::Smooth,
+                shadows: self.shadows,
             },
             s,
         )

@@ -1,110 +1,114 @@
-//! What a [`PhongMaterial`]'s pipeline is specialized on, and the scene-wide
-//! shading resolved into each material so that the key is the material's
-//! own data (as bevy_mod_outline resolves its global settings into computed
-//! components): no process-wide state, so two apps in one process each keep
-//! their own [`PhongShading`].
+//! What a [`PhongMaterial`]'s pipeline is specialized on: the material's own
+//! fields, and the scene-wide settings ([`PhongShading`], two-sided
+//! lighting), which are resolved in the render world and never written into
+//! a material asset.
+//!
+//! Bevy 0.19's `Material::specialize` sees only the key that
+//! `AsBindGroup::bind_group_data` made from the material asset, and no world
+//! (bevy_pbr `material.rs`: `user_specialize` and `prepare_asset`). So:
+//! - the main world, when the scene-wide settings change, marks every mesh
+//!   drawn with a [`PhongMaterial`] for re-specialization, through Bevy's own
+//!   `EntitiesNeedingSpecialization` ([`respecialize_on_scene_change`]); it
+//!   touches no material, so no bind group is prepared again;
+//! - the render world keeps the settings in a [`PhongSceneKey`] resource and
+//!   writes them into the key of each prepared material, after Bevy prepares
+//!   materials and before it specializes meshes, on the frames where
+//!   materials were prepared or the settings changed
+//!   ([`resolve_phong_material_keys`]).
+//!
+//! No process-wide state: two apps in one process each keep their own
+//! [`PhongShading`].
 
-use bevy::{prelude::*, shader::ShaderDefVal};
+use core::any::TypeId;
+use std::sync::Arc;
+
+use bevy::{
+    material::{MaterialProperties, key::ErasedMaterialKey},
+    pbr::{EntitiesNeedingSpecialization, MeshMaterial3d, PreparedMaterial},
+    prelude::*,
+    render::{Extract, erased_render_asset::ErasedRenderAssets},
+    shader::ShaderDefVal,
+};
 
 use super::PhongMaterial;
 use crate::{
-    PhongGlobalLighting,
+    PhongGatheredLights, PhongGlobalLighting,
     reference::{SpecularModel, ViewerModel},
-    shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, ShadingMode},
+    shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode},
 };
 
-/// The scene-wide [`PhongShading`] and two-sided lighting
-/// ([`PhongGlobalLighting::two_sided`]) as the plugin resolved them into one
-/// material ([`PhongMaterial::computed`]). Only the plugin writes it
-/// ([`resolve_phong_shading`]); its default is "no override, screen-linear,
-/// one-sided".
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+/// The scene-wide settings that choose shader variants: [`PhongShading`],
+/// two-sided lighting ([`PhongGlobalLighting::two_sided`]) and whether any
+/// light casts shadows. The render world holds the current ones as a
+/// resource and resolves them into every prepared [`PhongMaterial`]'s key; a
+/// key made in the main world ([`PhongMaterial::key`]) has the default ("no
+/// override, screen-linear, RGBA, the picture, one-sided, no shadows").
+#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
 #[reflect(Debug, Clone, PartialEq, Hash, Default)]
-pub struct ComputedPhongShading {
+pub struct PhongSceneKey {
     shading: PhongShading,
     two_sided: bool,
+    shadows: bool,
 }
 
-impl ComputedPhongShading {
-    /// The mode a material whose own mode is `own` is shaded in.
-    pub fn effective_mode(&self, own: ShadingMode) -> ShadingMode {
-        self.shading.effective_mode(own)
+impl PhongSceneKey {
+    /// The settings of a scene with `shading` and two-sided lighting
+    /// `two_sided`, no light casting shadows.
+    pub fn new(shading: PhongShading, two_sided: bool) -> Self {
+        Self {
+            shading,
+            two_sided,
+            shadows: false,
+        }
     }
 
-    /// The interpolation of Gouraud colours and Phong normals.
-    pub fn interpolation(&self) -> PhongInterpolation {
-        self.shading.interpolation
+    /// The same with some light casting shadows (`PHONG_SHADOWS`) or none.
+    pub fn with_shadows(self, shadows: bool) -> Self {
+        Self { shadows, ..self }
     }
 
-    /// The scene-wide shading this was resolved from.
+    /// The settings of an app's resources (one-sided without
+    /// [`PhongGlobalLighting`]; shadows where a gathered light casts them).
+    pub fn of(
+        shading: &PhongShading,
+        lighting: Option<&PhongGlobalLighting>,
+        gathered: Option<&PhongGatheredLights>,
+    ) -> Self {
+        Self::new(*shading, lighting.is_some_and(|l| l.two_sided))
+            .with_shadows(gathered.is_some_and(PhongGatheredLights::casts_shadows))
+    }
+
+    /// The scene-wide shading.
     pub fn shading(&self) -> PhongShading {
         self.shading
     }
 
-    /// Whether back faces are lit with the normal reversed (a pipeline key:
-    /// Gouraud shading then sends a colour per face side).
+    /// Whether back faces are lit with the normal reversed.
     pub fn two_sided(&self) -> bool {
         self.two_sided
     }
 
-    /// The resolved settings of a scene with `shading` and two-sided
-    /// lighting `two_sided`.
-    pub fn new(shading: PhongShading, two_sided: bool) -> Self {
-        Self { shading, two_sided }
+    /// Whether some light casts shadows.
+    pub fn shadows(&self) -> bool {
+        self.shadows
     }
 }
 
-impl From<PhongShading> for ComputedPhongShading {
+impl From<PhongShading> for PhongSceneKey {
     /// `shading`, one-sided.
     fn from(shading: PhongShading) -> Self {
         Self::new(shading, false)
     }
 }
 
-/// Writes the current [`PhongShading`] and [`PhongGlobalLighting::two_sided`]
-/// into every [`PhongMaterial`] whose
-/// [`computed`](PhongMaterial::computed) shading differs: new materials on
-/// the frame they are added, every material once when the resource changes.
-/// Each material it writes is re-specialized; the others are not touched
-/// (reading them does not mark them modified).
-///
-/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials),
-/// before Bevy sends the frame's asset events, so that a material is drawn
-/// with the right key from its first frame on.
-pub fn resolve_phong_shading(
-    shading: Res<PhongShading>,
-    lighting: Option<Res<PhongGlobalLighting>>,
-    mut materials: ResMut<Assets<PhongMaterial>>,
-    mut stale: Local<Vec<AssetId<PhongMaterial>>>,
-) {
-    // Without the lighting resource (no `PhongLightingPlugin`): one-sided.
-    let two_sided = lighting.is_some_and(|l| l.two_sided);
-    let wanted = ComputedPhongShading::new(*shading, two_sided);
-    stale.clear();
-    stale.extend(
-        materials
-            .iter()
-            .filter(|(_, material)| material.computed != wanted)
-            .map(|(id, _)| id),
-    );
-    for &id in stale.iter() {
-        if let Some(mut material) = materials.get_mut(id) {
-            material.computed = wanted;
-        }
-    }
-}
-
 /// What [`PhongMaterial`] specializes its pipeline on (one shader variant per
-/// distinct key).
+/// distinct key): the material's own fields and the scene's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct PhongMaterialKey {
     /// Phong or Blinn specular (`PHONG_SPECULAR_BLINN` shader def).
     pub specular_model: SpecularModel,
     /// No back-face culling.
     pub double_sided: bool,
-    /// Two-sided lighting, the scene's (`PHONG_TWO_SIDED`): Gouraud shading
-    /// evaluates and sends a back-face colour only with it.
-    pub two_sided: bool,
     /// A diffuse texture is bound (`PHONG_DIFFUSE_TEXTURE` shader def).
     pub textured: bool,
     /// A normal map is bound (`PHONG_NORMAL_MAP`; used with mesh tangents).
@@ -115,28 +119,65 @@ pub struct PhongMaterialKey {
     pub specular_textured: bool,
     /// Alpha masking (`PHONG_ALPHA_MASK`).
     pub alpha_mask: bool,
-    /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or Phong.
-    pub shading: ShadingMode,
+    /// The material's own mode ([`PhongMaterial::shading`]); the scene's
+    /// override replaces it ([`shading`](Self::shading)).
+    pub own_shading: ShadingMode,
     /// The mesh's vertex normals are its faces' ([`PhongMaterial::flat_vertex_normals`]):
     /// flat shading evaluates the equation per vertex (`PHONG_FLAT_PER_VERTEX`).
     pub flat_vertex_normals: bool,
-    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`),
-    /// the material's pinned one or the scene's.
-    pub interpolation: PhongInterpolation,
-    /// The viewer model the material pins (`PHONG_VIEWER_LOCAL`,
-    /// `PHONG_VIEWER_INFINITE`); `None`: the scene's, a flag of the light
-    /// buffer.
-    pub viewer: Option<ViewerModel>,
-    /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
-    /// are then not applied).
-    pub color_mode: ColorMode,
-    /// The picture or a debug view (`PHONG_DEBUG_VIEW`, the view's
-    /// [`debug_view_id`](crate::render::debug_view_id); maps are then not
-    /// applied, but for the normal map in the normals view).
-    pub debug_view: DebugView,
+    /// The scene-wide settings the material keeps its own value of.
+    pub pinned: PinnedShading,
+    /// The scene's settings, as the render world resolved them.
+    pub scene: PhongSceneKey,
 }
 
 impl PhongMaterialKey {
+    /// The same material's key in a scene with the settings `scene`.
+    pub fn in_scene(self, scene: PhongSceneKey) -> Self {
+        Self { scene, ..self }
+    }
+
+    /// Flat (`PHONG_SHADING_FLAT`), Gouraud (`PHONG_SHADING_GOURAUD`) or
+    /// Phong: the scene's override, else the material's own mode.
+    pub fn shading(&self) -> ShadingMode {
+        self.scene.shading.effective_mode(self.own_shading)
+    }
+
+    /// Two-sided lighting (`PHONG_TWO_SIDED`), the scene's, on a
+    /// double-sided material (culled back faces need no colour of their
+    /// own): Gouraud shading evaluates and sends a back-face colour only
+    /// with it.
+    pub fn two_sided(&self) -> bool {
+        self.double_sided && self.scene.two_sided
+    }
+
+    /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`),
+    /// the material's pinned one or the scene's.
+    pub fn interpolation(&self) -> PhongInterpolation {
+        self.pinned
+            .interpolation_or(self.scene.shading.interpolation)
+    }
+
+    /// The viewer model the material pins (`PHONG_VIEWER_LOCAL`,
+    /// `PHONG_VIEWER_INFINITE`); `None`: the scene's, a flag of the light
+    /// buffer.
+    pub fn viewer(&self) -> Option<ViewerModel> {
+        self.pinned.viewer
+    }
+
+    /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
+    /// are then not applied).
+    pub fn color_mode(&self) -> ColorMode {
+        self.scene.shading.color_mode
+    }
+
+    /// The picture or a debug view (`PHONG_DEBUG_VIEW`, the view's
+    /// [`debug_view_id`](crate::render::debug_view_id); maps are then not
+    /// applied, but for the normal map in the normals view).
+    pub fn debug_view(&self) -> DebugView {
+        self.scene.shading.debug_view
+    }
+
     /// Whether any texture map is bound (then Gouraud shading sends the
     /// equation's three parts to the fragment stage, see
     /// [`ShadingMode::Gouraud`]).
@@ -147,7 +188,7 @@ impl PhongMaterialKey {
     /// Whether the vertex stage evaluates the equation: Gouraud shading, and
     /// flat shading of a mesh whose normals are its faces'.
     pub fn vertex_lighting(&self) -> bool {
-        match self.shading {
+        match self.shading() {
             ShadingMode::Gouraud => true,
             ShadingMode::Flat => self.flat_vertex_normals,
             ShadingMode::Phong => false,
@@ -156,7 +197,23 @@ impl PhongMaterialKey {
 
     /// Whether the lighting computes colour indices.
     pub fn color_index(&self) -> bool {
-        self.color_mode == ColorMode::Index
+        self.color_mode() == ColorMode::Index
+    }
+
+    /// Whether some light casts shadows (`PHONG_SHADOWS`): the fragment
+    /// stage looks up their visibility.
+    pub fn shadows(&self) -> bool {
+        self.scene.shadows
+    }
+
+    /// Whether the vertex stage sends the shadow slots' factors apart
+    /// (`PHONG_SHADOW_SLOTS`): shadows in a vertex-lighting mode, RGBA, the
+    /// picture.
+    pub fn shadow_slots(&self) -> bool {
+        self.shadows()
+            && self.vertex_lighting()
+            && !self.color_index()
+            && self.debug_view() == DebugView::Off
     }
 
     /// The shader defs this key sets, for both stages.
@@ -166,7 +223,7 @@ impl PhongMaterialKey {
             defs.push("PHONG_SPECULAR_BLINN".into());
         }
         for (on, def) in [
-            (self.two_sided, "PHONG_TWO_SIDED"),
+            (self.two_sided(), "PHONG_TWO_SIDED"),
             (self.textured, "PHONG_DIFFUSE_TEXTURE"),
             (self.normal_mapped, "PHONG_NORMAL_MAP"),
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
@@ -177,15 +234,24 @@ impl PhongMaterialKey {
                 defs.push(def.into());
             }
         }
+        let shading = self.shading();
         // What the fragment stage reads of the vertex stage's world position
-        // and normal (the position also for fog): only what it reads is sent.
-        if !self.vertex_lighting() {
+        // and normal (the position also for fog; both for shadow lookups):
+        // only what it reads is sent.
+        let vertex_lighting = self.vertex_lighting();
+        if !vertex_lighting || self.shadows() {
             defs.push("PHONG_FRAGMENT_POSITION".into());
         }
-        if self.shading == ShadingMode::Phong {
+        if shading == ShadingMode::Phong || (vertex_lighting && self.shadows()) {
             defs.push("PHONG_FRAGMENT_NORMAL".into());
         }
-        match self.shading {
+        if self.shadows() {
+            defs.push("PHONG_SHADOWS".into());
+        }
+        if self.shadow_slots() {
+            defs.push("PHONG_SHADOW_SLOTS".into());
+        }
+        match shading {
             ShadingMode::Flat => {
                 defs.push("PHONG_SHADING_FLAT".into());
                 if self.flat_vertex_normals {
@@ -195,16 +261,17 @@ impl PhongMaterialKey {
             ShadingMode::Gouraud => defs.push("PHONG_SHADING_GOURAUD".into()),
             ShadingMode::Phong => {}
         }
+        let debug_view = self.debug_view();
         if self.vertex_lighting() {
             defs.push("PHONG_VERTEX_LIGHTING".into());
-            if self.any_map() && !self.color_index() && self.debug_view == DebugView::Off {
+            if self.any_map() && !self.color_index() && debug_view == DebugView::Off {
                 defs.push("PHONG_VERTEX_PARTS".into());
             }
         }
-        if self.interpolation == PhongInterpolation::Perspective {
+        if self.interpolation() == PhongInterpolation::Perspective {
             defs.push("PHONG_INTERPOLATE_PERSPECTIVE".into());
         }
-        match self.viewer {
+        match self.viewer() {
             Some(ViewerModel::Local) => defs.push("PHONG_VIEWER_LOCAL".into()),
             Some(ViewerModel::Infinite) => defs.push("PHONG_VIEWER_INFINITE".into()),
             None => {}
@@ -212,23 +279,21 @@ impl PhongMaterialKey {
         if self.color_index() {
             defs.push("PHONG_COLOR_INDEX".into());
         }
-        if self.debug_view != DebugView::Off {
+        if debug_view != DebugView::Off {
             defs.push(ShaderDefVal::UInt(
                 "PHONG_DEBUG_VIEW".into(),
-                crate::render::debug_view_id(self.debug_view),
+                crate::render::debug_view_id(debug_view),
             ));
         }
         defs
     }
-}
 
-impl PhongMaterialKey {
     /// The shader defs that depend on the mesh as well: a normal map is
     /// applied (`PHONG_APPLY_NORMAL_MAP`) in Phong shading of a mesh that has
     /// tangents.
     pub fn mesh_shader_defs(&self, mesh_has_tangents: bool) -> Vec<ShaderDefVal> {
         if self.normal_mapped
-            && self.shading == ShadingMode::Phong
+            && self.shading() == ShadingMode::Phong
             && !self.color_index()
             && mesh_has_tangents
         {
@@ -236,5 +301,100 @@ impl PhongMaterialKey {
         } else {
             Vec::new()
         }
+    }
+}
+
+/// Marks every mesh drawn with a [`PhongMaterial`] for re-specialization
+/// (Bevy's `EntitiesNeedingSpecialization`) on the frames where the
+/// scene-wide settings ([`PhongSceneKey::of`] the app's resources) change.
+/// No material asset is read or written.
+///
+/// Runs in `PostUpdate`, after the lights are gathered and after Bevy's own
+/// `check_entities_needing_specialization::<PhongMaterial>` (which clears the
+/// list every frame).
+pub(crate) fn respecialize_on_scene_change(
+    shading: Res<PhongShading>,
+    lighting: Option<Res<PhongGlobalLighting>>,
+    gathered: Option<Res<PhongGatheredLights>>,
+    meshes: Query<Entity, With<MeshMaterial3d<PhongMaterial>>>,
+    mut needing: ResMut<EntitiesNeedingSpecialization<PhongMaterial>>,
+    mut last: Local<PhongSceneKey>,
+) {
+    let scene = PhongSceneKey::of(&shading, lighting.as_deref(), gathered.as_deref());
+    if scene == *last {
+        return;
+    }
+    *last = scene;
+    needing.changed.extend(&meshes);
+}
+
+/// Copies the scene-wide settings into the render world's [`PhongSceneKey`]
+/// (marking it changed only when they differ).
+pub(crate) fn extract_phong_scene_key(
+    shading: Extract<Res<PhongShading>>,
+    lighting: Extract<Option<Res<PhongGlobalLighting>>>,
+    gathered: Extract<Option<Res<PhongGatheredLights>>>,
+    mut key: ResMut<PhongSceneKey>,
+) {
+    key.set_if_neq(PhongSceneKey::of(
+        &shading,
+        lighting.as_deref(),
+        gathered.as_deref(),
+    ));
+}
+
+/// Writes the render world's [`PhongSceneKey`] into the key of every
+/// prepared [`PhongMaterial`] that has other settings in it: the ones Bevy
+/// prepared this frame (their key came from the asset, with the default
+/// settings) and, when the settings changed, all of them. Frames where no
+/// material was prepared and the settings did not change do nothing.
+///
+/// Runs in the render world's `PrepareAssets` step, after Bevy prepares the
+/// materials, so the meshes are specialized with the resolved keys.
+pub(crate) fn resolve_phong_material_keys(
+    scene: Res<PhongSceneKey>,
+    mut prepared: ResMut<ErasedRenderAssets<PreparedMaterial>>,
+) {
+    if !scene.is_changed() && !prepared.is_changed() {
+        return;
+    }
+    let phong = TypeId::of::<PhongMaterial>();
+    for (id, material) in prepared.bypass_change_detection().iter_mut() {
+        if id.type_id() != phong {
+            continue;
+        }
+        let key: PhongMaterialKey = material.properties.material_key.to_key();
+        if key.scene != *scene {
+            material.properties = Arc::new(with_material_key(
+                &material.properties,
+                ErasedMaterialKey::new(key.in_scene(*scene)),
+            ));
+        }
+    }
+}
+
+/// `properties` with another material key (`MaterialProperties` is shared
+/// behind an `Arc` and not `Clone`: every field copied).
+fn with_material_key(
+    properties: &MaterialProperties,
+    material_key: ErasedMaterialKey,
+) -> MaterialProperties {
+    MaterialProperties {
+        render_method: properties.render_method,
+        alpha_mode: properties.alpha_mode,
+        mesh_pipeline_key_bits: properties.mesh_pipeline_key_bits.clone(),
+        depth_bias: properties.depth_bias,
+        reads_view_transmission_texture: properties.reads_view_transmission_texture,
+        render_phase_type: properties.render_phase_type,
+        material_layout: properties.material_layout.clone(),
+        draw_functions: properties.draw_functions.clone(),
+        shaders: properties.shaders.clone(),
+        bindless: properties.bindless,
+        base_specialize: properties.base_specialize,
+        prepass_specialize: properties.prepass_specialize,
+        user_specialize: properties.user_specialize,
+        material_key,
+        shadows_enabled: properties.shadows_enabled,
+        prepass_enabled: properties.prepass_enabled,
     }
 }

@@ -4,7 +4,10 @@
 mod key;
 mod validate;
 
-pub use key::{ComputedPhongShading, PhongMaterialKey, resolve_phong_shading};
+pub use key::{PhongMaterialKey, PhongSceneKey};
+pub(crate) use key::{
+    extract_phong_scene_key, resolve_phong_material_keys, respecialize_on_scene_change,
+};
 pub use validate::{drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials};
 
 use bevy::{
@@ -42,6 +45,11 @@ pub const DEFAULT_SHININESS: f32 = 32.0;
 /// The asset path of the material's WGSL (vertex and fragment stages).
 pub const PHONG_MATERIAL_SHADER_PATH: &str =
     "embedded://bevy_phong/render/shaders/phong_material.wgsl";
+
+/// The asset path of the material's prepass fragment shader: what a masked
+/// material cuts out casts no shadow and writes no depth.
+pub const PHONG_PREPASS_SHADER_PATH: &str =
+    "embedded://bevy_phong/render/shaders/phong_prepass.wgsl";
 
 /// The one light buffer every [`PhongMaterial`] binds; the plugin rewrites it
 /// when the lights change (see [`crate::render`]).
@@ -133,11 +141,6 @@ pub struct PhongMaterial {
     /// Scene-wide settings this material keeps its own value of (the viewer
     /// model, the interpolation); default: none, the scene's everywhere.
     pub pinned: PinnedShading,
-    /// The scene-wide [`PhongShading`](crate::PhongShading) as resolved into
-    /// this material by the plugin ([`resolve_phong_shading`]), so that the
-    /// pipeline key is a function of the material alone. Leave it at its
-    /// default; the plugin keeps it up to date.
-    pub computed: ComputedPhongShading,
 }
 
 impl Default for PhongMaterial {
@@ -159,7 +162,6 @@ impl Default for PhongMaterial {
             shading: ShadingMode::Phong,
             flat_vertex_normals: false,
             pinned: PinnedShading::default(),
-            computed: ComputedPhongShading::default(),
         }
     }
 }
@@ -219,25 +221,22 @@ impl PhongMaterial {
         )
     }
 
-    /// The pipeline key: what is chosen by shader specialization, with the
-    /// scene-wide shading as resolved into [`computed`](Self::computed).
+    /// The pipeline key: what is chosen by shader specialization, in a scene
+    /// with the default settings ([`PhongMaterialKey::in_scene`] gives it in
+    /// another; the render world resolves the app's own).
     pub fn key(&self) -> PhongMaterialKey {
         PhongMaterialKey {
             specular_model: self.specular_model,
             double_sided: self.double_sided,
-            // Culled back faces need no colour of their own.
-            two_sided: self.double_sided && self.computed.two_sided(),
             textured: self.diffuse_texture.is_some(),
             normal_mapped: self.normal_map.is_some(),
             emissive_textured: self.emissive_texture.is_some(),
             specular_textured: self.specular_texture.is_some(),
             alpha_mask: self.alpha_cutoff.is_some(),
-            shading: self.computed.effective_mode(self.shading),
+            own_shading: self.shading,
             flat_vertex_normals: self.flat_vertex_normals,
-            interpolation: self.pinned.interpolation_or(self.computed.interpolation()),
-            viewer: self.pinned.viewer,
-            color_mode: self.computed.shading().color_mode,
-            debug_view: self.computed.shading().debug_view,
+            pinned: self.pinned,
+            scene: PhongSceneKey::default(),
         }
     }
 
@@ -354,6 +353,20 @@ impl Material for PhongMaterial {
 
     fn fragment_shader() -> ShaderRef {
         PHONG_MATERIAL_SHADER_PATH.into()
+    }
+
+    fn prepass_fragment_shader() -> ShaderRef {
+        PHONG_PREPASS_SHADER_PATH.into()
+    }
+
+    /// Opaque, or masked at [`alpha_cutoff`](Self::alpha_cutoff): Bevy then
+    /// draws it in its alpha-mask phase and runs the prepass fragment shader
+    /// in its shadow passes, which discards what is cut out.
+    fn alpha_mode(&self) -> AlphaMode {
+        match self.alpha_cutoff {
+            Some(_) => AlphaMode::Mask(self.sanitized_cutoff()),
+            None => AlphaMode::Opaque,
+        }
     }
 
     fn specialize(

@@ -13,6 +13,7 @@
 //! | [`DebugView::Attenuation`] | `sum att * spot` (with the range window) over the point and spot lights that reach it, clamped to 1 (grey; a directional light has none) |
 //! | [`DebugView::Specular`] | `sum (V.R)^n` or `(N.H)^n` over them where `N.L > 0`, clamped to 1 (grey) |
 //! | [`DebugView::LightCount`] | how many lights are walked for the point, as a [`heat_map`] |
+//! | [`DebugView::Visibility`] | the mean shadow visibility `S` of the shadow-casting lights that light the point (`att * spot > 0`, `N.L > 0`), 1 where none does (grey; per pixel in every mode: a vertex cannot look up a shadow) |
 //!
 //! The sums take the lights as they are, not their colours or intensities,
 //! and ignore the term toggles; the light-type toggles apply, so keys 1 to 3
@@ -51,17 +52,21 @@ pub enum DebugView {
     Specular,
     /// The number of lights walked, a heat map.
     LightCount,
+    /// The visibility `S` of the shadow-casting lights, grey: its mean over
+    /// those that reach the point with `N.L > 0` (white where none does).
+    Visibility,
 }
 
 impl DebugView {
     /// Every view, in the order the cycle key visits them.
-    pub const ALL: [Self; 6] = [
+    pub const ALL: [Self; 7] = [
         Self::Off,
         Self::Normals,
         Self::NDotL,
         Self::Attenuation,
         Self::Specular,
         Self::LightCount,
+        Self::Visibility,
     ];
 
     /// The next view in [`ALL`](Self::ALL), after the last the first.
@@ -79,6 +84,7 @@ impl DebugView {
             Self::Attenuation => "attenuation x spot",
             Self::Specular => "specular factor",
             Self::LightCount => "lights walked (heat map)",
+            Self::Visibility => "shadow visibility S",
         }
     }
 }
@@ -139,9 +145,44 @@ pub fn debug_sums(
     (n, sums)
 }
 
+/// The mean visibility `S` of the shadow-casting lights (with the shadow
+/// toggle on) that light `point` (attenuation times spot factor above 0,
+/// `N.L > 0`), each `visibility(i, light)`; 1 where none does
+/// ([`DebugView::Visibility`]).
+pub fn mean_visibility(
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: impl Into<Viewer>,
+    mut visibility: impl FnMut(usize, &Light) -> f32,
+) -> f32 {
+    let v = eye.into().view_vector(point.position, point.normal);
+    let n = shading_normal(point, v, lighting.two_sided);
+    let (mut sum, mut count) = (0.0, 0usize);
+    for (i, light) in lights.iter().enumerate() {
+        if !(light.shadows && lighting.toggles.light_kind_enabled(light.kind)) {
+            continue;
+        }
+        let Some((l, factor)) = light_arrival(light, point.position) else {
+            continue;
+        };
+        if factor > 0.0 && n.dot(l) > 0.0 {
+            sum += if lighting.toggles.shadows {
+                visibility(i, light)
+            } else {
+                1.0
+            };
+            count += 1;
+        }
+    }
+    if count == 0 { 1.0 } else { sum / count as f32 }
+}
+
 /// What `view` shows at `point` ([`DebugView::Off`]: black; the picture is
 /// the equation's), with `walked` the number of lights walked there (for
-/// [`DebugView::LightCount`]).
+/// [`DebugView::LightCount`]) and `visibility(i, light)` each shadow-casting
+/// light's `S` there (for [`DebugView::Visibility`]).
+#[allow(clippy::too_many_arguments)]
 pub fn debug_color(
     view: DebugView,
     material: &Material,
@@ -150,11 +191,13 @@ pub fn debug_color(
     point: &SurfacePoint,
     eye: impl Into<Viewer>,
     walked: usize,
+    visibility: impl FnMut(usize, &Light) -> f32,
 ) -> Vec3 {
     let grey = |x: f32| Vec3::splat(x.clamp(0.0, 1.0));
     match view {
         DebugView::Off => Vec3::ZERO,
         DebugView::LightCount => heat_map(walked),
+        DebugView::Visibility => grey(mean_visibility(lights, lighting, point, eye, visibility)),
         _ => {
             let (n, sums) = debug_sums(material, lights, lighting, point, eye);
             match view {

@@ -35,6 +35,7 @@ pub mod explain;
 pub mod fog;
 mod modes;
 pub mod raster;
+pub mod visibility;
 
 pub use modes::{PhongInterpolation, ShadingMode};
 
@@ -166,6 +167,9 @@ pub struct Light {
     /// Whether the light fades out towards its `range` (the attenuation is
     /// multiplied by [`range_window`]) instead of stopping there.
     pub smooth_range: bool,
+    /// Whether the light casts shadows: its diffuse and specular terms are
+    /// scaled by its visibility `S` at the point ([`visibility`]).
+    pub shadows: bool,
 }
 
 impl Default for Light {
@@ -183,6 +187,7 @@ impl Default for Light {
             spot_cos_cutoff: 0.0,
             range: f32::INFINITY,
             smooth_range: false,
+            shadows: false,
         }
     }
 }
@@ -241,6 +246,9 @@ pub struct Toggles {
     pub specular: bool,
     /// The emissive term is added.
     pub emissive: bool,
+    /// The lights whose `shadows` is on cast them: their diffuse and
+    /// specular terms are scaled by their visibility `S` ([`visibility`]).
+    pub shadows: bool,
 }
 
 impl Default for Toggles {
@@ -260,6 +268,7 @@ impl Toggles {
         diffuse: true,
         specular: true,
         emissive: true,
+        shadows: true,
     };
 
     /// Whether lights of `kind` contribute.

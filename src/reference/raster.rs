@@ -49,6 +49,10 @@ use super::{
     explain::{Explanation, Rgb, explain},
     fog::{Fog, apply_fog},
     output_byte, shade_mapped, shade_terms,
+    visibility::{
+        Occluders, SlotFactors, VERTEX_SHADOW_SLOTS, Visibility, shadowed_lights, slot_factors,
+        slot_terms, vertex_shadow_slots, without_slot_direct_terms,
+    },
 };
 
 /// Bits of subpixel precision of the screen positions: 8, as lavapipe
@@ -61,9 +65,13 @@ const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
 const GUARD_BAND: f32 = 8.0;
 
 /// The most varyings a vertex carries: the world position (3) and UV (2),
-/// and Gouraud's three parts for each face (18), or Phong's normal and
-/// tangent (7).
-const MAX_VARYINGS: usize = 23;
+/// and Gouraud's three parts for each face (18) with the shadow slots'
+/// factors for each face (16), or Phong's normal and tangent (7).
+const MAX_VARYINGS: usize = 39;
+
+/// Where the shadow slots' factors start among Gouraud's shading varyings:
+/// after the colours (two faces, three parts each at most).
+const SLOT_VARYINGS: usize = 18;
 
 /// A triangle mesh in its object's local space.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -199,6 +207,8 @@ pub struct RasterObject {
     pub world_from_local: Mat4,
     /// Its material.
     pub material: RasterMaterial,
+    /// Whether shadows fall on it (Bevy's `NotShadowReceiver` clears it).
+    pub receive_shadows: bool,
 }
 
 /// Bevy's perspective camera: infinite reverse-Z projection.
@@ -270,6 +280,12 @@ pub struct RasterScene {
     pub debug_view: DebugView,
     /// The camera.
     pub camera: RasterCamera,
+    /// The triangles that cast shadows, for the shadow rays of the lights
+    /// whose `shadows` is on ([`super::visibility`]).
+    pub occluders: Occluders,
+    /// What each [`OccluderId::object`](super::visibility::OccluderId::object)
+    /// is called (for [`trace`]).
+    pub occluder_names: Vec<String>,
 }
 
 impl RasterScene {
@@ -290,11 +306,48 @@ impl RasterScene {
         m.interpolation.unwrap_or(self.interpolation)
     }
 
+    /// Whether shadows fall on `object`: the toggle is on, some light casts
+    /// them and the object receives them.
+    fn shadows_on(&self, object: &RasterObject) -> bool {
+        self.lighting.toggles.shadows
+            && object.receive_shadows
+            && self.lights.iter().any(|l| l.shadows)
+    }
+
+    /// The visibility `S` of `light` at `position` on a face with normal
+    /// `face_normal`, by a shadow ray.
+    fn visibility(&self, light: &Light, position: Vec3, face_normal: Vec3) -> f32 {
+        self.occluders
+            .visibility(light, position, face_normal)
+            .factor()
+    }
+
     /// The lit colour of `m` at `point`: the equation with the maps' texels
     /// (RGBA mode), or the palette's colour of the lit index (colour-index
-    /// mode).
-    fn lit_color(&self, m: &RasterMaterial, point: &SurfacePoint, texels: Texels) -> Vec3 {
+    /// mode). With a shadow `site` (the point a shadow ray starts from, and
+    /// its face's normal), each shadow-casting light's direct terms are
+    /// scaled by its visibility there.
+    fn lit_color(
+        &self,
+        m: &RasterMaterial,
+        point: &SurfacePoint,
+        texels: Texels,
+        site: Option<(Vec3, Vec3)>,
+    ) -> Vec3 {
         let viewer = self.viewer_of(m);
+        let mut shadowed = Vec::new();
+        let lights = match site {
+            Some((position, face_normal)) => {
+                shadowed_lights(
+                    &self.lights,
+                    &self.lighting.toggles,
+                    |_, light| self.visibility(light, position, face_normal),
+                    &mut shadowed,
+                );
+                &shadowed[..]
+            }
+            None => &self.lights[..],
+        };
         if self.debug_view != DebugView::Off {
             let walked = self
                 .lights
@@ -309,6 +362,12 @@ impl RasterScene {
                 point,
                 viewer,
                 walked,
+                |_, light| match site {
+                    Some((position, face_normal)) if self.lighting.toggles.shadows => {
+                        self.visibility(light, position, face_normal)
+                    }
+                    _ => 1.0,
+                },
             );
         }
         match &self.palette {
@@ -317,20 +376,13 @@ impl RasterScene {
                 color_index(
                     &m.material,
                     m.color_indices,
-                    &self.lights,
+                    lights,
                     &self.lighting,
                     point,
                     viewer,
                 ),
             ),
-            None => shade_mapped(
-                &m.material,
-                &self.lights,
-                &self.lighting,
-                point,
-                viewer,
-                texels,
-            ),
+            None => shade_mapped(&m.material, lights, &self.lighting, point, viewer, texels),
         }
     }
 }
@@ -470,13 +522,32 @@ fn vertex_stage(
     let textured = has_maps(m) && mesh.uvs.is_some();
     let viewer = scene.viewer_of(m);
     let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
+    // With shadows, the shadow slots' direct terms leave the colours for
+    // their factors (`super::visibility::VERTEX_SHADOW_SLOTS`).
+    let slots = gouraud_shadow_slots(scene, object);
+    let base_lights = without_slot_direct_terms(&scene.lights, &slots);
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
         let point = SurfacePoint {
             position,
             normal,
             front_facing: front,
         };
-        shade_terms(&m.material, &scene.lights, &scene.lighting, &point, viewer)
+        shade_terms(&m.material, &base_lights, &scene.lighting, &point, viewer)
+    };
+    let factors = |position: Vec3, normal: Vec3, front: bool| {
+        let point = SurfacePoint {
+            position,
+            normal,
+            front_facing: front,
+        };
+        slot_factors(
+            &m.material,
+            &scene.lights,
+            &scene.lighting,
+            &slots,
+            &point,
+            viewer,
+        )
     };
     let mut vertices = [0, 1, 2].map(|k| ClipVertex {
         clip: clip_from_world * world[k].extend(1.0),
@@ -501,7 +572,7 @@ fn vertex_stage(
                         normal: normals[k],
                         front_facing: front,
                     };
-                    scene.lit_color(m, &point, Texels::NONE)
+                    scene.lit_color(m, &point, Texels::NONE, None)
                 };
                 let back = color(!scene.lighting.two_sided);
                 [color(true), back]
@@ -541,7 +612,7 @@ fn vertex_stage(
                 } else {
                     front
                 };
-                if textured {
+                let mut values: Vec<f32> = if textured {
                     let (f, b) = (front.clamped(), back.clamped());
                     [
                         f.ambient_diffuse,
@@ -561,7 +632,21 @@ fn vertex_stage(
                         .iter()
                         .flat_map(|c| c.to_array())
                         .collect()
+                };
+                if !slots.is_empty() {
+                    let front = factors(world[k], normals[k], true);
+                    let back = if scene.lighting.two_sided {
+                        factors(world[k], normals[k], false)
+                    } else {
+                        front
+                    };
+                    values.resize(SLOT_VARYINGS, 0.0);
+                    for f in [front, back] {
+                        values.extend(f.diffuse);
+                        values.extend(f.specular);
+                    }
                 }
+                values
             }
         };
         if shading_linear {
@@ -685,15 +770,15 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                     continue;
                 }
                 let m = &object.material;
-                let constant =
-                    m.shading == ShadingMode::Flat && !(has_maps(m) || m.alpha_cutoff.is_some());
+                let constant = m.shading == ShadingMode::Flat
+                    && !(has_maps(m) || m.alpha_cutoff.is_some() || scene.shadows_on(object));
                 let flat_color = constant.then(|| {
                     let point = SurfacePoint {
                         position: flat_position,
                         normal: face_normal,
                         front_facing,
                     };
-                    scene.lit_color(m, &point, Texels::NONE)
+                    scene.lit_color(m, &point, Texels::NONE, None)
                 });
                 let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
                 let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
@@ -888,6 +973,18 @@ fn walk_row(tri: &ScreenTriangle, y: u32, mut visit: impl FnMut(u32, Fragment), 
     }
 }
 
+/// The shadow slots a Gouraud vertex of `object` sends factors for: the
+/// first [`VERTEX_SHADOW_SLOTS`] shadow-casting lights, where shadows fall
+/// on it in RGBA mode without a debug view (none otherwise: every light is
+/// in the vertex's colour).
+fn gouraud_shadow_slots(scene: &RasterScene, object: &RasterObject) -> Vec<usize> {
+    if scene.shadows_on(object) && scene.palette.is_none() && scene.debug_view == DebugView::Off {
+        vertex_shadow_slots(&scene.lights)
+    } else {
+        Vec::new()
+    }
+}
+
 /// Whether a material has any texture map that multiplies a part of the
 /// equation.
 fn has_maps(m: &RasterMaterial) -> bool {
@@ -924,6 +1021,11 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
     };
     let front = tri.front_facing;
+    // Where shadow rays start: this pixel's point, off its face.
+    let position = f.vec3_perspective(POSITION);
+    let site = scene
+        .shadows_on(object)
+        .then_some((position, tri.face_normal));
     let lit = match m.shading {
         ShadingMode::Flat => tri.flat_color.unwrap_or_else(|| {
             let point = SurfacePoint {
@@ -931,8 +1033,17 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal: tri.face_normal,
                 front_facing: front,
             };
-            scene.lit_color(m, &point, texels)
+            scene.lit_color(m, &point, texels, site)
         }),
+        ShadingMode::Gouraud if scene.debug_view == DebugView::Visibility && site.is_some() => {
+            // The visibility view, per pixel (the vertex saw no shadow).
+            let point = SurfacePoint {
+                position,
+                normal: tri.face_normal,
+                front_facing: front,
+            };
+            scene.lit_color(m, &point, Texels::NONE, site)
+        }
         ShadingMode::Gouraud if scene.debug_view != DebugView::Off => {
             f.shading(tri.layout, if front { 0 } else { 1 })
         }
@@ -941,16 +1052,48 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             palette_color(scene.palette.as_deref().unwrap_or_default(), index)
         }
         ShadingMode::Gouraud => {
+            // What the shadow slots' lights bring here, scaled by S.
+            let slots = gouraud_shadow_slots(scene, object);
+            let slot = (!slots.is_empty()).then(|| {
+                let at = SLOT_VARYINGS + if front { 0 } else { 2 * VERTEX_SHADOW_SLOTS };
+                let mut factors = SlotFactors::default();
+                for k in 0..VERTEX_SHADOW_SLOTS {
+                    factors.diffuse[k] = f.shading_value(tri.layout, at + k);
+                    factors.specular[k] = f.shading_value(tri.layout, at + VERTEX_SHADOW_SLOTS + k);
+                }
+                let mut s = [1.0; VERTEX_SHADOW_SLOTS];
+                for (k, &i) in slots.iter().enumerate() {
+                    s[k] = scene.visibility(&scene.lights[i], position, tri.face_normal);
+                }
+                slot_terms(
+                    &m.material,
+                    &scene.lights,
+                    &scene.lighting.toggles,
+                    &slots,
+                    &factors,
+                    s,
+                )
+            });
             if has_maps(m) && mesh.uvs.is_some() {
                 let base = if front { 0 } else { 3 };
-                let terms = ShadedTerms {
+                let mut terms = ShadedTerms {
                     ambient_diffuse: f.shading(tri.layout, base),
                     emissive: f.shading(tri.layout, base + 1),
                     specular: f.shading(tri.layout, base + 2),
                 };
+                if let Some(slot) = slot {
+                    terms.ambient_diffuse += slot.ambient_diffuse;
+                    terms.specular += slot.specular;
+                }
                 super::gouraud_textured_color(terms, texels)
             } else {
-                f.shading(tri.layout, if front { 0 } else { 1 })
+                let color = f.shading(tri.layout, if front { 0 } else { 1 });
+                match slot {
+                    Some(slot) => {
+                        (color + slot.ambient_diffuse + slot.specular).clamp(Vec3::ZERO, Vec3::ONE)
+                    }
+                    None => color,
+                }
             }
         }
         ShadingMode::Phong => {
@@ -967,11 +1110,11 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal = super::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
             }
             let point = SurfacePoint {
-                position: f.vec3_perspective(POSITION),
+                position,
                 normal,
                 front_facing: front,
             };
-            scene.lit_color(m, &point, texels)
+            scene.lit_color(m, &point, texels, site)
         }
     };
     if scene.debug_view != DebugView::Off {
@@ -1066,6 +1209,11 @@ pub struct PixelTrace {
     /// The equation at the pixel (Phong), at the first vertex (flat), or at
     /// each vertex (Gouraud).
     pub equations: Vec<Explanation>,
+    /// Each shadow-casting light (its index in [`RasterScene::lights`])
+    /// and whether it reaches the pixel's point, by a shadow ray: what
+    /// blocks it (the object's name, the triangle) or lit. Empty where no
+    /// shadow falls (no caster, the toggle off, the object receives none).
+    pub shadows: Vec<(usize, Visibility, Option<String>)>,
     /// The colour written.
     pub color: Vec3,
     /// Its bytes.
@@ -1169,6 +1317,27 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
             .collect(),
     };
     let byte = |i: usize| output_byte(color[i], scene.writes_display());
+    let position = f.vec3_perspective(POSITION);
+    let shadows = if scene.shadows_on(object) {
+        scene
+            .lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.shadows)
+            .map(|(i, light)| {
+                let v = scene.occluders.visibility(light, position, tri.face_normal);
+                let name = match v {
+                    Visibility::Shadowed { occluder, .. } => {
+                        scene.occluder_names.get(occluder.object as usize).cloned()
+                    }
+                    Visibility::Lit => None,
+                };
+                (i, v, name)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     Some(PixelTrace {
         pixel: (x, y),
         object: tri.object,
@@ -1192,6 +1361,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
         values,
         along: f.along as f32,
         equations,
+        shadows,
         color,
         bytes: [byte(0), byte(1), byte(2), 255],
     })
@@ -1257,6 +1427,17 @@ impl fmt::Display for PixelTrace {
         }
         for e in &self.equations {
             writeln!(f, "{e}")?;
+        }
+        for (light, visibility, name) in &self.shadows {
+            match visibility {
+                Visibility::Lit => writeln!(f, "shadow ray to light {light}: lit (S = 1)")?,
+                Visibility::Shadowed { occluder, distance } => writeln!(
+                    f,
+                    "shadow ray to light {light}: blocked by {}, triangle {}, {distance:.3} from the point (S = 0)",
+                    name.as_deref().unwrap_or("an object"),
+                    occluder.triangle
+                )?,
+            }
         }
         write!(
             f,

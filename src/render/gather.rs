@@ -13,7 +13,7 @@ use bevy::{
 };
 
 use super::{
-    gpu_types::{GpuPhongLight, GpuPhongLights, flags},
+    gpu_types::{GpuPhongLight, GpuPhongLights, VERTEX_SHADOW_SLOTS, flags, shadow_word},
     light_grid::{LightGrid, LightGridLimits},
     shared_buffers::{UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES, shared_buffer},
 };
@@ -45,6 +45,8 @@ use crate::{
 pub struct PhongGatheredLights {
     lights: Vec<Light>,
     entities: Vec<Entity>,
+    /// Which of `lights` cast shadows, in order.
+    casters: Vec<u32>,
     lighting: reference::Lighting,
     color_space: PhongColorSpace,
     capacity: usize,
@@ -57,6 +59,7 @@ impl PhongGatheredLights {
         Self {
             lights: Vec::with_capacity(capacity),
             entities: Vec::with_capacity(capacity),
+            casters: Vec::new(),
             lighting: reference::Lighting::default(),
             color_space: PhongColorSpace::default(),
             capacity,
@@ -75,8 +78,11 @@ impl PhongGatheredLights {
     ) -> Self {
         let dropped = lights.len().saturating_sub(capacity);
         lights.truncate(capacity);
+        let mut casters = Vec::new();
+        collect_casters(&lights, &mut casters);
         Self {
             entities: vec![Entity::PLACEHOLDER; lights.len()],
+            casters,
             lights,
             lighting,
             color_space,
@@ -93,6 +99,31 @@ impl PhongGatheredLights {
     /// The entity each of [`lights`](Self::lights) comes from.
     pub fn entities(&self) -> &[Entity] {
         &self.entities
+    }
+
+    /// The indices (in [`lights`](Self::lights)) of the lights that cast
+    /// shadows, in order.
+    pub fn casters(&self) -> &[u32] {
+        &self.casters
+    }
+
+    /// Whether any light casts shadows.
+    pub fn casts_shadows(&self) -> bool {
+        !self.casters.is_empty()
+    }
+
+    /// The lights of the vertex-lighting shadow slots: the first
+    /// [`VERTEX_SHADOW_SLOTS`] that cast shadows.
+    pub fn vertex_shadow_slots(&self) -> &[u32] {
+        &self.casters[..self.casters.len().min(VERTEX_SHADOW_SLOTS)]
+    }
+
+    /// The vertex-lighting shadow slot of light `index`, if it has one.
+    pub fn vertex_shadow_slot(&self, index: usize) -> Option<u32> {
+        self.vertex_shadow_slots()
+            .iter()
+            .position(|&i| i as usize == index)
+            .map(|slot| slot as u32)
     }
 
     /// The scene-wide parameters in the working colour space.
@@ -136,6 +167,7 @@ impl PhongGatheredLights {
             (t.diffuse, flags::DIFFUSE),
             (t.specular, flags::SPECULAR),
             (t.emissive, flags::EMISSIVE),
+            (t.shadows, flags::SHADOWS),
             (self.lighting.two_sided, flags::TWO_SIDED),
             (
                 self.lighting.viewer == ViewerModel::Infinite,
@@ -156,6 +188,23 @@ impl PhongGatheredLights {
                 .iter()
                 .map(|light| GpuPhongLight::new(light, self.reach(light))),
         );
+        // The casters' words before the render world knows their shadow
+        // maps (`render::shadow_sources`): casting, their slot, no map yet.
+        for (i, &light) in self.casters.iter().enumerate() {
+            let slot = (i < VERTEX_SHADOW_SLOTS).then_some(i as u32);
+            out.lights[light as usize].shadow =
+                shadow_word::encode(shadow_word::SOURCE_NONE, 0, slot);
+        }
+        let slot_word = |k: usize| -> u32 {
+            let entry = |slot: usize| {
+                self.casters
+                    .get(slot)
+                    .filter(|_| slot < VERTEX_SHADOW_SLOTS)
+                    .map_or(0, |&i| (i + 1).min(0xffff))
+            };
+            entry(2 * k) | (entry(2 * k + 1) << 16)
+        };
+        out.shadow_slots = bevy::math::UVec2::new(slot_word(0), slot_word(1));
         out.ambient = self.lighting.global_ambient;
         out.count = self.lights.len() as u32;
         out.grid_origin = grid.origin;
@@ -192,6 +241,13 @@ impl PhongGatheredLights {
     }
 }
 
+/// Writes the indices of the lights that cast shadows into `out` (its
+/// storage reused).
+fn collect_casters(lights: &[Light], out: &mut Vec<u32>) {
+    out.clear();
+    out.extend((0..lights.len() as u32).filter(|&i| lights[i as usize].shadows));
+}
+
 /// Scratch space reused from frame to frame, so that gathering allocates
 /// nothing in steady state.
 #[derive(Default)]
@@ -200,6 +256,7 @@ pub struct GatherScratch {
     entities: Vec<Entity>,
     warned: EntityHashSet,
     warned_capacity: bool,
+    warned_slots: bool,
 }
 
 impl GatherScratch {
@@ -322,6 +379,17 @@ pub fn gather_phong_lights(
         let scratch = &mut *scratch;
         core::mem::swap(&mut gathered.lights, &mut scratch.lights);
         core::mem::swap(&mut gathered.entities, &mut scratch.entities);
+        collect_casters(&gathered.lights, &mut gathered.casters);
+        if gathered.casters.len() > VERTEX_SHADOW_SLOTS && !scratch.warned_slots {
+            scratch.warned_slots = true;
+            warn!(
+                "bevy_phong: {} lights cast shadows; Gouraud and flat-per-vertex shading \
+                 shade the first {VERTEX_SHADOW_SLOTS} (in point, directional, spot order) \
+                 with their shadows and light with the others as if nothing were in the way \
+                 (Phong and flat-per-pixel shading shade them all). (Warned once.)",
+                gathered.casters.len()
+            );
+        }
         gathered.lighting = lighting;
         gathered.color_space = space;
         gathered.dropped = dropped;
@@ -395,6 +463,9 @@ pub(crate) struct PendingLightUpload {
     lights: Vec<u8>,
     grid: Vec<u8>,
     pending: bool,
+    /// The light buffer was rewritten this frame (the shadow words then
+    /// have to be written again, `render::shadow_sources`).
+    pub(crate) written: bool,
 }
 
 /// Copies a changed [`PhongLightUpload`] into the render world (into storage
@@ -437,6 +508,7 @@ pub(crate) fn write_phong_light_upload(
     {
         queue.write_buffer(&lights.buffer, 0, &pending.lights);
         queue.write_buffer(&grid.buffer, 0, &pending.grid);
+        pending.written = true;
     }
     pending.pending = false;
 }

@@ -30,7 +30,63 @@ pub mod flags {
     pub const DISPLAY_SPACE: u32 = 1 << 5;
     /// OpenGL's infinite viewer: `V` is the camera's backward axis.
     pub const INFINITE_VIEWER: u32 = 1 << 6;
+    /// Shadows are on ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows)).
+    pub const SHADOWS: u32 = 1 << 7;
 }
+
+/// The fields of [`GpuPhongLight::shadow`]: where the light's shadow map is
+/// and which vertex-lighting slot it has. `phong_types.wgsl` gets them as
+/// shader defs ([`shader_constant_defs`]).
+pub mod shadow_word {
+    /// The light's index in Bevy's clustered lights (its stand-in's, or the
+    /// Bevy light's own): the `light_id` of `bevy_pbr::shadows`'s
+    /// `fetch_point_shadow` and `fetch_spot_shadow`.
+    pub const INDEX_MASK: u32 = 0x00ff_ffff;
+    /// Where the source (below) starts.
+    pub const SOURCE_SHIFT: u32 = 24;
+    /// No shadow map (yet): the light reaches everywhere.
+    pub const SOURCE_NONE: u32 = 0;
+    /// A cube map: `fetch_point_shadow`.
+    pub const SOURCE_CUBE: u32 = 1;
+    /// A spot light's map: `fetch_spot_shadow`.
+    pub const SOURCE_SPOT: u32 = 2;
+    /// A directional light's cascades: the shader finds the Bevy directional
+    /// light of the same direction with shadows in the view's lights.
+    pub const SOURCE_DIRECTIONAL: u32 = 3;
+    /// Where the vertex-lighting slot plus one (0: none) starts, 3 bits.
+    pub const SLOT_SHIFT: u32 = 28;
+    /// The light casts shadows (its `shadows` is on).
+    pub const CASTS: u32 = 1 << 31;
+
+    /// The word of a light that casts shadows, with source `source`, Bevy
+    /// index `index` and vertex slot `slot`.
+    pub fn encode(source: u32, index: u32, slot: Option<u32>) -> u32 {
+        CASTS
+            | (index & INDEX_MASK)
+            | ((source & 3) << SOURCE_SHIFT)
+            | (slot.map_or(0, |s| (s + 1) & 7) << SLOT_SHIFT)
+    }
+
+    /// The word with another source and index, the slot kept.
+    pub fn with_source(word: u32, source: u32, index: u32) -> u32 {
+        (word & !(INDEX_MASK | (3 << SOURCE_SHIFT)))
+            | (index & INDEX_MASK)
+            | ((source & 3) << SOURCE_SHIFT)
+    }
+}
+
+/// Where the lights start in the light buffer: the size of its header
+/// (`PhongLights` before `lights`, std430 and std140 alike).
+pub const LIGHTS_HEADER_BYTES: u64 = 64;
+/// One light's size in the light buffer ([`GpuPhongLight`]).
+pub const LIGHT_BYTES: u64 = 96;
+/// Where [`GpuPhongLight::shadow`] is in a light: the render world writes
+/// it there alone when Bevy's index of the light's shadow map changes.
+pub const LIGHT_SHADOW_OFFSET: u64 = 92;
+
+/// How many shadow-casting lights the vertex-lighting modes shade with
+/// their visibility (the reference's).
+pub use crate::reference::visibility::VERTEX_SHADOW_SLOTS;
 
 /// The number `PHONG_DEBUG_VIEW` carries for each [`DebugView`] (0 for
 /// [`DebugView::Off`], which sets no def); `phong_types.wgsl` gets them as
@@ -43,6 +99,7 @@ pub fn debug_view_id(view: DebugView) -> u32 {
         DebugView::Attenuation => 3,
         DebugView::Specular => 4,
         DebugView::LightCount => 5,
+        DebugView::Visibility => 6,
     }
 }
 
@@ -74,6 +131,17 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_FLAG_TWO_SIDED", flags::TWO_SIDED),
         uint("PHONG_FLAG_DISPLAY_SPACE", flags::DISPLAY_SPACE),
         uint("PHONG_FLAG_INFINITE_VIEWER", flags::INFINITE_VIEWER),
+        uint("PHONG_FLAG_SHADOWS", flags::SHADOWS),
+        uint("PHONG_SHADOW_INDEX_MASK", shadow_word::INDEX_MASK),
+        uint("PHONG_SHADOW_SOURCE_SHIFT", shadow_word::SOURCE_SHIFT),
+        uint("PHONG_SHADOW_SOURCE_CUBE", shadow_word::SOURCE_CUBE),
+        uint("PHONG_SHADOW_SOURCE_SPOT", shadow_word::SOURCE_SPOT),
+        uint(
+            "PHONG_SHADOW_SOURCE_DIRECTIONAL",
+            shadow_word::SOURCE_DIRECTIONAL,
+        ),
+        uint("PHONG_SHADOW_SLOT_SHIFT", shadow_word::SLOT_SHIFT),
+        uint("PHONG_SHADOW_CASTS", shadow_word::CASTS),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
         uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),
         uint(
@@ -84,6 +152,10 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint(
             "PHONG_DEBUG_LIGHT_COUNT",
             debug_view_id(DebugView::LightCount),
+        ),
+        uint(
+            "PHONG_DEBUG_VISIBILITY",
+            debug_view_id(DebugView::Visibility),
         ),
         uint(
             "PHONG_DEBUG_HEAT_MAP_FULL",
@@ -208,6 +280,9 @@ pub struct GpuPhongLight {
     /// ([`reference::range_window`](crate::reference::range_window)), 0
     /// where it does not.
     pub window_inverse_range: f32,
+    /// Its shadow map and vertex slot ([`shadow_word`]); 0 for a light
+    /// without shadows.
+    pub shadow: u32,
 }
 
 impl GpuPhongLight {
@@ -235,6 +310,7 @@ impl GpuPhongLight {
             } else {
                 0.0
             },
+            shadow: 0,
         }
     }
 }
@@ -260,6 +336,9 @@ pub struct GpuPhongLights {
     pub grid_global_offset: u32,
     /// How many lights are on the global list.
     pub grid_global_count: u32,
+    /// The lights in the [`VERTEX_SHADOW_SLOTS`] vertex-lighting slots, each
+    /// as its index plus one in 16 bits (0: the slot is empty), two per word.
+    pub shadow_slots: bevy::math::UVec2,
     /// Always `capacity` entries long, so the buffer never changes size.
     #[shader(size(runtime))]
     pub lights: Vec<GpuPhongLight>,

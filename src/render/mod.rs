@@ -14,6 +14,7 @@ mod gather;
 mod gpu_types;
 mod light_grid;
 mod palette;
+mod shadow_sources;
 mod shared_buffers;
 
 pub(crate) use gather::{
@@ -22,11 +23,15 @@ pub(crate) use gather::{
 pub use gather::{PhongGatheredLights, PhongLightUpload, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{
     GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT,
-    KIND_SPOT, debug_view_id, flags, shader_constant_defs,
+    KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, VERTEX_SHADOW_SLOTS,
+    debug_view_id, flags, shader_constant_defs, shadow_word,
 };
 pub use light_grid::{LightGrid, LightGridLimits};
 pub(crate) use palette::palette_buffer;
 pub use palette::upload_phong_palette;
+pub(crate) use shadow_sources::{
+    ShadowSources, ShadowStandInMap, extract_shadow_sources, write_shadow_words,
+};
 pub use shared_buffers::{
     UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES,
     UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
@@ -41,10 +46,11 @@ use bevy::{
 
 /// The import paths of the WGSL modules, for users writing their own shaders
 /// on top of the crate's.
-pub const SHADER_IMPORT_PATHS: [&str; 4] = [
+pub const SHADER_IMPORT_PATHS: [&str; 5] = [
     "bevy_phong::types",
     "bevy_phong::bindings",
     "bevy_phong::lighting",
+    "bevy_phong::shadows",
     "bevy_phong::shading",
 ];
 
@@ -63,6 +69,8 @@ pub(crate) fn embed_shaders(app: &mut App) {
         |settings: &mut ShaderSettings| settings.shader_defs = shader_constant_defs()
     );
     load_shader_library!(app, "shaders/phong_lighting.wgsl");
+    load_shader_library!(app, "shaders/phong_shadows.wgsl");
     load_shader_library!(app, "shaders/phong_shading.wgsl");
     embedded_asset!(app, "shaders/phong_material.wgsl");
+    embedded_asset!(app, "shaders/phong_prepass.wgsl");
 }

@@ -2,6 +2,7 @@
 //! its materials, lights, objects and the global settings were changed at run
 //! time (the room's live parameters), as a scene file again.
 
+use bevy::light::{NotShadowCaster, NotShadowReceiver};
 use bevy::prelude::*;
 
 use super::format::{PhongScene, SceneLight, SceneLighting, SceneMaterial, SceneTransform, rgb};
@@ -73,6 +74,9 @@ impl SceneLight {
                     out.ambient = rgb(l.ambient_color);
                     out.diffuse = l.diffuse_color.map(rgb);
                     out.specular = l.specular_color.map(rgb);
+                    out.shadows = l.shadows;
+                    out.shadow_depth_bias = l.shadow_depth_bias;
+                    out.shadow_normal_bias = l.shadow_normal_bias;
                     Self::Point(out)
                 }
                 None => self.clone(),
@@ -92,6 +96,9 @@ impl SceneLight {
                     out.ambient = rgb(l.ambient_color);
                     out.diffuse = l.diffuse_color.map(rgb);
                     out.specular = l.specular_color.map(rgb);
+                    out.shadows = l.shadows;
+                    out.shadow_depth_bias = l.shadow_depth_bias;
+                    out.shadow_normal_bias = l.shadow_normal_bias;
                     Self::Spot(out)
                 }
                 None => self.clone(),
@@ -105,6 +112,9 @@ impl SceneLight {
                     out.ambient = rgb(l.ambient_color);
                     out.diffuse = l.diffuse_color.map(rgb);
                     out.specular = l.specular_color.map(rgb);
+                    out.shadows = l.shadows;
+                    out.shadow_depth_bias = l.shadow_depth_bias;
+                    out.shadow_normal_bias = l.shadow_normal_bias;
                     Self::Directional(out)
                 }
                 None => self.clone(),
@@ -142,6 +152,8 @@ impl PhongScene {
                     if let Some(t) = entity.get::<Transform>() {
                         object.transform = SceneTransform::from_transform(t);
                     }
+                    object.cast_shadows = !entity.contains::<NotShadowCaster>();
+                    object.receive_shadows = !entity.contains::<NotShadowReceiver>();
                     let name = object.material.clone();
                     let material = entity
                         .get::<MeshMaterial3d<PhongMaterial>>()

@@ -451,6 +451,22 @@ pub struct SceneObject {
     /// Where it is.
     #[serde(default)]
     pub transform: SceneTransform,
+    /// Whether it casts shadows (else it gets Bevy's `NotShadowCaster`).
+    /// Default `true`.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub cast_shadows: bool,
+    /// Whether shadows fall on it (else it gets Bevy's
+    /// `NotShadowReceiver`). Default `true`.
+    #[serde(default = "yes", skip_serializing_if = "is_yes")]
+    pub receive_shadows: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_yes(value: &bool) -> bool {
+    *value
 }
 
 /// A light: `Point(..)`, `Directional(..)` or `Spot(..)` with the fields of
@@ -494,6 +510,13 @@ pub struct ScenePointLight {
     pub diffuse: Option<Rgb>,
     /// Specular colour instead of `color`. Default none.
     pub specular: Option<Rgb>,
+    /// Whether the light casts shadows. Default `false`; see
+    /// [`PhongPointLight::shadows`].
+    pub shadows: bool,
+    /// Shadow-map depth bias (world units). Default the component's.
+    pub shadow_depth_bias: f32,
+    /// Shadow-map normal bias (texels). Default the component's.
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for ScenePointLight {
@@ -510,6 +533,9 @@ impl Default for ScenePointLight {
             ambient: rgb(l.ambient_color),
             diffuse: l.diffuse_color.map(rgb),
             specular: l.specular_color.map(rgb),
+            shadows: l.shadows,
+            shadow_depth_bias: l.shadow_depth_bias,
+            shadow_normal_bias: l.shadow_normal_bias,
         }
     }
 }
@@ -532,6 +558,13 @@ pub struct SceneDirectionalLight {
     pub diffuse: Option<Rgb>,
     /// Specular colour instead of `color`. Default none.
     pub specular: Option<Rgb>,
+    /// Whether the light casts shadows. Default `false`; see
+    /// [`PhongDirectionalLight::shadows`].
+    pub shadows: bool,
+    /// Shadow-map depth bias (world units). Default the component's.
+    pub shadow_depth_bias: f32,
+    /// Shadow-map normal bias (texels). Default the component's.
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for SceneDirectionalLight {
@@ -544,6 +577,9 @@ impl Default for SceneDirectionalLight {
             ambient: rgb(l.ambient_color),
             diffuse: l.diffuse_color.map(rgb),
             specular: l.specular_color.map(rgb),
+            shadows: l.shadows,
+            shadow_depth_bias: l.shadow_depth_bias,
+            shadow_normal_bias: l.shadow_normal_bias,
         }
     }
 }
@@ -579,6 +615,13 @@ pub struct SceneSpotLight {
     pub diffuse: Option<Rgb>,
     /// Specular colour instead of `color`. Default none.
     pub specular: Option<Rgb>,
+    /// Whether the light casts shadows. Default `false`; see
+    /// [`PhongSpotLight::shadows`].
+    pub shadows: bool,
+    /// Shadow-map depth bias (world units). Default the component's.
+    pub shadow_depth_bias: f32,
+    /// Shadow-map normal bias (texels). Default the component's.
+    pub shadow_normal_bias: f32,
 }
 
 impl Default for SceneSpotLight {
@@ -598,6 +641,9 @@ impl Default for SceneSpotLight {
             ambient: rgb(l.ambient_color),
             diffuse: l.diffuse_color.map(rgb),
             specular: l.specular_color.map(rgb),
+            shadows: l.shadows,
+            shadow_depth_bias: l.shadow_depth_bias,
+            shadow_normal_bias: l.shadow_normal_bias,
         }
     }
 }

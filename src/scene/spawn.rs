@@ -5,8 +5,12 @@
 use std::collections::BTreeMap;
 
 use bevy::{
-    asset::AssetLoadFailedEvent, ecs::query::QueryState, gltf::GltfAssetLabel,
-    platform::collections::HashMap, prelude::*,
+    asset::AssetLoadFailedEvent,
+    ecs::query::QueryState,
+    gltf::GltfAssetLabel,
+    light::{NotShadowCaster, NotShadowReceiver},
+    platform::collections::HashMap,
+    prelude::*,
 };
 
 use super::{
@@ -172,6 +176,9 @@ impl ScenePointLight {
                 ambient_color: srgb(self.ambient),
                 diffuse_color: self.diffuse.map(srgb),
                 specular_color: self.specular.map(srgb),
+                shadows: self.shadows,
+                shadow_depth_bias: self.shadow_depth_bias,
+                shadow_normal_bias: self.shadow_normal_bias,
             },
             Transform::from_translation(v3(self.position)),
         )
@@ -193,6 +200,9 @@ impl SceneSpotLight {
                 ambient_color: srgb(self.ambient),
                 diffuse_color: self.diffuse.map(srgb),
                 specular_color: self.specular.map(srgb),
+                shadows: self.shadows,
+                shadow_depth_bias: self.shadow_depth_bias,
+                shadow_normal_bias: self.shadow_normal_bias,
             },
             Transform {
                 translation: v3(self.position),
@@ -290,13 +300,19 @@ impl PhongScene {
             let mesh = object
                 .mesh
                 .to_mesh(&mut world.resource_mut::<Assets<Mesh>>(), &assets);
-            let entity = world.spawn((
+            let mut entity = world.spawn((
                 Mesh3d(mesh),
                 MeshMaterial3d(material.clone()),
                 object.transform.to_transform(),
                 ChildOf(parent),
                 PhongSceneItem::Object(i),
             ));
+            if !object.cast_shadows {
+                entity.insert(NotShadowCaster);
+            }
+            if !object.receive_shadows {
+                entity.insert(NotShadowReceiver);
+            }
             spawned.push(entity.id());
         }
         for (i, light) in self.lights.iter().enumerate() {
@@ -311,6 +327,9 @@ impl PhongScene {
                         ambient_color: srgb(light.ambient),
                         diffuse_color: light.diffuse.map(srgb),
                         specular_color: light.specular.map(srgb),
+                        shadows: light.shadows,
+                        shadow_depth_bias: light.shadow_depth_bias,
+                        shadow_normal_bias: light.shadow_normal_bias,
                     },
                     look_rotation(light.direction),
                 )),

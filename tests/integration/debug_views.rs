@@ -59,7 +59,16 @@ fn the_views_sum_what_each_light_brings_by_hand() {
     assert_close(sums.specular, 1.25, 1e-5);
     // The grey views clamp to 1; the normals view is 0.5 N + 0.5.
     let color = |view, lights: &[Light]| {
-        debug_color(view, &material, lights, &lighting, &up_at_origin(), eye, 3)
+        debug_color(
+            view,
+            &material,
+            lights,
+            &lighting,
+            &up_at_origin(),
+            eye,
+            3,
+            |_, _| 1.0,
+        )
     };
     assert_close3(color(DebugView::NDotL, &[sun, bulb]), Vec3::ONE, EPS);
     assert_close3(color(DebugView::NDotL, &[sun]), Vec3::splat(0.5), 1e-5);
@@ -250,6 +259,7 @@ fn every_view_on_the_gpu_is_the_reference_within_one_step() {
                     &point,
                     eye.position,
                     grid.lights_at(hit).len(),
+                    |_, _| 1.0,
                 );
                 let seen = frame.pixel(x, y);
                 for c in 0..3 {

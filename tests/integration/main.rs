@@ -20,6 +20,7 @@
 //! - `color_index`: OpenGL's colour-index lighting, by hand and on the GPU.
 //! - `debug_views`: the debug views, by hand and on the GPU.
 //! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
+//! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
 
 mod color_index;
 mod debug_views;
@@ -40,6 +41,7 @@ mod sanitize;
 mod scene;
 mod shaders;
 mod shading;
+mod shadows;
 mod warnings;
 
 /// Asserts that two floats are within `eps`.

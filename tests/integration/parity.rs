@@ -635,6 +635,7 @@ fn cases() -> Vec<Case> {
             diffuse: on(4),
             specular: on(5),
             emissive: true,
+            shadows: true,
         });
         cases.push(c);
     }

@@ -108,6 +108,47 @@ fn two_apps_in_one_process_each_render_their_own_override() {
 }
 
 #[test]
+fn a_scene_wide_change_after_the_first_frame_reaches_the_gpu() {
+    let Some(mut r) = or_skip(HeadlessRenderer::new(WIDTH, HEIGHT)) else {
+        return;
+    };
+    spawn_sphere(&mut r, ShadingMode::Phong);
+    let phong = r.render().unwrap();
+    // The same scene with Gouraud shading on the material, no override.
+    let mut own = HeadlessRenderer::new(WIDTH, HEIGHT).unwrap();
+    spawn_sphere(&mut own, ShadingMode::Gouraud);
+    let expected_gouraud = own.render().unwrap();
+    assert_ne!(phong, expected_gouraud, "the modes differ");
+
+    // The override set once the material is prepared and drawn: resolved in
+    // the render world, the material asset untouched.
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Gouraud);
+    assert!(r.render().unwrap() == expected_gouraud, "Gouraud under G");
+    // A material prepared while the override is on gets it too: the sphere
+    // drawn with a new copy of its material.
+    let world = r.world_mut();
+    let (entity, handle) = world
+        .query::<(Entity, &MeshMaterial3d<PhongMaterial>)>()
+        .single(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .unwrap();
+    let mut materials = world.resource_mut::<Assets<PhongMaterial>>();
+    let copy = materials.get(&handle).unwrap().clone();
+    let copy = materials.add(copy);
+    world.entity_mut(entity).insert(MeshMaterial3d(copy));
+    assert!(
+        r.render().unwrap() == expected_gouraud,
+        "a new material too"
+    );
+    // And back to the material's own mode.
+    r.world_mut().resource_mut::<PhongShading>().override_mode = None;
+    assert!(
+        r.render().unwrap() == phong,
+        "Phong again without the override"
+    );
+}
+
+#[test]
 fn the_plugin_works_before_and_after_default_plugins() {
     let mut after = App::new();
     after.add_plugins((default_plugins(), PhongPlugin::default()));

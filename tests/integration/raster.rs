@@ -309,6 +309,7 @@ mod walk {
                     viewer: None,
                     interpolation: None,
                 },
+                receive_shadows: true,
             }],
             lights: vec![],
             lighting: Lighting {
@@ -330,6 +331,8 @@ mod walk {
                 width: SIZE,
                 height: SIZE,
             },
+            occluders: Default::default(),
+            occluder_names: Vec::new(),
         }
     }
 

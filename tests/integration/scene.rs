@@ -142,10 +142,10 @@ fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
     // The pipeline key: the pinned interpolation wins over the scene's
     // (screen-linear by default), the viewer becomes a key of its own.
     let key = both.key();
-    assert_eq!(key.interpolation, PhongInterpolation::Perspective);
-    assert_eq!(key.viewer, Some(ViewerModel::Local));
+    assert_eq!(key.interpolation(), PhongInterpolation::Perspective);
+    assert_eq!(key.viewer(), Some(ViewerModel::Local));
     assert_eq!(
-        scene.materials["plain"].to_material_values().key().viewer,
+        scene.materials["plain"].to_material_values().key().viewer(),
         None
     );
     // Written back: the pinned settings are there, a plain material writes

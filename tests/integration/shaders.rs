@@ -18,7 +18,7 @@ use std::{collections::HashMap, sync::OnceLock};
 use bevy::{
     app::PluginsState,
     log::LogPlugin,
-    math::{UVec3, Vec3, Vec4},
+    math::{UVec2, UVec3, Vec3, Vec4},
     prelude::*,
     render::{
         RenderPlugin,
@@ -30,11 +30,12 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, DebugView, PhongInterpolation, PhongMaterialKey, PhongPlugin, ShadingMode,
-    SpecularModel, ViewerModel,
+    ColorMode, DebugView, PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin,
+    PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel, ViewerModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::{
-        GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, SHADER_IMPORT_PATHS,
+        GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, LIGHT_BYTES,
+        LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, SHADER_IMPORT_PATHS,
     },
 };
 use naga::valid::Capabilities;
@@ -214,6 +215,18 @@ fn compose_and_validate(
 /// masking (every def appears with every other it can meet in a branch of
 /// the shader).
 fn all_keys() -> Vec<PhongMaterialKey> {
+    // The scene's settings, two-sided (a key of the double-sided materials).
+    let scene = |interpolation, color_mode, debug_view| {
+        PhongSceneKey::new(
+            PhongShading {
+                override_mode: None,
+                interpolation,
+                color_mode,
+                debug_view,
+            },
+            true,
+        )
+    };
     // (diffuse, normal, emissive, specular, alpha mask)
     let maps = [
         (false, false, false, false, false),
@@ -236,18 +249,15 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         keys.push(PhongMaterialKey {
                             specular_model,
                             double_sided,
-                            two_sided: double_sided,
                             textured,
                             normal_mapped,
                             emissive_textured,
                             specular_textured,
                             alpha_mask,
-                            shading,
+                            own_shading: shading,
                             flat_vertex_normals: specular_model == SpecularModel::Blinn,
-                            interpolation,
-                            viewer: None,
-                            color_mode: ColorMode::Rgba,
-                            debug_view: DebugView::Off,
+                            pinned: PinnedShading::default(),
+                            scene: scene(interpolation, ColorMode::Rgba, DebugView::Off),
                         });
                     }
                 }
@@ -266,18 +276,15 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Blinn,
                         double_sided,
-                        two_sided: double_sided,
                         textured: all_maps,
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
-                        shading,
+                        own_shading: shading,
                         flat_vertex_normals: all_maps,
-                        interpolation,
-                        viewer: None,
-                        color_mode: ColorMode::Index,
-                        debug_view: DebugView::Off,
+                        pinned: PinnedShading::default(),
+                        scene: scene(interpolation, ColorMode::Index, DebugView::Off),
                     });
                 }
             }
@@ -291,18 +298,15 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                 keys.push(PhongMaterialKey {
                     specular_model: SpecularModel::Phong,
                     double_sided: true,
-                    two_sided: true,
                     textured: all_maps,
                     normal_mapped: all_maps,
                     emissive_textured: all_maps,
                     specular_textured: all_maps,
                     alpha_mask: all_maps,
-                    shading,
+                    own_shading: shading,
                     flat_vertex_normals: all_maps,
-                    interpolation: PhongInterpolation::ScreenLinear,
-                    viewer: None,
-                    color_mode: ColorMode::Rgba,
-                    debug_view: view,
+                    pinned: PinnedShading::default(),
+                    scene: scene(PhongInterpolation::ScreenLinear, ColorMode::Rgba, view),
                 });
             }
         }
@@ -320,19 +324,53 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Phong,
                         double_sided: true,
-                        two_sided: true,
                         textured: all_maps,
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
-                        shading,
+                        own_shading: shading,
                         flat_vertex_normals: all_maps,
-                        interpolation: PhongInterpolation::Perspective,
-                        viewer: Some(viewer),
-                        color_mode,
-                        debug_view,
+                        pinned: PinnedShading {
+                            viewer: Some(viewer),
+                            interpolation: None,
+                        },
+                        scene: scene(PhongInterpolation::Perspective, color_mode, debug_view),
                     });
+                }
+            }
+        }
+    }
+    // Shadows (PHONG_SHADOWS, and the vertex modes' PHONG_SHADOW_SLOTS): every
+    // shading mode and interpolation, one- and two-sided, with no map and
+    // with every map, flat per pixel and per vertex; and colour-index mode
+    // and the visibility view in each mode.
+    for double_sided in [false, true] {
+        for all_maps in [false, true] {
+            for shading in ShadingMode::ALL {
+                for interpolation in [
+                    PhongInterpolation::ScreenLinear,
+                    PhongInterpolation::Perspective,
+                ] {
+                    for (color_mode, debug_view) in [
+                        (ColorMode::Rgba, DebugView::Off),
+                        (ColorMode::Index, DebugView::Off),
+                        (ColorMode::Rgba, DebugView::Visibility),
+                    ] {
+                        keys.push(PhongMaterialKey {
+                            specular_model: SpecularModel::Phong,
+                            double_sided,
+                            textured: all_maps,
+                            normal_mapped: all_maps,
+                            emissive_textured: all_maps,
+                            specular_textured: all_maps,
+                            alpha_mask: all_maps,
+                            own_shading: shading,
+                            flat_vertex_normals: all_maps,
+                            pinned: PinnedShading::default(),
+                            scene: scene(interpolation, color_mode, debug_view).with_shadows(true),
+                        });
+                    }
                 }
             }
         }
@@ -371,13 +409,14 @@ fn names(defs: Vec<ShaderDefVal>) -> Vec<String> {
 /// An entry point that exercises the crate's modules alone.
 const CRATE_ENTRY: &str = r#"
 #import bevy_phong::shading
+#import bevy_phong::shadows::no_shadows
 #import bevy_phong::lighting::{light_contribution, clamped_pow}
 #import bevy_phong::bindings::lights
 
 @fragment
 fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front_facing) f: bool) -> @location(0) vec4<f32> {
     let r = shading::reflectivities(vec3(1.0));
-    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)));
+    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)), no_shadows());
     let one = light_contribution(lights.lights[0], p, normalize(n), vec3(0.0, 1.0, 0.0), clamped_pow(0.5, 2.0));
     return shading::encode_output(c + one.diffuse * 0.0);
 }
@@ -385,7 +424,7 @@ fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front
 @vertex
 fn vertex(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>) -> @builtin(position) vec4<f32> {
     // The equation in the vertex stage too (Gouraud shading needs it there).
-    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0));
+    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0), no_shadows());
     return vec4(p + c * 0.0, 1.0);
 }
 "#;
@@ -399,6 +438,9 @@ fn crate_modules_compose_and_validate_for_every_key() {
     for key in all_keys() {
         let (names, mut values) = key_defs(&key);
         values.push(("MATERIAL_BIND_GROUP", 3));
+        // Shadows import Bevy's view bindings, which need the mesh
+        // pipeline's defs.
+        values.extend(MESH_PIPELINE_VALUES);
         let module = compose_and_validate(
             shaders,
             CRATE_ENTRY,
@@ -540,22 +582,9 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
     };
     let shaders = app_shaders();
     let source = shaders.material.source.as_str();
-    let base = PhongMaterialKey {
-        specular_model: SpecularModel::Phong,
-        double_sided: false,
-        two_sided: false,
-        textured: false,
-        normal_mapped: false,
-        emissive_textured: false,
-        specular_textured: false,
-        alpha_mask: false,
-        shading: ShadingMode::Gouraud,
-        flat_vertex_normals: false,
-        interpolation: PhongInterpolation::ScreenLinear,
-        viewer: None,
-        color_mode: ColorMode::Rgba,
-        debug_view: DebugView::Off,
-    };
+    let base = PhongMaterial::default()
+        .with_shading(ShadingMode::Gouraud)
+        .key();
     let outputs = |key: PhongMaterialKey, fog: bool| {
         let (mut names, mut values) = key_defs(&key);
         values.extend(MESH_PIPELINE_VALUES);
@@ -579,14 +608,14 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
     // Two-sided: the back colour too; with fog, the world position.
     let two_sided = PhongMaterialKey {
         double_sided: true,
-        two_sided: true,
         ..base
-    };
+    }
+    .in_scene(PhongSceneKey::new(PhongShading::default(), true));
     assert_eq!(outputs(two_sided, false), [3, 4, 8]);
     assert_eq!(outputs(base, true), [0, 3, 8]);
     // Flat: the position (for the face normal) and the provoking vertex's.
     let flat = PhongMaterialKey {
-        shading: ShadingMode::Flat,
+        own_shading: ShadingMode::Flat,
         ..base
     };
     assert_eq!(outputs(flat, false), [0, 7, 8]);
@@ -598,7 +627,7 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
     assert_eq!(outputs(flat_per_vertex, false), [3, 8]);
     // Phong: the position and the normal.
     let phong = PhongMaterialKey {
-        shading: ShadingMode::Phong,
+        own_shading: ShadingMode::Phong,
         ..base
     };
     assert_eq!(outputs(phong, false), [0, 1, 8]);
@@ -697,6 +726,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         quadratic: 21.0,
         range: 22.0,
         window_inverse_range: 23.0,
+        shadow: 124,
     };
     let light_words = [
         ("position", f(&[1.0, 2.0, 3.0])),
@@ -712,6 +742,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         ("quadratic", f(&[21.0])),
         ("range", f(&[22.0])),
         ("window_inverse_range", f(&[23.0])),
+        ("shadow", vec![124]),
     ];
     let mut buffer = StorageBuffer::new(Vec::<u8>::new());
     buffer.write(&light).unwrap();
@@ -729,6 +760,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         flags: 142,
         grid_global_offset: 143,
         grid_global_count: 144,
+        shadow_slots: UVec2::new(145, 146),
         lights: vec![light, GpuPhongLight::default()],
     };
     let mut buffer = StorageBuffer::new(Vec::<u8>::new());
@@ -747,10 +779,24 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("flags", vec![142]),
             ("grid_global_offset", vec![143]),
             ("grid_global_count", vec![144]),
+            ("shadow_slots", vec![145, 146]),
             // The array starts with the first light's position.
             ("lights", f(&[1.0, 2.0, 3.0])),
         ],
     );
+    // Where the render world writes a light's shadow word: the header is
+    // 3 x 16 bytes of vec3 + scalar, then 2 + 2 words (64), a light 96
+    // bytes, its last word at 92: light 1's at 64 + 96 + 92 = 252.
+    assert_eq!(LIGHTS_HEADER_BYTES, 64);
+    assert_eq!(LIGHT_BYTES, 96);
+    assert_eq!(LIGHT_SHADOW_OFFSET, 92);
+    let mut two = lights.clone();
+    two.lights[1].shadow = 0xabcd_1234;
+    let mut buffer = StorageBuffer::new(Vec::<u8>::new());
+    buffer.write(&two).unwrap();
+    let bytes = buffer.into_inner();
+    let at = (LIGHTS_HEADER_BYTES + LIGHT_BYTES + LIGHT_SHADOW_OFFSET) as usize;
+    assert_eq!(bytes[at..at + 4], 0xabcd_1234u32.to_le_bytes());
 
     let material = GpuPhongMaterial {
         linear_ambient: Vec3::new(51.0, 52.0, 53.0),
@@ -839,6 +885,24 @@ fn wgsl_constants_are_the_rust_values() {
         ("PHONG_FLAG_TWO_SIDED", render::flags::TWO_SIDED),
         ("PHONG_FLAG_DISPLAY_SPACE", render::flags::DISPLAY_SPACE),
         ("PHONG_FLAG_INFINITE_VIEWER", render::flags::INFINITE_VIEWER),
+        ("PHONG_FLAG_SHADOWS", render::flags::SHADOWS),
+        ("PHONG_SHADOW_INDEX_MASK", render::shadow_word::INDEX_MASK),
+        (
+            "PHONG_SHADOW_SOURCE_SHIFT",
+            render::shadow_word::SOURCE_SHIFT,
+        ),
+        ("PHONG_SHADOW_SOURCE_CUBE", render::shadow_word::SOURCE_CUBE),
+        ("PHONG_SHADOW_SOURCE_SPOT", render::shadow_word::SOURCE_SPOT),
+        (
+            "PHONG_SHADOW_SOURCE_DIRECTIONAL",
+            render::shadow_word::SOURCE_DIRECTIONAL,
+        ),
+        ("PHONG_SHADOW_SLOT_SHIFT", render::shadow_word::SLOT_SHIFT),
+        ("PHONG_SHADOW_CASTS", render::shadow_word::CASTS),
+        (
+            "PHONG_DEBUG_VISIBILITY",
+            render::debug_view_id(DebugView::Visibility),
+        ),
         (
             "PHONG_DEBUG_NORMALS",
             render::debug_view_id(DebugView::Normals),
@@ -880,14 +944,14 @@ fn wgsl_constants_are_the_rust_values() {
     let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
     assert_eq!(
         defs.len() + 1 - uniform,
-        22,
+        31,
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
     let mut ids: Vec<u32> = DebugView::ALL.map(render::debug_view_id).to_vec();
     ids.sort();
     ids.dedup();
-    assert_eq!(ids, [0, 1, 2, 3, 4, 5]);
+    assert_eq!(ids, [0, 1, 2, 3, 4, 5, 6]);
     assert_eq!(render::debug_view_id(DebugView::Off), 0);
     // The bindings module gets the same, and the two use every one of them.
     let bindings = &app_shaders().modules["bevy_phong::bindings"];

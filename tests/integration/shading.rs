@@ -1,9 +1,10 @@
 //! Flat, Gouraud and Phong shading: the scan-line formulas by hand, the
 //! reference's modes, and the scene-wide override.
 
-use bevy::{asset::AssetPlugin, prelude::*};
+use bevy::{pbr::EntitiesNeedingSpecialization, prelude::*};
 use bevy_phong::{
-    material::resolve_phong_shading,
+    PhongSceneKey,
+    headless::cpu_only_plugins,
     prelude::*,
     reference::{self, *},
 };
@@ -363,62 +364,61 @@ fn the_cycle_key_steps_through_the_modes() {
 }
 
 #[test]
-fn the_override_respecializes_every_material() {
+fn a_scene_wide_change_marks_the_meshes_and_touches_no_material() {
+    // The plugin without a GPU: the main world's half of the resolution.
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, AssetPlugin::default()))
-        .init_asset::<PhongMaterial>()
-        .init_resource::<PhongShading>()
-        .add_systems(Update, resolve_phong_shading);
-    let flat = app
-        .world_mut()
-        .resource_mut::<Assets<PhongMaterial>>()
-        .add(PhongMaterial::default().with_shading(ShadingMode::Flat));
+    app.add_plugins((cpu_only_plugins(), PhongPlugin::default()));
+    app.finish();
+    app.cleanup();
+    let original = PhongMaterial::default().with_shading(ShadingMode::Flat);
     let phong = app
         .world_mut()
         .resource_mut::<Assets<PhongMaterial>>()
-        .add(PhongMaterial::default());
-    app.update();
-    let key = |app: &App, h: &Handle<PhongMaterial>| {
-        app.world()
-            .resource::<Assets<PhongMaterial>>()
-            .get(h)
-            .unwrap()
-            .key()
-    };
-    assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
-    assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
-
-    *app.world_mut().resource_mut::<PhongShading>() = PhongShading {
-        override_mode: Some(ShadingMode::Gouraud),
-        interpolation: PhongInterpolation::Perspective,
-        ..default()
-    };
-    app.update();
-    for h in [&flat, &phong] {
-        let k = key(&app, h);
-        assert_eq!(k.shading, ShadingMode::Gouraud);
-        assert_eq!(k.interpolation, PhongInterpolation::Perspective);
-        let defs: Vec<String> = k.shader_defs().iter().map(|d| format!("{d:?}")).collect();
-        assert!(
-            defs.iter().any(|d| d.contains("PHONG_SHADING_GOURAUD")),
-            "{defs:?}"
-        );
-        assert!(
-            defs.iter()
-                .any(|d| d.contains("PHONG_INTERPOLATE_PERSPECTIVE")),
-            "{defs:?}"
-        );
-    }
-    // Both materials were marked modified so Bevy specializes them again.
-    let modified = app
+        .add(original.clone());
+    let mesh = app
         .world_mut()
+        .resource_mut::<Assets<Mesh>>()
+        .add(Cuboid::default());
+    let mut drawn: Vec<Entity> = (0..3)
+        .map(|_| {
+            app.world_mut()
+                .spawn((Mesh3d(mesh.clone()), MeshMaterial3d(phong.clone())))
+                .id()
+        })
+        .collect();
+    drawn.sort();
+    let standard = app
+        .world_mut()
+        .resource_mut::<Assets<StandardMaterial>>()
+        .add(StandardMaterial::default());
+    app.world_mut()
+        .spawn((Mesh3d(mesh), MeshMaterial3d(standard)));
+    for _ in 0..3 {
+        app.update();
+    }
+    let needing = |app: &App| {
+        let mut changed = app
+            .world()
+            .resource::<EntitiesNeedingSpecialization<PhongMaterial>>()
+            .changed
+            .clone();
+        changed.sort();
+        changed
+    };
+    // A steady frame marks nothing.
+    assert_eq!(needing(&app), []);
+    app.world_mut()
         .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
-        .drain()
-        .filter(|e| matches!(e, AssetEvent::Modified { .. }))
-        .count();
-    assert_eq!(modified, 2);
-    // A frame without a change touches no material.
+        .clear();
+
+    // G: the three meshes drawn with the PhongMaterial, and nothing else,
+    // are marked for re-specialization; the material is neither modified nor
+    // changed.
+    app.world_mut()
+        .resource_mut::<PhongShading>()
+        .cycle_override();
     app.update();
+    assert_eq!(needing(&app), drawn);
     let modified = app
         .world_mut()
         .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
@@ -426,73 +426,78 @@ fn the_override_respecializes_every_material() {
         .filter(|e| matches!(e, AssetEvent::Modified { .. }))
         .count();
     assert_eq!(modified, 0);
-
-    app.world_mut().resource_mut::<PhongShading>().override_mode = None;
-    app.world_mut().resource_mut::<PhongShading>().interpolation = PhongInterpolation::ScreenLinear;
+    assert_eq!(
+        app.world().resource::<Assets<PhongMaterial>>().get(&phong),
+        Some(&original)
+    );
+    // The frame after: nothing again.
     app.update();
-    assert_eq!(key(&app, &flat).shading, ShadingMode::Flat);
-    assert_eq!(key(&app, &phong).shading, ShadingMode::Phong);
-
-    // Two-sided lighting is a key of the double-sided materials only (the
-    // others' back faces are culled): turning it on re-specializes one.
-    let double_sided = app
-        .world_mut()
-        .resource_mut::<Assets<PhongMaterial>>()
-        .add(PhongMaterial {
-            double_sided: true,
-            ..default()
-        });
-    app.update();
-    assert!(!key(&app, &double_sided).two_sided);
+    assert_eq!(needing(&app), []);
+    // Two-sided lighting is a scene-wide key too.
     app.world_mut()
-        .resource_mut::<Messages<AssetEvent<PhongMaterial>>>()
-        .clear();
-    app.insert_resource(PhongGlobalLighting {
-        two_sided: true,
-        ..default()
-    });
+        .resource_mut::<PhongGlobalLighting>()
+        .two_sided = true;
     app.update();
-    assert!(key(&app, &double_sided).two_sided);
-    assert!(!key(&app, &phong).two_sided);
-    let defs = format!("{:?}", key(&app, &double_sided).shader_defs());
-    assert!(defs.contains("PHONG_TWO_SIDED"), "{defs}");
+    assert_eq!(needing(&app), drawn);
+    // A change of another setting (the ambient light) is no key.
+    app.world_mut()
+        .resource_mut::<PhongGlobalLighting>()
+        .ambient = Color::WHITE;
+    app.update();
+    assert_eq!(needing(&app), []);
 }
 
 #[test]
-fn two_apps_in_one_process_keep_their_own_override() {
-    // No process-wide state: each app resolves its own `PhongShading` into
-    // its own materials, updated in turn.
-    let app_with = |mode: Option<ShadingMode>| {
-        let mut app = App::new();
-        app.add_plugins((MinimalPlugins, AssetPlugin::default()))
-            .init_asset::<PhongMaterial>()
-            .insert_resource(PhongShading {
-                override_mode: mode,
-                ..default()
-            })
-            .add_systems(Update, resolve_phong_shading);
-        let handle = app
-            .world_mut()
-            .resource_mut::<Assets<PhongMaterial>>()
-            .add(PhongMaterial::default());
-        (app, handle)
+fn the_scene_settings_resolve_into_the_key() {
+    let flat = PhongMaterial::default().with_shading(ShadingMode::Flat);
+    let double_sided = PhongMaterial {
+        double_sided: true,
+        pinned: PinnedShading {
+            interpolation: Some(PhongInterpolation::ScreenLinear),
+            viewer: Some(ViewerModel::Local),
+        },
+        ..default()
     };
-    let (mut flat, flat_material) = app_with(Some(ShadingMode::Flat));
-    let (mut gouraud, gouraud_material) = app_with(Some(ShadingMode::Gouraud));
-    let key = |app: &App, h: &Handle<PhongMaterial>| {
-        app.world()
-            .resource::<Assets<PhongMaterial>>()
-            .get(h)
-            .unwrap()
-            .key()
-            .shading
-    };
-    for _ in 0..3 {
-        flat.update();
-        gouraud.update();
-        assert_eq!(key(&flat, &flat_material), ShadingMode::Flat);
-        assert_eq!(key(&gouraud, &gouraud_material), ShadingMode::Gouraud);
+    // Made in the main world: the default scene, the material's own mode.
+    assert_eq!(flat.key().shading(), ShadingMode::Flat);
+    assert_eq!(flat.key().interpolation(), PhongInterpolation::ScreenLinear);
+    let scene = PhongSceneKey::new(
+        PhongShading {
+            override_mode: Some(ShadingMode::Gouraud),
+            interpolation: PhongInterpolation::Perspective,
+            color_mode: ColorMode::Index,
+            debug_view: DebugView::Off,
+        },
+        true,
+    );
+    // In a scene overriding the mode with Gouraud, perspective-correct,
+    // colour-index and two-sided: both are Gouraud and colour-index; the
+    // one-sided material is not two-sided (its back faces are culled), the
+    // double-sided one is; the pinned interpolation and viewer win.
+    let k = flat.key().in_scene(scene);
+    assert_eq!(k.shading(), ShadingMode::Gouraud);
+    assert_eq!(k.interpolation(), PhongInterpolation::Perspective);
+    assert!(!k.two_sided());
+    assert!(k.color_index());
+    let defs = format!("{:?}", k.shader_defs());
+    for def in [
+        "PHONG_SHADING_GOURAUD",
+        "PHONG_INTERPOLATE_PERSPECTIVE",
+        "PHONG_COLOR_INDEX",
+    ] {
+        assert!(defs.contains(def), "{def} in {defs}");
     }
+    assert!(!defs.contains("PHONG_TWO_SIDED"), "{defs}");
+    let k = double_sided.key().in_scene(scene);
+    assert!(k.two_sided());
+    assert_eq!(k.interpolation(), PhongInterpolation::ScreenLinear);
+    assert_eq!(k.viewer(), Some(ViewerModel::Local));
+    let defs = format!("{:?}", k.shader_defs());
+    assert!(defs.contains("PHONG_TWO_SIDED"), "{defs}");
+    assert!(defs.contains("PHONG_VIEWER_LOCAL"), "{defs}");
+    assert!(!defs.contains("PHONG_INTERPOLATE_PERSPECTIVE"), "{defs}");
+    // Back in the default scene: the material's own key again.
+    assert_eq!(k.in_scene(PhongSceneKey::default()), double_sided.key());
 }
 
 #[test]

@@ -30,6 +30,14 @@
 // - PHONG_COLOR_INDEX: OpenGL's colour-index lighting: each mode computes the
 //   lit index instead of the colour (Gouraud: per vertex, interpolated) and
 //   shows it through the palette; the texture maps are not applied.
+// - PHONG_SHADOWS: some light casts shadows. The fragment stage looks up each
+//   shadow-casting light's visibility S at the fragment (`bevy_phong::shadows`)
+//   and scales the light's diffuse and specular terms by it. The vertex stage
+//   cannot read Bevy's shadow maps: with PHONG_SHADOW_SLOTS (Gouraud and flat
+//   per vertex, RGBA, no debug view) it leaves the direct terms of the lights
+//   in the four shadow slots out of the colours it sends and sends their
+//   diffuse and specular factors apart, for the fragment stage to scale by S
+//   (`shading::slot_terms`).
 
 #import bevy_pbr::{
     forward_io::Vertex,
@@ -49,6 +57,9 @@
 #import bevy_pbr::skinning
 #endif
 #import bevy_phong::shading
+#import bevy_phong::shadows::{ShadowSite, no_shadows, receives_shadows}
+#import bevy_phong::types::{Reflectivities, DEBUG_VISIBILITY}
+#import bevy_phong::lighting::normalize_or
 #import bevy_phong::bindings::{
     material, diffuse_texture, diffuse_sampler, normal_map, normal_map_sampler,
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
@@ -128,6 +139,30 @@ struct PhongVertexOutput {
     // Times w in screen-linear mode, as the normal.
     @location(9) world_tangent: vec4<f32>,
 #endif
+#ifdef PHONG_SHADOWS
+    // Whose mesh flags say whether it receives shadows.
+    @location(12) @interpolate(flat) instance_index: u32,
+#endif
+    // The shadow slots' diffuse and specular factors (slot k in component
+    // k), per face side; as the colours are interpolated. Locations 7 and 9
+    // are free in the vertex-lighting modes.
+#ifdef PHONG_SHADOW_SLOTS
+#ifdef PHONG_FLAT_PER_VERTEX
+    @location(13) @interpolate(flat) front_slot_diffuse: vec4<f32>,
+    @location(14) @interpolate(flat) front_slot_specular: vec4<f32>,
+#ifdef PHONG_TWO_SIDED
+    @location(7) @interpolate(flat) back_slot_diffuse: vec4<f32>,
+    @location(9) @interpolate(flat) back_slot_specular: vec4<f32>,
+#endif
+#else
+    @location(13) front_slot_diffuse: vec4<f32>,
+    @location(14) front_slot_specular: vec4<f32>,
+#ifdef PHONG_TWO_SIDED
+    @location(7) back_slot_diffuse: vec4<f32>,
+    @location(9) back_slot_specular: vec4<f32>,
+#endif
+#endif
+#endif
 }
 
 @vertex
@@ -174,6 +209,9 @@ fn vertex(
 #ifdef VERTEX_UVS_A
     out.uv = vertex.uv;
 #endif
+#ifdef PHONG_SHADOWS
+    out.instance_index = vertex.instance_index;
+#endif
 #ifdef PHONG_APPLY_NORMAL_MAP
     out.world_tangent = mesh_functions::mesh_tangent_local_to_world(
         world_from_local,
@@ -198,35 +236,57 @@ fn vertex(
     let viewer = camera_viewer();
     let r = shading::reflectivities(vec3(1.0));
     let p = world_position.xyz;
+    // The vertex stage sees no shadow (S looked up per fragment).
+    let site = no_shadows();
 #ifdef PHONG_DEBUG_VIEW
     // A debug view: its colour at the vertex, interpolated.
-    out.front_color = shading::debug_color(p, world_normal, true, viewer);
+    out.front_color = shading::debug_color(p, world_normal, true, viewer, site);
 #ifdef PHONG_TWO_SIDED
-    out.back_color = shading::debug_color(p, world_normal, false, viewer);
+    out.back_color = shading::debug_color(p, world_normal, false, viewer, site);
 #endif
 #else ifdef PHONG_COLOR_INDEX
     // Colour-index mode: the vertex's lit index, interpolated (in `x`) and
     // rounded per pixel.
-    out.front_color = vec3(shading::color_index(p, world_normal, true, viewer), 0.0, 0.0);
+    out.front_color = vec3(shading::color_index(p, world_normal, true, viewer, site), 0.0, 0.0);
 #ifdef PHONG_TWO_SIDED
-    out.back_color = vec3(shading::color_index(p, world_normal, false, viewer), 0.0, 0.0);
-#endif
-#else ifdef PHONG_VERTEX_PARTS
-    // Textured: the parts the maps multiply, apart (see `vertex_part`).
-    let front = shading::shade_terms(r, p, world_normal, true, viewer);
-    out.front_color = vertex_part(front.ambient_diffuse);
-    out.front_emissive = vertex_part(front.emissive);
-    out.front_specular = vertex_part(front.specular);
-#ifdef PHONG_TWO_SIDED
-    let back = shading::shade_terms(r, p, world_normal, false, viewer);
-    out.back_color = vertex_part(back.ambient_diffuse);
-    out.back_emissive = vertex_part(back.emissive);
-    out.back_specular = vertex_part(back.specular);
+    out.back_color = vec3(shading::color_index(p, world_normal, false, viewer, site), 0.0, 0.0);
 #endif
 #else
-    out.front_color = shading::shade(r, p, world_normal, true, viewer);
+    // With shadow slots, a mesh that receives shadows under the shadow
+    // toggle sends the slots' factors apart (else, and without slots, every
+    // light is in the colours).
+#ifdef PHONG_SHADOW_SLOTS
+    let split = shading::shadows_on() && receives_shadows(vertex.instance_index);
+#else
+    let split = false;
+#endif
+    let front = vertex_terms(r, p, world_normal, true, viewer, split);
+#ifdef PHONG_SHADOW_SLOTS
+    out.front_slot_diffuse = front.diffuse;
+    out.front_slot_specular = front.specular;
+#endif
 #ifdef PHONG_TWO_SIDED
-    out.back_color = shading::shade(r, p, world_normal, false, viewer);
+    let back = vertex_terms(r, p, world_normal, false, viewer, split);
+#ifdef PHONG_SHADOW_SLOTS
+    out.back_slot_diffuse = back.diffuse;
+    out.back_slot_specular = back.specular;
+#endif
+#endif
+#ifdef PHONG_VERTEX_PARTS
+    // Textured: the parts the maps multiply, apart (see `vertex_part`).
+    out.front_color = vertex_part(front.terms.ambient_diffuse);
+    out.front_emissive = vertex_part(front.terms.emissive);
+    out.front_specular = vertex_part(front.terms.specular);
+#ifdef PHONG_TWO_SIDED
+    out.back_color = vertex_part(back.terms.ambient_diffuse);
+    out.back_emissive = vertex_part(back.terms.emissive);
+    out.back_specular = vertex_part(back.terms.specular);
+#endif
+#else
+    out.front_color = shading::combine(front.terms, vec3(1.0), vec3(1.0), vec3(1.0));
+#ifdef PHONG_TWO_SIDED
+    out.back_color = shading::combine(back.terms, vec3(1.0), vec3(1.0), vec3(1.0));
+#endif
 #endif
 #endif
     }
@@ -253,16 +313,45 @@ fn vertex(
     out.front_emissive *= w;
     out.front_specular *= w;
 #endif
+#ifdef PHONG_SHADOW_SLOTS
+    out.front_slot_diffuse *= w;
+    out.front_slot_specular *= w;
+#endif
 #ifdef PHONG_TWO_SIDED
     out.back_color *= w;
 #ifdef PHONG_VERTEX_PARTS
     out.back_emissive *= w;
     out.back_specular *= w;
 #endif
+#ifdef PHONG_SHADOW_SLOTS
+    out.back_slot_diffuse *= w;
+    out.back_slot_specular *= w;
+#endif
 #endif
 #endif
 #endif
     return out;
+}
+
+// The terms of one face at a vertex (`shade_terms`), and with shadow slots
+// and `split` the slots' factors apart (`shading::shade_terms_split`).
+fn vertex_terms(
+    r: Reflectivities,
+    p: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    viewer: vec4<f32>,
+    split: bool,
+) -> shading::SplitTerms {
+#ifdef PHONG_SHADOW_SLOTS
+    return shading::shade_terms_split(r, p, normal, front_facing, viewer, split);
+#else
+    var out: shading::SplitTerms;
+    out.terms = shading::shade_terms(r, p, normal, front_facing, viewer, no_shadows());
+    out.diffuse = vec4(0.0);
+    out.specular = vec4(0.0);
+    return out;
+#endif
 }
 
 // A part of the equation as the vertex sends it with texture maps: Gouraud
@@ -331,6 +420,22 @@ fn face_normal(world_position: vec3<f32>, is_front: bool) -> vec3<f32> {
     return select(-towards_viewer, towards_viewer, is_front);
 }
 
+// The unit normal a shadow lookup is biased along: the interpolated vertex
+// normal (before any normal map), else the face's, on the side the viewer
+// sees (Bevy's `prepare_world_normal` for double-sided materials).
+#ifdef PHONG_SHADOWS
+fn site_normal(in: PhongVertexOutput, is_front: bool) -> vec3<f32> {
+    // The face normal, front face: towards the viewer on a front face.
+    let face = normalize_or(face_normal(in.world_position, is_front), vec3(0.0, 0.0, 1.0));
+#ifdef PHONG_FRAGMENT_NORMAL
+    let n = normalize_or(in.world_normal, face);
+#else
+    let n = face;
+#endif
+    return select(-n, n, is_front);
+}
+#endif
+
 @fragment
 fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @location(0) vec4<f32> {
     // The maps' texels, as sampled (linear), and the alpha.
@@ -368,6 +473,18 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let unscale = 1.0 / in.clip_w;
 #endif
 
+    // Where shadows are looked up: this fragment, biased along the normal
+    // facing the viewer's side.
+#ifdef PHONG_SHADOWS
+    var site: ShadowSite;
+    site.position = in.world_position;
+    site.normal = site_normal(in, is_front);
+    site.frag_coord = in.position.xy;
+    site.on = shading::shadows_on() && receives_shadows(in.instance_index);
+#else
+    let site = no_shadows();
+#endif
+
 #ifdef PHONG_VERTEX_LIGHTING
     // The face's side: its own colours under two-sided lighting, else the
     // front's for both.
@@ -384,8 +501,25 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let side_specular = in.front_specular;
 #endif
 #endif
+#ifdef PHONG_SHADOW_SLOTS
+    // What the slots' lights bring here, scaled by their visibility.
+#ifdef PHONG_TWO_SIDED
+    let slot_diffuse = select(in.back_slot_diffuse, in.front_slot_diffuse, is_front) * unscale;
+    let slot_specular = select(in.back_slot_specular, in.front_slot_specular, is_front) * unscale;
+#else
+    let slot_diffuse = in.front_slot_diffuse * unscale;
+    let slot_specular = in.front_slot_specular * unscale;
+#endif
+    let slots = shading::slot_terms(shading::reflectivities(vec3(1.0)), slot_diffuse, slot_specular, site);
+#endif
 #ifdef PHONG_DEBUG_VIEW
-    let color = side_color * unscale;
+    var color = side_color * unscale;
+#ifdef PHONG_SHADOWS
+    // The visibility view, per fragment (the vertex saw no shadow).
+    if shading::DEBUG_VIEW == DEBUG_VISIBILITY {
+        color = shading::debug_color(in.world_position, site.normal, true, camera_viewer(), site);
+    }
+#endif
 #else ifdef PHONG_COLOR_INDEX
     let color = shading::palette_color(side_color.x * unscale);
 #else ifdef PHONG_VERTEX_PARTS
@@ -393,12 +527,18 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     terms.ambient_diffuse = side_color * unscale;
     terms.emissive = side_emissive * unscale;
     terms.specular = side_specular * unscale;
+#ifdef PHONG_SHADOW_SLOTS
+    terms = shading::add_terms(terms, slots);
+#endif
     let color = shading::combine(
         terms,
         shading::working_texel(diffuse_texel),
         shading::working_texel(emissive_texel),
         shading::working_texel(specular_texel),
     );
+#else ifdef PHONG_SHADOW_SLOTS
+    // The vertex's clamped colour plus the slots' lights, clamped.
+    let color = saturate(side_color * unscale + slots.ambient_diffuse + slots.specular);
 #else
     let color = side_color * unscale;
 #endif
@@ -426,9 +566,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let position = in.world_position;
 #endif
 #ifdef PHONG_DEBUG_VIEW
-    let color = shading::debug_color(position, normal, is_front, camera_viewer());
+    let color = shading::debug_color(position, normal, is_front, camera_viewer(), site);
 #else ifdef PHONG_COLOR_INDEX
-    let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer()));
+    let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer(), site));
 #else
     let color = shading::shade(
         shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel),
@@ -436,6 +576,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         normal,
         is_front,
         camera_viewer(),
+        site,
     );
 #endif
 #endif

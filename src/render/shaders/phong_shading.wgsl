@@ -6,12 +6,14 @@
 #import bevy_phong::types::{
     PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
-    DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
+    DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_VISIBILITY, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
+    FLAG_SHADOWS,
 }
 #import bevy_phong::bindings::{material, lights, grid_word, palette}
 #import bevy_phong::lighting::{
     light_arrival, light_contribution, normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
 }
+#import bevy_phong::shadows::{ShadowSite, visibility, casts, shadow_slot}
 
 fn has_flag(flag: u32) -> bool {
     return (lights.flags & flag) != 0u;
@@ -109,18 +111,24 @@ fn view_vector(viewer: vec4<f32>, position: vec3<f32>, fallback: vec3<f32>) -> v
 }
 
 // The terms at `position` (world), front-face normal `normal`, seen by
-// `viewer` (see `viewer`).
+// `viewer` (see `viewer`), each shadow-casting light's direct terms scaled
+// by its visibility at `site`.
 fn shade_terms(
     r: Reflectivities,
     position: vec3<f32>,
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
+    site: ShadowSite,
 ) -> ShadedTerms {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
+    return terms_of(r, light_sums(position, n, v, r.shininess, site));
+}
 
-    let sums = light_sums(position, n, v, r.shininess);
+// The reflectivities times what the lights bring, each term gated by its
+// toggle.
+fn terms_of(r: Reflectivities, sums: LightSums) -> ShadedTerms {
     let ambient = sums.ambient;
     let diffuse = sums.diffuse;
     let specular = sums.specular;
@@ -148,20 +156,161 @@ struct LightSums {
     specular: vec3<f32>,
 }
 
-// The sums at `position` with the unit normal `n` and view vector `v`.
-fn light_sums(position: vec3<f32>, n: vec3<f32>, v: vec3<f32>, shininess: f32) -> LightSums {
+// The sums at `position` with the unit normal `n` and view vector `v`, the
+// direct terms of each shadow-casting light scaled by its visibility S at
+// `site` (the ambient terms are not).
+fn light_sums(
+    position: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+    site: ShadowSite,
+) -> LightSums {
     var sums: LightSums;
     sums.ambient = lights.ambient;
     sums.diffuse = vec3(0.0);
     sums.specular = vec3(0.0);
     let walk = light_walk(position);
     for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let c = light_contribution(walked_light(walk, k), position, n, v, shininess);
+        let light = walked_light(walk, k);
+        let c = light_contribution(light, position, n, v, shininess);
         sums.ambient += c.ambient;
+#ifdef PHONG_SHADOWS
+        let s = visibility(light, site);
+        sums.diffuse += c.diffuse * s;
+        sums.specular += c.specular * s;
+#else
         sums.diffuse += c.diffuse;
         sums.specular += c.specular;
+#endif
     }
     return sums;
+}
+
+// The vertex stage's sums with shadows (`ShadingMode::Gouraud`): without
+// the direct terms of the lights in a shadow slot, whose diffuse factor
+// (N.L) att spot and specular factor go apart, by slot, for the fragment
+// stage to scale by S (`slot_terms`). With `split` false (shadows off, a
+// mesh that receives none), the sums of every light and no factors.
+struct SplitSums {
+    sums: LightSums,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+}
+
+fn light_sums_split(
+    position: vec3<f32>,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+    split: bool,
+) -> SplitSums {
+    var out: SplitSums;
+    out.sums.ambient = lights.ambient;
+    out.sums.diffuse = vec3(0.0);
+    out.sums.specular = vec3(0.0);
+    out.diffuse = vec4(0.0);
+    out.specular = vec4(0.0);
+    let walk = light_walk(position);
+    for (var k = 0u; k < walk_len(walk); k += 1u) {
+        let light = walked_light(walk, k);
+        let slot = shadow_slot(light);
+        if !split || slot < 0 {
+            let c = light_contribution(light, position, n, v, shininess);
+            out.sums.ambient += c.ambient;
+            out.sums.diffuse += c.diffuse;
+            out.sums.specular += c.specular;
+            continue;
+        }
+        let arrival = light_arrival(light, position);
+        if !arrival.reaches {
+            continue;
+        }
+        out.sums.ambient += light.ambient * arrival.factor;
+        let n_dot_l = dot(n, arrival.l);
+        if n_dot_l > 0.0 {
+            out.diffuse[slot] = n_dot_l * arrival.factor;
+            out.specular[slot] = specular_factor(n, arrival.l, v, shininess) * arrival.factor;
+        }
+    }
+    return out;
+}
+
+// The base terms of the vertex stage with shadows and the slots' factors
+// (`light_sums_split`).
+struct SplitTerms {
+    terms: ShadedTerms,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+}
+
+fn shade_terms_split(
+    r: Reflectivities,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    viewer: vec4<f32>,
+    split: bool,
+) -> SplitTerms {
+    let v = view_vector(viewer, position, normal);
+    let n = shading_normal(normal, v, front_facing);
+    let sums = light_sums_split(position, n, v, r.shininess, split);
+    var out: SplitTerms;
+    out.terms = terms_of(r, sums.sums);
+    out.diffuse = sums.diffuse;
+    out.specular = sums.specular;
+    return out;
+}
+
+// The light in shadow slot `slot` (0 to 3), plus one; 0 for an empty slot.
+fn slot_light(slot: u32) -> u32 {
+    let word = select(lights.shadow_slots.y, lights.shadow_slots.x, slot < 2u);
+    return (word >> (16u * (slot % 2u))) & 0xffffu;
+}
+
+// What the slots' lights bring at a fragment: each light's interpolated
+// diffuse and specular factors times its colours and the reflectivities,
+// scaled by its visibility at `site`, gated by the term toggles (their
+// ambient terms are in the vertex's base).
+fn slot_terms(
+    r: Reflectivities,
+    diffuse: vec4<f32>,
+    specular: vec4<f32>,
+    site: ShadowSite,
+) -> ShadedTerms {
+    var out: ShadedTerms;
+    out.emissive = vec3(0.0);
+    out.ambient_diffuse = vec3(0.0);
+    out.specular = vec3(0.0);
+    for (var slot = 0u; slot < 4u; slot += 1u) {
+        let index = slot_light(slot);
+        if index == 0u || index > lights.count {
+            continue;
+        }
+        let light = lights.lights[index - 1u];
+        let s = visibility(light, site);
+        if has_flag(FLAG_DIFFUSE) {
+            out.ambient_diffuse += r.diffuse * light.diffuse * (diffuse[slot] * s);
+        }
+        if has_flag(FLAG_SPECULAR) {
+            out.specular += r.specular * light.specular * (specular[slot] * s);
+        }
+    }
+    return out;
+}
+
+// The sum of two sets of terms.
+fn add_terms(a: ShadedTerms, b: ShadedTerms) -> ShadedTerms {
+    var out: ShadedTerms;
+    out.emissive = a.emissive + b.emissive;
+    out.ambient_diffuse = a.ambient_diffuse + b.ambient_diffuse;
+    out.specular = a.specular + b.specular;
+    return out;
+}
+
+// Whether the shadow toggle is on.
+fn shadows_on() -> bool {
+    return has_flag(FLAG_SHADOWS);
 }
 
 // The lights a point walks: the global list, then the list of the cell
@@ -256,8 +405,9 @@ fn shade(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
+    site: ShadowSite,
 ) -> vec3<f32> {
-    return combine(shade_terms(r, position, normal, front_facing, viewer), vec3(1.0), vec3(1.0), vec3(1.0));
+    return combine(shade_terms(r, position, normal, front_facing, viewer, site), vec3(1.0), vec3(1.0), vec3(1.0));
 }
 
 // A texel as the equation uses it: as sampled (linear), or in display space
@@ -290,10 +440,16 @@ const LUMINANCE_WEIGHTS: vec3<f32> = vec3(0.30, 0.59, 0.11);
 // The lit colour index at `position` (`reference::color_index::color_index`):
 // c = a_m + d (1 - s') (d_m - a_m) + s' (s_m - a_m), at most s_m, with d and s
 // the lights' luminance-weighted diffuse and specular sums, s' = min(s, 1).
-fn color_index(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewer: vec4<f32>) -> f32 {
+fn color_index(
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    viewer: vec4<f32>,
+    site: ShadowSite,
+) -> f32 {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
-    let sums = light_sums(position, n, v, material.shininess);
+    let sums = light_sums(position, n, v, material.shininess, site);
     let d = select(0.0, dot(sums.diffuse, LUMINANCE_WEIGHTS), has_flag(FLAG_DIFFUSE));
     let s = min(select(0.0, dot(sums.specular, LUMINANCE_WEIGHTS), has_flag(FLAG_SPECULAR)), 1.0);
     let c = material.color_indices;
@@ -335,8 +491,15 @@ fn heat_map(count: u32) -> vec3<f32> {
     return vec3(t, 1.0 - abs(2.0 * t - 1.0), 1.0 - t);
 }
 
-// What the debug view shows at `position` (`reference::debug::debug_color`).
-fn debug_color(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewer: vec4<f32>) -> vec3<f32> {
+// What the debug view shows at `position` (`reference::debug::debug_color`),
+// the visibility view's S looked up at `site`.
+fn debug_color(
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    front_facing: bool,
+    viewer: vec4<f32>,
+    site: ShadowSite,
+) -> vec3<f32> {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
     if DEBUG_VIEW == DEBUG_NORMALS {
@@ -345,6 +508,21 @@ fn debug_color(position: vec3<f32>, normal: vec3<f32>, front_facing: bool, viewe
     let walk = light_walk(position);
     if DEBUG_VIEW == DEBUG_LIGHT_COUNT {
         return heat_map(walk_len(walk));
+    }
+    if DEBUG_VIEW == DEBUG_VISIBILITY {
+        // The mean S of the shadow-casting lights that light the point
+        // (att spot > 0, N.L > 0); 1 where none does.
+        var sum = 0.0;
+        var count = 0u;
+        for (var k = 0u; k < walk_len(walk); k += 1u) {
+            let light = walked_light(walk, k);
+            let arrival = light_arrival(light, position);
+            if casts(light) && arrival.reaches && arrival.factor > 0.0 && dot(n, arrival.l) > 0.0 {
+                sum += visibility(light, site);
+                count += 1u;
+            }
+        }
+        return vec3(select(sum / f32(count), 1.0, count == 0u));
     }
     var n_dot_l = 0.0;
     var attenuation = 0.0;

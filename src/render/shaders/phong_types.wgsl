@@ -15,6 +15,16 @@ const FLAG_EMISSIVE: u32 = #{PHONG_FLAG_EMISSIVE}u;
 const FLAG_TWO_SIDED: u32 = #{PHONG_FLAG_TWO_SIDED}u;
 const FLAG_DISPLAY_SPACE: u32 = #{PHONG_FLAG_DISPLAY_SPACE}u;
 const FLAG_INFINITE_VIEWER: u32 = #{PHONG_FLAG_INFINITE_VIEWER}u;
+const FLAG_SHADOWS: u32 = #{PHONG_FLAG_SHADOWS}u;
+
+// The fields of `PhongLight::shadow` (`render::shadow_word`).
+const SHADOW_INDEX_MASK: u32 = #{PHONG_SHADOW_INDEX_MASK}u;
+const SHADOW_SOURCE_SHIFT: u32 = #{PHONG_SHADOW_SOURCE_SHIFT}u;
+const SHADOW_SOURCE_CUBE: u32 = #{PHONG_SHADOW_SOURCE_CUBE}u;
+const SHADOW_SOURCE_SPOT: u32 = #{PHONG_SHADOW_SOURCE_SPOT}u;
+const SHADOW_SOURCE_DIRECTIONAL: u32 = #{PHONG_SHADOW_SOURCE_DIRECTIONAL}u;
+const SHADOW_SLOT_SHIFT: u32 = #{PHONG_SHADOW_SLOT_SHIFT}u;
+const SHADOW_CASTS: u32 = #{PHONG_SHADOW_CASTS}u;
 
 // The debug views (`PHONG_DEBUG_VIEW`), `render::debug_view_id`.
 const DEBUG_NORMALS: u32 = #{PHONG_DEBUG_NORMALS}u;
@@ -22,6 +32,7 @@ const DEBUG_N_DOT_L: u32 = #{PHONG_DEBUG_N_DOT_L}u;
 const DEBUG_ATTENUATION: u32 = #{PHONG_DEBUG_ATTENUATION}u;
 const DEBUG_SPECULAR: u32 = #{PHONG_DEBUG_SPECULAR}u;
 const DEBUG_LIGHT_COUNT: u32 = #{PHONG_DEBUG_LIGHT_COUNT}u;
+const DEBUG_VISIBILITY: u32 = #{PHONG_DEBUG_VISIBILITY}u;
 const DEBUG_HEAT_MAP_FULL: u32 = #{PHONG_DEBUG_HEAT_MAP_FULL}u;
 
 // `reference::MIN_DISTANCE` and `reference::MIN_ATTENUATION_DENOMINATOR`,
@@ -52,6 +63,9 @@ struct PhongLight {
     // One over the range it fades out towards (`reference::range_window`);
     // 0 for a light that does not fade.
     window_inverse_range: f32,
+    // Its shadow map and vertex slot (`render::shadow_word`); 0 without
+    // shadows.
+    shadow: u32,
 }
 
 struct PhongLights {
@@ -67,6 +81,9 @@ struct PhongLights {
     // Where the global list starts in `light_grid`, and its length.
     grid_global_offset: u32,
     grid_global_count: u32,
+    // The lights of the vertex-lighting shadow slots, index + 1 in 16 bits
+    // (0: empty), slots 0 and 1 in `x`, 2 and 3 in `y`.
+    shadow_slots: vec2<u32>,
 #ifdef PHONG_UNIFORM_BUFFERS
     lights: array<PhongLight, #{PHONG_UNIFORM_MAX_LIGHTS}u>,
 #else

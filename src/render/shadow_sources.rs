@@ -1,0 +1,147 @@
+//! Which of Bevy's shadow maps each shadow-casting Phong light samples: the
+//! render world finds its stand-in (or its own Bevy light) among Bevy's
+//! lights of the frame and writes where it is into the light's
+//! [`shadow_word`] in the light buffer.
+//!
+//! Point and spot lights: their index in Bevy's clustered lights
+//! (`GlobalClusterableObjectMeta::entity_to_index`, refilled every frame by
+//! Bevy's `prepare_lights`), the same in every view. Directional lights are
+//! listed per view, filtered by render layers, so no index fits every view:
+//! the shader finds the Bevy directional light with shadows that shines the
+//! same way (`phong_shadows.wgsl`).
+
+use bevy::{
+    ecs::entity::EntityHashMap,
+    light::{DirectionalLight, PointLight, SpotLight},
+    pbr::GlobalClusterableObjectMeta,
+    prelude::*,
+    render::{
+        Extract, render_asset::RenderAssets, renderer::RenderQueue, storage::GpuShaderBuffer,
+        sync_world::RenderEntity,
+    },
+};
+
+use super::{
+    PendingLightUpload,
+    gpu_types::{LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, shadow_word},
+};
+use crate::{PhongGatheredLights, material::PHONG_LIGHTS_BUFFER};
+
+/// The main world's map from each shadow-casting Phong light to the Bevy
+/// light that renders its shadow maps (its stand-in; see
+/// [`light::shadows`](crate::light::shadows)), kept by the stand-in system.
+/// A light without an entry is its own source (a bridged Bevy light).
+#[derive(Resource, Debug, Default)]
+pub(crate) struct ShadowStandInMap(pub(crate) EntityHashMap<Entity>);
+
+/// One shadow-casting light as the render world sees it this frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Source {
+    /// Its index in the light buffer.
+    light: u32,
+    /// Its vertex-lighting slot.
+    slot: Option<u32>,
+    /// Which of Bevy's lights renders its maps, and what kind it is.
+    bevy: Option<(Entity, u32)>,
+}
+
+/// The render world's shadow sources of the frame, and the words last
+/// written (light index, word).
+#[derive(Resource, Debug, Default)]
+pub(crate) struct ShadowSources {
+    sources: Vec<Source>,
+    written: Vec<(u32, u32)>,
+    current: Vec<(u32, u32)>,
+}
+
+/// Finds, for every light that casts shadows, the render entity of the Bevy
+/// light that renders its maps and which kind of map it is.
+pub(crate) fn extract_shadow_sources(
+    gathered: Extract<Res<PhongGatheredLights>>,
+    stand_ins: Extract<Option<Res<ShadowStandInMap>>>,
+    bevy_lights: Extract<
+        Query<(
+            &RenderEntity,
+            Has<PointLight>,
+            Has<SpotLight>,
+            Has<DirectionalLight>,
+        )>,
+    >,
+    mut sources: ResMut<ShadowSources>,
+) {
+    let sources = &mut *sources;
+    sources.sources.clear();
+    for (order, &light) in gathered.casters().iter().enumerate() {
+        let entity = gathered.entities()[light as usize];
+        let source = stand_ins
+            .as_ref()
+            .and_then(|map| map.0.get(&entity).copied())
+            .unwrap_or(entity);
+        let bevy = bevy_lights
+            .get(source)
+            .ok()
+            .and_then(|(render, point, spot, directional)| {
+                let kind = if point {
+                    shadow_word::SOURCE_CUBE
+                } else if spot {
+                    shadow_word::SOURCE_SPOT
+                } else if directional {
+                    shadow_word::SOURCE_DIRECTIONAL
+                } else {
+                    return None;
+                };
+                Some((render.id(), kind))
+            });
+        sources.sources.push(Source {
+            light,
+            slot: (order < super::VERTEX_SHADOW_SLOTS).then_some(order as u32),
+            bevy,
+        });
+    }
+}
+
+/// Writes each shadow-casting light's [`shadow_word`] into the light buffer
+/// where it changed, or everywhere after the buffer was rewritten: Bevy's
+/// index of its light this frame (point and spot), or "directional", or
+/// "no map" where Bevy has none for it (not extracted, hidden).
+///
+/// Runs in the render world's `PrepareResources` step, after Bevy's
+/// `prepare_lights` and after the light buffer's upload.
+pub(crate) fn write_shadow_words(
+    mut sources: ResMut<ShadowSources>,
+    clustered: Res<GlobalClusterableObjectMeta>,
+    buffers: Res<RenderAssets<GpuShaderBuffer>>,
+    queue: Res<RenderQueue>,
+    mut upload: ResMut<PendingLightUpload>,
+) {
+    let Some(buffer) = buffers.get(&PHONG_LIGHTS_BUFFER) else {
+        return;
+    };
+    let rewritten = core::mem::take(&mut upload.written);
+    let ShadowSources {
+        sources,
+        written,
+        current,
+    } = &mut *sources;
+    current.clear();
+    current.extend(sources.iter().map(|s| {
+        let (kind, index) = match s.bevy {
+            Some((_, shadow_word::SOURCE_DIRECTIONAL)) => (shadow_word::SOURCE_DIRECTIONAL, 0),
+            Some((entity, kind)) => clustered
+                .entity_to_index
+                .get(&entity)
+                .map_or((shadow_word::SOURCE_NONE, 0), |&index| (kind, index as u32)),
+            None => (shadow_word::SOURCE_NONE, 0),
+        };
+        (s.light, shadow_word::encode(kind, index, s.slot))
+    }));
+    for (i, &(light, word)) in current.iter().enumerate() {
+        if rewritten || written.get(i) != Some(&(light, word)) {
+            let offset = LIGHTS_HEADER_BYTES + LIGHT_BYTES * light as u64 + LIGHT_SHADOW_OFFSET;
+            if offset + 4 <= buffer.buffer.size() {
+                queue.write_buffer(&buffer.buffer, offset, &word.to_le_bytes());
+            }
+        }
+    }
+    core::mem::swap(written, current);
+}

@@ -1,0 +1,567 @@
+//! Shadows: the exact visibility by ray casting (worked out by hand and
+//! against a brute-force search), the shadow slots of the vertex-lighting
+//! modes, and what the GPU's shadow maps give against the CPU renderer's
+//! shadow rays.
+
+use bevy::math::Vec3;
+use bevy_phong::reference::{
+    Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer, shade_terms,
+    visibility::{
+        OccluderId, Occluders, SHADOW_RAY_OFFSET, SlotFactors, VERTEX_SHADOW_SLOTS, Visibility,
+        shadowed_lights, slot_factors, slot_terms, vertex_shadow_slots, without_slot_direct_terms,
+    },
+};
+
+use crate::{assert_close, assert_close3};
+
+/// The square `[-1, 1]²` in the plane `z = 0`, as two triangles of object 7.
+fn square() -> Occluders {
+    let (a, b, c, d) = (
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    );
+    Occluders::new([
+        (
+            [a, b, c],
+            OccluderId {
+                object: 7,
+                triangle: 0,
+            },
+        ),
+        (
+            [a, c, d],
+            OccluderId {
+                object: 7,
+                triangle: 1,
+            },
+        ),
+    ])
+}
+
+fn bulb_at(position: Vec3) -> Light {
+    Light {
+        position,
+        shadows: true,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_square_shadows_what_is_behind_it_from_a_bulb() {
+    let occluders = square();
+    let bulb = bulb_at(Vec3::new(0.0, 0.0, 5.0));
+    // (0, 0, -2): the segment to the bulb crosses z = 0 at (0, 0, 0), inside
+    // the square. The ray starts SHADOW_RAY_OFFSET off the point along the
+    // normal, on the bulb's side (+z): the square is 2 - 0.001 away.
+    match occluders.visibility(&bulb, Vec3::new(0.0, 0.0, -2.0), Vec3::Z) {
+        Visibility::Shadowed { occluder, distance } => {
+            assert_eq!(occluder.object, 7);
+            assert_close(distance, 2.0 - SHADOW_RAY_OFFSET, 1e-5);
+        }
+        Visibility::Lit => panic!("behind the square is in its shadow"),
+    }
+    // (3, 0, -2): the segment reaches z = 0 at t = 2/7 of the way, where
+    // x = 3 - 3 (2/7) = 15/7 = 2.14 > 1: past the square's edge, lit.
+    assert_eq!(
+        occluders.visibility(&bulb, Vec3::new(3.0, 0.0, -2.0), Vec3::Z),
+        Visibility::Lit
+    );
+    // (0.9, 0, -0.1): crosses z = 0 at t = 0.1/5.1, x = 0.9 (1 - 1/51) =
+    // 0.882 < 1: shadowed, just inside the edge.
+    assert!(matches!(
+        occluders.visibility(&bulb, Vec3::new(0.9, 0.0, -0.1), Vec3::Z),
+        Visibility::Shadowed { .. }
+    ));
+    // In front of the square, between it and the bulb: lit.
+    assert_eq!(
+        occluders.visibility(&bulb, Vec3::new(0.0, 0.0, 1.0), Vec3::Z),
+        Visibility::Lit
+    );
+    // On the square itself, facing the bulb: the offset keeps its own face
+    // from shadowing it (either orientation of the normal).
+    for normal in [Vec3::Z, Vec3::NEG_Z] {
+        assert_eq!(
+            occluders.visibility(&bulb, Vec3::new(0.2, 0.3, 0.0), normal),
+            Visibility::Lit
+        );
+    }
+    // Beyond the bulb the segment ends at the bulb: a point above the bulb
+    // (z = 6) is lit though the square lies below both.
+    assert_eq!(
+        occluders.visibility(&bulb, Vec3::new(0.0, 0.0, 6.0), Vec3::Z),
+        Visibility::Lit
+    );
+}
+
+#[test]
+fn a_square_shadows_a_directional_light_along_its_direction() {
+    let occluders = square();
+    // Shining down -z: the ray from a point goes up +z, to infinity.
+    let sun = Light {
+        kind: LightKind::Directional,
+        direction: Vec3::NEG_Z,
+        shadows: true,
+        ..Default::default()
+    };
+    assert!(matches!(
+        occluders.visibility(&sun, Vec3::new(0.5, 0.5, -100.0), Vec3::Z),
+        Visibility::Shadowed { .. }
+    ));
+    assert_eq!(
+        occluders.visibility(&sun, Vec3::new(1.5, 0.0, -1.0), Vec3::Z),
+        Visibility::Lit
+    );
+    // Slanted, (1, 0, -1)/√2: from (1.5, 0, -1) the ray goes along
+    // (-1, 0, 1)/√2 and reaches z = 0 at x = 0.5: shadowed.
+    let slanted = Light {
+        direction: Vec3::new(1.0, 0.0, -1.0).normalize(),
+        ..sun
+    };
+    assert!(matches!(
+        occluders.visibility(&slanted, Vec3::new(1.5, 0.0, -1.0), Vec3::Z),
+        Visibility::Shadowed { .. }
+    ));
+}
+
+/// A small deterministic generator (64-bit LCG), for reproducible scenes.
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    fn point(&mut self, scale: f32) -> Vec3 {
+        Vec3::new(self.next(), self.next(), self.next()) * 2.0 * scale - Vec3::splat(scale)
+    }
+}
+
+/// The nearest hit by testing every triangle (Möller–Trumbore written out
+/// again here, independently of the hierarchy).
+fn brute_force(triangles: &[[Vec3; 3]], origin: Vec3, direction: Vec3) -> Option<(f32, usize)> {
+    let mut best: Option<(f32, usize)> = None;
+    for (i, t) in triangles.iter().enumerate() {
+        let (e1, e2) = (t[1] - t[0], t[2] - t[0]);
+        let p = direction.cross(e2);
+        let det = e1.dot(p);
+        if det.abs() < 1e-12 {
+            continue;
+        }
+        let s = origin - t[0];
+        let u = s.dot(p) / det;
+        let q = s.cross(e1);
+        let v = direction.dot(q) / det;
+        let hit = e2.dot(q) / det;
+        if u >= 0.0 && v >= 0.0 && u + v <= 1.0 && hit > 0.0 && best.is_none_or(|(b, _)| hit < b) {
+            best = Some((hit, i));
+        }
+    }
+    best
+}
+
+#[test]
+fn the_hierarchy_finds_the_nearest_triangle_a_brute_force_search_finds() {
+    let mut rng = Lcg(0x5eed);
+    // 2000 small triangles scattered in a box of side 20.
+    let triangles: Vec<[Vec3; 3]> = (0..2000)
+        .map(|_| {
+            let centre = rng.point(10.0);
+            [
+                centre + rng.point(0.6),
+                centre + rng.point(0.6),
+                centre + rng.point(0.6),
+            ]
+        })
+        .collect();
+    let occluders = Occluders::new(triangles.iter().enumerate().map(|(i, t)| {
+        (
+            *t,
+            OccluderId {
+                object: 0,
+                triangle: i as u32,
+            },
+        )
+    }));
+    assert_eq!(occluders.len(), 2000);
+    let (mut hits, mut misses) = (0, 0);
+    for _ in 0..3000 {
+        let origin = rng.point(12.0);
+        let direction = rng.point(1.0);
+        let expected = brute_force(&triangles, origin, direction);
+        let found = occluders.nearest_hit(origin, direction, f32::INFINITY);
+        match (expected, found) {
+            (None, None) => misses += 1,
+            (Some((t, i)), Some((found_t, id))) => {
+                assert_close(found_t, t, 1e-4 * t.max(1.0));
+                // The same triangle, unless two are hit at the same distance.
+                if id.triangle as usize != i {
+                    assert_close(found_t, t, 1e-6 * t.max(1.0));
+                }
+                hits += 1;
+            }
+            (e, f) => panic!("from {origin} along {direction}: expected {e:?}, found {f:?}"),
+        }
+    }
+    // Both cases are exercised.
+    assert!(hits > 300 && misses > 300, "{hits} hits, {misses} misses");
+}
+
+#[test]
+fn shadowed_lights_scale_only_the_direct_terms() {
+    let lights = [
+        Light {
+            ambient: Vec3::splat(0.2),
+            diffuse: Vec3::new(0.8, 0.6, 0.4),
+            specular: Vec3::ONE,
+            shadows: true,
+            ..Default::default()
+        },
+        // No shadows: untouched whatever the visibility says.
+        Light {
+            diffuse: Vec3::splat(0.5),
+            ..Default::default()
+        },
+    ];
+    let mut out = Vec::new();
+    shadowed_lights(&lights, &Toggles::ALL_ON, |_, _| 0.25, &mut out);
+    // 0.25 (0.8, 0.6, 0.4) = (0.2, 0.15, 0.1); specular 0.25; ambient kept.
+    assert_close3(out[0].diffuse, Vec3::new(0.2, 0.15, 0.1), 1e-6);
+    assert_close3(out[0].specular, Vec3::splat(0.25), 1e-6);
+    assert_close3(out[0].ambient, Vec3::splat(0.2), 0.0);
+    assert_eq!(out[1], lights[1]);
+    // With the shadow toggle off, nothing changes.
+    let off = Toggles {
+        shadows: false,
+        ..Toggles::ALL_ON
+    };
+    shadowed_lights(&lights, &off, |_, _| 0.0, &mut out);
+    assert_eq!(out, lights);
+}
+
+#[test]
+fn a_vertex_sends_the_slots_factors_apart() {
+    // A white material lit by a bulb straight above (0, 2, 0) at a point
+    // with normal +Y at the origin, seen from (0, 0, 2): L = +Y, N.L = 1,
+    // attenuation 1 / (1 + 0.5 * 2) = 0.5.
+    let material = Material {
+        ambient: Vec3::splat(0.5),
+        diffuse: Vec3::splat(0.8),
+        specular: Vec3::splat(0.6),
+        shininess: 1.0,
+        ..Default::default()
+    };
+    let bulb = Light {
+        position: Vec3::new(0.0, 2.0, 0.0),
+        attenuation: Vec3::new(1.0, 0.5, 0.0),
+        ambient: Vec3::splat(0.1),
+        diffuse: Vec3::splat(1.0),
+        specular: Vec3::splat(1.0),
+        shadows: true,
+        ..Default::default()
+    };
+    let lights = [bulb];
+    let lighting = Lighting {
+        toggles: Toggles::ALL_ON,
+        ..Default::default()
+    };
+    let point = SurfacePoint {
+        position: Vec3::ZERO,
+        normal: Vec3::Y,
+        front_facing: true,
+    };
+    let eye = Viewer::At(Vec3::new(0.0, 0.0, 2.0));
+    let slots = vertex_shadow_slots(&lights);
+    assert_eq!(slots, [0]);
+    let factors = slot_factors(&material, &lights, &lighting, &slots, &point, eye);
+    // Diffuse factor N.L att = 1 x 0.5. V = (0, 0, 1), R = 2 (N.L) N - L =
+    // (0, 1, 0): V.R = 0, so (V.R)^1 = 0.
+    assert_close(factors.diffuse[0], 0.5, 1e-6);
+    assert_close(factors.specular[0], 0.0, 1e-6);
+    // The base has the light's ambient (0.1 x 0.5 = 0.05, times K_A = 0.5:
+    // 0.025) and no direct term.
+    let base = shade_terms(
+        &material,
+        &without_slot_direct_terms(&lights, &slots),
+        &lighting,
+        &point,
+        eye,
+    );
+    assert_close3(base.ambient_diffuse, Vec3::splat(0.025), 1e-6);
+    // The pixel: K_D I_d f_d S = 0.8 x 1 x 0.5 x S; with S = 1 the base plus
+    // the slot is the whole equation, 0.025 + 0.4 = 0.425.
+    let lit = slot_terms(
+        &material,
+        &lights,
+        &Toggles::ALL_ON,
+        &slots,
+        &factors,
+        [1.0; VERTEX_SHADOW_SLOTS],
+    );
+    assert_close3(lit.ambient_diffuse, Vec3::splat(0.4), 1e-6);
+    let whole = shade_terms(&material, &lights, &lighting, &point, eye);
+    assert_close3(
+        base.ambient_diffuse + lit.ambient_diffuse,
+        whole.ambient_diffuse,
+        1e-6,
+    );
+    // In shadow (S = 0) only the base is left; half lit, half the slot.
+    let dark = slot_terms(
+        &material,
+        &lights,
+        &Toggles::ALL_ON,
+        &slots,
+        &factors,
+        [0.0; VERTEX_SHADOW_SLOTS],
+    );
+    assert_eq!(dark, ShadedTerms::default());
+    let half = slot_terms(
+        &material,
+        &lights,
+        &Toggles::ALL_ON,
+        &slots,
+        &factors,
+        [0.5; VERTEX_SHADOW_SLOTS],
+    );
+    assert_close3(half.ambient_diffuse, Vec3::splat(0.2), 1e-6);
+    // The diffuse toggle off: no diffuse slot term.
+    let no_diffuse = Toggles {
+        diffuse: false,
+        ..Toggles::ALL_ON
+    };
+    let off = slot_terms(&material, &lights, &no_diffuse, &slots, &factors, [1.0; 4]);
+    assert_eq!(off.ambient_diffuse, Vec3::ZERO);
+}
+
+#[test]
+fn only_the_first_casters_get_slots() {
+    let caster = Light {
+        shadows: true,
+        ..Default::default()
+    };
+    let plain = Light::default();
+    let lights = [plain, caster, caster, plain, caster, caster, caster];
+    // Casters at 1, 2, 4, 5, 6: the first four have slots.
+    assert_eq!(vertex_shadow_slots(&lights), [1, 2, 4, 5]);
+    let factors = SlotFactors::default();
+    assert_eq!(factors.diffuse.len(), VERTEX_SHADOW_SLOTS);
+}
+
+mod gpu {
+    //! The GPU's shadow maps against the CPU renderer's shadow rays, on the
+    //! committed shadow scenes and the room, in every mode.
+
+    use bevy_phong::{DebugView, ShadingMode, headless::Frame, scene::PhongScene};
+
+    use crate::raster::both_of;
+
+    const WIDTH: u32 = 320;
+    const HEIGHT: u32 = 180;
+
+    /// Pixels within this many (in x or y) of a shadow edge of the
+    /// reference are left out of the comparison: there a shadow map's texels
+    /// and filter decide, not the geometry.
+    const EDGE_BAND: i64 = 2;
+
+    /// What one scene in one mode gives.
+    struct Report {
+        /// The share of the pixels within the band around the reference's
+        /// shadow edges.
+        band: f64,
+        /// The share of the pixels outside the band within 1/255.
+        within_one: f64,
+        /// Pixels outside the band that one side has in shadow and the
+        /// other lit (the visibility views differ by more than half):
+        /// acne, peter-panning, light leaks.
+        flipped: usize,
+    }
+
+    /// The grey level of a visibility view's pixel.
+    fn grey(frame: &Frame, x: u32, y: u32) -> i32 {
+        frame.pixel(x, y)[1] as i32
+    }
+
+    /// Which pixels lie within [`EDGE_BAND`] of a pixel whose visibility
+    /// differs from a neighbour's (by more than 2 steps) in `visibility`.
+    fn edge_band(visibility: &Frame) -> Vec<bool> {
+        let (w, h) = (visibility.width as i64, visibility.height as i64);
+        let at = |x: i64, y: i64| (y * w + x) as usize;
+        // Both pixels of each pair of neighbours that differ.
+        let mut edge = vec![false; (w * h) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let here = grey(visibility, x as u32, y as u32);
+                for (nx, ny) in [(x + 1, y), (x, y + 1)] {
+                    if nx < w && ny < h && (grey(visibility, nx as u32, ny as u32) - here).abs() > 2
+                    {
+                        edge[at(x, y)] = true;
+                        edge[at(nx, ny)] = true;
+                    }
+                }
+            }
+        }
+        let mut band = vec![false; (w * h) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                if !edge[at(x, y)] {
+                    continue;
+                }
+                for by in (y - EDGE_BAND).max(0)..=(y + EDGE_BAND).min(h - 1) {
+                    for bx in (x - EDGE_BAND).max(0)..=(x + EDGE_BAND).min(w - 1) {
+                        band[at(bx, by)] = true;
+                    }
+                }
+            }
+        }
+        band
+    }
+
+    /// Renders `text` in `mode` with shadows on the GPU and the CPU, the
+    /// picture and the visibility view, and compares them outside the band.
+    fn compare(name: &str, text: &str, mode: ShadingMode) -> Option<Report> {
+        let mut r = crate::parity::renderer_of_size(WIDTH, HEIGHT)?;
+        let scene = PhongScene::from_ron(text).expect("a committed scene is valid");
+        let mut frames = Vec::new();
+        for view in [DebugView::Off, DebugView::Visibility] {
+            frames.push(scene_in_mode(&mut r, &scene, mode, view));
+        }
+        let [(gpu, cpu), (gpu_s, cpu_s)] = <[_; 2]>::try_from(frames).ok()?;
+        let dir = std::env::temp_dir().join("bevy_phong_shadows");
+        std::fs::create_dir_all(&dir).ok();
+        let label = format!("{name}_{}", mode.label().to_lowercase());
+        gpu.save_png(dir.join(format!("{label}_gpu.png"))).ok();
+        cpu.save_png(dir.join(format!("{label}_cpu.png"))).ok();
+        gpu_s.save_png(dir.join(format!("{label}_gpu_s.png"))).ok();
+        gpu.compare(&cpu)
+            .heat_map
+            .save_png(dir.join(format!("{label}_diff.png")))
+            .ok();
+        cpu_s.save_png(dir.join(format!("{label}_cpu_s.png"))).ok();
+        let band = edge_band(&cpu_s);
+        let (mut outside, mut within, mut flipped) = (0usize, 0usize, 0usize);
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                if band[(y * WIDTH + x) as usize] {
+                    continue;
+                }
+                outside += 1;
+                let (a, b) = (gpu.pixel(x, y), cpu.pixel(x, y));
+                if (0..3).all(|c| a[c].abs_diff(b[c]) <= 1) {
+                    within += 1;
+                }
+                if (grey(&gpu_s, x, y) - grey(&cpu_s, x, y)).abs() > 127 {
+                    flipped += 1;
+                }
+            }
+        }
+        let total = (WIDTH * HEIGHT) as f64;
+        Some(Report {
+            band: (total - outside as f64) / total,
+            within_one: within as f64 / outside.max(1) as f64,
+            flipped,
+        })
+    }
+
+    /// One frame of `scene` in `mode` showing `view`, on both renderers.
+    fn scene_in_mode(
+        r: &mut bevy_phong::headless::HeadlessRenderer,
+        scene: &PhongScene,
+        mode: ShadingMode,
+        view: DebugView,
+    ) -> (Frame, Frame) {
+        let mut scene = scene.clone();
+        scene.shading.mode = Some(mode);
+        scene.shading.debug_view = view;
+        both_of(r, &scene, WIDTH, HEIGHT)
+    }
+
+    /// The shadow scenes and the room.
+    const SCENES: [(&str, &str); 4] = [
+        (
+            "point",
+            include_str!("../../assets/scenes/shadows/point.phong.ron"),
+        ),
+        (
+            "spot",
+            include_str!("../../assets/scenes/shadows/spot.phong.ron"),
+        ),
+        (
+            "directional",
+            include_str!("../../assets/scenes/shadows/directional.phong.ron"),
+        ),
+        ("room", include_str!("../../assets/scenes/room.phong.ron")),
+    ];
+
+    #[test]
+    fn shadow_maps_agree_with_shadow_rays_in_every_mode() {
+        let mut failures = Vec::new();
+        for (name, text) in SCENES {
+            for mode in ShadingMode::ALL {
+                let Some(report) = compare(name, text, mode) else {
+                    return;
+                };
+                let line = format!(
+                    "{name}, {}: {:.2} % of the pixels in the band around the reference's \
+                     shadow edges; outside it {:.3} % within 1/255, {} pixels shadowed on \
+                     one side and lit on the other",
+                    mode.label(),
+                    100.0 * report.band,
+                    100.0 * report.within_one,
+                    report.flipped
+                );
+                println!("{line}");
+                if report.within_one < 0.99 || report.flipped > 0 {
+                    failures.push(line);
+                }
+            }
+        }
+        assert!(failures.is_empty(), "{failures:#?}");
+    }
+
+    #[test]
+    fn the_floor_in_a_shadow_keeps_only_its_ambient_term() {
+        // The point scene's floor, K_A = srgb(0.6, 0.6, 0.55), under I_AL =
+        // srgb(0.2), the equation on linear values: ((0.6 + 0.055) / 1.055)^2.4
+        // = 0.31855, ((0.55 + 0.055) / 1.055)^2.4 = 0.26330, ((0.2 + 0.055) /
+        // 1.055)^2.4 = 0.03310. Where the sphere or the cube hides the bulb
+        // only K_A I_AL = (0.010544, 0.010544, 0.008715) is left; encoded,
+        // 1.055 x 0.010544^(1/2.4) - 0.055 = 0.10329 and 1.055 x
+        // 0.008715^(1/2.4) - 0.055 = 0.09122: bytes (26, 26, 23). With
+        // shadows off (key H) the bulb lights the whole floor (it is above
+        // it, N.L > 0): no pixel is that dark.
+        let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+            return;
+        };
+        let scene = PhongScene::from_ron(SCENES[0].1).unwrap();
+        let in_shadow = |frame: &Frame| {
+            frame
+                .pixels
+                .iter()
+                .filter(|p| {
+                    [26u8, 26, 23]
+                        .iter()
+                        .zip(p.iter())
+                        .all(|(want, got)| want.abs_diff(*got) <= 1)
+                })
+                .count()
+        };
+        let (gpu, cpu) = both_of(&mut r, &scene, WIDTH, HEIGHT);
+        let mut off = scene.clone();
+        off.toggles.shadows = false;
+        let (gpu_off, cpu_off) = both_of(&mut r, &off, WIDTH, HEIGHT);
+        println!(
+            "floor pixels in the sphere's and the cube's shadows: GPU {}, CPU {}",
+            in_shadow(&gpu),
+            in_shadow(&cpu)
+        );
+        assert!(in_shadow(&gpu) > 1000, "{}", in_shadow(&gpu));
+        assert!(in_shadow(&cpu) > 1000, "{}", in_shadow(&cpu));
+        assert_eq!(in_shadow(&gpu_off), 0);
+        assert_eq!(in_shadow(&cpu_off), 0);
+    }
+}
