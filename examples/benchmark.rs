@@ -173,6 +173,9 @@ struct Config {
     /// Bevy's camera defaults (MSAA ×4, TonyMcMapface tonemapping,
     /// debanding) instead of none of them.
     bevy_defaults: bool,
+    /// Every light casts shadows (Phong: `shadows`; Bevy:
+    /// `shadow_maps_enabled`), over a floor under the objects.
+    shadows: bool,
 }
 
 impl Config {
@@ -225,6 +228,7 @@ fn configs(quick: bool) -> Vec<Config> {
         ranged: true,
         moving: false,
         bevy_defaults: false,
+        shadows: false,
     };
     if quick {
         return vec![base];
@@ -239,6 +243,12 @@ fn configs(quick: bool) -> Vec<Config> {
         // What users run: Bevy's camera defaults, for both materials.
         Config {
             bevy_defaults: true,
+            ..base
+        },
+        // Shadows from every light, over a floor, and the same floor
+        // without them.
+        Config {
+            shadows: true,
             ..base
         },
     ];
@@ -370,6 +380,18 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             ));
         }
     }
+    if config.shadows {
+        // The floor the shadows fall on, in each kind's material.
+        let floor_mesh = world
+            .resource_mut::<Assets<Mesh>>()
+            .add(Plane3d::default().mesh().size(AREA * 1.2, AREA * 1.2));
+        let mut entity = world.spawn((BenchEntity, Mesh3d(floor_mesh), Transform::IDENTITY));
+        match kind {
+            Kind::Standard => entity.insert(MeshMaterial3d(standard.clone())),
+            Kind::Floor => entity.insert(MeshMaterial3d(floor.clone())),
+            _ => entity.insert(MeshMaterial3d(phong.clone())),
+        };
+    }
     if !kind.lit() {
         return;
     }
@@ -391,7 +413,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
                     // Lumens per light scaled with the floor area it covers.
                     intensity: 30_000.0 * (spacing / 2.5).powi(2),
                     range: if config.ranged { reach } else { 1.0e4 },
-                    shadow_maps_enabled: false,
+                    shadow_maps_enabled: config.shadows,
                     ..default()
                 },
                 transform,
@@ -403,6 +425,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
                     intensity: 1.5,
                     attenuation: Attenuation::new(1.0, 0.0, 100.0 / (reach * reach)),
                     range: config.ranged.then_some(reach),
+                    shadows: config.shadows,
                     ..default()
                 },
                 transform,
@@ -423,7 +446,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     };
 }
 
-/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults]`, e.g.
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows]`, e.g.
 /// `1024,100,640x360,moving`.
 fn parse_config(text: &str) -> Option<Config> {
     let parts: Vec<&str> = text.split(',').collect();
@@ -436,12 +459,14 @@ fn parse_config(text: &str) -> Option<Config> {
         ranged: true,
         moving: false,
         bevy_defaults: false,
+        shadows: false,
     };
     for flag in &parts[3..] {
         match *flag {
             "unranged" => config.ranged = false,
             "moving" => config.moving = true,
             "defaults" => config.bevy_defaults = true,
+            "shadows" => config.shadows = true,
             _ => return None,
         }
     }
@@ -840,7 +865,7 @@ impl Row {
     }
 }
 
-const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,objects,width,height,\
+const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,objects,width,height,\
 samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,\
 gpu_samples,gpu_median_ms,gpu_p95_ms,gpu_spread_pct,gpu_ratio_to_standard,\
 batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
@@ -1043,7 +1068,7 @@ fn main() {
                     }
                     if let Some(dir) = &save {
                         let name = format!(
-                            "{}_{}{}{}{}lights_{}objects_{}x{}.png",
+                            "{}_{}{}{}{}{}lights_{}objects_{}x{}.png",
                             kind.label(),
                             if config.ranged { "" } else { "unranged_" },
                             if config.moving { "moving_" } else { "" },
@@ -1052,6 +1077,7 @@ fn main() {
                             } else {
                                 ""
                             },
+                            if config.shadows { "shadows_" } else { "" },
                             config.lights,
                             config.objects,
                             config.width,
@@ -1113,6 +1139,7 @@ fn key_change(objects: usize) {
         ranged: true,
         moving: false,
         bevy_defaults: false,
+        shadows: false,
     };
     for kind in [Kind::Phong, Kind::Standard] {
         for own_materials in [false, true] {
@@ -1274,13 +1301,13 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
         out.push_str(&format!("    {line}\n"));
     }
     out.push_str(
-        "\n| lights | range | moving | camera | objects | size | clear | floor | standard | \
+        "\n| lights | range | moving | camera | shadows | objects | size | clear | floor | standard | \
          phong (ratio) | gouraud (ratio) | flat (ratio) | flat per pixel (ratio) | \
          lighting: phong / gouraud / flat | \
          spread % (standard / phong) | frames | lights walked / reaching |\n",
     );
     out.push_str(
-        "|---:|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n",
+        "|---:|---|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n",
     );
     for chunk in rows.chunks(Kind::ALL.len()) {
         let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
@@ -1309,12 +1336,13 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             .and_then(|r| r.walk)
             .map_or("-".to_string(), |(w, r)| format!("{w:.1} / {r:.1}"));
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
+            "| {} | {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
              {standard_spread:.0} / {phong_spread:.0} | {frames} | {walk} |\n",
             c.lights,
             if c.ranged { "3 spacings" } else { "none" },
             if c.moving { "yes" } else { "no" },
             if c.bevy_defaults { "Bevy's defaults" } else { "bare" },
+            if c.shadows { "every light" } else { "no" },
             c.objects,
             c.width,
             c.height,
@@ -1373,12 +1401,13 @@ fn print_rows(rows: &[Row]) {
                 .clusters
                 .map_or(String::new(), |d| format!("{}x{}x{}", d.x, d.y, d.z));
             println!(
-                "{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
+                "{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
                 row.kind.label(),
                 c.lights,
                 c.ranged,
                 c.moving,
                 c.bevy_defaults,
+                c.shadows,
                 c.objects,
                 c.width,
                 c.height,

@@ -306,6 +306,8 @@ impl PhongScene {
                 object.transform.to_transform(),
                 ChildOf(parent),
                 PhongSceneItem::Object(i),
+                // How the trace and the probe name what casts a shadow.
+                Name::new(format!("object {i} ({})", object.material)),
             ));
             if !object.cast_shadows {
                 entity.insert(NotShadowCaster);

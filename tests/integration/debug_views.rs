@@ -137,8 +137,8 @@ fn the_view_key_cycles_through_every_view_and_back() {
         view = view.next();
         seen.push(view);
     }
-    assert_eq!(&seen[..6], &DebugView::ALL);
-    assert_eq!(seen[6], DebugView::Off);
+    assert_eq!(&seen[..7], &DebugView::ALL);
+    assert_eq!(seen[7], DebugView::Off);
 }
 
 /// A floor quad seen from above, lit by a bulb and a desk lamp: attenuated,

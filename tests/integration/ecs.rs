@@ -286,6 +286,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
         flags::AMBIENT
             | flags::DIFFUSE
             | flags::EMISSIVE
+            | flags::SHADOWS
             | flags::TWO_SIDED
             | flags::DISPLAY_SPACE
             | flags::INFINITE_VIEWER
@@ -347,12 +348,12 @@ fn upload_writes_the_wgsl_layout() {
     // out by hand from `phong_types.wgsl`:
     // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
     // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
-    // grid_global_offset @48, grid_global_count @52, lights @64 (array of a
-    // 16-aligned struct, after 56 bytes). PhongLight, stride 96: position @0,
-    // kind @12, direction @16, spot_exponent @28, ambient @32,
-    // spot_cos_cutoff @44, diffuse @48, constant @60, specular @64,
-    // linear @76, quadratic @80, range @84, window_inverse_range @88 (size 92,
-    // rounded up to 96).
+    // grid_global_offset @48, grid_global_count @52, shadow_slots vec2<u32>
+    // @56, lights @64 (array of a 16-aligned struct, after 64 bytes).
+    // PhongLight, stride 96: position @0, kind @12, direction @16,
+    // spot_exponent @28, ambient @32, spot_cos_cutoff @44, diffuse @48,
+    // constant @60, specular @64, linear @76, quadratic @80, range @84,
+    // window_inverse_range @88, shadow @92 (size 96).
     let mut app = upload_app(4);
     app.world_mut().spawn((
         PhongSpotLight {
@@ -369,10 +370,11 @@ fn upload_writes_the_wgsl_layout() {
     // Only what is in use is uploaded: not the 4 lights of the capacity.
     assert_eq!(bytes.len(), 64 + 96, "header plus the one light");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
+    // Ambient, diffuse, specular, emissive (bits 0 to 3) and shadows (bit 7).
     assert_eq!(
         read_u32(&bytes, 44),
-        0b1111,
-        "ambient|diffuse|specular|emissive"
+        0b1000_1111,
+        "ambient|diffuse|specular|emissive|shadows"
     );
     // One light (fewer than 16 with a finite reach): no grid, the global
     // list holds every light.

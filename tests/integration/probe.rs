@@ -41,7 +41,10 @@ fn the_probe_s_reference_colour_is_the_gpu_s_pixel_inside_faces() {
     let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
         return;
     };
-    let scene = PhongScene::from_ron(ROOM).expect("the room scene");
+    let mut scene = PhongScene::from_ron(ROOM).expect("the room scene");
+    // Without shadows: on a shadow edge the shadow map and the probe's
+    // shadow ray may disagree (`shadows.rs` leaves those edges out).
+    scene.toggles.shadows = false;
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
     let frame = r.render().expect("a frame");
     let world = r.world_mut();

@@ -74,9 +74,14 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
     .into_iter()
     .chain(crate::exercises::EXERCISES)
     {
-        let Some((gpu, cpu)) = both(text, 320, 180) else {
+        // Without shadows: where a shadow map and a shadow ray disagree is on
+        // shadow edges, which `shadows.rs` leaves out of its comparison.
+        let mut scene = PhongScene::from_ron(text).expect("a committed scene is valid");
+        scene.toggles.shadows = false;
+        let Some(mut r) = crate::parity::renderer_of_size(320, 180) else {
             return;
         };
+        let (gpu, cpu) = both_of(&mut r, &scene, 320, 180);
         let c = gpu.compare(&cpu);
         println!("{name}: {c}");
         let dir = std::env::temp_dir().join("bevy_phong_raster");
@@ -149,7 +154,10 @@ fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
     let Some(mut r) = crate::parity::renderer_of_size(width, height) else {
         return;
     };
-    let scene = PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    let mut scene =
+        PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    // Without shadows (their edges are `shadows.rs`'s).
+    scene.toggles.shadows = false;
     let (_, camera) = spawn_with_camera(&mut r, &scene, width, height);
     r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Flat);
     let per_pixel = r.render().expect("a frame");

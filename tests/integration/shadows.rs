@@ -564,4 +564,76 @@ mod gpu {
         assert_eq!(in_shadow(&gpu_off), 0);
         assert_eq!(in_shadow(&cpu_off), 0);
     }
+
+    #[test]
+    fn the_trace_names_what_blocks_each_light() {
+        use bevy::prelude::*;
+        use bevy_phong::{PhongPlugin, headless::cpu_only_plugins, raster::trace_pixel};
+        // No GPU: the CPU renderer's trace on an app without a render backend.
+        let mut app = App::new();
+        app.add_plugins((cpu_only_plugins(), PhongPlugin::default()));
+        app.finish();
+        app.cleanup();
+        let scene = PhongScene::from_ron(SCENES[0].1).unwrap();
+        let world = app.world_mut();
+        let root = world
+            .spawn((Transform::default(), Visibility::default()))
+            .id();
+        scene.spawn(world, root);
+        scene.settings().insert_into(world);
+        let camera = world
+            .spawn((
+                Camera3d::default(),
+                Projection::Perspective(PerspectiveProjection {
+                    aspect_ratio: WIDTH as f32 / HEIGHT as f32,
+                    ..scene.camera.projection()
+                }),
+                scene.camera.transform(),
+            ))
+            .id();
+        app.update();
+        app.update();
+        // The floor behind the sphere, away from the bulb: (-1.786, 0,
+        // -0.429) is where the line from the bulb (1.5, 3, 1) through the
+        // sphere's centre (-0.8, 0.9, 0) meets the floor (t = 3 / 2.1 along
+        // (-2.3, -2.1, -1)). Its pixel, through the camera:
+        let projection = scene.camera.projection();
+        let raster_camera = bevy_phong::reference::raster::RasterCamera {
+            world_from_view: scene.camera.transform().to_matrix(),
+            fov_y: projection.fov,
+            near: projection.near,
+            width: WIDTH,
+            height: HEIGHT,
+        };
+        let pixel_of = |point: Vec3| {
+            let clip = raster_camera.clip_from_world() * point.extend(1.0);
+            let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+            (
+                ((x + 1.0) / 2.0 * WIDTH as f32) as u32,
+                ((1.0 - y) / 2.0 * HEIGHT as f32) as u32,
+            )
+        };
+        let pixel = pixel_of(Vec3::new(-1.7857, 0.0, -0.4286));
+        let world = app.world_mut();
+        let trace = trace_pixel(world, camera, (WIDTH, HEIGHT), pixel)
+            .unwrap()
+            .expect("the floor covers it");
+        let text = trace.to_string();
+        println!("{text}");
+        assert!(
+            text.contains("shadow ray to light 0: blocked by object 1 (red)"),
+            "{text}"
+        );
+        // A floor point in front of everything, near the camera: lit.
+        let near = pixel_of(Vec3::new(0.0, 0.0, 2.5));
+        let trace = trace_pixel(world, camera, (WIDTH, HEIGHT), near)
+            .unwrap()
+            .unwrap();
+        assert!(
+            trace
+                .to_string()
+                .contains("shadow ray to light 0: lit (S = 1)"),
+            "{trace}"
+        );
+    }
 }

@@ -1,7 +1,8 @@
 // The room's web build in a real browser: opens the page in the system's
 // headless Chromium (through the DevTools protocol, with Playwright), waits
 // for the picture to settle, focuses the canvas (as a click or Tab gives it
-// the keyboard), presses keys 2 (the point light) and 5 (diffuse), and fails
+// the keyboard), presses keys 2 (the point light) and 5 (diffuse), then H
+// (shadows), and fails
 // unless the picture changed and nothing reached the console as an error.
 // It also measures the mean interval of animation frames (the room renders
 // one frame per interval).
@@ -117,6 +118,19 @@ try {
     failed = true;
   } else {
     console.log("room.mjs: keys 2 and 5 changed the picture");
+  }
+
+  // H: the shadows go (the sun's through the window, WebGL2's one shadowed
+  // directional light, and the bulb's).
+  await page.keyboard.press("h");
+  await page.waitForTimeout(500);
+  const unshadowed = await settled(120_000);
+  writeFileSync(`${out}/no_shadows.png`, unshadowed);
+  if (unshadowed.equals(after)) {
+    console.error("room.mjs: FAIL: pressing H did not change the picture");
+    failed = true;
+  } else {
+    console.log("room.mjs: key H changed the picture");
   }
 } catch (e) {
   console.error(`room.mjs: FAIL: ${e.message}`);
