@@ -25,6 +25,12 @@ for mode in flat gouraud phong; do
     "$render" "$scene" --size "$size" --shading "$mode" --out "$out/${mode}.png"
 done
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --out "$out/many_lights.png"
+# Shadows (the bulb's, the desk lamp's and the sun's), then the room with H
+# pressed; the visibility S; the point-light shadow scene, GPU against CPU.
+"$render" "$scene" --size "$size" --out docs/shadows.png
+"$render" "$scene" --size "$size" --shadows off --out docs/no_shadows.png
+"$render" "$scene" --size "$size" --debug-view visibility --out "$out/debug_visibility.png"
+"$render" assets/scenes/shadows/point.phong.ron --size "$size" --out "$out/shadows_point.png"
 "$render" assets/scenes/fog.phong.ron --size "$size" --out "$out/fog.png"
 # OpenGL's colour-index lighting next to RGBA: the room, and the scene made for it.
 "$render" "$scene" --size "$size" --color-mode index --out "$out/room_color_index.png"

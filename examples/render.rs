@@ -39,7 +39,8 @@
 //! switch on only the terms and light types listed (the scene's other
 //! toggles go off), `--shading` overrides the scene-wide shading mode,
 //! `--viewer` the viewer model (OpenGL's infinite viewer or the local one),
-//! `--color-mode` RGBA or colour-index lighting, `--debug-view` a debug view
+//! `--color-mode` RGBA or colour-index lighting, `--shadows off` draws no
+//! shadow (key `H`), `--debug-view` a debug view
 //! instead of the picture: `docs/pictures.sh` makes the README's pictures
 //! this way.
 //!
@@ -76,8 +77,8 @@ const USAGE: &str =
               [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
               [--shading flat|gouraud|phong] [--viewer local|infinite]
-              [--color-mode rgba|index]
-              [--debug-view off|normals|ndotl|attenuation|specular|lights]";
+              [--color-mode rgba|index] [--shadows on|off]
+              [--debug-view off|normals|ndotl|attenuation|specular|lights|visibility]";
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Renderer {
@@ -98,6 +99,7 @@ struct Args {
     threads: usize,
     terms: Option<Vec<String>>,
     lights: Option<Vec<String>>,
+    shadows: Option<bool>,
     shading: Option<ShadingMode>,
     /// `--viewer`: the viewer model over the scene's.
     viewer: Option<ViewerModel>,
@@ -151,6 +153,7 @@ fn parse_args() -> Result<Args, String> {
         threads: std::thread::available_parallelism().map_or(2, |n| n.get()),
         terms: None,
         lights: None,
+        shadows: None,
         shading: None,
         viewer: None,
         color_mode: None,
@@ -206,6 +209,13 @@ fn parse_args() -> Result<Args, String> {
             "--lights" => {
                 let allowed = ["point", "directional", "spot"];
                 parsed.lights = Some(list(value("a list")?, &allowed, "--lights")?);
+            }
+            "--shadows" => {
+                parsed.shadows = Some(match value("on or off")?.as_str() {
+                    "on" => true,
+                    "off" => false,
+                    other => return Err(format!("--shadows: `{other}`, not on or off")),
+                })
             }
             "--shading" => {
                 parsed.shading = Some(match value("a mode")?.as_str() {
@@ -553,6 +563,7 @@ fn debug_view_named(name: &str) -> Option<DebugView> {
         "attenuation" => DebugView::Attenuation,
         "specular" => DebugView::Specular,
         "lights" => DebugView::LightCount,
+        "visibility" => DebugView::Visibility,
         _ => return None,
     })
 }
@@ -573,6 +584,9 @@ fn apply_overrides(world: &mut World, args: &Args) {
         toggles.point = on("point");
         toggles.directional = on("directional");
         toggles.spot = on("spot");
+    }
+    if let Some(shadows) = args.shadows {
+        toggles.shadows = shadows;
     }
     world.insert_resource(toggles);
     if let Some(mode) = args.shading {

@@ -31,7 +31,7 @@ use crate::{
         RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
         TextureAddress,
     },
-    reference::visibility::{OccluderId, Occluders},
+    reference::visibility::{Cutout, OccluderId, Occluders},
     reference::{self, fog::Fog},
     sanitize::Sanitizer,
     settings::PhongColorSpace,
@@ -230,11 +230,14 @@ fn occluders(
         Option<&SkinnedMesh>,
         Option<&RenderLayers>,
         Option<&Name>,
+        Option<&MeshMaterial3d<PhongMaterial>>,
     ), Without<NotShadowCaster>>();
     let meshes = world.resource::<Assets<Mesh>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
+    let materials = world.resource::<Assets<PhongMaterial>>();
+    let images = world.resource::<Assets<Image>>();
     let (mut triangles, mut names) = (Vec::new(), Vec::new());
-    for (entity, mesh, transform, visibility, skin, layers, name) in casters.iter(world) {
+    for (entity, mesh, transform, visibility, skin, layers, name, material) in casters.iter(world) {
         if visibility.is_some_and(|v| !v.get())
             || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
         {
@@ -257,6 +260,32 @@ fn occluders(
         };
         let object = names.len() as u32;
         names.push(name.map_or_else(|| format!("{entity}"), |n| format!("{n} ({entity})")));
+        // An alpha-masked PhongMaterial lets light through where it is cut
+        // out, as its prepass discards.
+        let masked = material
+            .and_then(|m| materials.get(&m.0))
+            .filter(|m| m.alpha_cutoff.is_some());
+        let texture = masked
+            .and_then(|m| m.diffuse_texture.as_ref())
+            .and_then(|h| images.get(h))
+            .and_then(raster_texture)
+            .map(std::sync::Arc::new);
+        let cutout = |tri: &[u32]| {
+            let m = masked?;
+            let uv = |i: u32| {
+                raster
+                    .uvs
+                    .as_ref()
+                    .and_then(|uvs| uvs.get(i as usize).copied())
+                    .unwrap_or(Vec2::ZERO)
+            };
+            Some(std::sync::Arc::new(Cutout {
+                uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
+                alpha: m.alpha(),
+                cutoff: m.sanitized_cutoff(),
+                texture: texture.clone().filter(|_| raster.uvs.is_some()),
+            }))
+        };
         let corner = |i: u32| {
             raster
                 .positions
@@ -271,11 +300,12 @@ fn occluders(
                         object,
                         triangle: t as u32,
                     },
+                    cutout(tri),
                 ));
             }
         }
     }
-    Ok((Occluders::new(triangles), names))
+    Ok((Occluders::with_cutouts(triangles), names))
 }
 
 /// The equation at pixel `(x, y)` of a `width` × `height` image of what

@@ -16,6 +16,10 @@ pub enum ShadingMode {
     /// pixel of the face, each time with the same inputs: the normal from
     /// screen-space derivatives of the world position, the position of the
     /// provoking vertex.)
+    ///
+    /// With shadows, each shadow-casting light's direct terms are scaled by
+    /// its visibility `S` at the pixel (not at the provoking vertex): the
+    /// face's colour from the face's lights, its shadows per pixel.
     Flat,
     /// At each vertex, with the vertex normal; the colour, clamped to
     /// `[0, 1]` at the vertex (as OpenGL clamps the vertex colour), is
@@ -24,8 +28,27 @@ pub enum ShadingMode {
     /// texel multiplies per pixel, and the emissive + specular part (OpenGL's
     /// separate specular colour), added after; the sum is clamped again
     /// ([`reference::gouraud_textured_vertex_terms`](super::gouraud_textured_vertex_terms)).
+    ///
+    /// With shadows (a vertex cannot look up a shadow map: Bevy binds them
+    /// for the fragment stage only), the first
+    /// [`VERTEX_SHADOW_SLOTS`](super::visibility::VERTEX_SHADOW_SLOTS)
+    /// shadow-casting lights each have a slot. The vertex's colour (clamped
+    /// as above) leaves out their direct terms, keeping their ambient, and
+    /// the vertex sends each slot's diffuse factor `(N.L) att spot` and
+    /// specular factor `(V.R)^n att spot` apart; both are interpolated as the
+    /// colour is. Each pixel looks up the slot lights' `S` at its own point
+    /// and adds `S (K_D I_d f_d + K_S I_s f_s)` to the interpolated colour
+    /// (the texels multiplying the diffuse and specular parts), clamping the
+    /// sum: what OpenGL's multipass shadow mapping gives, one Gouraud pass
+    /// per light modulated by the shadow map per pixel
+    /// ([`visibility::slot_terms`](super::visibility::slot_terms)). Lights
+    /// past the slots are in the vertex's colour, unshadowed; colour-index
+    /// mode and the debug views (but the visibility view) take no shadow at
+    /// the vertex.
     Gouraud,
-    /// Normals are interpolated and renormalized, the equation runs per pixel.
+    /// Normals are interpolated and renormalized, the equation runs per
+    /// pixel, each shadow-casting light's direct terms scaled by its
+    /// visibility `S` there.
     #[default]
     Phong,
 }

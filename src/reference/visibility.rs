@@ -13,15 +13,21 @@
 //! drawn with back faces culled lets light through an open surface that faces
 //! away from the light; closed solids are the same either way).
 //!
+//! A triangle of an alpha-masked material blocks only where its alpha (the
+//! material's times the diffuse texture's at the hit point) is at least the
+//! cut-off ([`Cutout`]), as its prepass discards on the GPU.
+//!
 //! The triangles are kept in a bounding-volume hierarchy (boxes split at the
 //! median of the longest axis), so a test costs about the logarithm of the
 //! triangle count.
 
-use glam::Vec3;
+use std::sync::Arc;
+
+use glam::{Vec2, Vec3};
 
 use super::{
     Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer,
-    light_arrival, shading_normal, specular_factor,
+    light_arrival, raster::RasterTexture, shading_normal, specular_factor,
 };
 
 /// How far (world units) the shadow ray starts off the surface, along the
@@ -35,6 +41,31 @@ pub struct OccluderId {
     pub object: u32,
     /// The triangle within the object's mesh (its index in the triangle list).
     pub triangle: u32,
+}
+
+/// Where a triangle of an alpha-masked material lets light through: its
+/// corners' texture coordinates, the material's alpha and cut-off, and the
+/// diffuse texture whose alpha multiplies the material's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cutout {
+    /// The texture coordinates at the triangle's three corners.
+    pub uv: [Vec2; 3],
+    /// The material's alpha.
+    pub alpha: f32,
+    /// Below this alpha the triangle lets light through.
+    pub cutoff: f32,
+    /// The diffuse texture, whose alpha multiplies `alpha`.
+    pub texture: Option<Arc<RasterTexture>>,
+}
+
+impl Cutout {
+    /// Whether the point at barycentric `(u, v)` (weights of corners 1 and 2)
+    /// is cut out.
+    fn lets_through(&self, u: f32, v: f32) -> bool {
+        let uv = self.uv[0] * (1.0 - u - v) + self.uv[1] * u + self.uv[2] * v;
+        let alpha = self.alpha * self.texture.as_ref().map_or(1.0, |t| t.sample4(uv).w);
+        alpha < self.cutoff
+    }
 }
 
 /// Whether a light reaches a point.
@@ -113,28 +144,43 @@ const LEAF_SIZE: usize = 4;
 pub struct Occluders {
     triangles: Vec<[Vec3; 3]>,
     ids: Vec<OccluderId>,
+    cutouts: Vec<Option<Arc<Cutout>>>,
     nodes: Vec<Node>,
 }
 
 impl Occluders {
     /// The hierarchy of `triangles` (world-space corners and who they belong
-    /// to). Triangles with a non-finite corner are left out.
+    /// to), each blocking wherever it is. Triangles with a non-finite corner
+    /// are left out.
     pub fn new(triangles: impl IntoIterator<Item = ([Vec3; 3], OccluderId)>) -> Self {
-        let (mut corners, mut ids): (Vec<[Vec3; 3]>, Vec<OccluderId>) = triangles
-            .into_iter()
-            .filter(|(t, _)| t.iter().all(|c| c.is_finite()))
-            .unzip();
+        Self::with_cutouts(triangles.into_iter().map(|(t, id)| (t, id, None)))
+    }
+
+    /// The same with a [`Cutout`] for the triangles of alpha-masked
+    /// materials.
+    pub fn with_cutouts(
+        triangles: impl IntoIterator<Item = ([Vec3; 3], OccluderId, Option<Arc<Cutout>>)>,
+    ) -> Self {
+        let mut corners = Vec::new();
+        let mut ids = Vec::new();
+        let mut cutouts = Vec::new();
+        for (t, id, cutout) in triangles {
+            if t.iter().all(|c| c.is_finite()) {
+                corners.push(t);
+                ids.push(id);
+                cutouts.push(cutout);
+            }
+        }
         let mut order: Vec<u32> = (0..corners.len() as u32).collect();
         let centroids: Vec<Vec3> = corners.iter().map(|t| (t[0] + t[1] + t[2]) / 3.0).collect();
         let mut nodes = Vec::with_capacity(2 * corners.len() / LEAF_SIZE + 1);
         if !corners.is_empty() {
             build(&corners, &centroids, &mut order, 0, &mut nodes);
         }
-        corners = order.iter().map(|&i| corners[i as usize]).collect();
-        ids = order.iter().map(|&i| ids[i as usize]).collect();
         Self {
-            triangles: corners,
-            ids,
+            triangles: order.iter().map(|&i| corners[i as usize]).collect(),
+            ids: order.iter().map(|&i| ids[i as usize]).collect(),
+            cutouts: order.iter().map(|&i| cutouts[i as usize].clone()).collect(),
             nodes,
         }
     }
@@ -177,8 +223,12 @@ impl Occluders {
             }
             for i in node.first..node.first + node.count {
                 let limit = best.map_or(max_t, |(t, _)| t);
-                if let Some(t) = ray_triangle(origin, direction, &self.triangles[i as usize])
+                if let Some((t, u, v)) =
+                    ray_triangle(origin, direction, &self.triangles[i as usize])
                     && t < limit
+                    && !self.cutouts[i as usize]
+                        .as_ref()
+                        .is_some_and(|c| c.lets_through(u, v))
                 {
                     best = Some((t, i));
                 }
@@ -280,8 +330,9 @@ fn build(
 }
 
 /// Möller–Trumbore: the `t > 0` at which the ray `origin + t direction`
-/// meets the triangle (either side), or `None`.
-fn ray_triangle(origin: Vec3, direction: Vec3, t: &[Vec3; 3]) -> Option<f32> {
+/// meets the triangle (either side), with the barycentric weights `(u, v)`
+/// of corners 1 and 2 there, or `None`.
+fn ray_triangle(origin: Vec3, direction: Vec3, t: &[Vec3; 3]) -> Option<(f32, f32, f32)> {
     let e1 = t[1] - t[0];
     let e2 = t[2] - t[0];
     let p = direction.cross(e2);
@@ -301,7 +352,7 @@ fn ray_triangle(origin: Vec3, direction: Vec3, t: &[Vec3; 3]) -> Option<f32> {
         return None;
     }
     let hit = e2.dot(q) * inverse;
-    (hit > 0.0).then_some(hit)
+    (hit > 0.0).then_some((hit, u, v))
 }
 
 /// How many shadow-casting lights the vertex-lighting modes (Gouraud, and

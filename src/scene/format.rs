@@ -284,6 +284,11 @@ pub struct SceneMaterial {
     pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
+    /// Alpha masking ([`PhongMaterial::alpha_cutoff`]): where the diffuse
+    /// texture's alpha is below it, the material is not drawn and casts no
+    /// shadow. Default none (and not written): opaque.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha_cutoff: Option<f32>,
     /// Colour-index mode's `a_m`, `d_m`, `s_m`, indices into the scene's
     /// `palette`: `color_indices: Some(ambient: 16, diffuse: 47, specular: 79)`.
     /// Default none: a ramp of the material's own colours is added to the
@@ -316,6 +321,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             double_sided: m.double_sided,
             shading: m.shading,
             texture: None,
+            alpha_cutoff: m.alpha_cutoff,
             color_indices: (m.color_indices != ColorIndices::default()).then_some(m.color_indices),
             pinned: m.pinned,
         }

@@ -101,6 +101,7 @@ impl SceneMaterial {
             double_sided: self.double_sided,
             shading: self.shading,
             pinned: self.pinned,
+            alpha_cutoff: self.alpha_cutoff,
             ..default()
         }
     }

@@ -225,10 +225,25 @@ fn spawn_objects(r: &mut HeadlessRenderer) {
 
 #[test]
 fn bevy_lights_render_as_their_phong_equivalents() {
+    bridged_against_written(false);
+}
+
+#[test]
+fn bridged_bevy_lights_cast_the_shadows_of_their_phong_equivalents() {
+    // Bevy's lights with `shadow_maps_enabled` through the bridge sample
+    // their own maps; the Phong lights written by hand get stand-ins with
+    // the same range and biases: the same shadows.
+    bridged_against_written(true);
+}
+
+/// Bevy's point, spot and directional lights through the bridge against
+/// the same lights written as Phong lights, with or without shadows.
+fn bridged_against_written(shadows: bool) {
     let point = PointLight {
         intensity: 400_000.0,
         range: 9.0,
         color: Color::srgb(1.0, 0.9, 0.8),
+        shadow_maps_enabled: shadows,
         ..default()
     };
     let spot = SpotLight {
@@ -236,10 +251,12 @@ fn bevy_lights_render_as_their_phong_equivalents() {
         range: 12.0,
         inner_angle: 0.2,
         outer_angle: 0.5,
+        shadow_maps_enabled: shadows,
         ..default()
     };
     let sun = DirectionalLight {
         illuminance: 2_000.0,
+        shadow_maps_enabled: shadows,
         ..default()
     };
     let at = |x, y, z| Transform::from_xyz(x, y, z).looking_at(Vec3::ZERO, Vec3::Y);
@@ -295,6 +312,25 @@ fn bevy_lights_render_as_their_phong_equivalents() {
     assert!(lit(&written) > 2000, "the scene is lit");
     let c = through_bridge.compare(&written);
     assert!(c.max == 0, "Bevy's lights and their Phong equivalents: {c}");
+    if shadows {
+        // The sphere's shadows are on the floor: darker than without.
+        let mut unshadowed = HeadlessRenderer::new(96, 72).unwrap();
+        spawn_objects(&mut unshadowed);
+        let world = unshadowed.world_mut();
+        world.insert_resource(bevy_phong::LightingToggles(
+            bevy_phong::reference::Toggles {
+                shadows: false,
+                ..Default::default()
+            },
+        ));
+        world.spawn((phong_point_light(&point, exposure), point_at));
+        world.spawn((phong_spot_light(&spot, exposure), spot_at));
+        world.spawn((phong_directional_light(&sun, exposure), sun_at));
+        world.resource_mut::<PhongGlobalLighting>().ambient =
+            phong_ambient(Color::WHITE, 150.0, exposure);
+        let off = unshadowed.render().unwrap();
+        assert!(written.compare(&off).differing > 200, "the shadows show");
+    }
 }
 
 #[test]

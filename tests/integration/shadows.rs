@@ -481,7 +481,7 @@ mod gpu {
     }
 
     /// The shadow scenes and the room.
-    const SCENES: [(&str, &str); 4] = [
+    const SCENES: [(&str, &str); 5] = [
         (
             "point",
             include_str!("../../assets/scenes/shadows/point.phong.ron"),
@@ -493,6 +493,10 @@ mod gpu {
         (
             "directional",
             include_str!("../../assets/scenes/shadows/directional.phong.ron"),
+        ),
+        (
+            "cutout",
+            include_str!("../../assets/scenes/shadows/cutout.phong.ron"),
         ),
         ("room", include_str!("../../assets/scenes/room.phong.ron")),
     ];
@@ -563,6 +567,32 @@ mod gpu {
         assert!(in_shadow(&cpu) > 1000, "{}", in_shadow(&cpu));
         assert_eq!(in_shadow(&gpu_off), 0);
         assert_eq!(in_shadow(&cpu_off), 0);
+
+        // The sphere (object 1) made no caster (`NotShadowCaster`): only the
+        // cube's shadow is left, smaller.
+        let mut no_sphere = scene.clone();
+        no_sphere.objects[1].cast_shadows = false;
+        let (gpu_cube, cpu_cube) = both_of(&mut r, &no_sphere, WIDTH, HEIGHT);
+        println!(
+            "with the sphere casting none: GPU {}, CPU {}",
+            in_shadow(&gpu_cube),
+            in_shadow(&cpu_cube)
+        );
+        for (only_cube, both) in [(&gpu_cube, &gpu), (&cpu_cube, &cpu)] {
+            assert!(in_shadow(only_cube) > 30, "the cube still casts");
+            assert!(
+                in_shadow(only_cube) + 500 < in_shadow(both),
+                "the sphere's shadow is gone"
+            );
+        }
+        // The floor (object 0) made no receiver (`NotShadowReceiver`): no
+        // shadow on it, though both still cast.
+        let mut no_floor = scene.clone();
+        no_floor.objects[0].receive_shadows = false;
+        let (gpu_floor, cpu_floor) = both_of(&mut r, &no_floor, WIDTH, HEIGHT);
+        assert_eq!(in_shadow(&gpu_floor), 0);
+        assert_eq!(in_shadow(&cpu_floor), 0);
+        assert!(gpu_floor.compare(&gpu_off).within_one > 0.999);
     }
 
     #[test]
