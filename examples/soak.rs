@@ -412,7 +412,7 @@ fn step(
     }
     // Toggles and the shading override.
     if frame.is_multiple_of(7) {
-        let toggle = LightingToggle::ALL[(rng.next() % 7) as usize];
+        let toggle = LightingToggle::ALL[(rng.next() % LightingToggle::ALL.len() as u64) as usize];
         world.resource_mut::<LightingToggles>().toggle(toggle);
     }
     if frame.is_multiple_of(50) {

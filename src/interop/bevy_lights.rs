@@ -160,6 +160,9 @@ type BevyLights<'w, 's> = Query<
         Option<Ref<'static, SpotLight>>,
         Option<Ref<'static, DirectionalLight>>,
         Option<&'static RenderLayers>,
+        Has<PhongPointLight>,
+        Has<PhongSpotLight>,
+        Has<PhongDirectionalLight>,
     ),
     (
         Or<(With<PointLight>, With<SpotLight>, With<DirectionalLight>)>,
@@ -168,7 +171,10 @@ type BevyLights<'w, 's> = Query<
 >;
 
 /// Keeps a Phong light beside every Bevy light, converted under the first
-/// camera's exposure; removes those whose Bevy light is gone.
+/// camera's exposure; removes those whose Bevy light is gone. An entity
+/// whose Phong light the user put there (it has no [`BridgedLight`]) keeps
+/// it: the bridge leaves it alone (its Bevy light still renders the shadow
+/// maps of a Phong light of its kind).
 pub fn bridge_bevy_lights(
     mut commands: Commands,
     lights: BevyLights,
@@ -182,7 +188,11 @@ pub fn bridge_bevy_lights(
     let all = *last_exposure != Some(exposure) || !exposure_changed.is_empty();
     *last_exposure = Some(exposure);
     let view_layers = camera_layers.iter().next().flatten();
-    for (entity, point, spot, directional, layers) in &lights {
+    for (entity, point, spot, directional, layers, has_point, has_spot, has_directional) in &lights
+    {
+        if (has_point || has_spot || has_directional) && !bridged.contains(entity) {
+            continue;
+        }
         let changed = all
             || point.as_ref().is_some_and(|l| l.is_changed())
             || spot.as_ref().is_some_and(|l| l.is_changed())

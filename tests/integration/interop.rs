@@ -382,3 +382,33 @@ fn the_light_gizmo_group_is_registered_and_draws() {
     assert!(config.enabled);
     assert_close(group.reach_fraction, 1.0 / 256.0, 0.0);
 }
+
+#[test]
+fn the_bridge_leaves_a_phong_light_the_user_put_beside_a_bevy_light() {
+    use bevy_phong::{PhongLightingPlugin, interop::bevy_lights::BridgedLight};
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, PhongLightingPlugin::default(), PhongBevyLightsPlugin));
+    // The user's own Phong light beside a Bevy light: kept as written.
+    let own = PhongPointLight {
+        intensity: 0.42,
+        ..default()
+    };
+    let both = app.world_mut().spawn((PointLight::default(), own)).id();
+    // A Bevy light alone: bridged.
+    let alone = app.world_mut().spawn(PointLight::default()).id();
+    for _ in 0..3 {
+        app.update();
+    }
+    let world = app.world();
+    assert_eq!(world.get::<PhongPointLight>(both), Some(&own));
+    assert!(world.get::<BridgedLight>(both).is_none());
+    assert!(world.get::<BridgedLight>(alone).is_some());
+    // The bridged light is Bevy's default light under Bevy's default
+    // exposure, not the user's 0.42.
+    let bridged = world.get::<PhongPointLight>(alone).expect("bridged");
+    assert_close(
+        bridged.intensity,
+        phong_point_light(&PointLight::default(), EXPOSURE).intensity,
+        1e-9,
+    );
+}
