@@ -382,7 +382,7 @@ fn with_material_key(
     MaterialProperties {
         render_method: properties.render_method,
         alpha_mode: properties.alpha_mode,
-        mesh_pipeline_key_bits: properties.mesh_pipeline_key_bits.clone(),
+        mesh_pipeline_key_bits: properties.mesh_pipeline_key_bits,
         depth_bias: properties.depth_bias,
         reads_view_transmission_texture: properties.reads_view_transmission_texture,
         render_phase_type: properties.render_phase_type,

@@ -54,19 +54,24 @@ pub(crate) struct ShadowSources {
     current: Vec<(u32, u32)>,
 }
 
+/// Every Bevy light's render entity and kind.
+type BevyLightKinds<'w, 's> = Query<
+    'w,
+    's,
+    (
+        &'static RenderEntity,
+        Has<PointLight>,
+        Has<SpotLight>,
+        Has<DirectionalLight>,
+    ),
+>;
+
 /// Finds, for every light that casts shadows, the render entity of the Bevy
 /// light that renders its maps and which kind of map it is.
 pub(crate) fn extract_shadow_sources(
     gathered: Extract<Res<PhongGatheredLights>>,
     stand_ins: Extract<Option<Res<ShadowStandInMap>>>,
-    bevy_lights: Extract<
-        Query<(
-            &RenderEntity,
-            Has<PointLight>,
-            Has<SpotLight>,
-            Has<DirectionalLight>,
-        )>,
-    >,
+    bevy_lights: Extract<BevyLightKinds>,
     mut sources: ResMut<ShadowSources>,
 ) {
     let sources = &mut *sources;

@@ -387,7 +387,11 @@ fn the_light_gizmo_group_is_registered_and_draws() {
 fn the_bridge_leaves_a_phong_light_the_user_put_beside_a_bevy_light() {
     use bevy_phong::{PhongLightingPlugin, interop::bevy_lights::BridgedLight};
     let mut app = App::new();
-    app.add_plugins((MinimalPlugins, PhongLightingPlugin::default(), PhongBevyLightsPlugin));
+    app.add_plugins((
+        MinimalPlugins,
+        PhongLightingPlugin::default(),
+        PhongBevyLightsPlugin,
+    ));
     // The user's own Phong light beside a Bevy light: kept as written.
     let own = PhongPointLight {
         intensity: 0.42,
