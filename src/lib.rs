@@ -103,9 +103,9 @@ pub enum PhongSystems {
     /// [`scene::spawn_phong_scenes`]).
     Scenes,
     /// `PostUpdate`, before Bevy sends this frame's asset events: invalid
-    /// materials are reported, failed and oversized textures dropped
+    /// materials are reported, the maps whose image failed to load dropped
     /// ([`material::warn_invalid_phong_materials`],
-    /// [`material::drop_failed_textures`], [`material::drop_oversized_textures`]),
+    /// [`material::drop_failed_textures`]),
     /// and degenerate meshes and transforms reported
     /// ([`checks::warn_degenerate_geometry`]).
     ValidateMaterials,
@@ -204,8 +204,12 @@ impl Plugin for PhongLightingPlugin {
 ///   material asset is touched;
 /// - `PostUpdate`, [`PhongSystems::ValidateMaterials`] (before Bevy's
 ///   `AssetEventSystems`): [`material::warn_invalid_phong_materials`],
-///   [`material::drop_failed_textures`], [`material::drop_oversized_textures`]
-///   and [`checks::warn_degenerate_geometry`].
+///   [`material::drop_failed_textures`]
+///   and [`checks::warn_degenerate_geometry`];
+/// - `PostUpdate`, after `AssetEventSystems`: [`material::drop_oversized_textures`]
+///   (images added or modified this frame);
+/// - `PostUpdate`, before transform propagation: the shadow stand-ins of
+///   the lights whose `shadows` is on ([`light::shadows`]).
 ///
 /// ```no_run
 /// use bevy::prelude::*;
@@ -283,11 +287,14 @@ impl Plugin for PhongPlugin {
                 (
                     material::warn_invalid_phong_materials,
                     material::drop_failed_textures,
-                    material::drop_oversized_textures,
                     checks::warn_degenerate_geometry,
                 )
                     .chain()
                     .in_set(PhongSystems::ValidateMaterials),
+            )
+            .add_systems(
+                PostUpdate,
+                material::drop_oversized_textures.after(AssetEventSystems),
             );
         // Added after Bevy's asset and render plugins, the rest can be set up
         // now; added before them, it waits for `finish`.

@@ -23,7 +23,8 @@ use core::any::TypeId;
 use std::sync::Arc;
 
 use bevy::{
-    material::{MaterialProperties, key::ErasedMaterialKey},
+    material::{MaterialProperties, key::ErasedMaterialKey, labels::ShaderLabel},
+    pbr::PrepassFragmentShader,
     pbr::{EntitiesNeedingSpecialization, MeshMaterial3d, PreparedMaterial},
     prelude::*,
     render::{Extract, erased_render_asset::ErasedRenderAssets},
@@ -349,6 +350,13 @@ pub(crate) fn extract_phong_scene_key(
 /// settings) and, when the settings changed, all of them. Frames where no
 /// material was prepared and the settings did not change do nothing.
 ///
+/// It also drops the prepass fragment shader from the materials that do not
+/// mask: Bevy 0.19 binds a material's bind group and runs a fragment stage in
+/// its depth prepass and shadow passes whenever the material *type* has a
+/// prepass shader (bevy_pbr `material.rs`, `prepass_reads_material`), which
+/// made every shadow map of opaque `PhongMaterial`s cost 2.5 times a depth-only
+/// one on lavapipe. Only masked materials discard there.
+///
 /// Runs in the render world's `PrepareAssets` step, after Bevy prepares the
 /// materials, so the meshes are specialized with the resolved keys.
 pub(crate) fn resolve_phong_material_keys(
@@ -364,20 +372,28 @@ pub(crate) fn resolve_phong_material_keys(
             continue;
         }
         let key: PhongMaterialKey = material.properties.material_key.to_key();
-        if key.scene != *scene {
+        let unused_prepass_shader = !key.alpha_mask
+            && material
+                .properties
+                .get_shader(PrepassFragmentShader)
+                .is_some();
+        if key.scene != *scene || unused_prepass_shader {
             material.properties = Arc::new(with_material_key(
                 &material.properties,
                 ErasedMaterialKey::new(key.in_scene(*scene)),
+                !key.alpha_mask,
             ));
         }
     }
 }
 
-/// `properties` with another material key (`MaterialProperties` is shared
-/// behind an `Arc` and not `Clone`: every field copied).
+/// `properties` with another material key, and without the prepass fragment
+/// shader if `depth_only` (`MaterialProperties` is shared behind an `Arc`
+/// and not `Clone`: every field copied).
 fn with_material_key(
     properties: &MaterialProperties,
     material_key: ErasedMaterialKey,
+    depth_only: bool,
 ) -> MaterialProperties {
     MaterialProperties {
         render_method: properties.render_method,
@@ -388,7 +404,12 @@ fn with_material_key(
         render_phase_type: properties.render_phase_type,
         material_layout: properties.material_layout.clone(),
         draw_functions: properties.draw_functions.clone(),
-        shaders: properties.shaders.clone(),
+        shaders: properties
+            .shaders
+            .iter()
+            .filter(|(label, _)| !(depth_only && *label == PrepassFragmentShader.intern()))
+            .cloned()
+            .collect(),
         bindless: properties.bindless,
         base_specialize: properties.base_specialize,
         prepass_specialize: properties.prepass_specialize,

@@ -89,8 +89,10 @@ pub struct PhongMaterial {
     /// `I_E`, light the surface emits without any light. Default black.
     pub emissive: Color,
     /// A texture whose colour multiplies `K_A` and `K_D` (needs UVs on the
-    /// mesh). Default `None`. If it fails to load, a warning is logged and the
-    /// field is reset to `None`.
+    /// mesh). Default `None`. Every map: if its image fails to load, or is
+    /// larger than the GPU takes, a warning is logged and the field is reset
+    /// to `None` (the mesh is drawn without the map); the image itself is
+    /// not removed ([`drop_failed_textures`], [`drop_oversized_textures`]).
     pub diffuse_texture: Option<Handle<Image>>,
     /// A tangent-space normal map (mikktspace, as glTF's `normalTexture` and
     /// Bevy's `StandardMaterial::normal_map_texture`), a linear (not sRGB)

@@ -2,7 +2,9 @@
 //! failed to load or that the GPU cannot hold.
 
 use bevy::{
-    asset::AssetLoadFailedEvent, platform::collections::HashMap, prelude::*,
+    asset::{AssetLoadFailedEvent, RenderAssetUsages},
+    platform::collections::HashMap,
+    prelude::*,
     render::renderer::RenderDevice,
 };
 
@@ -43,8 +45,60 @@ pub fn warn_invalid_phong_materials(
     }
 }
 
-/// Resets `diffuse_texture` to `None` (with a warning) on every material whose
-/// texture failed to load, so the mesh is drawn untextured instead of not at all.
+/// The texture maps of a material, by name, for the fallbacks below.
+fn maps_mut(m: &mut PhongMaterial) -> [(&'static str, &mut Option<Handle<Image>>); 4] {
+    [
+        ("diffuse texture", &mut m.diffuse_texture),
+        ("normal map", &mut m.normal_map),
+        ("emissive texture", &mut m.emissive_texture),
+        ("specular texture", &mut m.specular_texture),
+    ]
+}
+
+/// Whether any of the material's maps is the image `image`.
+fn uses(m: &PhongMaterial, image: AssetId<Image>) -> bool {
+    [
+        &m.diffuse_texture,
+        &m.normal_map,
+        &m.emissive_texture,
+        &m.specular_texture,
+    ]
+    .iter()
+    .any(|map| map.as_ref().map(Handle::id) == Some(image))
+}
+
+/// Sets every map of the materials using `image` to `None`, with one
+/// warning per material and map saying `why`; returns how many maps.
+fn drop_image_from_materials(
+    materials: &mut Assets<PhongMaterial>,
+    image: AssetId<Image>,
+    why: &str,
+) -> usize {
+    let affected: Vec<AssetId<PhongMaterial>> = materials
+        .iter()
+        .filter(|(_, m)| uses(m, image))
+        .map(|(id, _)| id)
+        .collect();
+    let mut dropped = 0;
+    for id in affected {
+        let Some(mut material) = materials.get_mut(id) else {
+            continue;
+        };
+        for (name, map) in maps_mut(&mut material) {
+            if map.as_ref().map(Handle::id) == Some(image) {
+                warn!("bevy_phong: PhongMaterial {id}: {name} {why}; drawing without it");
+                *map = None;
+                dropped += 1;
+            }
+        }
+    }
+    dropped
+}
+
+/// Resets to `None` (with a warning) every map (diffuse, normal, emissive,
+/// specular) of every material whose image failed to load, so the mesh is
+/// drawn without that map instead of not at all (its bind group would wait
+/// for the image forever).
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials).
 pub fn drop_failed_textures(
@@ -52,60 +106,62 @@ pub fn drop_failed_textures(
     mut materials: ResMut<Assets<PhongMaterial>>,
 ) {
     for failure in failures.read() {
-        let affected: Vec<_> = materials
-            .iter()
-            .filter(|(_, m)| m.diffuse_texture.as_ref().map(Handle::id) == Some(failure.id))
-            .map(|(id, _)| id)
-            .collect();
-        for id in affected {
-            warn!(
-                "bevy_phong: PhongMaterial {id}: diffuse texture `{}` failed to load ({}); drawing without it",
-                failure.path, failure.error
-            );
-            if let Some(mut material) = materials.get_mut(id) {
-                material.diffuse_texture = None;
-            }
-        }
+        drop_image_from_materials(
+            &mut materials,
+            failure.id,
+            &format!("`{}` failed to load ({})", failure.path, failure.error),
+        );
     }
 }
 
-/// Drops (with one warning) every diffuse texture larger than the GPU's
-/// largest texture side: it is reset to `None` on the materials that use it
-/// and removed from `Assets<Image>` before it is sent to the GPU, where
-/// creating it would fail and stop rendering. The material is drawn
-/// untextured. (Without a GPU device, e.g. in a CPU-only app, nothing is
-/// checked.)
+/// Keeps every image larger than the GPU's largest texture side off the
+/// GPU, where creating it would fail and stop rendering: the image stays in
+/// `Assets<Image>` (its pixels for whoever else reads them), its
+/// `asset_usage` loses `RENDER_WORLD`, one warning is logged, and the maps
+/// of the materials using it are reset to `None` (drawn without them). Only
+/// images added or modified this frame are looked at, and materials only
+/// for such an image. (Without a GPU device, e.g. in a CPU-only app,
+/// nothing is checked.)
 ///
-/// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials),
+/// Runs in `PostUpdate`, after Bevy sends the frame's asset events and
 /// before the frame's images are extracted.
 pub fn drop_oversized_textures(
     device: Option<Res<RenderDevice>>,
+    mut events: MessageReader<AssetEvent<Image>>,
     mut images: ResMut<Assets<Image>>,
     mut materials: ResMut<Assets<PhongMaterial>>,
 ) {
     let Some(device) = device else {
+        events.clear();
         return;
     };
     let limit = device.limits().max_texture_dimension_2d;
-    let oversized: Vec<(AssetId<PhongMaterial>, AssetId<Image>, UVec2)> = materials
-        .iter()
-        .filter_map(|(id, material)| {
-            let texture = material.diffuse_texture.as_ref()?;
-            let size = images.get(texture)?.size();
-            (size.x > limit || size.y > limit).then_some((id, texture.id(), size))
-        })
-        .collect();
-    for (material, image, size) in oversized {
-        if images.remove(image).is_some() {
-            warn!(
-                "bevy_phong: diffuse texture {image} is {} x {} pixels, more than the GPU's \
-                 limit of {limit} a side; it is dropped and the materials using it are drawn \
-                 without it",
-                size.x, size.y
-            );
+    for event in events.read() {
+        let (AssetEvent::Added { id } | AssetEvent::Modified { id }) = *event else {
+            continue;
+        };
+        let Some(image) = images.get(id) else {
+            continue;
+        };
+        let size = image.size();
+        if (size.x <= limit && size.y <= limit)
+            || !image.asset_usage.contains(RenderAssetUsages::RENDER_WORLD)
+        {
+            continue;
         }
-        if let Some(mut material) = materials.get_mut(material) {
-            material.diffuse_texture = None;
+        warn!(
+            "bevy_phong: image {id} is {} x {} pixels, more than the GPU's limit of {limit} \
+             a side; it is kept off the GPU and the materials using it are drawn without it",
+            size.x, size.y
+        );
+        if let Some(mut image) = images.get_mut(id) {
+            image.asset_usage.remove(RenderAssetUsages::RENDER_WORLD);
+            image.asset_usage.insert(RenderAssetUsages::MAIN_WORLD);
         }
+        drop_image_from_materials(
+            &mut materials,
+            id,
+            &format!("is larger than the GPU's limit of {limit} a side"),
+        );
     }
 }

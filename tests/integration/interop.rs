@@ -408,11 +408,11 @@ fn the_bridge_leaves_a_phong_light_the_user_put_beside_a_bevy_light() {
     assert!(world.get::<BridgedLight>(both).is_none());
     assert!(world.get::<BridgedLight>(alone).is_some());
     // The bridged light is Bevy's default light under Bevy's default
-    // exposure, not the user's 0.42.
+    // exposure (no camera), not the user's 0.42.
     let bridged = world.get::<PhongPointLight>(alone).expect("bridged");
-    assert_close(
+    let exposure = bevy::camera::Exposure::default().exposure();
+    assert_eq!(
         bridged.intensity,
-        phong_point_light(&PointLight::default(), EXPOSURE).intensity,
-        1e-9,
+        phong_point_light(&PointLight::default(), exposure).intensity
     );
 }

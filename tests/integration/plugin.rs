@@ -236,3 +236,73 @@ fn every_public_component_resource_and_asset_is_reflected() {
         registry.get_type_data::<ReflectAsset>(t).is_some()
     });
 }
+
+#[test]
+fn a_map_that_fails_to_load_or_is_too_large_is_dropped_and_the_mesh_drawn() {
+    use bevy::{
+        asset::RenderAssetUsages,
+        render::render_resource::{Extent3d, TextureDimension, TextureFormat},
+    };
+    let Some(mut r) = or_skip(HeadlessRenderer::new(WIDTH, HEIGHT)) else {
+        return;
+    };
+    // A normal map whose file does not exist, and an emissive map one texel
+    // wider than the GPU's largest texture side.
+    let limit = r.max_texture_side();
+    let world = r.world_mut();
+    let missing: Handle<Image> = world
+        .resource::<AssetServer>()
+        .load("textures/no_such_normal_map.png");
+    let huge = world.resource_mut::<Assets<Image>>().add(Image::new_fill(
+        Extent3d {
+            width: limit + 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        &[255, 255, 255, 255],
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::default(),
+    ));
+    let material = world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .add(PhongMaterial {
+            normal_map: Some(missing.clone()),
+            emissive_texture: Some(huge.clone()),
+            ..PhongMaterial::from(Color::srgb(0.8, 0.3, 0.2))
+        });
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(Sphere::new(1.0).mesh().uv(16, 8));
+    world.spawn((Mesh3d(mesh), MeshMaterial3d(material.clone())));
+    world.spawn((
+        PhongPointLight::default(),
+        Transform::from_xyz(1.5, 2.0, 2.5),
+    ));
+    let camera =
+        r.camera_bundle(Transform::from_xyz(0.0, 0.5, 3.5).looking_at(Vec3::ZERO, Vec3::Y));
+    r.world_mut().spawn(camera);
+    let mut frame = r.render().unwrap();
+    for _ in 0..20 {
+        if lit_pixels(&frame) > 500 {
+            break;
+        }
+        frame = r.render().unwrap();
+    }
+    // The sphere is drawn, without either map.
+    assert!(
+        lit_pixels(&frame) > 500,
+        "{} pixels drawn",
+        lit_pixels(&frame)
+    );
+    let world = r.world();
+    let m = world
+        .resource::<Assets<PhongMaterial>>()
+        .get(&material)
+        .unwrap();
+    assert!(m.normal_map.is_none() && m.emissive_texture.is_none());
+    // The large image is still there, for whoever else uses it, kept off the
+    // GPU.
+    let image = world.resource::<Assets<Image>>().get(&huge).expect("kept");
+    assert!(!image.asset_usage.contains(RenderAssetUsages::RENDER_WORLD));
+}
