@@ -30,6 +30,9 @@ pub fn spawn_camera(mut commands: Commands, options: Res<Options>) {
         Camera3d::default(),
         // The material writes the clamped equation; no tonemapping on top.
         Tonemapping::None,
+        // Shadow maps filtered by 2x2 hardware PCF, the cheapest filter (the
+        // room runs on software Vulkan in CI); Bevy's default is Gaussian.
+        bevy::light::ShadowFilteringMethod::Hardware2x2,
         transform,
         FlyCamera { yaw, pitch },
     ));

@@ -10,7 +10,7 @@ use bevy::{
 use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 
 pub const USAGE: &str =
-    "usage: room [--frames N] [--screenshot FILE.png] [--view room|spheres|floor]
+    "usage: room [--frames N] [--seconds S] [--screenshot FILE.png] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
             [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn|local-infinite|linear-perspective|phong-standard]
             [--benchmark FRAMES] [--gizmos]";
@@ -32,6 +32,10 @@ pub enum View {
 pub struct Options {
     /// Exit after this many frames.
     pub frames: Option<u32>,
+    /// Exit after this many seconds (with `frames`: after both), counted
+    /// like the frames from when the models have loaded: what CI uses while
+    /// it presses keys, whatever a frame takes on the machine.
+    pub seconds: Option<f32>,
     /// Save a screenshot here at the last frame, then exit.
     pub screenshot: Option<String>,
     /// The camera's starting view.
@@ -56,7 +60,7 @@ impl Options {
     /// Whether the run is automated (then pipelines compile synchronously, so
     /// that every frame shows every mesh).
     pub fn automated(&self) -> bool {
-        self.frames.is_some() || self.benchmark.is_some()
+        self.frames.is_some() || self.seconds.is_some() || self.benchmark.is_some()
     }
 
     pub fn from_args(mut args: impl Iterator<Item = String>) -> Result<Self, String> {
@@ -72,6 +76,15 @@ impl Options {
             match arg.as_str() {
                 "--frames" => {
                     options.frames = Some(number("--frames", value("--frames", &mut args)?)?)
+                }
+                "--seconds" => {
+                    let text = value("--seconds", &mut args)?;
+                    options.seconds = Some(
+                        text.parse::<f32>()
+                            .ok()
+                            .filter(|s| s.is_finite() && *s >= 0.0)
+                            .ok_or(format!("--seconds: `{text}` is not a number of seconds"))?,
+                    );
                 }
                 "--benchmark" => {
                     options.benchmark =
@@ -129,7 +142,7 @@ impl Options {
                 other => return Err(format!("unknown argument `{other}`")),
             }
         }
-        if options.screenshot.is_some() && options.frames.is_none() {
+        if options.screenshot.is_some() && options.frames.is_none() && options.seconds.is_none() {
             options.frames = Some(30);
         }
         Ok(options)
@@ -159,22 +172,30 @@ pub fn apply_start_options(
 /// error (instead of hanging an automated run).
 const SCREENSHOT_WAIT: Duration = Duration::from_secs(60);
 
-/// Counts frames (once the glTF models have loaded); takes the screenshot
-/// and exits when asked to: with an error if the picture was not written.
+/// Counts frames and seconds (once the glTF models have loaded); takes the
+/// screenshot and exits when asked to: with an error if the picture was not
+/// written.
+#[allow(clippy::too_many_arguments)]
 pub fn run_for_frames(
     mut commands: Commands,
     options: Res<Options>,
     time: Res<Time<Real>>,
     mut frame: Local<u32>,
+    mut started_at: Local<Option<Duration>>,
     mut requested_at: Local<Option<Duration>>,
     pending: Query<(), With<Screenshot>>,
     mut exit: MessageWriter<AppExit>,
 ) {
-    let Some(frames) = options.frames else {
+    if options.frames.is_none() && options.seconds.is_none() {
         return;
-    };
+    }
     *frame += 1;
-    if *frame < frames {
+    let started = *started_at.get_or_insert(time.elapsed());
+    let frames_done = options.frames.is_none_or(|frames| *frame >= frames);
+    let seconds_done = options
+        .seconds
+        .is_none_or(|seconds| time.elapsed() - started >= Duration::from_secs_f32(seconds));
+    if !(frames_done && seconds_done) {
         return;
     }
     let Some(path) = &options.screenshot else {

@@ -276,9 +276,17 @@ pub fn start(
     }
 }
 
-pub fn cycle(keys: Res<ButtonInput<KeyCode>>, mut side: ResMut<SideBySide>) {
-    if keys.just_pressed(KeyCode::KeyC) {
-        side.comparison = Comparison::next(side.comparison);
+/// Key `C`: the next comparison, once per press, even for presses that
+/// fall in one slow frame (software rendering), which `just_pressed` would
+/// count once.
+pub fn cycle(
+    mut keys: MessageReader<bevy::input::keyboard::KeyboardInput>,
+    mut side: ResMut<SideBySide>,
+) {
+    for key in keys.read() {
+        if key.key_code == KeyCode::KeyC && key.state.is_pressed() && !key.repeat {
+            side.comparison = Comparison::next(side.comparison);
+        }
     }
 }
 

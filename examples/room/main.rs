@@ -49,6 +49,7 @@
 //! is to `assets/scenes/room.edited.phong.ron`.
 //!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
+//! `--seconds S` after `S` seconds,
 //! `--screenshot FILE.png` saves a screenshot at that frame, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the

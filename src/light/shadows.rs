@@ -24,6 +24,10 @@
 //! `RenderLayers`, or on every layer a camera renders where the Phong light
 //! has none.
 //!
+//! While shadows are toggled off scene-wide
+//! ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows), key `H`)
+//! there are no stand-ins, so no map is rendered for a Phong light.
+//!
 //! An entity with both a Bevy light and a Phong light of the same kind (what
 //! [`PhongBevyLightsPlugin`](crate::interop::bevy_lights::PhongBevyLightsPlugin)
 //! makes) gets no stand-in: the Bevy light's own shadow map is used, with its
@@ -220,6 +224,7 @@ pub(crate) fn sync_shadow_stand_ins(
     directionals: PhongLights<PhongDirectionalLight, DirectionalLight>,
     cascades: Query<&CascadeShadowConfig, Without<PhongShadowStandIn>>,
     cameras: Query<Option<&RenderLayers>, With<Camera>>,
+    toggles: Res<crate::LightingToggles>,
     existing: Query<(), With<PhongShadowStandIn>>,
     mut state: Local<StandIns>,
     mut map: ResMut<crate::render::ShadowStandInMap>,
@@ -236,8 +241,10 @@ pub(crate) fn sync_shadow_stand_ins(
     let layers_of = |layers: Option<&RenderLayers>| layers.unwrap_or(&camera_layers).clone();
     let state = &mut *state;
     state.wanted.clear();
+    // Shadows toggled off: no light wants a map.
+    let on = toggles.0.shadows;
     for (entity, light, layers, bridged) in &points {
-        if light.shadows && !bridged {
+        if on && light.shadows && !bridged {
             let peak = peak_intensity(
                 light.intensity,
                 [Some(light.color), light.diffuse_color, light.specular_color],
@@ -262,7 +269,7 @@ pub(crate) fn sync_shadow_stand_ins(
         }
     }
     for (entity, light, layers, bridged) in &spots {
-        if light.shadows && !bridged {
+        if on && light.shadows && !bridged {
             let peak = peak_intensity(
                 light.intensity,
                 [Some(light.color), light.diffuse_color, light.specular_color],
@@ -299,7 +306,7 @@ pub(crate) fn sync_shadow_stand_ins(
         }
     }
     for (entity, light, layers, bridged) in &directionals {
-        if light.shadows && !bridged {
+        if on && light.shadows && !bridged {
             let cascades = cascades
                 .get(entity)
                 .ok()

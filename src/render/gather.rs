@@ -13,7 +13,9 @@ use bevy::{
 };
 
 use super::{
-    gpu_types::{GpuPhongLight, GpuPhongLights, VERTEX_SHADOW_SLOTS, flags, shadow_word},
+    gpu_types::{
+        GpuPhongLight, GpuPhongLights, MAX_SHADOW_CASTERS, VERTEX_SHADOW_SLOTS, flags, shadow_word,
+    },
     light_grid::{LightGrid, LightGridLimits},
     shared_buffers::{UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES, shared_buffer},
 };
@@ -257,6 +259,7 @@ pub struct GatherScratch {
     warned: EntityHashSet,
     warned_capacity: bool,
     warned_slots: bool,
+    warned_casters: bool,
 }
 
 impl GatherScratch {
@@ -352,6 +355,25 @@ pub fn gather_phong_lights(
                 capacity + dropped
             );
         }
+    }
+
+    // Past the caster table's room a light casts no shadow, for the
+    // reference as for the GPU.
+    let mut casting = 0;
+    let mut uncast = 0;
+    for light in scratch.lights.iter_mut().filter(|l| l.shadows) {
+        casting += 1;
+        if casting > MAX_SHADOW_CASTERS {
+            light.shadows = false;
+            uncast += 1;
+        }
+    }
+    if uncast > 0 && !scratch.warned_casters {
+        scratch.warned_casters = true;
+        warn!(
+            "bevy_phong: {casting} lights cast shadows; at most {MAX_SHADOW_CASTERS} do at \
+             once, the last {uncast} (in point, directional, spot order) cast none. (Warned once.)"
+        );
     }
 
     let mut s = Sanitizer::new();

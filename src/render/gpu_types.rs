@@ -3,7 +3,7 @@
 //! ([`shader_constant_defs`]).
 
 use bevy::{
-    math::{UVec3, Vec3, Vec4},
+    math::{UVec3, UVec4, Vec3, Vec4},
     render::render_resource::ShaderType,
     shader::ShaderDefVal,
 };
@@ -34,14 +34,19 @@ pub mod flags {
     pub const SHADOWS: u32 = 1 << 7;
 }
 
-/// The fields of [`GpuPhongLight::shadow`]: where the light's shadow map is
-/// and which vertex-lighting slot it has. `phong_types.wgsl` gets them as
-/// shader defs ([`shader_constant_defs`]).
+/// The fields of [`GpuPhongLight::shadow`]: where the light's shadow map is,
+/// which slot of the fragment's visibilities holds its S and which
+/// vertex-lighting slot it has. `phong_types.wgsl` gets them as shader defs
+/// ([`shader_constant_defs`]).
 pub mod shadow_word {
     /// The light's index in Bevy's clustered lights (its stand-in's, or the
     /// Bevy light's own): the `light_id` of `bevy_pbr::shadows`'s
     /// `fetch_point_shadow` and `fetch_spot_shadow`.
-    pub const INDEX_MASK: u32 = 0x00ff_ffff;
+    pub const INDEX_MASK: u32 = 0xffff;
+    /// Where the caster slot plus one (0: none) starts, 5 bits: the light's
+    /// place in the header's caster table ([`super::MAX_SHADOW_CASTERS`]),
+    /// where the fragment stage keeps its S.
+    pub const CASTER_SHIFT: u32 = 16;
     /// Where the source (below) starts.
     pub const SOURCE_SHIFT: u32 = 24;
     /// No shadow map (yet): the light reaches everywhere.
@@ -67,17 +72,25 @@ pub mod shadow_word {
             | (slot.map_or(0, |s| (s + 1) & 7) << SLOT_SHIFT)
     }
 
-    /// The word with another source and index, the slot kept.
-    pub fn with_source(word: u32, source: u32, index: u32) -> u32 {
-        (word & !(INDEX_MASK | (3 << SOURCE_SHIFT)))
-            | (index & INDEX_MASK)
-            | ((source & 3) << SOURCE_SHIFT)
+    /// The word with caster slot `caster` (`None`: no slot, S = 1).
+    pub fn with_caster(word: u32, caster: Option<u32>) -> u32 {
+        (word & !(31 << CASTER_SHIFT)) | (caster.map_or(0, |c| (c + 1) & 31) << CASTER_SHIFT)
     }
 }
 
+/// How many lights cast shadows at once: the fragment stage looks up each
+/// one's shadow map once (kind by kind, through the header's caster table)
+/// and keeps its visibility S in a slot of its own. A light past these casts
+/// none (the gather warns once).
+pub const MAX_SHADOW_CASTERS: usize = 16;
+
 /// Where the lights start in the light buffer: the size of its header
 /// (`PhongLights` before `lights`, std430 and std140 alike).
-pub const LIGHTS_HEADER_BYTES: u64 = 64;
+pub const LIGHTS_HEADER_BYTES: u64 = 144;
+/// Where the caster table ([`GpuPhongLights::caster_counts`] and
+/// [`GpuPhongLights::caster_lights`]) is in the header: the render world
+/// writes it there alone, with the lights' shadow words.
+pub const CASTER_TABLE_OFFSET: u64 = 64;
 /// One light's size in the light buffer ([`GpuPhongLight`]).
 pub const LIGHT_BYTES: u64 = 96;
 /// Where [`GpuPhongLight::shadow`] is in a light: the render world writes
@@ -141,6 +154,8 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
             shadow_word::SOURCE_DIRECTIONAL,
         ),
         uint("PHONG_SHADOW_SLOT_SHIFT", shadow_word::SLOT_SHIFT),
+        uint("PHONG_SHADOW_CASTER_SHIFT", shadow_word::CASTER_SHIFT),
+        uint("PHONG_MAX_SHADOW_CASTERS", MAX_SHADOW_CASTERS as u32),
         uint("PHONG_SHADOW_CASTS", shadow_word::CASTS),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
         uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),
@@ -339,6 +354,14 @@ pub struct GpuPhongLights {
     /// The lights in the [`VERTEX_SHADOW_SLOTS`] vertex-lighting slots, each
     /// as its index plus one in 16 bits (0: the slot is empty), two per word.
     pub shadow_slots: bevy::math::UVec2,
+    /// How many lights of the caster table cast through a cube map (x), a
+    /// spot light's map (y) and a directional light's cascades (z); `w` is
+    /// unused. Written by the render world (`render::shadow_sources`).
+    pub caster_counts: UVec4,
+    /// The caster table: the light buffer's indices of the lights whose
+    /// maps the fragment stage looks up, cube maps first, then spot maps,
+    /// then cascades (the counts above), four per vector.
+    pub caster_lights: [UVec4; MAX_SHADOW_CASTERS / 4],
     /// Always `capacity` entries long, so the buffer never changes size.
     #[shader(size(runtime))]
     pub lights: Vec<GpuPhongLight>,

@@ -22,9 +22,10 @@ pub(crate) use gather::{
 };
 pub use gather::{PhongGatheredLights, PhongLightUpload, gather_phong_lights, upload_phong_lights};
 pub use gpu_types::{
-    GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT,
-    KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, VERTEX_SHADOW_SLOTS,
-    debug_view_id, flags, shader_constant_defs, shadow_word,
+    CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
+    KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
+    MAX_SHADOW_CASTERS, VERTEX_SHADOW_SLOTS, debug_view_id, flags, shader_constant_defs,
+    shadow_word,
 };
 pub use light_grid::{LightGrid, LightGridLimits};
 pub(crate) use palette::palette_buffer;

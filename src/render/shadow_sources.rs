@@ -23,7 +23,10 @@ use bevy::{
 
 use super::{
     PendingLightUpload,
-    gpu_types::{LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, shadow_word},
+    gpu_types::{
+        CASTER_TABLE_OFFSET, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
+        MAX_SHADOW_CASTERS, shadow_word,
+    },
 };
 use crate::{PhongGatheredLights, material::PHONG_LIGHTS_BUFFER};
 
@@ -45,13 +48,15 @@ struct Source {
     bevy: Option<(Entity, u32)>,
 }
 
-/// The render world's shadow sources of the frame, and the words last
-/// written (light index, word).
+/// The render world's shadow sources of the frame, the words last written
+/// (light index, word) and the caster table.
 #[derive(Resource, Debug, Default)]
 pub(crate) struct ShadowSources {
     sources: Vec<Source>,
     written: Vec<(u32, u32)>,
     current: Vec<(u32, u32)>,
+    table: CasterTable,
+    written_table: CasterTable,
 }
 
 /// Every Bevy light's render entity and kind.
@@ -108,7 +113,10 @@ pub(crate) fn extract_shadow_sources(
 /// Writes each shadow-casting light's [`shadow_word`] into the light buffer
 /// where it changed, or everywhere after the buffer was rewritten: Bevy's
 /// index of its light this frame (point and spot), or "directional", or
-/// "no map" where Bevy has none for it (not extracted, hidden).
+/// "no map" where Bevy has none for it (not extracted, hidden), and its
+/// caster slot; and the header's caster table, the lights with a map
+/// ordered by kind (cube maps, spot maps, cascades) so that the fragment
+/// stage looks each up once in a loop of its kind (`phong_shadows.wgsl`).
 ///
 /// Runs in the render world's `PrepareResources` step, after Bevy's
 /// `prepare_lights` and after the light buffer's upload.
@@ -127,6 +135,8 @@ pub(crate) fn write_shadow_words(
         sources,
         written,
         current,
+        table,
+        written_table,
     } = &mut *sources;
     current.clear();
     current.extend(sources.iter().map(|s| {
@@ -135,11 +145,32 @@ pub(crate) fn write_shadow_words(
             Some((entity, kind)) => clustered
                 .entity_to_index
                 .get(&entity)
+                .filter(|&&index| index <= shadow_word::INDEX_MASK as usize)
                 .map_or((shadow_word::SOURCE_NONE, 0), |&index| (kind, index as u32)),
             None => (shadow_word::SOURCE_NONE, 0),
         };
         (s.light, shadow_word::encode(kind, index, s.slot))
     }));
+    *table = CasterTable::default();
+    for (kind, count) in [
+        shadow_word::SOURCE_CUBE,
+        shadow_word::SOURCE_SPOT,
+        shadow_word::SOURCE_DIRECTIONAL,
+    ]
+    .into_iter()
+    .zip(0..)
+    {
+        for (light, word) in current.iter_mut() {
+            let source = (*word >> shadow_word::SOURCE_SHIFT) & 3;
+            if source != kind || table.len >= MAX_SHADOW_CASTERS {
+                continue;
+            }
+            *word = shadow_word::with_caster(*word, Some(table.len as u32));
+            table.lights[table.len] = *light;
+            table.counts[count] += 1;
+            table.len += 1;
+        }
+    }
     for (i, &(light, word)) in current.iter().enumerate() {
         if rewritten || written.get(i) != Some(&(light, word)) {
             let offset = LIGHTS_HEADER_BYTES + LIGHT_BYTES * light as u64 + LIGHT_SHADOW_OFFSET;
@@ -148,5 +179,35 @@ pub(crate) fn write_shadow_words(
             }
         }
     }
+    if rewritten || table != written_table {
+        queue.write_buffer(&buffer.buffer, CASTER_TABLE_OFFSET, &table.to_bytes());
+        *written_table = *table;
+    }
     core::mem::swap(written, current);
+}
+
+/// The header's caster table as the render world last built it:
+/// [`GpuPhongLights::caster_counts`](super::GpuPhongLights::caster_counts)
+/// and [`caster_lights`](super::GpuPhongLights::caster_lights).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct CasterTable {
+    /// How many lights cast through cube maps, spot maps, cascades.
+    counts: [u32; 3],
+    /// The lights' indices in the light buffer, in that order.
+    lights: [u32; MAX_SHADOW_CASTERS],
+    /// How many entries of `lights` are in use.
+    len: usize,
+}
+
+impl CasterTable {
+    /// The table's bytes as the header holds them: the counts as a
+    /// `vec4<u32>`, then the lights.
+    fn to_bytes(self) -> [u8; 16 + 4 * MAX_SHADOW_CASTERS] {
+        let mut bytes = [0; 16 + 4 * MAX_SHADOW_CASTERS];
+        let words = self.counts.into_iter().chain([0]).chain(self.lights);
+        for (chunk, word) in bytes.chunks_exact_mut(4).zip(words) {
+            chunk.copy_from_slice(&word.to_le_bytes());
+        }
+        bytes
+    }
 }

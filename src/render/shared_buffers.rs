@@ -28,15 +28,16 @@ use bevy::render::{
 pub const UNIFORM_BUFFERS: bool = cfg!(feature = "uniform_buffers");
 
 /// Most lights the uniform path holds: the header and 128 lights of 96 bytes
-/// are 12 352 bytes, under WebGL2's 16 KiB per uniform block.
+/// are 12 432 bytes, under WebGL2's 16 KiB per uniform block.
 pub const UNIFORM_MAX_LIGHTS: usize = 128;
 
 /// Length in bytes of the uniform path's light buffer: the header of
-/// `PhongLights` (64 bytes: ambient and count, the grid's origin and cell
+/// `PhongLights` (144 bytes: ambient and count, the grid's origin and cell
 /// size, its dimensions and the flags, the global list's offset and length,
-/// padded to the lights' 16-byte alignment) and [`UNIFORM_MAX_LIGHTS`]
+/// the vertex shadow slots, the caster table) and [`UNIFORM_MAX_LIGHTS`]
 /// lights of 96 bytes.
-pub const UNIFORM_LIGHTS_BYTES: usize = 64 + 96 * UNIFORM_MAX_LIGHTS;
+pub const UNIFORM_LIGHTS_BYTES: usize =
+    super::gpu_types::LIGHTS_HEADER_BYTES as usize + 96 * UNIFORM_MAX_LIGHTS;
 
 /// Length of the uniform path's light grid in 32-bit words: 16 KiB.
 pub const UNIFORM_GRID_WORDS: usize = 4096;

@@ -571,6 +571,85 @@ pub struct SceneDirectionalLight {
     pub shadow_depth_bias: f32,
     /// Shadow-map normal bias (texels). Default the component's.
     pub shadow_normal_bias: f32,
+    /// The shadow cascades: `cascades: Some(count: 1, maximum_distance: 15.0)`
+    /// suits a room, whose far wall is near. Default `None`: Bevy's
+    /// (`CascadeShadowConfigBuilder::default()`: 4 cascades to 150 m, the
+    /// first to 10 m; 1 on WebGL2).
+    pub cascades: Option<SceneCascades>,
+}
+
+/// A directional light's shadow cascades, as Bevy's
+/// `CascadeShadowConfigBuilder` takes them (its minimum distance, 0.1, and
+/// overlap, 0.2, kept): the spawned light gets the `CascadeShadowConfig` it
+/// builds. Each default is the builder's.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SceneCascades {
+    /// How many cascades, 1 to 4 (fewer maps to render; Bevy keeps at most
+    /// one on WebGL2). Default 4.
+    pub count: usize,
+    /// Where the first cascade ends, in world units from the camera (with 2
+    /// or more). Default 10.
+    pub first_far_bound: f32,
+    /// How far from the camera the last cascade reaches: no shadow beyond.
+    /// Default 150.
+    pub maximum_distance: f32,
+}
+
+impl Default for SceneCascades {
+    fn default() -> Self {
+        Self {
+            count: 4,
+            first_far_bound: 10.0,
+            maximum_distance: 150.0,
+        }
+    }
+}
+
+impl SceneCascades {
+    /// Most cascades a light has (Bevy's `MAX_CASCADES_PER_LIGHT` natively).
+    pub const MAX_COUNT: usize = 4;
+    /// Where Bevy's cascades start (the builder's default minimum distance).
+    pub const MINIMUM_DISTANCE: f32 = 0.1;
+
+    /// Why Bevy's builder would refuse these (it panics), if it would.
+    pub fn problem(&self) -> Option<String> {
+        let finite = self.first_far_bound.is_finite() && self.maximum_distance.is_finite();
+        if !(1..=Self::MAX_COUNT).contains(&self.count) {
+            Some(format!(
+                "{} cascades: 1 to {} are possible",
+                self.count,
+                Self::MAX_COUNT
+            ))
+        } else if !finite || self.maximum_distance <= Self::MINIMUM_DISTANCE {
+            Some(format!(
+                "the maximum distance must be finite and more than {}",
+                Self::MINIMUM_DISTANCE
+            ))
+        } else if self.count > 1
+            && !(Self::MINIMUM_DISTANCE < self.first_far_bound
+                && self.first_far_bound < self.maximum_distance)
+        {
+            Some(format!(
+                "the first cascade must end between {} and the maximum distance",
+                Self::MINIMUM_DISTANCE
+            ))
+        } else {
+            None
+        }
+    }
+
+    /// Bevy's cascade configuration for these.
+    pub fn to_config(self) -> bevy::light::CascadeShadowConfig {
+        bevy::light::CascadeShadowConfigBuilder {
+            num_cascades: self.count,
+            minimum_distance: Self::MINIMUM_DISTANCE,
+            maximum_distance: self.maximum_distance,
+            first_cascade_far_bound: self.first_far_bound,
+            ..Default::default()
+        }
+        .build()
+    }
 }
 
 impl Default for SceneDirectionalLight {
@@ -586,6 +665,7 @@ impl Default for SceneDirectionalLight {
             shadows: l.shadows,
             shadow_depth_bias: l.shadow_depth_bias,
             shadow_normal_bias: l.shadow_normal_bias,
+            cascades: None,
         }
     }
 }

@@ -38,9 +38,9 @@ mod validate;
 
 pub use capture::PhongSceneItem;
 pub use format::{
-    DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneDirectionalLight, SceneError,
-    SceneLight, SceneLighting, SceneMaterial, SceneMesh, SceneObject, ScenePointLight,
-    SceneShading, SceneSpotLight, SceneTransform,
+    DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneCascades,
+    SceneDirectionalLight, SceneError, SceneLight, SceneLighting, SceneMaterial, SceneMesh,
+    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{

@@ -16,7 +16,8 @@ use bevy::{
 use super::{
     capture::PhongSceneItem,
     format::{
-        PhongScene, SceneLight, SceneMaterial, SceneMesh, ScenePointLight, SceneSpotLight, srgb, v3,
+        PhongScene, SceneDirectionalLight, SceneLight, SceneMaterial, SceneMesh, ScenePointLight,
+        SceneSpotLight, srgb, v3,
     },
 };
 use crate::{
@@ -338,6 +339,14 @@ impl PhongScene {
                 )),
                 SceneLight::Spot(light) => entity.insert(light.to_component()),
             };
+            if let SceneLight::Directional(SceneDirectionalLight {
+                cascades: Some(cascades),
+                ..
+            }) = light
+                && cascades.problem().is_none()
+            {
+                entity.insert(cascades.to_config());
+            }
         }
         spawned
     }

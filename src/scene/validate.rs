@@ -8,7 +8,9 @@
 use std::path::{Component, Path};
 
 use super::{
-    format::{PhongScene, SceneError, SceneFogFalloff, SceneLight, SceneMesh, v3},
+    format::{
+        PhongScene, SceneDirectionalLight, SceneError, SceneFogFalloff, SceneLight, SceneMesh, v3,
+    },
     limits,
 };
 
@@ -218,6 +220,14 @@ impl PhongScene {
                 SceneLight::Spot(l) => Some(l.position),
                 SceneLight::Directional(_) => None,
             };
+            if let SceneLight::Directional(SceneDirectionalLight {
+                cascades: Some(cascades),
+                ..
+            }) = light
+                && let Some(problem) = cascades.problem()
+            {
+                problems.push(format!("lights[{i}]: cascades {cascades:?}: {problem}"));
+            }
             // Non-finite positions are left to the sanitizer (the light is
             // left out, with a warning); finite ones must be sane.
             if let Some(p) = position

@@ -349,7 +349,8 @@ fn upload_writes_the_wgsl_layout() {
     // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
     // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
     // grid_global_offset @48, grid_global_count @52, shadow_slots vec2<u32>
-    // @56, lights @64 (array of a 16-aligned struct, after 64 bytes).
+    // @56, caster_counts vec4<u32> @64, caster_lights array<vec4<u32>, 4>
+    // @80 (64 bytes), lights @144 (array of a 16-aligned struct).
     // PhongLight, stride 96: position @0, kind @12, direction @16,
     // spot_exponent @28, ambient @32, spot_cos_cutoff @44, diffuse @48,
     // constant @60, specular @64, linear @76, quadratic @80, range @84,
@@ -368,7 +369,7 @@ fn upload_writes_the_wgsl_layout() {
 
     let bytes = app.world().resource::<PhongLightUpload>().lights.clone();
     // Only what is in use is uploaded: not the 4 lights of the capacity.
-    assert_eq!(bytes.len(), 64 + 96, "header plus the one light");
+    assert_eq!(bytes.len(), 144 + 96, "header plus the one light");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
     // Ambient, diffuse, specular, emissive (bits 0 to 3) and shadows (bit 7).
     assert_eq!(
@@ -382,7 +383,7 @@ fn upload_writes_the_wgsl_layout() {
     assert_eq!(read_u32(&bytes, 52), 1, "global count");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
-    let light = 64;
+    let light = 144;
     assert_eq!(
         [
             read_f32(&bytes, light),

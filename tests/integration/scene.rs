@@ -504,7 +504,65 @@ fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
         bevy_phong::scene::SceneMaterial::default()
     );
     assert_eq!(scene.objects.len(), 7);
+    assert!(scene.objects[0].cast_shadows && scene.objects[0].receive_shadows);
     assert_eq!(scene.lights.len(), 3);
+    assert_eq!(
+        scene.lights[1],
+        SceneLight::Directional(bevy_phong::scene::SceneDirectionalLight::default())
+    );
+}
+
+#[test]
+fn cascades_in_a_scene_file_become_bevys_cascade_config() {
+    use bevy::light::CascadeShadowConfig;
+    // Bevy's builder: one cascade reaches the maximum distance; n cascades
+    // from the first bound f to the maximum m grow by (m / f)^(1 / (n - 1)):
+    // three from 1 to 100 end at 1, 10 and 100.
+    let scene = PhongScene::from_ron(
+        "(lights: [
+            Directional(shadows: true, cascades: Some(count: 1, maximum_distance: 15.0)),
+            Directional(cascades: Some(count: 3, first_far_bound: 1.0, maximum_distance: 100.0)),
+            Directional(),
+        ])",
+    )
+    .unwrap();
+    let mut app = crate::ecs::app_with(bevy_phong::PhongLightingPlugin::default());
+    app.init_asset::<Image>().init_asset::<PhongMaterial>();
+    let root = app
+        .world_mut()
+        .spawn((Transform::default(), Visibility::default()))
+        .id();
+    let spawned = scene.spawn(app.world_mut(), root);
+    let bounds = |i: usize| {
+        app.world()
+            .get::<CascadeShadowConfig>(spawned[i])
+            .map(|c| c.bounds.clone())
+    };
+    assert_eq!(bounds(0), Some(vec![15.0]));
+    let three = bounds(1).expect("a config");
+    for (got, want) in three.iter().zip([1.0, 10.0, 100.0]) {
+        assert!((got - want).abs() < 1e-3, "{three:?}");
+    }
+    // None: Bevy's own default for a light without a config.
+    assert_eq!(bounds(2), None);
+
+    // What Bevy's builder would panic on is refused, naming the light.
+    for (cascades, says) in [
+        ("count: 0", "0 cascades"),
+        ("count: 5", "5 cascades"),
+        ("maximum_distance: 0.05", "more than 0.1"),
+        (
+            "count: 2, first_far_bound: 20.0, maximum_distance: 15.0",
+            "first cascade",
+        ),
+        ("count: 2, first_far_bound: 0.0", "first cascade"),
+    ] {
+        let problem = the_problem(&format!(
+            "(lights: [Point(), Directional(cascades: Some({cascades}))])"
+        ));
+        assert!(problem.starts_with("lights[1]: cascades"), "{problem}");
+        assert!(problem.contains(says), "{cascades}: {problem}");
+    }
 }
 
 #[test]

@@ -18,7 +18,7 @@ use std::{collections::HashMap, sync::OnceLock};
 use bevy::{
     app::PluginsState,
     log::LogPlugin,
-    math::{UVec2, UVec3, Vec3, Vec4},
+    math::{UVec2, UVec3, UVec4, Vec3, Vec4},
     prelude::*,
     render::{
         RenderPlugin,
@@ -34,8 +34,8 @@ use bevy_phong::{
     PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel, ViewerModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::{
-        GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette, LIGHT_BYTES,
-        LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, SHADER_IMPORT_PATHS,
+        CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
+        LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, SHADER_IMPORT_PATHS,
     },
 };
 use naga::valid::Capabilities;
@@ -761,6 +761,13 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         grid_global_offset: 143,
         grid_global_count: 144,
         shadow_slots: UVec2::new(145, 146),
+        caster_counts: UVec4::new(147, 148, 149, 150),
+        caster_lights: [
+            UVec4::new(151, 152, 153, 154),
+            UVec4::new(155, 156, 157, 158),
+            UVec4::new(159, 160, 161, 162),
+            UVec4::new(163, 164, 165, 166),
+        ],
         lights: vec![light, GpuPhongLight::default()],
     };
     let mut buffer = StorageBuffer::new(Vec::<u8>::new());
@@ -780,14 +787,18 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("grid_global_offset", vec![143]),
             ("grid_global_count", vec![144]),
             ("shadow_slots", vec![145, 146]),
+            ("caster_counts", vec![147, 148, 149, 150]),
+            ("caster_lights", (151..=166).collect()),
             // The array starts with the first light's position.
             ("lights", f(&[1.0, 2.0, 3.0])),
         ],
     );
     // Where the render world writes a light's shadow word: the header is
-    // 3 x 16 bytes of vec3 + scalar, then 2 + 2 words (64), a light 96
-    // bytes, its last word at 92: light 1's at 64 + 96 + 92 = 252.
-    assert_eq!(LIGHTS_HEADER_BYTES, 64);
+    // 3 x 16 bytes of vec3 + scalar, then 2 + 2 words (64), the caster
+    // table's 4 + 16 words (80 more: 144), a light 96 bytes, its last word
+    // at 92: light 1's at 144 + 96 + 92 = 332. The caster table at 64.
+    assert_eq!(LIGHTS_HEADER_BYTES, 144);
+    assert_eq!(CASTER_TABLE_OFFSET, 64);
     assert_eq!(LIGHT_BYTES, 96);
     assert_eq!(LIGHT_SHADOW_OFFSET, 92);
     let mut two = lights.clone();
@@ -898,6 +909,14 @@ fn wgsl_constants_are_the_rust_values() {
             render::shadow_word::SOURCE_DIRECTIONAL,
         ),
         ("PHONG_SHADOW_SLOT_SHIFT", render::shadow_word::SLOT_SHIFT),
+        (
+            "PHONG_SHADOW_CASTER_SHIFT",
+            render::shadow_word::CASTER_SHIFT,
+        ),
+        (
+            "PHONG_MAX_SHADOW_CASTERS",
+            render::MAX_SHADOW_CASTERS as u32,
+        ),
         ("PHONG_SHADOW_CASTS", render::shadow_word::CASTS),
         (
             "PHONG_DEBUG_VISIBILITY",
@@ -944,7 +963,7 @@ fn wgsl_constants_are_the_rust_values() {
     let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
     assert_eq!(
         defs.len() + 1 - uniform,
-        31,
+        33,
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
@@ -1016,7 +1035,7 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
     }
     let module = module.expect("at least one key");
     // The three shared buffers are uniform blocks, as long as the buffers
-    // the plugin makes for them: 64 + 96 * 128 = 12 352 bytes of lights,
+    // the plugin makes for them: 144 + 96 * 128 = 12 432 bytes of lights,
     // 4 * 4096 = 16 384 of grid, 16 + 16 * 1023 = 16 384 of palette (WebGL2
     // guarantees 16 384 per block).
     let mut layouter = naga::proc::Layouter::default();
@@ -1039,8 +1058,9 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
         assert_eq!(*space, naga::AddressSpace::Uniform, "{name}");
         *size
     };
-    assert_eq!(block("lights"), 12_352);
-    assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_352);
+    // 144 bytes of header and 128 lights of 96 bytes.
+    assert_eq!(block("lights"), 12_432);
+    assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_432);
     assert_eq!(block("light_grid"), 16_384);
     assert_eq!(4 * bevy_phong::render::UNIFORM_GRID_WORDS, 16_384);
     assert_eq!(block("palette"), 16_384);

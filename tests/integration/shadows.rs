@@ -596,6 +596,39 @@ mod gpu {
     }
 
     #[test]
+    fn shadows_toggled_off_render_no_shadow_maps() {
+        // Key H off: the Phong lights' stand-ins go (Bevy renders no map for
+        // them); on again: they come back. The point scene has one bulb
+        // casting shadows.
+        use bevy::prelude::*;
+        use bevy_phong::{LightingToggles, light::shadows::PhongShadowStandIn};
+        let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+            return;
+        };
+        let scene = PhongScene::from_ron(SCENES[0].1).unwrap();
+        crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+        let stand_ins = |r: &mut bevy_phong::headless::HeadlessRenderer, shadows: bool| {
+            r.world_mut().resource_mut::<LightingToggles>().0.shadows = shadows;
+            let frame = r.render().expect("a frame");
+            let world = r.world_mut();
+            let count = world
+                .query_filtered::<(), With<PhongShadowStandIn>>()
+                .iter(world)
+                .count();
+            (count, frame)
+        };
+        let (on, shadowed) = stand_ins(&mut r, true);
+        let (off, unshadowed) = stand_ins(&mut r, false);
+        let (again, reshadowed) = stand_ins(&mut r, true);
+        assert_eq!((on, off, again), (1, 0, 1));
+        assert!(
+            shadowed.compare(&unshadowed).within_one < 0.99,
+            "H changes the picture"
+        );
+        assert_eq!(shadowed.compare(&reshadowed).max, 0, "and back");
+    }
+
+    #[test]
     fn the_trace_names_what_blocks_each_light() {
         use bevy::prelude::*;
         use bevy_phong::{PhongPlugin, headless::cpu_only_plugins, raster::trace_pixel};

@@ -57,7 +57,7 @@
 #import bevy_pbr::skinning
 #endif
 #import bevy_phong::shading
-#import bevy_phong::shadows::{ShadowSite, no_shadows, receives_shadows}
+#import bevy_phong::shadows::{no_shadows, receives_shadows, shadow_site}
 #import bevy_phong::types::{Reflectivities, DEBUG_VISIBILITY}
 #import bevy_phong::lighting::normalize_or
 #import bevy_phong::bindings::{
@@ -476,11 +476,12 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // Where shadows are looked up: this fragment, biased along the normal
     // facing the viewer's side.
 #ifdef PHONG_SHADOWS
-    var site: ShadowSite;
-    site.position = in.world_position;
-    site.normal = site_normal(in, is_front);
-    site.frag_coord = in.position.xy;
-    site.on = shading::shadows_on() && receives_shadows(in.instance_index);
+    let site = shadow_site(
+        in.world_position,
+        site_normal(in, is_front),
+        in.position.xy,
+        shading::shadows_on() && receives_shadows(in.instance_index),
+    );
 #else
     let site = no_shadows();
 #endif

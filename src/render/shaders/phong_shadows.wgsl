@@ -5,12 +5,19 @@
 // light the Phong light was bridged from), sampled with `bevy_pbr::shadows`
 // and filtered by the camera's `ShadowFilteringMethod`. Only the fragment
 // stage can read Bevy's shadow bindings; the vertex stage sees S = 1.
+//
+// A fragment looks each casting light's map up once, before the light loop
+// (`shadow_site`), in one loop per kind of map over the header's caster
+// table: a GPU (and a software rasterizer, whose branches run both sides)
+// then runs each fetch once per caster, not the three kinds' fetches for
+// every light the loop visits.
 
 #import bevy_phong::types::{
-    PhongLight, SHADOW_INDEX_MASK, SHADOW_SOURCE_SHIFT, SHADOW_SOURCE_CUBE, SHADOW_SOURCE_SPOT,
-    SHADOW_SOURCE_DIRECTIONAL, SHADOW_SLOT_SHIFT, SHADOW_CASTS,
+    PhongLight, SHADOW_INDEX_MASK, SHADOW_SLOT_SHIFT, SHADOW_CASTER_SHIFT, SHADOW_CASTS,
+    MAX_SHADOW_CASTERS,
 }
 #ifdef PHONG_SHADOWS
+#import bevy_phong::bindings::lights
 #import bevy_pbr::{
     mesh_bindings::mesh,
     mesh_types::MESH_FLAGS_SHADOW_RECEIVER_BIT,
@@ -27,13 +34,15 @@
 // Where a fragment's visibility is looked up: the world position, the unit
 // normal the lookup is biased along (the shading normal before any normal
 // map, on the light's side under two-sided lighting), the fragment's
-// window position (for the filters' noise), and whether shadows apply at
-// all (the shadow toggle is on and the mesh receives shadows).
+// window position (for the filters' noise), whether shadows apply at all
+// (the shadow toggle is on and the mesh receives shadows), and the S of
+// each light of the caster table there (`shadow_site`).
 struct ShadowSite {
     position: vec3<f32>,
     normal: vec3<f32>,
     frag_coord: vec2<f32>,
     on: bool,
+    s: array<f32, MAX_SHADOW_CASTERS>,
 }
 
 // A site where no shadow falls (the vertex stage, a mesh that does not
@@ -57,6 +66,12 @@ fn shadow_slot(light: PhongLight) -> i32 {
     return i32((light.shadow >> SHADOW_SLOT_SHIFT) & 7u) - 1;
 }
 
+// The light's slot in the caster table (0 to MAX_SHADOW_CASTERS - 1), or -1
+// where it has no shadow map (yet, or past the table).
+fn caster_slot(light: PhongLight) -> i32 {
+    return i32((light.shadow >> SHADOW_CASTER_SHIFT) & 31u) - 1;
+}
+
 // Whether the mesh drawn as instance `instance_index` receives shadows
 // (Bevy's `NotShadowReceiver` clears the flag); in either stage.
 fn receives_shadows(instance_index: u32) -> bool {
@@ -71,48 +86,83 @@ fn receives_shadows(instance_index: u32) -> bool {
 // light's: how a directional light finds its stand-in among the view's.
 const SAME_DIRECTION: f32 = 0.9999;
 
-// S of `light` at `site`: 1 where it has no shadow map (yet, or past
-// Bevy's limits), or where shadows do not apply.
-fn visibility(light: PhongLight, site: ShadowSite) -> f32 {
 #ifdef PHONG_SHADOWS
 #ifndef PHONG_VERTEX_STAGE
-    if !site.on || !casts(light) {
+// The light buffer's index of the light in caster slot `slot`.
+fn caster_light(slot: u32) -> u32 {
+    return lights.caster_lights[slot / 4u][slot % 4u];
+}
+
+// Bevy's index, among the view's directional lights, of the one with
+// shadows that shines as `light` does; the view's count where none does.
+fn bevy_directional(light: PhongLight) -> u32 {
+    let to_light = -light.direction;
+    let count = view_bindings::lights.n_directional_lights;
+    var found = count;
+    for (var i = 0u; i < count; i += 1u) {
+        let d = &view_bindings::lights.directional_lights[i];
+        if found == count && ((*d).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u
+            && dot((*d).direction_to_light, to_light) > SAME_DIRECTION {
+            found = i;
+        }
+    }
+    return found;
+}
+#endif
+#endif
+
+// The site of a fragment at `position` with the lookup normal `normal` and
+// window position `frag_coord`, with the S of every light of the caster
+// table (1 where Bevy has no map for it); `on` false: no shadows at all.
+fn shadow_site(position: vec3<f32>, normal: vec3<f32>, frag_coord: vec2<f32>, on: bool) -> ShadowSite {
+    var site: ShadowSite;
+    site.position = position;
+    site.normal = normal;
+    site.frag_coord = frag_coord;
+    site.on = on;
+#ifdef PHONG_SHADOWS
+#ifndef PHONG_VERTEX_STAGE
+    let p = vec4(position, 1.0);
+    // No lookup at all where shadows do not apply.
+    let counts = select(vec4(0u), lights.caster_counts, on);
+    let spots_end = counts.x + counts.y;
+    let end = min(spots_end + counts.z, MAX_SHADOW_CASTERS);
+    for (var slot = 0u; slot < counts.x; slot += 1u) {
+        let id = lights.lights[caster_light(slot)].shadow & SHADOW_INDEX_MASK;
+        site.s[slot] = 1.0;
+        if (view_bindings::clustered_lights.data[id].flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+            site.s[slot] = shadows::fetch_point_shadow(id, p, normal, frag_coord);
+        }
+    }
+    for (var slot = counts.x; slot < spots_end; slot += 1u) {
+        let id = lights.lights[caster_light(slot)].shadow & SHADOW_INDEX_MASK;
+        let bevy_light = &view_bindings::clustered_lights.data[id];
+        site.s[slot] = 1.0;
+        if ((*bevy_light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+            site.s[slot] = shadows::fetch_spot_shadow(id, p, normal, (*bevy_light).shadow_map_near_z, frag_coord);
+        }
+    }
+    for (var slot = spots_end; slot < end; slot += 1u) {
+        let i = bevy_directional(lights.lights[caster_light(slot)]);
+        site.s[slot] = 1.0;
+        if i < view_bindings::lights.n_directional_lights {
+            let m = view_bindings::view.view_from_world;
+            let view_z = dot(vec4(m[0].z, m[1].z, m[2].z, m[3].z), p);
+            site.s[slot] = shadows::fetch_directional_shadow(i, p, normal, view_z, frag_coord);
+        }
+    }
+#endif
+#endif
+    return site;
+}
+
+// S of `light` at `site`: 1 where it has no shadow map (yet, or past
+// Bevy's limits or the caster table), or where shadows do not apply.
+fn visibility(light: PhongLight, site: ShadowSite) -> f32 {
+    let slot = caster_slot(light);
+    if !site.on || slot < 0 {
         return 1.0;
     }
-    let source = (light.shadow >> SHADOW_SOURCE_SHIFT) & 3u;
-    let id = light.shadow & SHADOW_INDEX_MASK;
-    let p = vec4(site.position, 1.0);
-    if source == SHADOW_SOURCE_CUBE || source == SHADOW_SOURCE_SPOT {
-        let bevy_light = &view_bindings::clustered_lights.data[id];
-        if ((*bevy_light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) == 0u {
-            return 1.0;
-        }
-        if source == SHADOW_SOURCE_CUBE {
-            return shadows::fetch_point_shadow(id, p, site.normal, site.frag_coord);
-        }
-        return shadows::fetch_spot_shadow(
-            id,
-            p,
-            site.normal,
-            (*bevy_light).shadow_map_near_z,
-            site.frag_coord,
-        );
-    }
-    if source == SHADOW_SOURCE_DIRECTIONAL {
-        // Bevy's directional lights are listed per view (filtered by render
-        // layers): the one with shadows shining the same way.
-        let to_light = -light.direction;
-        for (var i = 0u; i < view_bindings::lights.n_directional_lights; i += 1u) {
-            let d = &view_bindings::lights.directional_lights[i];
-            if ((*d).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u
-                && dot((*d).direction_to_light, to_light) > SAME_DIRECTION {
-                let m = view_bindings::view.view_from_world;
-                let view_z = dot(vec4(m[0].z, m[1].z, m[2].z, m[3].z), p);
-                return shadows::fetch_directional_shadow(i, p, site.normal, view_z, site.frag_coord);
-            }
-        }
-    }
-#endif
-#endif
-    return 1.0;
+    var s = site.s;
+    return s[slot];
 }

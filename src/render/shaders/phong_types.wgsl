@@ -24,6 +24,9 @@ const SHADOW_SOURCE_CUBE: u32 = #{PHONG_SHADOW_SOURCE_CUBE}u;
 const SHADOW_SOURCE_SPOT: u32 = #{PHONG_SHADOW_SOURCE_SPOT}u;
 const SHADOW_SOURCE_DIRECTIONAL: u32 = #{PHONG_SHADOW_SOURCE_DIRECTIONAL}u;
 const SHADOW_SLOT_SHIFT: u32 = #{PHONG_SHADOW_SLOT_SHIFT}u;
+const SHADOW_CASTER_SHIFT: u32 = #{PHONG_SHADOW_CASTER_SHIFT}u;
+// How many lights' visibilities a fragment keeps (`render::MAX_SHADOW_CASTERS`).
+const MAX_SHADOW_CASTERS: u32 = #{PHONG_MAX_SHADOW_CASTERS}u;
 const SHADOW_CASTS: u32 = #{PHONG_SHADOW_CASTS}u;
 
 // The debug views (`PHONG_DEBUG_VIEW`), `render::debug_view_id`.
@@ -63,8 +66,8 @@ struct PhongLight {
     // One over the range it fades out towards (`reference::range_window`);
     // 0 for a light that does not fade.
     window_inverse_range: f32,
-    // Its shadow map and vertex slot (`render::shadow_word`); 0 without
-    // shadows.
+    // Its shadow map, caster slot and vertex slot (`render::shadow_word`);
+    // 0 without shadows.
     shadow: u32,
 }
 
@@ -84,6 +87,11 @@ struct PhongLights {
     // The lights of the vertex-lighting shadow slots, index + 1 in 16 bits
     // (0: empty), slots 0 and 1 in `x`, 2 and 3 in `y`.
     shadow_slots: vec2<u32>,
+    // The caster table (`render::shadow_sources`): how many of
+    // `caster_lights` sample a cube map (x), a spot map (y), cascades (z),
+    // and the lights' indices in that order, four per vector.
+    caster_counts: vec4<u32>,
+    caster_lights: array<vec4<u32>, #{PHONG_MAX_SHADOW_CASTERS}u / 4u>,
 #ifdef PHONG_UNIFORM_BUFFERS
     lights: array<PhongLight, #{PHONG_UNIFORM_MAX_LIGHTS}u>,
 #else
