@@ -427,29 +427,41 @@ pub fn follow(
     let Ok(window) = windows.single() else {
         return;
     };
-    let size = window.physical_size();
-    let half = UVec2::new((size.x / 2).max(1), size.y.max(1));
     let Ok((mut left_camera, left_transform)) = main.single_mut() else {
         return;
     };
-    let viewport = |x: u32| {
-        Some(Viewport {
+    // The halves, each inside the window (wgpu refuses a viewport that
+    // reaches past its target, and Bevy then quits): the left one
+    // `width / 2` wide, the right one the rest. A window narrower than 2
+    // pixels (or minimised to nothing) shows the left view alone, whole.
+    let size = window.physical_size();
+    let split = size.x >= 2 && size.y >= 1;
+    let left_width = size.x / 2;
+    let half = |x: u32, width: u32| {
+        split.then(|| Viewport {
             physical_position: UVec2::new(x, 0),
-            physical_size: half,
+            physical_size: UVec2::new(width, size.y),
             ..default()
         })
     };
+    let (left, right_half) = (half(0, left_width), half(left_width, size.x - left_width));
     // Viewport has no PartialEq: compare where and how large.
-    let placed = |v: &Option<Viewport>, x: u32| {
-        v.as_ref()
-            .is_some_and(|v| v.physical_position == UVec2::new(x, 0) && v.physical_size == half)
+    let same = |a: &Option<Viewport>, b: &Option<Viewport>| match (a, b) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            a.physical_position == b.physical_position && a.physical_size == b.physical_size
+        }
+        _ => false,
     };
-    if !placed(&left_camera.viewport, 0) {
-        left_camera.viewport = viewport(0);
+    if !same(&left_camera.viewport, &left) {
+        left_camera.viewport = left;
     }
     if let Ok((mut camera, mut transform, mut ambient)) = right.single_mut() {
-        if !placed(&camera.viewport, half.x) {
-            camera.viewport = viewport(half.x);
+        if !same(&camera.viewport, &right_half) {
+            camera.viewport = right_half;
+        }
+        if camera.is_active != split {
+            camera.is_active = split;
         }
         if *transform != *left_transform {
             *transform = *left_transform;

@@ -129,11 +129,13 @@ impl PhongScene {
     /// objects takes the values of the first one found), each light's
     /// components and placement, and the global settings from the
     /// resources. Entries whose entities are gone keep the file's values;
-    /// the camera, meshes, palette and fog are the file's.
+    /// the camera, meshes, palette and fog are the file's. It says the
+    /// current [`FORMAT_VERSION`](Self::FORMAT_VERSION).
     pub fn captured(&self, world: &mut World, root: Entity) -> PhongScene {
         let mut items = world.query::<(EntityRef, &PhongSceneItem, &ChildOf)>();
         let world = &*world;
         let mut out = self.clone();
+        out.version = super::format::SceneVersion::default();
         out.lighting = SceneLighting::from(world.resource::<PhongGlobalLighting>());
         out.shading = world.resource::<PhongShading>().into();
         out.toggles = *world.resource::<LightingToggles>();

@@ -40,6 +40,10 @@ pub(crate) fn v3(v: [f32; 3]) -> Vec3 {
 #[derive(Asset, TypePath, Serialize, Deserialize, Debug, Clone, PartialEq, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct PhongScene {
+    /// The version of the format the file is written in (`version: 1`):
+    /// [`PhongScene::FORMAT_VERSION`] or older. Default the current one. A
+    /// newer version is refused with a message naming both.
+    pub version: SceneVersion,
     /// Where the camera is and what it sees.
     pub camera: SceneCamera,
     /// Global ambient light, two-sided lighting, colour space.
@@ -64,6 +68,18 @@ pub struct PhongScene {
     /// a ramp of its own colours after it
     /// ([`ColorIndexPalette::push_material_ramp`](crate::ColorIndexPalette::push_material_ramp)).
     pub palette: Option<Vec<Rgb>>,
+}
+
+/// The version of the scene format a file is written in: `version: 1`.
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(transparent)]
+pub struct SceneVersion(pub u32);
+
+impl Default for SceneVersion {
+    /// The current version, [`PhongScene::FORMAT_VERSION`].
+    fn default() -> Self {
+        Self(PhongScene::FORMAT_VERSION)
+    }
 }
 
 /// Fog: `fog: Some(color: (r, g, b), alpha: 1.0, falloff: Linear(start: 5, end: 20))`,
@@ -767,18 +783,44 @@ impl core::fmt::Display for SceneError {
 impl std::error::Error for SceneError {}
 
 impl PhongScene {
-    /// Parses and validates a scene.
+    /// The newest version of the format this crate reads and writes (in
+    /// [`version`](Self::version)). Every file of an older version keeps
+    /// loading (`tests/scenes/old/`).
+    pub const FORMAT_VERSION: u32 = 1;
+
+    /// Parses and validates a scene. A UTF-8 byte-order mark (what some
+    /// Windows editors put first) is skipped.
     pub fn from_ron(text: &str) -> Result<Self, SceneError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let scene: Self = ron::Options::default()
             // `Point(position: ..)` rather than `Point((position: ..))`.
             .with_default_extension(ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES)
             .from_str(text)
             .map_err(|e| SceneError::Syntax {
-                message: e.code.to_string(),
+                message: syntax_message(text, &e),
                 line: e.span.start.line,
                 column: e.span.start.col,
             })?;
         scene.validate()?;
         Ok(scene)
     }
+}
+
+/// RON's message for a syntax error, with the fix where the line holds a
+/// construct of another format: `Some((r, g, b))`, which the format's
+/// unwrapped newtypes read as `Some(r, g, b)`.
+fn syntax_message(text: &str, error: &ron::error::SpannedError) -> String {
+    let line = text
+        .lines()
+        .nth(error.span.start.line.saturating_sub(1))
+        .unwrap_or("");
+    let mut message = error.code.to_string();
+    if line.replace(' ', "").contains("Some((") {
+        message.push_str(
+            " (an optional value is written without its own parentheses: \
+             `Some(1.0, 0.5, 0.0)`, not `Some((1.0, 0.5, 0.0))`, and \
+             `Some(count: 1)`, not `Some((count: 1))`)",
+        );
+    }
+    message
 }

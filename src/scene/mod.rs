@@ -9,7 +9,12 @@
 //! resource it becomes — so a file names only what it changes; unknown
 //! fields are errors. Colours are sRGB triples as written (`(0.5, 0.5, 0.5)`
 //! is `Color::srgb(0.5, 0.5, 0.5)`), angles are in degrees. Every field, with
-//! its default: `assets/scenes/every_field.phong.ron`.
+//! its default: `assets/scenes/every_field.phong.ron`. A file may say which
+//! version of the format it is written in (`version: 1`,
+//! [`PhongScene::FORMAT_VERSION`]); every older file keeps loading (the
+//! committed scenes of past versions are in `tests/scenes/old/`), a newer
+//! one is refused naming both versions, and a UTF-8 byte-order mark is
+//! skipped.
 //!
 //! - [`format`](mod@format): the serde types, and parsing;
 //! - `validate`: what a well-formed file can still get wrong;
@@ -40,7 +45,7 @@ pub use capture::PhongSceneItem;
 pub use format::{
     DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneCascades,
     SceneDirectionalLight, SceneError, SceneLight, SceneLighting, SceneMaterial, SceneMesh,
-    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform,
+    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{

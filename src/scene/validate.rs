@@ -78,6 +78,14 @@ impl PhongScene {
     /// [`crate::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
         let mut problems = Vec::new();
+        let version = self.version.0;
+        if !(1..=Self::FORMAT_VERSION).contains(&version) {
+            problems.push(format!(
+                "version {version}: this bevy_phong reads scene files of version 1 to {} \
+                 (a newer file needs a newer bevy_phong)",
+                Self::FORMAT_VERSION
+            ));
+        }
         let c = &self.camera;
         if !(c.fov_y_degrees > 0.0 && c.fov_y_degrees < 180.0) {
             problems.push(format!(

@@ -513,6 +513,72 @@ fn the_every_field_scene_parses_and_its_defaults_are_the_documented_ones() {
 }
 
 #[test]
+fn files_of_older_versions_keep_loading() {
+    let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes/old");
+    let mut files: Vec<_> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.to_string_lossy().ends_with(".phong.ron"))
+        .collect();
+    files.sort();
+    // The first room, its BOM copy, and five every_field versions.
+    assert_eq!(files.len(), 7, "{files:?}");
+    let mut rooms = Vec::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap();
+        let scene = PhongScene::from_ron(&text)
+            .unwrap_or_else(|e| panic!("{} no longer loads: {e}", path.display()));
+        if path.to_string_lossy().contains("room_e1ed734") {
+            rooms.push(scene);
+        }
+    }
+    // The byte-order mark changes nothing.
+    assert_eq!(rooms.len(), 2);
+    assert_eq!(rooms[0], rooms[1]);
+}
+
+#[test]
+fn a_file_names_its_version_and_a_newer_one_is_refused() {
+    let v1 = PhongScene::from_ron("(version: 1)").unwrap();
+    assert_eq!(v1.version.0, 1);
+    // A file without a version is read as the current one, 1.
+    assert_eq!(PhongScene::from_ron("()").unwrap().version.0, 1);
+    assert_eq!(PhongScene::FORMAT_VERSION, 1);
+    let problem = the_problem("(version: 2)");
+    assert!(
+        problem.contains("version 2") && problem.contains("version 1 to 1"),
+        "{problem}"
+    );
+    let problem = the_problem("(version: 0)");
+    assert!(problem.contains("version 0"), "{problem}");
+    // A byte-order mark before a syntax error: the position is still the
+    // one an editor shows (line 1, column 2 is the `x`).
+    match PhongScene::from_ron("\u{feff}(x: 1)") {
+        Err(SceneError::Syntax { line, column, .. }) => assert_eq!((line, column), (1, 2)),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_old_optional_syntax_is_refused_with_the_fix() {
+    // `Some((r, g, b))`, what older files wrote, now reads as a tuple in a
+    // tuple: the error says how to write it.
+    let Err(SceneError::Syntax { message, line, .. }) = PhongScene::from_ron(
+        "(lights: [\n    Point(position: (0, 1, 0), diffuse: Some((1, 0.5, 0))),\n])",
+    ) else {
+        panic!("refused")
+    };
+    assert_eq!(line, 2);
+    assert!(message.contains("`Some(1.0, 0.5, 0.0)`, not"), "{message}");
+    // Another syntax error says nothing of it.
+    let Err(SceneError::Syntax { message, .. }) = PhongScene::from_ron("(lights: [Point(position: (0, 1, ]))")
+    else {
+        panic!("refused")
+    };
+    assert!(!message.contains("Some("), "{message}");
+}
+
+#[test]
 fn cascades_in_a_scene_file_become_bevys_cascade_config() {
     use bevy::light::CascadeShadowConfig;
     // Bevy's builder: one cascade reaches the maximum distance; n cascades
