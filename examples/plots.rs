@@ -19,7 +19,7 @@ use bevy_phong::{
     reference::{attenuation_factor, clamped_pow},
     scene::{PhongScene, SceneLight},
 };
-use glam::Vec3;
+use bevy::math::Vec3;
 use plotters::{
     prelude::*,
     style::{FontStyle, register_font},

@@ -143,23 +143,31 @@ impl Plugin for PhongGltfPlugin {
 
 /// On the root of a glTF scene (the entity with `WorldAssetRoot`): convert
 /// it (with [`GltfScope::Marked`]) and override materials by name.
-#[derive(Component, Reflect, Debug, Clone, Default)]
+#[derive(Component, Reflect, Debug, Clone)]
 #[reflect(Component, Debug, Clone, Default)]
 pub struct PhongGltf {
     /// Materials to use instead of the converted ones, by glTF material name.
     pub overrides: HashMap<String, Handle<PhongMaterial>>,
-    /// Whether the file's lights become Phong lights. Default `true`
-    /// (`Default` gives `false`: use [`PhongGltf::new`]).
+    /// Whether the file's lights become Phong lights. Default `true`.
     pub lights: bool,
 }
 
-impl PhongGltf {
-    /// Convert the scene, materials and lights, with no overrides.
-    pub fn new() -> Self {
+impl Default for PhongGltf {
+    /// Convert the scene, materials and lights, with no overrides (what
+    /// [`PhongGltf::new`] gives).
+    fn default() -> Self {
         Self {
             overrides: HashMap::default(),
             lights: true,
         }
+    }
+}
+
+impl PhongGltf {
+    /// Convert the scene, materials and lights, with no overrides: the
+    /// [`Default`].
+    pub fn new() -> Self {
+        Self::default()
     }
 
     /// Draws the glTF material named `name` with `material`.

@@ -33,7 +33,7 @@
 //! index; flat and Phong shading compute `c` per face or per pixel.
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
-use glam::Vec3;
+use bevy::math::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::{Light, Lighting, Material, SurfacePoint, Viewer, light_contribution, shading_normal};

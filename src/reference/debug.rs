@@ -27,7 +27,7 @@
 //! every light, show them all.
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
-use glam::Vec3;
+use bevy::math::Vec3;
 use serde::{Deserialize, Serialize};
 
 use super::{

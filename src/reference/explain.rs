@@ -5,7 +5,7 @@
 
 use core::fmt;
 
-use glam::Vec3;
+use bevy::math::Vec3;
 
 use super::{
     Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Viewer, attenuation_factor,

@@ -15,7 +15,7 @@
 //! is supported as Bevy computes it.
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
-use glam::Vec3;
+use bevy::math::Vec3;
 
 /// How fog thickens with distance.
 #[derive(Debug, Clone, Copy, PartialEq, Reflect)]

@@ -1,4 +1,4 @@
-//! The illumination equation on the CPU, with [`glam`] only.
+//! The illumination equation on the CPU, with glam only (`bevy::math`).
 //!
 //! This module is the source of truth of the crate: the WGSL in
 //! `src/render/shaders/phong_lighting.wgsl` mirrors it term for term, the tests
@@ -40,7 +40,7 @@ pub mod visibility;
 pub use modes::{PhongInterpolation, ShadingMode};
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
-use glam::{Vec2, Vec3};
+use bevy::math::{Vec2, Vec3};
 use serde::{Deserialize, Serialize};
 
 /// Distances (world units) below which a direction is treated as undefined.
@@ -619,7 +619,7 @@ pub fn shade_mapped(
 /// `normalize(x T + y B + z N)` where `(x, y, z) = 2 texel - 1` and
 /// `B = tangent.w (N x T)`. Falls back to `n` where that is zero or not
 /// finite (e.g. no tangents).
-pub fn mapped_normal(n: Vec3, tangent: glam::Vec4, texel: Vec3) -> Vec3 {
+pub fn mapped_normal(n: Vec3, tangent: bevy::math::Vec4, texel: Vec3) -> Vec3 {
     let t = tangent.truncate();
     let b = tangent.w * n.cross(t);
     let m = 2.0 * texel - Vec3::ONE;

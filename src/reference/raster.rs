@@ -39,7 +39,7 @@
 
 use core::fmt;
 
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+use bevy::math::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use super::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,

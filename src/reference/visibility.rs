@@ -23,7 +23,7 @@
 
 use std::sync::Arc;
 
-use glam::{Vec2, Vec3};
+use bevy::math::{Vec2, Vec3};
 
 use super::{
     Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer,

@@ -213,6 +213,9 @@ fn only_marked_roots_are_converted_with_their_overrides() {
     let yellow = world
         .resource_mut::<Assets<PhongMaterial>>()
         .add(PhongMaterial::from(Color::srgb(1.0, 0.9, 0.0)));
+    // `Default` and `new` are one: lights converted, no override.
+    let default = PhongGltf::default();
+    assert!(default.lights && default.overrides.is_empty());
     let mark = PhongGltf::new().with_override("blinn3-fx", yellow.clone());
     spawn_scene(&mut app, "models/khronos/Duck.gltf", mark);
     for _ in 0..5 {

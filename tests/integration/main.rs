@@ -56,7 +56,7 @@ pub fn assert_close(actual: f32, expected: f32, eps: f32) {
 
 /// Asserts that two colours are within `eps` per channel.
 #[track_caller]
-pub fn assert_close3(actual: glam::Vec3, expected: glam::Vec3, eps: f32) {
+pub fn assert_close3(actual: bevy::math::Vec3, expected: bevy::math::Vec3, eps: f32) {
     assert!(
         (actual - expected).abs().max_element() <= eps,
         "expected {expected}, got {actual}"
