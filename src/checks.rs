@@ -8,6 +8,7 @@
 //! | a zero vertex normal (not reported: Bevy's cone gives its tip one on purpose) | Phong: nothing changes, the zero only weights the interpolation (the normal is renormalized); Gouraud: `V` at that vertex |
 //! | a zero-area triangle | nothing (the rasterizer covers no pixel); flat shading of a face whose normal is zero uses `V` |
 //! | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
+//! | a material with `flat_vertex_normals` on a mesh whose triangles' first vertex has another normal than the face's (a smooth mesh) | flat shading per vertex lights each such face with that vertex's normal, not the face's: use [`normals::with_face_normals`](crate::normals::with_face_normals) |
 //! | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
 //! | a light at a NaN or infinite position | the light is left out ([`crate::sanitize`]) |
 //!
@@ -24,9 +25,56 @@ use bevy::{
 
 use crate::PhongMaterial;
 
+/// Two unit normals closer than this (the cosine of about 2.6°) are one.
+const SAME_NORMAL_COSINE: f32 = 0.999;
+
+/// How many triangles of the triangle list `mesh` (indexed or not) have a
+/// first vertex (the one flat interpolation takes its value from) whose
+/// normal is missing or not the triangle's face normal `(b - a) × (c - a)`;
+/// zero-area triangles are left out. `None` where the mesh has no positions
+/// or normals of three floats, or is not a triangle list.
+pub fn faces_off_their_first_normal(mesh: &Mesh) -> Option<usize> {
+    if mesh.primitive_topology() != bevy::mesh::PrimitiveTopology::TriangleList {
+        return None;
+    }
+    let (
+        Some(VertexAttributeValues::Float32x3(positions)),
+        Some(VertexAttributeValues::Float32x3(normals)),
+    ) = (
+        mesh.attribute(Mesh::ATTRIBUTE_POSITION),
+        mesh.attribute(Mesh::ATTRIBUTE_NORMAL),
+    )
+    else {
+        return None;
+    };
+    let corners: Vec<usize> = match mesh.indices() {
+        Some(indices) => indices.iter().collect(),
+        None => (0..positions.len()).collect(),
+    };
+    let at = |i: usize| positions.get(i).map(|p| Vec3::from_array(*p));
+    let off = corners
+        .chunks_exact(3)
+        .filter(|t| {
+            let (Some(a), Some(b), Some(c)) = (at(t[0]), at(t[1]), at(t[2])) else {
+                return false;
+            };
+            let Some(face) = (b - a).cross(c - a).try_normalize() else {
+                return false;
+            };
+            let first = normals
+                .get(t[0])
+                .and_then(|n| Vec3::from_array(*n).try_normalize());
+            first.is_none_or(|n| n.dot(face) < SAME_NORMAL_COSINE)
+        })
+        .count();
+    Some(off)
+}
+
 /// What is wrong with a mesh's own data, as lines for a warning (empty when
-/// nothing is): missing or bad normals, and missing UVs when `textured`.
-pub fn mesh_problems(mesh: &Mesh, textured: bool) -> Vec<String> {
+/// nothing is): missing or bad normals, missing UVs when `textured`, and
+/// faces whose first vertex normal is not theirs when `flat_vertex_normals`
+/// (see [`faces_off_their_first_normal`]).
+pub fn mesh_problems(mesh: &Mesh, textured: bool, flat_vertex_normals: bool) -> Vec<String> {
     let mut problems = Vec::new();
     match mesh.attribute(Mesh::ATTRIBUTE_NORMAL) {
         None => problems.push(
@@ -50,6 +98,14 @@ pub fn mesh_problems(mesh: &Mesh, textured: bool) -> Vec<String> {
     if textured && mesh.attribute(Mesh::ATTRIBUTE_UV_0).is_none() {
         problems.push("has no UVs but its material a texture: drawn untextured".to_string());
     }
+    if flat_vertex_normals && let Some(off) = faces_off_their_first_normal(mesh).filter(|&n| n > 0)
+    {
+        problems.push(format!(
+            "has {off} triangles whose first vertex normal is not their face normal, but its \
+             material sets `flat_vertex_normals`: those faces are lit with that vertex's normal \
+             (give it `normals::with_face_normals`, or leave `flat_vertex_normals` off)"
+        ));
+    }
     problems
 }
 
@@ -64,7 +120,8 @@ pub fn degenerate_scale(transform: &GlobalTransform) -> bool {
 /// yet to look at.
 #[derive(Default)]
 pub struct ReportedGeometry {
-    meshes: HashSet<(AssetId<Mesh>, bool)>,
+    /// (mesh, textured, flat vertex normals) looked at.
+    meshes: HashSet<(AssetId<Mesh>, bool, bool)>,
     transforms: EntityHashSet,
     /// Entities whose mesh was not loaded yet when they were looked at.
     pending: EntityHashSet,
@@ -93,7 +150,9 @@ type DrawnChanged = Or<(
 /// is degenerate ([`mesh_problems`]) and for each such entity whose
 /// transform is ([`degenerate_scale`]); see the table in the module docs for
 /// what is drawn instead. It looks only at what changed (an entity's mesh,
-/// material or transform, a mesh asset), so a still scene costs nothing.
+/// material or transform; on a mesh asset's change, the entities drawing
+/// that mesh), so a still scene costs nothing, and it forgets the entities
+/// that are no longer drawn with a [`PhongMaterial`].
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials).
 pub fn warn_degenerate_geometry(
@@ -102,16 +161,21 @@ pub fn warn_degenerate_geometry(
     meshes: Res<Assets<Mesh>>,
     materials: Res<Assets<PhongMaterial>>,
     mut mesh_events: MessageReader<AssetEvent<Mesh>>,
+    mut undrawn: RemovedComponents<MeshMaterial3d<PhongMaterial>>,
     mut reported: Local<ReportedGeometry>,
 ) {
-    let mut modified = false;
+    let mut modified = HashSet::<AssetId<Mesh>>::default();
     for event in mesh_events.read() {
         if let AssetEvent::Modified { id } | AssetEvent::Removed { id } = event {
-            reported.meshes.retain(|(mesh, _)| mesh != id);
-            modified = true;
+            reported.meshes.retain(|(mesh, _, _)| mesh != id);
+            modified.insert(*id);
         }
     }
     let reported = &mut *reported;
+    for entity in undrawn.read() {
+        reported.transforms.remove(&entity);
+        reported.pending.remove(&entity);
+    }
     // Taken out while `look` holds the rest.
     let pending = core::mem::take(&mut reported.pending);
     let mut still_pending = EntityHashSet::default();
@@ -132,10 +196,10 @@ pub fn warn_degenerate_geometry(
         } else {
             reported.transforms.remove(&entity);
         }
-        let textured = materials
-            .get(&material.0)
-            .is_some_and(|m| m.diffuse_texture.is_some());
-        let key = (mesh.id(), textured);
+        let material = materials.get(&material.0);
+        let textured = material.is_some_and(|m| m.diffuse_texture.is_some());
+        let flat_vertex_normals = material.is_some_and(|m| m.flat_vertex_normals);
+        let key = (mesh.id(), textured, flat_vertex_normals);
         if reported.meshes.contains(&key) {
             return;
         }
@@ -144,7 +208,7 @@ pub fn warn_degenerate_geometry(
             return;
         };
         reported.meshes.insert(key);
-        let problems = mesh_problems(data, textured);
+        let problems = mesh_problems(data, textured, flat_vertex_normals);
         if !problems.is_empty() {
             warn!(
                 "bevy_phong: mesh {} (on {entity}) {}",
@@ -153,14 +217,15 @@ pub fn warn_degenerate_geometry(
             );
         }
     };
-    if modified {
-        all.iter().for_each(&mut look);
-    } else {
-        changed.iter().for_each(&mut look);
-        for entity in pending {
-            if let Ok(item) = all.get(entity) {
-                look(item);
-            }
+    changed.iter().for_each(&mut look);
+    if !modified.is_empty() {
+        all.iter()
+            .filter(|(_, mesh, _, _)| modified.contains(&mesh.id()))
+            .for_each(&mut look);
+    }
+    for entity in pending {
+        if let Ok(item) = all.get(entity) {
+            look(item);
         }
     }
     reported.pending = still_pending;

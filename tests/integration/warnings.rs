@@ -277,3 +277,73 @@ fn degenerate_meshes_and_transforms_warn_once() {
         assert_eq!(warnings.count(), 3);
     });
 }
+
+#[test]
+fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
+    use bevy::{
+        asset::RenderAssetUsages,
+        mesh::{Indices, PrimitiveTopology},
+    };
+    use bevy_phong::checks::{faces_off_their_first_normal, warn_degenerate_geometry};
+    // A quad of two triangles, (0, 1, 2) and (2, 1, 3), both of face normal
+    // (b - a) x (c - a) = +z: (1, 0, 0) x (0, 1, 0) and (1, -1, 0) x
+    // (1, 0, 0) = (0, 0, 1). Vertex 2, the second triangle's first, has its
+    // normal tilted 45° towards +y: that face is off (cos 45° < 0.999), the
+    // first is not.
+    let quad = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(
+        Mesh::ATTRIBUTE_POSITION,
+        vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]],
+    )
+    .with_inserted_attribute(
+        Mesh::ATTRIBUTE_NORMAL,
+        vec![
+            [0.0f32, 0.0, 1.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.707_106_8, 0.707_106_8],
+            [0.0, 0.0, 1.0],
+        ],
+    )
+    .with_inserted_indices(Indices::U32(vec![0, 1, 2, 2, 1, 3]));
+    assert_eq!(faces_off_their_first_normal(&quad), Some(1));
+    // Bevy's cuboid is indexed, but each face has its own four vertices with
+    // the face's normal: flat vertex normals are right there.
+    let cube = Mesh::from(Cuboid::default());
+    assert_eq!(faces_off_their_first_normal(&cube), Some(0));
+    // A UV sphere's vertex normals are smooth: almost every face is off.
+    let sphere = Mesh::from(Sphere::default());
+    let triangles = sphere.indices().unwrap().len() / 3;
+    let off = faces_off_their_first_normal(&sphere).unwrap();
+    assert!(off * 10 > triangles * 9, "{off} of {triangles}");
+
+    counting(|warnings| {
+        let mut app = App::new();
+        app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
+            .init_asset::<Mesh>()
+            .init_asset::<Image>()
+            .init_asset::<PhongMaterial>()
+            .add_systems(PostUpdate, warn_degenerate_geometry);
+        single_threaded(&mut app);
+        let world = app.world_mut();
+        let quad = world.resource_mut::<Assets<Mesh>>().add(quad);
+        let cube = world.resource_mut::<Assets<Mesh>>().add(cube);
+        let flat = world.resource_mut::<Assets<PhongMaterial>>().add(PhongMaterial {
+            shading: ShadingMode::Flat,
+            flat_vertex_normals: true,
+            ..default()
+        });
+        let plain = world
+            .resource_mut::<Assets<PhongMaterial>>()
+            .add(PhongMaterial::default());
+        world.spawn((Mesh3d(quad.clone()), MeshMaterial3d(flat.clone())));
+        world.spawn((Mesh3d(quad), MeshMaterial3d(plain)));
+        world.spawn((Mesh3d(cube), MeshMaterial3d(flat)));
+        for _ in 0..3 {
+            app.update();
+        }
+        assert_eq!(warnings.count(), 1, "the quad with flat vertex normals, once");
+    });
+}
