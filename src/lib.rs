@@ -229,7 +229,11 @@ pub struct PhongPlugin {
     /// about 2 MiB for 1024 lights, of which only the words in use are written).
     /// With the `uniform_buffers` feature at most
     /// [`UNIFORM_MAX_LIGHTS`](render::UNIFORM_MAX_LIGHTS) (128; more is
-    /// lowered to it with a warning).
+    /// lowered to it with a warning); otherwise at most what keeps both
+    /// buffers within the storage binding every GPU allows
+    /// ([`render::max_lights_within`] of
+    /// [`GUARANTEED_STORAGE_BINDING_BYTES`](render::GUARANTEED_STORAGE_BINDING_BYTES):
+    /// 81 707 lights, lowered with a warning).
     pub max_lights: usize,
 }
 
@@ -251,6 +255,16 @@ impl Plugin for PhongPlugin {
                 render::UNIFORM_MAX_LIGHTS
             );
             max_lights = render::UNIFORM_MAX_LIGHTS;
+        }
+        let fitting = render::max_lights_within(render::GUARANTEED_STORAGE_BINDING_BYTES);
+        if max_lights > fitting {
+            warn!(
+                "bevy_phong: PhongPlugin::max_lights is {max_lights}, but the light and grid \
+                 buffers of more than {fitting} lights would pass the {} MiB storage binding \
+                 every GPU allows; using {fitting}",
+                render::GUARANTEED_STORAGE_BINDING_BYTES >> 20
+            );
+            max_lights = fitting;
         }
         app.add_plugins(PhongLightingPlugin { max_lights })
             .init_resource::<render::PhongLightUpload>()

@@ -34,7 +34,7 @@ pub(crate) use shadow_sources::{
     ShadowSources, ShadowStandInMap, extract_shadow_sources, write_shadow_words,
 };
 pub use shared_buffers::{
-    UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES,
+    GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_BUFFERS, max_lights_within, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES,
     UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
 };
 pub(crate) use shared_buffers::{adapt_layout, shared_buffer};

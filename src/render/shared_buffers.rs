@@ -39,6 +39,34 @@ pub const UNIFORM_MAX_LIGHTS: usize = 128;
 pub const UNIFORM_LIGHTS_BYTES: usize =
     super::gpu_types::LIGHTS_HEADER_BYTES as usize + 96 * UNIFORM_MAX_LIGHTS;
 
+/// The storage binding every adapter allows, in bytes: WebGPU's baseline
+/// `maxStorageBufferBindingSize` (wgpu's `Limits::default()`), 128 MiB.
+/// The plugin sizes its buffers in `build`, before Bevy's render plugin has
+/// a device whose own limit it could read, so it keeps within this one.
+pub const GUARANTEED_STORAGE_BINDING_BYTES: u64 = 128 << 20;
+
+/// The most lights whose light buffer (the header and 96 bytes a light) and
+/// light grid buffer ([`LightGridLimits::for_lights`](super::LightGridLimits::for_lights))
+/// each fit in `bytes`.
+pub fn max_lights_within(bytes: u64) -> usize {
+    let fits = |n: usize| {
+        let lights = super::gpu_types::LIGHTS_HEADER_BYTES + 96 * n as u64;
+        let grid = 4 * super::LightGridLimits::for_lights(n).buffer_words() as u64;
+        lights <= bytes && grid <= bytes
+    };
+    // Both sizes grow with `n`: the largest `n` that fits, by bisection.
+    let (mut low, mut high) = (0usize, 1usize << 32);
+    while low + 1 < high {
+        let mid = low + (high - low) / 2;
+        if fits(mid) {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    low
+}
+
 /// Length of the uniform path's light grid in 32-bit words: 16 KiB.
 pub const UNIFORM_GRID_WORDS: usize = 4096;
 

@@ -396,3 +396,20 @@ fn the_uniform_buffers_grid_fits_its_16_kib() {
     assert!(words.len() <= 4096);
     assert_complete(&grid, &lights, &mut Lcg(5), -2.0, 16.0, 5_000);
 }
+
+#[test]
+fn max_lights_keeps_both_buffers_within_a_binding() {
+    use bevy_phong::render::{GUARANTEED_STORAGE_BINDING_BYTES, max_lights_within};
+    // The grid's buffer is the larger: 2 max_cells + n + max_indices words,
+    // max_cells = clamp(64 n, 16 384, 2^20), max_indices = max(384 n, 65 536).
+    // In 128 MiB = 33 554 432 words, for large n: 2 x 2^20 + 385 n <=
+    // 33 554 432, n <= 31 457 280 / 385 = 81 707.2 (the lights' own buffer,
+    // 144 + 96 n bytes, is 7.8 MB then).
+    assert_eq!(GUARANTEED_STORAGE_BINDING_BYTES, 134_217_728);
+    assert_eq!(max_lights_within(GUARANTEED_STORAGE_BINDING_BYTES), 81_707);
+    // In 1 MiB = 262 144 words: 2 x 64 n + n + 384 n = 513 n <= 262 144,
+    // n <= 511.0 (511: 262 143 words; 512: 262 656).
+    assert_eq!(max_lights_within(1 << 20), 511);
+    // Less than the smallest grid (2 x 16 384 + 65 536 words): none.
+    assert_eq!(max_lights_within(1000), 0);
+}
