@@ -352,7 +352,9 @@ fn read_source(args: &Args, assets: &Path) -> Result<Source, String> {
                 assets.display()
             )
         })?;
-        return Ok(Source::Model(inside.to_string_lossy().replace('\\', "/")));
+        let inside = inside.to_string_lossy().replace('\\', "/");
+        bevy_phong::scene::gltf_check::check_gltf_on_disk(assets, &inside)?;
+        return Ok(Source::Model(inside));
     }
     let text = std::fs::read_to_string(&args.scene).map_err(|e| format!("{shown}: {e}"))?;
     let scene = PhongScene::from_ron(&text).map_err(|e| match e {
@@ -362,11 +364,24 @@ fn read_source(args: &Args, assets: &Path) -> Result<Source, String> {
     })?;
     for path in scene.asset_paths() {
         let file = assets.join(path.split('#').next().unwrap_or(path));
+        if file.is_dir() {
+            return Err(format!(
+                "{shown}: `{path}` is a folder, not a file ({})",
+                file.display()
+            ));
+        }
         if !file.is_file() {
             return Err(format!(
                 "{shown}: the file `{path}` does not exist (looked for {})",
                 file.display()
             ));
+        }
+    }
+    for object in &scene.objects {
+        if let bevy_phong::scene::SceneMesh::Gltf { path } = &object.mesh {
+            let file = path.split('#').next().unwrap_or(path);
+            bevy_phong::scene::gltf_check::check_gltf_on_disk(assets, file)
+                .map_err(|e| format!("{shown}: {e}"))?;
         }
     }
     Ok(Source::Scene(scene))

@@ -28,8 +28,40 @@ impl AssetLoader for PhongSceneLoader {
             .map_err(|e| SceneLoadError(format!("{}: {e}", load_context.path())))?;
         let text = String::from_utf8(bytes)
             .map_err(|e| SceneLoadError(format!("{}: {e}", load_context.path())))?;
-        PhongScene::from_ron(&text)
-            .map_err(|e| SceneLoadError(format!("{}:{e}", load_context.path())))
+        let scene = PhongScene::from_ron(&text)
+            .map_err(|e| SceneLoadError(format!("{}:{e}", load_context.path())))?;
+        // Each glTF file the meshes name, checked before Bevy's glTF loader
+        // reads it (`gltf_check`). One that cannot be read is left to that
+        // loader, which reports it.
+        let mut files: Vec<String> = scene
+            .objects
+            .iter()
+            .filter_map(|o| match &o.mesh {
+                super::SceneMesh::Gltf { path } => path.split('#').next().map(str::to_string),
+                _ => None,
+            })
+            .collect();
+        files.sort();
+        files.dedup();
+        for file in files {
+            let Ok(bytes) = load_context.read_asset_bytes(file.clone()).await else {
+                continue;
+            };
+            let scene_path = load_context.path().to_string();
+            let parsed = super::gltf_check::parse_gltf(&file, &bytes)
+                .map_err(|e| SceneLoadError(format!("{scene_path}: {e}")))?;
+            let mut lengths = Vec::new();
+            for (_, buffer) in &parsed.external_buffers {
+                let length = load_context
+                    .read_asset_bytes(buffer.clone())
+                    .await
+                    .map_or(0, |b| b.len());
+                lengths.push(length);
+            }
+            super::gltf_check::check_gltf_bounds(&file, &parsed, &lengths)
+                .map_err(|e| SceneLoadError(format!("{scene_path}: {e}")))?;
+        }
+        Ok(scene)
     }
 
     fn extensions(&self) -> &[&str] {

@@ -19,6 +19,7 @@
 //! - [`format`](mod@format): the serde types, and parsing;
 //! - `validate`: what a well-formed file can still get wrong;
 //! - [`limits`]: what one file may ask for;
+//! - [`gltf_check`]: a glTF mesh's file checked before Bevy's loader reads it;
 //! - [`loader`]: the asset loader;
 //! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems;
 //! - `capture`: the spawned scene as the world now has it, written back to
@@ -36,6 +37,7 @@
 
 mod capture;
 pub mod format;
+pub mod gltf_check;
 pub mod limits;
 pub mod loader;
 mod spawn;

@@ -394,3 +394,120 @@ fn the_duck_on_the_gpu_matches_the_cpu_renderer() {
     assert!(c.within_one >= 0.999, "{c}");
     let _: &Frame = &gpu;
 }
+
+/// A glTF of one triangle mesh whose 36-byte buffer (three positions of 12
+/// bytes, zeros, in a base64 `data:` URI of 48 characters) is buffer 0, with
+/// `buffer`, `accessor` and `images` spliced in.
+fn small_gltf(buffer: &str, accessor: &str, images: &str) -> String {
+    let data = "A".repeat(48);
+    let buffer = buffer.replace("DATA", &format!("data:application/octet-stream;base64,{data}"));
+    format!(
+        r#"{{"asset": {{"version": "2.0"}},
+            "buffers": [{buffer}],
+            "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+            "accessors": [{accessor}],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}}}]}}]{images}}}"#
+    )
+}
+
+const GOOD_BUFFER: &str = r#"{"byteLength": 36, "uri": "DATA"}"#;
+const GOOD_ACCESSOR: &str = r#"{"bufferView": 0, "componentType": 5126, "count": 3,
+    "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}"#;
+
+/// What `gltf_check` says of `text` as the file `models/x.gltf`, with the
+/// external buffers `lengths` long.
+fn gltf_problem(text: &str, lengths: &[usize]) -> Result<(), String> {
+    use bevy_phong::scene::gltf_check::{check_gltf_bounds, parse_gltf};
+    let file = parse_gltf("models/x.gltf", text.as_bytes())?;
+    check_gltf_bounds("models/x.gltf", &file, lengths)
+}
+
+#[test]
+fn a_gltf_that_lies_or_climbs_out_is_refused_naming_what() {
+    // The good file: 3 elements of 12 bytes end at byte 36 of the 36-byte
+    // view, the view at byte 36 of the 36-byte buffer, whose base64 (48
+    // characters, no padding) holds 48 / 4 x 3 = 36 bytes.
+    assert_eq!(gltf_problem(&small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, ""), &[]), Ok(()));
+    // 10^9 vertices over those 36 bytes: 12 x (10^9 - 1) + 12 = 12 x 10^9.
+    let lying = GOOD_ACCESSOR.replace(r#""count": 3"#, r#""count": 1000000000"#);
+    assert_eq!(
+        gltf_problem(&small_gltf(GOOD_BUFFER, &lying, ""), &[]),
+        Err("models/x.gltf: accessor 0 claims 1000000000 elements of 12 bytes (ending at byte \
+             12000000000), but its buffer view 0 holds 36 bytes"
+            .into())
+    );
+    // A stride of 16: 16 x 2 + 12 = 44 > 36.
+    let strided = small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, "")
+        .replace(r#""byteLength": 36}]"#, r#""byteLength": 36, "byteStride": 16}]"#);
+    assert!(gltf_problem(&strided, &[]).unwrap_err().contains("ending at byte 44"));
+    // A buffer that declares more than its data holds.
+    let short = GOOD_BUFFER.replace("36", "48");
+    assert_eq!(
+        gltf_problem(&small_gltf(&short, GOOD_ACCESSOR, ""), &[]),
+        Err("models/x.gltf: buffer 0 declares 48 bytes, but its data holds 36".into())
+    );
+    // URIs: a buffer file beside the glTF is fine (36 bytes there)...
+    let beside = r#"{"byteLength": 36, "uri": "x.bin"}"#;
+    assert_eq!(gltf_problem(&small_gltf(beside, GOOD_ACCESSOR, ""), &[36]), Ok(()));
+    // ...and too short when it holds 20.
+    assert!(gltf_problem(&small_gltf(beside, GOOD_ACCESSOR, ""), &[20]).is_err());
+    // One that climbs out of the asset folder (models/../../ is above it).
+    let out = r#"{"byteLength": 36, "uri": "../../secret.bin"}"#;
+    assert_eq!(
+        gltf_problem(&small_gltf(out, GOOD_ACCESSOR, ""), &[]),
+        Err("models/x.gltf: buffer 0's uri \"../../secret.bin\" climbs out of the asset \
+             folder (`..`)"
+            .into())
+    );
+    // An image at an absolute path.
+    let image = r#", "images": [{"uri": "/etc/x.png"}]"#;
+    let problem = gltf_problem(&small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, image), &[]).unwrap_err();
+    assert!(problem.contains("image 0's uri \"/etc/x.png\" is absolute"), "{problem}");
+    // Not glTF at all.
+    let problem = gltf_problem("garbage", &[]).unwrap_err();
+    assert!(problem.starts_with("models/x.gltf: invalid glTF file"), "{problem}");
+}
+
+#[test]
+fn a_scene_naming_a_lying_gltf_fails_to_load_with_the_reason() {
+    use bevy::asset::LoadState;
+    use bevy_phong::scene::{PhongScene, PhongSceneLoader};
+    let folder = std::env::temp_dir().join(format!("bevy_phong_gltf_{}", std::process::id()));
+    std::fs::create_dir_all(folder.join("models")).unwrap();
+    let lying = GOOD_ACCESSOR.replace(r#""count": 3"#, r#""count": 1000000000"#);
+    std::fs::write(folder.join("models/lying.gltf"), small_gltf(GOOD_BUFFER, &lying, "")).unwrap();
+    std::fs::write(
+        folder.join("s.phong.ron"),
+        r#"(materials: {"m": ()}, objects: [(mesh: Gltf(path: "models/lying.gltf"), material: "m")])"#,
+    )
+    .unwrap();
+    let mut app = App::new();
+    app.add_plugins((
+        MinimalPlugins,
+        AssetPlugin {
+            file_path: folder.to_string_lossy().into_owned(),
+            ..default()
+        },
+    ))
+    .init_asset::<PhongScene>()
+    .init_asset_loader::<PhongSceneLoader>();
+    let handle: Handle<PhongScene> = app.world().resource::<AssetServer>().load("s.phong.ron");
+    let mut state = LoadState::Loading;
+    for _ in 0..500 {
+        app.update();
+        state = app.world().resource::<AssetServer>().load_state(&handle);
+        if !matches!(state, LoadState::Loading | LoadState::NotLoaded) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    std::fs::remove_dir_all(&folder).ok();
+    let LoadState::Failed(error) = state else {
+        panic!("the scene did not fail: {state:?}")
+    };
+    let message = error.to_string();
+    assert!(
+        message.contains("models/lying.gltf: accessor 0 claims 1000000000 elements"),
+        "{message}"
+    );
+}
