@@ -15,11 +15,11 @@
 
 use std::{path::PathBuf, process::ExitCode};
 
+use bevy::math::Vec3;
 use bevy_phong::{
     reference::{attenuation_factor, clamped_pow},
     scene::{PhongScene, SceneLight},
 };
-use bevy::math::Vec3;
 use plotters::{
     prelude::*,
     style::{FontStyle, register_font},

@@ -32,8 +32,8 @@
 //! lit colour index" per vertex), and each pixel rounds the interpolated
 //! index; flat and Phong shading compute `c` per face or per pixel.
 
-use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use bevy::math::Vec3;
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
 
 use super::{Light, Lighting, Material, SurfacePoint, Viewer, light_contribution, shading_normal};

@@ -26,8 +26,8 @@
 //! shows the lights the GPU's light grid lists; the CPU renderers, which walk
 //! every light, show them all.
 
-use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use bevy::math::Vec3;
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
 
 use super::{

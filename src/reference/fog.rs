@@ -14,8 +14,8 @@
 //! `Atmospheric` falloff (separate extinction and in-scattering per channel)
 //! is supported as Bevy computes it.
 
-use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use bevy::math::Vec3;
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 
 /// How fog thickens with distance.
 #[derive(Debug, Clone, Copy, PartialEq, Reflect)]

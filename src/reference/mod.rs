@@ -39,8 +39,8 @@ pub mod visibility;
 
 pub use modes::{PhongInterpolation, ShadingMode};
 
-use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use bevy::math::{Vec2, Vec3};
+use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
 
 /// Distances (world units) below which a direction is treated as undefined.

@@ -34,8 +34,8 @@ pub(crate) use shadow_sources::{
     ShadowSources, ShadowStandInMap, extract_shadow_sources, write_shadow_words,
 };
 pub use shared_buffers::{
-    GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_BUFFERS, max_lights_within, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES,
-    UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
+    GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS,
+    UNIFORM_LIGHTS_BYTES, UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY, max_lights_within,
 };
 pub(crate) use shared_buffers::{adapt_layout, shared_buffer};
 

@@ -161,9 +161,7 @@ pub fn check_gltf_on_disk(assets: &Path, path: &str) -> Result<(), String> {
     let lengths: Vec<usize> = file
         .external_buffers
         .iter()
-        .map(|(_, buffer)| {
-            std::fs::metadata(assets.join(buffer)).map_or(0, |m| m.len() as usize)
-        })
+        .map(|(_, buffer)| std::fs::metadata(assets.join(buffer)).map_or(0, |m| m.len() as usize))
         .collect();
     check_gltf_bounds(path, &file, &lengths)
 }

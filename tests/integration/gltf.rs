@@ -400,7 +400,10 @@ fn the_duck_on_the_gpu_matches_the_cpu_renderer() {
 /// `buffer`, `accessor` and `images` spliced in.
 fn small_gltf(buffer: &str, accessor: &str, images: &str) -> String {
     let data = "A".repeat(48);
-    let buffer = buffer.replace("DATA", &format!("data:application/octet-stream;base64,{data}"));
+    let buffer = buffer.replace(
+        "DATA",
+        &format!("data:application/octet-stream;base64,{data}"),
+    );
     format!(
         r#"{{"asset": {{"version": "2.0"}},
             "buffers": [{buffer}],
@@ -427,19 +430,30 @@ fn a_gltf_that_lies_or_climbs_out_is_refused_naming_what() {
     // The good file: 3 elements of 12 bytes end at byte 36 of the 36-byte
     // view, the view at byte 36 of the 36-byte buffer, whose base64 (48
     // characters, no padding) holds 48 / 4 x 3 = 36 bytes.
-    assert_eq!(gltf_problem(&small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, ""), &[]), Ok(()));
+    assert_eq!(
+        gltf_problem(&small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, ""), &[]),
+        Ok(())
+    );
     // 10^9 vertices over those 36 bytes: 12 x (10^9 - 1) + 12 = 12 x 10^9.
     let lying = GOOD_ACCESSOR.replace(r#""count": 3"#, r#""count": 1000000000"#);
     assert_eq!(
         gltf_problem(&small_gltf(GOOD_BUFFER, &lying, ""), &[]),
-        Err("models/x.gltf: accessor 0 claims 1000000000 elements of 12 bytes (ending at byte \
+        Err(
+            "models/x.gltf: accessor 0 claims 1000000000 elements of 12 bytes (ending at byte \
              12000000000), but its buffer view 0 holds 36 bytes"
-            .into())
+                .into()
+        )
     );
     // A stride of 16: 16 x 2 + 12 = 44 > 36.
-    let strided = small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, "")
-        .replace(r#""byteLength": 36}]"#, r#""byteLength": 36, "byteStride": 16}]"#);
-    assert!(gltf_problem(&strided, &[]).unwrap_err().contains("ending at byte 44"));
+    let strided = small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, "").replace(
+        r#""byteLength": 36}]"#,
+        r#""byteLength": 36, "byteStride": 16}]"#,
+    );
+    assert!(
+        gltf_problem(&strided, &[])
+            .unwrap_err()
+            .contains("ending at byte 44")
+    );
     // A buffer that declares more than its data holds.
     let short = GOOD_BUFFER.replace("36", "48");
     assert_eq!(
@@ -448,24 +462,35 @@ fn a_gltf_that_lies_or_climbs_out_is_refused_naming_what() {
     );
     // URIs: a buffer file beside the glTF is fine (36 bytes there)...
     let beside = r#"{"byteLength": 36, "uri": "x.bin"}"#;
-    assert_eq!(gltf_problem(&small_gltf(beside, GOOD_ACCESSOR, ""), &[36]), Ok(()));
+    assert_eq!(
+        gltf_problem(&small_gltf(beside, GOOD_ACCESSOR, ""), &[36]),
+        Ok(())
+    );
     // ...and too short when it holds 20.
     assert!(gltf_problem(&small_gltf(beside, GOOD_ACCESSOR, ""), &[20]).is_err());
     // One that climbs out of the asset folder (models/../../ is above it).
     let out = r#"{"byteLength": 36, "uri": "../../secret.bin"}"#;
     assert_eq!(
         gltf_problem(&small_gltf(out, GOOD_ACCESSOR, ""), &[]),
-        Err("models/x.gltf: buffer 0's uri \"../../secret.bin\" climbs out of the asset \
+        Err(
+            "models/x.gltf: buffer 0's uri \"../../secret.bin\" climbs out of the asset \
              folder (`..`)"
-            .into())
+                .into()
+        )
     );
     // An image at an absolute path.
     let image = r#", "images": [{"uri": "/etc/x.png"}]"#;
     let problem = gltf_problem(&small_gltf(GOOD_BUFFER, GOOD_ACCESSOR, image), &[]).unwrap_err();
-    assert!(problem.contains("image 0's uri \"/etc/x.png\" is absolute"), "{problem}");
+    assert!(
+        problem.contains("image 0's uri \"/etc/x.png\" is absolute"),
+        "{problem}"
+    );
     // Not glTF at all.
     let problem = gltf_problem("garbage", &[]).unwrap_err();
-    assert!(problem.starts_with("models/x.gltf: invalid glTF file"), "{problem}");
+    assert!(
+        problem.starts_with("models/x.gltf: invalid glTF file"),
+        "{problem}"
+    );
 }
 
 #[test]
@@ -475,7 +500,11 @@ fn a_scene_naming_a_lying_gltf_fails_to_load_with_the_reason() {
     let folder = std::env::temp_dir().join(format!("bevy_phong_gltf_{}", std::process::id()));
     std::fs::create_dir_all(folder.join("models")).unwrap();
     let lying = GOOD_ACCESSOR.replace(r#""count": 3"#, r#""count": 1000000000"#);
-    std::fs::write(folder.join("models/lying.gltf"), small_gltf(GOOD_BUFFER, &lying, "")).unwrap();
+    std::fs::write(
+        folder.join("models/lying.gltf"),
+        small_gltf(GOOD_BUFFER, &lying, ""),
+    )
+    .unwrap();
     std::fs::write(
         folder.join("s.phong.ron"),
         r#"(materials: {"m": ()}, objects: [(mesh: Gltf(path: "models/lying.gltf"), material: "m")])"#,

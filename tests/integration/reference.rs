@@ -1,7 +1,7 @@
 //! The CPU reference against values worked out by hand.
 
-use bevy_phong::reference::*;
 use bevy::math::Vec3;
+use bevy_phong::reference::*;
 
 use crate::{assert_close, assert_close3};
 

@@ -571,7 +571,8 @@ fn the_old_optional_syntax_is_refused_with_the_fix() {
     assert_eq!(line, 2);
     assert!(message.contains("`Some(1.0, 0.5, 0.0)`, not"), "{message}");
     // Another syntax error says nothing of it.
-    let Err(SceneError::Syntax { message, .. }) = PhongScene::from_ron("(lights: [Point(position: (0, 1, ]))")
+    let Err(SceneError::Syntax { message, .. }) =
+        PhongScene::from_ron("(lights: [Point(position: (0, 1, ]))")
     else {
         panic!("refused")
     };

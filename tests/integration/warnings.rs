@@ -296,7 +296,12 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
     )
     .with_inserted_attribute(
         Mesh::ATTRIBUTE_POSITION,
-        vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]],
+        vec![
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ],
     )
     .with_inserted_attribute(
         Mesh::ATTRIBUTE_NORMAL,
@@ -330,11 +335,13 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
         let world = app.world_mut();
         let quad = world.resource_mut::<Assets<Mesh>>().add(quad);
         let cube = world.resource_mut::<Assets<Mesh>>().add(cube);
-        let flat = world.resource_mut::<Assets<PhongMaterial>>().add(PhongMaterial {
-            shading: ShadingMode::Flat,
-            flat_vertex_normals: true,
-            ..default()
-        });
+        let flat = world
+            .resource_mut::<Assets<PhongMaterial>>()
+            .add(PhongMaterial {
+                shading: ShadingMode::Flat,
+                flat_vertex_normals: true,
+                ..default()
+            });
         let plain = world
             .resource_mut::<Assets<PhongMaterial>>()
             .add(PhongMaterial::default());
@@ -344,6 +351,10 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
         for _ in 0..3 {
             app.update();
         }
-        assert_eq!(warnings.count(), 1, "the quad with flat vertex normals, once");
+        assert_eq!(
+            warnings.count(),
+            1,
+            "the quad with flat vertex normals, once"
+        );
     });
 }
