@@ -14,7 +14,7 @@ use bevy_phong::reference::{
     Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Toggles, shade,
 };
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use glam::Vec3;
+use bevy::math::Vec3;
 
 fn lights(count: usize) -> Vec<Light> {
     (0..count)

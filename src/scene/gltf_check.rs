@@ -77,9 +77,9 @@ fn data_uri_len(uri: &str) -> usize {
 /// Checks, for the glTF `file` at asset path `path`, that each buffer holds
 /// the bytes it declares (`external_lengths[i]`: the length of the file of
 /// `file.external_buffers[i]`), that each buffer view lies inside its
-/// buffer, and each accessor inside its view (offset + stride × (count - 1)
-/// + element size); an accessor without a view (zeros) is at most
-/// [`limits::MAX_MESH_VERTICES`] elements.
+/// buffer, and each accessor inside its view (its offset plus stride times
+/// count less one plus the element size); an accessor without a view
+/// (zeros) is at most [`limits::MAX_MESH_VERTICES`] elements.
 pub fn check_gltf_bounds(
     path: &str,
     file: &GltfFile,

@@ -285,6 +285,7 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
         mesh::{Indices, PrimitiveTopology},
     };
     use bevy_phong::checks::{faces_off_their_first_normal, warn_degenerate_geometry};
+    use core::f32::consts::FRAC_1_SQRT_2;
     // A quad of two triangles, (0, 1, 2) and (2, 1, 3), both of face normal
     // (b - a) x (c - a) = +z: (1, 0, 0) x (0, 1, 0) and (1, -1, 0) x
     // (1, 0, 0) = (0, 0, 1). Vertex 2, the second triangle's first, has its
@@ -308,7 +309,7 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
         vec![
             [0.0f32, 0.0, 1.0],
             [0.0, 0.0, 1.0],
-            [0.0, 0.707_106_8, 0.707_106_8],
+            [0.0, FRAC_1_SQRT_2, FRAC_1_SQRT_2],
             [0.0, 0.0, 1.0],
         ],
     )
