@@ -10,11 +10,11 @@
 
 use std::hint::black_box;
 
+use bevy::math::Vec3;
 use bevy_phong::reference::{
     Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Toggles, shade,
 };
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use bevy::math::Vec3;
 
 fn lights(count: usize) -> Vec<Light> {
     (0..count)
