@@ -55,7 +55,7 @@ pub fn max_lights_within(bytes: u64) -> usize {
         lights <= bytes && grid <= bytes
     };
     // Both sizes grow with `n`: the largest `n` that fits, by bisection.
-    let (mut low, mut high) = (0usize, 1usize << 32);
+    let (mut low, mut high) = (0usize, u32::MAX as usize);
     while low + 1 < high {
         let mid = low + (high - low) / 2;
         if fits(mid) {
