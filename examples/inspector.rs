@@ -2,7 +2,7 @@
 //! global settings while it runs.
 //!
 //! ```text
-//! cargo run --release --example inspector --features inspector
+//! cargo run --release --example inspector
 //! ```
 //!
 //! The window on the left is the world inspector: open an entity (the lights

@@ -33,17 +33,23 @@ bindgen="$tools/bin/wasm-bindgen"
 if ! "$bindgen" --version 2>/dev/null | grep -qF " $version"; then
     # Not --locked: the CLI's own lock file names versions the registry may not
     # hold (webpki-roots 1.0.11 once).
+    started=$SECONDS
     cargo install --quiet wasm-bindgen-cli --version "$version" --root "$tools"
+    echo "web/build.sh: wasm-bindgen-cli $version installed in $((SECONDS - started)) s"
 fi
 
 # The WebAssembly of the room example.
-cargo build --release --example room --target wasm32-unknown-unknown --features "$features"
+# The `web` profile (Cargo.toml): optimised for size, link-time optimised.
+started=$SECONDS
+cargo build --profile web --example room --target wasm32-unknown-unknown --features "$features"
+echo "web/build.sh: the WebAssembly built in $((SECONDS - started)) s"
 rm -rf "$out"
 mkdir -p "$out"
 "$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
     --out-dir "$out/pkg" --out-name room \
-    "$target_dir/wasm32-unknown-unknown/release/examples/room.wasm"
+    "$target_dir/wasm32-unknown-unknown/web/examples/room.wasm"
 sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
 cp -r assets "$out/assets"
 rm -f "$out/assets/scenes/room.edited.phong.ron"
-echo "web/build.sh: $out ($(du -sh "$out" | cut -f1); the wasm $(du -h "$out/pkg/room_bg.wasm" | cut -f1))"
+wasm="$out/pkg/room_bg.wasm"
+echo "web/build.sh: $out ($(du -sh "$out" | cut -f1); the wasm $(stat -c %s "$wasm") bytes, $(gzip -9 -c "$wasm" | wc -c) gzipped)"
