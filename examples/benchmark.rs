@@ -102,11 +102,14 @@ use bevy::{
 };
 use bevy_phong::{
     PhongGatheredLights, PhongLightingPlugin, PhongPlugin,
-    headless::HeadlessRenderer,
     normals::with_face_normals,
     prelude::*,
     reference::Light,
-    render::{LightGrid, LightGridLimits, PhongLightUpload, upload_phong_lights},
+    tools::headless::HeadlessRenderer,
+    tools::{
+        gpu::{LightGrid, LightGridLimits, PhongLightUpload},
+        systems::upload_phong_lights,
+    },
 };
 
 /// What one run draws.

@@ -18,7 +18,7 @@
 //!
 //! - `--renderer gpu` (default) draws with the GPU (a Vulkan adapter: Mesa's
 //!   `mesa-vulkan-drivers` will do); `--renderer cpu` with
-//!   `bevy_phong::reference::raster`, which needs no GPU at all.
+//!   `bevy_phong::tools::scanline`, which needs no GPU at all.
 //! - `--compare DIR` draws both and writes `gpu.png`, `cpu.png` and a heat
 //!   map of their difference, `diff.png` (black equal, blue 1/255, yellow 2
 //!   or 3, red more), and prints `max N/255, P % of pixels within 1/255, K
@@ -63,12 +63,12 @@ use bevy::{
     world_serialization::WorldAsset,
 };
 use bevy_phong::{
-    headless::{self, Frame, HeadlessRenderer},
     interop::PhongGltfPlugin,
     prelude::*,
-    raster::scene_from_world,
-    reference::raster,
     scene::{PhongScene, SceneError},
+    tools::headless::{self, Frame, HeadlessRenderer},
+    tools::scanline as raster,
+    tools::world_raster::scene_from_world,
 };
 
 const USAGE: &str =

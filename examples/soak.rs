@@ -37,8 +37,8 @@ use bevy::{
     prelude::*,
 };
 use bevy_phong::{
-    headless::{self, HeadlessRenderer},
     prelude::*,
+    tools::headless::{self, HeadlessRenderer},
 };
 
 /// Warnings and errors logged, by any crate.

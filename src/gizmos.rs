@@ -87,7 +87,7 @@ pub fn gizmo_reach(
 }
 
 /// Draws every visible Phong light.
-pub fn draw_phong_light_gizmos(
+pub(crate) fn draw_phong_light_gizmos(
     mut gizmos: Gizmos<PhongLightGizmos>,
     store: Res<GizmoConfigStore>,
     points: Query<(&PhongPointLight, &GlobalTransform, &InheritedVisibility)>,

@@ -2,41 +2,39 @@
 //!
 //! # Crate layout
 //!
-//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth;
-//!   [`reference::raster`] — the lecture's scan-line algorithm as a CPU renderer, and
-//!   [`raster`] — the same on a Bevy world.
+//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
 //! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`], [`RangeFalloff`].
 //! - [`material`] — [`PhongMaterial`], its pipeline key and the scene-wide shading resolved into it.
 //! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
 //! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
 //! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
-//! - [`toggles`] and [`input`] — [`LightingToggles`] and the keys that flip them.
-//! - [`sanitize`] — what bad input becomes; [`checks`] — degenerate meshes and transforms.
-//! - [`render`] — light gathering, the shared GPU buffers, the light grid, the WGSL.
+//! - [`toggles`] — [`LightingToggles`], and [`PhongKeyBindings`], the keys that flip them.
+//! - [`render`] — [`PhongGatheredLights`], the shared GPU buffers' limits, the WGSL's import paths.
 //! - [`scene`] — scene files in RON: format, validation, loading, spawning.
 //! - [`interop`] — glTF scenes converted to the model as they load.
-//! - `headless` (crate feature `headless`) — rendering to an image without a window.
 //! - `gizmos` (crate feature `gizmos`) — the lights drawn with Bevy's gizmos.
+//! - [`tools`] — not the plugin's API, but what the crate's tools and tests are built on:
+//!   [`tools::scanline`], the lecture's scan-line algorithm as a CPU renderer, and
+//!   [`tools::world_raster`], the same on a Bevy world; `tools::headless` (crate feature
+//!   `headless`), rendering to an image without a window; [`tools::sanitize`], what bad input
+//!   becomes; [`tools::checks`], degenerate meshes and transforms; the GPU layouts
+//!   ([`tools::gpu`]) and the systems ([`tools::systems`]).
 
-pub mod checks;
 #[cfg(feature = "gizmos")]
 pub mod gizmos;
-#[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
-pub mod headless;
-pub mod input;
+mod input;
 pub mod interop;
 pub mod light;
 pub mod material;
 pub mod normals;
 pub mod palette;
-pub mod raster;
 pub mod reference;
 pub mod render;
-pub mod sanitize;
 pub mod scene;
 pub mod settings;
 pub mod shading;
 pub mod toggles;
+pub mod tools;
 
 pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
@@ -72,9 +70,7 @@ use bevy::{
     prelude::*,
     render::{
         ExtractSchedule, Render, RenderApp, RenderPlugin, RenderSystems,
-        erased_render_asset::{ErasedRenderAssetPlugin, prepare_erased_assets},
-        render_resource::encase,
-        storage::ShaderBuffer,
+        erased_render_asset::prepare_erased_assets, render_resource::encase, storage::ShaderBuffer,
     },
     transform::TransformSystems,
 };
@@ -91,23 +87,23 @@ pub const DEFAULT_MAX_LIGHTS: usize = if render::UNIFORM_BUFFERS {
 #[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PhongSystems {
     /// `Update`: key presses flip [`LightingToggles`] and cycle
-    /// [`PhongShading`] ([`input::apply_key_bindings`]).
+    /// [`PhongShading`] ([`apply_key_bindings`](tools::systems::apply_key_bindings)).
     Input,
     /// `PostUpdate`, after transform and visibility propagation: lights are
-    /// gathered ([`render::gather_phong_lights`]) and, with [`PhongPlugin`],
-    /// written to the GPU buffers ([`render::upload_phong_lights`]).
+    /// gathered ([`gather_phong_lights`](tools::systems::gather_phong_lights)) and, with [`PhongPlugin`],
+    /// written to the GPU buffers ([`upload_phong_lights`](tools::systems::upload_phong_lights)).
     GatherLights,
     /// `Update`: every [`PhongSceneRoot`] whose scene is loaded and not yet
     /// spawned (a new root, a changed handle, a reloaded file) spawns its
-    /// copy ([`scene::mark_reloaded_phong_scenes`],
-    /// [`scene::spawn_phong_scenes`]).
+    /// copy ([`mark_reloaded_phong_scenes`](tools::systems::mark_reloaded_phong_scenes),
+    /// [`spawn_phong_scenes`](tools::systems::spawn_phong_scenes)).
     Scenes,
     /// `PostUpdate`, before Bevy sends this frame's asset events: invalid
     /// materials are reported, the maps whose image failed to load dropped
-    /// ([`material::warn_invalid_phong_materials`],
-    /// [`material::drop_failed_textures`]),
+    /// ([`warn_invalid_phong_materials`](tools::systems::warn_invalid_phong_materials),
+    /// [`drop_failed_textures`](tools::systems::drop_failed_textures)),
     /// and degenerate meshes and transforms reported
-    /// ([`checks::warn_degenerate_geometry`]).
+    /// ([`warn_degenerate_geometry`](tools::systems::warn_degenerate_geometry)).
     ValidateMaterials,
 }
 
@@ -123,9 +119,9 @@ pub enum PhongSystems {
 /// resource of the crate is registered for reflection.
 ///
 /// Systems:
-/// - `Update`, [`PhongSystems::Input`]: [`input::apply_key_bindings`] (only
+/// - `Update`, [`PhongSystems::Input`]: [`apply_key_bindings`](tools::systems::apply_key_bindings) (only
 ///   where `ButtonInput<KeyCode>` exists).
-/// - `PostUpdate`, [`PhongSystems::GatherLights`]: [`render::gather_phong_lights`].
+/// - `PostUpdate`, [`PhongSystems::GatherLights`]: [`gather_phong_lights`](tools::systems::gather_phong_lights).
 pub struct PhongLightingPlugin {
     /// How many lights [`PhongGatheredLights`] keeps; the rest are dropped
     /// with a warning.
@@ -185,16 +181,17 @@ impl Plugin for PhongLightingPlugin {
 
 /// The whole plugin: [`PhongLightingPlugin`], the [`PhongMaterial`] (with
 /// Bevy's `MaterialPlugin`), the shared GPU light buffers, the embedded WGSL
-/// and scene files. Add it before or after `DefaultPlugins`: what needs Bevy's
-/// asset and render plugins waits for them until the app finishes building.
+/// and scene files. Add it after `DefaultPlugins` (or after Bevy's
+/// `AssetPlugin` and `RenderPlugin`, which it builds on): added before them,
+/// it panics saying so.
 ///
 /// On top of [`PhongLightingPlugin`]'s resources and systems it adds:
 /// - the [`PhongMaterial`] and [`PhongScene`] assets (both reflected), the
 ///   `.phong.ron` loader;
-/// - `Update`, [`PhongSystems::Scenes`]: [`scene::report_failed_phong_scenes`],
-///   [`scene::mark_reloaded_phong_scenes`] and [`scene::spawn_phong_scenes`];
+/// - `Update`, [`PhongSystems::Scenes`]: [`report_failed_phong_scenes`](tools::systems::report_failed_phong_scenes),
+///   [`mark_reloaded_phong_scenes`](tools::systems::mark_reloaded_phong_scenes) and [`spawn_phong_scenes`](tools::systems::spawn_phong_scenes);
 /// - `PostUpdate`, [`PhongSystems::GatherLights`], after gathering:
-///   [`render::upload_phong_lights`] (rewrites the light buffers when lights,
+///   [`upload_phong_lights`](tools::systems::upload_phong_lights) (rewrites the light buffers when lights,
 ///   toggles or settings changed);
 /// - `PostUpdate`, after Bevy's `check_entities_needing_specialization`: a
 ///   change of the scene-wide settings ([`PhongShading`], two-sided
@@ -203,10 +200,10 @@ impl Plugin for PhongLightingPlugin {
 ///   prepared materials' keys (see [`material::PhongSceneKey`]) and no
 ///   material asset is touched;
 /// - `PostUpdate`, [`PhongSystems::ValidateMaterials`] (before Bevy's
-///   `AssetEventSystems`): [`material::warn_invalid_phong_materials`],
-///   [`material::drop_failed_textures`]
-///   and [`checks::warn_degenerate_geometry`];
-/// - `PostUpdate`, after `AssetEventSystems`: [`material::drop_oversized_textures`]
+///   `AssetEventSystems`): [`warn_invalid_phong_materials`](tools::systems::warn_invalid_phong_materials),
+///   [`drop_failed_textures`](tools::systems::drop_failed_textures)
+///   and [`warn_degenerate_geometry`](tools::systems::warn_degenerate_geometry);
+/// - `PostUpdate`, after `AssetEventSystems`: [`drop_oversized_textures`](tools::systems::drop_oversized_textures)
 ///   (images added or modified this frame);
 /// - `PostUpdate`, before transform propagation: the shadow stand-ins of
 ///   the lights whose `shadows` is on ([`light::shadows`]).
@@ -225,7 +222,7 @@ pub struct PhongPlugin {
     /// bind groups never need rebuilding). Lights past it are dropped with one
     /// warning. Default [`DEFAULT_MAX_LIGHTS`] (1024, 96 bytes each). The
     /// light grid's buffer is sized from it too
-    /// ([`LightGridLimits::for_lights`](render::LightGridLimits::for_lights):
+    /// ([`LightGridLimits::for_lights`](tools::gpu::LightGridLimits::for_lights):
     /// about 2 MiB for 1024 lights, of which only the words in use are written).
     /// With the `uniform_buffers` feature at most
     /// [`UNIFORM_MAX_LIGHTS`](render::UNIFORM_MAX_LIGHTS) (128; more is
@@ -247,6 +244,16 @@ impl Default for PhongPlugin {
 
 impl Plugin for PhongPlugin {
     fn build(&self, app: &mut App) {
+        // Bevy finishes only the plugins that were there when `App::finish`
+        // began, so the material's (`MaterialPlugin` adds a plugin with work
+        // in `finish`) cannot wait for a render plugin added later: the
+        // order is required, and said.
+        assert!(
+            app.is_plugin_added::<RenderPlugin>(),
+            "PhongPlugin must be added after Bevy's AssetPlugin and RenderPlugin: \
+             `app.add_plugins((DefaultPlugins, PhongPlugin::default()))`. For the lighting \
+             alone, without rendering, add PhongLightingPlugin"
+        );
         let mut max_lights = self.max_lights;
         if render::UNIFORM_BUFFERS && max_lights > render::UNIFORM_MAX_LIGHTS {
             warn!(
@@ -301,7 +308,7 @@ impl Plugin for PhongPlugin {
                 (
                     material::warn_invalid_phong_materials,
                     material::drop_failed_textures,
-                    checks::warn_degenerate_geometry,
+                    tools::checks::warn_degenerate_geometry,
                 )
                     .chain()
                     .in_set(PhongSystems::ValidateMaterials),
@@ -310,27 +317,7 @@ impl Plugin for PhongPlugin {
                 PostUpdate,
                 material::drop_oversized_textures.after(AssetEventSystems),
             );
-        // Added after Bevy's asset and render plugins, the rest can be set up
-        // now; added before them, it waits for `finish`.
-        if app.is_plugin_added::<RenderPlugin>() {
-            self.add_assets_and_material(app);
-        }
-    }
-
-    fn finish(&self, app: &mut App) {
-        if app.is_plugin_added::<MaterialPlugin<PhongMaterial>>() {
-            return;
-        }
-        assert!(
-            app.world().contains_resource::<AssetServer>(),
-            "PhongPlugin needs Bevy's AssetPlugin and RenderPlugin (in DefaultPlugins); \
-             for the lighting alone, without rendering, add PhongLightingPlugin"
-        );
         self.add_assets_and_material(app);
-        // `App::finish` finishes the plugins that were there when it started:
-        // the one that `MaterialPlugin` adds with work to do in `finish` (the
-        // material's render-world extraction) is finished here.
-        ErasedRenderAssetPlugin::<MeshMaterial3d<PhongMaterial>>::default().finish(app);
     }
 }
 
@@ -358,7 +345,7 @@ impl PhongPlugin {
             .write(&render::palette_buffer(
                 app.world().resource::<ColorIndexPalette>(),
                 app.world().resource::<PhongGlobalLighting>().color_space,
-                &mut sanitize::Sanitizer::new(),
+                &mut tools::sanitize::Sanitizer::new(),
             ))
             .expect("a Vec<u8> grows to whatever is written");
         let palette = render::shared_buffer(palette.into_inner(), 0);

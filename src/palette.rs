@@ -8,8 +8,8 @@ use bevy::{
 };
 
 use crate::{
-    PhongMaterial, reference::color_index::ColorIndices, sanitize::Sanitizer,
-    settings::PhongColorSpace,
+    PhongMaterial, reference::color_index::ColorIndices, settings::PhongColorSpace,
+    tools::sanitize::Sanitizer,
 };
 
 /// How many entries the GPU palette holds (OpenGL's 12-bit colour indices;

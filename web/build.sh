@@ -2,7 +2,7 @@
 # Builds the room for the browser: a folder with index.html, the room as
 # WebAssembly and its assets, which any static file server can serve.
 #
-#   bash web/build.sh [webgl2|webgpu]      # default webgl2
+#   bash web/build.sh [webgl2|webgpu] [PROFILE]   # default webgl2, web
 #   python3 -m http.server 8000 --bind 127.0.0.1 --directory target/web/webgl2
 #
 # then open http://127.0.0.1:8000/. The WebGL2 build lights through uniform
@@ -13,11 +13,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-webgl2}
+# Cargo's profile: `web` (Cargo.toml: small, what a visitor should get) by
+# default; `release` builds faster and shares its build with other release
+# builds of the room.
+profile=${2:-web}
 case "$backend" in
 webgl2) features="uniform_buffers,bevy/webgl2,bevy/web" ;;
 webgpu) features="bevy/webgpu,bevy/web" ;;
 *)
-    echo "usage: bash web/build.sh [webgl2|webgpu]" >&2
+    echo "usage: bash web/build.sh [webgl2|webgpu] [PROFILE]" >&2
     exit 2
     ;;
 esac
@@ -39,15 +43,17 @@ if ! "$bindgen" --version 2>/dev/null | grep -qF " $version"; then
 fi
 
 # The WebAssembly of the room example.
-# The `web` profile (Cargo.toml): optimised for size, link-time optimised.
 started=$SECONDS
-cargo build --profile web --example room --target wasm32-unknown-unknown --features "$features"
-echo "web/build.sh: the WebAssembly built in $((SECONDS - started)) s"
+cargo build --profile "$profile" --example room --target wasm32-unknown-unknown --features "$features"
+echo "web/build.sh: the WebAssembly built ($profile profile) in $((SECONDS - started)) s"
+# Cargo writes the dev profile's output to `debug`.
+profile_dir=$profile
+[ "$profile" = dev ] && profile_dir=debug
 rm -rf "$out"
 mkdir -p "$out"
 "$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
     --out-dir "$out/pkg" --out-name room \
-    "$target_dir/wasm32-unknown-unknown/web/examples/room.wasm"
+    "$target_dir/wasm32-unknown-unknown/$profile_dir/examples/room.wasm"
 sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
 cp -r assets "$out/assets"
 rm -f "$out/assets/scenes/room.edited.phong.ron"

@@ -175,7 +175,7 @@ type BevyLights<'w, 's> = Query<
 /// whose Phong light the user put there (it has no [`BridgedLight`]) keeps
 /// it: the bridge leaves it alone (its Bevy light still renders the shadow
 /// maps of a Phong light of its kind).
-pub fn bridge_bevy_lights(
+pub(crate) fn bridge_bevy_lights(
     mut commands: Commands,
     lights: BevyLights,
     bridged: Query<Entity, With<BridgedLight>>,
@@ -229,7 +229,7 @@ pub fn bridge_bevy_lights(
 
 /// Sets `I_AL` from Bevy's ambient light: the first camera's
 /// `AmbientLight`, else the `GlobalAmbientLight` resource.
-pub fn bridge_bevy_ambient(
+pub(crate) fn bridge_bevy_ambient(
     global: Option<Res<GlobalAmbientLight>>,
     cameras: Query<(Option<&AmbientLight>, Option<&Exposure>), With<Camera>>,
     mut lighting: ResMut<PhongGlobalLighting>,

@@ -36,7 +36,7 @@ use bevy::{
 use super::gltf::spot_exponent_for_cones;
 use crate::{
     PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
-    SpecularModel, light::DEFAULT_SPOT_EXPONENT, sanitize::Sanitizer,
+    SpecularModel, light::DEFAULT_SPOT_EXPONENT, tools::sanitize::Sanitizer,
 };
 
 const PI: f32 = core::f32::consts::PI;
@@ -57,7 +57,7 @@ fn lumens(i0: f32, exposure: f32) -> f32 {
 }
 
 /// A light's diffuse colour and intensity as the shader takes them (bad
-/// values become the documented fallbacks of [`crate::sanitize`]).
+/// values become the documented fallbacks of [`crate::tools::sanitize`]).
 fn diffuse_and_intensity(color: Color, diffuse: Option<Color>, intensity: f32) -> (Color, f32) {
     let mut s = Sanitizer::new();
     let c = diffuse.unwrap_or(color).to_linear();

@@ -19,7 +19,7 @@ pub use spot::PhongSpotLight;
 
 use bevy::prelude::*;
 
-use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
 
 /// Default light colour: white, `srgb(1, 1, 1)` (written in sRGB, as scene
 /// files write colours, so that a file's default is exactly this value).

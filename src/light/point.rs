@@ -4,7 +4,7 @@ use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors,
     RangeFalloff,
 };
-use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
 
 /// A point light (a bulb): intensity `I0` at the entity's position, shining in
 /// every direction, `I_L = I0 / (kc + kl*d + kq*d^2)`.

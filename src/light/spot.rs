@@ -4,7 +4,7 @@ use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY,
     DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT, LightColors, RangeFalloff,
 };
-use crate::{reference, sanitize::Sanitizer, settings::PhongColorSpace};
+use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
 
 /// A spot light (a desk lamp): intensity `I0` at the entity's position,
 /// pointing along its forward direction `D` (`-Z` of its `GlobalTransform`),

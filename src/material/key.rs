@@ -173,7 +173,7 @@ impl PhongMaterialKey {
     }
 
     /// The picture or a debug view (`PHONG_DEBUG_VIEW`, the view's
-    /// [`debug_view_id`](crate::render::debug_view_id); maps are then not
+    /// [`debug_view_id`](crate::tools::gpu::debug_view_id); maps are then not
     /// applied, but for the normal map in the normals view).
     pub fn debug_view(&self) -> DebugView {
         self.scene.shading.debug_view

@@ -2,13 +2,15 @@
 //! its pipeline key, and the checks the plugin runs on it.
 
 mod key;
-mod validate;
+pub(crate) mod validate;
 
 pub use key::{PhongMaterialKey, PhongSceneKey};
 pub(crate) use key::{
     extract_phong_scene_key, resolve_phong_material_keys, respecialize_on_scene_change,
 };
-pub use validate::{drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials};
+pub(crate) use validate::{
+    drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials,
+};
 
 use bevy::{
     asset::uuid_handle,
@@ -32,9 +34,9 @@ use bevy::{
 use crate::{
     reference::{self, color_index::ColorIndices},
     render::GpuPhongMaterial,
-    sanitize::Sanitizer,
     settings::PhongColorSpace,
     shading::{PinnedShading, ShadingMode},
+    tools::sanitize::Sanitizer,
 };
 
 pub use crate::reference::SpecularModel;
@@ -53,19 +55,19 @@ pub const PHONG_PREPASS_SHADER_PATH: &str =
 
 /// The one light buffer every [`PhongMaterial`] binds; the plugin rewrites it
 /// when the lights change (see [`crate::render`]).
-pub const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
+pub(crate) const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
     uuid_handle!("3f6b1f8e-5a0c-4d55-9a43-7f2e2b9c6d10");
 
 /// The one light-grid buffer every [`PhongMaterial`] binds (a
-/// [`LightGrid`](crate::render::LightGrid) as 32-bit words), rewritten with
+/// [`LightGrid`](crate::tools::gpu::LightGrid) as 32-bit words), rewritten with
 /// [`PHONG_LIGHTS_BUFFER`].
-pub const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
+pub(crate) const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
     uuid_handle!("8d2c4a71-0e6b-4f39-b5d8-1a9c3e7f5b24");
 
 /// The one palette buffer every [`PhongMaterial`] binds: the
 /// [`ColorIndexPalette`](crate::palette::ColorIndexPalette) of colour-index
 /// mode, rewritten when it changes.
-pub const PHONG_PALETTE_BUFFER: Handle<ShaderBuffer> =
+pub(crate) const PHONG_PALETTE_BUFFER: Handle<ShaderBuffer> =
     uuid_handle!("c1e4a9d2-7b36-4f0e-8a5c-2d9b6e1f3a47");
 
 /// A material lit by the classic illumination model:

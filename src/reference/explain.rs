@@ -8,9 +8,8 @@ use core::fmt;
 use bevy::math::Vec3;
 
 use super::{
-    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Viewer, attenuation_factor,
-    clamped_pow, light_contribution, normalize_or, range_window, shade, shading_normal,
-    spot_factor,
+    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Viewer, arrival,
+    light_contribution, normalize_or, shade, shading_normal, specular_factor,
 };
 
 /// One light's share of the equation at a point.
@@ -101,47 +100,25 @@ pub fn explain(
             material.shininess,
             material.specular_model,
         );
-        let (l, distance, attenuation, spot) = match light.kind {
-            LightKind::Directional => (-light.direction, f32::INFINITY, 1.0, 1.0),
-            LightKind::Point | LightKind::Spot => {
-                let to_light = light.position - point.position;
-                let d = to_light.length();
-                let l = normalize_or(to_light, Vec3::ZERO);
-                let mut att = if d > light.range {
-                    0.0
-                } else {
-                    attenuation_factor(light.attenuation, d)
-                };
-                if light.smooth_range {
-                    att *= range_window(d, light.range);
-                }
-                let spot = if light.kind == LightKind::Spot {
-                    spot_factor(light, -l)
-                } else {
-                    1.0
-                };
-                (l, d, att, spot)
-            }
-        };
+        // The factors `light_contribution` multiplies, shown apart.
+        let arrival = arrival(light, point.position);
+        let l = arrival.l;
         let n_dot_l = n.dot(l);
         let reflection = match material.specular_model {
             SpecularModel::Phong => 2.0 * n_dot_l * n - l,
             SpecularModel::Blinn => normalize_or(l + v, n),
         };
         let specular_factor = if n_dot_l > 0.0 {
-            match material.specular_model {
-                SpecularModel::Phong => clamped_pow(v.dot(reflection), material.shininess),
-                SpecularModel::Blinn => clamped_pow(n.dot(reflection), material.shininess),
-            }
+            specular_factor(material.specular_model, n, l, v, material.shininess)
         } else {
             0.0
         };
         terms.push(LightTerms {
             kind: light.kind,
             l,
-            distance,
-            attenuation,
-            spot,
+            distance: arrival.distance,
+            attenuation: arrival.attenuation,
+            spot: arrival.spot,
             n_dot_l,
             reflection,
             specular_factor,

@@ -16,10 +16,14 @@
 
 use bevy::math::Vec3;
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
+use serde::{Deserialize, Serialize};
 
-/// How fog thickens with distance.
-#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+/// How fog thickens with distance: Bevy's `FogFalloff`, variant for variant
+/// (the conversions both ways are below), as the reference and scene files
+/// (`falloff: Linear(start: 5, end: 20)`) write it.
+#[derive(Debug, Clone, Copy, PartialEq, Reflect, Serialize, Deserialize)]
 #[reflect(Debug, Clone, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
 pub enum FogFalloff {
     /// No fog before `start`, full fog from `end` on, linear between.
     Linear {
@@ -53,6 +57,41 @@ impl Default for FogFalloff {
         Self::Linear {
             start: 0.0,
             end: 100.0,
+        }
+    }
+}
+
+impl From<&bevy::pbr::FogFalloff> for FogFalloff {
+    fn from(falloff: &bevy::pbr::FogFalloff) -> Self {
+        use bevy::pbr::FogFalloff as Bevy;
+        match *falloff {
+            Bevy::Linear { start, end } => Self::Linear { start, end },
+            Bevy::Exponential { density } => Self::Exponential { density },
+            Bevy::ExponentialSquared { density } => Self::ExponentialSquared { density },
+            Bevy::Atmospheric {
+                extinction,
+                inscattering,
+            } => Self::Atmospheric {
+                extinction,
+                inscattering,
+            },
+        }
+    }
+}
+
+impl From<FogFalloff> for bevy::pbr::FogFalloff {
+    fn from(falloff: FogFalloff) -> Self {
+        match falloff {
+            FogFalloff::Linear { start, end } => Self::Linear { start, end },
+            FogFalloff::Exponential { density } => Self::Exponential { density },
+            FogFalloff::ExponentialSquared { density } => Self::ExponentialSquared { density },
+            FogFalloff::Atmospheric {
+                extinction,
+                inscattering,
+            } => Self::Atmospheric {
+                extinction,
+                inscattering,
+            },
         }
     }
 }

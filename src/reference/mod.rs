@@ -4,7 +4,7 @@
 //! `src/render/shaders/phong_lighting.wgsl` mirrors it term for term, the tests
 //! compare against it, and it can be used on its own (by a CPU ray tracer, for
 //! instance). It takes the same inputs as the shader, *after* sanitizing (see
-//! [`crate::sanitize`]): finite colours, unit directions, valid attenuation.
+//! [`crate::tools::sanitize`]): finite colours, unit directions, valid attenuation.
 //!
 //! For one light, at a surface point with unit normal `N`, unit vector `L`
 //! towards the light, unit vector `V` towards the viewer and `R = 2(N.L)N - L`:
@@ -34,7 +34,6 @@ pub mod debug;
 pub mod explain;
 pub mod fog;
 mod modes;
-pub mod raster;
 pub mod visibility;
 
 pub use modes::{PhongInterpolation, ShadingMode};
@@ -436,30 +435,76 @@ pub fn specular_factor(model: SpecularModel, n: Vec3, l: Vec3, v: Vec3, shinines
     }
 }
 
+/// How a light arrives at a point, its factors apart: what
+/// [`light_arrival`] multiplies, and what [`explain`](explain::explain)
+/// shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Arrival {
+    /// `L`, the unit vector towards the light (zero on the light itself).
+    pub l: Vec3,
+    /// `d`, the distance to the light (infinite for a directional light).
+    pub distance: f32,
+    /// `1 / (kc + kl d + kq d^2)`, times the range window of a smooth
+    /// range; 1 for a directional light; 0 beyond the range or on the light
+    /// itself.
+    pub attenuation: f32,
+    /// `(D . L')^e` inside a spot's cone, 0 outside; 1 for other lights.
+    pub spot: f32,
+}
+
+/// The factors of `light`'s arrival at the point `position`.
+pub fn arrival(light: &Light, position: Vec3) -> Arrival {
+    match light.kind {
+        LightKind::Directional => Arrival {
+            l: -light.direction,
+            distance: f32::INFINITY,
+            attenuation: 1.0,
+            spot: 1.0,
+        },
+        LightKind::Point | LightKind::Spot => {
+            let to_light = light.position - position;
+            let distance = to_light.length();
+            let on_light = distance < MIN_DISTANCE;
+            let l = if on_light {
+                Vec3::ZERO
+            } else {
+                to_light / distance
+            };
+            let mut attenuation = if on_light || distance > light.range {
+                0.0
+            } else {
+                attenuation_factor(light.attenuation, distance)
+            };
+            if light.smooth_range {
+                attenuation *= range_window(distance, light.range);
+            }
+            let spot = if light.kind == LightKind::Spot {
+                spot_factor(light, -l)
+            } else {
+                1.0
+            };
+            Arrival {
+                l,
+                distance,
+                attenuation,
+                spot,
+            }
+        }
+    }
+}
+
 /// How `light` arrives at the point `position`: the unit vector `L` towards
 /// it and the factor its colours are scaled by there (attenuation, range
 /// window and spot factor; 1 for a directional light). `None` where it
 /// brings nothing: beyond its range, or on the point itself.
 pub fn light_arrival(light: &Light, position: Vec3) -> Option<(Vec3, f32)> {
-    match light.kind {
-        LightKind::Directional => Some((-light.direction, 1.0)),
-        LightKind::Point | LightKind::Spot => {
-            let to_light = light.position - position;
-            let distance = to_light.length();
-            if distance < MIN_DISTANCE || distance > light.range {
-                return None;
-            }
-            let l = to_light / distance;
-            let mut factor = attenuation_factor(light.attenuation, distance);
-            if light.smooth_range {
-                factor *= range_window(distance, light.range);
-            }
-            if light.kind == LightKind::Spot {
-                factor *= spot_factor(light, -l);
-            }
-            Some((l, factor))
-        }
+    let a = arrival(light, position);
+    if light.kind != LightKind::Directional
+        && (a.distance < MIN_DISTANCE || a.distance > light.range)
+    {
+        return None;
     }
+    Some((a.l, a.attenuation * a.spot))
 }
 
 /// What `light` brings to the point `position` with unit normal `n`, seen
@@ -855,48 +900,4 @@ pub fn screen_barycentric(screen: [Vec2; 3], p: Vec2) -> Option<Vec3> {
     let wa = (b - p).perp_dot(c - p) / area;
     let wb = (c - p).perp_dot(a - p) / area;
     Some(Vec3::new(wa, wb, 1.0 - wa - wb))
-}
-
-/// Screen-space barycentric interpolation of `values` at `p` (inside or not).
-pub fn barycentric_interpolate(screen: [Vec2; 3], values: [Vec3; 3], p: Vec2) -> Option<Vec3> {
-    let w = screen_barycentric(screen, p)?;
-    Some(w.x * values[0] + w.y * values[1] + w.z * values[2])
-}
-
-/// Gouraud shading of the pixel `p`: the vertex colours, interpolated along
-/// the scan line.
-pub fn gouraud_pixel(
-    material: &Material,
-    lights: &[Light],
-    lighting: &Lighting,
-    vertices: &[TriangleVertex; 3],
-    eye: impl Into<Viewer>,
-    front_facing: bool,
-    p: Vec2,
-) -> Option<Vec3> {
-    let colors = gouraud_vertex_colors(material, lights, lighting, vertices, eye, front_facing);
-    scanline_interpolate(vertices.map(|v| v.screen), colors, p)
-}
-
-/// Phong shading of the pixel `p`: the normal interpolated along the scan
-/// line and renormalized; the world position (given, e.g. by the
-/// perspective-correct interpolation the GPU uses for it) shaded with it.
-#[allow(clippy::too_many_arguments)]
-pub fn phong_pixel(
-    material: &Material,
-    lights: &[Light],
-    lighting: &Lighting,
-    vertices: &[TriangleVertex; 3],
-    world_position: Vec3,
-    eye: impl Into<Viewer>,
-    front_facing: bool,
-    p: Vec2,
-) -> Option<Vec3> {
-    let normal = scanline_interpolate(vertices.map(|v| v.screen), vertices.map(|v| v.normal), p)?;
-    let point = SurfacePoint {
-        position: world_position,
-        normal,
-        front_facing,
-    };
-    Some(shade(material, lights, lighting, &point, eye, Vec3::ONE))
 }

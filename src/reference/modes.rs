@@ -1,6 +1,6 @@
 //! Where the equation is evaluated (flat, Gouraud, Phong) and how vertex
 //! values are interpolated: what the shader specializes on, and what the CPU
-//! renderer ([`raster`](super::raster)) does the same way.
+//! renderer ([`scanline`](crate::tools::scanline)) does the same way.
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 

@@ -27,8 +27,9 @@ use bevy::math::{Vec2, Vec3};
 
 use super::{
     Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer,
-    light_arrival, raster::RasterTexture, shading_normal, specular_factor,
+    light_arrival, shading_normal, specular_factor,
 };
+use crate::tools::scanline::RasterTexture;
 
 /// How far (world units) the shadow ray starts off the surface, along the
 /// face's geometric normal towards the light's side.

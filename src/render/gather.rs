@@ -23,9 +23,9 @@ use crate::{
     PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
     material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
     reference::{self, Light, ViewerModel},
-    sanitize::Sanitizer,
     settings::PhongColorSpace,
     toggles::LightingToggles,
+    tools::sanitize::Sanitizer,
 };
 
 /// The lights of this frame, sanitized and in the working colour space,

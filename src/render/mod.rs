@@ -10,26 +10,25 @@
 //! each listing the lights that reach into it, so that a surface point loops
 //! over the lights near it instead of all of them.
 
-mod gather;
-mod gpu_types;
-mod light_grid;
-mod palette;
+pub(crate) mod gather;
+pub(crate) mod gpu_types;
+pub(crate) mod light_grid;
+pub(crate) mod palette;
 mod shadow_sources;
 mod shared_buffers;
 
+pub use gather::PhongGatheredLights;
+// The GPU layouts, the grid and the systems are the crate's own (and
+// `crate::tools`' for tests and tools), not the API.
 pub(crate) use gather::{
-    PendingLightUpload, extract_phong_light_upload, initial_buffers, write_phong_light_upload,
+    PendingLightUpload, PhongLightUpload, extract_phong_light_upload, gather_phong_lights,
+    initial_buffers, upload_phong_lights, write_phong_light_upload,
 };
-pub use gather::{PhongGatheredLights, PhongLightUpload, gather_phong_lights, upload_phong_lights};
-pub use gpu_types::{
-    CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
-    KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
-    MAX_SHADOW_CASTERS, VERTEX_SHADOW_SLOTS, debug_view_id, flags, shader_constant_defs,
-    shadow_word,
+pub(crate) use gpu_types::{
+    GpuPhongMaterial, VERTEX_SHADOW_SLOTS, debug_view_id, shader_constant_defs,
 };
-pub use light_grid::{LightGrid, LightGridLimits};
-pub(crate) use palette::palette_buffer;
-pub use palette::upload_phong_palette;
+pub(crate) use light_grid::LightGridLimits;
+pub(crate) use palette::{palette_buffer, upload_phong_palette};
 pub(crate) use shadow_sources::{
     ShadowSources, ShadowStandInMap, extract_shadow_sources, write_shadow_words,
 };

@@ -5,7 +5,7 @@ use bevy::{prelude::*, render::storage::ShaderBuffer};
 use super::gpu_types::GpuPhongPalette;
 use crate::{
     PhongGlobalLighting, material::PHONG_PALETTE_BUFFER, palette::ColorIndexPalette,
-    sanitize::Sanitizer, settings::PhongColorSpace,
+    settings::PhongColorSpace, tools::sanitize::Sanitizer,
 };
 
 /// The palette buffer's contents for `palette` in `space`, with the problems

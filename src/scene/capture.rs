@@ -5,7 +5,10 @@
 use bevy::light::{NotShadowCaster, NotShadowReceiver};
 use bevy::prelude::*;
 
-use super::format::{PhongScene, SceneLight, SceneLighting, SceneMaterial, SceneTransform, rgb};
+use super::format::{
+    PhongScene, SceneDirectionalLight, SceneLight, SceneLighting, SceneMaterial, ScenePointLight,
+    SceneSpotLight, SceneTransform, rgb,
+};
 use crate::{
     Attenuation, LightingToggles, PhongDirectionalLight, PhongGlobalLighting, PhongMaterial,
     PhongPointLight, PhongShading, PhongSpotLight, reference::color_index::ColorIndices,
@@ -27,14 +30,17 @@ fn attenuation(a: Attenuation) -> [f32; 3] {
 }
 
 impl SceneMaterial {
-    /// This material with the values of `m`. Its texture path is kept (a
-    /// loaded handle names no path), and so is the absence of colour indices
+    /// This material with the values of `m`. Its texture and map paths are
+    /// kept (a loaded handle names no path), and so is the absence of colour indices
     /// where `m` still has those the file's palette gave it (`ramp`, see
     /// [`PhongScene::palette`]), or the defaults where it got none.
     pub fn with_values_of(&self, m: &PhongMaterial, ramp: Option<ColorIndices>) -> Self {
         let given = ramp.unwrap_or_default();
         Self {
             texture: self.texture.clone(),
+            normal_map: self.normal_map.clone(),
+            emissive_texture: self.emissive_texture.clone(),
+            specular_texture: self.specular_texture.clone(),
             color_indices: (self.color_indices.is_some() || m.color_indices != given)
                 .then_some(m.color_indices),
             ..SceneMaterial::from(m)
@@ -62,61 +68,93 @@ impl SceneLight {
         let transform = entity.get::<Transform>().copied().unwrap_or_default();
         let forward = transform.forward().as_vec3().to_array();
         match self {
-            Self::Point(file) => match entity.get::<PhongPointLight>() {
-                Some(l) => {
-                    let mut out = *file;
-                    out.position = transform.translation.to_array();
-                    out.color = rgb(l.color);
-                    out.intensity = l.intensity;
-                    out.attenuation = attenuation(l.attenuation);
-                    out.range = l.range;
-                    out.range_falloff = l.range_falloff;
-                    out.ambient = rgb(l.ambient_color);
-                    out.diffuse = l.diffuse_color.map(rgb);
-                    out.specular = l.specular_color.map(rgb);
-                    out.shadows = l.shadows;
-                    out.shadow_depth_bias = l.shadow_depth_bias;
-                    out.shadow_normal_bias = l.shadow_normal_bias;
-                    Self::Point(out)
-                }
+            // Each component's fields by name, no `..`: a field added to a
+            // light does not compile here until the file format keeps it.
+            Self::Point(_) => match entity.get::<PhongPointLight>() {
+                Some(&PhongPointLight {
+                    color,
+                    intensity,
+                    attenuation: a,
+                    range,
+                    range_falloff,
+                    ambient_color,
+                    diffuse_color,
+                    specular_color,
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                }) => Self::Point(ScenePointLight {
+                    position: transform.translation.to_array(),
+                    color: rgb(color),
+                    intensity,
+                    attenuation: attenuation(a),
+                    range,
+                    range_falloff,
+                    ambient: rgb(ambient_color),
+                    diffuse: diffuse_color.map(rgb),
+                    specular: specular_color.map(rgb),
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                }),
                 None => self.clone(),
             },
-            Self::Spot(file) => match entity.get::<PhongSpotLight>() {
-                Some(l) => {
-                    let mut out = *file;
-                    out.position = transform.translation.to_array();
-                    out.direction = forward;
-                    out.color = rgb(l.color);
-                    out.intensity = l.intensity;
-                    out.attenuation = attenuation(l.attenuation);
-                    out.range = l.range;
-                    out.range_falloff = l.range_falloff;
-                    out.exponent = l.exponent;
-                    out.cutoff_degrees = l.cutoff_angle.to_degrees();
-                    out.ambient = rgb(l.ambient_color);
-                    out.diffuse = l.diffuse_color.map(rgb);
-                    out.specular = l.specular_color.map(rgb);
-                    out.shadows = l.shadows;
-                    out.shadow_depth_bias = l.shadow_depth_bias;
-                    out.shadow_normal_bias = l.shadow_normal_bias;
-                    Self::Spot(out)
-                }
+            Self::Spot(_) => match entity.get::<PhongSpotLight>() {
+                Some(&PhongSpotLight {
+                    color,
+                    intensity,
+                    attenuation: a,
+                    range,
+                    range_falloff,
+                    exponent,
+                    cutoff_angle,
+                    ambient_color,
+                    diffuse_color,
+                    specular_color,
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                }) => Self::Spot(SceneSpotLight {
+                    position: transform.translation.to_array(),
+                    direction: forward,
+                    color: rgb(color),
+                    intensity,
+                    attenuation: attenuation(a),
+                    range,
+                    range_falloff,
+                    exponent,
+                    cutoff_degrees: cutoff_angle.to_degrees(),
+                    ambient: rgb(ambient_color),
+                    diffuse: diffuse_color.map(rgb),
+                    specular: specular_color.map(rgb),
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                }),
                 None => self.clone(),
             },
             Self::Directional(file) => match entity.get::<PhongDirectionalLight>() {
-                Some(l) => {
-                    let mut out = *file;
-                    out.direction = forward;
-                    out.color = rgb(l.color);
-                    out.intensity = l.intensity;
-                    out.ambient = rgb(l.ambient_color);
-                    out.diffuse = l.diffuse_color.map(rgb);
-                    out.specular = l.specular_color.map(rgb);
-                    out.shadows = l.shadows;
-                    out.shadow_depth_bias = l.shadow_depth_bias;
-                    out.shadow_normal_bias = l.shadow_normal_bias;
-                    Self::Directional(out)
-                }
+                Some(&PhongDirectionalLight {
+                    color,
+                    intensity,
+                    ambient_color,
+                    diffuse_color,
+                    specular_color,
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                }) => Self::Directional(SceneDirectionalLight {
+                    direction: forward,
+                    color: rgb(color),
+                    intensity,
+                    ambient: rgb(ambient_color),
+                    diffuse: diffuse_color.map(rgb),
+                    specular: specular_color.map(rgb),
+                    shadows,
+                    shadow_depth_bias,
+                    shadow_normal_bias,
+                    ..*file
+                }),
                 None => self.clone(),
             },
         }

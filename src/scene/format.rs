@@ -15,7 +15,7 @@ use crate::{
     ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight,
     PhongGlobalLighting, PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading,
     PhongSpotLight, PinnedShading, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
-    reference::color_index::ColorIndices,
+    reference::{color_index::ColorIndices, fog::FogFalloff},
 };
 
 /// An sRGB colour as written, `(r, g, b)`.
@@ -83,7 +83,8 @@ impl Default for SceneVersion {
 }
 
 /// Fog: `fog: Some(color: (r, g, b), alpha: 1.0, falloff: Linear(start: 5, end: 20))`,
-/// or `Exponential(density: 0.1)`, `ExponentialSquared(density: 0.1)`.
+/// or `Exponential(density: 0.1)`, `ExponentialSquared(density: 0.1)`,
+/// `Atmospheric(extinction: (r, g, b), inscattering: (r, g, b))` (Bevy's).
 #[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFog {
@@ -93,50 +94,19 @@ pub struct SceneFog {
     #[serde(default = "one")]
     pub alpha: f32,
     /// How it thickens with the distance from the eye.
-    pub falloff: SceneFogFalloff,
+    pub falloff: FogFalloff,
 }
 
 fn one() -> f32 {
     1.0
 }
 
-/// How fog thickens, OpenGL's three kinds (see
-/// [`reference::fog`](crate::reference::fog)).
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub enum SceneFogFalloff {
-    /// `GL_LINEAR`: none before `start`, complete from `end`.
-    Linear {
-        /// Where the fog starts.
-        start: f32,
-        /// Where it is complete.
-        end: f32,
-    },
-    /// `GL_EXP`: `e^(−density z)`.
-    Exponential {
-        /// Per world unit.
-        density: f32,
-    },
-    /// `GL_EXP2`: `e^(−(density z)²)`.
-    ExponentialSquared {
-        /// Per world unit.
-        density: f32,
-    },
-}
-
 impl SceneFog {
     /// As Bevy's fog, for the camera.
     pub fn to_component(&self) -> bevy::pbr::DistanceFog {
-        use bevy::pbr::FogFalloff;
         bevy::pbr::DistanceFog {
             color: srgb(self.color).with_alpha(self.alpha),
-            falloff: match self.falloff {
-                SceneFogFalloff::Linear { start, end } => FogFalloff::Linear { start, end },
-                SceneFogFalloff::Exponential { density } => FogFalloff::Exponential { density },
-                SceneFogFalloff::ExponentialSquared { density } => {
-                    FogFalloff::ExponentialSquared { density }
-                }
-            },
+            falloff: self.falloff.into(),
             ..default()
         }
     }
@@ -300,6 +270,23 @@ pub struct SceneMaterial {
     pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
+    /// A tangent-space normal map ([`PhongMaterial::normal_map`]), an asset
+    /// path. Default none (and not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normal_map: Option<String>,
+    /// An emissive map ([`PhongMaterial::emissive_texture`]), an asset path.
+    /// Default none (and not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub emissive_texture: Option<String>,
+    /// A specular map ([`PhongMaterial::specular_texture`]), an asset path.
+    /// Default none (and not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub specular_texture: Option<String>,
+    /// Each triangle lit with its first vertex's normal
+    /// ([`PhongMaterial::flat_vertex_normals`]). Default off (and not
+    /// written).
+    #[serde(skip_serializing_if = "core::ops::Not::not")]
+    pub flat_vertex_normals: bool,
     /// Alpha masking ([`PhongMaterial::alpha_cutoff`]): where the diffuse
     /// texture's alpha is below it, the material is not drawn and casts no
     /// shadow. Default none (and not written): opaque.
@@ -324,22 +311,59 @@ impl Default for SceneMaterial {
     }
 }
 
+impl SceneMaterial {
+    /// The asset paths of its texture and maps, each after the name a
+    /// message gives it (`texture`, `normal_map`, ...).
+    pub fn map_paths(&self) -> [(&'static str, Option<&str>); 4] {
+        [
+            ("texture", self.texture.as_deref()),
+            ("normal_map", self.normal_map.as_deref()),
+            ("emissive_texture", self.emissive_texture.as_deref()),
+            ("specular_texture", self.specular_texture.as_deref()),
+        ]
+    }
+}
+
 impl From<&PhongMaterial> for SceneMaterial {
-    /// The material's values (its texture, a handle, is not a path: `None`).
+    /// The material's values (its maps, handles, are not paths: `None`).
     fn from(m: &PhongMaterial) -> Self {
+        // Every field by name, no `..`: a field added to the material does
+        // not compile here until the file format says what becomes of it.
+        let PhongMaterial {
+            ambient,
+            diffuse,
+            specular,
+            shininess,
+            emissive,
+            diffuse_texture: _,
+            normal_map: _,
+            emissive_texture: _,
+            specular_texture: _,
+            alpha_cutoff,
+            specular_model,
+            double_sided,
+            color_indices,
+            shading,
+            flat_vertex_normals,
+            pinned,
+        } = m;
         Self {
-            ambient: rgb(m.ambient),
-            diffuse: rgb(m.diffuse),
-            specular: rgb(m.specular),
-            shininess: m.shininess,
-            emissive: rgb(m.emissive),
-            specular_model: m.specular_model,
-            double_sided: m.double_sided,
-            shading: m.shading,
+            ambient: rgb(*ambient),
+            diffuse: rgb(*diffuse),
+            specular: rgb(*specular),
+            shininess: *shininess,
+            emissive: rgb(*emissive),
+            specular_model: *specular_model,
+            double_sided: *double_sided,
+            shading: *shading,
             texture: None,
-            alpha_cutoff: m.alpha_cutoff,
-            color_indices: (m.color_indices != ColorIndices::default()).then_some(m.color_indices),
-            pinned: m.pinned,
+            normal_map: None,
+            emissive_texture: None,
+            specular_texture: None,
+            flat_vertex_normals: *flat_vertex_normals,
+            alpha_cutoff: *alpha_cutoff,
+            color_indices: (*color_indices != ColorIndices::default()).then_some(*color_indices),
+            pinned: *pinned,
         }
     }
 }

@@ -40,7 +40,7 @@ pub mod format;
 pub mod gltf_check;
 pub mod limits;
 pub mod loader;
-mod spawn;
+pub(crate) mod spawn;
 mod validate;
 
 pub use capture::PhongSceneItem;
@@ -50,8 +50,8 @@ pub use format::{
     SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
-pub use spawn::{
-    PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings,
+pub use spawn::{PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings};
+pub(crate) use spawn::{
     mark_reloaded_phong_scenes, report_failed_phong_scenes, spawn_phong_scenes,
 };
 pub use validate::{asset_path_problem, mesh_vertex_count};

@@ -79,18 +79,24 @@ fn look_rotation(direction: [f32; 3]) -> Transform {
 }
 
 impl SceneMaterial {
-    /// As a [`PhongMaterial`] (its texture loaded with `assets`). Its colour
-    /// indices are the file's, or the default where it names none (see
-    /// [`PhongScene::palette`] for the ramps a scene gives those).
+    /// As a [`PhongMaterial`] (its texture and maps loaded with `assets`).
+    /// Its colour indices are the file's, or the default where it names none
+    /// (see [`PhongScene::palette`] for the ramps a scene gives those).
     pub fn to_material(&self, assets: &AssetServer) -> PhongMaterial {
+        let load = |path: &Option<String>| path.as_ref().map(|path| assets.load(path.clone()));
         PhongMaterial {
-            diffuse_texture: self.texture.as_ref().map(|path| assets.load(path.clone())),
+            diffuse_texture: load(&self.texture),
+            normal_map: load(&self.normal_map),
+            emissive_texture: load(&self.emissive_texture),
+            specular_texture: load(&self.specular_texture),
             ..self.to_material_values()
         }
     }
 
-    /// As a [`PhongMaterial`] without its texture (nothing loaded).
+    /// As a [`PhongMaterial`] without its texture and maps (nothing loaded).
     pub fn to_material_values(&self) -> PhongMaterial {
+        // Every field by name, no `..default()`: a field added to the
+        // material does not compile here until the format gives it a value.
         PhongMaterial {
             color_indices: self.color_indices.unwrap_or_default(),
             ambient: srgb(self.ambient),
@@ -103,7 +109,11 @@ impl SceneMaterial {
             shading: self.shading,
             pinned: self.pinned,
             alpha_cutoff: self.alpha_cutoff,
-            ..default()
+            flat_vertex_normals: self.flat_vertex_normals,
+            diffuse_texture: None,
+            normal_map: None,
+            emissive_texture: None,
+            specular_texture: None,
         }
     }
 }

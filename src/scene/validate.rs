@@ -3,16 +3,15 @@
 //! leave the asset folder, and what would exhaust memory or the GPU (the
 //! [`limits`](super::limits)). Light and material values are not rejected
 //! here: they are sanitized, with warnings, where they are used (see
-//! [`crate::sanitize`]).
+//! [`crate::tools::sanitize`]).
 
 use std::path::{Component, Path};
 
 use super::{
-    format::{
-        PhongScene, SceneDirectionalLight, SceneError, SceneFogFalloff, SceneLight, SceneMesh, v3,
-    },
+    format::{PhongScene, SceneDirectionalLight, SceneError, SceneLight, SceneMesh, v3},
     limits,
 };
+use crate::reference::fog::FogFalloff;
 
 /// An upper bound of the vertices a mesh of the scene format generates
 /// (`None` for a glTF file: its loader decides). Computed in `u64` from the
@@ -75,7 +74,7 @@ impl PhongScene {
     /// the [`limits`] on tessellation, vertices, objects, lights and image
     /// size, and the palette's length. Each problem is one line of the error. (Light and material
     /// values are sanitized, with warnings, where they are used; see
-    /// [`crate::sanitize`].)
+    /// [`crate::tools::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
         let mut problems = Vec::new();
         let version = self.version.0;
@@ -249,12 +248,14 @@ impl PhongScene {
             }
         }
         for (name, material) in &self.materials {
-            if let Some(path) = &material.texture
-                && let Some(problem) = asset_path_problem(path)
-            {
-                problems.push(format!(
-                    "materials[\"{name}\"]: the texture path \"{path}\" {problem}"
-                ));
+            for (field, path) in material.map_paths() {
+                if let Some(path) = path
+                    && let Some(problem) = asset_path_problem(path)
+                {
+                    problems.push(format!(
+                        "materials[\"{name}\"]: the {field} path \"{path}\" {problem}"
+                    ));
+                }
             }
         }
         if let Some(fog) = &self.fog {
@@ -262,14 +263,21 @@ impl PhongScene {
             let valid = v3(fog.color).is_finite()
                 && (0.0..=1.0).contains(&fog.alpha)
                 && match fog.falloff {
-                    SceneFogFalloff::Linear { start, end } => ok(start) && ok(end) && start < end,
-                    SceneFogFalloff::Exponential { density }
-                    | SceneFogFalloff::ExponentialSquared { density } => ok(density),
+                    FogFalloff::Linear { start, end } => ok(start) && ok(end) && start < end,
+                    FogFalloff::Exponential { density }
+                    | FogFalloff::ExponentialSquared { density } => ok(density),
+                    FogFalloff::Atmospheric {
+                        extinction,
+                        inscattering,
+                    } => {
+                        extinction.to_array().into_iter().all(ok)
+                            && inscattering.to_array().into_iter().all(ok)
+                    }
                 };
             if !valid {
                 problems.push(format!(
                     "fog: {fog:?} needs a finite colour, an alpha in [0, 1], and 0 <= start < end \
-                     or a density >= 0 (at most {})",
+                     or densities >= 0 (at most {})",
                     limits::MAX_COORDINATE
                 ));
             }
@@ -288,7 +296,10 @@ impl PhongScene {
             SceneMesh::Gltf { path } => Some(path.as_str()),
             _ => None,
         });
-        let textures = self.materials.values().filter_map(|m| m.texture.as_deref());
-        meshes.chain(textures).collect()
+        let maps = self
+            .materials
+            .values()
+            .flat_map(|m| m.map_paths().into_iter().filter_map(|(_, path)| path));
+        meshes.chain(maps).collect()
     }
 }

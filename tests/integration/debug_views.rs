@@ -5,13 +5,13 @@
 use bevy::prelude::*;
 use bevy_phong::{
     DebugView, PhongGatheredLights,
-    headless::Frame,
     prelude::*,
     reference::{
         self, Light, LightKind, Lighting, Material, SurfacePoint, Toggles, Viewer,
         debug::{HEAT_MAP_FULL, debug_color, debug_sums, heat_map},
     },
-    render::LightGrid,
+    tools::gpu::LightGrid,
+    tools::headless::Frame,
 };
 
 use crate::{assert_close, assert_close3};
@@ -145,7 +145,7 @@ fn the_view_key_cycles_through_every_view_and_back() {
 /// but bright enough that their reach (hundreds of units) covers every
 /// pixel, so the GPU's sums are the reference's.
 fn floor_scene(
-    r: &mut bevy_phong::headless::HeadlessRenderer,
+    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
     view: DebugView,
     lamps: bool,
 ) -> Entity {
@@ -205,7 +205,7 @@ fn spawn_lamps(world: &mut World) {
 #[derive(Component)]
 struct DebugCase;
 
-fn clear(r: &mut bevy_phong::headless::HeadlessRenderer) {
+fn clear(r: &mut bevy_phong::tools::headless::HeadlessRenderer) {
     let world = r.world_mut();
     let stale: Vec<Entity> = world
         .query_filtered::<Entity, With<DebugCase>>()

@@ -5,7 +5,10 @@ use bevy_phong::{
     PhongGatheredLights,
     prelude::*,
     reference::LightKind,
-    render::{LightGrid, PhongLightUpload, flags, upload_phong_lights},
+    tools::{
+        gpu::{LightGrid, PhongLightUpload, flags},
+        systems::upload_phong_lights,
+    },
 };
 
 use crate::{assert_close, assert_close3};

@@ -9,10 +9,10 @@ use bevy::{
 };
 use bevy_phong::{
     PhongPlugin, PhongShading, ShadingMode,
-    headless::cpu_only_plugins,
-    raster::scene_from_world,
-    reference::raster::{RasterImage, render},
     scene::PhongScene,
+    tools::headless::cpu_only_plugins,
+    tools::scanline::{RasterImage, render},
+    tools::world_raster::scene_from_world,
 };
 
 /// The exercises, as `raster` compares them on the GPU.

@@ -11,12 +11,12 @@ use bevy::{
     prelude::*,
 };
 use bevy_phong::{
-    headless::{Frame, HeadlessRenderer, cpu_only_plugins, default_plugins},
     interop::{
         GltfScope, PhongGltf, PhongGltfPlugin,
         gltf::{GltfPhongMaterial, REFERENCE_ILLUMINANCE},
     },
     prelude::*,
+    tools::headless::{Frame, HeadlessRenderer, cpu_only_plugins, default_plugins},
 };
 
 use crate::{assert_close, assert_close3};

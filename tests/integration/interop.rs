@@ -6,13 +6,13 @@ use bevy::{
     prelude::*,
 };
 use bevy_phong::{
-    headless::{Frame, HeadlessRenderer},
     interop::bevy_lights::{
         PhongBevyLightsPlugin, phong_ambient, phong_directional_light, phong_point_light,
         phong_spot_light,
     },
     interop::{gltf::spot_exponent_for_cones, to_bevy},
     prelude::*,
+    tools::headless::{Frame, HeadlessRenderer},
 };
 
 use crate::assert_close;
@@ -365,7 +365,7 @@ fn the_light_gizmo_group_is_registered_and_draws() {
     use bevy_phong::gizmos::{PhongLightGizmoPlugin, PhongLightGizmos};
     let mut app = App::new();
     app.add_plugins((
-        bevy_phong::headless::cpu_only_plugins(),
+        bevy_phong::tools::headless::cpu_only_plugins(),
         PhongLightGizmoPlugin,
     ));
     app.finish();

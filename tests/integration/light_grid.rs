@@ -2,7 +2,7 @@
 //! against a brute-force distance test, and its buffer layout by hand.
 
 use bevy::math::{UVec3, Vec3};
-use bevy_phong::render::{LightGrid, LightGridLimits};
+use bevy_phong::tools::gpu::{LightGrid, LightGridLimits};
 
 /// A small deterministic generator (a 64-bit LCG), so the test needs no crate.
 struct Lcg(u64);

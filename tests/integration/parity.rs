@@ -13,10 +13,10 @@
 use bevy::prelude::*;
 use bevy_phong::{
     PhongGatheredLights,
-    headless::{Frame, HeadlessRenderer},
     prelude::*,
     reference::{self, SurfacePoint, output_byte},
-    render::LightGrid,
+    tools::gpu::LightGrid,
+    tools::headless::{Frame, HeadlessRenderer},
 };
 
 pub(crate) const WIDTH: u32 = 96;
@@ -118,7 +118,7 @@ struct Outcome {
     name: String,
     errors: Errors,
     /// The GPU frame against the CPU scan-line renderer's of the same world.
-    cpu: bevy_phong::headless::Comparison,
+    cpu: bevy_phong::tools::headless::Comparison,
 }
 
 /// The CPU scan-line renderer's picture of what the renderer's one camera
@@ -126,7 +126,7 @@ struct Outcome {
 pub(crate) fn against_cpu(
     r: &mut HeadlessRenderer,
     frame: &Frame,
-) -> bevy_phong::headless::Comparison {
+) -> bevy_phong::tools::headless::Comparison {
     let world = r.world_mut();
     let camera = world
         .query_filtered::<Entity, With<Camera3d>>()
@@ -141,13 +141,15 @@ pub(crate) fn against_cpu_from(
     r: &mut HeadlessRenderer,
     camera: Entity,
     frame: &Frame,
-) -> bevy_phong::headless::Comparison {
-    let scene =
-        bevy_phong::raster::scene_from_world(r.world_mut(), camera, frame.width, frame.height)
-            .expect("a raster scene");
-    frame.compare(&Frame::from(bevy_phong::reference::raster::render(
-        &scene, 2,
-    )))
+) -> bevy_phong::tools::headless::Comparison {
+    let scene = bevy_phong::tools::world_raster::scene_from_world(
+        r.world_mut(),
+        camera,
+        frame.width,
+        frame.height,
+    )
+    .expect("a raster scene");
+    frame.compare(&Frame::from(bevy_phong::tools::scanline::render(&scene, 2)))
 }
 
 fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {
@@ -234,7 +236,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let world = r.world_mut();
     let gathered = world.resource::<PhongGatheredLights>().clone();
     let space = case.lighting.color_space;
-    let mut s = bevy_phong::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
     let material = case.material.to_reference(space, &mut s);
     let display = space == PhongColorSpace::Display;
     let mut grid = LightGrid::default();
@@ -260,7 +262,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let palette = case
         .palette
         .as_ref()
-        .map(|p| p.working_colors(space, &mut bevy_phong::sanitize::Sanitizer::new()));
+        .map(|p| p.working_colors(space, &mut bevy_phong::tools::sanitize::Sanitizer::new()));
     // The viewer the case asks for: the eye, or the camera's backward axis.
     let camera =
         Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y);
@@ -896,7 +898,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         let frame = r.render().expect("a frame");
         let world = r.world_mut();
         let gathered = world.resource::<PhongGatheredLights>().clone();
-        let mut s = bevy_phong::sanitize::Sanitizer::new();
+        let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
         let m = material.to_reference(PhongColorSpace::Linear, &mut s);
         let projected = positions.map(|p| project(&eye, p));
         let screen = projected.map(|(s, _)| s);
@@ -1005,7 +1007,7 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
     let frame = r.render().expect("a frame");
     let world = r.world_mut();
     let gathered = world.resource::<PhongGatheredLights>().clone();
-    let mut s = bevy_phong::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
     let m = material.to_reference(PhongColorSpace::Linear, &mut s);
     let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
     let tan_half = (core::f32::consts::FRAC_PI_4 / 2.0).tan();

@@ -25,10 +25,10 @@ use bevy::{
 };
 use bevy_phong::{
     PhongGatheredLights,
-    headless::{Frame, HeadlessRenderer},
     prelude::*,
     reference::{self, ShadedTerms, Texels, TriangleVertex, srgb_to_linear},
-    sanitize::Sanitizer,
+    tools::headless::{Frame, HeadlessRenderer},
+    tools::sanitize::Sanitizer,
 };
 
 use crate::parity::{Errors, Eye, HEIGHT, WIDTH, distance_to_segment, project, renderer};

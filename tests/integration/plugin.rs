@@ -1,10 +1,10 @@
-//! The plugin in an app: either order with `DefaultPlugins`, and two apps in
+//! The plugin in an app: after `DefaultPlugins` (before, it says so), two apps in
 //! one process that each keep their own settings (frames rendered headless).
 
 use bevy::prelude::*;
 use bevy_phong::{
-    headless::{Frame, HeadlessRenderer, default_plugins},
     prelude::*,
+    tools::headless::{Frame, HeadlessRenderer, default_plugins},
 };
 
 const WIDTH: u32 = 80;
@@ -12,7 +12,7 @@ const HEIGHT: u32 = 60;
 
 /// `Some(result)`, or `None` when the GPU tests are skipped on purpose.
 pub(crate) fn or_skip(
-    r: Result<HeadlessRenderer, bevy_phong::headless::HeadlessError>,
+    r: Result<HeadlessRenderer, bevy_phong::tools::headless::HeadlessError>,
 ) -> Option<HeadlessRenderer> {
     match r {
         Ok(r) => Some(r),
@@ -149,20 +149,24 @@ fn a_scene_wide_change_after_the_first_frame_reaches_the_gpu() {
 }
 
 #[test]
-fn the_plugin_works_before_and_after_default_plugins() {
-    let mut after = App::new();
-    after.add_plugins((default_plugins(), PhongPlugin::default()));
-    let Some(mut after) = or_skip(HeadlessRenderer::from_app(after, WIDTH, HEIGHT)) else {
-        return;
-    };
-    let mut before = App::new();
-    before.add_plugins((PhongPlugin::default(), default_plugins()));
-    let mut before = HeadlessRenderer::from_app(before, WIDTH, HEIGHT).unwrap();
-    spawn_sphere(&mut after, ShadingMode::Phong);
-    spawn_sphere(&mut before, ShadingMode::Phong);
-    let (after, before) = (after.render().unwrap(), before.render().unwrap());
-    assert!(lit_pixels(&after) > 500, "the sphere is on screen");
-    assert!(after == before, "the same picture in either order");
+fn added_before_default_plugins_the_plugin_says_to_add_it_after() {
+    // Bevy finishes only the plugins present when `App::finish` starts, so
+    // the material cannot wait for a render plugin added later: the plugin
+    // refuses at once, naming the fix (it needs no GPU to say so).
+    let result = std::panic::catch_unwind(|| {
+        App::new().add_plugins((PhongPlugin::default(), default_plugins()));
+    });
+    let payload = result.expect_err("PhongPlugin before DefaultPlugins must panic");
+    let message = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .expect("a text message");
+    assert!(
+        message.contains("must be added after Bevy's AssetPlugin and RenderPlugin")
+            && message.contains("(DefaultPlugins, PhongPlugin::default())"),
+        "{message}"
+    );
 }
 
 #[test]

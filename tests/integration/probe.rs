@@ -8,9 +8,10 @@ use bevy::{
 };
 use bevy_phong::{
     PhongGatheredLights, ShadingMode,
-    raster::{scene_from_world, trace_pixel},
-    reference::{Light, raster::trace},
+    reference::Light,
     scene::PhongScene,
+    tools::scanline::trace,
+    tools::world_raster::{scene_from_world, trace_pixel},
 };
 
 const ROOM: &str = include_str!("../../assets/scenes/room.phong.ron");

@@ -4,7 +4,8 @@
 
 use bevy::prelude::*;
 use bevy_phong::{
-    headless::Frame, raster::scene_from_world, reference::raster::render, scene::PhongScene,
+    scene::PhongScene, tools::headless::Frame, tools::scanline::render,
+    tools::world_raster::scene_from_world,
 };
 
 /// Renders a committed scene on the GPU at `width` × `height`, and the same
@@ -18,7 +19,7 @@ fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
 /// Spawns `scene` under a new root with its settings, and its camera for a
 /// `width` × `height` image; returns the root and the camera.
 pub(crate) fn spawn_with_camera(
-    r: &mut bevy_phong::headless::HeadlessRenderer,
+    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
@@ -39,7 +40,7 @@ pub(crate) fn spawn_with_camera(
 /// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
 /// the same world on the CPU; returns both and despawns the scene again.
 pub(crate) fn both_of(
-    r: &mut bevy_phong::headless::HeadlessRenderer,
+    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
@@ -198,7 +199,7 @@ fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
 #[test]
 fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
     use bevy::image::{CompressedImageFormatSupport, CompressedImageFormats};
-    use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, headless::cpu_only_plugins};
+    use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, tools::headless::cpu_only_plugins};
     // No GPU at all: the CPU renderer on an app without a render backend.
     let mut app = App::new();
     app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
@@ -229,7 +230,7 @@ fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
         app.update();
         let raster = scene_from_world(app.world_mut(), camera, width, height).unwrap();
         // A pixel of the floor in front of the table.
-        let trace = bevy_phong::reference::raster::trace(&raster, 160, 150).expect("the floor");
+        let trace = bevy_phong::tools::scanline::trace(&raster, 160, 150).expect("the floor");
         let text = trace.to_string();
         println!("{text}");
         for part in [
@@ -258,10 +259,12 @@ mod walk {
     //! `(xs / 8 - 1, 1 - ys / 8, -1)`.
 
     use bevy::math::{Mat4, Vec2, Vec3};
-    use bevy_phong::reference::{
-        self, Light, LightKind, Lighting, Material, PhongInterpolation, ShadingMode, SpecularModel,
-        Toggles, ViewerModel,
-        raster::{
+    use bevy_phong::{
+        reference::{
+            self, Light, LightKind, Lighting, Material, PhongInterpolation, ShadingMode,
+            SpecularModel, Toggles, ViewerModel,
+        },
+        tools::scanline::{
             RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, render, trace,
         },
     };
@@ -600,7 +603,7 @@ mod walk {
                     let slides = reference::scanline_interpolate(t.screen, vertices, p)
                         .expect("the pixel is inside the triangle");
                     let barycentric =
-                        reference::barycentric_interpolate(t.screen, vertices, p).unwrap();
+                        crate::shading::barycentric_interpolate(t.screen, vertices, p).unwrap();
                     assert!(
                         (walked - slides).abs().max_element() < 1e-4,
                         "walk {walked} vs slides {slides}"

@@ -6,7 +6,7 @@ use bevy_phong::{
     PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
     prelude::Attenuation,
     reference::{self, LightKind},
-    sanitize::Sanitizer,
+    tools::sanitize::Sanitizer,
 };
 
 const SPACE: PhongColorSpace = PhongColorSpace::Linear;

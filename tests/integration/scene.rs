@@ -4,10 +4,8 @@
 use bevy::{asset::AssetPlugin, prelude::*};
 use bevy_phong::{
     prelude::*,
-    scene::{
-        PhongSceneInstance, PhongSceneRootSpawned, SceneError, SceneLight, SceneMesh,
-        mark_reloaded_phong_scenes, spawn_phong_scenes,
-    },
+    scene::{PhongSceneInstance, PhongSceneRootSpawned, SceneError, SceneLight, SceneMesh},
+    tools::systems::{mark_reloaded_phong_scenes, spawn_phong_scenes},
 };
 
 use crate::assert_close3;
@@ -657,7 +655,7 @@ fn the_many_lights_scene_puts_its_bulbs_in_a_light_grid() {
             .iter()
             .all(|l| l.range == 1.1 && l.smooth_range)
     );
-    let mut grid = bevy_phong::render::LightGrid::default();
+    let mut grid = bevy_phong::tools::gpu::LightGrid::default();
     gathered.build_grid(&mut grid, &mut Vec::new());
     assert_ne!(grid.dims, UVec3::ZERO);
     // Bulbs 0.35 above the floor reach sqrt(1.1^2 - 0.35^2) = 1.04 along it:
@@ -863,6 +861,75 @@ fn fog_in_a_scene_file_becomes_bevys_fog() {
 }
 
 #[test]
+fn every_fog_falloff_reads_from_a_file_and_crosses_to_bevy_and_back() {
+    // One enum for the reference and the files (`reference::fog::FogFalloff`),
+    // Bevy's beside it: each variant written in a file, turned into Bevy's
+    // `DistanceFog` and back must be the variant with the file's numbers.
+    use bevy::pbr::FogFalloff as Bevy;
+    use bevy_phong::reference::fog::FogFalloff;
+    let cases = [
+        (
+            "Linear(start: 5, end: 20)",
+            FogFalloff::Linear {
+                start: 5.0,
+                end: 20.0,
+            },
+        ),
+        (
+            "Exponential(density: 0.25)",
+            FogFalloff::Exponential { density: 0.25 },
+        ),
+        (
+            "ExponentialSquared(density: 0.5)",
+            FogFalloff::ExponentialSquared { density: 0.5 },
+        ),
+        (
+            "Atmospheric(extinction: (0.1, 0.2, 0.3), inscattering: (0.4, 0.5, 0.75))",
+            FogFalloff::Atmospheric {
+                extinction: Vec3::new(0.1, 0.2, 0.3),
+                inscattering: Vec3::new(0.4, 0.5, 0.75),
+            },
+        ),
+    ];
+    for (text, expected) in cases {
+        let scene =
+            PhongScene::from_ron(&format!("(fog: Some(color: (1, 1, 1), falloff: {text}))"))
+                .unwrap_or_else(|e| panic!("{text}: {e}"));
+        let fog = scene.fog.expect("fog");
+        assert_eq!(fog.falloff, expected, "{text}");
+        let bevy = fog.to_component().falloff;
+        let same_in_bevy = match (&bevy, expected) {
+            (Bevy::Linear { start, end }, FogFalloff::Linear { start: s, end: e }) => {
+                (*start, *end) == (s, e)
+            }
+            (Bevy::Exponential { density }, FogFalloff::Exponential { density: d })
+            | (
+                Bevy::ExponentialSquared { density },
+                FogFalloff::ExponentialSquared { density: d },
+            ) => *density == d,
+            (
+                Bevy::Atmospheric {
+                    extinction,
+                    inscattering,
+                },
+                FogFalloff::Atmospheric {
+                    extinction: e,
+                    inscattering: i,
+                },
+            ) => (*extinction, *inscattering) == (e, i),
+            _ => false,
+        };
+        assert!(same_in_bevy, "{text} became {bevy:?}");
+        assert_eq!(FogFalloff::from(&bevy), expected, "{text} back from Bevy");
+    }
+    // A negative extinction is refused like a negative density.
+    let problem = the_problem(
+        "(fog: Some(color: (1, 1, 1), falloff: Atmospheric(extinction: (-1, 0, 0), inscattering: (0, 0, 0))))",
+    );
+    assert!(problem.contains("densities >= 0"), "{problem}");
+}
+
+#[test]
 fn an_optional_colour_is_written_as_some_of_its_channels() {
     // RON's unwrapped newtype variants: `Some(r, g, b)`, as `every_field`
     // says; `Some((r, g, b))` is a syntax error.
@@ -988,4 +1055,62 @@ fn a_captured_scene_has_the_values_changed_at_run_time() {
     // What is written reads back as the captured scene.
     let back = PhongScene::from_ron(&captured.to_ron().unwrap()).unwrap();
     assert_eq!(back, captured);
+}
+
+#[test]
+fn a_material_crosses_a_file_and_back_with_every_value() {
+    // Every field away from its default, in a literal without `..default()`
+    // (a field added to the material must be added here too, and the file
+    // format must carry it for the last assertion to hold). The maps are
+    // handles, which a file holds as paths: none here, their paths below.
+    use bevy_phong::{reference::color_index::ColorIndices, scene::SceneMaterial};
+    let material = PhongMaterial {
+        ambient: Color::srgb(0.125, 0.25, 0.375),
+        diffuse: Color::srgb(0.5, 0.625, 0.75),
+        specular: Color::srgb(0.875, 0.0625, 0.1875),
+        shininess: 7.5,
+        emissive: Color::srgb(0.3125, 0.4375, 0.5625),
+        diffuse_texture: None,
+        normal_map: None,
+        emissive_texture: None,
+        specular_texture: None,
+        alpha_cutoff: Some(0.25),
+        specular_model: SpecularModel::Blinn,
+        double_sided: true,
+        color_indices: ColorIndices {
+            ambient: 3.0,
+            diffuse: 9.0,
+            specular: 20.0,
+        },
+        shading: ShadingMode::Flat,
+        flat_vertex_normals: true,
+        pinned: PinnedShading {
+            viewer: Some(ViewerModel::Infinite),
+            interpolation: Some(PhongInterpolation::Perspective),
+        },
+    };
+    assert_ne!(material, PhongMaterial::default());
+    let mut file = SceneMaterial::from(&material);
+    file.texture = Some("textures/checker.png".into());
+    file.normal_map = Some("textures/normal.png".into());
+    file.emissive_texture = Some("textures/glow.png".into());
+    file.specular_texture = Some("textures/shine.png".into());
+    let scene = PhongScene {
+        materials: [("m".to_string(), file)].into_iter().collect(),
+        ..default()
+    };
+    let text = scene.to_ron().expect("writes");
+    let read = PhongScene::from_ron(&text).unwrap_or_else(|e| panic!("{e}\n{text}"));
+    let read = &read.materials["m"];
+    assert_eq!(read.to_material_values(), material, "{text}");
+    let paths: Vec<_> = read.map_paths().into_iter().map(|(_, p)| p).collect();
+    assert_eq!(
+        paths,
+        [
+            Some("textures/checker.png"),
+            Some("textures/normal.png"),
+            Some("textures/glow.png"),
+            Some("textures/shine.png"),
+        ]
+    );
 }

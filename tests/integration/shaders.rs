@@ -33,9 +33,10 @@ use bevy_phong::{
     ColorMode, DebugView, PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin,
     PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel, ViewerModel,
     material::PHONG_MATERIAL_SHADER_PATH,
-    render::{
-        CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
-        LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, SHADER_IMPORT_PATHS,
+    render::SHADER_IMPORT_PATHS,
+    tools::gpu::{
+        self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
+        GpuPhongPalette, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
     },
 };
 use naga::valid::Capabilities;
@@ -139,7 +140,7 @@ fn device_capabilities() -> Option<Capabilities> {
         }
         None => panic!(
             "{}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1.",
-            bevy_phong::headless::NO_ADAPTER_HELP
+            bevy_phong::tools::headless::NO_ADAPTER_HELP
         ),
     }
 }
@@ -886,61 +887,49 @@ fn wgsl_constants_are_the_rust_values() {
         render::UNIFORM_BUFFERS
     );
     for (name, value) in [
-        ("PHONG_KIND_POINT", render::KIND_POINT),
-        ("PHONG_KIND_DIRECTIONAL", render::KIND_DIRECTIONAL),
-        ("PHONG_KIND_SPOT", render::KIND_SPOT),
-        ("PHONG_FLAG_AMBIENT", render::flags::AMBIENT),
-        ("PHONG_FLAG_DIFFUSE", render::flags::DIFFUSE),
-        ("PHONG_FLAG_SPECULAR", render::flags::SPECULAR),
-        ("PHONG_FLAG_EMISSIVE", render::flags::EMISSIVE),
-        ("PHONG_FLAG_TWO_SIDED", render::flags::TWO_SIDED),
-        ("PHONG_FLAG_DISPLAY_SPACE", render::flags::DISPLAY_SPACE),
-        ("PHONG_FLAG_INFINITE_VIEWER", render::flags::INFINITE_VIEWER),
-        ("PHONG_FLAG_SHADOWS", render::flags::SHADOWS),
-        ("PHONG_SHADOW_INDEX_MASK", render::shadow_word::INDEX_MASK),
-        (
-            "PHONG_SHADOW_SOURCE_SHIFT",
-            render::shadow_word::SOURCE_SHIFT,
-        ),
-        ("PHONG_SHADOW_SOURCE_CUBE", render::shadow_word::SOURCE_CUBE),
-        ("PHONG_SHADOW_SOURCE_SPOT", render::shadow_word::SOURCE_SPOT),
+        ("PHONG_KIND_POINT", gpu::KIND_POINT),
+        ("PHONG_KIND_DIRECTIONAL", gpu::KIND_DIRECTIONAL),
+        ("PHONG_KIND_SPOT", gpu::KIND_SPOT),
+        ("PHONG_FLAG_AMBIENT", gpu::flags::AMBIENT),
+        ("PHONG_FLAG_DIFFUSE", gpu::flags::DIFFUSE),
+        ("PHONG_FLAG_SPECULAR", gpu::flags::SPECULAR),
+        ("PHONG_FLAG_EMISSIVE", gpu::flags::EMISSIVE),
+        ("PHONG_FLAG_TWO_SIDED", gpu::flags::TWO_SIDED),
+        ("PHONG_FLAG_DISPLAY_SPACE", gpu::flags::DISPLAY_SPACE),
+        ("PHONG_FLAG_INFINITE_VIEWER", gpu::flags::INFINITE_VIEWER),
+        ("PHONG_FLAG_SHADOWS", gpu::flags::SHADOWS),
+        ("PHONG_SHADOW_INDEX_MASK", gpu::shadow_word::INDEX_MASK),
+        ("PHONG_SHADOW_SOURCE_SHIFT", gpu::shadow_word::SOURCE_SHIFT),
+        ("PHONG_SHADOW_SOURCE_CUBE", gpu::shadow_word::SOURCE_CUBE),
+        ("PHONG_SHADOW_SOURCE_SPOT", gpu::shadow_word::SOURCE_SPOT),
         (
             "PHONG_SHADOW_SOURCE_DIRECTIONAL",
-            render::shadow_word::SOURCE_DIRECTIONAL,
+            gpu::shadow_word::SOURCE_DIRECTIONAL,
         ),
-        ("PHONG_SHADOW_SLOT_SHIFT", render::shadow_word::SLOT_SHIFT),
-        (
-            "PHONG_SHADOW_CASTER_SHIFT",
-            render::shadow_word::CASTER_SHIFT,
-        ),
-        (
-            "PHONG_MAX_SHADOW_CASTERS",
-            render::MAX_SHADOW_CASTERS as u32,
-        ),
-        ("PHONG_SHADOW_CASTS", render::shadow_word::CASTS),
+        ("PHONG_SHADOW_SLOT_SHIFT", gpu::shadow_word::SLOT_SHIFT),
+        ("PHONG_SHADOW_CASTER_SHIFT", gpu::shadow_word::CASTER_SHIFT),
+        ("PHONG_MAX_SHADOW_CASTERS", gpu::MAX_SHADOW_CASTERS as u32),
+        ("PHONG_SHADOW_CASTS", gpu::shadow_word::CASTS),
         (
             "PHONG_DEBUG_VISIBILITY",
-            render::debug_view_id(DebugView::Visibility),
+            gpu::debug_view_id(DebugView::Visibility),
         ),
         (
             "PHONG_DEBUG_NORMALS",
-            render::debug_view_id(DebugView::Normals),
+            gpu::debug_view_id(DebugView::Normals),
         ),
-        (
-            "PHONG_DEBUG_N_DOT_L",
-            render::debug_view_id(DebugView::NDotL),
-        ),
+        ("PHONG_DEBUG_N_DOT_L", gpu::debug_view_id(DebugView::NDotL)),
         (
             "PHONG_DEBUG_ATTENUATION",
-            render::debug_view_id(DebugView::Attenuation),
+            gpu::debug_view_id(DebugView::Attenuation),
         ),
         (
             "PHONG_DEBUG_SPECULAR",
-            render::debug_view_id(DebugView::Specular),
+            gpu::debug_view_id(DebugView::Specular),
         ),
         (
             "PHONG_DEBUG_LIGHT_COUNT",
-            render::debug_view_id(DebugView::LightCount),
+            gpu::debug_view_id(DebugView::LightCount),
         ),
         (
             "PHONG_DEBUG_HEAT_MAP_FULL",
@@ -967,11 +956,11 @@ fn wgsl_constants_are_the_rust_values() {
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
-    let mut ids: Vec<u32> = DebugView::ALL.map(render::debug_view_id).to_vec();
+    let mut ids: Vec<u32> = DebugView::ALL.map(gpu::debug_view_id).to_vec();
     ids.sort();
     ids.dedup();
     assert_eq!(ids, [0, 1, 2, 3, 4, 5, 6]);
-    assert_eq!(render::debug_view_id(DebugView::Off), 0);
+    assert_eq!(gpu::debug_view_id(DebugView::Off), 0);
     // The bindings module gets the same, and the two use every one of them.
     let bindings = &app_shaders().modules["bevy_phong::bindings"];
     assert_eq!(bindings.shader_defs, types.shader_defs);
@@ -1072,4 +1061,94 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
             .any(|(_, space, _)| matches!(space, naga::AddressSpace::Storage { .. })),
         "a storage buffer on the uniform path: {crate_globals:?}"
     );
+}
+
+/// The binding numbers are written in three places: the `AsBindGroup`
+/// attributes on `PhongMaterial` (`#[uniform(0)]`, `#[texture(1)]`, ...),
+/// the shared buffers' bindings that the uniform path turns from storage into
+/// uniform (`render/shared_buffers.rs`), and `phong_bindings.wgsl`'s
+/// `@binding(N)`. The material's layout, as Bevy builds it from the first two
+/// on the device the tests run on, must be what the WGSL declares in the
+/// material's group: the same numbers, each the same kind of resource.
+#[test]
+fn the_material_layout_is_what_the_wgsl_binds() {
+    use bevy::render::{
+        render_resource::{AsBindGroup, BindingType, BufferBindingType},
+        renderer::RenderDevice,
+    };
+    let Some(capabilities) = device_capabilities() else {
+        return;
+    };
+    let Some(r) = crate::plugin::or_skip(bevy_phong::tools::headless::HeadlessRenderer::new(8, 8))
+    else {
+        return;
+    };
+    let device = r.world().resource::<RenderDevice>();
+    let mut rust: Vec<(u32, &str)> = PhongMaterial::bind_group_layout_entries(device, false)
+        .iter()
+        .map(|entry| {
+            let kind = match entry.ty {
+                BindingType::Buffer {
+                    ty: BufferBindingType::Uniform,
+                    ..
+                } => "uniform",
+                BindingType::Buffer {
+                    ty: BufferBindingType::Storage { .. },
+                    ..
+                } => "storage",
+                BindingType::Texture { .. } => "texture",
+                BindingType::Sampler(_) => "sampler",
+                _ => "other",
+            };
+            (entry.binding, kind)
+        })
+        .collect();
+    rust.sort();
+
+    // The bindings module as the shader itself (so that nothing it declares
+    // is pruned as unused), with the defs the plugin gives it.
+    let shaders = app_shaders();
+    let bindings = &shaders.modules["bevy_phong::bindings"];
+    let mut defs: HashMap<String, ShaderDefValue> = gpu::shader_constant_defs()
+        .into_iter()
+        .map(|def| match def {
+            ShaderDefVal::Bool(name, on) => (name, ShaderDefValue::Bool(on)),
+            ShaderDefVal::Int(name, value) => (name, ShaderDefValue::Int(value)),
+            ShaderDefVal::UInt(name, value) => (name, ShaderDefValue::UInt(value)),
+        })
+        .collect();
+    defs.insert("MATERIAL_BIND_GROUP".into(), ShaderDefValue::UInt(3));
+    let module = compose_and_validate(
+        shaders,
+        bindings.source.as_str(),
+        &bindings.path,
+        defs,
+        capabilities,
+    );
+    let mut wgsl: Vec<(u32, &str)> = module
+        .global_variables
+        .iter()
+        .filter_map(|(_, var)| {
+            let binding = var.binding.as_ref().filter(|b| b.group == 3)?;
+            let kind = match var.space {
+                naga::AddressSpace::Uniform => "uniform",
+                naga::AddressSpace::Storage { .. } => "storage",
+                naga::AddressSpace::Handle => match module.types[var.ty].inner {
+                    naga::TypeInner::Image { .. } => "texture",
+                    naga::TypeInner::Sampler { .. } => "sampler",
+                    _ => "other",
+                },
+                _ => "other",
+            };
+            Some((binding.binding, kind))
+        })
+        .collect();
+    wgsl.sort();
+    assert_eq!(
+        rust, wgsl,
+        "PhongMaterial's layout (left) against the WGSL (right)"
+    );
+    // 12 bindings: the material, three shared buffers, four maps with
+    // their samplers.
+    assert_eq!(rust.len(), 12);
 }

@@ -4,12 +4,63 @@
 use bevy::{pbr::EntitiesNeedingSpecialization, prelude::*};
 use bevy_phong::{
     PhongSceneKey,
-    headless::cpu_only_plugins,
     prelude::*,
     reference::{self, *},
+    tools::headless::cpu_only_plugins,
 };
 
 use crate::{assert_close3, reference::white_material};
+
+// Pixel-level compositions of the reference's formulas that only these
+// tests (and `raster`'s) use: they live here, not in the library.
+
+/// Screen-space barycentric interpolation of `values` at `p` (inside or not).
+pub(crate) fn barycentric_interpolate(
+    screen: [Vec2; 3],
+    values: [Vec3; 3],
+    p: Vec2,
+) -> Option<Vec3> {
+    let w = screen_barycentric(screen, p)?;
+    Some(w.x * values[0] + w.y * values[1] + w.z * values[2])
+}
+
+/// Gouraud shading of the pixel `p`: the vertex colours, interpolated along
+/// the scan line.
+pub(crate) fn gouraud_pixel(
+    material: &reference::Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    eye: impl Into<Viewer>,
+    front_facing: bool,
+    p: Vec2,
+) -> Option<Vec3> {
+    let colors = gouraud_vertex_colors(material, lights, lighting, vertices, eye, front_facing);
+    scanline_interpolate(vertices.map(|v| v.screen), colors, p)
+}
+
+/// Phong shading of the pixel `p`: the normal interpolated along the scan
+/// line and renormalized; the world position (given, e.g. by the
+/// perspective-correct interpolation the GPU uses for it) shaded with it.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn phong_pixel(
+    material: &reference::Material,
+    lights: &[Light],
+    lighting: &Lighting,
+    vertices: &[TriangleVertex; 3],
+    world_position: Vec3,
+    eye: impl Into<Viewer>,
+    front_facing: bool,
+    p: Vec2,
+) -> Option<Vec3> {
+    let normal = scanline_interpolate(vertices.map(|v| v.screen), vertices.map(|v| v.normal), p)?;
+    let point = SurfacePoint {
+        position: world_position,
+        normal,
+        front_facing,
+    };
+    Some(shade(material, lights, lighting, &point, eye, Vec3::ONE))
+}
 
 /// The course's configuration: V1 = (0, 4), V2 = (2, 0), V3 = (4, 4), vertex 2
 /// shared by the two edges every scan line between y = 0 and 4 crosses.

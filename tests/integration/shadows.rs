@@ -356,7 +356,7 @@ mod gpu {
     //! The GPU's shadow maps against the CPU renderer's shadow rays, on the
     //! committed shadow scenes and the room, in every mode.
 
-    use bevy_phong::{DebugView, ShadingMode, headless::Frame, scene::PhongScene};
+    use bevy_phong::{DebugView, ShadingMode, scene::PhongScene, tools::headless::Frame};
 
     use crate::raster::both_of;
 
@@ -469,7 +469,7 @@ mod gpu {
 
     /// One frame of `scene` in `mode` showing `view`, on both renderers.
     fn scene_in_mode(
-        r: &mut bevy_phong::headless::HeadlessRenderer,
+        r: &mut bevy_phong::tools::headless::HeadlessRenderer,
         scene: &PhongScene,
         mode: ShadingMode,
         view: DebugView,
@@ -607,7 +607,7 @@ mod gpu {
         };
         let scene = PhongScene::from_ron(SCENES[0].1).unwrap();
         crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
-        let stand_ins = |r: &mut bevy_phong::headless::HeadlessRenderer, shadows: bool| {
+        let stand_ins = |r: &mut bevy_phong::tools::headless::HeadlessRenderer, shadows: bool| {
             r.world_mut().resource_mut::<LightingToggles>().0.shadows = shadows;
             let frame = r.render().expect("a frame");
             let world = r.world_mut();
@@ -631,7 +631,9 @@ mod gpu {
     #[test]
     fn the_trace_names_what_blocks_each_light() {
         use bevy::prelude::*;
-        use bevy_phong::{PhongPlugin, headless::cpu_only_plugins, raster::trace_pixel};
+        use bevy_phong::{
+            PhongPlugin, tools::headless::cpu_only_plugins, tools::world_raster::trace_pixel,
+        };
         // No GPU: the CPU renderer's trace on an app without a render backend.
         let mut app = App::new();
         app.add_plugins((cpu_only_plugins(), PhongPlugin::default()));
@@ -661,7 +663,7 @@ mod gpu {
         // sphere's centre (-0.8, 0.9, 0) meets the floor (t = 3 / 2.1 along
         // (-2.3, -2.1, -1)). Its pixel, through the camera:
         let projection = scene.camera.projection();
-        let raster_camera = bevy_phong::reference::raster::RasterCamera {
+        let raster_camera = bevy_phong::tools::scanline::RasterCamera {
             world_from_view: scene.camera.transform().to_matrix(),
             fov_y: projection.fov,
             near: projection.near,

@@ -10,7 +10,7 @@
 //! | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
 //! | a material with `flat_vertex_normals` on a mesh whose triangles' first vertex has another normal than the face's (a smooth mesh) | flat shading per vertex lights each such face with that vertex's normal, not the face's: use [`normals::with_face_normals`](crate::normals::with_face_normals) |
 //! | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
-//! | a light at a NaN or infinite position | the light is left out ([`crate::sanitize`]) |
+//! | a light at a NaN or infinite position | the light is left out ([`crate::tools::sanitize`]) |
 //!
 //! Each case is reported once: per mesh asset (until it changes) for the
 //! mesh's own data, per entity (until its transform changes again) for the

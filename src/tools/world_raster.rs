@@ -20,21 +20,21 @@ use bevy::{
         Indices, PrimitiveTopology, VertexAttributeValues,
         skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
     },
-    pbr::{DistanceFog, FogFalloff},
+    pbr::DistanceFog,
     platform::collections::HashMap,
     prelude::*,
 };
 
 use crate::{
     ColorIndexPalette, ColorMode, PhongGatheredLights, PhongMaterial, PhongShading,
-    reference::raster::{
+    reference::visibility::{Cutout, OccluderId, Occluders},
+    reference::{self, fog::Fog},
+    settings::PhongColorSpace,
+    tools::sanitize::Sanitizer,
+    tools::scanline::{
         RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
         TextureAddress,
     },
-    reference::visibility::{Cutout, OccluderId, Occluders},
-    reference::{self, fog::Fog},
-    sanitize::Sanitizer,
-    settings::PhongColorSpace,
 };
 
 /// Why a world could not be turned into a [`RasterScene`].
@@ -311,16 +311,16 @@ fn occluders(
 /// The equation at pixel `(x, y)` of a `width` × `height` image of what
 /// `camera` sees, as the CPU scan-line renderer draws it: the triangle, the
 /// scan line's interpolation, the equation term by term and the bytes
-/// ([`reference::raster::trace`]). `None` where no triangle covers the pixel.
+/// ([`scanline::trace`](crate::tools::scanline::trace)). `None` where no triangle covers the pixel.
 /// What the room's probe (key `P`) shows.
 pub fn trace_pixel(
     world: &mut World,
     camera: Entity,
     (width, height): (u32, u32),
     (x, y): (u32, u32),
-) -> Result<Option<reference::raster::PixelTrace>, RasterError> {
+) -> Result<Option<crate::tools::scanline::PixelTrace>, RasterError> {
     let scene = scene_from_world(world, camera, width, height)?;
-    Ok(reference::raster::trace(&scene, x, y))
+    Ok(crate::tools::scanline::trace(&scene, x, y))
 }
 
 /// The camera and the clear colour's bytes.
@@ -486,20 +486,7 @@ fn raster_texture(image: &Image) -> Option<RasterTexture> {
 /// The camera's `DistanceFog` in the working colour space.
 fn raster_fog(world: &World, camera: Entity, space: PhongColorSpace) -> Option<Fog> {
     let fog = world.get::<DistanceFog>(camera)?;
-    let falloff = match fog.falloff.clone() {
-        FogFalloff::Linear { start, end } => reference::fog::FogFalloff::Linear { start, end },
-        FogFalloff::Exponential { density } => reference::fog::FogFalloff::Exponential { density },
-        FogFalloff::ExponentialSquared { density } => {
-            reference::fog::FogFalloff::ExponentialSquared { density }
-        }
-        FogFalloff::Atmospheric {
-            extinction,
-            inscattering,
-        } => reference::fog::FogFalloff::Atmospheric {
-            extinction,
-            inscattering,
-        },
-    };
+    let falloff = reference::fog::FogFalloff::from(&fog.falloff);
     Some(Fog {
         color: space.rgb(fog.color),
         alpha: fog.color.alpha(),

@@ -201,7 +201,7 @@ pub fn wait_for_assets(app: &mut App, handles: &[UntypedHandle]) -> Result<(), H
 
 /// [`default_plugins`] without a GPU backend: the assets load, the lights
 /// are gathered and the materials resolved, nothing is rendered. For the
-/// CPU renderer ([`reference::raster`](crate::reference::raster)) on a
+/// CPU renderer ([`reference::raster`](crate::tools::scanline)) on a
 /// machine without a Vulkan adapter.
 pub fn cpu_only_plugins() -> PluginGroupBuilder {
     let plugins = default_plugins().set(RenderPlugin {
@@ -268,8 +268,8 @@ impl HeadlessRenderer {
     }
 
     /// A renderer around an app you assembled and have not finished yet:
-    /// [`default_plugins`] and a [`PhongPlugin`], added in either order, and
-    /// whatever else you need.
+    /// [`default_plugins`] and, after them, a [`PhongPlugin`], and whatever
+    /// else you need.
     pub fn from_app(mut app: App, width: u32, height: u32) -> Result<Self, HeadlessError> {
         find_adapter()?;
         while app.plugins_state() == PluginsState::Adding {
@@ -421,8 +421,8 @@ impl HeadlessRenderer {
     }
 }
 
-impl From<crate::reference::raster::RasterImage> for Frame {
-    fn from(image: crate::reference::raster::RasterImage) -> Self {
+impl From<crate::tools::scanline::RasterImage> for Frame {
+    fn from(image: crate::tools::scanline::RasterImage) -> Self {
         Self {
             width: image.width,
             height: image.height,

@@ -41,7 +41,7 @@ use core::fmt;
 
 use bevy::math::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
-use super::{
+use crate::reference::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
     Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
@@ -268,22 +268,22 @@ pub struct RasterScene {
     /// The bytes of pixels no triangle covers.
     pub clear: [u8; 4],
     /// Fog over everything drawn, by the distance from the eye
-    /// ([`super::fog`]); `None`: none.
+    /// ([`crate::reference::fog`]); `None`: none.
     pub fog: Option<Fog>,
-    /// Colour-index mode ([`super::color_index`]) with this palette (in the
+    /// Colour-index mode ([`crate::reference::color_index`]) with this palette (in the
     /// working colour space); `None`: RGBA mode. Texture maps are not
     /// applied in colour-index mode.
     pub palette: Option<Vec<Vec3>>,
-    /// A debug view ([`super::debug`]) instead of the picture (it replaces
+    /// A debug view ([`crate::reference::debug`]) instead of the picture (it replaces
     /// both colour modes; written as it is, without fog). Its light count is
     /// every light of the scene: this renderer walks them all.
     pub debug_view: DebugView,
     /// The camera.
     pub camera: RasterCamera,
     /// The triangles that cast shadows, for the shadow rays of the lights
-    /// whose `shadows` is on ([`super::visibility`]).
+    /// whose `shadows` is on ([`crate::reference::visibility`]).
     pub occluders: Occluders,
-    /// What each [`OccluderId::object`](super::visibility::OccluderId::object)
+    /// What each [`OccluderId::object`](crate::reference::visibility::OccluderId::object)
     /// is called (for [`trace`]).
     pub occluder_names: Vec<String>,
 }
@@ -523,7 +523,7 @@ fn vertex_stage(
     let viewer = scene.viewer_of(m);
     let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
     // With shadows, the shadow slots' direct terms leave the colours for
-    // their factors (`super::visibility::VERTEX_SHADOW_SLOTS`).
+    // their factors (`crate::reference::visibility::VERTEX_SHADOW_SLOTS`).
     let slots = gouraud_shadow_slots(scene, object);
     let base_lights = without_slot_direct_terms(&scene.lights, &slots);
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
@@ -656,8 +656,10 @@ fn vertex_stage(
                 .copy_from_slice(&values);
         }
     }
-    let face_normal =
-        super::normalize_or((world[1] - world[0]).cross(world[2] - world[0]), Vec3::ZERO);
+    let face_normal = crate::reference::normalize_or(
+        (world[1] - world[0]).cross(world[2] - world[0]),
+        Vec3::ZERO,
+    );
     Some((vertices, face_normal, world[0], Layout { shading_linear }))
 }
 
@@ -1005,7 +1007,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     // As the equation uses them: in display space, sRGB-encoded.
     let working = |texel: Vec3| {
         if scene.display_space {
-            texel.map(super::linear_to_srgb)
+            texel.map(crate::reference::linear_to_srgb)
         } else {
             texel
         }
@@ -1085,7 +1087,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                     terms.ambient_diffuse += slot.ambient_diffuse;
                     terms.specular += slot.specular;
                 }
-                super::gouraud_textured_color(terms, texels)
+                crate::reference::gouraud_textured_color(terms, texels)
             } else {
                 let color = f.shading(tri.layout, if front { 0 } else { 1 });
                 match slot {
@@ -1107,7 +1109,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 && scene.palette.is_none()
                 && let Some(map) = sample(m.normal_map)
             {
-                normal = super::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
+                normal = crate::reference::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
             }
             let point = SurfacePoint {
                 position,
