@@ -52,7 +52,7 @@ impl Default for PhongLightGizmos {
 
 /// Draws the Phong lights' gizmos (see the module docs).
 ///
-/// Systems: `PostUpdate`, after transform propagation: [`draw_phong_light_gizmos`].
+/// Systems: `PostUpdate`, after transform propagation: `draw_phong_light_gizmos`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PhongLightGizmoPlugin;
 

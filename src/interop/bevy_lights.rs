@@ -119,7 +119,7 @@ pub struct BridgedLight;
 /// module docs). Add it after [`PhongPlugin`](crate::PhongPlugin).
 ///
 /// Systems (`PostUpdate`, before [`PhongSystems::GatherLights`]):
-/// [`bridge_bevy_lights`], [`bridge_bevy_ambient`].
+/// `bridge_bevy_lights`, `bridge_bevy_ambient`.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PhongBevyLightsPlugin;
 

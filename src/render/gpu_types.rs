@@ -331,7 +331,7 @@ impl GpuPhongLight {
 }
 
 /// The whole light buffer: scene-wide values, where the
-/// [`LightGrid`](super::LightGrid) is, then the lights.
+/// [`LightGrid`](crate::tools::gpu::LightGrid) is, then the lights.
 #[derive(ShaderType, Debug, Clone, PartialEq, Default)]
 pub struct GpuPhongLights {
     /// `I_AL`, the global ambient light, in the working colour space.

@@ -6,7 +6,7 @@
 //! [`PhongPlugin::max_lights`](crate::PhongPlugin::max_lights), so its GPU
 //! allocation never changes and the material bind groups that point at it
 //! stay valid; it is rewritten in place only when the gathered data changes.
-//! A second buffer of fixed size holds a [`LightGrid`]: world-space cells,
+//! A second buffer of fixed size holds a [`LightGrid`](crate::tools::gpu::LightGrid): world-space cells,
 //! each listing the lights that reach into it, so that a surface point loops
 //! over the lights near it instead of all of them.
 

@@ -10,7 +10,7 @@
 //!
 //! ```no_run
 //! use bevy::prelude::*;
-//! use bevy_phong::{headless::HeadlessRenderer, prelude::*};
+//! use bevy_phong::{prelude::*, tools::headless::HeadlessRenderer};
 //!
 //! let mut renderer = HeadlessRenderer::new(320, 240).expect("a Vulkan adapter");
 //! let world = renderer.world_mut();
@@ -201,7 +201,7 @@ pub fn wait_for_assets(app: &mut App, handles: &[UntypedHandle]) -> Result<(), H
 
 /// [`default_plugins`] without a GPU backend: the assets load, the lights
 /// are gathered and the materials resolved, nothing is rendered. For the
-/// CPU renderer ([`reference::raster`](crate::tools::scanline)) on a
+/// CPU renderer ([`scanline`](crate::tools::scanline)) on a
 /// machine without a Vulkan adapter.
 pub fn cpu_only_plugins() -> PluginGroupBuilder {
     let plugins = default_plugins().set(RenderPlugin {

@@ -1,4 +1,4 @@
-//! The CPU scan-line renderer ([`reference::raster`]) on a Bevy world: what
+//! The CPU scan-line renderer ([`scanline`](super::scanline)) on a Bevy world: what
 //! a camera sees drawn with [`PhongMaterial`], lit by the gathered lights, as
 //! a [`RasterScene`] to render on the CPU and compare with the GPU.
 //!
