@@ -2,7 +2,7 @@
 # Builds the room for the browser: a folder with index.html, the room as
 # WebAssembly and its assets, which any static file server can serve.
 #
-#   bash web/build.sh [webgl2|webgpu] [PROFILE]   # default webgl2, web
+#   bash web/build.sh [webgl2|webgpu] [PROFILE]   # default webgl2, release
 #   python3 -m http.server 8000 --bind 127.0.0.1 --directory target/web/webgl2
 #
 # then open http://127.0.0.1:8000/. The WebGL2 build lights through uniform
@@ -13,10 +13,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-webgl2}
-# Cargo's profile: `web` (Cargo.toml: small, what a visitor should get) by
-# default; `release` builds faster and shares its build with other release
-# builds of the room.
-profile=${2:-web}
+# Cargo's profile: `release` by default (what CI's browser tests check);
+# `web` (Cargo.toml) makes a smaller page (33 MB of WebAssembly, 8.9 MB
+# gzipped, against 59 and 13) but builds for half an hour, and its page has
+# not passed the browser test yet.
+profile=${2:-release}
 case "$backend" in
 webgl2) features="uniform_buffers,bevy/webgl2,bevy/web" ;;
 webgpu) features="bevy/webgpu,bevy/web" ;;
