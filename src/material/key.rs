@@ -126,6 +126,10 @@ pub struct PhongMaterialKey {
     /// The mesh's vertex normals are its faces' ([`PhongMaterial::flat_vertex_normals`]):
     /// flat shading evaluates the equation per vertex (`PHONG_FLAT_PER_VERTEX`).
     pub flat_vertex_normals: bool,
+    /// The mesh's vertex colours are used where it has them
+    /// (`PHONG_VERTEX_COLORS`, see [`mesh_shader_defs`](Self::mesh_shader_defs));
+    /// `false` with [`PhongMaterial::ignore_vertex_colors`].
+    pub vertex_colors: bool,
     /// The scene-wide settings the material keeps its own value of.
     pub pinned: PinnedShading,
     /// The scene's settings, as the render world resolved them.
@@ -291,17 +295,30 @@ impl PhongMaterialKey {
 
     /// The shader defs that depend on the mesh as well: a normal map is
     /// applied (`PHONG_APPLY_NORMAL_MAP`) in Phong shading of a mesh that has
-    /// tangents.
-    pub fn mesh_shader_defs(&self, mesh_has_tangents: bool) -> Vec<ShaderDefVal> {
+    /// tangents; the vertex colours multiply `K_A` and `K_D`
+    /// (`PHONG_VERTEX_COLORS`) on a mesh that has them, in RGBA mode, in the
+    /// picture (not a debug view), unless the material ignores them.
+    pub fn mesh_shader_defs(
+        &self,
+        mesh_has_tangents: bool,
+        mesh_has_colors: bool,
+    ) -> Vec<ShaderDefVal> {
+        let mut defs = Vec::new();
         if self.normal_mapped
             && self.shading() == ShadingMode::Phong
             && !self.color_index()
             && mesh_has_tangents
         {
-            vec!["PHONG_APPLY_NORMAL_MAP".into()]
-        } else {
-            Vec::new()
+            defs.push("PHONG_APPLY_NORMAL_MAP".into());
         }
+        if self.vertex_colors
+            && mesh_has_colors
+            && !self.color_index()
+            && self.debug_view() == DebugView::Off
+        {
+            defs.push("PHONG_VERTEX_COLORS".into());
+        }
+        defs
     }
 }
 

@@ -142,6 +142,16 @@ pub struct PhongMaterial {
     /// shade each face with a vertex normal instead of the face's: leave it
     /// `false` (the default) there.
     pub flat_vertex_normals: bool,
+    /// Leave the mesh's vertex colours (`Mesh::ATTRIBUTE_COLOR`, glTF's
+    /// `COLOR_0`) out. Default `false`: where the mesh has them, a vertex's
+    /// colour (linear RGBA) multiplies `K_A` and `K_D` (and the alpha) as
+    /// the diffuse texel does, glTF's `baseColor × COLOR_0`
+    /// ([`reference::usable_vertex_color`]). Each mode interpolates it as it
+    /// interpolates the rest: Gouraud lights each vertex with its colour and
+    /// interpolates the lit colour; Phong interpolates the colour and
+    /// multiplies per pixel; flat takes the first (provoking) vertex's.
+    /// Colour-index mode and the debug views do not use them.
+    pub ignore_vertex_colors: bool,
     /// Scene-wide settings this material keeps its own value of (the viewer
     /// model, the interpolation); default: none, the scene's everywhere.
     pub pinned: PinnedShading,
@@ -165,6 +175,7 @@ impl Default for PhongMaterial {
             color_indices: ColorIndices::default(),
             shading: ShadingMode::Phong,
             flat_vertex_normals: false,
+            ignore_vertex_colors: false,
             pinned: PinnedShading::default(),
         }
     }
@@ -239,6 +250,7 @@ impl PhongMaterial {
             alpha_mask: self.alpha_cutoff.is_some(),
             own_shading: self.shading,
             flat_vertex_normals: self.flat_vertex_normals,
+            vertex_colors: !self.ignore_vertex_colors,
             pinned: self.pinned,
             scene: PhongSceneKey::default(),
         }
@@ -384,7 +396,10 @@ impl Material for PhongMaterial {
             descriptor.primitive.cull_mode = None;
         }
         let mut defs = key.shader_defs();
-        defs.extend(key.mesh_shader_defs(layout.0.contains(Mesh::ATTRIBUTE_TANGENT)));
+        defs.extend(key.mesh_shader_defs(
+            layout.0.contains(Mesh::ATTRIBUTE_TANGENT),
+            layout.0.contains(Mesh::ATTRIBUTE_COLOR),
+        ));
         descriptor.vertex.shader_defs.extend(defs.iter().cloned());
         // Which stage a module is composed for (the uniform path's vertex
         // stage walks every light, `phong_shading.wgsl`'s `light_walk`).

@@ -377,6 +377,18 @@ pub fn clamped_pow(x: f32, n: f32) -> f32 {
     }
 }
 
+/// A mesh's vertex colour (linear RGBA) as the equation takes it: a NaN or
+/// infinite component is 1, a negative one 0. The colour's RGB multiplies
+/// `K_A` and `K_D` as a diffuse texel does (glTF's `baseColor × COLOR_0`),
+/// its alpha the material's. The shader does the same.
+pub fn usable_vertex_color(color: bevy::math::Vec4) -> bevy::math::Vec4 {
+    bevy::math::Vec4::from_array(
+        color
+            .to_array()
+            .map(|c| if c.is_finite() { c.max(0.0) } else { 1.0 }),
+    )
+}
+
 /// `v / |v|`, or `fallback` when `|v| < MIN_DISTANCE` or `|v|` is not
 /// finite (a NaN or infinite component). The shader does the same.
 pub fn normalize_or(v: Vec3, fallback: Vec3) -> Vec3 {

@@ -287,6 +287,11 @@ pub struct SceneMaterial {
     /// written).
     #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub flat_vertex_normals: bool,
+    /// The mesh's vertex colours left out
+    /// ([`PhongMaterial::ignore_vertex_colors`]). Default off: a glTF mesh's
+    /// `COLOR_0` multiplies `ambient` and `diffuse` (not written).
+    #[serde(skip_serializing_if = "core::ops::Not::not")]
+    pub ignore_vertex_colors: bool,
     /// Alpha masking ([`PhongMaterial::alpha_cutoff`]): where the diffuse
     /// texture's alpha is below it, the material is not drawn and casts no
     /// shadow. Default none (and not written): opaque.
@@ -345,6 +350,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             color_indices,
             shading,
             flat_vertex_normals,
+            ignore_vertex_colors,
             pinned,
         } = m;
         Self {
@@ -361,6 +367,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             emissive_texture: None,
             specular_texture: None,
             flat_vertex_normals: *flat_vertex_normals,
+            ignore_vertex_colors: *ignore_vertex_colors,
             alpha_cutoff: *alpha_cutoff,
             color_indices: (*color_indices != ColorIndices::default()).then_some(*color_indices),
             pinned: *pinned,

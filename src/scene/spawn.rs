@@ -110,6 +110,7 @@ impl SceneMaterial {
             pinned: self.pinned,
             alpha_cutoff: self.alpha_cutoff,
             flat_vertex_normals: self.flat_vertex_normals,
+            ignore_vertex_colors: self.ignore_vertex_colors,
             diffuse_texture: None,
             normal_map: None,
             emissive_texture: None,

@@ -7,6 +7,7 @@
 //! | a vertex normal that is NaN or infinite | the view direction `V` there (Gouraud: at that vertex; Phong: across the triangles that share it, whose interpolated normal is not finite) |
 //! | a zero vertex normal (not reported: Bevy's cone gives its tip one on purpose) | Phong: nothing changes, the zero only weights the interpolation (the normal is renormalized); Gouraud: `V` at that vertex |
 //! | a zero-area triangle | nothing (the rasterizer covers no pixel); flat shading of a face whose normal is zero uses `V` |
+//! | a vertex colour with a NaN or infinite component | that component is 1 (a negative one, not reported, is 0): [`usable_vertex_color`](crate::reference::usable_vertex_color) |
 //! | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
 //! | a material with `flat_vertex_normals` on a mesh whose triangles' first vertex has another normal than the face's (a smooth mesh) | flat shading per vertex lights each such face with that vertex's normal, not the face's: use [`normals::with_face_normals`](crate::normals::with_face_normals) |
 //! | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
@@ -94,6 +95,17 @@ pub fn mesh_problems(mesh: &Mesh, textured: bool, flat_vertex_normals: bool) -> 
             }
         }
         Some(_) => {}
+    }
+    if let Some(VertexAttributeValues::Float32x4(colors)) = mesh.attribute(Mesh::ATTRIBUTE_COLOR) {
+        let bad = colors
+            .iter()
+            .filter(|c| !Vec4::from_array(**c).is_finite())
+            .count();
+        if bad > 0 {
+            problems.push(format!(
+                "has {bad} vertex colours with a NaN or infinite component: 1 is used for it"
+            ));
+        }
     }
     if textured && mesh.attribute(Mesh::ATTRIBUTE_UV_0).is_none() {
         problems.push("has no UVs but its material a texture: drawn untextured".to_string());

@@ -67,11 +67,15 @@ const GUARD_BAND: f32 = 8.0;
 /// The most varyings a vertex carries: the world position (3) and UV (2),
 /// and Gouraud's three parts for each face (18) with the shadow slots'
 /// factors for each face (16), or Phong's normal and tangent (7).
-const MAX_VARYINGS: usize = 39;
+const MAX_VARYINGS: usize = 43;
 
 /// Where the shadow slots' factors start among Gouraud's shading varyings:
 /// after the colours (two faces, three parts each at most).
 const SLOT_VARYINGS: usize = 18;
+
+/// Where the vertex colour (four values) sits among the shading varyings:
+/// after the shadow slots' factors (two faces, two kinds of four each).
+const COLOR_VARYINGS: usize = SLOT_VARYINGS + 16;
 
 /// A triangle mesh in its object's local space.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -86,6 +90,11 @@ pub struct RasterMesh {
     /// Tangents (`xyz`, handedness in `w`), if the mesh has them (without:
     /// no normal map).
     pub tangents: Option<Vec<Vec4>>,
+    /// Vertex colours (linear RGBA, `Mesh::ATTRIBUTE_COLOR`), if the mesh
+    /// has them: each multiplies `K_A`, `K_D` and the alpha
+    /// ([`crate::reference::usable_vertex_color`]) where the material
+    /// uses them ([`RasterMaterial::vertex_colors`]).
+    pub colors: Option<Vec<Vec4>>,
     /// Three vertex indices per triangle (a triangle list).
     pub indices: Vec<u32>,
 }
@@ -196,6 +205,9 @@ pub struct RasterMaterial {
     /// The interpolation this material pins; `None`: the scene's
     /// ([`RasterScene::interpolation`]).
     pub interpolation: Option<PhongInterpolation>,
+    /// The mesh's vertex colours multiply `K_A` and `K_D` where it has them
+    /// (RGBA mode, the picture); `false`: they are ignored.
+    pub vertex_colors: bool,
 }
 
 /// A mesh of [`RasterScene::meshes`] placed in the world with a material.
@@ -304,6 +316,25 @@ impl RasterScene {
     /// scene's.
     fn interpolation_of(&self, m: &RasterMaterial) -> PhongInterpolation {
         m.interpolation.unwrap_or(self.interpolation)
+    }
+
+    /// A texel (or vertex colour) as the equation uses it: in display space,
+    /// sRGB-encoded.
+    fn working(&self, texel: Vec3) -> Vec3 {
+        if self.display_space {
+            texel.map(crate::reference::linear_to_srgb)
+        } else {
+            texel
+        }
+    }
+
+    /// Whether `object`'s vertex colours multiply its reflectivities: its
+    /// mesh has them, its material uses them, in RGBA mode, in the picture.
+    fn colored(&self, object: &RasterObject) -> bool {
+        object.material.vertex_colors
+            && self.meshes[object.mesh].colors.is_some()
+            && self.palette.is_none()
+            && self.debug_view == DebugView::Off
     }
 
     /// Whether shadows fall on `object`: the toggle is on, some light casts
@@ -452,9 +483,11 @@ struct ScreenTriangle {
     triangle: usize,
     front_facing: bool,
     layout: Layout,
-    /// Flat shading: the face normal and the first vertex's position.
+    /// Flat shading: the face normal and the first vertex's position and
+    /// vertex colour (white without).
     face_normal: Vec3,
     flat_position: Vec3,
+    flat_vertex_color: Vec4,
     /// Flat shading without a texture: the colour, computed once.
     flat_color: Option<Vec3>,
     /// The rows it touches.
@@ -468,7 +501,7 @@ fn vertex_stage(
     object: &RasterObject,
     t: usize,
     clip_from_world: Mat4,
-) -> Option<([ClipVertex; 3], Vec3, Vec3, Layout)> {
+) -> Option<([ClipVertex; 3], Vec3, Vec3, Vec4, Layout)> {
     let mesh = &scene.meshes[object.mesh];
     let index = |k: usize| mesh.indices.get(3 * t + k).map(|&i| i as usize);
     let ids = [index(0)?, index(1)?, index(2)?];
@@ -519,6 +552,13 @@ fn vertex_stage(
             .unwrap_or(Vec2::ZERO)
     });
     let m = &object.material;
+    let colored = scene.colored(object);
+    let colors = ids.map(|i| match (&mesh.colors, colored) {
+        (Some(colors), true) => {
+            crate::reference::usable_vertex_color(colors.get(i).copied().unwrap_or(Vec4::ONE))
+        }
+        _ => Vec4::ONE,
+    });
     let textured = has_maps(m) && mesh.uvs.is_some();
     let viewer = scene.viewer_of(m);
     let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
@@ -605,10 +645,17 @@ fn vertex_stage(
                 vec![index(true), 0.0, 0.0, back, 0.0, 0.0]
             }
             ShadingMode::Gouraud => {
-                // Both faces; the back one only differs with two-sided lighting.
-                let front = gouraud_terms(world[k], normals[k], true);
+                // Both faces; the back one only differs with two-sided
+                // lighting. The vertex colour multiplies K_A and K_D: the
+                // lit vertex colour is interpolated.
+                let tint = scene.working(colors[k].xyz());
+                let tinted = |mut t: ShadedTerms| {
+                    t.ambient_diffuse *= tint;
+                    t
+                };
+                let front = tinted(gouraud_terms(world[k], normals[k], true));
                 let back = if scene.lighting.two_sided {
-                    gouraud_terms(world[k], normals[k], false)
+                    tinted(gouraud_terms(world[k], normals[k], false))
                 } else {
                     front
                 };
@@ -649,6 +696,13 @@ fn vertex_stage(
                 values
             }
         };
+        // The vertex colour, as the mode interpolates (flat: the first
+        // vertex's, kept by the triangle).
+        let mut values = values;
+        if colored && m.shading != ShadingMode::Flat {
+            values.resize(COLOR_VARYINGS, 0.0);
+            values.extend(colors[k].to_array());
+        }
         if shading_linear {
             v.linear[..values.len()].copy_from_slice(&values);
         } else {
@@ -660,7 +714,13 @@ fn vertex_stage(
         (world[1] - world[0]).cross(world[2] - world[0]),
         Vec3::ZERO,
     );
-    Some((vertices, face_normal, world[0], Layout { shading_linear }))
+    Some((
+        vertices,
+        face_normal,
+        world[0],
+        colors[0],
+        Layout { shading_linear },
+    ))
 }
 
 /// The point between `a` and `b` at `t` in clip space, with its varyings as
@@ -746,7 +806,7 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
     for (o, object) in scene.objects.iter().enumerate() {
         let mesh = &scene.meshes[object.mesh];
         for t in 0..mesh.indices.len() / 3 {
-            let Some((vertices, face_normal, flat_position, layout)) =
+            let Some((vertices, face_normal, flat_position, flat_vertex_color, layout)) =
                 vertex_stage(scene, object, t, clip_from_world)
             else {
                 continue;
@@ -780,7 +840,8 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                         normal: face_normal,
                         front_facing,
                     };
-                    scene.lit_color(m, &point, Texels::NONE, None)
+                    let tint = scene.working(flat_vertex_color.xyz());
+                    scene.lit_color(m, &point, Texels::diffuse(tint), None)
                 });
                 let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
                 let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
@@ -796,6 +857,7 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                     layout,
                     face_normal,
                     flat_position,
+                    flat_vertex_color,
                     flat_color,
                     rows,
                 });
@@ -1005,20 +1067,30 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         Some(scene.textures[texture?].sample4(uv))
     };
     // As the equation uses them: in display space, sRGB-encoded.
-    let working = |texel: Vec3| {
-        if scene.display_space {
-            texel.map(crate::reference::linear_to_srgb)
-        } else {
-            texel
-        }
+    let working = |texel: Vec3| scene.working(texel);
+    // The vertex colour: the first vertex's in flat shading, else
+    // interpolated as the shading values are.
+    let vertex_color = if !scene.colored(object) {
+        Vec4::ONE
+    } else if m.shading == ShadingMode::Flat {
+        tri.flat_vertex_color
+    } else {
+        Vec4::from_array([0, 1, 2, 3].map(|i| f.shading_value(tri.layout, COLOR_VARYINGS + i)))
     };
     let diffuse = sample(m.texture);
-    let alpha = m.alpha * diffuse.map_or(1.0, |d| d.w);
+    let alpha = m.alpha * diffuse.map_or(1.0, |d| d.w) * vertex_color.w;
     if m.alpha_cutoff.is_some_and(|cutoff| alpha < cutoff) {
         return None;
     }
+    // Per fragment, the vertex colour times the diffuse texel (Gouraud has
+    // it in its vertex colours already).
+    let diffuse_tint = if m.shading == ShadingMode::Gouraud {
+        Vec3::ONE
+    } else {
+        vertex_color.xyz()
+    };
     let texels = Texels {
-        diffuse: working(diffuse.map_or(Vec3::ONE, |d| d.xyz())),
+        diffuse: working(diffuse.map_or(Vec3::ONE, |d| d.xyz()) * diffuse_tint),
         emissive: working(sample(m.emissive_texture).map_or(Vec3::ONE, |t| t.xyz())),
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
     };
@@ -1067,14 +1139,16 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 for (k, &i) in slots.iter().enumerate() {
                     s[k] = scene.visibility(&scene.lights[i], position, tri.face_normal);
                 }
-                slot_terms(
+                let mut terms = slot_terms(
                     &m.material,
                     &scene.lights,
                     &scene.lighting.toggles,
                     &slots,
                     &factors,
                     s,
-                )
+                );
+                terms.ambient_diffuse *= working(vertex_color.xyz());
+                terms
             });
             if has_maps(m) && mesh.uvs.is_some() {
                 let base = if front { 0 } else { 3 };

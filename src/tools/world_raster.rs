@@ -156,6 +156,7 @@ pub fn scene_from_world(
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
+            vertex_colors: !material.ignore_vertex_colors,
         };
         let (mesh, world_from_local) = match skin {
             // Skinned: the vertices in world space, per vertex as Bevy's
@@ -368,6 +369,17 @@ fn float3(values: Option<&VertexAttributeValues>) -> Option<Vec<Vec3>> {
     }
 }
 
+/// A mesh's vertex colours (`Mesh::ATTRIBUTE_COLOR`, four floats as Bevy's
+/// mesh pipeline binds them), if it has them.
+fn vertex_colors(mesh: &Mesh) -> Option<Vec<Vec4>> {
+    match mesh.attribute(Mesh::ATTRIBUTE_COLOR)? {
+        VertexAttributeValues::Float32x4(v) => {
+            Some(v.iter().map(|c| Vec4::from_array(*c)).collect())
+        }
+        _ => None,
+    }
+}
+
 /// A Bevy mesh as the renderer takes it.
 fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
     if mesh.primitive_topology() != PrimitiveTopology::TriangleList {
@@ -391,6 +403,7 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         }
         _ => None,
     };
+    let colors = vertex_colors(mesh);
     let indices = match mesh.indices() {
         Some(Indices::U16(i)) => i.iter().map(|&i| u32::from(i)).collect(),
         Some(Indices::U32(i)) => i.clone(),
@@ -401,6 +414,7 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         normals,
         uvs,
         tangents,
+        colors,
         indices,
     })
 }

@@ -21,6 +21,7 @@
 //! - `debug_views`: the debug views, by hand and on the GPU.
 //! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
 //! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
+//! - `vertex_colors`: meshes' vertex colours on the GPU against the CPU and against material colours.
 
 mod color_index;
 mod debug_views;
@@ -42,6 +43,7 @@ mod scene;
 mod shaders;
 mod shading;
 mod shadows;
+mod vertex_colors;
 mod warnings;
 
 /// Asserts that two floats are within `eps`.

@@ -297,6 +297,7 @@ mod walk {
             normals: Some(vec![Vec3::Z; positions.len()]),
             uvs: None,
             tangents: None,
+            colors: None,
             indices: (0..positions.len() as u32).collect(),
             positions,
         };
@@ -319,6 +320,7 @@ mod walk {
                     color_indices: Default::default(),
                     viewer: None,
                     interpolation: None,
+                    vertex_colors: true,
                 },
                 receive_shadows: true,
             }],
@@ -614,5 +616,69 @@ mod walk {
             }
         }
         assert!(compared > 500, "{compared} pixels compared");
+    }
+
+    #[test]
+    fn a_vertex_colour_multiplies_the_ambient_reflectivity_by_hand() {
+        // A screen-filling pair of triangles lit by the global ambient alone:
+        // K_A = 1, K_D = K_S = I_E = 0, I_AL = 0.4, every vertex coloured
+        // c = (1, 0.5, 0.2), the equation in linear space. I = K_A c I_AL =
+        // (0.4, 0.2, 0.08), encoded sRGB (1.055 v^(1/2.4) - 0.055):
+        // 0.4 -> 0.66516 -> byte 169.6 = 170, 0.2 -> 0.48452 -> 123.6 = 124,
+        // 0.08 -> 0.31330 -> 79.9 = 80. In every mode alike (a uniform colour
+        // interpolates to itself).
+        let material = Material {
+            ambient: Vec3::ONE,
+            diffuse: Vec3::ZERO,
+            specular: Vec3::ZERO,
+            emissive: Vec3::ZERO,
+            shininess: 1.0,
+            specular_model: SpecularModel::Phong,
+        };
+        let quad = [
+            on_screen([(0.0, 0.0), (16.0, 16.0), (16.0, 0.0)]),
+            on_screen([(0.0, 0.0), (0.0, 16.0), (16.0, 16.0)]),
+        ];
+        for shading in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+            let mut s = scene(&quad, material, shading);
+            s.display_space = false;
+            s.lighting.global_ambient = Vec3::splat(0.4);
+            s.meshes[0].colors = Some(vec![bevy::math::Vec4::new(1.0, 0.5, 0.2, 1.0); 6]);
+            let image = render(&s, 2);
+            for (x, y) in [(2, 2), (8, 8), (13, 5)] {
+                let [r, g, b, _] = image.pixel(x, y);
+                assert!(
+                    r.abs_diff(170) <= 1 && g.abs_diff(124) <= 1 && b.abs_diff(80) <= 1,
+                    "{shading:?} ({x}, {y}): {r} {g} {b}"
+                );
+            }
+            // Ignored by the material: K_A I_AL = 0.4 in every channel.
+            s.objects[0].material.vertex_colors = false;
+            let [r, g, b, _] = render(&s, 2).pixel(8, 8);
+            assert!(
+                [r, g, b].iter().all(|c| c.abs_diff(170) <= 1),
+                "{r} {g} {b}"
+            );
+            // The colour's alpha multiplies the material's: 1 x 0.3 is under a
+            // cut-off of 0.5, so nothing is drawn.
+            s.objects[0].material.vertex_colors = true;
+            s.objects[0].material.alpha_cutoff = Some(0.5);
+            s.meshes[0].colors = Some(vec![bevy::math::Vec4::new(1.0, 0.5, 0.2, 0.3); 6]);
+            assert_eq!(render(&s, 2).pixel(8, 8), [0, 0, 0, 255], "{shading:?}");
+        }
+    }
+
+    #[test]
+    fn a_vertex_colour_that_is_not_finite_is_white_and_a_negative_one_black() {
+        use bevy::math::Vec4;
+        let usable = reference::usable_vertex_color;
+        assert_eq!(
+            usable(Vec4::new(f32::NAN, 0.5, -0.25, f32::INFINITY)),
+            Vec4::new(1.0, 0.5, 0.0, 1.0)
+        );
+        assert_eq!(
+            usable(Vec4::new(2.0, 0.0, 1.0, 0.5)),
+            Vec4::new(2.0, 0.0, 1.0, 0.5)
+        );
     }
 }

@@ -1084,6 +1084,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         },
         shading: ShadingMode::Flat,
         flat_vertex_normals: true,
+        ignore_vertex_colors: true,
         pinned: PinnedShading {
             viewer: Some(ViewerModel::Infinite),
             interpolation: Some(PhongInterpolation::Perspective),

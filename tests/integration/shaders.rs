@@ -257,6 +257,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             alpha_mask,
                             own_shading: shading,
                             flat_vertex_normals: specular_model == SpecularModel::Blinn,
+                            vertex_colors: true,
                             pinned: PinnedShading::default(),
                             scene: scene(interpolation, ColorMode::Rgba, DebugView::Off),
                         });
@@ -284,6 +285,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         alpha_mask: all_maps,
                         own_shading: shading,
                         flat_vertex_normals: all_maps,
+                        vertex_colors: true,
                         pinned: PinnedShading::default(),
                         scene: scene(interpolation, ColorMode::Index, DebugView::Off),
                     });
@@ -306,6 +308,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     alpha_mask: all_maps,
                     own_shading: shading,
                     flat_vertex_normals: all_maps,
+                    vertex_colors: true,
                     pinned: PinnedShading::default(),
                     scene: scene(PhongInterpolation::ScreenLinear, ColorMode::Rgba, view),
                 });
@@ -332,6 +335,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         alpha_mask: all_maps,
                         own_shading: shading,
                         flat_vertex_normals: all_maps,
+                        vertex_colors: true,
                         pinned: PinnedShading {
                             viewer: Some(viewer),
                             interpolation: None,
@@ -368,6 +372,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             alpha_mask: all_maps,
                             own_shading: shading,
                             flat_vertex_normals: all_maps,
+                            vertex_colors: true,
                             pinned: PinnedShading::default(),
                             scene: scene(interpolation, color_mode, debug_view).with_shadows(true),
                         });
@@ -514,7 +519,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
-    let mesh_variants: [&[&str]; 5] = [
+    let mesh_variants: [&[&str]; 6] = [
         &["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"],
         &["VERTEX_POSITIONS", "VERTEX_NORMALS"],
         &["VERTEX_POSITIONS"],
@@ -532,6 +537,13 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             // A view with Bevy's `DistanceFog`.
             "DISTANCE_FOG",
         ],
+        // Vertex colours (Bevy's `VERTEX_COLORS`: `Vertex::color`).
+        &[
+            "VERTEX_POSITIONS",
+            "VERTEX_NORMALS",
+            "VERTEX_UVS_A",
+            "VERTEX_COLORS",
+        ],
     ];
     for key in all_keys() {
         for mesh in mesh_variants {
@@ -539,9 +551,10 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             values.extend(MESH_PIPELINE_VALUES);
             names.extend(mesh.iter().map(|s| s.to_string()));
             // As `PhongMaterial::specialize` adds them for this mesh.
-            names.extend(super::shaders::names(
-                key.mesh_shader_defs(mesh.contains(&"VERTEX_TANGENTS")),
-            ));
+            names.extend(super::shaders::names(key.mesh_shader_defs(
+                mesh.contains(&"VERTEX_TANGENTS"),
+                mesh.contains(&"VERTEX_COLORS"),
+            )));
             let module = compose_and_validate(
                 shaders,
                 source,
@@ -1010,8 +1023,16 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
         for stage in [None, Some("PHONG_VERTEX_STAGE")] {
             let (mut names, mut values) = key_defs(&key);
             values.extend(MESH_PIPELINE_VALUES);
-            names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"].map(String::from));
-            names.extend(super::shaders::names(key.mesh_shader_defs(false)));
+            names.extend(
+                [
+                    "VERTEX_POSITIONS",
+                    "VERTEX_NORMALS",
+                    "VERTEX_UVS_A",
+                    "VERTEX_COLORS",
+                ]
+                .map(String::from),
+            );
+            names.extend(super::shaders::names(key.mesh_shader_defs(false, true)));
             names.extend(stage.map(String::from));
             module = Some(compose_and_validate(
                 &shaders,

@@ -146,6 +146,17 @@ struct PhongVertexOutput {
     // The shadow slots' diffuse and specular factors (slot k in component
     // k), per face side; as the colours are interpolated. Locations 7 and 9
     // are free in the vertex-lighting modes.
+    // The mesh's vertex colour (`Mesh::ATTRIBUTE_COLOR`, linear RGBA), which
+    // multiplies K_A, K_D and the alpha as the diffuse texel does: flat
+    // shading takes the provoking vertex's, the others interpolate it as
+    // they interpolate the normal (times w in screen-linear mode).
+#ifdef PHONG_VERTEX_COLORS
+#ifdef PHONG_SHADING_FLAT
+    @location(15) @interpolate(flat) color: vec4<f32>,
+#else
+    @location(15) color: vec4<f32>,
+#endif
+#endif
 #ifdef PHONG_SHADOW_SLOTS
 #ifdef PHONG_FLAT_PER_VERTEX
     @location(13) @interpolate(flat) front_slot_diffuse: vec4<f32>,
@@ -212,6 +223,10 @@ fn vertex(
 #ifdef PHONG_SHADOWS
     out.instance_index = vertex.instance_index;
 #endif
+#ifdef PHONG_VERTEX_COLORS
+    let vertex_color = usable_vertex_color(vertex.color);
+    out.color = vertex_color;
+#endif
 #ifdef PHONG_APPLY_NORMAL_MAP
     out.world_tangent = mesh_functions::mesh_tangent_local_to_world(
         world_from_local,
@@ -234,7 +249,13 @@ fn vertex(
     // face too under two-sided lighting.
     if seen {
     let viewer = camera_viewer();
+    // The vertex colour multiplies K_A and K_D here: the lit vertex colour
+    // is interpolated.
+#ifdef PHONG_VERTEX_COLORS
+    let r = shading::reflectivities(vertex_color.rgb);
+#else
     let r = shading::reflectivities(vec3(1.0));
+#endif
     let p = world_position.xyz;
     // The vertex stage sees no shadow (S looked up per fragment).
     let site = no_shadows();
@@ -307,6 +328,11 @@ fn vertex(
 #ifdef PHONG_APPLY_NORMAL_MAP
     out.world_tangent *= w;
 #endif
+#ifdef PHONG_VERTEX_COLORS
+#ifndef PHONG_SHADING_FLAT
+    out.color *= w;
+#endif
+#endif
 #ifdef PHONG_SHADING_GOURAUD
     out.front_color *= w;
 #ifdef PHONG_VERTEX_PARTS
@@ -331,6 +357,14 @@ fn vertex(
 #endif
 #endif
     return out;
+}
+
+// A vertex colour as the equation takes it (`reference::usable_vertex_color`):
+// a NaN or infinite component is 1 (the mesh's check warns of it), a
+// negative one 0.
+fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
+    let finite = (color == color) & (abs(color) <= vec4(3.4028235e38));
+    return max(select(vec4(1.0), color, finite), vec4(0.0));
 }
 
 // The terms of one face at a vertex (`shade_terms`), and with shadow slots
@@ -443,6 +477,21 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     var emissive_texel = vec3(1.0);
     var specular_texel = vec3(1.0);
     var alpha = material.alpha;
+#ifdef PHONG_INTERPOLATE_PERSPECTIVE
+    let unscale = 1.0;
+#else ifdef PHONG_FLAT_PER_VERTEX
+    let unscale = 1.0;
+#else
+    let unscale = 1.0 / in.clip_w;
+#endif
+#ifdef PHONG_VERTEX_COLORS
+#ifdef PHONG_SHADING_FLAT
+    let vertex_color = in.color;
+#else
+    let vertex_color = in.color * unscale;
+#endif
+    alpha *= vertex_color.a;
+#endif
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
     let diffuse_sample = textureSample(diffuse_texture, diffuse_sampler, in.uv);
@@ -459,19 +508,20 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let normal_texel = textureSample(normal_map, normal_map_sampler, in.uv).rgb;
 #endif
 #endif
+    // The vertex colour times the diffuse texel (glTF's base colour times
+    // COLOR_0), in the per-fragment modes; the vertex-lighting modes have it
+    // in their colours already (and in the shadow slots' reflectivities).
+#ifdef PHONG_VERTEX_COLORS
+#ifndef PHONG_VERTEX_LIGHTING
+    diffuse_texel *= vertex_color.rgb;
+#endif
+#endif
 #ifdef PHONG_ALPHA_MASK
     if alpha < material.alpha_cutoff {
         discard;
     }
 #endif
 
-#ifdef PHONG_INTERPOLATE_PERSPECTIVE
-    let unscale = 1.0;
-#else ifdef PHONG_FLAT_PER_VERTEX
-    let unscale = 1.0;
-#else
-    let unscale = 1.0 / in.clip_w;
-#endif
 
     // Where shadows are looked up: this fragment, biased along the normal
     // facing the viewer's side.
@@ -511,7 +561,12 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let slot_diffuse = in.front_slot_diffuse * unscale;
     let slot_specular = in.front_slot_specular * unscale;
 #endif
-    let slots = shading::slot_terms(shading::reflectivities(vec3(1.0)), slot_diffuse, slot_specular, site);
+#ifdef PHONG_VERTEX_COLORS
+    let slot_reflectivities = shading::reflectivities(vertex_color.rgb);
+#else
+    let slot_reflectivities = shading::reflectivities(vec3(1.0));
+#endif
+    let slots = shading::slot_terms(slot_reflectivities, slot_diffuse, slot_specular, site);
 #endif
 #ifdef PHONG_DEBUG_VIEW
     var color = side_color * unscale;

@@ -1,0 +1,183 @@
+//! Meshes' vertex colours (`Mesh::ATTRIBUTE_COLOR`, glTF's `COLOR_0`): on
+//! the GPU against the CPU scan-line renderer in every mode, and against the
+//! same picture made with the material's colours instead (a uniform vertex
+//! colour `c` is the material with `K_A c` and `K_D c`).
+
+use bevy::prelude::*;
+use bevy_phong::{
+    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode,
+    scene::PhongScene,
+    tools::{headless::Frame, scanline::render, world_raster::scene_from_world},
+};
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 180;
+
+/// The room without shadows (their edges are `shadows.rs`'s), in `space`.
+fn room(space: PhongColorSpace) -> PhongScene {
+    let mut scene =
+        PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    scene.toggles.shadows = false;
+    scene.lighting.color_space = space;
+    scene
+}
+
+/// Gives every drawn mesh of the world a copy of its own with vertex
+/// colours `color(position)`.
+fn color_every_mesh(world: &mut World, color: impl Fn(Vec3) -> [f32; 4]) {
+    let meshes: Vec<(Entity, Handle<Mesh>)> = world
+        .query::<(Entity, &Mesh3d)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    assert!(meshes.len() > 5, "the room's objects");
+    for (entity, handle) in meshes {
+        let mut assets = world.resource_mut::<Assets<Mesh>>();
+        let mut mesh = assets
+            .get(&handle)
+            .expect("the room's meshes are made")
+            .clone();
+        let colors: Vec<[f32; 4]> = mesh
+            .attribute(Mesh::ATTRIBUTE_POSITION)
+            .and_then(|p| p.as_float3())
+            .expect("positions of three floats")
+            .iter()
+            .map(|p| color(Vec3::from_array(*p)))
+            .collect();
+        mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, colors);
+        let colored = assets.add(mesh);
+        world.entity_mut(entity).insert(Mesh3d(colored));
+    }
+}
+
+fn save(frame: &Frame, name: &str) {
+    let dir = std::env::temp_dir().join("bevy_phong_vertex_colors");
+    std::fs::create_dir_all(&dir).ok();
+    frame.save_png(dir.join(format!("{name}.png"))).ok();
+}
+
+#[test]
+fn vertex_colours_agree_on_the_gpu_and_the_cpu_in_every_mode() {
+    // The room with a colour that varies across every mesh (by the vertex's
+    // local position), so that each mode's interpolation of it shows: flat
+    // takes the first vertex's, Gouraud lights each vertex with its own and
+    // interpolates the lit colour, Phong interpolates the colour.
+    let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+        return;
+    };
+    let scene = room(PhongColorSpace::Linear);
+    let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+    let plain = r.render().expect("a frame");
+    color_every_mesh(r.world_mut(), |p| {
+        [
+            0.55 + 0.45 * (3.0 * p.x).sin(),
+            0.55 + 0.45 * (2.0 * p.y + 1.0).sin(),
+            0.55 + 0.45 * (5.0 * p.z + 2.0).sin(),
+            1.0,
+        ]
+    });
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+        let gpu = r.render().expect("a frame");
+        let raster =
+            scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
+        let cpu = Frame::from(render(&raster, 2));
+        save(&gpu, &format!("{mode:?}_gpu"));
+        save(&cpu, &format!("{mode:?}_cpu"));
+        let c = gpu.compare(&cpu);
+        println!("vertex colours, {mode:?}: {c}");
+        // As the other scenes: what differs beyond 1/255 is on hard edges.
+        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
+        // And the colours show: most of the picture is not the plain room.
+        if mode == ShadingMode::Phong {
+            let unchanged = gpu.compare(&plain);
+            assert!(
+                unchanged.within_one < 0.5,
+                "the colours change the room: {unchanged}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_uniform_vertex_colour_draws_what_the_material_times_it_draws() {
+    // c = (0.6, 0.3, 0.9) on every vertex, against no vertex colours and
+    // every material's K_A and K_D multiplied by c (linear space, where the
+    // equation multiplies them as they are); then the coloured meshes with
+    // every material ignoring its vertex colours, against the plain room.
+    let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+        return;
+    };
+    let c = Vec3::new(0.6, 0.3, 0.9);
+    let scene = room(PhongColorSpace::Linear);
+    crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+    let times = |color: Color| {
+        let l = color.to_linear();
+        Color::LinearRgba(LinearRgba::new(
+            l.red * c.x,
+            l.green * c.y,
+            l.blue * c.z,
+            l.alpha,
+        ))
+    };
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+        let plain = r.render().expect("a frame");
+        let originals: Vec<(AssetId<PhongMaterial>, PhongMaterial)> = r
+            .world()
+            .resource::<Assets<PhongMaterial>>()
+            .iter()
+            .map(|(id, m)| (id, m.clone()))
+            .collect();
+        for (_, m) in r
+            .world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .iter_mut()
+        {
+            m.ambient = times(m.ambient);
+            m.diffuse = times(m.diffuse);
+        }
+        let by_material = r.render().expect("a frame");
+        // The materials back, the colour on the meshes.
+        let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
+        for (id, m) in &originals {
+            *materials.get_mut(*id).unwrap() = m.clone();
+        }
+        let meshes_before: Vec<(Entity, Mesh3d)> = r
+            .world_mut()
+            .query::<(Entity, &Mesh3d)>()
+            .iter(r.world())
+            .map(|(e, m)| (e, m.clone()))
+            .collect();
+        color_every_mesh(r.world_mut(), |_| [c.x, c.y, c.z, 1.0]);
+        let by_vertex = r.render().expect("a frame");
+        save(&by_material, &format!("{mode:?}_by_material"));
+        save(&by_vertex, &format!("{mode:?}_by_vertex"));
+        let same = by_vertex.compare(&by_material);
+        println!("uniform vertex colour against the material's, {mode:?}: {same}");
+        assert!(same.within_one >= 0.999, "{mode:?}: {same}");
+        assert!(
+            by_vertex.compare(&plain).within_one < 0.5,
+            "{mode:?}: the colour changes the room"
+        );
+        // Ignored: the plain room again.
+        for (_, m) in r
+            .world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .iter_mut()
+        {
+            m.ignore_vertex_colors = true;
+        }
+        let ignored = r.render().expect("a frame");
+        let back = ignored.compare(&plain);
+        assert!(back.within_one >= 0.999, "{mode:?}, ignored: {back}");
+        // The room as it was for the next mode.
+        let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
+        for (id, m) in &originals {
+            *materials.get_mut(*id).unwrap() = m.clone();
+        }
+        for (entity, mesh) in meshes_before {
+            r.world_mut().entity_mut(entity).insert(mesh);
+        }
+    }
+}
