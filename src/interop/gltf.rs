@@ -30,9 +30,11 @@
 //! | `alpha_cutoff` | `alphaCutoff` for `alphaMode: MASK` (default 0.5); `BLEND` is drawn opaque |
 //! | `double_sided` | `doubleSided` |
 //! | `KHR_materials_unlit` | `I_E` = the base colour (and texture), `K_A = K_D = K_S = 0` |
+//! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped: occlusion, metallic-roughness textures (no per-texel
-//! shininess), transmission, clearcoat, UV transforms and second UV sets.
+//! shininess), transmission, clearcoat, UV transforms, second UV sets and
+//! morph targets.
 //!
 //! # The light mapping
 //!
