@@ -30,11 +30,11 @@
 //! | `alpha_cutoff` | `alphaCutoff` for `alphaMode: MASK` (default 0.5); `BLEND` is drawn opaque |
 //! | `double_sided` | `doubleSided` |
 //! | `KHR_materials_unlit` | `I_E` = the base colour (and texture), `K_A = K_D = K_S = 0` |
+//! | `uv_transform` | `KHR_texture_transform` of `baseColorTexture`, for every map (Bevy's loader reads that one only and warns where another map's differs) |
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped: occlusion, metallic-roughness textures (no per-texel
-//! shininess), transmission, clearcoat, UV transforms, second UV sets and
-//! morph targets.
+//! shininess), transmission, clearcoat, second UV sets and morph targets.
 //!
 //! # The light mapping
 //!
@@ -277,6 +277,7 @@ pub fn phong_from_gltf(
             emissive_texture: asset.base_color_texture.clone(),
             alpha_cutoff,
             double_sided: asset.double_sided,
+            uv_transform: asset.uv_transform,
             ..default()
         };
     }
@@ -293,6 +294,7 @@ pub fn phong_from_gltf(
         alpha_cutoff,
         specular_model: SpecularModel::Blinn,
         double_sided: asset.double_sided,
+        uv_transform: asset.uv_transform,
         ..default()
     }
 }

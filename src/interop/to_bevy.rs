@@ -169,6 +169,7 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
             Some(cutoff) => AlphaMode::Mask(cutoff),
             None => AlphaMode::Opaque,
         },
+        uv_transform: m.sanitized_uv_transform(&mut crate::tools::sanitize::Sanitizer::new()),
         ..default()
     }
 }

@@ -15,6 +15,7 @@ pub(crate) use validate::{
 use bevy::{
     asset::uuid_handle,
     ecs::system::lifetimeless::SRes,
+    math::Affine2,
     mesh::MeshVertexBufferLayoutRef,
     pbr::{Material, MaterialPipeline, MaterialPipelineKey},
     prelude::*,
@@ -152,6 +153,11 @@ pub struct PhongMaterial {
     /// multiplies per pixel; flat takes the first (provoking) vertex's.
     /// Colour-index mode and the debug views do not use them.
     pub ignore_vertex_colors: bool,
+    /// What every map's UVs go through (`(u, v) -> uv_transform (u, v)`):
+    /// glTF's `KHR_texture_transform`, Bevy's
+    /// `StandardMaterial::uv_transform`. Default the identity. One that is
+    /// not finite is the identity, with a warning.
+    pub uv_transform: Affine2,
     /// Scene-wide settings this material keeps its own value of (the viewer
     /// model, the interpolation); default: none, the scene's everywhere.
     pub pinned: PinnedShading,
@@ -176,6 +182,7 @@ impl Default for PhongMaterial {
             shading: ShadingMode::Phong,
             flat_vertex_normals: false,
             ignore_vertex_colors: false,
+            uv_transform: Affine2::IDENTITY,
             pinned: PinnedShading::default(),
         }
     }
@@ -224,6 +231,20 @@ impl PhongMaterial {
         }
     }
 
+    /// The UV transform as the shader uses it: the identity where it is not
+    /// finite (the problem goes to `s`).
+    pub fn sanitized_uv_transform(&self, s: &mut Sanitizer) -> Affine2 {
+        if self.uv_transform.is_finite() {
+            self.uv_transform
+        } else {
+            s.report(format!(
+                "`uv_transform` is {:?}, not finite; using the identity",
+                self.uv_transform
+            ));
+            Affine2::IDENTITY
+        }
+    }
+
     /// The colour indices as the shader uses them: each finite and `>= 0`,
     /// else its default (problems go to `s`).
     pub fn sanitized_color_indices(&self, s: &mut Sanitizer) -> ColorIndices {
@@ -265,6 +286,7 @@ impl PhongMaterial {
         let display = self.to_reference(PhongColorSpace::Display, &mut s);
         GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
             .with_color_indices(self.sanitized_color_indices(&mut s))
+            .with_uv_transform(self.sanitized_uv_transform(&mut s))
     }
 
     /// The diffuse colour's alpha (1 where it is not a finite number in

@@ -32,6 +32,7 @@ pub fn warn_invalid_phong_materials(
                 let mut s = Sanitizer::new();
                 material.to_reference(PhongColorSpace::Linear, &mut s);
                 material.sanitized_color_indices(&mut s);
+                material.sanitized_uv_transform(&mut s);
                 if reported.get(id).map(Vec::as_slice) != Some(s.problems()) {
                     s.warn(&format!("PhongMaterial {id}"));
                     reported.insert(*id, s.problems().to_vec());

@@ -51,6 +51,9 @@ pub struct OccluderId {
 pub struct Cutout {
     /// The texture coordinates at the triangle's three corners.
     pub uv: [Vec2; 3],
+    /// The alpha of the corners' vertex colours (1 without), which
+    /// multiplies `alpha`.
+    pub corner_alpha: [f32; 3],
     /// The material's alpha.
     pub alpha: f32,
     /// Below this alpha the triangle lets light through.
@@ -64,7 +67,9 @@ impl Cutout {
     /// is cut out.
     fn lets_through(&self, u: f32, v: f32) -> bool {
         let uv = self.uv[0] * (1.0 - u - v) + self.uv[1] * u + self.uv[2] * v;
-        let alpha = self.alpha * self.texture.as_ref().map_or(1.0, |t| t.sample4(uv).w);
+        let [a0, a1, a2] = self.corner_alpha;
+        let corner = a0 * (1.0 - u - v) + a1 * u + a2 * v;
+        let alpha = self.alpha * corner * self.texture.as_ref().map_or(1.0, |t| t.sample4(uv).w);
         alpha < self.cutoff
     }
 }

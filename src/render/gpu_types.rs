@@ -3,7 +3,7 @@
 //! ([`shader_constant_defs`]).
 
 use bevy::{
-    math::{UVec3, UVec4, Vec3, Vec4},
+    math::{Affine2, Mat3, UVec3, UVec4, Vec3, Vec4},
     render::render_resource::ShaderType,
     shader::ShaderDefVal,
 };
@@ -225,6 +225,9 @@ pub struct GpuPhongMaterial {
     pub alpha_cutoff: f32,
     /// The colour indices `a_m`, `d_m`, `s_m` (colour-index mode).
     pub color_indices: Vec3,
+    /// Every map's UVs go through it, as `(u, v, 1)`
+    /// ([`PhongMaterial::uv_transform`](crate::PhongMaterial::uv_transform)).
+    pub uv_transform: Mat3,
 }
 
 impl GpuPhongMaterial {
@@ -249,7 +252,14 @@ impl GpuPhongMaterial {
             alpha,
             alpha_cutoff,
             color_indices: indices_vec3(reference::color_index::ColorIndices::default()),
+            uv_transform: Mat3::IDENTITY,
         }
+    }
+
+    /// The same with the UV transform `transform`.
+    pub fn with_uv_transform(mut self, transform: Affine2) -> Self {
+        self.uv_transform = Mat3::from(transform);
+        self
     }
 
     /// The same with the colour indices `indices`.

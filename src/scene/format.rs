@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 
-use bevy::prelude::*;
+use bevy::{math::Affine2, prelude::*};
 use serde::{Deserialize, Serialize};
 
 use crate::{
@@ -292,6 +292,12 @@ pub struct SceneMaterial {
     /// `COLOR_0` multiplies `ambient` and `diffuse` (not written).
     #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub ignore_vertex_colors: bool,
+    /// What every map's UVs go through ([`PhongMaterial::uv_transform`]):
+    /// the 2 × 3 matrix by columns, `Some((xx, xy, yx, yy, tx, ty))`, so
+    /// `(u, v) -> (xx u + yx v + tx, xy u + yy v + ty)`. Default none: the
+    /// identity (and not written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub uv_transform: Option<[f32; 6]>,
     /// Alpha masking ([`PhongMaterial::alpha_cutoff`]): where the diffuse
     /// texture's alpha is below it, the material is not drawn and casts no
     /// shadow. Default none (and not written): opaque.
@@ -351,6 +357,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             shading,
             flat_vertex_normals,
             ignore_vertex_colors,
+            uv_transform,
             pinned,
         } = m;
         Self {
@@ -368,6 +375,11 @@ impl From<&PhongMaterial> for SceneMaterial {
             specular_texture: None,
             flat_vertex_normals: *flat_vertex_normals,
             ignore_vertex_colors: *ignore_vertex_colors,
+            uv_transform: (*uv_transform != Affine2::IDENTITY).then(|| {
+                let [xx, xy, yx, yy] = uv_transform.matrix2.to_cols_array();
+                let [tx, ty] = uv_transform.translation.to_array();
+                [xx, xy, yx, yy, tx, ty]
+            }),
             alpha_cutoff: *alpha_cutoff,
             color_indices: (*color_indices != ColorIndices::default()).then_some(*color_indices),
             pinned: *pinned,

@@ -9,6 +9,7 @@ use bevy::{
     ecs::query::QueryState,
     gltf::GltfAssetLabel,
     light::{NotShadowCaster, NotShadowReceiver},
+    math::Affine2,
     platform::collections::HashMap,
     prelude::*,
 };
@@ -111,6 +112,11 @@ impl SceneMaterial {
             alpha_cutoff: self.alpha_cutoff,
             flat_vertex_normals: self.flat_vertex_normals,
             ignore_vertex_colors: self.ignore_vertex_colors,
+            uv_transform: self
+                .uv_transform
+                .map_or(Affine2::IDENTITY, |[xx, xy, yx, yy, tx, ty]| {
+                    Affine2::from_cols_array(&[xx, xy, yx, yy, tx, ty])
+                }),
             diffuse_texture: None,
             normal_map: None,
             emissive_texture: None,

@@ -39,7 +39,7 @@
 
 use core::fmt;
 
-use bevy::math::{Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
+use bevy::math::{Affine2, Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use crate::reference::{
     Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
@@ -208,6 +208,9 @@ pub struct RasterMaterial {
     /// The mesh's vertex colours multiply `K_A` and `K_D` where it has them
     /// (RGBA mode, the picture); `false`: they are ignored.
     pub vertex_colors: bool,
+    /// What every map's UVs go through (applied at the vertices: an affine
+    /// map commutes with the interpolation).
+    pub uv_transform: Affine2,
 }
 
 /// A mesh of [`RasterScene::meshes`] placed in the world with a material.
@@ -545,13 +548,15 @@ fn vertex_stage(
                 .extend(t.w * sign)
         }
     });
-    let uvs = ids.map(|i| {
-        mesh.uvs
-            .as_ref()
-            .and_then(|uvs| uvs.get(i).copied())
-            .unwrap_or(Vec2::ZERO)
-    });
     let m = &object.material;
+    let uvs = ids.map(|i| {
+        m.uv_transform.transform_point2(
+            mesh.uvs
+                .as_ref()
+                .and_then(|uvs| uvs.get(i).copied())
+                .unwrap_or(Vec2::ZERO),
+        )
+    });
     let colored = scene.colored(object);
     let colors = ids.map(|i| match (&mesh.colors, colored) {
         (Some(colors), true) => {

@@ -157,6 +157,7 @@ pub fn scene_from_world(
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
             vertex_colors: !material.ignore_vertex_colors,
+            uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),
         };
         let (mesh, world_from_local) = match skin {
             // Skinned: the vertices in world space, per vertex as Bevy's
@@ -273,15 +274,31 @@ fn occluders(
             .map(std::sync::Arc::new);
         let cutout = |tri: &[u32]| {
             let m = masked?;
+            let transform = m.sanitized_uv_transform(&mut Sanitizer::new());
             let uv = |i: u32| {
-                raster
-                    .uvs
-                    .as_ref()
-                    .and_then(|uvs| uvs.get(i as usize).copied())
-                    .unwrap_or(Vec2::ZERO)
+                transform.transform_point2(
+                    raster
+                        .uvs
+                        .as_ref()
+                        .and_then(|uvs| uvs.get(i as usize).copied())
+                        .unwrap_or(Vec2::ZERO),
+                )
+            };
+            // The vertex colours' alpha multiplies the material's, as in the
+            // prepass.
+            let corner_alpha = |i: u32| match (&raster.colors, m.ignore_vertex_colors) {
+                (Some(colors), false) => colors
+                    .get(i as usize)
+                    .map_or(1.0, |&c| crate::reference::usable_vertex_color(c).w),
+                _ => 1.0,
             };
             Some(std::sync::Arc::new(Cutout {
                 uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
+                corner_alpha: [
+                    corner_alpha(tri[0]),
+                    corner_alpha(tri[1]),
+                    corner_alpha(tri[2]),
+                ],
                 alpha: m.alpha(),
                 cutoff: m.sanitized_cutoff(),
                 texture: texture.clone().filter(|_| raster.uvs.is_some()),

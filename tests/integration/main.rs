@@ -22,6 +22,7 @@
 //! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
 //! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
 //! - `vertex_colors`: meshes' vertex colours on the GPU against the CPU and against material colours.
+//! - `uv_transform`: materials' UV transforms on the GPU against the CPU and against transformed UVs.
 
 mod color_index;
 mod debug_views;
@@ -43,6 +44,7 @@ mod scene;
 mod shaders;
 mod shading;
 mod shadows;
+mod uv_transform;
 mod vertex_colors;
 mod warnings;
 

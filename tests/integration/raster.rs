@@ -321,6 +321,7 @@ mod walk {
                     viewer: None,
                     interpolation: None,
                     vertex_colors: true,
+                    uv_transform: bevy::math::Affine2::IDENTITY,
                 },
                 receive_shadows: true,
             }],

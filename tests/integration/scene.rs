@@ -1085,6 +1085,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         shading: ShadingMode::Flat,
         flat_vertex_normals: true,
         ignore_vertex_colors: true,
+        uv_transform: bevy::math::Affine2::from_cols_array(&[0.5, 0.25, -0.25, 2.0, 0.125, -1.5]),
         pinned: PinnedShading {
             viewer: Some(ViewerModel::Infinite),
             interpolation: Some(PhongInterpolation::Perspective),

@@ -836,6 +836,9 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         alpha: 76.0,
         alpha_cutoff: 77.0,
         color_indices: Vec3::new(78.0, 79.0, 80.0),
+        uv_transform: bevy::math::Mat3::from_cols_array(&[
+            81.0, 82.0, 83.0, 84.0, 85.0, 86.0, 87.0, 88.0, 89.0,
+        ]),
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -857,6 +860,8 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("alpha", f(&[76.0])),
             ("alpha_cutoff", f(&[77.0])),
             ("color_indices", f(&[78.0, 79.0, 80.0])),
+            // Its first column (each column is padded to 16 bytes).
+            ("uv_transform", f(&[81.0, 82.0, 83.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");

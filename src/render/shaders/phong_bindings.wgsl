@@ -34,6 +34,20 @@
 @group(#{MATERIAL_BIND_GROUP}) @binding(11) var<storage, read> palette: PhongPalette;
 #endif
 
+// A mesh UV as every map samples it: through the material's `uv_transform`
+// (`PhongMaterial::uv_transform`, glTF's KHR_texture_transform).
+fn map_uv(uv: vec2<f32>) -> vec2<f32> {
+    return (material.uv_transform * vec3(uv, 1.0)).xy;
+}
+
+// A vertex colour as the equation takes it (`reference::usable_vertex_color`):
+// a NaN or infinite component is 1 (the mesh's check warns of it), a
+// negative one 0.
+fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
+    let finite = (color == color) & (abs(color) <= vec4(3.4028235e38));
+    return max(select(vec4(1.0), color, finite), vec4(0.0));
+}
+
 // Word `i` of the light grid (`LightGrid::to_words`).
 fn grid_word(i: u32) -> u32 {
 #ifdef PHONG_UNIFORM_BUFFERS

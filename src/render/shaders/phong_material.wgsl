@@ -63,6 +63,7 @@
 #import bevy_phong::bindings::{
     material, diffuse_texture, diffuse_sampler, normal_map, normal_map_sampler,
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
+    map_uv, usable_vertex_color,
 }
 
 // Set from Rust (`PhongMaterialKey`): PHONG_VERTEX_LIGHTING, the vertex stage
@@ -218,7 +219,9 @@ fn vertex(
     out.world_normal = world_normal;
 #endif
 #ifdef VERTEX_UVS_A
-    out.uv = vertex.uv;
+    // Through the material's UV transform here: an affine map commutes with
+    // the interpolation.
+    out.uv = map_uv(vertex.uv);
 #endif
 #ifdef PHONG_SHADOWS
     out.instance_index = vertex.instance_index;
@@ -357,14 +360,6 @@ fn vertex(
 #endif
 #endif
     return out;
-}
-
-// A vertex colour as the equation takes it (`reference::usable_vertex_color`):
-// a NaN or infinite component is 1 (the mesh's check warns of it), a
-// negative one 0.
-fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
-    let finite = (color == color) & (abs(color) <= vec4(3.4028235e38));
-    return max(select(vec4(1.0), color, finite), vec4(0.0));
 }
 
 // The terms of one face at a vertex (`shade_terms`), and with shadow slots

@@ -1,11 +1,13 @@
 // PhongMaterial in Bevy's prepass and shadow passes (the vertex stage is
 // Bevy's prepass shader). A masked material (PHONG_ALPHA_MASK) discards
 // where its alpha, the diffuse colour's times the diffuse texture's, is below
-// the cut-off, as its main pass does: what it cuts out neither writes depth
+// the cut-off (times the vertex colour's alpha), as its main pass does: what it cuts out neither writes depth
 // nor casts a shadow.
 
 #import bevy_pbr::prepass_io
-#import bevy_phong::bindings::{material, diffuse_texture, diffuse_sampler}
+#import bevy_phong::bindings::{
+    material, diffuse_texture, diffuse_sampler, map_uv, usable_vertex_color,
+}
 
 // Whether the fragment is cut out.
 fn cut_out(in: prepass_io::VertexOutput) -> bool {
@@ -13,8 +15,11 @@ fn cut_out(in: prepass_io::VertexOutput) -> bool {
     var alpha = material.alpha;
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
-    alpha *= textureSample(diffuse_texture, diffuse_sampler, in.uv).a;
+    alpha *= textureSample(diffuse_texture, diffuse_sampler, map_uv(in.uv)).a;
 #endif
+#endif
+#ifdef PHONG_VERTEX_COLORS
+    alpha *= usable_vertex_color(in.color).a;
 #endif
     return alpha < material.alpha_cutoff;
 #else

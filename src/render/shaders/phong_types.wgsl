@@ -115,6 +115,8 @@ struct PhongMaterial {
     alpha_cutoff: f32,
     // a_m, d_m, s_m of colour-index mode (`reference::color_index`).
     color_indices: vec3<f32>,
+    // Every map's UVs go through it (KHR_texture_transform): (x, y, 1).
+    uv_transform: mat3x3<f32>,
 }
 
 // The palette of colour-index mode (`ColorIndexPalette`), in the working
