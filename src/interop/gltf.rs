@@ -34,7 +34,12 @@
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped: occlusion, metallic-roughness textures (no per-texel
-//! shininess), transmission, clearcoat, second UV sets and morph targets.
+//! shininess), transmission, clearcoat and second UV sets.
+//!
+//! Meshes: morph targets (POSITION, NORMAL and TANGENT displacements, Bevy's
+//! loader reads them, with the node's default `weights` and the animations
+//! that change them) are applied in every mode, before skinning, as Bevy's
+//! own mesh shader does; the CPU renderer applies them too.
 //!
 //! # The light mapping
 //!

@@ -18,6 +18,7 @@ use bevy::{
     light::{NotShadowCaster, NotShadowReceiver},
     mesh::{
         Indices, PrimitiveTopology, VertexAttributeValues,
+        morph::{MeshMorphWeights, MorphWeights},
         skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
     },
     pbr::DistanceFog,
@@ -94,6 +95,7 @@ pub fn scene_from_world(
         Option<&SkinnedMesh>,
         Option<&RenderLayers>,
         Has<NotShadowReceiver>,
+        Option<&MeshMorphWeights>,
     )>();
     let occluders = if gathered.casts_shadows() {
         occluders(world, &camera_layers)?
@@ -122,7 +124,7 @@ pub fn scene_from_world(
     let images = world.resource::<Assets<Image>>();
     let materials = world.resource::<Assets<PhongMaterial>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
-    for (entity, mesh, material, transform, visibility, skin, layers, not_receiver) in
+    for (entity, mesh, material, transform, visibility, skin, layers, not_receiver, morph) in
         drawn.iter(world)
     {
         if visibility.is_some_and(|v| !v.get())
@@ -159,17 +161,36 @@ pub fn scene_from_world(
             vertex_colors: !material.ignore_vertex_colors,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),
         };
-        let (mesh, world_from_local) = match skin {
-            // Skinned: the vertices in world space, per vertex as Bevy's
-            // `skin_model` blends the joints' matrices.
-            Some(skin) => {
+        let weights = morph_weights(world, morph).filter(|_| data.get_morph_targets().is_some());
+        let (mesh, world_from_local) = match (skin, weights) {
+            // Skinned or morphed: a mesh of its own, morphed by its weights
+            // in its own space, then skinned (the vertices in world space, per
+            // vertex as Bevy's `skin_model` blends the joints' matrices).
+            (skin, Some(weights)) => {
+                let mut posed = raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
+                morph_mesh(&mut posed, data, &weights);
+                let world_from_local = match skin {
+                    Some(skin) => {
+                        let joints = joint_matrices(world, skin, bindposes);
+                        skin_mesh(&mut posed, data, &joints)
+                            .map_err(|why| RasterError::Mesh(entity, why))?;
+                        Mat4::IDENTITY
+                    }
+                    None => transform.to_matrix(),
+                };
+                scene.meshes.push(posed);
+                (scene.meshes.len() - 1, world_from_local)
+            }
+            (Some(skin), None) => {
                 let joints = joint_matrices(world, skin, bindposes);
-                let skinned =
-                    skinned_mesh(data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
+                let mut skinned =
+                    raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
+                skin_mesh(&mut skinned, data, &joints)
+                    .map_err(|why| RasterError::Mesh(entity, why))?;
                 scene.meshes.push(skinned);
                 (scene.meshes.len() - 1, Mat4::IDENTITY)
             }
-            None => {
+            (None, None) => {
                 let index = match mesh_index.get(&mesh.id()) {
                     Some(&i) => i,
                     None => {
@@ -233,13 +254,16 @@ fn occluders(
         Option<&RenderLayers>,
         Option<&Name>,
         Option<&MeshMaterial3d<PhongMaterial>>,
+        Option<&MeshMorphWeights>,
     ), Without<NotShadowCaster>>();
     let meshes = world.resource::<Assets<Mesh>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
     let materials = world.resource::<Assets<PhongMaterial>>();
     let images = world.resource::<Assets<Image>>();
     let (mut triangles, mut names) = (Vec::new(), Vec::new());
-    for (entity, mesh, transform, visibility, skin, layers, name, material) in casters.iter(world) {
+    for (entity, mesh, transform, visibility, skin, layers, name, material, morph) in
+        casters.iter(world)
+    {
         if visibility.is_some_and(|v| !v.get())
             || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
         {
@@ -248,17 +272,19 @@ fn occluders(
         let Some(data) = meshes.get(&mesh.0) else {
             continue;
         };
-        let (raster, world_from_local) = match skin {
+        // As it is drawn: morphed, then skinned.
+        let mut raster = raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
+        if let Some(weights) = morph_weights(world, morph) {
+            morph_mesh(&mut raster, data, &weights);
+        }
+        let world_from_local = match skin {
             Some(skin) => {
                 let joints = joint_matrices(world, skin, bindposes);
-                let skinned =
-                    skinned_mesh(data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
-                (skinned, Mat4::IDENTITY)
+                skin_mesh(&mut raster, data, &joints)
+                    .map_err(|why| RasterError::Mesh(entity, why))?;
+                Mat4::IDENTITY
             }
-            None => (
-                raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?,
-                transform.to_matrix(),
-            ),
+            None => transform.to_matrix(),
         };
         let object = names.len() as u32;
         names.push(name.map_or_else(|| format!("{entity}"), |n| format!("{n} ({entity})")));
@@ -436,10 +462,51 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
     })
 }
 
-/// A skinned mesh's vertices in world space: each position by the blend of
-/// its joints' matrices, each normal by the blend's inverse transpose.
-fn skinned_mesh(mesh: &Mesh, joints: &[Mat4]) -> Result<RasterMesh, String> {
-    let mut raster = raster_mesh(mesh)?;
+/// The weights of an entity's morph targets, as Bevy's `extract_morphs`
+/// reads them: its `MeshMorphWeights`, or the `MorphWeights` of the entity
+/// it refers to (a glTF mesh's node).
+fn morph_weights(world: &World, weights: Option<&MeshMorphWeights>) -> Option<Vec<f32>> {
+    match weights? {
+        MeshMorphWeights::Value { weights } => Some(weights.clone()),
+        MeshMorphWeights::Reference(entity) => world
+            .get::<MorphWeights>(*entity)
+            .map(|w| w.weights().to_vec()),
+    }
+}
+
+/// `raster` (made from `mesh`) displaced by `mesh`'s morph targets, each
+/// by its weight: `p + sum w_i dp_i`, and so the normals and the tangents'
+/// `xyz` (Bevy's morph targets: target `i` of vertex `v` at
+/// `i * vertex_count + v`; as many targets as there are weights and
+/// targets both). The normals are renormalized where they are used.
+fn morph_mesh(raster: &mut RasterMesh, mesh: &Mesh, weights: &[f32]) {
+    let Some(targets) = mesh.get_morph_targets() else {
+        return;
+    };
+    let n = raster.positions.len();
+    if n == 0 {
+        return;
+    }
+    for (i, &weight) in weights.iter().enumerate().take(targets.len() / n) {
+        if weight == 0.0 {
+            continue;
+        }
+        for (v, d) in targets[i * n..(i + 1) * n].iter().enumerate() {
+            raster.positions[v] += weight * d.position;
+            if let Some(normals) = raster.normals.as_mut() {
+                normals[v] += weight * d.normal;
+            }
+            if let Some(tangents) = raster.tangents.as_mut() {
+                tangents[v] += (weight * d.tangent).extend(0.0);
+            }
+        }
+    }
+}
+
+/// A skinned mesh's vertices (of `raster`, made from `mesh`) in world
+/// space: each position by the blend of its joints' matrices, each normal by
+/// the blend's inverse transpose.
+fn skin_mesh(raster: &mut RasterMesh, mesh: &Mesh, joints: &[Mat4]) -> Result<(), String> {
     let indices: Vec<[u16; 4]> = match mesh.attribute(Mesh::ATTRIBUTE_JOINT_INDEX) {
         Some(VertexAttributeValues::Uint16x4(i)) => i.clone(),
         _ => return Err("skinned, without 16-bit joint indices".into()),
@@ -479,7 +546,7 @@ fn skinned_mesh(mesh: &Mesh, joints: &[Mat4]) -> Result<RasterMesh, String> {
             }
         }
     }
-    Ok(raster)
+    Ok(())
 }
 
 /// An image as linear texels and its sampler (the plugin default: linear

@@ -22,6 +22,7 @@
 //! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
 //! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
 //! - `vertex_colors`: meshes' vertex colours on the GPU against the CPU and against material colours.
+//! - `morph`: morph targets on the GPU against the CPU and against displacements added by hand.
 //! - `uv_transform`: materials' UV transforms on the GPU against the CPU and against transformed UVs.
 
 mod color_index;
@@ -32,6 +33,7 @@ mod fuzz;
 mod gltf;
 mod interop;
 mod light_grid;
+mod morph;
 mod normals;
 mod parity;
 mod paths;

@@ -519,7 +519,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
-    let mesh_variants: [&[&str]; 6] = [
+    let mesh_variants: [&[&str]; 7] = [
         &["VERTEX_POSITIONS", "VERTEX_NORMALS", "VERTEX_UVS_A"],
         &["VERTEX_POSITIONS", "VERTEX_NORMALS"],
         &["VERTEX_POSITIONS"],
@@ -543,6 +543,16 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             "VERTEX_NORMALS",
             "VERTEX_UVS_A",
             "VERTEX_COLORS",
+        ],
+        // Morph targets on a skinned mesh with tangents (Bevy's
+        // `MORPH_TARGETS`: `bevy_pbr::morph` and `Vertex::index`).
+        &[
+            "VERTEX_POSITIONS",
+            "VERTEX_NORMALS",
+            "VERTEX_UVS_A",
+            "VERTEX_TANGENTS",
+            "SKINNED",
+            "MORPH_TARGETS",
         ],
     ];
     for key in all_keys() {

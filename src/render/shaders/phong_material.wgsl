@@ -56,6 +56,11 @@
 #ifdef SKINNED
 #import bevy_pbr::skinning
 #endif
+// Bevy's mesh pipeline binds the morph targets and weights of a mesh that has
+// them (`MeshPipelineKey::MORPH_TARGETS`).
+#ifdef MORPH_TARGETS
+#import bevy_pbr::morph
+#endif
 #import bevy_phong::shading
 #import bevy_phong::shadows::{no_shadows, receives_shadows, shadow_site}
 #import bevy_phong::types::{Reflectivities, DEBUG_VISIBILITY}
@@ -177,14 +182,52 @@ struct PhongVertexOutput {
 #endif
 }
 
+#ifdef MORPH_TARGETS
+// The vertex displaced by the mesh's morph targets, each by its weight
+// (`MeshMorphWeights`): positions, normals and tangents, in the mesh's own
+// space, before skinning (as Bevy's mesh and prepass shaders morph it, so that
+// the shadow maps see the same shape); `tools::world_raster` does the same on
+// the CPU.
+fn morphed(unmorphed: Vertex) -> Vertex {
+    var v = unmorphed;
+    let instance = unmorphed.instance_index;
+    let index = unmorphed.index - mesh_bindings::mesh[instance].first_vertex_index;
+    for (var i = 0u; i < morph::layer_count(instance); i++) {
+        let weight = morph::weight_at(i, instance);
+        if weight == 0.0 {
+            continue;
+        }
+        v.position += weight * morph::morph_position(index, i, instance);
+#ifdef VERTEX_NORMALS
+        v.normal += weight * morph::morph_normal(index, i, instance);
+#endif
+#ifdef VERTEX_TANGENTS
+        v.tangent += vec4(weight * morph::morph_tangent(index, i, instance), 0.0);
+#endif
+    }
+    return v;
+}
+#endif
+
 @vertex
 fn vertex(
-    vertex: Vertex,
+    unmorphed: Vertex,
 #ifdef PHONG_FLAT_PER_VERTEX
+#ifndef MORPH_TARGETS
+    // (With morph targets, Bevy's `Vertex` has it as `index`.)
     @builtin(vertex_index) vertex_index: u32,
+#endif
 #endif
 ) -> PhongVertexOutput {
     var out: PhongVertexOutput;
+#ifdef MORPH_TARGETS
+    let vertex = morphed(unmorphed);
+#ifdef PHONG_FLAT_PER_VERTEX
+    let vertex_index = unmorphed.index;
+#endif
+#else
+    let vertex = unmorphed;
+#endif
 #ifdef SKINNED
     let world_from_local = skinning::skin_model(
         vertex.joint_indices,
