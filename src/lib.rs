@@ -40,7 +40,7 @@ pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
     Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
 };
-pub use material::{PhongMaterial, PhongMaterialKey, PhongSceneKey, SpecularModel};
+pub use material::{PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey, SpecularModel};
 pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};

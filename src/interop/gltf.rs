@@ -27,7 +27,7 @@
 //! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`) |
 //! | `emissive_texture` | `emissiveTexture` |
 //! | `normal_map` | `normalTexture` (Bevy's loader generates the tangents when the primitive has none) |
-//! | `alpha_cutoff` | `alphaCutoff` for `alphaMode: MASK` (default 0.5); `BLEND` is drawn opaque |
+//! | `alpha_mode` | `alphaMode`: `OPAQUE`, `MASK` at `alphaCutoff` (default 0.5), `BLEND` (Bevy's `AlphaMode::Blend`: drawn back to front over the opaque objects) |
 //! | `double_sided` | `doubleSided` |
 //! | `KHR_materials_unlit` | `I_E` = the base colour (and texture), `K_A = K_D = K_S = 0` |
 //! | `uv_transform` | `KHR_texture_transform` of `baseColorTexture`, for every map (Bevy's loader reads that one only and warns where another map's differs) |
@@ -269,10 +269,8 @@ pub fn phong_from_gltf(
         asset.emissive.green,
         asset.emissive.blue,
     );
-    let alpha_cutoff = match asset.alpha_mode {
-        AlphaMode::Mask(cutoff) => Some(cutoff),
-        _ => None,
-    };
+    // glTF's OPAQUE, MASK and BLEND, as Bevy's loader read them.
+    let alpha_mode = asset.alpha_mode;
     if asset.unlit {
         return PhongMaterial {
             ambient: Color::BLACK,
@@ -280,7 +278,7 @@ pub fn phong_from_gltf(
             specular: Color::BLACK,
             emissive: linear(base_rgb, 1.0),
             emissive_texture: asset.base_color_texture.clone(),
-            alpha_cutoff,
+            alpha_mode,
             double_sided: asset.double_sided,
             uv_transform: asset.uv_transform,
             ..default()
@@ -296,7 +294,7 @@ pub fn phong_from_gltf(
         normal_map: asset.normal_map_texture.clone(),
         emissive_texture: asset.emissive_texture.clone(),
         specular_texture,
-        alpha_cutoff,
+        alpha_mode,
         specular_model: SpecularModel::Blinn,
         double_sided: asset.double_sided,
         uv_transform: asset.uv_transform,

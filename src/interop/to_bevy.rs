@@ -165,10 +165,7 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
         normal_map_texture: m.normal_map.clone(),
         double_sided: m.double_sided,
         cull_mode: (!m.double_sided).then_some(Face::Back),
-        alpha_mode: match m.alpha_cutoff {
-            Some(cutoff) => AlphaMode::Mask(cutoff),
-            None => AlphaMode::Opaque,
-        },
+        alpha_mode: Material::alpha_mode(m),
         uv_transform: m.sanitized_uv_transform(&mut crate::tools::sanitize::Sanitizer::new()),
         ..default()
     }

@@ -102,6 +102,53 @@ impl From<PhongShading> for PhongSceneKey {
     }
 }
 
+/// How a blended [`PhongMaterial`] writes its colour over what is behind it
+/// (Bevy sets the blend state by the material's `AlphaMode`; the shader
+/// writes the alpha and colour that state expects).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PhongBlend {
+    /// `AlphaMode::Blend` (`PHONG_BLEND_ALPHA`): `(C, a)`.
+    Alpha,
+    /// `AlphaMode::Premultiplied` (`PHONG_BLEND_PREMULTIPLIED`): `(C, a)`
+    /// over `One, OneMinusSrcAlpha`.
+    Premultiplied,
+    /// `AlphaMode::Add` (`PHONG_BLEND_ADD`): `(a C, 0)`.
+    Add,
+    /// `AlphaMode::Multiply` (`PHONG_BLEND_MULTIPLY`): `(a C, a)` over
+    /// `Dst, OneMinusSrcAlpha`.
+    Multiply,
+}
+
+impl PhongBlend {
+    /// The blending of an alpha mode (`None`: opaque or masked).
+    pub fn of(mode: AlphaMode) -> Option<Self> {
+        match mode {
+            AlphaMode::Blend => Some(Self::Alpha),
+            AlphaMode::Premultiplied => Some(Self::Premultiplied),
+            AlphaMode::Add => Some(Self::Add),
+            AlphaMode::Multiply => Some(Self::Multiply),
+            _ => None,
+        }
+    }
+
+    /// Its shader def.
+    pub fn shader_def(self) -> &'static str {
+        match self {
+            Self::Alpha => "PHONG_BLEND_ALPHA",
+            Self::Premultiplied => "PHONG_BLEND_PREMULTIPLIED",
+            Self::Add => "PHONG_BLEND_ADD",
+            Self::Multiply => "PHONG_BLEND_MULTIPLY",
+        }
+    }
+
+    /// Whether its shadows are cut out where the alpha is below
+    /// [`BLEND_SHADOW_CUTOFF`](super::BLEND_SHADOW_CUTOFF) (all but
+    /// `Multiply`, which casts everywhere, as Bevy's prepass keys it).
+    pub fn cuts_out_shadows(self) -> bool {
+        self != Self::Multiply
+    }
+}
+
 /// What [`PhongMaterial`] specializes its pipeline on (one shader variant per
 /// distinct key): the material's own fields and the scene's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -118,8 +165,11 @@ pub struct PhongMaterialKey {
     pub emissive_textured: bool,
     /// A specular map is bound (`PHONG_SPECULAR_TEXTURE`).
     pub specular_textured: bool,
-    /// Alpha masking (`PHONG_ALPHA_MASK`).
+    /// Alpha masking in the picture (`PHONG_ALPHA_MASK`): `Mask` and
+    /// `AlphaToCoverage`.
     pub alpha_mask: bool,
+    /// How the picture blends (`PHONG_BLEND_*`), or `None`: opaque.
+    pub blend: Option<PhongBlend>,
     /// The material's own mode ([`PhongMaterial::shading`]); the scene's
     /// override replaces it ([`shading`](Self::shading)).
     pub own_shading: ShadingMode,
@@ -205,6 +255,13 @@ impl PhongMaterialKey {
         self.color_mode() == ColorMode::Index
     }
 
+    /// Whether the prepass fragment shader cuts out (`PHONG_SHADOW_CUTOUT`):
+    /// masks, and the blend modes but `Multiply`
+    /// ([`PhongMaterial::casts_cut_out_shadows`]).
+    pub fn shadow_cutout(&self) -> bool {
+        self.alpha_mask || self.blend.is_some_and(PhongBlend::cuts_out_shadows)
+    }
+
     /// Whether some light casts shadows (`PHONG_SHADOWS`): the fragment
     /// stage looks up their visibility.
     pub fn shadows(&self) -> bool {
@@ -234,10 +291,14 @@ impl PhongMaterialKey {
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
             (self.specular_textured, "PHONG_SPECULAR_TEXTURE"),
             (self.alpha_mask, "PHONG_ALPHA_MASK"),
+            (self.shadow_cutout(), "PHONG_SHADOW_CUTOUT"),
         ] {
             if on {
                 defs.push(def.into());
             }
+        }
+        if let Some(blend) = self.blend {
+            defs.push(blend.shader_def().into());
         }
         let shading = self.shading();
         // What the fragment stage reads of the vertex stage's world position
@@ -368,11 +429,11 @@ pub(crate) fn extract_phong_scene_key(
 /// material was prepared and the settings did not change do nothing.
 ///
 /// It also drops the prepass fragment shader from the materials that do not
-/// mask: Bevy 0.19 binds a material's bind group and runs a fragment stage in
+/// cut out (masks, and the blend modes but `Multiply`): Bevy 0.19 binds a material's bind group and runs a fragment stage in
 /// its depth prepass and shadow passes whenever the material *type* has a
 /// prepass shader (bevy_pbr `material.rs`, `prepass_reads_material`), which
 /// made every shadow map of opaque `PhongMaterial`s cost 2.5 times a depth-only
-/// one on lavapipe. Only masked materials discard there.
+/// one on lavapipe. Only cut-out materials discard there.
 ///
 /// Runs in the render world's `PrepareAssets` step, after Bevy prepares the
 /// materials, so the meshes are specialized with the resolved keys.
@@ -389,7 +450,7 @@ pub(crate) fn resolve_phong_material_keys(
             continue;
         }
         let key: PhongMaterialKey = material.properties.material_key.to_key();
-        let unused_prepass_shader = !key.alpha_mask
+        let unused_prepass_shader = !key.shadow_cutout()
             && material
                 .properties
                 .get_shader(PrepassFragmentShader)
@@ -398,7 +459,7 @@ pub(crate) fn resolve_phong_material_keys(
             material.properties = Arc::new(with_material_key(
                 &material.properties,
                 ErasedMaterialKey::new(key.in_scene(*scene)),
-                !key.alpha_mask,
+                !key.shadow_cutout(),
             ));
         }
     }

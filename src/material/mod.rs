@@ -41,6 +41,11 @@ use crate::{
 };
 
 pub use crate::reference::SpecularModel;
+pub use key::PhongBlend;
+
+/// The alpha below which a blended material (`Blend`, `Premultiplied`,
+/// `Add`) casts no shadow: Bevy's `StandardMaterial`'s.
+pub const BLEND_SHADOW_CUTOFF: f32 = 0.05;
 
 /// Default shininess exponent `n`.
 pub const DEFAULT_SHININESS: f32 = 32.0;
@@ -112,10 +117,19 @@ pub struct PhongMaterial {
     /// A texture whose colour multiplies `K_S` (a specular map, sRGB).
     /// Default `None`.
     pub specular_texture: Option<Handle<Image>>,
-    /// Alpha masking: a pixel whose alpha (the `diffuse` colour's alpha times
-    /// the diffuse texture's) is below this value is not drawn (glTF's
-    /// `alphaMode: MASK`). `None` (the default): opaque, alpha ignored.
-    pub alpha_cutoff: Option<f32>,
+    /// How the alpha (the `diffuse` colour's alpha times the diffuse
+    /// texture's and the vertex colour's) is used, Bevy's [`AlphaMode`] and
+    /// its phases: `Opaque` (the default: alpha ignored); `Mask(cutoff)`
+    /// (glTF's `MASK`: a pixel of lower alpha is not drawn and casts no
+    /// shadow); `Blend` (glTF's `BLEND`: `C = a C_lit + (1 - a) C_behind`),
+    /// `Premultiplied` (`C_lit + (1 - a) C_behind`), `Add`
+    /// (`a C_lit + C_behind`) and `Multiply` (`C_behind (a C_lit + 1 - a)`),
+    /// drawn after the opaque objects, back to front by the centre of their
+    /// meshes' bounds, without writing depth; Blend, Premultiplied and Add
+    /// cast shadows where the alpha is at least 0.05, Multiply everywhere
+    /// (Bevy's `StandardMaterial` the same). `AlphaToCoverage` is a mask at
+    /// 0.5. Colour-index mode and the debug views take the alpha as 1.
+    pub alpha_mode: AlphaMode,
     /// Phong's `(V.R)^n` (default) or Blinn's `(N.H)^n`.
     pub specular_model: SpecularModel,
     /// Draw back faces too (no culling). Default `false`. How back faces are
@@ -175,7 +189,7 @@ impl Default for PhongMaterial {
             normal_map: None,
             emissive_texture: None,
             specular_texture: None,
-            alpha_cutoff: None,
+            alpha_mode: AlphaMode::Opaque,
             specular_model: SpecularModel::Phong,
             double_sided: false,
             color_indices: ColorIndices::default(),
@@ -268,7 +282,11 @@ impl PhongMaterial {
             normal_mapped: self.normal_map.is_some(),
             emissive_textured: self.emissive_texture.is_some(),
             specular_textured: self.specular_texture.is_some(),
-            alpha_mask: self.alpha_cutoff.is_some(),
+            alpha_mask: matches!(
+                self.alpha_mode,
+                AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
+            ),
+            blend: PhongBlend::of(self.alpha_mode),
             own_shading: self.shading,
             flat_vertex_normals: self.flat_vertex_normals,
             vertex_colors: !self.ignore_vertex_colors,
@@ -296,13 +314,25 @@ impl PhongMaterial {
         if (0.0..=1.0).contains(&a) { a } else { 1.0 }
     }
 
-    /// The alpha cut-off as the shader uses it: the value if it is finite,
-    /// clamped to `[0, 1]`; 0 (nothing masked) for none or NaN.
+    /// The alpha below which the shader discards a pixel: in the picture for
+    /// `Mask` (its cut-off if finite, clamped to `[0, 1]`; 0, nothing masked,
+    /// for NaN) and `AlphaToCoverage` (0.5), and in the shadow passes also
+    /// for `Blend`, `Premultiplied` and `Add` (0.05, as Bevy's
+    /// `StandardMaterial`); 0 otherwise.
     pub fn sanitized_cutoff(&self) -> f32 {
-        match self.alpha_cutoff {
-            Some(c) if c.is_finite() => c.clamp(0.0, 1.0),
+        match self.alpha_mode {
+            AlphaMode::Mask(c) if c.is_finite() => c.clamp(0.0, 1.0),
+            AlphaMode::AlphaToCoverage => 0.5,
+            AlphaMode::Blend | AlphaMode::Premultiplied | AlphaMode::Add => BLEND_SHADOW_CUTOFF,
             _ => 0.0,
         }
+    }
+
+    /// Whether the shadow passes (and the depth prepass) cut out what is
+    /// below [`sanitized_cutoff`](Self::sanitized_cutoff): every mode but
+    /// `Opaque` and `Multiply`.
+    pub fn casts_cut_out_shadows(&self) -> bool {
+        !matches!(self.alpha_mode, AlphaMode::Opaque | AlphaMode::Multiply)
     }
 
     fn bindings(&self) -> PhongMaterialBindings {
@@ -397,13 +427,14 @@ impl Material for PhongMaterial {
         PHONG_PREPASS_SHADER_PATH.into()
     }
 
-    /// Opaque, or masked at [`alpha_cutoff`](Self::alpha_cutoff): Bevy then
-    /// draws it in its alpha-mask phase and runs the prepass fragment shader
-    /// in its shadow passes, which discards what is cut out.
+    /// [`alpha_mode`](Self::alpha_mode), a mask's cut-off sanitized: Bevy
+    /// chooses the phase, the blend state and the depth writes by it, and
+    /// runs the prepass fragment shader (which cuts out) in its shadow passes
+    /// for every mode but `Opaque` and `Multiply`.
     fn alpha_mode(&self) -> AlphaMode {
-        match self.alpha_cutoff {
-            Some(_) => AlphaMode::Mask(self.sanitized_cutoff()),
-            None => AlphaMode::Opaque,
+        match self.alpha_mode {
+            AlphaMode::Mask(_) => AlphaMode::Mask(self.sanitized_cutoff()),
+            mode => mode,
         }
     }
 

@@ -298,9 +298,15 @@ pub struct SceneMaterial {
     /// identity (and not written).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub uv_transform: Option<[f32; 6]>,
-    /// Alpha masking ([`PhongMaterial::alpha_cutoff`]): where the diffuse
-    /// texture's alpha is below it, the material is not drawn and casts no
-    /// shadow. Default none (and not written): opaque.
+    /// How the alpha is used ([`PhongMaterial::alpha_mode`]): `Opaque`,
+    /// `Mask`, `Blend`, `Premultiplied`, `Add`, `Multiply` or
+    /// `AlphaToCoverage`. Default none (and not written): `Mask` where
+    /// `alpha_cutoff` is given (as files before it wrote), else `Opaque`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha_mode: Option<SceneAlphaMode>,
+    /// A mask's cut-off: where the alpha is below it, the material is not
+    /// drawn and casts no shadow. Only with `alpha_mode` `Mask` or none;
+    /// default none (and not written): 0.5 for a `Mask`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha_cutoff: Option<f32>,
     /// Colour-index mode's `a_m`, `d_m`, `s_m`, indices into the scene's
@@ -314,6 +320,44 @@ pub struct SceneMaterial {
     /// written).
     #[serde(skip_serializing_if = "PinnedShading::is_none")]
     pub pinned: PinnedShading,
+}
+
+/// [`PhongMaterial::alpha_mode`] in a file (Bevy's `AlphaMode`, a mask's
+/// cut-off apart in `alpha_cutoff`).
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SceneAlphaMode {
+    /// Alpha ignored.
+    Opaque,
+    /// Cut out below `alpha_cutoff` (0.5 without).
+    Mask,
+    /// `a C + (1 - a) C_behind`.
+    Blend,
+    /// `C + (1 - a) C_behind`.
+    Premultiplied,
+    /// `a C + C_behind`.
+    Add,
+    /// `C_behind (a C + 1 - a)`.
+    Multiply,
+    /// Alpha to coverage (a mask at 0.5 without multisampling).
+    AlphaToCoverage,
+}
+
+impl SceneMaterial {
+    /// The material's alpha mode: `alpha_mode` with `alpha_cutoff` (a mask
+    /// where only the cut-off is given; 0.5 for a mask without one).
+    pub fn to_alpha_mode(&self) -> AlphaMode {
+        let cutoff = self.alpha_cutoff.unwrap_or(0.5);
+        match self.alpha_mode {
+            None if self.alpha_cutoff.is_some() => AlphaMode::Mask(cutoff),
+            None | Some(SceneAlphaMode::Opaque) => AlphaMode::Opaque,
+            Some(SceneAlphaMode::Mask) => AlphaMode::Mask(cutoff),
+            Some(SceneAlphaMode::Blend) => AlphaMode::Blend,
+            Some(SceneAlphaMode::Premultiplied) => AlphaMode::Premultiplied,
+            Some(SceneAlphaMode::Add) => AlphaMode::Add,
+            Some(SceneAlphaMode::Multiply) => AlphaMode::Multiply,
+            Some(SceneAlphaMode::AlphaToCoverage) => AlphaMode::AlphaToCoverage,
+        }
+    }
 }
 
 impl Default for SceneMaterial {
@@ -350,7 +394,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             normal_map: _,
             emissive_texture: _,
             specular_texture: _,
-            alpha_cutoff,
+            alpha_mode,
             specular_model,
             double_sided,
             color_indices,
@@ -380,7 +424,20 @@ impl From<&PhongMaterial> for SceneMaterial {
                 let [tx, ty] = uv_transform.translation.to_array();
                 [xx, xy, yx, yy, tx, ty]
             }),
-            alpha_cutoff: *alpha_cutoff,
+            // A mask as files before `alpha_mode` wrote it (the cut-off
+            // alone).
+            alpha_mode: match alpha_mode {
+                AlphaMode::Opaque | AlphaMode::Mask(_) => None,
+                AlphaMode::Blend => Some(SceneAlphaMode::Blend),
+                AlphaMode::Premultiplied => Some(SceneAlphaMode::Premultiplied),
+                AlphaMode::Add => Some(SceneAlphaMode::Add),
+                AlphaMode::Multiply => Some(SceneAlphaMode::Multiply),
+                AlphaMode::AlphaToCoverage => Some(SceneAlphaMode::AlphaToCoverage),
+            },
+            alpha_cutoff: match alpha_mode {
+                AlphaMode::Mask(cutoff) => Some(*cutoff),
+                _ => None,
+            },
             color_indices: (*color_indices != ColorIndices::default()).then_some(*color_indices),
             pinned: *pinned,
         }

@@ -45,7 +45,7 @@ mod validate;
 
 pub use capture::PhongSceneItem;
 pub use format::{
-    DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneCamera, SceneCascades,
+    DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneAlphaMode, SceneCamera, SceneCascades,
     SceneDirectionalLight, SceneError, SceneLight, SceneLighting, SceneMaterial, SceneMesh,
     SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneVersion,
 };

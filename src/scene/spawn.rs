@@ -109,7 +109,7 @@ impl SceneMaterial {
             double_sided: self.double_sided,
             shading: self.shading,
             pinned: self.pinned,
-            alpha_cutoff: self.alpha_cutoff,
+            alpha_mode: self.to_alpha_mode(),
             flat_vertex_normals: self.flat_vertex_normals,
             ignore_vertex_colors: self.ignore_vertex_colors,
             uv_transform: self

@@ -248,6 +248,17 @@ impl PhongScene {
             }
         }
         for (name, material) in &self.materials {
+            if material.alpha_cutoff.is_some()
+                && !matches!(
+                    material.alpha_mode,
+                    None | Some(super::SceneAlphaMode::Mask)
+                )
+            {
+                problems.push(format!(
+                    "materials[\"{name}\"]: alpha_cutoff is a mask's, but alpha_mode is {:?}",
+                    material.alpha_mode.unwrap_or(super::SceneAlphaMode::Opaque)
+                ));
+            }
             for (field, path) in material.map_paths() {
                 if let Some(path) = path
                     && let Some(problem) = asset_path_problem(path)

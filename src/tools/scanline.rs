@@ -191,8 +191,13 @@ pub struct RasterMaterial {
     pub specular_texture: Option<usize>,
     /// The diffuse colour's alpha (multiplied by the diffuse texture's).
     pub alpha: f32,
-    /// Pixels whose alpha is below this are not drawn; `None`: opaque.
+    /// Pixels whose alpha is below this are not drawn; `None`: no mask.
     pub alpha_cutoff: Option<f32>,
+    /// How it blends over what is behind it ([`crate::PhongBlend`]): drawn
+    /// after every opaque object, back to front by
+    /// [`RasterObject::sort_center`], testing depth without writing it;
+    /// `None`: opaque.
+    pub blend: Option<crate::PhongBlend>,
     /// Back faces are drawn (not culled).
     pub double_sided: bool,
     /// Where the equation is evaluated (the scene-wide override applied).
@@ -224,6 +229,9 @@ pub struct RasterObject {
     pub material: RasterMaterial,
     /// Whether shadows fall on it (Bevy's `NotShadowReceiver` clears it).
     pub receive_shadows: bool,
+    /// The world point a blended object is sorted by (Bevy's: the centre of
+    /// its mesh's bounds, through its transform).
+    pub sort_center: Vec3,
 }
 
 /// Bevy's perspective camera: infinite reverse-Z projection.
@@ -869,6 +877,23 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
             }
         }
     }
+    // The blended objects after every opaque one (whose order stays), back
+    // to front by their sort centres' view-space z (Bevy's Transparent3d
+    // phase: ascending, stable); a mesh's triangles in their order.
+    let view_from_world = scene.camera.world_from_view.inverse();
+    let view_z = |t: &ScreenTriangle| {
+        let object = &scene.objects[t.object];
+        object
+            .material
+            .blend
+            .map(|_| view_from_world.transform_point3(object.sort_center).z)
+    };
+    triangles.sort_by(|a, b| match (view_z(a), view_z(b)) {
+        (None, None) => core::cmp::Ordering::Equal,
+        (None, Some(_)) => core::cmp::Ordering::Less,
+        (Some(_), None) => core::cmp::Ordering::Greater,
+        (Some(za), Some(zb)) => za.total_cmp(&zb),
+    });
     triangles
 }
 
@@ -1060,9 +1085,9 @@ fn has_maps(m: &RasterMaterial) -> bool {
     m.texture.is_some() || m.emissive_texture.is_some() || m.specular_texture.is_some()
 }
 
-/// The colour of a fragment of `tri`, before the output encoding; `None`
-/// where alpha masking discards it.
-fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Option<Vec3> {
+/// The colour of a fragment of `tri`, before the output encoding, and its
+/// alpha; `None` where alpha masking discards it.
+fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Option<(Vec3, f32)> {
     let object = &scene.objects[tri.object];
     let m = &object.material;
     let mesh = &scene.meshes[object.mesh];
@@ -1198,17 +1223,53 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             scene.lit_color(m, &point, texels, site)
         }
     };
+    // Colour-index mode and the debug views take the alpha as 1.
+    let alpha = if scene.debug_view != DebugView::Off || scene.palette.is_some() {
+        1.0
+    } else {
+        alpha.clamp(0.0, 1.0)
+    };
     if scene.debug_view != DebugView::Off {
-        return Some(lit);
+        return Some((lit, alpha));
     }
-    Some(match &scene.fog {
+    let fogged = match &scene.fog {
         Some(fog) => apply_fog(
             lit,
             fog,
             f.vec3_perspective(POSITION).distance(scene.camera.eye()),
         ),
         None => lit,
-    })
+    };
+    Some((fogged, alpha))
+}
+
+/// The bytes a blended fragment leaves over `dst`, as the GPU's blend state
+/// for `blend` gives them on an sRGB target: the fragment's colour `c` as
+/// written to the target (linear; in display space `srgb_to_linear(c)`,
+/// which the target encodes back), the stored bytes decoded to linear, the
+/// blend computed there and encoded to bytes again (Bevy's blend states:
+/// `Alpha` `a s + (1 - a) d`, `Premultiplied` `s + (1 - a) d`, `Add`
+/// `a s + d`, `Multiply` `d (a s) + (1 - a) d`).
+fn blended(dst: [u8; 4], c: Vec3, alpha: f32, blend: crate::PhongBlend, display: bool) -> [u8; 4] {
+    use crate::{
+        PhongBlend,
+        reference::{linear_to_srgb, srgb_to_linear},
+    };
+    let s = if display { c.map(srgb_to_linear) } else { c };
+    let d = Vec3::new(
+        srgb_to_linear(f32::from(dst[0]) / 255.0),
+        srgb_to_linear(f32::from(dst[1]) / 255.0),
+        srgb_to_linear(f32::from(dst[2]) / 255.0),
+    );
+    let a = alpha;
+    let r = match blend {
+        PhongBlend::Alpha => s * a + d * (1.0 - a),
+        PhongBlend::Premultiplied => s + d * (1.0 - a),
+        PhongBlend::Add => s * a + d,
+        PhongBlend::Multiply => d * (s * a) + d * (1.0 - a),
+    };
+    let byte = |v: f32| (linear_to_srgb(v.clamp(0.0, 1.0)) * 255.0).round() as u8;
+    [byte(r.x), byte(r.y), byte(r.z), dst[3]]
 }
 
 /// Renders `scene` with `threads` threads (rows shared out in bands).
@@ -1238,11 +1299,26 @@ pub fn render(scene: &RasterScene, threads: usize) -> RasterImage {
                                 // depth buffer is cleared to 0.
                                 if f.depth >= depth[at]
                                     && f.depth <= 1.0
-                                    && let Some(c) = fragment_color(scene, tri, &f)
+                                    && let Some((c, alpha)) = fragment_color(scene, tri, &f)
                                 {
-                                    depth[at] = f.depth;
-                                    let byte = |i: usize| output_byte(c[i], scene.writes_display());
-                                    rows[at] = [byte(0), byte(1), byte(2), 255];
+                                    let blend = scene.objects[tri.object].material.blend;
+                                    rows[at] = match blend {
+                                        // Opaque: the depth written.
+                                        None => {
+                                            depth[at] = f.depth;
+                                            let byte = |i: usize| {
+                                                output_byte(c[i], scene.writes_display())
+                                            };
+                                            [byte(0), byte(1), byte(2), 255]
+                                        }
+                                        Some(blend) => blended(
+                                            rows[at],
+                                            c,
+                                            alpha,
+                                            blend,
+                                            scene.writes_display(),
+                                        ),
+                                    };
                                 }
                             },
                             width,
@@ -1328,7 +1404,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
     let (tri, f) = best?;
     let object = &scene.objects[tri.object];
     let m = &object.material;
-    let color = fragment_color(scene, tri, &f).expect("a fragment that is drawn");
+    let (color, _) = fragment_color(scene, tri, &f).expect("a fragment that is drawn");
     let viewer = scene.viewer_of(m);
     let layout = tri.layout;
     let vertex = |k: usize| -> Vec3 {

@@ -13,6 +13,7 @@
 //! after an update, when the lights are gathered and the materials resolved.
 
 use bevy::{
+    camera::primitives::MeshAabb,
     camera::{ClearColorConfig, Projection, visibility::RenderLayers},
     image::{ImageAddressMode, ImageFilterMode, ImageSampler},
     light::{NotShadowCaster, NotShadowReceiver},
@@ -152,7 +153,12 @@ pub fn scene_from_world(
             emissive_texture: texture(&material.emissive_texture),
             specular_texture: texture(&material.specular_texture),
             alpha: material.alpha(),
-            alpha_cutoff: material.alpha_cutoff.map(|_| material.sanitized_cutoff()),
+            alpha_cutoff: matches!(
+                material.alpha_mode,
+                AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
+            )
+            .then(|| material.sanitized_cutoff()),
+            blend: crate::PhongBlend::of(material.alpha_mode),
             double_sided: material.double_sided,
             shading: shading.effective_mode(material.shading),
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
@@ -209,6 +215,9 @@ pub fn scene_from_world(
             world_from_local,
             material: raster_material,
             receive_shadows: !not_receiver,
+            // Where Bevy sorts a transparent mesh from: its bounds' centre
+            // (before morphing and skinning) through its transform.
+            sort_center: transform.transform_point(aabb_center(data)),
         });
     }
     Ok(scene)
@@ -288,11 +297,11 @@ fn occluders(
         };
         let object = names.len() as u32;
         names.push(name.map_or_else(|| format!("{entity}"), |n| format!("{n} ({entity})")));
-        // An alpha-masked PhongMaterial lets light through where it is cut
-        // out, as its prepass discards.
+        // An alpha-masked or blended PhongMaterial lets light through where
+        // it is cut out, as its prepass discards.
         let masked = material
             .and_then(|m| materials.get(&m.0))
-            .filter(|m| m.alpha_cutoff.is_some());
+            .filter(|m| m.casts_cut_out_shadows());
         let texture = masked
             .and_then(|m| m.diffuse_texture.as_ref())
             .and_then(|h| images.get(h))
@@ -460,6 +469,13 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         colors,
         indices,
     })
+}
+
+/// The centre of a mesh's bounds (Bevy's `Mesh::compute_aabb`, the origin
+/// for none): what Bevy sorts transparent meshes by.
+fn aabb_center(mesh: &Mesh) -> Vec3 {
+    mesh.compute_aabb()
+        .map_or(Vec3::ZERO, |aabb| Vec3::from(aabb.center))
 }
 
 /// The weights of an entity's morph targets, as Bevy's `extract_morphs`

@@ -23,6 +23,7 @@
 //! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
 //! - `vertex_colors`: meshes' vertex colours on the GPU against the CPU and against material colours.
 //! - `morph`: morph targets on the GPU against the CPU and against displacements added by hand.
+//! - `transparency`: each blend mode by hand, overlapping transparent objects on the GPU against the CPU.
 //! - `uv_transform`: materials' UV transforms on the GPU against the CPU and against transformed UVs.
 
 mod color_index;
@@ -46,6 +47,7 @@ mod scene;
 mod shaders;
 mod shading;
 mod shadows;
+mod transparency;
 mod uv_transform;
 mod vertex_colors;
 mod warnings;

@@ -756,7 +756,7 @@ fn normal_emissive_and_specular_maps_and_alpha_masking_in_every_mode() {
                 emissive_texture: Some(emissive.clone()),
                 specular_texture: Some(specular.clone()),
                 normal_map: Some(normal.clone()),
-                alpha_cutoff: Some(0.5),
+                alpha_mode: AlphaMode::Mask(0.5),
                 ..material()
             };
             spawn(&mut r, mesh_of(&triangles), material.clone());
@@ -801,7 +801,7 @@ fn normal_emissive_and_specular_maps_and_alpha_masking_in_every_mode() {
     let masked = PhongMaterial {
         diffuse: Color::srgba(0.7, 0.55, 0.3, 0.3),
         diffuse_texture: Some(diffuse),
-        alpha_cutoff: Some(0.5),
+        alpha_mode: AlphaMode::Mask(0.5),
         ..material()
     };
     spawn(&mut r, mesh_of(&triangles), masked);

@@ -315,6 +315,7 @@ mod walk {
                     specular_texture: None,
                     alpha: 1.0,
                     alpha_cutoff: None,
+                    blend: None,
                     double_sided: true,
                     shading,
                     color_indices: Default::default(),
@@ -324,6 +325,7 @@ mod walk {
                     uv_transform: bevy::math::Affine2::IDENTITY,
                 },
                 receive_shadows: true,
+                sort_center: Vec3::ZERO,
             }],
             lights: vec![],
             lighting: Lighting {

@@ -1074,7 +1074,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         normal_map: None,
         emissive_texture: None,
         specular_texture: None,
-        alpha_cutoff: Some(0.25),
+        alpha_mode: AlphaMode::Mask(0.25),
         specular_model: SpecularModel::Blinn,
         double_sided: true,
         color_indices: ColorIndices {
@@ -1115,4 +1115,54 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
             Some("textures/shine.png"),
         ]
     );
+}
+
+#[test]
+fn a_file_takes_every_alpha_mode_and_a_cutoff_only_for_a_mask() {
+    use bevy_phong::scene::SceneMaterial;
+    let material = |text: &str| -> SceneMaterial {
+        let scene = PhongScene::from_ron(&format!("(materials: {{ \"m\": {text} }})")).unwrap();
+        scene.materials["m"].clone()
+    };
+    for (text, mode) in [
+        ("()", AlphaMode::Opaque),
+        // As files wrote a mask before `alpha_mode`.
+        ("(alpha_cutoff: Some(0.25))", AlphaMode::Mask(0.25)),
+        ("(alpha_mode: Some(Mask))", AlphaMode::Mask(0.5)),
+        (
+            "(alpha_mode: Some(Mask), alpha_cutoff: Some(0.75))",
+            AlphaMode::Mask(0.75),
+        ),
+        ("(alpha_mode: Some(Blend))", AlphaMode::Blend),
+        (
+            "(alpha_mode: Some(Premultiplied))",
+            AlphaMode::Premultiplied,
+        ),
+        ("(alpha_mode: Some(Add))", AlphaMode::Add),
+        ("(alpha_mode: Some(Multiply))", AlphaMode::Multiply),
+        (
+            "(alpha_mode: Some(AlphaToCoverage))",
+            AlphaMode::AlphaToCoverage,
+        ),
+    ] {
+        let m = material(text);
+        assert_eq!(m.to_alpha_mode(), mode, "{text}");
+        // And back: the material's mode written as the file gives it.
+        let values = m.to_material_values();
+        assert_eq!(values.alpha_mode, mode, "{text}");
+        assert_eq!(SceneMaterial::from(&values).to_alpha_mode(), mode, "{text}");
+    }
+    // from_ron validates: the contradiction is refused, naming it.
+    match PhongScene::from_ron(
+        r#"(materials: { "m": (alpha_mode: Some(Blend), alpha_cutoff: Some(0.5)) })"#,
+    ) {
+        Err(SceneError::Invalid(problems)) => {
+            assert_eq!(problems.len(), 1, "{problems:#?}");
+            assert!(
+                problems[0].contains("alpha_cutoff is a mask's"),
+                "{problems:#?}"
+            );
+        }
+        other => panic!("expected the contradiction to be refused, got {other:?}"),
+    }
 }

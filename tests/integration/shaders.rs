@@ -30,8 +30,9 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, DebugView, PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin,
-    PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel, ViewerModel,
+    ColorMode, DebugView, PhongBlend, PhongInterpolation, PhongMaterial, PhongMaterialKey,
+    PhongPlugin, PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel,
+    ViewerModel,
     material::PHONG_MATERIAL_SHADER_PATH,
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
@@ -255,6 +256,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             emissive_textured,
                             specular_textured,
                             alpha_mask,
+                            blend: None,
                             own_shading: shading,
                             flat_vertex_normals: specular_model == SpecularModel::Blinn,
                             vertex_colors: true,
@@ -283,6 +285,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
+                        blend: None,
                         own_shading: shading,
                         flat_vertex_normals: all_maps,
                         vertex_colors: true,
@@ -306,6 +309,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     emissive_textured: all_maps,
                     specular_textured: all_maps,
                     alpha_mask: all_maps,
+                    blend: None,
                     own_shading: shading,
                     flat_vertex_normals: all_maps,
                     vertex_colors: true,
@@ -333,6 +337,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
                         alpha_mask: all_maps,
+                        blend: None,
                         own_shading: shading,
                         flat_vertex_normals: all_maps,
                         vertex_colors: true,
@@ -370,6 +375,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             emissive_textured: all_maps,
                             specular_textured: all_maps,
                             alpha_mask: all_maps,
+                            blend: None,
                             own_shading: shading,
                             flat_vertex_normals: all_maps,
                             vertex_colors: true,
@@ -379,6 +385,27 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     }
                 }
             }
+        }
+    }
+    // Each way of blending, on the keys with every map (not masked: a
+    // material has one alpha mode).
+    let with_every_map: Vec<PhongMaterialKey> = keys
+        .iter()
+        .filter(|k| k.textured && k.alpha_mask)
+        .copied()
+        .collect();
+    for key in with_every_map {
+        for blend in [
+            PhongBlend::Alpha,
+            PhongBlend::Premultiplied,
+            PhongBlend::Add,
+            PhongBlend::Multiply,
+        ] {
+            keys.push(PhongMaterialKey {
+                alpha_mask: false,
+                blend: Some(blend),
+                ..key
+            });
         }
     }
     keys

@@ -675,13 +675,38 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 #endif
 #ifdef PHONG_DEBUG_VIEW
-    // As computed, byte = round(255 v), no fog.
-    return shading::encode_display(color);
+    // As computed, byte = round(255 v), no fog; the alpha taken as 1.
+    return blended(shading::encode_display(color), 1.0);
 #else
-#ifdef DISTANCE_FOG
-    return shading::encode_output(fogged(color, in.world_position));
+#ifdef PHONG_COLOR_INDEX
+    // Colour-index mode: the alpha taken as 1.
+    let coverage = 1.0;
 #else
-    return shading::encode_output(color);
+    let coverage = alpha;
 #endif
+#ifdef DISTANCE_FOG
+    return blended(shading::encode_output(fogged(color, in.world_position)), coverage);
+#else
+    return blended(shading::encode_output(color), coverage);
+#endif
+#endif
+}
+
+// What the target's blend state (Bevy's, by the material's alpha mode) takes
+// for the colour `out` (as written to the target) and the alpha `a`: opaque
+// and masked, alpha 1; Blend and Premultiplied `(C, a)`; Add `(a C, 0)`;
+// Multiply `(a C, a)` (`tools::scanline`'s blending).
+fn blended(out: vec4<f32>, a: f32) -> vec4<f32> {
+    let alpha = saturate(a);
+#ifdef PHONG_BLEND_ALPHA
+    return vec4(out.rgb, alpha);
+#else ifdef PHONG_BLEND_PREMULTIPLIED
+    return vec4(out.rgb, alpha);
+#else ifdef PHONG_BLEND_ADD
+    return vec4(out.rgb * alpha, 0.0);
+#else ifdef PHONG_BLEND_MULTIPLY
+    return vec4(out.rgb * alpha, alpha);
+#else
+    return vec4(out.rgb, 1.0);
 #endif
 }

@@ -1,5 +1,7 @@
 // PhongMaterial in Bevy's prepass and shadow passes (the vertex stage is
-// Bevy's prepass shader). A masked material (PHONG_ALPHA_MASK) discards
+// Bevy's prepass shader). A masked or blended material (PHONG_SHADOW_CUTOUT:
+// all alpha modes but Opaque and Multiply; the cut-off 0.05 for the blended
+// ones) discards
 // where its alpha, the diffuse colour's times the diffuse texture's, is below
 // the cut-off (times the vertex colour's alpha), as its main pass does: what it cuts out neither writes depth
 // nor casts a shadow.
@@ -11,7 +13,7 @@
 
 // Whether the fragment is cut out.
 fn cut_out(in: prepass_io::VertexOutput) -> bool {
-#ifdef PHONG_ALPHA_MASK
+#ifdef PHONG_SHADOW_CUTOUT
     var alpha = material.alpha;
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
