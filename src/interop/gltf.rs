@@ -33,8 +33,10 @@
 //! | `uv_transform` | `KHR_texture_transform` of `baseColorTexture`, for every map (Bevy's loader reads that one only and warns where another map's differs) |
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
-//! Not mapped: occlusion, metallic-roughness textures (no per-texel
-//! shininess), transmission, clearcoat and second UV sets.
+//! Not mapped, with one warning per material naming them
+//! ([`unmapped_gltf_fields`]): the occlusion and metallic-roughness
+//! textures (no per-texel shininess), transmission, volume, clearcoat,
+//! anisotropy and maps on a second UV set.
 //!
 //! Meshes: morph targets (POSITION, NORMAL and TANGENT displacements, Bevy's
 //! loader reads them, with the node's default `weights` and the animations
@@ -66,6 +68,7 @@ use bevy::{
         extensions::{ErasedGltfExtensionHandler, GltfExtensionHandler, GltfExtensionHandlers},
         gltf as gltf_types,
     },
+    mesh::UvChannel,
     platform::collections::HashMap,
     prelude::*,
     world_serialization::WorldInstanceReady,
@@ -302,6 +305,51 @@ pub fn phong_from_gltf(
     }
 }
 
+/// What a glTF material has that the conversion leaves out (named as the
+/// glTF file names it): the occlusion and metallic-roughness textures,
+/// transmission, volume, clearcoat and anisotropy (by their factors: Bevy's
+/// loader reads their textures only with features this crate leaves off),
+/// and maps on a second UV set (the converted maps read `TEXCOORD_0`). Each converted material with
+/// any logs one warning naming them.
+pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
+    let mut unmapped = Vec::new();
+    for (present, field) in [
+        (asset.occlusion_texture.is_some(), "occlusionTexture"),
+        (
+            asset.metallic_roughness_texture.is_some(),
+            "metallicRoughnessTexture",
+        ),
+        (
+            asset.specular_transmission > 0.0,
+            "KHR_materials_transmission",
+        ),
+        (asset.thickness > 0.0, "KHR_materials_volume"),
+        (asset.clearcoat > 0.0, "KHR_materials_clearcoat"),
+        (asset.anisotropy_strength > 0.0, "KHR_materials_anisotropy"),
+        (
+            [
+                (
+                    asset.base_color_texture.is_some(),
+                    &asset.base_color_channel,
+                ),
+                (asset.emissive_texture.is_some(), &asset.emissive_channel),
+                (
+                    asset.normal_map_texture.is_some(),
+                    &asset.normal_map_channel,
+                ),
+            ]
+            .iter()
+            .any(|(mapped, channel)| *mapped && **channel != UvChannel::Uv0),
+            "texCoord 1 (a second UV set)",
+        ),
+    ] {
+        if present {
+            unmapped.push(field);
+        }
+    }
+    unmapped
+}
+
 /// The spot exponent whose `(cos θ)^e` equals the glTF falloff `t²` halfway
 /// between the inner and outer cones (1 where there is no such angle).
 pub fn spot_exponent_for_cones(inner: f32, outer: f32) -> f32 {
@@ -404,6 +452,15 @@ impl GltfExtensionHandler for PhongGltfHandler {
         material_asset: &GltfMaterial,
         material_label: &str,
     ) {
+        let unmapped = unmapped_gltf_fields(material_asset);
+        if !unmapped.is_empty() {
+            warn!(
+                "bevy_phong: glTF material {material_label} of {}: {} not mapped to PhongMaterial \
+                 (drawn without)",
+                load_context.path(),
+                unmapped.join(", ")
+            );
+        }
         let material = phong_from_gltf(
             Some(gltf_material),
             material_asset,

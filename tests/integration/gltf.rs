@@ -540,3 +540,33 @@ fn a_scene_naming_a_lying_gltf_fails_to_load_with_the_reason() {
         "{message}"
     );
 }
+
+#[test]
+fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
+    use bevy::{gltf::GltfMaterial, mesh::UvChannel};
+    use bevy_phong::interop::gltf::unmapped_gltf_fields;
+    // The default material has nothing left out.
+    assert!(unmapped_gltf_fields(&GltfMaterial::default()).is_empty());
+    // An occlusion map, clearcoat and a base colour map on the second UV
+    // set: each named; a map on the first set is not.
+    let material = GltfMaterial {
+        occlusion_texture: Some(Handle::default()),
+        clearcoat: 0.5,
+        base_color_texture: Some(Handle::default()),
+        base_color_channel: UvChannel::Uv1,
+        ..default()
+    };
+    assert_eq!(
+        unmapped_gltf_fields(&material),
+        [
+            "occlusionTexture",
+            "KHR_materials_clearcoat",
+            "texCoord 1 (a second UV set)"
+        ]
+    );
+    let first_set = GltfMaterial {
+        base_color_texture: Some(Handle::default()),
+        ..default()
+    };
+    assert!(unmapped_gltf_fields(&first_set).is_empty());
+}

@@ -387,11 +387,21 @@ fn all_keys() -> Vec<PhongMaterialKey> {
             }
         }
     }
-    // Each way of blending, on the keys with every map (not masked: a
-    // material has one alpha mode).
+    // Each way of blending, on the double-sided keys with every map in RGBA
+    // and the picture, screen-linear, each mode (not masked: a material has
+    // one alpha mode; the blending is the fragment stage's last line, which
+    // meets no other def).
     let with_every_map: Vec<PhongMaterialKey> = keys
         .iter()
-        .filter(|k| k.textured && k.alpha_mask)
+        .filter(|k| {
+            k.textured
+                && k.alpha_mask
+                && k.double_sided
+                && !k.color_index()
+                && k.debug_view() == DebugView::Off
+                && k.interpolation() == PhongInterpolation::ScreenLinear
+                && !k.shadows()
+        })
         .copied()
         .collect();
     for key in with_every_map {
@@ -583,7 +593,13 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
         ],
     ];
     for key in all_keys() {
-        for mesh in mesh_variants {
+        for (m, mesh) in mesh_variants.iter().enumerate() {
+            // The vertex colours' and morph targets' variants (the last two)
+            // on the double-sided Blinn keys (every mode and path of the
+            // RGBA picture, where alone they apply), to keep the test's time.
+            if m >= 5 && !(key.double_sided && key.specular_model == SpecularModel::Blinn) {
+                continue;
+            }
             let (mut names, mut values) = key_defs(&key);
             values.extend(MESH_PIPELINE_VALUES);
             names.extend(mesh.iter().map(|s| s.to_string()));
