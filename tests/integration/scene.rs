@@ -519,8 +519,8 @@ fn files_of_older_versions_keep_loading() {
         .filter(|path| path.to_string_lossy().ends_with(".phong.ron"))
         .collect();
     files.sort();
-    // The first room, its BOM copy, and five every_field versions.
-    assert_eq!(files.len(), 7, "{files:?}");
+    // The first room, its BOM copy, and six every_field versions.
+    assert_eq!(files.len(), 8, "{files:?}");
     let mut rooms = Vec::new();
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
