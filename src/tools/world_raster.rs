@@ -167,36 +167,16 @@ pub fn scene_from_world(
             vertex_colors: !material.ignore_vertex_colors,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),
         };
-        let weights = morph_weights(world, morph).filter(|_| data.get_morph_targets().is_some());
-        let (mesh, world_from_local) = match (skin, weights) {
-            // Skinned or morphed: a mesh of its own, morphed by its weights
-            // in its own space, then skinned (the vertices in world space, per
-            // vertex as Bevy's `skin_model` blends the joints' matrices).
-            (skin, Some(weights)) => {
-                let mut posed = raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
-                morph_mesh(&mut posed, data, &weights);
-                let world_from_local = match skin {
-                    Some(skin) => {
-                        let joints = joint_matrices(world, skin, bindposes);
-                        skin_mesh(&mut posed, data, &joints)
-                            .map_err(|why| RasterError::Mesh(entity, why))?;
-                        Mat4::IDENTITY
-                    }
-                    None => transform.to_matrix(),
-                };
+        let morphed = morph.is_some() && data.get_morph_targets().is_some();
+        let (mesh, world_from_local) = match (skin, morphed) {
+            // Skinned or morphed: a mesh of its own, as it is drawn.
+            (Some(_), _) | (None, true) => {
+                let (posed, world_from_local) =
+                    posed_mesh(world, entity, data, transform, skin, morph, bindposes)?;
                 scene.meshes.push(posed);
                 (scene.meshes.len() - 1, world_from_local)
             }
-            (Some(skin), None) => {
-                let joints = joint_matrices(world, skin, bindposes);
-                let mut skinned =
-                    raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
-                skin_mesh(&mut skinned, data, &joints)
-                    .map_err(|why| RasterError::Mesh(entity, why))?;
-                scene.meshes.push(skinned);
-                (scene.meshes.len() - 1, Mat4::IDENTITY)
-            }
-            (None, None) => {
+            (None, false) => {
                 let index = match mesh_index.get(&mesh.id()) {
                     Some(&i) => i,
                     None => {
@@ -281,20 +261,8 @@ fn occluders(
         let Some(data) = meshes.get(&mesh.0) else {
             continue;
         };
-        // As it is drawn: morphed, then skinned.
-        let mut raster = raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
-        if let Some(weights) = morph_weights(world, morph) {
-            morph_mesh(&mut raster, data, &weights);
-        }
-        let world_from_local = match skin {
-            Some(skin) => {
-                let joints = joint_matrices(world, skin, bindposes);
-                skin_mesh(&mut raster, data, &joints)
-                    .map_err(|why| RasterError::Mesh(entity, why))?;
-                Mat4::IDENTITY
-            }
-            None => transform.to_matrix(),
-        };
+        let (raster, world_from_local) =
+            posed_mesh(world, entity, data, transform, skin, morph, bindposes)?;
         let object = names.len() as u32;
         names.push(name.map_or_else(|| format!("{entity}"), |n| format!("{n} ({entity})")));
         // An alpha-masked or blended PhongMaterial lets light through where
@@ -476,6 +444,34 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
 fn aabb_center(mesh: &Mesh) -> Vec3 {
     mesh.compute_aabb()
         .map_or(Vec3::ZERO, |aabb| Vec3::from(aabb.center))
+}
+
+/// `entity`'s mesh `data` as it is drawn, and the matrix that places it:
+/// morphed by its weights in its own space, then skinned (the vertices in
+/// world space, per vertex as Bevy's `skin_model` blends the joints'
+/// matrices, placed by the identity); else placed by its transform.
+fn posed_mesh(
+    world: &World,
+    entity: Entity,
+    data: &Mesh,
+    transform: &GlobalTransform,
+    skin: Option<&SkinnedMesh>,
+    morph: Option<&MeshMorphWeights>,
+    bindposes: &Assets<SkinnedMeshInverseBindposes>,
+) -> Result<(RasterMesh, Mat4), RasterError> {
+    let mut raster = raster_mesh(data).map_err(|why| RasterError::Mesh(entity, why))?;
+    if let Some(weights) = morph_weights(world, morph) {
+        morph_mesh(&mut raster, data, &weights);
+    }
+    let world_from_local = match skin {
+        Some(skin) => {
+            let joints = joint_matrices(world, skin, bindposes);
+            skin_mesh(&mut raster, data, &joints).map_err(|why| RasterError::Mesh(entity, why))?;
+            Mat4::IDENTITY
+        }
+        None => transform.to_matrix(),
+    };
+    Ok((raster, world_from_local))
 }
 
 /// The weights of an entity's morph targets, as Bevy's `extract_morphs`

@@ -68,31 +68,22 @@ fn room(r: &mut HeadlessRenderer) -> Entity {
 /// neither; an entity spawned with its morphed mesh and weights, as a glTF
 /// scene's are, is morphed from its first frame).
 fn swap_meshes(world: &mut World, make: impl Fn(&Mesh) -> Mesh, weights: Option<&[f32]>) {
-    let meshes: Vec<(Entity, Handle<Mesh>)> = world
-        .query::<(Entity, &Mesh3d)>()
-        .iter(world)
-        .map(|(e, m)| (e, m.0.clone()))
-        .collect();
-    assert!(meshes.len() > 5, "the room's objects");
-    for (entity, handle) in meshes {
+    let Some(weights) = weights else {
+        crate::raster::swap_every_mesh(world, make);
+        return;
+    };
+    for (entity, handle) in crate::raster::drawn_meshes(world) {
         let mut assets = world.resource_mut::<Assets<Mesh>>();
         let made = make(assets.get(&handle).expect("the room's meshes are made"));
         let made = assets.add(made);
-        match weights {
-            Some(weights) => {
-                let copy = world.entity_mut(entity).clone_and_spawn();
-                world.entity_mut(copy).insert((
-                    Mesh3d(made),
-                    MeshMorphWeights::Value {
-                        weights: weights.to_vec(),
-                    },
-                ));
-                world.despawn(entity);
-            }
-            None => {
-                world.entity_mut(entity).insert(Mesh3d(made));
-            }
-        }
+        let copy = world.entity_mut(entity).clone_and_spawn();
+        world.entity_mut(copy).insert((
+            Mesh3d(made),
+            MeshMorphWeights::Value {
+                weights: weights.to_vec(),
+            },
+        ));
+        world.despawn(entity);
     }
 }
 

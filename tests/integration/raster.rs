@@ -37,6 +37,29 @@ pub(crate) fn spawn_with_camera(
     (root, camera)
 }
 
+/// The drawn entities of the world and their meshes (the room's: more than
+/// five).
+pub(crate) fn drawn_meshes(world: &mut World) -> Vec<(Entity, Handle<Mesh>)> {
+    let meshes: Vec<(Entity, Handle<Mesh>)> = world
+        .query::<(Entity, &Mesh3d)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    assert!(meshes.len() > 5, "the room's objects");
+    meshes
+}
+
+/// Gives every drawn entity of the world a mesh of its own, `make` of its
+/// mesh (shared meshes stay as they were).
+pub(crate) fn swap_every_mesh(world: &mut World, make: impl Fn(&Mesh) -> Mesh) {
+    for (entity, handle) in drawn_meshes(world) {
+        let mut assets = world.resource_mut::<Assets<Mesh>>();
+        let made = make(assets.get(&handle).expect("the meshes are made"));
+        let made = assets.add(made);
+        world.entity_mut(entity).insert(Mesh3d(made));
+    }
+}
+
 /// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
 /// the same world on the CPU; returns both and despawns the scene again.
 pub(crate) fn both_of(
@@ -164,18 +187,7 @@ fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
     let per_pixel = r.render().expect("a frame");
 
     let world = r.world_mut();
-    let meshes: Vec<(Entity, Handle<Mesh>)> = world
-        .query::<(Entity, &Mesh3d)>()
-        .iter(world)
-        .map(|(e, m)| (e, m.0.clone()))
-        .collect();
-    assert!(meshes.len() > 5, "the room's objects");
-    for (entity, handle) in meshes {
-        let mut assets = world.resource_mut::<Assets<Mesh>>();
-        let flat = with_face_normals(assets.get(&handle).unwrap()).unwrap();
-        let flat = assets.add(flat);
-        world.entity_mut(entity).insert(Mesh3d(flat));
-    }
+    swap_every_mesh(world, |mesh| with_face_normals(mesh).unwrap());
     for (_, material) in world.resource_mut::<Assets<PhongMaterial>>().iter_mut() {
         material.flat_vertex_normals = true;
     }

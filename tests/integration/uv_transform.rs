@@ -129,39 +129,27 @@ fn a_uv_transform_draws_what_transformed_uvs_draw() {
         m.uv_transform = Affine2::IDENTITY;
     }
     let identity = r.render().expect("a frame");
-    let world = r.world_mut();
-    let meshes: Vec<(Entity, Handle<Mesh>)> = world
-        .query::<(Entity, &Mesh3d)>()
-        .iter(world)
-        .map(|(e, m)| (e, m.0.clone()))
-        .collect();
     let t = transform();
-    for (entity, handle) in meshes {
-        let mut assets = world.resource_mut::<Assets<Mesh>>();
-        let mut mesh = assets
-            .get(&handle)
-            .expect("the room's meshes are made")
-            .clone();
-        let Some(bevy::mesh::VertexAttributeValues::Float32x2(uvs)) =
+    crate::raster::swap_every_mesh(r.world_mut(), |mesh| {
+        let mut mesh = mesh.clone();
+        if let Some(bevy::mesh::VertexAttributeValues::Float32x2(uvs)) =
             mesh.attribute(Mesh::ATTRIBUTE_UV_0)
-        else {
-            continue;
-        };
-        let moved: Vec<[f32; 2]> = uvs
-            .iter()
-            .map(|&[u, v]| {
-                // (u, v) -> M (u, v) + t, by the matrix's columns.
-                let (x, y) = (t.matrix2.x_axis, t.matrix2.y_axis);
-                [
-                    x.x * u + y.x * v + t.translation.x,
-                    x.y * u + y.y * v + t.translation.y,
-                ]
-            })
-            .collect();
-        mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, moved);
-        let moved = assets.add(mesh);
-        world.entity_mut(entity).insert(Mesh3d(moved));
-    }
+        {
+            let moved: Vec<[f32; 2]> = uvs
+                .iter()
+                .map(|&[u, v]| {
+                    // (u, v) -> M (u, v) + t, by the matrix's columns.
+                    let (x, y) = (t.matrix2.x_axis, t.matrix2.y_axis);
+                    [
+                        x.x * u + y.x * v + t.translation.x,
+                        x.y * u + y.y * v + t.translation.y,
+                    ]
+                })
+                .collect();
+            mesh.insert_attribute(Mesh::ATTRIBUTE_UV_0, moved);
+        }
+        mesh
+    });
     let by_mesh = r.render().expect("a frame");
     save(&by_material, "by_material");
     save(&by_mesh, "by_mesh");

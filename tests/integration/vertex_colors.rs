@@ -25,18 +25,7 @@ fn room(space: PhongColorSpace) -> PhongScene {
 /// Gives every drawn mesh of the world a copy of its own with vertex
 /// colours `color(position)`.
 fn color_every_mesh(world: &mut World, color: impl Fn(Vec3) -> [f32; 4]) {
-    let meshes: Vec<(Entity, Handle<Mesh>)> = world
-        .query::<(Entity, &Mesh3d)>()
-        .iter(world)
-        .map(|(e, m)| (e, m.0.clone()))
-        .collect();
-    assert!(meshes.len() > 5, "the room's objects");
-    for (entity, handle) in meshes {
-        let mut assets = world.resource_mut::<Assets<Mesh>>();
-        let mut mesh = assets
-            .get(&handle)
-            .expect("the room's meshes are made")
-            .clone();
+    crate::raster::swap_every_mesh(world, |mesh| {
         let colors: Vec<[f32; 4]> = mesh
             .attribute(Mesh::ATTRIBUTE_POSITION)
             .and_then(|p| p.as_float3())
@@ -44,10 +33,9 @@ fn color_every_mesh(world: &mut World, color: impl Fn(Vec3) -> [f32; 4]) {
             .iter()
             .map(|p| color(Vec3::from_array(*p)))
             .collect();
-        mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, colors);
-        let colored = assets.add(mesh);
-        world.entity_mut(entity).insert(Mesh3d(colored));
-    }
+        mesh.clone()
+            .with_inserted_attribute(Mesh::ATTRIBUTE_COLOR, colors)
+    });
 }
 
 fn save(frame: &Frame, name: &str) {
