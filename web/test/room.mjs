@@ -1,16 +1,22 @@
 // The room's web build in a real browser: opens the page in the system's
-// headless Chromium (through the DevTools protocol, with Playwright), waits
-// for the picture to settle, focuses the canvas (as a click or Tab gives it
-// the keyboard), presses keys 2 (the point light) and 5 (diffuse), then H
-// (shadows), and fails
-// unless the picture changed and nothing reached the console as an error.
-// It also measures the mean interval of animation frames (the room renders
-// one frame per interval).
+// headless Chromium (through the DevTools protocol, with Playwright), focuses
+// the canvas (as a click or Tab gives it the keyboard), waits for the picture
+// to settle, presses keys 2 (the point light) and 5 (diffuse), then H
+// (shadows), and fails unless the picture changed each time and nothing
+// reached the console as an error. It also measures the mean interval of
+// animation frames (the room renders one frame per interval).
+//
+// On the CPU's renderers (SwiftShader) a frame of the room takes seconds, so
+// nothing here waits on one frame with a fixed timeout: screenshots are of
+// the page's region of the canvas (no wait for the element to be "stable",
+// which takes two animation frames within Playwright's timeout), and the
+// picture counts as settled only when it stays the same over more than two
+// frame intervals.
 //
 //   node web/test/room.mjs http://127.0.0.1:8000/ OUT_DIR
 //   DISPLAY=:99 ROOM_BACKEND=webgpu node web/test/room.mjs URL OUT_DIR
 //
-// Writes OUT_DIR/before.png and OUT_DIR/after.png.
+// Writes OUT_DIR/before.png, OUT_DIR/after.png and OUT_DIR/no_shadows.png.
 import { chromium } from "playwright-core";
 import { mkdirSync, writeFileSync } from "node:fs";
 
@@ -72,41 +78,61 @@ try {
   page.on("pageerror", (e) => errors.push(`page: ${e.message}`));
   await page.goto(url);
   const canvas = page.locator("#room");
+  // The canvas fills the viewport (web/index.html); its region of the page.
+  const viewport = page.viewportSize();
+  const region = { x: 0, y: 0, width: viewport.width, height: viewport.height };
+  const shot = () => page.screenshot({ clip: region, timeout: 120_000 });
 
-  // The picture once two screenshots two seconds apart are equal (loading,
+  // The mean interval of up to `frames` animation frames, measured for at
+  // most `limitMs`, in ms; the first interval is left out (it may hold the
+  // end of a long frame begun before).
+  const frameInterval = (frames, limitMs) =>
+    page.evaluate(
+      ([frames, limitMs]) =>
+        new Promise((resolve) => {
+          const times = [];
+          const step = (t) => {
+            times.push(t);
+            const n = times.length - 2;
+            if (n >= frames || (n >= 1 && t - times[1] > limitMs)) {
+              resolve((times[times.length - 1] - times[1]) / n);
+            } else {
+              requestAnimationFrame(step);
+            }
+          };
+          requestAnimationFrame(step);
+        }),
+      [frames, limitMs],
+    );
+
+  // The picture once two screenshots `gap` ms apart are equal (loading,
   // shader compilation and the first frames are over), within `limit` ms.
+  let gap = 2000;
   async function settled(limit) {
     const start = Date.now();
-    let last = await canvas.screenshot();
+    let last = await shot();
     while (Date.now() - start < limit) {
-      await page.waitForTimeout(2000);
-      const now = await canvas.screenshot();
+      await page.waitForTimeout(gap);
+      const now = await shot();
       if (now.equals(last)) return now;
       last = now;
     }
     throw new Error(`the picture did not settle in ${limit / 1000} s`);
   }
 
+  // The keyboard goes to the focused canvas (a click would also select the
+  // object under it). Focused first: the page's hint changes with the focus,
+  // and the pictures compared below must differ by the room alone.
+  await canvas.focus();
+  await settled(240_000);
+  const frameMs = await frameInterval(30, 30_000);
+  console.log(`room.mjs: frame interval ${frameMs.toFixed(1)} ms`);
+  // Equal over more than two frames, so that a still picture is not one
+  // long frame.
+  gap = Math.max(2000, Math.ceil(2.5 * frameMs));
   const before = await settled(240_000);
   writeFileSync(`${out}/before.png`, before);
-  // The mean interval of 60 animation frames.
-  const frameMs = await page.evaluate(
-    () =>
-      new Promise((resolve) => {
-        const times = [];
-        const step = (t) => {
-          times.push(t);
-          if (times.length === 61) resolve((times[60] - times[0]) / 60);
-          else requestAnimationFrame(step);
-        };
-        requestAnimationFrame(step);
-      }),
-  );
-  console.log(`room.mjs: frame interval ${frameMs.toFixed(1)} ms (mean of 60)`);
 
-  // The keyboard goes to the focused canvas (a click would also select the
-  // object under it).
-  await canvas.focus();
   for (const key of ["2", "5"]) {
     await page.keyboard.press(key);
     await page.waitForTimeout(500);
