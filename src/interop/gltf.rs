@@ -27,6 +27,7 @@
 //! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`) |
 //! | `emissive_texture` | `emissiveTexture` |
 //! | `normal_map` | `normalTexture` (Bevy's loader generates the tangents when the primitive has none) |
+//! | `occlusion_texture`, `occlusion_strength`, `occlusion_channel` | `occlusionTexture`, its `strength` (default 1; Bevy's `StandardMaterial` leaves it out) and its `texCoord` (`TEXCOORD_1`: the mesh's `Mesh::ATTRIBUTE_UV_1`): the factor `1 + strength (r − 1)` scales the ambient terms only |
 //! | `alpha_mode` | `alphaMode`: `OPAQUE`, `MASK` at `alphaCutoff` (default 0.5), `BLEND` (Bevy's `AlphaMode::Blend`: drawn back to front over the opaque objects) |
 //! | `double_sided` | `doubleSided` |
 //! | `KHR_materials_unlit` | `I_E` = the base colour (and texture), `K_A = K_D = K_S = 0` |
@@ -34,9 +35,9 @@
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped, with one warning per material naming them
-//! ([`unmapped_gltf_fields`]): the occlusion and metallic-roughness
-//! textures (no per-texel shininess), transmission, volume, clearcoat,
-//! anisotropy and maps on a second UV set.
+//! ([`unmapped_gltf_fields`]): the metallic-roughness texture (no
+//! per-texel shininess), transmission, volume, clearcoat, anisotropy and
+//! the maps but the occlusion map on a second UV set.
 //!
 //! Meshes: morph targets (POSITION, NORMAL and TANGENT displacements, Bevy's
 //! loader reads them, with the node's default `weights` and the animations
@@ -274,6 +275,10 @@ pub fn phong_from_gltf(
     );
     // glTF's OPAQUE, MASK and BLEND, as Bevy's loader read them.
     let alpha_mode = asset.alpha_mode;
+    // The occlusion map's strength, which Bevy's loader does not keep.
+    let occlusion_strength = raw
+        .and_then(|m| m.occlusion_texture())
+        .map_or(1.0, |t| t.strength());
     if asset.unlit {
         return PhongMaterial {
             ambient: Color::BLACK,
@@ -297,6 +302,9 @@ pub fn phong_from_gltf(
         normal_map: asset.normal_map_texture.clone(),
         emissive_texture: asset.emissive_texture.clone(),
         specular_texture,
+        occlusion_texture: asset.occlusion_texture.clone(),
+        occlusion_strength,
+        occlusion_channel: asset.occlusion_channel.clone(),
         alpha_mode,
         specular_model: SpecularModel::Blinn,
         double_sided: asset.double_sided,
@@ -306,15 +314,15 @@ pub fn phong_from_gltf(
 }
 
 /// What a glTF material has that the conversion leaves out (named as the
-/// glTF file names it): the occlusion and metallic-roughness textures,
-/// transmission, volume, clearcoat and anisotropy (by their factors: Bevy's
-/// loader reads their textures only with features this crate leaves off),
-/// and maps on a second UV set (the converted maps read `TEXCOORD_0`). Each converted material with
-/// any logs one warning naming them.
+/// glTF file names it): the metallic-roughness texture, transmission,
+/// volume, clearcoat and anisotropy (by their factors: Bevy's loader reads
+/// their textures only with features this crate leaves off), and the maps
+/// but the occlusion map on a second UV set (the converted maps read
+/// `TEXCOORD_0`). Each converted material with any logs one warning naming
+/// them.
 pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
     let mut unmapped = Vec::new();
     for (present, field) in [
-        (asset.occlusion_texture.is_some(), "occlusionTexture"),
         (
             asset.metallic_roughness_texture.is_some(),
             "metallicRoughnessTexture",

@@ -163,6 +163,10 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
         emissive_exposure_weight: 0.0,
         emissive_texture: m.emissive_texture.clone(),
         normal_map_texture: m.normal_map.clone(),
+        // Bevy's PBR scales its ambient (indirect) light by the map's red
+        // channel, at strength 1 only.
+        occlusion_texture: m.occlusion_texture.clone(),
+        occlusion_channel: m.occlusion_channel.clone(),
         double_sided: m.double_sided,
         cull_mode: (!m.double_sided).then_some(Face::Back),
         alpha_mode: Material::alpha_mode(m),

@@ -165,6 +165,12 @@ pub struct PhongMaterialKey {
     pub emissive_textured: bool,
     /// A specular map is bound (`PHONG_SPECULAR_TEXTURE`).
     pub specular_textured: bool,
+    /// An occlusion map is bound (`PHONG_OCCLUSION_TEXTURE`).
+    pub occlusion_textured: bool,
+    /// The occlusion map reads the second UV set
+    /// ([`PhongMaterial::occlusion_channel`]; `PHONG_OCCLUSION_UV_B` on a
+    /// mesh that has one, see [`mesh_shader_defs`](Self::mesh_shader_defs)).
+    pub occlusion_uv_b: bool,
     /// Alpha masking in the picture (`PHONG_ALPHA_MASK`): `Mask` and
     /// `AlphaToCoverage`.
     pub alpha_mask: bool,
@@ -237,7 +243,7 @@ impl PhongMaterialKey {
     /// equation's three parts to the fragment stage, see
     /// [`ShadingMode::Gouraud`]).
     pub fn any_map(&self) -> bool {
-        self.textured || self.emissive_textured || self.specular_textured
+        self.textured || self.emissive_textured || self.specular_textured || self.occlusion_textured
     }
 
     /// Whether the vertex stage evaluates the equation: Gouraud shading, and
@@ -290,6 +296,7 @@ impl PhongMaterialKey {
             (self.normal_mapped, "PHONG_NORMAL_MAP"),
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
             (self.specular_textured, "PHONG_SPECULAR_TEXTURE"),
+            (self.occlusion_textured, "PHONG_OCCLUSION_TEXTURE"),
             (self.alpha_mask, "PHONG_ALPHA_MASK"),
             (self.shadow_cutout(), "PHONG_SHADOW_CUTOUT"),
         ] {
@@ -332,6 +339,11 @@ impl PhongMaterialKey {
             defs.push("PHONG_VERTEX_LIGHTING".into());
             if self.any_map() && !self.color_index() && debug_view == DebugView::Off {
                 defs.push("PHONG_VERTEX_PARTS".into());
+                // An occlusion map scales the ambient part per pixel: it
+                // is sent apart.
+                if self.occlusion_textured {
+                    defs.push("PHONG_VERTEX_AMBIENT".into());
+                }
             }
         }
         if self.interpolation() == PhongInterpolation::Perspective {
@@ -358,11 +370,14 @@ impl PhongMaterialKey {
     /// applied (`PHONG_APPLY_NORMAL_MAP`) in Phong shading of a mesh that has
     /// tangents; the vertex colours multiply `K_A` and `K_D`
     /// (`PHONG_VERTEX_COLORS`) on a mesh that has them, in RGBA mode, in the
-    /// picture (not a debug view), unless the material ignores them.
+    /// picture (not a debug view), unless the material ignores them; the
+    /// occlusion map reads the second UV set (`PHONG_OCCLUSION_UV_B`) where
+    /// the material says so and the mesh has both sets.
     pub fn mesh_shader_defs(
         &self,
         mesh_has_tangents: bool,
         mesh_has_colors: bool,
+        mesh_has_both_uv_sets: bool,
     ) -> Vec<ShaderDefVal> {
         let mut defs = Vec::new();
         if self.normal_mapped
@@ -378,6 +393,9 @@ impl PhongMaterialKey {
             && self.debug_view() == DebugView::Off
         {
             defs.push("PHONG_VERTEX_COLORS".into());
+        }
+        if self.occlusion_textured && self.occlusion_uv_b && mesh_has_both_uv_sets {
+            defs.push("PHONG_OCCLUSION_UV_B".into());
         }
         defs
     }

@@ -16,7 +16,7 @@ use bevy::{
     asset::uuid_handle,
     ecs::system::lifetimeless::SRes,
     math::Affine2,
-    mesh::MeshVertexBufferLayoutRef,
+    mesh::{MeshVertexBufferLayoutRef, UvChannel},
     pbr::{Material, MaterialPipeline, MaterialPipelineKey},
     prelude::*,
     render::{
@@ -117,6 +117,25 @@ pub struct PhongMaterial {
     /// A texture whose colour multiplies `K_S` (a specular map, sRGB).
     /// Default `None`.
     pub specular_texture: Option<Handle<Image>>,
+    /// An ambient-occlusion map (glTF's `occlusionTexture`, three.js's
+    /// `aoMap`), a linear (not sRGB) image: its red channel `r` gives the
+    /// factor `1 + occlusion_strength (r - 1)`, clamped to `[0, 1]`
+    /// ([`reference::occlusion_factor`]), which scales the ambient terms
+    /// only (`K_A I_AL` and the lights' ambients), never the direct light;
+    /// the factor is the same in either colour space. Phong and flat shading
+    /// apply it per pixel; Gouraud sends the ambient part apart from the
+    /// diffuse one (each clamped at the vertex) and scales it per pixel.
+    /// Colour-index mode and the debug views leave it out. Default `None`.
+    pub occlusion_texture: Option<Handle<Image>>,
+    /// How much the occlusion map darkens: 0 not at all, 1 (the default)
+    /// as the map says (glTF's `occlusionTexture.strength`). One that is not
+    /// finite is 1, with a warning.
+    pub occlusion_strength: f32,
+    /// The UV set the occlusion map reads: `Uv0` (the default) or `Uv1` (the
+    /// mesh's `Mesh::ATTRIBUTE_UV_1`, glTF's `TEXCOORD_1`; a mesh without
+    /// one reads `Uv0`, as Bevy's `StandardMaterial` does). The other maps
+    /// read `Uv0`.
+    pub occlusion_channel: UvChannel,
     /// How the alpha (the `diffuse` colour's alpha times the diffuse
     /// texture's and the vertex colour's) is used, Bevy's [`AlphaMode`] and
     /// its phases: `Opaque` (the default: alpha ignored); `Mask(cutoff)`
@@ -189,6 +208,9 @@ impl Default for PhongMaterial {
             normal_map: None,
             emissive_texture: None,
             specular_texture: None,
+            occlusion_texture: None,
+            occlusion_strength: 1.0,
+            occlusion_channel: UvChannel::Uv0,
             alpha_mode: AlphaMode::Opaque,
             specular_model: SpecularModel::Phong,
             double_sided: false,
@@ -259,6 +281,20 @@ impl PhongMaterial {
         }
     }
 
+    /// The occlusion strength as the shader uses it: 1 where it is not
+    /// finite (the problem goes to `s`).
+    pub fn sanitized_occlusion_strength(&self, s: &mut Sanitizer) -> f32 {
+        if self.occlusion_strength.is_finite() {
+            self.occlusion_strength
+        } else {
+            s.report(format!(
+                "`occlusion_strength` is {}, not finite; using 1",
+                self.occlusion_strength
+            ));
+            1.0
+        }
+    }
+
     /// The colour indices as the shader uses them: each finite and `>= 0`,
     /// else its default (problems go to `s`).
     pub fn sanitized_color_indices(&self, s: &mut Sanitizer) -> ColorIndices {
@@ -282,6 +318,8 @@ impl PhongMaterial {
             normal_mapped: self.normal_map.is_some(),
             emissive_textured: self.emissive_texture.is_some(),
             specular_textured: self.specular_texture.is_some(),
+            occlusion_textured: self.occlusion_texture.is_some(),
+            occlusion_uv_b: self.occlusion_channel == UvChannel::Uv1,
             alpha_mask: matches!(
                 self.alpha_mode,
                 AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
@@ -305,6 +343,7 @@ impl PhongMaterial {
         GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
             .with_color_indices(self.sanitized_color_indices(&mut s))
             .with_uv_transform(self.sanitized_uv_transform(&mut s))
+            .with_occlusion_strength(self.sanitized_occlusion_strength(&mut s))
     }
 
     /// The diffuse colour's alpha (1 where it is not a finite number in
@@ -342,6 +381,7 @@ impl PhongMaterial {
             normal_map: self.normal_map.clone(),
             emissive_texture: self.emissive_texture.clone(),
             specular_texture: self.specular_texture.clone(),
+            occlusion_texture: self.occlusion_texture.clone(),
             lights: PHONG_LIGHTS_BUFFER,
             light_grid: PHONG_LIGHT_GRID_BUFFER,
             palette: PHONG_PALETTE_BUFFER,
@@ -373,6 +413,9 @@ struct PhongMaterialBindings {
     specular_texture: Option<Handle<Image>>,
     #[storage(11, read_only, visibility(vertex, fragment))]
     palette: Handle<ShaderBuffer>,
+    #[texture(12)]
+    #[sampler(13)]
+    occlusion_texture: Option<Handle<Image>>,
 }
 
 impl AsBindGroup for PhongMaterial {
@@ -452,6 +495,7 @@ impl Material for PhongMaterial {
         defs.extend(key.mesh_shader_defs(
             layout.0.contains(Mesh::ATTRIBUTE_TANGENT),
             layout.0.contains(Mesh::ATTRIBUTE_COLOR),
+            layout.0.contains(Mesh::ATTRIBUTE_UV_0) && layout.0.contains(Mesh::ATTRIBUTE_UV_1),
         ));
         descriptor.vertex.shader_defs.extend(defs.iter().cloned());
         // Which stage a module is composed for (the uniform path's vertex

@@ -47,12 +47,13 @@ pub fn warn_invalid_phong_materials(
 }
 
 /// The texture maps of a material, by name, for the fallbacks below.
-fn maps_mut(m: &mut PhongMaterial) -> [(&'static str, &mut Option<Handle<Image>>); 4] {
+fn maps_mut(m: &mut PhongMaterial) -> [(&'static str, &mut Option<Handle<Image>>); 5] {
     [
         ("diffuse texture", &mut m.diffuse_texture),
         ("normal map", &mut m.normal_map),
         ("emissive texture", &mut m.emissive_texture),
         ("specular texture", &mut m.specular_texture),
+        ("occlusion texture", &mut m.occlusion_texture),
     ]
 }
 
@@ -63,6 +64,7 @@ fn uses(m: &PhongMaterial, image: AssetId<Image>) -> bool {
         &m.normal_map,
         &m.emissive_texture,
         &m.specular_texture,
+        &m.occlusion_texture,
     ]
     .iter()
     .any(|map| map.as_ref().map(Handle::id) == Some(image))

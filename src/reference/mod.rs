@@ -595,6 +595,11 @@ pub struct Texels {
     pub emissive: Vec3,
     /// The specular map's colour: multiplies `K_S`.
     pub specular: Vec3,
+    /// The occlusion map's factor, `1 + strength (texel.r - 1)` (glTF's
+    /// `occlusionTexture`, three.js's `aoMap`; [`occlusion_factor`]): it
+    /// scales the ambient terms only (`K_A I_AL` and the per-light
+    /// ambients), not the direct light. 1: no map.
+    pub occlusion: f32,
 }
 
 impl Texels {
@@ -603,6 +608,7 @@ impl Texels {
         diffuse: Vec3::ONE,
         emissive: Vec3::ONE,
         specular: Vec3::ONE,
+        occlusion: 1.0,
     };
 
     /// A diffuse texel alone.
@@ -620,6 +626,16 @@ impl Default for Texels {
     }
 }
 
+/// The occlusion factor of an occlusion map's texel (its red channel) at
+/// `strength`, as glTF defines it: `1 + strength (red - 1)`, clamped to
+/// `[0, 1]` (a strength above 1 cannot make light). A strength that is not
+/// finite counts as 1; a red that is not finite as 1 (no occlusion).
+pub fn occlusion_factor(red: f32, strength: f32) -> f32 {
+    let strength = if strength.is_finite() { strength } else { 1.0 };
+    let red = if red.is_finite() { red } else { 1.0 };
+    (1.0 + strength * (red - 1.0)).clamp(0.0, 1.0)
+}
+
 /// The equation's terms at a point, each multiplied by its reflectivity and
 /// gated by its toggle, before any clamp, in the three parts the texture
 /// maps multiply.
@@ -628,6 +644,10 @@ pub struct ShadedTerms {
     /// `K_A (I_AL + sum of per-light ambients) + K_D sum (N.L) I_L`: what the
     /// diffuse texel multiplies.
     pub ambient_diffuse: Vec3,
+    /// The ambient part of [`ambient_diffuse`](Self::ambient_diffuse) alone,
+    /// `K_A (I_AL + sum of per-light ambients)`: what the occlusion factor
+    /// scales.
+    pub ambient: Vec3,
     /// `I_E`: what the emissive texel multiplies.
     pub emissive: Vec3,
     /// `K_S sum (V.R)^n I_L`: what the specular texel multiplies (OpenGL's
@@ -636,19 +656,39 @@ pub struct ShadedTerms {
 }
 
 impl ShadedTerms {
-    /// `ambient_diffuse * diffuse + emissive * emissive + specular * specular`, unclamped.
+    /// `(ambient_diffuse + (occlusion - 1) ambient) * diffuse + emissive *
+    /// emissive + specular * specular`, unclamped: the occlusion factor
+    /// scales the ambient part, the diffuse texel both.
     pub fn combine(&self, texels: Texels) -> Vec3 {
-        self.ambient_diffuse * texels.diffuse
+        (self.ambient_diffuse + (texels.occlusion - 1.0) * self.ambient) * texels.diffuse
             + self.emissive * texels.emissive
             + self.specular * texels.specular
     }
 
     /// Each part clamped to `[0, 1]`, as Gouraud shading of a textured
-    /// material outputs them at a vertex.
+    /// material without an occlusion map outputs them at a vertex (the
+    /// ambient part is clamped on its own too, but only an occlusion map
+    /// would use it: [`clamped_apart`](Self::clamped_apart)).
     pub fn clamped(&self) -> Self {
         let clamp = |c: Vec3| c.clamp(Vec3::ZERO, Vec3::ONE);
         Self {
             ambient_diffuse: clamp(self.ambient_diffuse),
+            ambient: clamp(self.ambient),
+            emissive: clamp(self.emissive),
+            specular: clamp(self.specular),
+        }
+    }
+
+    /// Each part clamped to `[0, 1]` with the ambient and the diffuse parts
+    /// clamped apart, as Gouraud shading of a material with an occlusion
+    /// map outputs them at a vertex (the map, per pixel, scales the ambient
+    /// part alone).
+    pub fn clamped_apart(&self) -> Self {
+        let clamp = |c: Vec3| c.clamp(Vec3::ZERO, Vec3::ONE);
+        let ambient = clamp(self.ambient);
+        Self {
+            ambient_diffuse: clamp(self.ambient_diffuse - self.ambient) + ambient,
+            ambient,
             emissive: clamp(self.emissive),
             specular: clamp(self.specular),
         }
@@ -721,7 +761,8 @@ pub fn shade_terms(
         terms.emissive += material.emissive;
     }
     if toggles.ambient {
-        terms.ambient_diffuse += material.ambient * ambient;
+        terms.ambient = material.ambient * ambient;
+        terms.ambient_diffuse += terms.ambient;
     }
     if toggles.diffuse {
         terms.ambient_diffuse += material.diffuse * diffuse;

@@ -228,6 +228,9 @@ pub struct GpuPhongMaterial {
     /// Every map's UVs go through it, as `(u, v, 1)`
     /// ([`PhongMaterial::uv_transform`](crate::PhongMaterial::uv_transform)).
     pub uv_transform: Mat3,
+    /// The occlusion map's strength, finite
+    /// ([`PhongMaterial::occlusion_strength`](crate::PhongMaterial::occlusion_strength)).
+    pub occlusion_strength: f32,
 }
 
 impl GpuPhongMaterial {
@@ -253,7 +256,14 @@ impl GpuPhongMaterial {
             alpha_cutoff,
             color_indices: indices_vec3(reference::color_index::ColorIndices::default()),
             uv_transform: Mat3::IDENTITY,
+            occlusion_strength: 1.0,
         }
+    }
+
+    /// The same with the occlusion map's strength `strength`.
+    pub fn with_occlusion_strength(mut self, strength: f32) -> Self {
+        self.occlusion_strength = strength;
+        self
     }
 
     /// The same with the UV transform `transform`.

@@ -8,7 +8,7 @@
 
 use std::collections::BTreeMap;
 
-use bevy::{math::Affine2, prelude::*};
+use bevy::{math::Affine2, mesh::UvChannel, prelude::*};
 use serde::{Deserialize, Serialize};
 
 use crate::{
@@ -282,6 +282,20 @@ pub struct SceneMaterial {
     /// Default none (and not written).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub specular_texture: Option<String>,
+    /// An ambient-occlusion map ([`PhongMaterial::occlusion_texture`]), an
+    /// asset path, loaded as linear data (not sRGB). Default none (and not
+    /// written).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub occlusion_texture: Option<String>,
+    /// How much the occlusion map darkens
+    /// ([`PhongMaterial::occlusion_strength`]). Default 1 (and not written).
+    #[serde(skip_serializing_if = "is_one")]
+    pub occlusion_strength: f32,
+    /// The UV set the occlusion map reads
+    /// ([`PhongMaterial::occlusion_channel`]): `Uv0` or `Uv1`. Default `Uv0`
+    /// (and not written).
+    #[serde(skip_serializing_if = "SceneUvChannel::is_first")]
+    pub occlusion_channel: SceneUvChannel,
     /// Each triangle lit with its first vertex's normal
     /// ([`PhongMaterial::flat_vertex_normals`]). Default off (and not
     /// written).
@@ -320,6 +334,45 @@ pub struct SceneMaterial {
     /// written).
     #[serde(skip_serializing_if = "PinnedShading::is_none")]
     pub pinned: PinnedShading,
+}
+
+/// Whether `v` is 1 (a default not written).
+fn is_one(v: &f32) -> bool {
+    *v == 1.0
+}
+
+/// A mesh's UV set in a file (Bevy's `UvChannel`).
+#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SceneUvChannel {
+    /// `Mesh::ATTRIBUTE_UV_0` (glTF's `TEXCOORD_0`).
+    #[default]
+    Uv0,
+    /// `Mesh::ATTRIBUTE_UV_1` (glTF's `TEXCOORD_1`).
+    Uv1,
+}
+
+impl SceneUvChannel {
+    /// Whether it is the first set (the default, not written).
+    pub fn is_first(&self) -> bool {
+        *self == Self::Uv0
+    }
+
+    /// As Bevy's.
+    pub fn to_bevy(self) -> UvChannel {
+        match self {
+            Self::Uv0 => UvChannel::Uv0,
+            Self::Uv1 => UvChannel::Uv1,
+        }
+    }
+}
+
+impl From<UvChannel> for SceneUvChannel {
+    fn from(channel: UvChannel) -> Self {
+        match channel {
+            UvChannel::Uv0 => Self::Uv0,
+            UvChannel::Uv1 => Self::Uv1,
+        }
+    }
 }
 
 /// [`PhongMaterial::alpha_mode`] in a file (Bevy's `AlphaMode`, a mask's
@@ -369,12 +422,13 @@ impl Default for SceneMaterial {
 impl SceneMaterial {
     /// The asset paths of its texture and maps, each after the name a
     /// message gives it (`texture`, `normal_map`, ...).
-    pub fn map_paths(&self) -> [(&'static str, Option<&str>); 4] {
+    pub fn map_paths(&self) -> [(&'static str, Option<&str>); 5] {
         [
             ("texture", self.texture.as_deref()),
             ("normal_map", self.normal_map.as_deref()),
             ("emissive_texture", self.emissive_texture.as_deref()),
             ("specular_texture", self.specular_texture.as_deref()),
+            ("occlusion_texture", self.occlusion_texture.as_deref()),
         ]
     }
 }
@@ -394,6 +448,9 @@ impl From<&PhongMaterial> for SceneMaterial {
             normal_map: _,
             emissive_texture: _,
             specular_texture: _,
+            occlusion_texture: _,
+            occlusion_strength,
+            occlusion_channel,
             alpha_mode,
             specular_model,
             double_sided,
@@ -417,6 +474,9 @@ impl From<&PhongMaterial> for SceneMaterial {
             normal_map: None,
             emissive_texture: None,
             specular_texture: None,
+            occlusion_texture: None,
+            occlusion_strength: *occlusion_strength,
+            occlusion_channel: occlusion_channel.clone().into(),
             flat_vertex_normals: *flat_vertex_normals,
             ignore_vertex_colors: *ignore_vertex_colors,
             uv_transform: (*uv_transform != Affine2::IDENTITY).then(|| {

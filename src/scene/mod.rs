@@ -47,7 +47,8 @@ pub use capture::PhongSceneItem;
 pub use format::{
     DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneAlphaMode, SceneCamera, SceneCascades,
     SceneDirectionalLight, SceneError, SceneLight, SceneLighting, SceneMaterial, SceneMesh,
-    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneVersion,
+    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneUvChannel,
+    SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use spawn::{PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings};

@@ -8,6 +8,7 @@ use bevy::{
     asset::AssetLoadFailedEvent,
     ecs::query::QueryState,
     gltf::GltfAssetLabel,
+    image::ImageLoaderSettings,
     light::{NotShadowCaster, NotShadowReceiver},
     math::Affine2,
     platform::collections::HashMap,
@@ -85,11 +86,21 @@ impl SceneMaterial {
     /// (see [`PhongScene::palette`] for the ramps a scene gives those).
     pub fn to_material(&self, assets: &AssetServer) -> PhongMaterial {
         let load = |path: &Option<String>| path.as_ref().map(|path| assets.load(path.clone()));
+        // Normals and occlusion are data, not colours: not sRGB-decoded.
+        let load_linear = |path: &Option<String>| {
+            path.as_ref().map(|path| {
+                assets
+                    .load_builder()
+                    .with_settings(|s: &mut ImageLoaderSettings| s.is_srgb = false)
+                    .load(path.clone())
+            })
+        };
         PhongMaterial {
             diffuse_texture: load(&self.texture),
-            normal_map: load(&self.normal_map),
+            normal_map: load_linear(&self.normal_map),
             emissive_texture: load(&self.emissive_texture),
             specular_texture: load(&self.specular_texture),
+            occlusion_texture: load_linear(&self.occlusion_texture),
             ..self.to_material_values()
         }
     }
@@ -112,6 +123,8 @@ impl SceneMaterial {
             alpha_mode: self.to_alpha_mode(),
             flat_vertex_normals: self.flat_vertex_normals,
             ignore_vertex_colors: self.ignore_vertex_colors,
+            occlusion_strength: self.occlusion_strength,
+            occlusion_channel: self.occlusion_channel.to_bevy(),
             uv_transform: self
                 .uv_transform
                 .map_or(Affine2::IDENTITY, |[xx, xy, yx, yy, tx, ty]| {
@@ -121,6 +134,7 @@ impl SceneMaterial {
             normal_map: None,
             emissive_texture: None,
             specular_texture: None,
+            occlusion_texture: None,
         }
     }
 }

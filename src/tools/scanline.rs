@@ -64,10 +64,11 @@ const SUBPIXEL: f64 = (1u32 << SUBPIXEL_BITS) as f64;
 /// are clipped there too (no pixel inside changes; the integers stay small).
 const GUARD_BAND: f32 = 8.0;
 
-/// The most varyings a vertex carries: the world position (3) and UV (2),
-/// and Gouraud's three parts for each face (18) with the shadow slots'
-/// factors for each face (16), or Phong's normal and tangent (7).
-const MAX_VARYINGS: usize = 43;
+/// The most varyings a vertex carries: the world position (3) and two UV
+/// sets (4), and Gouraud's three parts for each face (18) with the shadow
+/// slots' factors for each face (16), the vertex colour (4) and the ambient
+/// parts apart for an occlusion map (6), or Phong's normal and tangent (7).
+const MAX_VARYINGS: usize = 51;
 
 /// Where the shadow slots' factors start among Gouraud's shading varyings:
 /// after the colours (two faces, three parts each at most).
@@ -76,6 +77,10 @@ const SLOT_VARYINGS: usize = 18;
 /// Where the vertex colour (four values) sits among the shading varyings:
 /// after the shadow slots' factors (two faces, two kinds of four each).
 const COLOR_VARYINGS: usize = SLOT_VARYINGS + 16;
+
+/// Where Gouraud's ambient parts (three values per face) sit among the
+/// shading varyings with an occlusion map: after the vertex colour.
+const AMBIENT_VARYINGS: usize = COLOR_VARYINGS + 4;
 
 /// A triangle mesh in its object's local space.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -87,6 +92,10 @@ pub struct RasterMesh {
     pub normals: Option<Vec<Vec3>>,
     /// Texture coordinates, if the mesh has them (without: no texture).
     pub uvs: Option<Vec<Vec2>>,
+    /// The second set of texture coordinates (`Mesh::ATTRIBUTE_UV_1`,
+    /// glTF's `TEXCOORD_1`), if the mesh has them: where an occlusion map
+    /// on the second set reads ([`RasterMaterial::occlusion_uv_b`]).
+    pub uvs_b: Option<Vec<Vec2>>,
     /// Tangents (`xyz`, handedness in `w`), if the mesh has them (without:
     /// no normal map).
     pub tangents: Option<Vec<Vec4>>,
@@ -189,6 +198,14 @@ pub struct RasterMaterial {
     pub emissive_texture: Option<usize>,
     /// The texture that multiplies `K_S`, if any.
     pub specular_texture: Option<usize>,
+    /// The occlusion map (linear texels, red channel), if any: its factor
+    /// ([`crate::reference::occlusion_factor`]) scales the ambient terms.
+    pub occlusion_texture: Option<usize>,
+    /// The occlusion map's strength (glTF's `occlusionTexture.strength`).
+    pub occlusion_strength: f32,
+    /// The occlusion map reads the mesh's second UV set
+    /// ([`RasterMesh::uvs_b`]; the first where the mesh has none).
+    pub occlusion_uv_b: bool,
     /// The diffuse colour's alpha (multiplied by the diffuse texture's).
     pub alpha: f32,
     /// Pixels whose alpha is below this are not drawn; `None`: no mask.
@@ -483,7 +500,8 @@ struct Layout {
 /// Offsets in the perspective varyings.
 const POSITION: usize = 0;
 const UV: usize = 3;
-const SHADING_PERSPECTIVE: usize = 5;
+const UV_B: usize = 5;
+const SHADING_PERSPECTIVE: usize = 7;
 
 /// A triangle after clipping, on screen, with what its pixels need.
 #[derive(Debug, Clone, Copy)]
@@ -565,6 +583,14 @@ fn vertex_stage(
                 .unwrap_or(Vec2::ZERO),
         )
     });
+    let uvs_b = ids.map(|i| {
+        m.uv_transform.transform_point2(
+            mesh.uvs_b
+                .as_ref()
+                .and_then(|uvs| uvs.get(i).copied())
+                .unwrap_or(Vec2::ZERO),
+        )
+    });
     let colored = scene.colored(object);
     let colors = ids.map(|i| match (&mesh.colors, colored) {
         (Some(colors), true) => {
@@ -610,6 +636,7 @@ fn vertex_stage(
     for (k, v) in vertices.iter_mut().enumerate() {
         v.perspective[POSITION..POSITION + 3].copy_from_slice(&world[k].to_array());
         v.perspective[UV..UV + 2].copy_from_slice(&uvs[k].to_array());
+        v.perspective[UV_B..UV_B + 2].copy_from_slice(&uvs_b[k].to_array());
         let values: Vec<f32> = match m.shading {
             ShadingMode::Phong => normals[k]
                 .to_array()
@@ -672,8 +699,18 @@ fn vertex_stage(
                 } else {
                     front
                 };
+                // With an occlusion map the ambient part is clamped apart
+                // and sent apart (the map scales it per pixel).
+                let occluded = textured && m.occlusion_texture.is_some();
+                let clamped = |t: ShadedTerms| {
+                    if occluded {
+                        t.clamped_apart()
+                    } else {
+                        t.clamped()
+                    }
+                };
                 let mut values: Vec<f32> = if textured {
-                    let (f, b) = (front.clamped(), back.clamped());
+                    let (f, b) = (clamped(front), clamped(back));
                     [
                         f.ambient_diffuse,
                         f.emissive,
@@ -705,6 +742,12 @@ fn vertex_stage(
                         values.extend(f.diffuse);
                         values.extend(f.specular);
                     }
+                }
+                if occluded {
+                    values.resize(AMBIENT_VARYINGS, 0.0);
+                    let (f, b) = (clamped(front), clamped(back));
+                    values.extend(f.ambient.to_array());
+                    values.extend(b.ambient.to_array());
                 }
                 values
             }
@@ -1082,7 +1125,10 @@ fn gouraud_shadow_slots(scene: &RasterScene, object: &RasterObject) -> Vec<usize
 /// Whether a material has any texture map that multiplies a part of the
 /// equation.
 fn has_maps(m: &RasterMaterial) -> bool {
-    m.texture.is_some() || m.emissive_texture.is_some() || m.specular_texture.is_some()
+    m.texture.is_some()
+        || m.emissive_texture.is_some()
+        || m.specular_texture.is_some()
+        || m.occlusion_texture.is_some()
 }
 
 /// The colour of a fragment of `tri`, before the output encoding, and its
@@ -1095,6 +1141,14 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     let sample = |texture: Option<usize>| -> Option<Vec4> {
         mesh.uvs.as_ref()?;
         Some(scene.textures[texture?].sample4(uv))
+    };
+    // The occlusion map on the second UV set where the material says so and
+    // the mesh has one (else the first, as the shader does).
+    let occlusion = if m.occlusion_uv_b && mesh.uvs_b.is_some() {
+        let uv_b = Vec2::new(f.perspective(UV_B), f.perspective(UV_B + 1));
+        m.occlusion_texture.map(|t| scene.textures[t].sample4(uv_b))
+    } else {
+        sample(m.occlusion_texture)
     };
     // As the equation uses them: in display space, sRGB-encoded.
     let working = |texel: Vec3| scene.working(texel);
@@ -1123,6 +1177,10 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         diffuse: working(diffuse.map_or(Vec3::ONE, |d| d.xyz()) * diffuse_tint),
         emissive: working(sample(m.emissive_texture).map_or(Vec3::ONE, |t| t.xyz())),
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
+        // A factor, not a colour: as sampled in either colour space.
+        occlusion: occlusion.map_or(1.0, |t| {
+            crate::reference::occlusion_factor(t.x, m.occlusion_strength)
+        }),
     };
     let front = tri.front_facing;
     // Where shadow rays start: this pixel's point, off its face.
@@ -1182,8 +1240,15 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             });
             if has_maps(m) && mesh.uvs.is_some() {
                 let base = if front { 0 } else { 3 };
+                let ambient = if m.occlusion_texture.is_some() {
+                    let at = AMBIENT_VARYINGS + if front { 0 } else { 3 };
+                    Vec3::from_array([0, 1, 2].map(|i| f.shading_value(tri.layout, at + i)))
+                } else {
+                    Vec3::ZERO
+                };
                 let mut terms = ShadedTerms {
                     ambient_diffuse: f.shading(tri.layout, base),
+                    ambient,
                     emissive: f.shading(tri.layout, base + 1),
                     specular: f.shading(tri.layout, base + 2),
                 };

@@ -18,7 +18,7 @@ use bevy::{
     image::{ImageAddressMode, ImageFilterMode, ImageSampler},
     light::{NotShadowCaster, NotShadowReceiver},
     mesh::{
-        Indices, PrimitiveTopology, VertexAttributeValues,
+        Indices, PrimitiveTopology, UvChannel, VertexAttributeValues,
         morph::{MeshMorphWeights, MorphWeights},
         skinning::{SkinnedMesh, SkinnedMeshInverseBindposes},
     },
@@ -152,6 +152,9 @@ pub fn scene_from_world(
             normal_map: texture(&material.normal_map),
             emissive_texture: texture(&material.emissive_texture),
             specular_texture: texture(&material.specular_texture),
+            occlusion_texture: texture(&material.occlusion_texture),
+            occlusion_strength: material.sanitized_occlusion_strength(&mut Sanitizer::new()),
+            occlusion_uv_b: material.occlusion_channel == UvChannel::Uv1,
             alpha: material.alpha(),
             alpha_cutoff: matches!(
                 material.alpha_mode,
@@ -417,6 +420,12 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         }
         _ => None,
     };
+    let uvs_b = match mesh.attribute(Mesh::ATTRIBUTE_UV_1) {
+        Some(VertexAttributeValues::Float32x2(v)) => {
+            Some(v.iter().map(|p| Vec2::from_array(*p)).collect())
+        }
+        _ => None,
+    };
     let tangents = match mesh.attribute(Mesh::ATTRIBUTE_TANGENT) {
         Some(VertexAttributeValues::Float32x4(v)) => {
             Some(v.iter().map(|p| Vec4::from_array(*p)).collect())
@@ -433,6 +442,7 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
         positions,
         normals,
         uvs,
+        uvs_b,
         tangents,
         colors,
         indices,

@@ -547,10 +547,13 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
     use bevy_phong::interop::gltf::unmapped_gltf_fields;
     // The default material has nothing left out.
     assert!(unmapped_gltf_fields(&GltfMaterial::default()).is_empty());
-    // An occlusion map, clearcoat and a base colour map on the second UV
-    // set: each named; a map on the first set is not.
+    // A metallic-roughness map, clearcoat and a base colour map on the
+    // second UV set: each named; a map on the first set is not, nor the
+    // occlusion map on the second (it is mapped there).
     let material = GltfMaterial {
+        metallic_roughness_texture: Some(Handle::default()),
         occlusion_texture: Some(Handle::default()),
+        occlusion_channel: UvChannel::Uv1,
         clearcoat: 0.5,
         base_color_texture: Some(Handle::default()),
         base_color_channel: UvChannel::Uv1,
@@ -559,7 +562,7 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
     assert_eq!(
         unmapped_gltf_fields(&material),
         [
-            "occlusionTexture",
+            "metallicRoughnessTexture",
             "KHR_materials_clearcoat",
             "texCoord 1 (a second UV set)"
         ]

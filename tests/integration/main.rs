@@ -36,6 +36,7 @@ mod interop;
 mod light_grid;
 mod morph;
 mod normals;
+mod occlusion;
 mod parity;
 mod paths;
 mod plugin;

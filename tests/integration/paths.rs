@@ -324,6 +324,7 @@ fn compare(
                         reference::gouraud_textured_color(
                             ShadedTerms {
                                 ambient_diffuse: part(|t| t.ambient_diffuse),
+                                ambient: part(|t| t.ambient),
                                 emissive: part(|t| t.emissive),
                                 specular: part(|t| t.specular),
                             },
@@ -767,6 +768,7 @@ fn normal_emissive_and_specular_maps_and_alpha_masking_in_every_mode() {
                     diffuse: working_texel(space),
                     emissive: working(EMISSIVE_BYTES, space),
                     specular: working(SPECULAR_BYTES, space),
+                    occlusion: 1.0,
                 }),
                 // Phong shading only: flat and Gouraud have one normal per
                 // face or vertex.

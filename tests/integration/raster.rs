@@ -308,6 +308,7 @@ mod walk {
         let mesh = RasterMesh {
             normals: Some(vec![Vec3::Z; positions.len()]),
             uvs: None,
+            uvs_b: None,
             tangents: None,
             colors: None,
             indices: (0..positions.len() as u32).collect(),
@@ -325,6 +326,9 @@ mod walk {
                     normal_map: None,
                     emissive_texture: None,
                     specular_texture: None,
+                    occlusion_texture: None,
+                    occlusion_strength: 1.0,
+                    occlusion_uv_b: false,
                     alpha: 1.0,
                     alpha_cutoff: None,
                     blend: None,

@@ -1074,6 +1074,9 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         normal_map: None,
         emissive_texture: None,
         specular_texture: None,
+        occlusion_texture: None,
+        occlusion_strength: 0.625,
+        occlusion_channel: bevy::mesh::UvChannel::Uv1,
         alpha_mode: AlphaMode::Mask(0.25),
         specular_model: SpecularModel::Blinn,
         double_sided: true,
@@ -1097,6 +1100,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
     file.normal_map = Some("textures/normal.png".into());
     file.emissive_texture = Some("textures/glow.png".into());
     file.specular_texture = Some("textures/shine.png".into());
+    file.occlusion_texture = Some("textures/occlusion.png".into());
     let scene = PhongScene {
         materials: [("m".to_string(), file)].into_iter().collect(),
         ..default()
@@ -1113,6 +1117,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
             Some("textures/normal.png"),
             Some("textures/glow.png"),
             Some("textures/shine.png"),
+            Some("textures/occlusion.png"),
         ]
     );
 }

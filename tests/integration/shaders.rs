@@ -229,19 +229,29 @@ fn all_keys() -> Vec<PhongMaterialKey> {
             true,
         )
     };
-    // (diffuse, normal, emissive, specular, alpha mask)
+    // (diffuse, normal, emissive, specular, occlusion, alpha mask); the
+    // occlusion map alone on the second UV set (where the mesh has one), with
+    // every map on the first.
     let maps = [
-        (false, false, false, false, false),
-        (true, false, false, false, false),
-        (false, true, false, false, false),
-        (false, false, true, false, false),
-        (false, false, false, true, false),
-        (true, true, true, true, true),
+        (false, false, false, false, false, false),
+        (true, false, false, false, false, false),
+        (false, true, false, false, false, false),
+        (false, false, true, false, false, false),
+        (false, false, false, true, false, false),
+        (false, false, false, false, true, false),
+        (true, true, true, true, true, true),
     ];
     let mut keys = Vec::new();
     for specular_model in [SpecularModel::Phong, SpecularModel::Blinn] {
         for double_sided in [false, true] {
-            for (textured, normal_mapped, emissive_textured, specular_textured, alpha_mask) in maps
+            for (
+                textured,
+                normal_mapped,
+                emissive_textured,
+                specular_textured,
+                occlusion_textured,
+                alpha_mask,
+            ) in maps
             {
                 for shading in ShadingMode::ALL {
                     for interpolation in [
@@ -255,6 +265,8 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             normal_mapped,
                             emissive_textured,
                             specular_textured,
+                            occlusion_textured,
+                            occlusion_uv_b: occlusion_textured && !textured,
                             alpha_mask,
                             blend: None,
                             own_shading: shading,
@@ -284,6 +296,8 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
+                        occlusion_textured: all_maps,
+                        occlusion_uv_b: false,
                         alpha_mask: all_maps,
                         blend: None,
                         own_shading: shading,
@@ -308,6 +322,8 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     normal_mapped: all_maps,
                     emissive_textured: all_maps,
                     specular_textured: all_maps,
+                    occlusion_textured: all_maps,
+                    occlusion_uv_b: false,
                     alpha_mask: all_maps,
                     blend: None,
                     own_shading: shading,
@@ -336,6 +352,8 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         normal_mapped: all_maps,
                         emissive_textured: all_maps,
                         specular_textured: all_maps,
+                        occlusion_textured: all_maps,
+                        occlusion_uv_b: false,
                         alpha_mask: all_maps,
                         blend: None,
                         own_shading: shading,
@@ -374,6 +392,8 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             normal_mapped: all_maps,
                             emissive_textured: all_maps,
                             specular_textured: all_maps,
+                            occlusion_textured: all_maps,
+                            occlusion_uv_b: false,
                             alpha_mask: all_maps,
                             blend: None,
                             own_shading: shading,
@@ -574,11 +594,13 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             // A view with Bevy's `DistanceFog`.
             "DISTANCE_FOG",
         ],
-        // Vertex colours (Bevy's `VERTEX_COLORS`: `Vertex::color`).
+        // Vertex colours (Bevy's `VERTEX_COLORS`: `Vertex::color`), and a
+        // second UV set (`VERTEX_UVS_B`: `Vertex::uv_b`).
         &[
             "VERTEX_POSITIONS",
             "VERTEX_NORMALS",
             "VERTEX_UVS_A",
+            "VERTEX_UVS_B",
             "VERTEX_COLORS",
         ],
         // Morph targets on a skinned mesh with tangents (Bevy's
@@ -607,6 +629,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
             names.extend(super::shaders::names(key.mesh_shader_defs(
                 mesh.contains(&"VERTEX_TANGENTS"),
                 mesh.contains(&"VERTEX_COLORS"),
+                mesh.contains(&"VERTEX_UVS_A") && mesh.contains(&"VERTEX_UVS_B"),
             )));
             let module = compose_and_validate(
                 shaders,
@@ -892,6 +915,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         uv_transform: bevy::math::Mat3::from_cols_array(&[
             81.0, 82.0, 83.0, 84.0, 85.0, 86.0, 87.0, 88.0, 89.0,
         ]),
+        occlusion_strength: 90.0,
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -915,6 +939,7 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("color_indices", f(&[78.0, 79.0, 80.0])),
             // Its first column (each column is padded to 16 bytes).
             ("uv_transform", f(&[81.0, 82.0, 83.0])),
+            ("occlusion_strength", f(&[90.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");
@@ -1090,7 +1115,9 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
                 ]
                 .map(String::from),
             );
-            names.extend(super::shaders::names(key.mesh_shader_defs(false, true)));
+            names.extend(super::shaders::names(
+                key.mesh_shader_defs(false, true, false),
+            ));
             names.extend(stage.map(String::from));
             module = Some(compose_and_validate(
                 &shaders,

@@ -33,6 +33,17 @@
 #else
 @group(#{MATERIAL_BIND_GROUP}) @binding(11) var<storage, read> palette: PhongPalette;
 #endif
+// The ambient-occlusion map (linear; its red channel).
+@group(#{MATERIAL_BIND_GROUP}) @binding(12) var occlusion_texture: texture_2d<f32>;
+@group(#{MATERIAL_BIND_GROUP}) @binding(13) var occlusion_sampler: sampler;
+
+// The occlusion factor of the occlusion map's red `red`
+// (`reference::occlusion_factor`): 1 + strength (red - 1) in [0, 1]; a red
+// that is not finite is 1.
+fn occlusion_factor(red: f32) -> f32 {
+    let r = select(1.0, red, red == red && abs(red) <= 3.4028235e38);
+    return saturate(1.0 + material.occlusion_strength * (r - 1.0));
+}
 
 // A mesh UV as every map samples it: through the material's `uv_transform`
 // (`PhongMaterial::uv_transform`, glTF's KHR_texture_transform).

@@ -22,7 +22,10 @@
 // - PHONG_DIFFUSE_TEXTURE, PHONG_EMISSIVE_TEXTURE, PHONG_SPECULAR_TEXTURE:
 //   maps multiplying K_A and K_D, I_E, K_S; PHONG_NORMAL_MAP (with the mesh's
 //   tangents, Phong shading only: PHONG_APPLY_NORMAL_MAP): a tangent-space
-//   normal map;
+//   normal map; PHONG_OCCLUSION_TEXTURE: an ambient-occlusion map scaling
+//   the ambient terms (on the mesh's second UV set with
+//   PHONG_OCCLUSION_UV_B; Gouraud and flat per vertex send the ambient part
+//   apart, PHONG_VERTEX_AMBIENT);
 //   PHONG_ALPHA_MASK: pixels whose alpha is below the cut-off are discarded.
 // - PHONG_DEBUG_VIEW (a number, `render::debug_view_id`): a debug view
 //   (`reference::debug`) instead of the picture, evaluated where the mode
@@ -68,7 +71,7 @@
 #import bevy_phong::bindings::{
     material, diffuse_texture, diffuse_sampler, normal_map, normal_map_sampler,
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
-    map_uv, usable_vertex_color,
+    occlusion_texture, occlusion_sampler, occlusion_factor, map_uv, usable_vertex_color,
 }
 
 // Set from Rust (`PhongMaterialKey`): PHONG_VERTEX_LIGHTING, the vertex stage
@@ -100,11 +103,19 @@ struct PhongVertexOutput {
     @location(1) world_normal: vec3<f32>,
 #endif
 #ifdef VERTEX_UVS_A
+#ifdef PHONG_OCCLUSION_UV_B
+    // The first UV set in xy, the second (the occlusion map's) in zw.
+    @location(2) uv: vec4<f32>,
+#else
     @location(2) uv: vec2<f32>,
 #endif
+#endif
     // The equation evaluated per vertex. With texture maps: the ambient +
-    // diffuse part, then the specular and emissive parts. The back face's
-    // only with two-sided lighting. Gouraud: interpolated, times w in
+    // diffuse part, then the specular and emissive parts; with an occlusion
+    // map (PHONG_VERTEX_AMBIENT) the diffuse part, the specular part and
+    // the ambient part in the emissive's place (the fragment stage takes
+    // the emissive term from the material: it is the same everywhere). The
+    // back face's only with two-sided lighting. Gouraud: interpolated, times w in
     // screen-linear mode; flat: the provoking vertex's.
 #ifdef PHONG_FLAT_PER_VERTEX
     @location(3) @interpolate(flat) front_color: vec3<f32>,
@@ -264,7 +275,11 @@ fn vertex(
 #ifdef VERTEX_UVS_A
     // Through the material's UV transform here: an affine map commutes with
     // the interpolation.
+#ifdef PHONG_OCCLUSION_UV_B
+    out.uv = vec4(map_uv(vertex.uv), map_uv(vertex.uv_b));
+#else
     out.uv = map_uv(vertex.uv);
+#endif
 #endif
 #ifdef PHONG_SHADOWS
     out.instance_index = vertex.instance_index;
@@ -339,7 +354,19 @@ fn vertex(
     out.back_slot_specular = back.specular;
 #endif
 #endif
-#ifdef PHONG_VERTEX_PARTS
+#ifdef PHONG_VERTEX_AMBIENT
+    // With an occlusion map: the diffuse and ambient parts apart
+    // (`reference::ShadedTerms::clamped_apart`), the ambient one where the
+    // emissive one goes otherwise.
+    out.front_color = vertex_part(front.terms.ambient_diffuse - front.terms.ambient);
+    out.front_emissive = vertex_part(front.terms.ambient);
+    out.front_specular = vertex_part(front.terms.specular);
+#ifdef PHONG_TWO_SIDED
+    out.back_color = vertex_part(back.terms.ambient_diffuse - back.terms.ambient);
+    out.back_emissive = vertex_part(back.terms.ambient);
+    out.back_specular = vertex_part(back.terms.specular);
+#endif
+#else ifdef PHONG_VERTEX_PARTS
     // Textured: the parts the maps multiply, apart (see `vertex_part`).
     out.front_color = vertex_part(front.terms.ambient_diffuse);
     out.front_emissive = vertex_part(front.terms.emissive);
@@ -350,9 +377,9 @@ fn vertex(
     out.back_specular = vertex_part(back.terms.specular);
 #endif
 #else
-    out.front_color = shading::combine(front.terms, vec3(1.0), vec3(1.0), vec3(1.0));
+    out.front_color = shading::combine(front.terms, vec3(1.0), vec3(1.0), vec3(1.0), 1.0);
 #ifdef PHONG_TWO_SIDED
-    out.back_color = shading::combine(back.terms, vec3(1.0), vec3(1.0), vec3(1.0));
+    out.back_color = shading::combine(back.terms, vec3(1.0), vec3(1.0), vec3(1.0), 1.0);
 #endif
 #endif
 #endif
@@ -514,6 +541,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     var diffuse_texel = vec3(1.0);
     var emissive_texel = vec3(1.0);
     var specular_texel = vec3(1.0);
+    var occlusion = 1.0;
     var alpha = material.alpha;
 #ifdef PHONG_INTERPOLATE_PERSPECTIVE
     let unscale = 1.0;
@@ -532,18 +560,26 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #endif
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
-    let diffuse_sample = textureSample(diffuse_texture, diffuse_sampler, in.uv);
+    let diffuse_sample = textureSample(diffuse_texture, diffuse_sampler, in.uv.xy);
     diffuse_texel = diffuse_sample.rgb;
     alpha *= diffuse_sample.a;
 #endif
 #ifdef PHONG_EMISSIVE_TEXTURE
-    emissive_texel = textureSample(emissive_texture, emissive_sampler, in.uv).rgb;
+    emissive_texel = textureSample(emissive_texture, emissive_sampler, in.uv.xy).rgb;
 #endif
 #ifdef PHONG_SPECULAR_TEXTURE
-    specular_texel = textureSample(specular_texture, specular_sampler, in.uv).rgb;
+    specular_texel = textureSample(specular_texture, specular_sampler, in.uv.xy).rgb;
+#endif
+#ifdef PHONG_OCCLUSION_TEXTURE
+#ifdef PHONG_OCCLUSION_UV_B
+    let occlusion_uv = in.uv.zw;
+#else
+    let occlusion_uv = in.uv.xy;
+#endif
+    occlusion = occlusion_factor(textureSample(occlusion_texture, occlusion_sampler, occlusion_uv).r);
 #endif
 #ifdef PHONG_APPLY_NORMAL_MAP
-    let normal_texel = textureSample(normal_map, normal_map_sampler, in.uv).rgb;
+    let normal_texel = textureSample(normal_map, normal_map_sampler, in.uv.xy).rgb;
 #endif
 #endif
     // The vertex colour times the diffuse texel (glTF's base colour times
@@ -618,8 +654,17 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let color = shading::palette_color(side_color.x * unscale);
 #else ifdef PHONG_VERTEX_PARTS
     var terms: shading::ShadedTerms;
+#ifdef PHONG_VERTEX_AMBIENT
+    // The diffuse part and the ambient part apart; the emissive term from
+    // the material, as the vertex would have sent it.
+    terms.ambient = side_emissive * unscale;
+    terms.ambient_diffuse = side_color * unscale + terms.ambient;
+    terms.emissive = vertex_part(shading::emissive_term(shading::reflectivities(vec3(1.0))));
+#else
     terms.ambient_diffuse = side_color * unscale;
+    terms.ambient = vec3(0.0);
     terms.emissive = side_emissive * unscale;
+#endif
     terms.specular = side_specular * unscale;
 #ifdef PHONG_SHADOW_SLOTS
     terms = shading::add_terms(terms, slots);
@@ -629,6 +674,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         shading::working_texel(diffuse_texel),
         shading::working_texel(emissive_texel),
         shading::working_texel(specular_texel),
+        occlusion,
     );
 #else ifdef PHONG_SHADOW_SLOTS
     // The vertex's clamped colour plus the slots' lights, clamped.
@@ -671,6 +717,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         is_front,
         camera_viewer(),
         site,
+        occlusion,
     );
 #endif
 #endif

@@ -78,6 +78,9 @@ struct ShadedTerms {
     emissive: vec3<f32>,
     // K_A (I_AL + sum of per-light ambients) + K_D sum (N.L) I_L
     ambient_diffuse: vec3<f32>,
+    // Its ambient part alone, K_A (I_AL + sum of per-light ambients): what
+    // an occlusion map scales.
+    ambient: vec3<f32>,
     // K_S sum (V.R)^n I_L
     specular: vec3<f32>,
 }
@@ -134,16 +137,24 @@ fn terms_of(r: Reflectivities, sums: LightSums) -> ShadedTerms {
     let specular = sums.specular;
 
     var out: ShadedTerms;
-    out.emissive = select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
+    out.emissive = emissive_term(r);
     out.ambient_diffuse = vec3(0.0);
+    out.ambient = vec3(0.0);
     if has_flag(FLAG_AMBIENT) {
-        out.ambient_diffuse += r.ambient * ambient;
+        out.ambient = r.ambient * ambient;
+        out.ambient_diffuse += out.ambient;
     }
     if has_flag(FLAG_DIFFUSE) {
         out.ambient_diffuse += r.diffuse * diffuse;
     }
     out.specular = select(vec3(0.0), r.specular * specular, has_flag(FLAG_SPECULAR));
     return out;
+}
+
+// The emissive term I_E, gated by its toggle: the same at every point of a
+// material (no light, normal or vertex colour changes it).
+fn emissive_term(r: Reflectivities) -> vec3<f32> {
+    return select(vec3(0.0), r.emissive, has_flag(FLAG_EMISSIVE));
 }
 
 // What the lights reaching `position` bring, summed, before the
@@ -281,6 +292,7 @@ fn slot_terms(
     var out: ShadedTerms;
     out.emissive = vec3(0.0);
     out.ambient_diffuse = vec3(0.0);
+    out.ambient = vec3(0.0);
     out.specular = vec3(0.0);
     for (var slot = 0u; slot < 4u; slot += 1u) {
         let index = slot_light(slot);
@@ -304,6 +316,7 @@ fn add_terms(a: ShadedTerms, b: ShadedTerms) -> ShadedTerms {
     var out: ShadedTerms;
     out.emissive = a.emissive + b.emissive;
     out.ambient_diffuse = a.ambient_diffuse + b.ambient_diffuse;
+    out.ambient = a.ambient + b.ambient;
     out.specular = a.specular + b.specular;
     return out;
 }
@@ -381,24 +394,29 @@ fn grid_cell(position: vec3<f32>) -> i32 {
 }
 
 // The sum of the terms, each multiplied by its texel (as the equation uses
-// it: `working_texel`), clamped to [0, 1]. Gouraud shading of a textured
-// material calls it per pixel on the interpolated terms; pass vec3(1.0)
-// where the terms already hold the texels.
+// it: `working_texel`), the ambient part also by the occlusion factor
+// `occlusion` (`reference::ShadedTerms::combine`), clamped to [0, 1].
+// Gouraud shading of a textured material calls it per pixel on the
+// interpolated terms; pass vec3(1.0) (and 1.0) where the terms already hold
+// the texels.
 fn combine(
     terms: ShadedTerms,
     diffuse: vec3<f32>,
     emissive: vec3<f32>,
     specular: vec3<f32>,
+    occlusion: f32,
 ) -> vec3<f32> {
+    let ambient_diffuse = terms.ambient_diffuse + (occlusion - 1.0) * terms.ambient;
     return clamp(
-        terms.emissive * emissive + terms.ambient_diffuse * diffuse + terms.specular * specular,
+        terms.emissive * emissive + ambient_diffuse * diffuse + terms.specular * specular,
         vec3(0.0),
         vec3(1.0),
     );
 }
 
 // The equation at `position` (world), front-face normal `normal`, seen by
-// `viewer`, clamped to [0, 1].
+// `viewer`, its ambient terms scaled by the occlusion factor `occlusion`
+// (1: none), clamped to [0, 1].
 fn shade(
     r: Reflectivities,
     position: vec3<f32>,
@@ -406,8 +424,9 @@ fn shade(
     front_facing: bool,
     viewer: vec4<f32>,
     site: ShadowSite,
+    occlusion: f32,
 ) -> vec3<f32> {
-    return combine(shade_terms(r, position, normal, front_facing, viewer, site), vec3(1.0), vec3(1.0), vec3(1.0));
+    return combine(shade_terms(r, position, normal, front_facing, viewer, site), vec3(1.0), vec3(1.0), vec3(1.0), occlusion);
 }
 
 // A texel as the equation uses it: as sampled (linear), or in display space

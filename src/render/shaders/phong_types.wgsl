@@ -117,6 +117,9 @@ struct PhongMaterial {
     color_indices: vec3<f32>,
     // Every map's UVs go through it (KHR_texture_transform): (x, y, 1).
     uv_transform: mat3x3<f32>,
+    // The occlusion map's strength: its factor is 1 + strength (red - 1)
+    // (`reference::occlusion_factor`).
+    occlusion_strength: f32,
 }
 
 // The palette of colour-index mode (`ColorIndexPalette`), in the working
