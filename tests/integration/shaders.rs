@@ -479,7 +479,7 @@ const CRATE_ENTRY: &str = r#"
 @fragment
 fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front_facing) f: bool) -> @location(0) vec4<f32> {
     let r = shading::reflectivities(vec3(1.0));
-    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)), no_shadows());
+    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)), no_shadows(), 1.0);
     let one = light_contribution(lights.lights[0], p, normalize(n), vec3(0.0, 1.0, 0.0), clamped_pow(0.5, 2.0));
     return shading::encode_output(c + one.diffuse * 0.0);
 }
@@ -487,7 +487,7 @@ fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front
 @vertex
 fn vertex(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>) -> @builtin(position) vec4<f32> {
     // The equation in the vertex stage too (Gouraud shading needs it there).
-    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0), no_shadows());
+    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0), no_shadows(), 1.0);
     return vec4(p + c * 0.0, 1.0);
 }
 "#;
@@ -1254,7 +1254,7 @@ fn the_material_layout_is_what_the_wgsl_binds() {
         rust, wgsl,
         "PhongMaterial's layout (left) against the WGSL (right)"
     );
-    // 12 bindings: the material, three shared buffers, four maps with
+    // 14 bindings: the material, three shared buffers, five maps with
     // their samplers.
-    assert_eq!(rust.len(), 12);
+    assert_eq!(rust.len(), 14);
 }
