@@ -206,7 +206,10 @@ impl Plugin for PhongLightingPlugin {
 /// - `PostUpdate`, after `AssetEventSystems`: [`drop_oversized_textures`](tools::systems::drop_oversized_textures)
 ///   (images added or modified this frame);
 /// - `PostUpdate`, before transform propagation: the shadow stand-ins of
-///   the lights whose `shadows` is on ([`light::shadows`]).
+///   the lights whose `shadows` is on ([`light::shadows`]);
+/// - `PostUpdate`, after visibility: [`refresh_morphed_meshes`](tools::systems::refresh_morphed_meshes),
+///   a workaround that makes Bevy 0.19.1 draw a morphed mesh morphed when
+///   its entity was spawned before it was visible (every glTF scene's).
 ///
 /// ```no_run
 /// use bevy::prelude::*;
@@ -316,6 +319,11 @@ impl Plugin for PhongPlugin {
             .add_systems(
                 PostUpdate,
                 material::drop_oversized_textures.after(AssetEventSystems),
+            )
+            .add_systems(
+                PostUpdate,
+                render::morph_refresh::refresh_morphed_meshes
+                    .after(bevy::camera::visibility::VisibilitySystems::CheckVisibility),
             );
         self.add_assets_and_material(app);
     }

@@ -13,6 +13,7 @@
 pub(crate) mod gather;
 pub(crate) mod gpu_types;
 pub(crate) mod light_grid;
+pub(crate) mod morph_refresh;
 pub(crate) mod palette;
 mod shadow_sources;
 mod shared_buffers;

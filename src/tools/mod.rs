@@ -45,6 +45,7 @@ pub mod systems {
         },
         render::{
             gather::{gather_phong_lights, upload_phong_lights},
+            morph_refresh::refresh_morphed_meshes,
             palette::upload_phong_palette,
         },
         scene::spawn::{

@@ -573,3 +573,132 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
     };
     assert!(unmapped_gltf_fields(&first_set).is_empty());
 }
+
+/// `assets/models/features/Features.gltf` (made for these tests by
+/// `make_features.py` beside it): vertex colours, a morph target at its
+/// default weight, a texture moved by `KHR_texture_transform`, an occlusion
+/// map on `TEXCOORD_1` and a `BLEND` pane.
+#[test]
+fn the_features_scene_on_the_gpu_matches_the_cpu_renderer_in_every_mode() {
+    let mut app = App::new();
+    app.add_plugins((
+        default_plugins().set(AssetPlugin {
+            file_path: ASSETS.into(),
+            ..default()
+        }),
+        PhongPlugin::default(),
+        PhongGltfPlugin::default(),
+    ));
+    let (width, height) = (320, 180);
+    let Some(mut r) = crate::parity::or_skip(HeadlessRenderer::from_app(app, width, height)) else {
+        return;
+    };
+    spawn_scene(r.app_mut(), "models/features/Features.gltf", ());
+    let world = r.world_mut();
+    world.insert_resource(PhongGlobalLighting {
+        ambient: Color::linear_rgb(0.35, 0.35, 0.35),
+        ..default()
+    });
+    world.spawn((
+        PhongDirectionalLight {
+            intensity: 0.7,
+            ..default()
+        },
+        Transform::default().looking_to(Vec3::new(-0.4, -1.0, -0.6), Vec3::Y),
+    ));
+    world.spawn((
+        PhongPointLight {
+            intensity: 3.0,
+            attenuation: Attenuation::INVERSE_SQUARE,
+            ..default()
+        },
+        Transform::from_xyz(1.0, 2.5, 2.0),
+    ));
+    let camera = r.camera_bundle(
+        Transform::from_xyz(0.6, 2.6, 5.2).looking_at(Vec3::new(0.0, 0.4, 0.0), Vec3::Y),
+    );
+    let camera = r.world_mut().spawn(camera).id();
+    let dir = std::env::temp_dir().join("bevy_phong_gltf");
+    std::fs::create_dir_all(&dir).ok();
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+        let gpu = r.render().expect("a frame");
+        let c = crate::parity::against_cpu_from(&mut r, camera, &gpu);
+        gpu.save_png(dir.join(format!("features_{mode:?}_gpu.png")))
+            .ok();
+        c.heat_map
+            .save_png(dir.join(format!("features_{mode:?}_diff.png")))
+            .ok();
+        println!("the features scene, {mode:?}, GPU against CPU: {c}");
+        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
+    }
+}
+
+#[test]
+fn the_features_scene_maps_its_colours_morph_transform_occlusion_and_blend() {
+    use bevy::mesh::{UvChannel, morph::MeshMorphWeights};
+    let mut app = gltf_app(GltfScope::All);
+    spawn_scene(&mut app, "models/features/Features.gltf", ());
+    let materials = drawn_materials(&mut app);
+    let by_name = |name: &str| -> PhongMaterial {
+        materials
+            .iter()
+            .find(|(n, _)| n.as_deref() == Some(name))
+            .unwrap_or_else(|| panic!("material {name}"))
+            .1
+            .clone()
+    };
+    // FloorOccluded: its KHR_texture_transform, offset (0.25, 0.1), rotation
+    // r = 0.3, scale (1.2, 0.9), is T R S with glTF's R = [[cos r, sin r],
+    // [-sin r, cos r]] (rows): columns (1.2 cos r, -1.2 sin r) =
+    // (1.146404, -0.354624) and (0.9 sin r, 0.9 cos r) = (0.265968, 0.859803).
+    let floor = by_name("FloorOccluded");
+    let t = floor.uv_transform;
+    assert_close3(
+        t.matrix2.x_axis.extend(0.0),
+        Vec3::new(1.146404, -0.354624, 0.0),
+        1e-5,
+    );
+    assert_close3(
+        t.matrix2.y_axis.extend(0.0),
+        Vec3::new(0.265968, 0.859803, 0.0),
+        1e-5,
+    );
+    assert_close3(t.translation.extend(0.0), Vec3::new(0.25, 0.1, 0.0), 1e-6);
+    // Its occlusionTexture: texCoord 1, strength 0.8.
+    assert!(floor.occlusion_texture.is_some());
+    assert_eq!(floor.occlusion_channel, UvChannel::Uv1);
+    assert_close(floor.occlusion_strength, 0.8, 1e-6);
+    // Glass: BLEND, alpha 0.45, double-sided.
+    let glass = by_name("Glass");
+    assert_eq!(glass.alpha_mode, AlphaMode::Blend);
+    assert_close(glass.alpha(), 0.45, 1e-6);
+    assert!(glass.double_sided);
+    // VertexColoured: white, its colours kept on the mesh; MorphingBox: one
+    // target at the mesh's default weight 0.75.
+    assert_close3(rgb(by_name("VertexColoured").diffuse), Vec3::ONE, 1e-6);
+    let world = app.world_mut();
+    let handles: Vec<Handle<Mesh>> = world
+        .query::<&Mesh3d>()
+        .iter(world)
+        .map(|m| m.0.clone())
+        .collect();
+    let meshes = world.resource::<Assets<Mesh>>();
+    let colored = handles
+        .iter()
+        .filter(|m| {
+            meshes
+                .get(*m)
+                .is_some_and(|mesh| mesh.attribute(Mesh::ATTRIBUTE_COLOR).is_some())
+        })
+        .count();
+    assert_eq!(colored, 1, "the coloured box's COLOR_0");
+    let weights: Vec<Vec<f32>> = world
+        .query::<&bevy::mesh::morph::MorphWeights>()
+        .iter(world)
+        .map(|w| w.weights().to_vec())
+        .collect();
+    assert_eq!(weights, [vec![0.75]]);
+    let morphed = world.query::<&MeshMorphWeights>().iter(world).count();
+    assert_eq!(morphed, 1);
+}

@@ -63,10 +63,10 @@ fn room(r: &mut HeadlessRenderer) -> Entity {
 }
 
 /// Every drawn mesh of the world swapped for `make(mesh)`; with `weights`,
-/// on a new copy of its entity that has them (Bevy 0.19 never morphs an
-/// existing entity whose mesh becomes a morphed one, `StandardMaterial`'s
-/// neither; an entity spawned with its morphed mesh and weights, as a glTF
-/// scene's are, is morphed from its first frame).
+/// on a new copy of its entity that has them (a fresh entity, morphed from
+/// its first frame; the plugin's `refresh_morphed_meshes` is what makes
+/// Bevy 0.19.1 morph an entity that was extracted before it had its
+/// weights, such as a glTF scene's, which `gltf.rs` checks).
 fn swap_meshes(world: &mut World, make: impl Fn(&Mesh) -> Mesh, weights: Option<&[f32]>) {
     let Some(weights) = weights else {
         crate::raster::swap_every_mesh(world, make);
