@@ -1,7 +1,9 @@
 //! Real glTF models in the room, converted to `PhongMaterial` as they load
 //! (Khronos sample models: the duck on the table with its texture, the
-//! clear-coat test panel with its normal maps on the back wall), and the
-//! light gizmos (key `L`).
+//! clear-coat test panel with its normal maps on the back wall; and on the
+//! floor the crate's own features scene: vertex colours, a morph target, a
+//! transformed texture, an occlusion map on the second UV set and a
+//! blended pane), and the light gizmos (key `L`).
 
 use core::time::Duration;
 
@@ -26,7 +28,7 @@ use crate::cli::Options;
 pub struct Models(pub Vec<Handle<WorldAsset>>);
 
 /// Each model: its file and where it goes.
-const MODELS: [(&str, Transform); 2] = [
+const MODELS: [(&str, Transform); 3] = [
     (
         "models/khronos/Duck.gltf",
         Transform {
@@ -41,6 +43,15 @@ const MODELS: [(&str, Transform); 2] = [
             translation: Vec3::new(-1.75, 2.25, -4.85),
             rotation: Quat::IDENTITY,
             scale: Vec3::splat(0.16),
+        },
+    ),
+    (
+        "models/features/Features.gltf",
+        Transform {
+            translation: Vec3::new(2.3, 0.01, -1.7),
+            // Turned about 38° to face the camera.
+            rotation: Quat::from_xyzw(0.0, 0.3255, 0.0, 0.9455),
+            scale: Vec3::splat(0.25),
         },
     ),
 ];
