@@ -594,7 +594,15 @@ fn the_features_scene_on_the_gpu_matches_the_cpu_renderer_in_every_mode() {
         return;
     };
     spawn_scene(r.app_mut(), "models/features/Features.gltf", ());
+    // The file's own camera stays off: ours renders into the image.
     let world = r.world_mut();
+    let file_cameras: Vec<Entity> = world
+        .query_filtered::<Entity, With<Camera>>()
+        .iter(world)
+        .collect();
+    for e in file_cameras {
+        world.get_mut::<Camera>(e).unwrap().is_active = false;
+    }
     world.insert_resource(PhongGlobalLighting {
         ambient: Color::linear_rgb(0.35, 0.35, 0.35),
         ..default()

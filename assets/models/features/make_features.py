@@ -9,7 +9,8 @@ bevy_phong's tests and the room, that uses what issue 23 maps:
 - "Floor": a plane with a base-colour checker moved by KHR_texture_transform
   (offset, rotation, scale) and an ambient-occlusion map on TEXCOORD_1
   (strength 0.8);
-- "Pane": a double-sided alphaMode BLEND pane (alpha 0.45) in front.
+- "Pane": a double-sided alphaMode BLEND pane (alpha 0.45) in front;
+- "Camera": a perspective camera framing them (`render ... --camera 0`).
 
 Standard library only; run from anywhere: python3 make_features.py
 (the output is deterministic, so a re-run changes nothing).
@@ -269,16 +270,34 @@ def main():
             "doubleSided": True,
         },
     ]
+    # A camera looking at the middle from the front right and above: its
+    # node's rotation turns -Z (a glTF camera's view) towards the target.
+    eye, target = (0.6, 2.6, 5.2), (0.0, 0.4, 0.0)
+    forward = [target[i] - eye[i] for i in range(3)]
+    yaw = math.atan2(-forward[0], -forward[2])
+    pitch = math.atan2(forward[1], math.hypot(forward[0], forward[2]))
+    qy = (0.0, math.sin(yaw / 2), 0.0, math.cos(yaw / 2))
+    qx = (math.sin(pitch / 2), 0.0, 0.0, math.cos(pitch / 2))
+    # qy * qx (yaw, then pitch about the turned X axis), as (x, y, z, w).
+    camera_rotation = [
+        round(qy[3] * qx[0], 7),
+        round(qy[1] * qx[3], 7),
+        round(-qy[1] * qx[0], 7),
+        round(qy[3] * qx[3], 7),
+    ]
+
     gltf = {
         "asset": {"version": "2.0", "generator": "bevy_phong assets/models/features/make_features.py"},
         "extensionsUsed": ["KHR_texture_transform"],
         "scene": 0,
-        "scenes": [{"name": "Features", "nodes": [0, 1, 2, 3]}],
+        "scenes": [{"name": "Features", "nodes": [0, 1, 2, 3, 4]}],
+        "cameras": [{"type": "perspective", "perspective": {"yfov": 0.7, "znear": 0.1, "aspectRatio": 1.7778}}],
         "nodes": [
             {"name": "ColouredBox", "mesh": 0, "translation": [-1.3, 0.5, 0.0], "rotation": [0.0, 0.2588190, 0.0, 0.9659258]},
             {"name": "MorphingBox", "mesh": 1, "translation": [1.2, 0.4, -0.3]},
             {"name": "Floor", "mesh": 2},
             {"name": "Pane", "mesh": 3, "translation": [0.2, 0.75, 1.4], "rotation": [0.0, -0.1305262, 0.0, 0.9914449]},
+            {"name": "Camera", "camera": 0, "translation": list(eye), "rotation": camera_rotation},
         ],
         "meshes": meshes,
         "materials": materials,
