@@ -18,6 +18,7 @@
 //! | `perceptual_roughness` | `(2 / (n' + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n'`: `n' = n` for Blinn's `(N·H)^n`, `4n` for Phong's `(V·R)^n` (about `(N·H)^4n`) |
 //! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n' + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `√(F0 / max F0)` (Bevy's `F0 = 0.16 (tint × reflectance)²`) |
 //! | `emissive` | `I_E`, with `emissive_exposure_weight` 0 (not scaled by the exposure) |
+//! | `occlusion_texture`, `occlusion_channel` | the occlusion map and its UV set (Bevy's PBR scales its ambient light by the map's red at strength 1: `occlusion_strength` has no counterpart) |
 //!
 //! What cannot be the same: Bevy's inverse-square falloff replaces
 //! `1 / (kc + kl d + kq d²)`, its spot falloff lies between two cones
