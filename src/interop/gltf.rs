@@ -39,10 +39,19 @@
 //! per-texel shininess), transmission, volume, clearcoat, anisotropy and
 //! the maps but the occlusion map on a second UV set.
 //!
-//! Meshes: morph targets (POSITION, NORMAL and TANGENT displacements, Bevy's
-//! loader reads them, with the node's default `weights` and the animations
-//! that change them) are applied in every mode, before skinning, as Bevy's
-//! own mesh shader does; the CPU renderer applies them too.
+//! Meshes, as Bevy's loader reads them into `Mesh` attributes (the CPU
+//! renderer reads the same):
+//!
+//! | glTF | what happens |
+//! |---|---|
+//! | `POSITION`, `NORMAL` | the vertices and the normals the modes light with (no normals: the face normal in flat and Phong shading, the view vector in Gouraud's, with a warning) |
+//! | `TANGENT` | the normal map's frame (Bevy's loader makes tangents where a normal-mapped primitive has none) |
+//! | `TEXCOORD_0` | every map's UVs, through `uv_transform` |
+//! | `TEXCOORD_1` | the occlusion map's UVs where its `texCoord` is 1 (`Mesh::ATTRIBUTE_UV_1`); other maps on it are warned of and read `TEXCOORD_0` |
+//! | `COLOR_0` | see the table above |
+//! | `JOINTS_0`, `WEIGHTS_0` and the skin | skinning, in every mode and in the shadow maps |
+//! | `targets` and `weights` | morph targets (POSITION, NORMAL and TANGENT displacements, with the mesh's or node's default `weights` and the animations that change them), applied in every mode before skinning, as Bevy's own mesh shader does |
+//! | `mode` | the mesh's topology as Bevy's loader sets it (triangles, triangle strips, points, lines, line strips; it refuses fans and line loops); the CPU renderer draws triangle lists and refuses a scene with another, naming the entity |
 //!
 //! # The light mapping
 //!
