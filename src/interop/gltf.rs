@@ -27,7 +27,7 @@
 //! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`) |
 //! | `emissive_texture` | `emissiveTexture` |
 //! | `normal_map` | `normalTexture` (Bevy's loader generates the tangents when the primitive has none) |
-//! | `occlusion_texture`, `occlusion_strength`, `occlusion_channel` | `occlusionTexture`, its `strength` (default 1; Bevy's `StandardMaterial` leaves it out) and its `texCoord` (`TEXCOORD_1`: the mesh's `Mesh::ATTRIBUTE_UV_1`): the factor `1 + strength (r − 1)` scales the ambient terms only |
+//! | `occlusion_texture`, `occlusion_strength`, `occlusion_channel` | `occlusionTexture`, its `strength` (default 1; Bevy's `StandardMaterial` leaves it out) and its `texCoord` (`TEXCOORD_1`: the mesh's `Mesh::ATTRIBUTE_UV_1`): the factor `1 + strength (r − 1)` scales the ambient terms only; its UVs go through `uv_transform` too (the occlusion map's own `KHR_texture_transform` is not read, as in Bevy's loader) |
 //! | `alpha_mode` | `alphaMode`: `OPAQUE`, `MASK` at `alphaCutoff` (default 0.5), `BLEND` (Bevy's `AlphaMode::Blend`: drawn back to front over the opaque objects) |
 //! | `double_sided` | `doubleSided` |
 //! | `KHR_materials_unlit` | `I_E` = the base colour (and texture), `K_A = K_D = K_S = 0` |

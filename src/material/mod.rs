@@ -134,7 +134,8 @@ pub struct PhongMaterial {
     /// The UV set the occlusion map reads: `Uv0` (the default) or `Uv1` (the
     /// mesh's `Mesh::ATTRIBUTE_UV_1`, glTF's `TEXCOORD_1`; a mesh without
     /// one reads `Uv0`, as Bevy's `StandardMaterial` does). The other maps
-    /// read `Uv0`.
+    /// read `Uv0`. Either set goes through [`uv_transform`](Self::uv_transform),
+    /// as every map's UVs do (Bevy's `StandardMaterial` the same).
     pub occlusion_channel: UvChannel,
     /// How the alpha (the `diffuse` colour's alpha times the diffuse
     /// texture's and the vertex colour's) is used, Bevy's [`AlphaMode`] and

@@ -33,6 +33,7 @@ pub fn warn_invalid_phong_materials(
                 material.to_reference(PhongColorSpace::Linear, &mut s);
                 material.sanitized_color_indices(&mut s);
                 material.sanitized_uv_transform(&mut s);
+                material.sanitized_occlusion_strength(&mut s);
                 if reported.get(id).map(Vec::as_slice) != Some(s.problems()) {
                     s.warn(&format!("PhongMaterial {id}"));
                     reported.insert(*id, s.problems().to_vec());

@@ -660,7 +660,14 @@ impl ShadedTerms {
     /// emissive + specular * specular`, unclamped: the occlusion factor
     /// scales the ambient part, the diffuse texel both.
     pub fn combine(&self, texels: Texels) -> Vec3 {
-        (self.ambient_diffuse + (texels.occlusion - 1.0) * self.ambient) * texels.diffuse
+        // Without occlusion the sum as it is (an infinite ambient part must
+        // not become 0 * inf).
+        let ambient_diffuse = if texels.occlusion == 1.0 {
+            self.ambient_diffuse
+        } else {
+            self.ambient_diffuse + (texels.occlusion - 1.0) * self.ambient
+        };
+        ambient_diffuse * texels.diffuse
             + self.emissive * texels.emissive
             + self.specular * texels.specular
     }

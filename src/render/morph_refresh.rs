@@ -8,21 +8,22 @@
 //! `Changed<Mesh3d>`, `Changed<ViewVisibility>` and the like), and
 //! `prepare_morph_descriptors` (`bevy_pbr::render::morph`) makes the
 //! descriptor only for an instance that is already extracted and visible
-//! (`extract_morphs` skips invisible ones). So an entity spawned before it
-//! is visible (every glTF scene's) or given a morphed mesh later keeps
-//! `morph_descriptor_index: u32::MAX`: `StandardMaterial` and
-//! [`PhongMaterial`](crate::PhongMaterial) alike draw the rest pose.
+//! (`extract_morphs` skips invisible ones, and the descriptor of an
+//! instance that turns invisible is freed). So an entity spawned before it
+//! is visible (every glTF scene's), given a morphed mesh later, or culled
+//! and seen again keeps `morph_descriptor_index: u32::MAX`:
+//! `StandardMaterial` and [`PhongMaterial`](crate::PhongMaterial) alike draw
+//! the rest pose.
 //!
 //! [`refresh_morphed_meshes`] marks the `Mesh3d` of each entity with
-//! `MeshMorphWeights` changed on the two frames after it is first seen
-//! visible with a mesh (and again after its mesh changes), which makes
-//! Bevy re-extract the instance once its descriptor exists. It touches
-//! nothing else, and nothing at all once every morphed entity has been
-//! refreshed.
+//! `MeshMorphWeights` changed on the two frames after it becomes visible
+//! (each time it does) and after its mesh changes, which makes Bevy
+//! re-extract the instance once its descriptor exists. It touches nothing
+//! else, and nothing at all while no morphed entity has just appeared.
 
 use bevy::{ecs::entity::EntityHashMap, mesh::morph::MeshMorphWeights, prelude::*};
 
-/// How many frames after an entity is first seen visible its mesh is
+/// How many frames after an entity becomes visible its mesh is
 /// marked changed: the first re-extraction may still come before the
 /// render world made the descriptor.
 const REFRESH_FRAMES: u8 = 2;
@@ -33,8 +34,8 @@ const REFRESH_FRAMES: u8 = 2;
 pub struct MorphRefreshes(EntityHashMap<(AssetId<Mesh>, u8)>);
 
 /// Marks the `Mesh3d` of each entity with `MeshMorphWeights` changed on the
-/// two frames after it is first seen visible (and again after its mesh
-/// changes), so that Bevy 0.19.1 re-extracts it once its morph descriptor
+/// two frames after it becomes visible (each time it does) and after its
+/// mesh changes, so that Bevy 0.19.1 re-extracts it once its morph descriptor
 /// exists and draws it morphed: Bevy writes a mesh instance's morph
 /// descriptor index only when the instance changes, and makes the
 /// descriptor only for an instance already extracted and visible, so an
@@ -49,7 +50,10 @@ pub fn refresh_morphed_meshes(
         state.0.remove(&entity);
     }
     for (entity, mut mesh, visibility) in &mut meshes {
+        // Hidden (culled), Bevy frees the descriptor: shown again, the
+        // entity needs refreshing again.
         if !visibility.get() {
+            state.0.remove(&entity);
             continue;
         }
         let id = mesh.id();

@@ -691,6 +691,7 @@ fn vertex_stage(
                 let tint = scene.working(colors[k].xyz());
                 let tinted = |mut t: ShadedTerms| {
                     t.ambient_diffuse *= tint;
+                    t.ambient *= tint;
                     t
                 };
                 let front = tinted(gouraud_terms(world[k], normals[k], true));
@@ -756,8 +757,9 @@ fn vertex_stage(
         // vertex's, kept by the triangle).
         let mut values = values;
         if colored && m.shading != ShadingMode::Flat {
-            values.resize(COLOR_VARYINGS, 0.0);
-            values.extend(colors[k].to_array());
+            // In its place, before the ambient parts that may follow.
+            values.resize(values.len().max(COLOR_VARYINGS + 4), 0.0);
+            values[COLOR_VARYINGS..COLOR_VARYINGS + 4].copy_from_slice(&colors[k].to_array());
         }
         if shading_linear {
             v.linear[..values.len()].copy_from_slice(&values);
@@ -1144,7 +1146,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     };
     // The occlusion map on the second UV set where the material says so and
     // the mesh has one (else the first, as the shader does).
-    let occlusion = if m.occlusion_uv_b && mesh.uvs_b.is_some() {
+    let occlusion = if m.occlusion_uv_b && mesh.uvs_b.is_some() && mesh.uvs.is_some() {
         let uv_b = Vec2::new(f.perspective(UV_B), f.perspective(UV_B + 1));
         m.occlusion_texture.map(|t| scene.textures[t].sample4(uv_b))
     } else {

@@ -249,18 +249,42 @@ fn occlusion_maps_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, width, height);
     let map = r.world_mut().resource_mut::<Assets<Image>>().add(bands());
     occlude(r.world_mut(), &map, 0.8, UvChannel::Uv0);
-    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
-        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-        let gpu = r.render().expect("a frame");
-        let raster =
-            scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
-        let cpu = Frame::from(render(&raster, 2));
-        let dir = std::env::temp_dir().join("bevy_phong_occlusion");
-        std::fs::create_dir_all(&dir).ok();
-        gpu.save_png(dir.join(format!("{mode:?}_gpu.png"))).ok();
-        cpu.save_png(dir.join(format!("{mode:?}_cpu.png"))).ok();
-        let c = gpu.compare(&cpu);
-        println!("occlusion map, {mode:?}: {c}");
-        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
-    }
+    let compare = |r: &mut bevy_phong::tools::headless::HeadlessRenderer, name: &str| {
+        for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+            r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+            let gpu = r.render().expect("a frame");
+            let raster =
+                scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
+            let cpu = Frame::from(render(&raster, 2));
+            let dir = std::env::temp_dir().join("bevy_phong_occlusion");
+            std::fs::create_dir_all(&dir).ok();
+            gpu.save_png(dir.join(format!("{name}_{mode:?}_gpu.png")))
+                .ok();
+            cpu.save_png(dir.join(format!("{name}_{mode:?}_cpu.png")))
+                .ok();
+            let c = gpu.compare(&cpu);
+            println!("occlusion map, {name}, {mode:?}: {c}");
+            assert!(c.within_one >= 0.999, "{name}, {mode:?}: {c}");
+        }
+    };
+    compare(&mut r, "plain");
+    // With vertex colours too (Gouraud tints the ambient part it sends
+    // apart, as the diffuse one): a colour from each vertex's position.
+    crate::raster::swap_every_mesh(r.world_mut(), |mesh| {
+        let mut mesh = mesh.clone();
+        if let Some(VertexAttributeValues::Float32x3(positions)) =
+            mesh.attribute(Mesh::ATTRIBUTE_POSITION)
+        {
+            let colors: Vec<[f32; 4]> = positions
+                .iter()
+                .map(|p| {
+                    let c = |v: f32| 0.55 + 0.45 * (3.0 * v).sin();
+                    [c(p[0]), c(p[1] + 1.0), c(p[2] + 2.0), 1.0]
+                })
+                .collect();
+            mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, colors);
+        }
+        mesh
+    });
+    compare(&mut r, "coloured");
 }

@@ -186,7 +186,9 @@ def main():
     )
 
     # The floor: a 6 x 6 plane of 4 x 4 quads; TEXCOORD_0 tiles the
-    # checker, TEXCOORD_1 spans the plane once (the occlusion map).
+    # checker, TEXCOORD_1 spans the plane once (the occlusion map; both go
+    # through the material's one UV transform, the base colour's, as Bevy's
+    # loader keeps it).
     n = 4
     positions, normals, uv0, uv1, indices = [], [], [], [], []
     for j in range(n + 1):

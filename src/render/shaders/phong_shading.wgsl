@@ -406,7 +406,13 @@ fn combine(
     specular: vec3<f32>,
     occlusion: f32,
 ) -> vec3<f32> {
-    let ambient_diffuse = terms.ambient_diffuse + (occlusion - 1.0) * terms.ambient;
+    // Without occlusion the sum as it is (an infinite ambient part must not
+    // become 0 * inf).
+    let ambient_diffuse = select(
+        terms.ambient_diffuse + (occlusion - 1.0) * terms.ambient,
+        terms.ambient_diffuse,
+        occlusion == 1.0,
+    );
     return clamp(
         terms.emissive * emissive + ambient_diffuse * diffuse + terms.specular * specular,
         vec3(0.0),
