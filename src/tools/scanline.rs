@@ -575,22 +575,18 @@ fn vertex_stage(
         }
     });
     let m = &object.material;
-    let uvs = ids.map(|i| {
-        m.uv_transform.transform_point2(
-            mesh.uvs
-                .as_ref()
-                .and_then(|uvs| uvs.get(i).copied())
-                .unwrap_or(Vec2::ZERO),
-        )
-    });
-    let uvs_b = ids.map(|i| {
-        m.uv_transform.transform_point2(
-            mesh.uvs_b
-                .as_ref()
-                .and_then(|uvs| uvs.get(i).copied())
-                .unwrap_or(Vec2::ZERO),
-        )
-    });
+    // A UV set's coordinates at the three vertices, through the transform.
+    let mapped = |set: &Option<Vec<Vec2>>| {
+        ids.map(|i| {
+            m.uv_transform.transform_point2(
+                set.as_ref()
+                    .and_then(|uvs| uvs.get(i).copied())
+                    .unwrap_or(Vec2::ZERO),
+            )
+        })
+    };
+    let uvs = mapped(&mesh.uvs);
+    let uvs_b = mapped(&mesh.uvs_b);
     let colored = scene.colored(object);
     let colors = ids.map(|i| match (&mesh.colors, colored) {
         (Some(colors), true) => {

@@ -383,6 +383,16 @@ fn raster_camera(
     ))
 }
 
+/// Two floats per vertex (UVs), if the attribute has them.
+fn float2(values: Option<&VertexAttributeValues>) -> Option<Vec<Vec2>> {
+    match values? {
+        VertexAttributeValues::Float32x2(v) => {
+            Some(v.iter().map(|p| Vec2::from_array(*p)).collect())
+        }
+        _ => None,
+    }
+}
+
 fn float3(values: Option<&VertexAttributeValues>) -> Option<Vec<Vec3>> {
     match values? {
         VertexAttributeValues::Float32x3(v) => {
@@ -414,18 +424,8 @@ fn raster_mesh(mesh: &Mesh) -> Result<RasterMesh, String> {
     let positions =
         float3(mesh.attribute(Mesh::ATTRIBUTE_POSITION)).ok_or("no positions of three floats")?;
     let normals = float3(mesh.attribute(Mesh::ATTRIBUTE_NORMAL));
-    let uvs = match mesh.attribute(Mesh::ATTRIBUTE_UV_0) {
-        Some(VertexAttributeValues::Float32x2(v)) => {
-            Some(v.iter().map(|p| Vec2::from_array(*p)).collect())
-        }
-        _ => None,
-    };
-    let uvs_b = match mesh.attribute(Mesh::ATTRIBUTE_UV_1) {
-        Some(VertexAttributeValues::Float32x2(v)) => {
-            Some(v.iter().map(|p| Vec2::from_array(*p)).collect())
-        }
-        _ => None,
-    };
+    let uvs = float2(mesh.attribute(Mesh::ATTRIBUTE_UV_0));
+    let uvs_b = float2(mesh.attribute(Mesh::ATTRIBUTE_UV_1));
     let tangents = match mesh.attribute(Mesh::ATTRIBUTE_TANGENT) {
         Some(VertexAttributeValues::Float32x4(v)) => {
             Some(v.iter().map(|p| Vec4::from_array(*p)).collect())

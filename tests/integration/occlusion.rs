@@ -39,22 +39,33 @@ const WALL: &str = r#"(
     ],
 )"#;
 
-/// A 2 × 1 linear occlusion map, nearest texels: red 0 on the left half of
-/// the UVs, 1 on the right.
-fn half_dark() -> Image {
+/// A linear (not sRGB) RGBA8 image of `width` × `height` texels `data`,
+/// sampled by `sampler`.
+fn linear_image(width: u32, height: u32, data: Vec<u8>, sampler: ImageSamplerDescriptor) -> Image {
     let mut image = Image::new(
         Extent3d {
-            width: 2,
-            height: 1,
+            width,
+            height,
             depth_or_array_layers: 1,
         },
         TextureDimension::D2,
-        vec![0, 0, 0, 255, 255, 255, 255, 255],
+        data,
         TextureFormat::Rgba8Unorm,
         RenderAssetUsages::default(),
     );
-    image.sampler = ImageSampler::Descriptor(ImageSamplerDescriptor::nearest());
+    image.sampler = ImageSampler::Descriptor(sampler);
     image
+}
+
+/// A 2 × 1 linear occlusion map, nearest texels: red 0 on the left half of
+/// the UVs, 1 on the right.
+fn half_dark() -> Image {
+    linear_image(
+        2,
+        1,
+        vec![0, 0, 0, 255, 255, 255, 255, 255],
+        ImageSamplerDescriptor::nearest(),
+    )
 }
 
 /// Gives every material the occlusion map `map` at `strength` on `channel`.
@@ -215,23 +226,16 @@ fn bands() -> Image {
             data.extend([red as u8, 0, 0, 255]);
         }
     }
-    let mut image = Image::new(
-        Extent3d {
-            width: 16,
-            height: 16,
-            depth_or_array_layers: 1,
-        },
-        TextureDimension::D2,
+    linear_image(
+        16,
+        16,
         data,
-        TextureFormat::Rgba8Unorm,
-        RenderAssetUsages::default(),
-    );
-    image.sampler = ImageSampler::Descriptor(ImageSamplerDescriptor {
-        address_mode_u: bevy::image::ImageAddressMode::Repeat,
-        address_mode_v: bevy::image::ImageAddressMode::Repeat,
-        ..ImageSamplerDescriptor::linear()
-    });
-    image
+        ImageSamplerDescriptor {
+            address_mode_u: bevy::image::ImageAddressMode::Repeat,
+            address_mode_v: bevy::image::ImageAddressMode::Repeat,
+            ..ImageSamplerDescriptor::linear()
+        },
+    )
 }
 
 #[test]
