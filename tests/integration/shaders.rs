@@ -205,10 +205,79 @@ fn compose_and_validate(
             ..Default::default()
         })
         .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(&composer)));
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
         .validate(&module)
         .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
+    // What a browser's WebGPU gets: wgpu writes the module back as WGSL.
+    let wgsl = naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
+        .unwrap_or_else(|e| panic!("{file} with {defs:?}: no WGSL written: {e}"));
+    if let Some(literal) = out_of_range_f32_literal(&wgsl) {
+        panic!(
+            "{file} with {defs:?}: the WGSL written for the browser has the f32 literal \
+             {literal}, beyond f32's range (Chromium refuses the module)"
+        );
+    }
     module
+}
+
+/// The first `f`-suffixed literal in `wgsl` whose decimal value is beyond
+/// f32's largest finite value, which WGSL compilers refuse ("value cannot be
+/// represented as 'f32'"). naga writes f32::MAX as
+/// `340282350000000000000000000000000000000f`, the shortest decimal that
+/// rounds to it, which is larger than it: a shader must not write f32::MAX
+/// as a literal. Read with Rust's own f64 parser, not naga's.
+fn out_of_range_f32_literal(wgsl: &str) -> Option<&str> {
+    let bytes = wgsl.as_bytes();
+    let is_word = |b: u8| b.is_ascii_alphanumeric() || b == b'_';
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts_number = bytes[i].is_ascii_digit() && (i == 0 || !is_word(bytes[i - 1]));
+        if !starts_number {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < bytes.len() && (bytes[i].is_ascii_digit() || bytes[i] == b'.') {
+            i += 1;
+        }
+        if i < bytes.len() && (bytes[i] == b'e' || bytes[i] == b'E') {
+            i += 1;
+            if i < bytes.len() && (bytes[i] == b'+' || bytes[i] == b'-') {
+                i += 1;
+            }
+            while i < bytes.len() && bytes[i].is_ascii_digit() {
+                i += 1;
+            }
+        }
+        let number = &wgsl[start..i];
+        if i < bytes.len() && bytes[i] == b'f' {
+            let value: f64 = number.parse().expect("a decimal literal");
+            if value > f64::from(f32::MAX) {
+                return Some(number);
+            }
+        }
+        while i < bytes.len() && is_word(bytes[i]) {
+            i += 1;
+        }
+    }
+    None
+}
+
+#[test]
+fn the_browser_literal_check_finds_f32_max_as_naga_writes_it() {
+    // 3.4028235e38 > 3.4028234663852886e38 = f32::MAX; 3.4028234e38 is
+    // below it; an identifier's digits, an integer or an f64 are no f32
+    // literal.
+    assert_eq!(
+        out_of_range_f32_literal("let a = x <= 340282350000000000000000000000000000000f;"),
+        Some("340282350000000000000000000000000000000")
+    );
+    assert_eq!(out_of_range_f32_literal("let b = vec4(3.4028235e38f);"), Some("3.4028235e38"));
+    assert_eq!(out_of_range_f32_literal("let c = 3.4028234e38f + 1f;"), None);
+    assert_eq!(
+        out_of_range_f32_literal("let x1e39f = 5u; let d = 4e39; let e = 0.5f;"),
+        None
+    );
 }
 
 /// The keys the material can have: every shading mode, interpolation and

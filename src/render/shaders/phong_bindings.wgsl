@@ -1,6 +1,7 @@
 #define_import_path bevy_phong::bindings
 
 #import bevy_phong::types::{PhongLights, PhongMaterial, PhongPalette}
+#import bevy_phong::lighting::is_non_finite
 
 // Binding numbers mirror `PhongMaterialBindings` in `src/material.rs`.
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> material: PhongMaterial;
@@ -41,7 +42,7 @@
 // (`reference::occlusion_factor`): 1 + strength (red - 1) in [0, 1]; a red
 // that is not finite is 1.
 fn occlusion_factor(red: f32) -> f32 {
-    let r = select(1.0, red, red == red && abs(red) <= 3.4028235e38);
+    let r = select(red, 1.0, is_non_finite(red));
     return saturate(1.0 + material.occlusion_strength * (r - 1.0));
 }
 
@@ -53,9 +54,12 @@ fn map_uv(uv: vec2<f32>) -> vec2<f32> {
 
 // A vertex colour as the equation takes it (`reference::usable_vertex_color`):
 // a NaN or infinite component is 1 (the mesh's check warns of it), a
-// negative one 0.
+// negative one 0. (Finiteness from the bits, as `is_non_finite`: naga
+// writes the literal f32::MAX back as a decimal that Chromium's WGSL
+// compiler refuses, "value cannot be represented as 'f32'".)
 fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
-    let finite = (color == color) & (abs(color) <= vec4(3.4028235e38));
+    let exponents = bitcast<vec4<u32>>(color) & vec4(0x7f800000u);
+    let finite = exponents != vec4(0x7f800000u);
     return max(select(vec4(1.0), color, finite), vec4(0.0));
 }
 
