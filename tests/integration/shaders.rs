@@ -209,8 +209,9 @@ fn compose_and_validate(
         .validate(&module)
         .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
     // What a browser's WebGPU gets: wgpu writes the module back as WGSL.
-    let wgsl = naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
-        .unwrap_or_else(|e| panic!("{file} with {defs:?}: no WGSL written: {e}"));
+    let wgsl =
+        naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
+            .unwrap_or_else(|e| panic!("{file} with {defs:?}: no WGSL written: {e}"));
     if let Some(literal) = out_of_range_f32_literal(&wgsl) {
         panic!(
             "{file} with {defs:?}: the WGSL written for the browser has the f32 literal \
@@ -272,8 +273,14 @@ fn the_browser_literal_check_finds_f32_max_as_naga_writes_it() {
         out_of_range_f32_literal("let a = x <= 340282350000000000000000000000000000000f;"),
         Some("340282350000000000000000000000000000000")
     );
-    assert_eq!(out_of_range_f32_literal("let b = vec4(3.4028235e38f);"), Some("3.4028235e38"));
-    assert_eq!(out_of_range_f32_literal("let c = 3.4028234e38f + 1f;"), None);
+    assert_eq!(
+        out_of_range_f32_literal("let b = vec4(3.4028235e38f);"),
+        Some("3.4028235e38")
+    );
+    assert_eq!(
+        out_of_range_f32_literal("let c = 3.4028234e38f + 1f;"),
+        None
+    );
     assert_eq!(
         out_of_range_f32_literal("let x1e39f = 5u; let d = 4e39; let e = 0.5f;"),
         None
