@@ -1,7 +1,7 @@
 #define_import_path bevy_phong::bindings
 
 #import bevy_phong::types::{PhongLights, PhongMaterial, PhongPalette}
-#import bevy_phong::lighting::is_non_finite
+#import bevy_phong::lighting::{is_non_finite, non_finite_components}
 
 // Binding numbers mirror `PhongMaterialBindings` in `src/material.rs`.
 @group(#{MATERIAL_BIND_GROUP}) @binding(0) var<uniform> material: PhongMaterial;
@@ -54,13 +54,9 @@ fn map_uv(uv: vec2<f32>) -> vec2<f32> {
 
 // A vertex colour as the equation takes it (`reference::usable_vertex_color`):
 // a NaN or infinite component is 1 (the mesh's check warns of it), a
-// negative one 0. (Finiteness from the bits, as `is_non_finite`: naga
-// writes the literal f32::MAX back as a decimal that Chromium's WGSL
-// compiler refuses, "value cannot be represented as 'f32'".)
+// negative one 0.
 fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
-    let exponents = bitcast<vec4<u32>>(color) & vec4(0x7f800000u);
-    let finite = exponents != vec4(0x7f800000u);
-    return max(select(vec4(1.0), color, finite), vec4(0.0));
+    return max(select(color, vec4(1.0), non_finite_components(color)), vec4(0.0));
 }
 
 // Word `i` of the light grid (`LightGrid::to_words`).

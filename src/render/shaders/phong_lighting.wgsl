@@ -26,10 +26,20 @@ fn clamped_pow(x: f32, n: f32) -> f32 {
     return pow(x, n);
 }
 
-// Whether `x` is infinite or NaN, from its bits (a shader compiler may
-// assume comparisons with NaN never happen).
+// An f32's exponent bits: all set in an infinity or a NaN.
+const EXPONENT_BITS: u32 = 0x7f800000u;
+
+// Whether `x` is infinite or NaN, from its bits: a shader compiler may
+// assume comparisons with NaN never happen, and a comparison with the
+// literal f32::MAX does not reach a browser (naga writes it back as a
+// decimal beyond f32 that Chromium's WGSL compiler refuses).
 fn is_non_finite(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+    return (bitcast<u32>(x) & EXPONENT_BITS) == EXPONENT_BITS;
+}
+
+// `is_non_finite` per component.
+fn non_finite_components(v: vec4<f32>) -> vec4<bool> {
+    return (bitcast<vec4<u32>>(v) & vec4(EXPONENT_BITS)) == vec4(EXPONENT_BITS);
 }
 
 // v / |v|, or `fallback` when |v| is below the minimum distance or not finite,
