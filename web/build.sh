@@ -14,9 +14,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-webgl2}
 # Cargo's profile: `release` by default (what CI's browser tests check);
-# `web` (Cargo.toml) makes a smaller page (33 MB of WebAssembly, 8.9 MB
-# gzipped, against 59 and 13) but builds for half an hour, and its page has
-# not passed the browser test yet.
+# `web` (Cargo.toml) makes a smaller page (33 MB of WebAssembly, 8.4 MB
+# gzipped, against 61 and 12.7; the same pictures in the browser test) but
+# builds for half an hour: the one to publish.
 profile=${2:-release}
 case "$backend" in
 webgl2) features="uniform_buffers,bevy/webgl2,bevy/web" ;;
