@@ -37,9 +37,11 @@ tools="$target_dir/web-tools"
 bindgen="$tools/bin/wasm-bindgen"
 if ! "$bindgen" --version 2>/dev/null | grep -qF " $version"; then
     # Not --locked: the CLI's own lock file names versions the registry may not
-    # hold (webpki-roots 1.0.11 once).
+    # hold (webpki-roots 1.0.11 once). No default features: they are TLS for
+    # the test runner's downloads (rustls, ring's C), which this never uses
+    # (130 s to install here without them).
     started=$SECONDS
-    cargo install --quiet wasm-bindgen-cli --version "$version" --root "$tools"
+    cargo install --quiet wasm-bindgen-cli --version "$version" --no-default-features --root "$tools"
     echo "web/build.sh: wasm-bindgen-cli $version installed in $((SECONDS - started)) s"
 fi
 

@@ -10,7 +10,7 @@ use bevy::{
 use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 
 pub const USAGE: &str =
-    "usage: room [--frames N] [--seconds S] [--screenshot FILE.png] [--view room|spheres|floor]
+    "usage: room [--frames N] [--seconds S] [--screenshot FILE.png] [--screenshot-dir DIR] [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
             [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn|local-infinite|linear-perspective|phong-standard]
             [--benchmark FRAMES] [--gizmos]";
@@ -38,6 +38,8 @@ pub struct Options {
     pub seconds: Option<f32>,
     /// Save a screenshot here at the last frame, then exit.
     pub screenshot: Option<String>,
+    /// Where `F12` saves its screenshots (`None`: the working directory).
+    pub screenshot_dir: Option<String>,
     /// The camera's starting view.
     pub view: View,
     /// The scene-wide shading override to start with.
@@ -91,6 +93,9 @@ impl Options {
                         Some(number("--benchmark", value("--benchmark", &mut args)?)?)
                 }
                 "--screenshot" => options.screenshot = Some(value("--screenshot", &mut args)?),
+                "--screenshot-dir" => {
+                    options.screenshot_dir = Some(value("--screenshot-dir", &mut args)?)
+                }
                 "--gizmos" => options.gizmos = true,
                 "--view" => {
                     options.view = match value("--view", &mut args)?.as_str() {
@@ -190,6 +195,10 @@ pub fn run_for_frames(
         return;
     }
     *frame += 1;
+    if *frame == 1 {
+        // What CI waits for before its first picture.
+        info!("room: the models have loaded; counting frames and seconds from here");
+    }
     let started = *started_at.get_or_insert(time.elapsed());
     let frames_done = options.frames.is_none_or(|frames| *frame >= frames);
     let seconds_done = options
@@ -278,5 +287,96 @@ pub fn benchmark_modes(
         let p95 = samples[(samples.len() * 95 / 100).min(samples.len() - 1)];
         results.push((mode, median, p95));
         samples.clear();
+    }
+}
+
+/// A screenshot that `F12` asked for: Bevy writes it to `partial`, which is
+/// renamed to `path` once written, so that a file named `room-N.png` is
+/// always whole (CI waits for it before it presses the next key).
+pub struct PendingShot {
+    partial: std::path::PathBuf,
+    path: std::path::PathBuf,
+    requested_at: Duration,
+}
+
+/// `F12`: saves a screenshot of the window as `room-N.png` (the first `N`
+/// from 1 with no such file yet) in `--screenshot-dir` or the working
+/// directory, and says where in the log. Presses while one is being saved
+/// wait their turn: Bevy drops a second screenshot of a window asked for in
+/// the same frame.
+pub fn screenshot_on_key(
+    mut commands: Commands,
+    keys: Res<ButtonInput<KeyCode>>,
+    options: Res<Options>,
+    time: Res<Time<Real>>,
+    pending: Query<(), With<Screenshot>>,
+    mut waiting: Local<u32>,
+    mut shot: Local<Option<PendingShot>>,
+) {
+    if keys.just_pressed(KeyCode::F12) {
+        *waiting += 1;
+    }
+    if let Some(current) = shot.as_ref() {
+        if pending.is_empty() {
+            // Bevy despawns the screenshot entity the frame after it saved.
+            let renamed = if current.partial == current.path {
+                Ok(())
+            } else {
+                std::fs::rename(&current.partial, &current.path)
+            };
+            match renamed {
+                Ok(()) => info!("room: screenshot saved to {}", current.path.display()),
+                Err(e) => error!(
+                    "room: the screenshot was not written to {}: {e}",
+                    current.path.display()
+                ),
+            }
+            *shot = None;
+        } else if time.elapsed() - current.requested_at > SCREENSHOT_WAIT {
+            error!(
+                "room: the screenshot was not captured within {} s",
+                SCREENSHOT_WAIT.as_secs()
+            );
+            *shot = None;
+        }
+        return;
+    }
+    // One screenshot of the window at a time (the probe and `--screenshot`
+    // take some too).
+    if *waiting == 0 || !pending.is_empty() {
+        return;
+    }
+    *waiting -= 1;
+    let folder = std::path::PathBuf::from(options.screenshot_dir.as_deref().unwrap_or("."));
+    let Some(path) = (1..=u32::MAX)
+        .map(|n| folder.join(format!("room-{n}.png")))
+        .find(|path| !path.exists())
+    else {
+        return;
+    };
+    // Still a PNG by its extension (Bevy picks the format from it). In a
+    // browser Bevy hands the picture to the page as a download by its name:
+    // no file to rename there.
+    let partial = if cfg!(target_arch = "wasm32") {
+        path.clone()
+    } else {
+        path.with_extension("partial.png")
+    };
+    commands
+        .spawn(Screenshot::primary_window())
+        .observe(save_to_disk(partial.clone()));
+    *shot = Some(PendingShot {
+        partial,
+        path,
+        requested_at: time.elapsed(),
+    });
+}
+
+/// `Ctrl+Q`: quits (also what CI presses once it has its pictures).
+pub fn quit_on_key(keys: Res<ButtonInput<KeyCode>>, mut exit: MessageWriter<AppExit>) {
+    if keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight])
+        && keys.just_pressed(KeyCode::KeyQ)
+    {
+        exit.write(AppExit::Success);
     }
 }

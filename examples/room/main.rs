@@ -13,7 +13,8 @@
 //! `6` specular, `7` emissive, `G` shading mode, `I` colour-index lighting,
 //! `V` debug views, `P` the equation under the cursor, `L` light gizmos;
 //! `C` side by side; `Tab` (or a click) selects a light or an object, the
-//! arrows change its parameters, `Ctrl+S` saves the room. Move with `W A S D`, `E`/`Space` up,
+//! arrows change its parameters, `Ctrl+S` saves the room, `F12` saves a
+//! screenshot (`room-N.png`), `Ctrl+Q` quits. Move with `W A S D`, `E`/`Space` up,
 //! `Q`/`Shift` down; hold a mouse button and drag to look around.
 //!
 //! `G` cycles the shading of the whole scene: per material, flat, Gouraud,
@@ -50,7 +51,8 @@
 //!
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--seconds S` after `S` seconds,
-//! `--screenshot FILE.png` saves a screenshot at that frame, `--view
+//! `--screenshot FILE.png` saves a screenshot at that frame,
+//! `--screenshot-dir DIR` is where `F12` saves its screenshots, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
 //! scene-wide shading, `--probe X,Y` starts with the probe on that pixel,
@@ -177,6 +179,15 @@ fn main() -> AppExit {
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),
+                // After everything a key changes, and after the probe's and
+                // `--screenshot`'s requests (one screenshot at a time).
+                cli::screenshot_on_key
+                    .after(probe::update_probe_panel)
+                    .after(compare::follow_lights)
+                    .after(edit::update_edit_panel)
+                    .after(overlay::update_overlay)
+                    .after(PhongSystems::Input),
+                cli::quit_on_key,
             ),
         )
         .run()

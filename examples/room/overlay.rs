@@ -82,7 +82,7 @@ pub fn update_overlay(
         side.comparison.map_or("off", |c| c.short_label())
     ));
     text.push_str("[L] light gizmos\n");
-    text.push_str("\nW A S D, E/Q: move   drag mouse: look");
+    text.push_str("\nW A S D, E/Q: move   drag mouse: look\n[F12] screenshot   [Ctrl+Q] quit");
     for mut overlay in &mut overlay {
         overlay.0.clone_from(&text);
     }
