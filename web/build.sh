@@ -2,14 +2,17 @@
 # Builds the room for the browser: a folder with index.html, the room as
 # WebAssembly and its assets, which any static file server can serve.
 #
-#   bash web/build.sh [webgl2|webgpu] [PROFILE]   # default webgl2, release
+#   bash web/build.sh [webgl2|webgpu|floor] [PROFILE]   # default webgl2, release
 #   python3 -m http.server 8000 --bind 127.0.0.1 --directory target/web/webgl2
 #
 # then open http://127.0.0.1:8000/. The WebGL2 build lights through uniform
 # buffers (the `uniform_buffers` feature: at most 128 lights); WebGPU's keeps
-# the storage buffers. It adds the wasm32 target with rustup and installs
-# wasm-bindgen-cli (at the version of the `wasm-bindgen` crate in
-# Cargo.lock) into the target directory's web-tools/, if they are missing.
+# the storage buffers. `floor` builds web/floor instead, a plain Bevy app
+# with the WebGL2 page's Bevy features that draws one StandardMaterial cube:
+# what Bevy alone costs a page (web/floor.sh compares the two). It adds the
+# wasm32 target with rustup and installs wasm-bindgen-cli (at the version of
+# the `wasm-bindgen` crate in Cargo.lock) into the target directory's
+# web-tools/, if they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-webgl2}
@@ -18,15 +21,31 @@ backend=${1:-webgl2}
 # gzipped, against 61 and 12.7; the same pictures in the browser test) but
 # builds for half an hour: the one to publish.
 profile=${2:-release}
+target_dir=${CARGO_TARGET_DIR:-$PWD/target}
+# What cargo builds, and the WebAssembly it writes (under the target's
+# wasm32 profile folder).
 case "$backend" in
-webgl2) features="uniform_buffers,bevy/webgl2,bevy/web" ;;
-webgpu) features="bevy/webgpu,bevy/web" ;;
+webgl2 | webgpu)
+    features="bevy/$backend,bevy/web"
+    [ "$backend" = webgl2 ] && features="uniform_buffers,$features"
+    build=(--example room --features "$features")
+    name=room
+    built=examples/room.wasm
+    ;;
+floor)
+    # Its own workspace (web/floor/Cargo.toml has the features), the room's
+    # versions of every crate and the same target directory, so that the
+    # Bevy crates the room's page built are not built again.
+    cp Cargo.lock web/floor/Cargo.lock
+    build=(--manifest-path web/floor/Cargo.toml)
+    name=floor
+    built=floor.wasm
+    ;;
 *)
-    echo "usage: bash web/build.sh [webgl2|webgpu] [PROFILE]" >&2
+    echo "usage: bash web/build.sh [webgl2|webgpu|floor] [PROFILE]" >&2
     exit 2
     ;;
 esac
-target_dir=${CARGO_TARGET_DIR:-$PWD/target}
 out="$PWD/target/web/$backend"
 
 if ! rustup target list --installed | grep -qx wasm32-unknown-unknown; then
@@ -45,9 +64,9 @@ if ! "$bindgen" --version 2>/dev/null | grep -qF " $version"; then
     echo "web/build.sh: wasm-bindgen-cli $version installed in $((SECONDS - started)) s"
 fi
 
-# The WebAssembly of the room example.
+# The WebAssembly.
 started=$SECONDS
-cargo build --profile "$profile" --example room --target wasm32-unknown-unknown --features "$features"
+cargo build --profile "$profile" --target wasm32-unknown-unknown --target-dir "$target_dir" "${build[@]}"
 echo "web/build.sh: the WebAssembly built ($profile profile) in $((SECONDS - started)) s"
 # Cargo writes the dev profile's output to `debug`.
 profile_dir=$profile
@@ -55,10 +74,16 @@ profile_dir=$profile
 rm -rf "$out"
 mkdir -p "$out"
 "$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
-    --out-dir "$out/pkg" --out-name room \
-    "$target_dir/wasm32-unknown-unknown/$profile_dir/examples/room.wasm"
-sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
-cp -r assets "$out/assets"
-rm -f "$out/assets/scenes/room.edited.phong.ron"
-wasm="$out/pkg/room_bg.wasm"
+    --out-dir "$out/pkg" --out-name "$name" \
+    "$target_dir/wasm32-unknown-unknown/$profile_dir/$built"
+if [ "$backend" = floor ]; then
+    cp web/floor/index.html "$out/index.html"
+else
+    sed "s/@BACKEND@/$backend/" web/index.html >"$out/index.html"
+    cp -r assets "$out/assets"
+    rm -f "$out/assets/scenes/room.edited.phong.ron"
+fi
+# Which profile made it (web/floor.sh compares pages of one profile).
+echo "$profile" >"$out/PROFILE"
+wasm="$out/pkg/${name}_bg.wasm"
 echo "web/build.sh: $out ($(du -sh "$out" | cut -f1); the wasm $(stat -c %s "$wasm") bytes, $(gzip -9 -c "$wasm" | wc -c) gzipped)"

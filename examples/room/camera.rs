@@ -55,8 +55,9 @@ pub fn fly_camera(
             camera.pitch = (camera.pitch - motion.delta.y * SENSITIVITY).clamp(-1.5, 1.5);
             transform.rotation = Quat::from_euler(EulerRot::YXZ, camera.yaw, camera.pitch, 0.0);
         }
-        // Ctrl+S saves the room (the live parameters): no move then.
-        if keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]) {
+        // Ctrl+S saves the room (the live parameters), Ctrl+Q quits: no
+        // move then.
+        if crate::cli::ctrl(&keys) {
             continue;
         }
         let forward = Vec3::new(-camera.yaw.sin(), 0.0, -camera.yaw.cos());

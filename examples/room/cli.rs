@@ -5,12 +5,13 @@ use core::time::Duration;
 
 use bevy::{
     prelude::*,
-    render::view::screenshot::{Screenshot, save_to_disk},
+    render::view::screenshot::{Screenshot, ScreenshotCaptured, save_to_disk},
 };
 use bevy_phong::{prelude::*, scene::PhongSceneRootSpawned};
 
 pub const USAGE: &str =
-    "usage: room [--frames N] [--seconds S] [--screenshot FILE.png] [--screenshot-dir DIR] [--view room|spheres|floor]
+    "usage: room [--frames N] [--seconds S] [--screenshot FILE.png] [--screenshot-dir DIR] [--window WxH]
+            [--view room|spheres|floor]
             [--shading flat|gouraud|phong] [--interpolation linear|perspective]
             [--color-mode rgba|index] [--probe X,Y] [--side-by-side gouraud-phong|phong-blinn|local-infinite|linear-perspective|phong-standard]
             [--benchmark FRAMES] [--gizmos]";
@@ -40,6 +41,8 @@ pub struct Options {
     pub screenshot: Option<String>,
     /// Where `F12` saves its screenshots (`None`: the working directory).
     pub screenshot_dir: Option<String>,
+    /// The window's size in logical pixels (default 1280 x 720).
+    pub window: Option<UVec2>,
     /// The camera's starting view.
     pub view: View,
     /// The scene-wide shading override to start with.
@@ -95,6 +98,20 @@ impl Options {
                 "--screenshot" => options.screenshot = Some(value("--screenshot", &mut args)?),
                 "--screenshot-dir" => {
                     options.screenshot_dir = Some(value("--screenshot-dir", &mut args)?)
+                }
+                "--window" => {
+                    let text = value("--window", &mut args)?;
+                    let (w, h) = text
+                        .split_once('x')
+                        .ok_or(format!("--window: `{text}` is not WIDTHxHEIGHT"))?;
+                    let size = UVec2::new(
+                        number("--window", w.to_string())?,
+                        number("--window", h.to_string())?,
+                    );
+                    if size.min_element() == 0 || size.max_element() > 16_384 {
+                        return Err(format!("--window: `{text}`: each side from 1 to 16384"));
+                    }
+                    options.window = Some(size);
                 }
                 "--gizmos" => options.gizmos = true,
                 "--view" => {
@@ -290,59 +307,24 @@ pub fn benchmark_modes(
     }
 }
 
-/// A screenshot that `F12` asked for: Bevy writes it to `partial`, which is
-/// renamed to `path` once written, so that a file named `room-N.png` is
-/// always whole (CI waits for it before it presses the next key).
-pub struct PendingShot {
-    partial: std::path::PathBuf,
-    path: std::path::PathBuf,
-    requested_at: Duration,
-}
-
 /// `F12`: saves a screenshot of the window as `room-N.png` (the first `N`
 /// from 1 with no such file yet) in `--screenshot-dir` or the working
-/// directory, and says where in the log. Presses while one is being saved
-/// wait their turn: Bevy drops a second screenshot of a window asked for in
-/// the same frame.
+/// directory, and says where in the log. The picture is written under
+/// another name and renamed once whole, so that a `room-N.png` is always
+/// complete (CI waits for it before it presses the next key). Presses while
+/// a screenshot is pending wait their turn (Bevy drops a second screenshot
+/// of a window asked for in the same frame); runs before the probe, which
+/// asks again later when one is pending.
 pub fn screenshot_on_key(
     mut commands: Commands,
     keys: Res<ButtonInput<KeyCode>>,
     options: Res<Options>,
-    time: Res<Time<Real>>,
     pending: Query<(), With<Screenshot>>,
     mut waiting: Local<u32>,
-    mut shot: Local<Option<PendingShot>>,
 ) {
     if keys.just_pressed(KeyCode::F12) {
         *waiting += 1;
     }
-    if let Some(current) = shot.as_ref() {
-        if pending.is_empty() {
-            // Bevy despawns the screenshot entity the frame after it saved.
-            let renamed = if current.partial == current.path {
-                Ok(())
-            } else {
-                std::fs::rename(&current.partial, &current.path)
-            };
-            match renamed {
-                Ok(()) => info!("room: screenshot saved to {}", current.path.display()),
-                Err(e) => error!(
-                    "room: the screenshot was not written to {}: {e}",
-                    current.path.display()
-                ),
-            }
-            *shot = None;
-        } else if time.elapsed() - current.requested_at > SCREENSHOT_WAIT {
-            error!(
-                "room: the screenshot was not captured within {} s",
-                SCREENSHOT_WAIT.as_secs()
-            );
-            *shot = None;
-        }
-        return;
-    }
-    // One screenshot of the window at a time (the probe and `--screenshot`
-    // take some too).
     if *waiting == 0 || !pending.is_empty() {
         return;
     }
@@ -362,21 +344,34 @@ pub fn screenshot_on_key(
     } else {
         path.with_extension("partial.png")
     };
-    commands
-        .spawn(Screenshot::primary_window())
-        .observe(save_to_disk(partial.clone()));
-    *shot = Some(PendingShot {
-        partial,
-        path,
-        requested_at: time.elapsed(),
-    });
+    let mut save = save_to_disk(partial.clone());
+    commands.spawn(Screenshot::primary_window()).observe(
+        move |captured: On<ScreenshotCaptured>| {
+            save(captured);
+            if partial == path {
+                return;
+            }
+            match std::fs::rename(&partial, &path) {
+                Ok(()) => info!("room: screenshot saved to {}", path.display()),
+                Err(e) => error!(
+                    "room: the screenshot was not written to {}: {e}",
+                    path.display()
+                ),
+            }
+        },
+    );
+}
+
+/// Whether Ctrl is held or went down this frame (a fast chord, as typed
+/// through XTEST, presses and releases Ctrl within one frame).
+pub fn ctrl(keys: &ButtonInput<KeyCode>) -> bool {
+    let ctrl = [KeyCode::ControlLeft, KeyCode::ControlRight];
+    keys.any_pressed(ctrl) || keys.any_just_pressed(ctrl)
 }
 
 /// `Ctrl+Q`: quits (also what CI presses once it has its pictures).
 pub fn quit_on_key(keys: Res<ButtonInput<KeyCode>>, mut exit: MessageWriter<AppExit>) {
-    if keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight])
-        && keys.just_pressed(KeyCode::KeyQ)
-    {
+    if ctrl(&keys) && keys.just_pressed(KeyCode::KeyQ) {
         exit.write(AppExit::Success);
     }
 }

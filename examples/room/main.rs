@@ -52,7 +52,8 @@
 //! For CI, pictures and timing: `--frames N` exits after `N` frames,
 //! `--seconds S` after `S` seconds,
 //! `--screenshot FILE.png` saves a screenshot at that frame,
-//! `--screenshot-dir DIR` is where `F12` saves its screenshots, `--view
+//! `--screenshot-dir DIR` is where `F12` saves its screenshots, `--window
+//! WxH` sizes the window, `--view
 //! room|spheres|floor` picks the camera, `--shading flat|gouraud|phong` and
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
 //! scene-wide shading, `--probe X,Y` starts with the probe on that pixel,
@@ -86,7 +87,11 @@ fn main() -> AppExit {
                 .set(WindowPlugin {
                     primary_window: Some(Window {
                         title: "bevy_phong — the room".into(),
-                        resolution: WindowResolution::new(1280, 720),
+                        resolution: options
+                            .window
+                            .map_or(WindowResolution::new(1280, 720), |size| {
+                                WindowResolution::new(size.x, size.y)
+                            }),
                         // In a browser: the page's canvas, filling its box.
                         #[cfg(target_arch = "wasm32")]
                         canvas: Some("#room".into()),
@@ -179,14 +184,12 @@ fn main() -> AppExit {
                 // After the scene file (which sets the scene-wide shading) is spawned.
                 cli::apply_start_options.after(PhongSystems::Scenes),
                 cli::benchmark_modes.before(PhongSystems::Input),
-                // After everything a key changes, and after the probe's and
-                // `--screenshot`'s requests (one screenshot at a time).
+                // One screenshot of the window at a time: after
+                // `--screenshot`'s request, before the probe's (the frame it
+                // captures shows what every system of the frame changed).
                 cli::screenshot_on_key
-                    .after(probe::update_probe_panel)
-                    .after(compare::follow_lights)
-                    .after(edit::update_edit_panel)
-                    .after(overlay::update_overlay)
-                    .after(PhongSystems::Input),
+                    .after(cli::run_for_frames)
+                    .before(probe::toggle_probe),
                 cli::quit_on_key,
             ),
         )
