@@ -38,7 +38,8 @@ pub mod tools;
 
 pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
-    Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff,
+    Attenuation, PhongDirectionalLight, PhongPointLight, PhongShadowBudget, PhongSpotLight,
+    RangeFalloff,
 };
 pub use material::{PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey, SpecularModel};
 pub use palette::ColorIndexPalette;
@@ -280,6 +281,9 @@ impl Plugin for PhongPlugin {
             .init_resource::<render::PhongLightUpload>()
             .init_resource::<render::ShadowStandInMap>()
             .register_type::<light::PhongShadowStandIn>()
+            .init_resource::<light::PhongShadowCasters>()
+            .init_resource::<light::PhongShadowBudget>()
+            .register_type::<light::PhongShadowBudget>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::ValidateMaterials.before(AssetEventSystems),
@@ -366,6 +370,12 @@ impl PhongPlugin {
             buffers
                 .insert(handle, buffer)
                 .expect("a UUID asset id is always valid");
+        }
+        // Shadow maps need a renderer: without one (a CPU-only app) no
+        // stand-in is spawned (Bevy's render-world sync of a despawned light
+        // needs the render app).
+        if app.get_sub_app(RenderApp).is_some() {
+            app.init_resource::<light::shadows::ShadowMapsRendered>();
         }
         // Changed lights are written into those buffers in place, only what
         // is in use.

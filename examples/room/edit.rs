@@ -351,8 +351,7 @@ pub fn edit(
 /// `Ctrl+S`: the room as it now is, to [`SAVED_SCENE`].
 pub fn save(world: &mut World) {
     let keys = world.resource::<ButtonInput<KeyCode>>();
-    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
-    if !(ctrl && keys.just_pressed(KeyCode::KeyS)) {
+    if !(crate::cli::ctrl(keys) && keys.just_pressed(KeyCode::KeyS)) {
         return;
     }
     let mut roots = world.query::<(Entity, &PhongSceneInstance)>();
@@ -363,14 +362,18 @@ pub fn save(world: &mut World) {
     let Some(scene) = world.resource::<Assets<PhongScene>>().get(id).cloned() else {
         return;
     };
-    let message = match scene.captured(world, root).to_ron() {
-        Ok(text) => match std::fs::write(SAVED_SCENE, text) {
-            Ok(()) => format!("saved to {SAVED_SCENE}"),
-            Err(e) => format!("could not write {SAVED_SCENE}: {e}"),
-        },
-        Err(e) => format!("could not write the scene: {e}"),
+    // Written beside the old file and renamed over it: a failure (a full
+    // disk, a read-only folder, the process killed) keeps the last save.
+    let message = match scene.captured(world, root).save(SAVED_SCENE) {
+        Ok(()) => {
+            info!("room: saved to {SAVED_SCENE}");
+            format!("saved to {SAVED_SCENE}")
+        }
+        Err(e) => {
+            warn!("room: not saved ({e}); {SAVED_SCENE} is as it was");
+            format!("NOT SAVED: {e}; the last save is kept")
+        }
     };
-    info!("room: {message}");
     world.resource_mut::<Editing>().message = message;
 }
 

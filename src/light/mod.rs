@@ -8,12 +8,14 @@
 mod attenuation;
 mod directional;
 mod point;
+pub mod shadow_casters;
 pub mod shadows;
 mod spot;
 
 pub use attenuation::Attenuation;
 pub use directional::PhongDirectionalLight;
 pub use point::PhongPointLight;
+pub use shadow_casters::{PhongShadowBudget, PhongShadowCasters};
 pub use shadows::PhongShadowStandIn;
 pub use spot::PhongSpotLight;
 

@@ -24,6 +24,10 @@
 //! `RenderLayers`, or on every layer a camera renders where the Phong light
 //! has none.
 //!
+//! Only the lights that fit the device, Bevy and the shadow budget get
+//! stand-ins, chosen each frame by a stated rule
+//! ([`shadow_casters`](super::shadow_casters)).
+//!
 //! While shadows are toggled off scene-wide
 //! ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows), key `H`)
 //! there are no stand-ins, so no map is rendered for a Phong light.
@@ -39,12 +43,22 @@
 
 use bevy::{
     camera::visibility::RenderLayers,
-    ecs::entity::EntityHashMap,
-    light::{CascadeShadowConfig, DirectionalLight, PointLight, SpotLight},
+    ecs::{entity::EntityHashMap, system::SystemParam},
+    light::{
+        CascadeShadowConfig, DirectionalLight, DirectionalLightShadowMap, PointLight,
+        PointLightShadowMap, SpotLight,
+    },
     prelude::*,
+    render::renderer::RenderDevice,
 };
 
-use super::{PhongDirectionalLight, PhongPointLight, PhongSpotLight};
+use super::{
+    PhongDirectionalLight, PhongPointLight, PhongSpotLight,
+    shadow_casters::{
+        CasterLimits, CasterMap, CasterRequest, PhongShadowBudget, PhongShadowCasters,
+        choose_casters,
+    },
+};
 use crate::reference;
 
 /// Spot lights whose cut-off is wider than this (radians, 60°) cast from a
@@ -195,24 +209,94 @@ fn peak_intensity(intensity: f32, colors: [Option<Color>; 3]) -> f32 {
         * intensity
 }
 
+/// Present where a render app renders Bevy's shadow maps: without it the
+/// casters are still chosen (the CPU reference casts their shadow rays), but
+/// no stand-in is spawned.
+#[derive(Resource, Debug, Default)]
+pub(crate) struct ShadowMapsRendered;
+
 /// What [`sync_shadow_stand_ins`] keeps: each Phong light's stand-in and
 /// what it was made from.
 #[derive(Default)]
 pub(crate) struct StandIns {
     by_light: EntityHashMap<(Entity, StandInParams)>,
     wanted: EntityHashMap<StandInParams>,
+    /// Whether the lights past the limits were warned of.
+    warned: bool,
 }
 
 type PhongLights<'w, 's, L, B> = Query<
     'w,
     's,
-    (Entity, &'static L, Option<&'static RenderLayers>, Has<B>),
+    (
+        Entity,
+        &'static L,
+        &'static GlobalTransform,
+        &'static InheritedVisibility,
+        Option<&'static RenderLayers>,
+        Has<B>,
+    ),
     Without<PhongShadowStandIn>,
 >;
 
-/// Spawns, updates and despawns the stand-ins (see the module docs): one
-/// per Phong light with `shadows` on and no Bevy light of its kind on its
-/// entity.
+/// What bounds the shadow maps of a frame (see
+/// [`shadow_casters`](super::shadow_casters)): the device, Bevy's map sizes,
+/// the budget, and the app's own shadowed Bevy lights (neither stand-ins nor
+/// Phong lights).
+#[derive(SystemParam)]
+pub(crate) struct ShadowLimits<'w, 's> {
+    device: Option<Res<'w, RenderDevice>>,
+    cube_map: Option<Res<'w, PointLightShadowMap>>,
+    layer_map: Option<Res<'w, DirectionalLightShadowMap>>,
+    budget: Option<Res<'w, PhongShadowBudget>>,
+    app_points: Query<'w, 's, &'static PointLight, AppLight<PhongPointLight>>,
+    app_spots: Query<'w, 's, &'static SpotLight, AppLight<PhongSpotLight>>,
+    app_directionals: Query<'w, 's, &'static DirectionalLight, AppLight<PhongDirectionalLight>>,
+}
+
+/// A Bevy light of the app's own: not a stand-in, no Phong light beside it.
+type AppLight<L> = (Without<PhongShadowStandIn>, Without<L>);
+
+impl ShadowLimits<'_, '_> {
+    /// This frame's limits.
+    fn limits(&self) -> CasterLimits {
+        // Without a device (no renderer): what every wgpu device has.
+        let layers = self
+            .device
+            .as_ref()
+            .map_or(256, |d| d.limits().max_texture_array_layers as usize);
+        let cube = self
+            .cube_map
+            .as_ref()
+            .map_or(PointLightShadowMap::default().size, |m| m.size) as u32;
+        let layer =
+            self.layer_map
+                .as_ref()
+                .map_or(DirectionalLightShadowMap::default().size, |m| m.size) as u32;
+        let budget = self.budget.as_deref().copied().unwrap_or_default();
+        let shadowed = |on: bool| usize::from(on);
+        CasterLimits::new(layers, cube, layer, budget.max_bytes).less_app_lights(
+            self.app_points
+                .iter()
+                .map(|l| shadowed(l.shadow_maps_enabled))
+                .sum(),
+            self.app_spots
+                .iter()
+                .map(|l| shadowed(l.shadow_maps_enabled))
+                .sum(),
+            self.app_directionals.iter().count(),
+            self.app_directionals
+                .iter()
+                .map(|l| shadowed(l.shadow_maps_enabled))
+                .sum(),
+        )
+    }
+}
+
+/// Chooses the lights that cast this frame
+/// ([`shadow_casters`](super::shadow_casters)), then spawns, updates and
+/// despawns the stand-ins (see the module docs): one per chosen Phong light
+/// with no Bevy light of its kind on its entity.
 ///
 /// Runs in `PostUpdate`, before transform propagation, so that a new
 /// stand-in is placed, culled and drawn into on its first frame.
@@ -223,34 +307,70 @@ pub(crate) fn sync_shadow_stand_ins(
     spots: PhongLights<PhongSpotLight, SpotLight>,
     directionals: PhongLights<PhongDirectionalLight, DirectionalLight>,
     cascades: Query<&CascadeShadowConfig, Without<PhongShadowStandIn>>,
-    cameras: Query<Option<&RenderLayers>, With<Camera>>,
+    cameras: Query<(Entity, &Camera, &GlobalTransform, Option<&RenderLayers>)>,
     toggles: Res<crate::LightingToggles>,
     existing: Query<(), With<PhongShadowStandIn>>,
+    limits: ShadowLimits,
     mut state: Local<StandIns>,
     mut map: ResMut<crate::render::ShadowStandInMap>,
+    mut casters: ResMut<PhongShadowCasters>,
+    rendered: Option<Res<ShadowMapsRendered>>,
 ) {
     // Every layer a camera renders: where a light without layers casts.
-    let camera_layers = cameras.iter().fold(RenderLayers::none(), |all, layers| {
-        all.union(layers.unwrap_or(&RenderLayers::default()))
-    });
+    let camera_layers = cameras
+        .iter()
+        .fold(RenderLayers::none(), |all, (_, _, _, layers)| {
+            all.union(layers.unwrap_or(&RenderLayers::default()))
+        });
     let camera_layers = if camera_layers == RenderLayers::none() {
         RenderLayers::default()
     } else {
         camera_layers
     };
+    // The camera the rule measures from: the active one drawn first.
+    let eye = cameras
+        .iter()
+        .filter(|(_, camera, _, _)| camera.is_active)
+        .min_by_key(|(entity, camera, _, _)| (camera.order, *entity))
+        .map_or(Vec3::ZERO, |(_, _, transform, _)| transform.translation());
     let layers_of = |layers: Option<&RenderLayers>| layers.unwrap_or(&camera_layers).clone();
     let state = &mut *state;
-    state.wanted.clear();
-    // Shadows toggled off: no light wants a map.
-    let on = toggles.0.shadows;
-    for (entity, light, layers, bridged) in &points {
-        if on && light.shadows && !bridged {
+    // Every light that asks to cast, with what its stand-in would be (none
+    // where it is bridged).
+    let mut asking: EntityHashMap<Option<StandInParams>> = EntityHashMap::default();
+    let mut requests = Vec::new();
+    let t = &toggles.0;
+    // Shadows toggled off: no light asks for a map.
+    let on = t.shadows;
+    let mut ask =
+        |entity: Entity, transform: &GlobalTransform, bridged: bool, params: StandInParams| {
+            let map = match params.kind {
+                StandInKind::Cube => CasterMap::Cube,
+                StandInKind::Spot { .. } => CasterMap::Spot,
+                StandInKind::Directional => CasterMap::Directional {
+                    cascades: params.cascades.as_ref().map_or(
+                        CascadeShadowConfig::default().bounds.len(),
+                        |(bounds, _, _)| bounds.len(),
+                    ),
+                },
+            };
+            requests.push(CasterRequest {
+                entity,
+                map,
+                distance: transform.translation().distance(eye),
+            });
+            asking.insert(entity, (!bridged).then_some(params));
+        };
+    for (entity, light, transform, visible, layers, bridged) in &points {
+        if on && t.point && light.shadows && visible.get() {
             let peak = peak_intensity(
                 light.intensity,
                 [Some(light.color), light.diffuse_color, light.specular_color],
             );
-            state.wanted.insert(
+            ask(
                 entity,
+                transform,
+                bridged,
                 StandInParams {
                     kind: StandInKind::Cube,
                     range: stand_in_range(light.range, light.attenuation, peak),
@@ -268,8 +388,8 @@ pub(crate) fn sync_shadow_stand_ins(
             );
         }
     }
-    for (entity, light, layers, bridged) in &spots {
-        if on && light.shadows && !bridged {
+    for (entity, light, transform, visible, layers, bridged) in &spots {
+        if on && t.spot && light.shadows && visible.get() {
             let peak = peak_intensity(
                 light.intensity,
                 [Some(light.color), light.diffuse_color, light.specular_color],
@@ -286,8 +406,10 @@ pub(crate) fn sync_shadow_stand_ins(
                     cutoff: cutoff.max(1.0e-3),
                 }
             };
-            state.wanted.insert(
+            ask(
                 entity,
+                transform,
+                bridged,
                 StandInParams {
                     kind,
                     range: stand_in_range(light.range, light.attenuation, peak),
@@ -305,14 +427,16 @@ pub(crate) fn sync_shadow_stand_ins(
             );
         }
     }
-    for (entity, light, layers, bridged) in &directionals {
-        if on && light.shadows && !bridged {
+    for (entity, light, transform, visible, layers, bridged) in &directionals {
+        if on && t.directional && light.shadows && visible.get() {
             let cascades = cascades
                 .get(entity)
                 .ok()
                 .map(|c| (c.bounds.clone(), c.overlap_proportion, c.minimum_distance));
-            state.wanted.insert(
+            ask(
                 entity,
+                transform,
+                bridged,
                 StandInParams {
                     kind: StandInKind::Directional,
                     range: f32::INFINITY,
@@ -328,6 +452,42 @@ pub(crate) fn sync_shadow_stand_ins(
                     cascades,
                 },
             );
+        }
+    }
+
+    // The casters of this frame: what fits, by the rule.
+    let limits = limits.limits();
+    let asked = requests.len();
+    let chosen = choose_casters(&mut requests, &limits);
+    if chosen.len() < asked && !state.warned {
+        state.warned = true;
+        warn!(
+            "bevy_phong: {asked} lights cast shadows; {} do, as many as fit: at most {} \
+             casters, {} cube maps, {} directional lights and {} layers of cascades and spot \
+             maps on this device, {} MiB of maps (`PhongShadowBudget`; a cube map is {} MiB, \
+             a cascade or spot map {} MiB). Chosen: directional lights first, then the point \
+             and spot lights nearest to the camera, again every frame; the others cast none. \
+             (Warned once.)",
+            chosen.len(),
+            limits.casters,
+            limits.cube_maps,
+            limits.directional,
+            limits.array_layers,
+            limits.max_bytes >> 20,
+            limits.cube_bytes as f64 / f64::from(1 << 20),
+            limits.layer_bytes as f64 / f64::from(1 << 20),
+        );
+    }
+    if !casters.is(&chosen, asked) {
+        casters.set(&chosen, asked);
+    }
+    state.wanted.clear();
+    if rendered.is_none() {
+        return;
+    }
+    for light in chosen {
+        if let Some(Some(params)) = asking.remove(&light) {
+            state.wanted.insert(light, params);
         }
     }
 

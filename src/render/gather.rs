@@ -21,6 +21,7 @@ use super::{
 };
 use crate::{
     PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
+    light::shadow_casters::PhongShadowCasters,
     material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
     reference::{self, Light, ViewerModel},
     settings::PhongColorSpace,
@@ -300,12 +301,14 @@ type LightQuery<'w, 's, L> = Query<
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights),
 /// after transform propagation and visibility propagation.
+#[allow(clippy::too_many_arguments)]
 pub fn gather_phong_lights(
     settings: Res<PhongGlobalLighting>,
     toggles: Res<LightingToggles>,
     points: LightQuery<PhongPointLight>,
     directionals: LightQuery<PhongDirectionalLight>,
     spots: LightQuery<PhongSpotLight>,
+    casters: Option<Res<PhongShadowCasters>>,
     mut gathered: ResMut<PhongGatheredLights>,
     mut scratch: Local<GatherScratch>,
 ) {
@@ -357,18 +360,31 @@ pub fn gather_phong_lights(
         }
     }
 
-    // Past the caster table's room a light casts no shadow, for the
-    // reference as for the GPU.
+    // Only the lights chosen to cast (`light::shadow_casters`: what fits the
+    // device, by its rule) cast, for the reference as for the GPU. Without
+    // the stand-in system (no `PhongPlugin`), past the caster table's room
+    // a light casts no shadow.
     let mut casting = 0;
     let mut uncast = 0;
-    for light in scratch.lights.iter_mut().filter(|l| l.shadows) {
+    let GatherScratch {
+        lights, entities, ..
+    } = &mut *scratch;
+    for (light, entity) in lights
+        .iter_mut()
+        .zip(entities.iter())
+        .filter(|(l, _)| l.shadows)
+    {
         casting += 1;
-        if casting > MAX_SHADOW_CASTERS {
+        let casts = match &casters {
+            Some(casters) => casters.casts(*entity),
+            None => casting <= MAX_SHADOW_CASTERS,
+        };
+        if !casts {
             light.shadows = false;
             uncast += 1;
         }
     }
-    if uncast > 0 && !scratch.warned_casters {
+    if casters.is_none() && uncast > 0 && !scratch.warned_casters {
         scratch.warned_casters = true;
         warn!(
             "bevy_phong: {casting} lights cast shadows; at most {MAX_SHADOW_CASTERS} do at \

@@ -23,7 +23,9 @@
 //! - [`loader`]: the asset loader;
 //! - `spawn`: spawning into a world, [`PhongSceneRoot`] and its systems;
 //! - `capture`: the spawned scene as the world now has it, written back to
-//!   RON ([`PhongScene::captured`], [`PhongScene::to_ron`]).
+//!   RON ([`PhongScene::captured`], [`PhongScene::to_ron`]);
+//! - [`save`](mod@save): a file saved so that no failure loses the one
+//!   already there ([`PhongScene::save`]).
 //!
 //! ```
 //! let scene = bevy_phong::scene::PhongScene::from_ron(r#"(
@@ -40,6 +42,7 @@ pub mod format;
 pub mod gltf_check;
 pub mod limits;
 pub mod loader;
+pub mod save;
 pub(crate) mod spawn;
 mod validate;
 
@@ -51,6 +54,7 @@ pub use format::{
     SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
+pub use save::SceneSaveError;
 pub use spawn::{PhongSceneInstance, PhongSceneRoot, PhongSceneRootSpawned, SceneSettings};
 pub(crate) use spawn::{
     mark_reloaded_phong_scenes, report_failed_phong_scenes, spawn_phong_scenes,

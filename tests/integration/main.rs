@@ -9,6 +9,7 @@
 //! - `shading`: flat, Gouraud and Phong shading, the scan-line formulas.
 //! - `warnings`: bad input is reported once per entity or asset.
 //! - `scene`: scene files: parsing, errors, spawning, limits.
+//! - `save`: saving scene files so that no failure loses the last save.
 //! - `interop`: Bevy's lights through the bridge, glTF scenes.
 //! - `gltf`: the Khronos sample models, converted as they load.
 //! - `fuzz`: thousands of mutated scene files, none may panic or hang.
@@ -21,6 +22,7 @@
 //! - `debug_views`: the debug views, by hand and on the GPU.
 //! - `probe`: the room's probe against the GPU and Bevy's mesh ray cast.
 //! - `shadows`: shadow rays by hand, the vertex shadow slots, shadow maps against shadow rays.
+//! - `shadow_casters`: which shadowed lights cast when more ask than a device holds.
 //! - `vertex_colors`: meshes' vertex colours on the GPU against the CPU and against material colours.
 //! - `morph`: morph targets on the GPU against the CPU and against displacements added by hand.
 //! - `transparency`: each blend mode by hand, overlapping transparent objects on the GPU against the CPU.
@@ -44,9 +46,11 @@ mod probe;
 mod raster;
 mod reference;
 mod sanitize;
+mod save;
 mod scene;
 mod shaders;
 mod shading;
+mod shadow_casters;
 mod shadows;
 mod transparency;
 mod uv_transform;

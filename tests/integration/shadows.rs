@@ -381,6 +381,26 @@ mod gpu {
         flipped: usize,
     }
 
+    impl Report {
+        /// Prints what `case` gave, and adds it to `failures` unless at
+        /// least 99 % of the pixels outside the band are within 1/255 and
+        /// none is shadowed on one side and lit on the other.
+        fn check(&self, case: &str, failures: &mut Vec<String>) {
+            let line = format!(
+                "{case}: {:.2} % of the pixels in the band around the reference's shadow \
+                 edges; outside it {:.3} % within 1/255, {} pixels shadowed on one side and \
+                 lit on the other",
+                100.0 * self.band,
+                100.0 * self.within_one,
+                self.flipped
+            );
+            println!("{line}");
+            if self.within_one < 0.99 || self.flipped > 0 {
+                failures.push(line);
+            }
+        }
+    }
+
     /// The grey level of a visibility view's pixel.
     fn grey(frame: &Frame, x: u32, y: u32) -> i32 {
         frame.pixel(x, y)[1] as i32
@@ -509,19 +529,7 @@ mod gpu {
                 let Some(report) = compare(name, text, mode) else {
                     return;
                 };
-                let line = format!(
-                    "{name}, {}: {:.2} % of the pixels in the band around the reference's \
-                     shadow edges; outside it {:.3} % within 1/255, {} pixels shadowed on \
-                     one side and lit on the other",
-                    mode.label(),
-                    100.0 * report.band,
-                    100.0 * report.within_one,
-                    report.flipped
-                );
-                println!("{line}");
-                if report.within_one < 0.99 || report.flipped > 0 {
-                    failures.push(line);
-                }
+                report.check(&format!("{name}, {}", mode.label()), &mut failures);
             }
         }
         assert!(failures.is_empty(), "{failures:#?}");
@@ -593,6 +601,70 @@ mod gpu {
         assert_eq!(in_shadow(&gpu_floor), 0);
         assert_eq!(in_shadow(&cpu_floor), 0);
         assert!(gpu_floor.compare(&gpu_off).within_one > 0.999);
+    }
+
+    /// The point scene's floor, sphere and cube under `lights`.
+    fn under(lights: &[String]) -> String {
+        let point = SCENES[0].1;
+        let start = point
+            .find("    lights: [")
+            .expect("the point scene's lights");
+        format!(
+            "{}    lights: [\n{}\n    ],\n)\n",
+            &point[..start],
+            lights.join(",\n")
+        )
+    }
+
+    #[test]
+    fn more_shadowed_lights_than_the_device_holds_render_and_agree() {
+        // More shadowed lights of each kind than fit (light::shadow_casters):
+        // 100 bulbs over a 10 x 10 grid (16 cast: the caster table), 40 suns
+        // (8 cast: 8 x 4 cascades x 16 MiB = 512 MiB, the budget; Bevy
+        // holds 10), 40 spots of 40 degrees (16 cast, 256 MiB). Each renders
+        // (all of them asked Bevy for maps once, 2.4 GB of cube maps for the
+        // bulbs, and wgpu's out-of-memory error quit the app), and the GPU
+        // and the CPU renderer agree on which cast, as on one light.
+        let grid = |make: &dyn Fn(f32, f32) -> String| -> Vec<String> {
+            (0..100)
+                .map(|i| make(-4.5 + (i % 10) as f32, -4.5 + (i / 10) as f32))
+                .collect()
+        };
+        let bulbs = grid(&|x, z| {
+            format!(
+                "Point(position: ({x}, 3.0, {z}), intensity: 0.012, \
+                 attenuation: (1.0, 0.05, 0.02), shadows: true)"
+            )
+        });
+        let suns: Vec<String> = (0..40)
+            .map(|k| {
+                let a = (k as f32 * 9.0).to_radians();
+                format!(
+                    "Directional(direction: ({:.4}, -2.0, {:.4}), intensity: 0.025, shadows: true)",
+                    a.cos(),
+                    a.sin()
+                )
+            })
+            .collect();
+        let spots: Vec<String> = grid(&|x, z| {
+            format!(
+                "Spot(position: ({x}, 3.2, {z}), direction: (0.0, -1.0, 0.0), intensity: 0.05, \
+                 attenuation: (1.0, 0.05, 0.02), cutoff_degrees: 40.0, shadows: true)"
+            )
+        })
+        .into_iter()
+        .step_by(2)
+        .take(40)
+        .collect();
+        let mut failures = Vec::new();
+        for (name, lights) in [("100 bulbs", bulbs), ("40 suns", suns), ("40 spots", spots)] {
+            let text = under(&lights);
+            let Some(report) = compare(name, &text, ShadingMode::Phong) else {
+                return;
+            };
+            report.check(name, &mut failures);
+        }
+        assert!(failures.is_empty(), "{failures:#?}");
     }
 
     #[test]

@@ -16,7 +16,7 @@ use tracing::{
 
 /// Counts WARN events whose message mentions bevy_phong.
 #[derive(Clone, Default)]
-struct WarningCounter(Arc<AtomicUsize>);
+pub(crate) struct WarningCounter(Arc<AtomicUsize>, Arc<std::sync::Mutex<Vec<String>>>);
 
 struct Message(String);
 
@@ -43,6 +43,7 @@ impl Subscriber for WarningCounter {
             event.record(&mut message);
             if message.0.contains("bevy_phong") {
                 self.0.fetch_add(1, Ordering::SeqCst);
+                self.1.lock().expect("the messages").push(message.0);
             }
         }
     }
@@ -51,19 +52,24 @@ impl Subscriber for WarningCounter {
 }
 
 impl WarningCounter {
-    fn count(&self) -> usize {
+    pub(crate) fn count(&self) -> usize {
         self.0.load(Ordering::SeqCst)
+    }
+
+    /// The warnings counted, for an assertion's message.
+    pub(crate) fn messages(&self) -> Vec<String> {
+        self.1.lock().expect("the messages").clone()
     }
 }
 
 /// Runs `f` with warnings counted; the app's schedules must run on this
 /// thread (the subscriber is thread-local).
-fn counting<R>(f: impl FnOnce(&WarningCounter) -> R) -> R {
+pub(crate) fn counting<R>(f: impl FnOnce(&WarningCounter) -> R) -> R {
     let counter = WarningCounter::default();
     tracing::subscriber::with_default(counter.clone(), || f(&counter))
 }
 
-fn single_threaded(app: &mut App) {
+pub(crate) fn single_threaded(app: &mut App) {
     app.edit_schedule(Update, |s| {
         s.set_executor(SingleThreadedExecutor::new());
     });
