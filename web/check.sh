@@ -16,7 +16,8 @@
 # then H, are pressed, and no error may reach the console. WebGPU runs in a
 # headed Chromium: on the X display in DISPLAY, or on an Xvfb of its own
 # (apt-get install xvfb) when DISPLAY is unset. The screenshots go to
-# target/web/BACKEND-check/ (WEB_CHECK_OUT to choose).
+# target/web/BACKEND-check/ (WEB_CHECK_OUT to choose); the page is opened at
+# 1280x720 (ROOM_VIEWPORT=WxH for another: CI takes 640x360).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-webgl2}

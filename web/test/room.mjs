@@ -15,6 +15,7 @@
 //
 //   node web/test/room.mjs http://127.0.0.1:8000/ OUT_DIR
 //   DISPLAY=:99 ROOM_BACKEND=webgpu node web/test/room.mjs URL OUT_DIR
+//   ROOM_VIEWPORT=640x360 node web/test/room.mjs URL OUT_DIR   # default 1280x720
 //
 // Writes OUT_DIR/before.png, OUT_DIR/after.png and OUT_DIR/no_shadows.png.
 import { chromium } from "playwright-core";
@@ -67,8 +68,12 @@ const browser = await chromium.launch({
 const errors = [];
 let failed = false;
 try {
-  // The native room's window size, so that frame times compare.
-  const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
+  // The native room's window size by default, so that frame times compare;
+  // ROOM_VIEWPORT=WxH for another (CI's check takes 640x360: SwiftShader's
+  // frames, most of the test's time, a quarter as long).
+  const [width, height] = (process.env.ROOM_VIEWPORT ?? "1280x720").split("x").map(Number);
+  if (!(width > 0 && height > 0)) throw new Error(`ROOM_VIEWPORT: not WIDTHxHEIGHT`);
+  const page = await browser.newPage({ viewport: { width, height } });
   // Bevy logs through `console.log` with the level in the text (`%cERROR%c`).
   page.on("console", (m) => {
     if (m.type() === "error" || /%cERROR%c|panicked/.test(m.text())) {
