@@ -274,21 +274,22 @@ impl ShadowLimits<'_, '_> {
                 .as_ref()
                 .map_or(DirectionalLightShadowMap::default().size, |m| m.size) as u32;
         let budget = self.budget.as_deref().copied().unwrap_or_default();
-        let shadowed = |on: bool| usize::from(on);
+        let (mut directional, mut directional_shadowed) = (0, 0);
+        for light in &self.app_directionals {
+            directional += 1;
+            directional_shadowed += usize::from(light.shadow_maps_enabled);
+        }
         CasterLimits::new(layers, cube, layer, budget.max_bytes).less_app_lights(
             self.app_points
                 .iter()
-                .map(|l| shadowed(l.shadow_maps_enabled))
-                .sum(),
+                .filter(|l| l.shadow_maps_enabled)
+                .count(),
             self.app_spots
                 .iter()
-                .map(|l| shadowed(l.shadow_maps_enabled))
-                .sum(),
-            self.app_directionals.iter().count(),
-            self.app_directionals
-                .iter()
-                .map(|l| shadowed(l.shadow_maps_enabled))
-                .sum(),
+                .filter(|l| l.shadow_maps_enabled)
+                .count(),
+            directional,
+            directional_shadowed,
         )
     }
 }
