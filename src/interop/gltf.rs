@@ -368,12 +368,14 @@ pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
 }
 
 /// The spot exponent whose `(cos θ)^e` equals the glTF falloff `t²` halfway
-/// between the inner and outer cones (1 where there is no such angle).
+/// between the inner and outer cones (1 where there is no such angle). Cones
+/// outside glTF's `0 <= inner < outer <= π/2` are clamped into it first (a
+/// file's angles may be anything: negative, NaN).
 pub fn spot_exponent_for_cones(inner: f32, outer: f32) -> f32 {
-    let (inner, outer) = (
-        inner.clamp(0.0, outer),
-        outer.min(core::f32::consts::FRAC_PI_2),
-    );
+    let finite_or = |x: f32, fallback: f32| if x.is_finite() { x } else { fallback };
+    let outer =
+        finite_or(outer, core::f32::consts::FRAC_PI_4).clamp(0.0, core::f32::consts::FRAC_PI_2);
+    let inner = finite_or(inner, 0.0).clamp(0.0, outer);
     let middle = 0.5 * (inner + outer);
     let (ci, co, cm) = (inner.cos(), outer.cos(), middle.cos());
     if ci - co < 1e-6 || cm >= 1.0 || cm <= 0.0 {

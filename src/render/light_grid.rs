@@ -217,7 +217,14 @@ impl LightGrid {
                 dims,
                 margin,
             };
-            let cells = u64::from(dims.x) * u64::from(dims.y) * u64::from(dims.z);
+            // Saturating: lights far apart (a file's nodes at 1e30) with a
+            // small cell make each side up to u32::MAX cells.
+            let volume = |n: UVec3| {
+                u64::from(n.x)
+                    .saturating_mul(u64::from(n.y))
+                    .saturating_mul(u64::from(n.z))
+            };
+            let cells = volume(dims);
             if cells <= 1 {
                 // One cell would list every light: that is no grid.
                 self.global_is_every_light(lights.len());
@@ -233,10 +240,9 @@ impl LightGrid {
                     .filter(|&&(_, r)| is_bounded(r))
                     .map(|&(p, r)| {
                         let (a, b) = at.span(p, r + margin);
-                        let n = b - a + UVec3::ONE;
-                        u64::from(n.x) * u64::from(n.y) * u64::from(n.z)
+                        volume(b - a + UVec3::ONE)
                     })
-                    .sum();
+                    .fold(0, u64::saturating_add);
                 let cap = u64::from(limits.max_indices);
                 if bound <= 4 * cap {
                     // Slabs of whole z layers, a few per thread.

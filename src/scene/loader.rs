@@ -50,15 +50,15 @@ impl AssetLoader for PhongSceneLoader {
             let scene_path = load_context.path().to_string();
             let parsed = super::gltf_check::parse_gltf(&file, &bytes)
                 .map_err(|e| SceneLoadError(format!("{scene_path}: {e}")))?;
-            let mut lengths = Vec::new();
+            let mut external = Vec::new();
             for (_, buffer) in &parsed.external_buffers {
-                let length = load_context
+                let bytes = load_context
                     .read_asset_bytes(buffer.clone())
                     .await
-                    .map_or(0, |b| b.len());
-                lengths.push(length);
+                    .unwrap_or_default();
+                external.push(bytes);
             }
-            super::gltf_check::check_gltf_bounds(&file, &parsed, &lengths)
+            super::gltf_check::check_gltf_bounds(&file, &parsed, &external)
                 .map_err(|e| SceneLoadError(format!("{scene_path}: {e}")))?;
         }
         Ok(scene)

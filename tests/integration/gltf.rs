@@ -418,11 +418,12 @@ const GOOD_ACCESSOR: &str = r#"{"bufferView": 0, "componentType": 5126, "count":
     "type": "VEC3", "min": [0, 0, 0], "max": [0, 0, 0]}"#;
 
 /// What `gltf_check` says of `text` as the file `models/x.gltf`, with the
-/// external buffers `lengths` long.
+/// external buffers `lengths` long (zeros).
 fn gltf_problem(text: &str, lengths: &[usize]) -> Result<(), String> {
     use bevy_phong::scene::gltf_check::{check_gltf_bounds, parse_gltf};
     let file = parse_gltf("models/x.gltf", text.as_bytes())?;
-    check_gltf_bounds("models/x.gltf", &file, lengths)
+    let external: Vec<Vec<u8>> = lengths.iter().map(|&n| vec![0; n]).collect();
+    check_gltf_bounds("models/x.gltf", &file, &external)
 }
 
 #[test]

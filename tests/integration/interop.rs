@@ -145,6 +145,25 @@ fn phong_lights_and_materials_convert_to_bevy_as_documented() {
     let outer = 30f32.to_radians();
     let inner = to_bevy::inner_angle_for_exponent(12.0, outer);
     assert_close(spot_exponent_for_cones(inner, outer), 12.0, 0.1);
+    // Cones a file may hold that glTF forbids (the glTF fuzz found the
+    // first: an outer cone below 0 made the inner cone's clamp panic): each
+    // clamped into 0 <= inner <= outer <= pi/2 (a NaN outer cone is glTF's
+    // default pi/4), so each comes out as an exponent of the same cones in
+    // range, worked out the same way.
+    let quarter = core::f32::consts::FRAC_PI_4;
+    for (inner, outer, clamped_inner, clamped_outer) in [
+        (0.0, -0.4, 0.0, 0.0),
+        (-1.0, 0.5, 0.0, 0.5),
+        (0.9, 0.5, 0.5, 0.5),
+        (0.2, 9.0, 0.2, core::f32::consts::FRAC_PI_2),
+        (f32::NAN, 0.5, 0.0, 0.5),
+        (0.2, f32::NAN, 0.2, quarter),
+        (0.2, f32::INFINITY, 0.2, quarter),
+    ] {
+        let e = spot_exponent_for_cones(inner, outer);
+        assert!(e.is_finite() && e > 0.0, "{inner} {outer}: {e}");
+        assert_eq!(e, spot_exponent_for_cones(clamped_inner, clamped_outer));
+    }
 
     // The material, Blinn's (N.H)^n: K_S = srgb 0.5 = linear 0.214041,
     // n = 32: F0 = 0.214041 x 8 / 40 = 0.0428082, reflectance

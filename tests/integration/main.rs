@@ -13,6 +13,7 @@
 //! - `interop`: Bevy's lights through the bridge, glTF scenes.
 //! - `gltf`: the Khronos sample models, converted as they load.
 //! - `fuzz`: thousands of mutated scene files, none may panic or hang.
+//! - `gltf_fuzz`: thousands of mutated glTF files through the pre-check and Bevy's loader.
 //! - `parity`: frames rendered on a GPU against the reference, pixel by pixel.
 //! - `plugin`: the plugin in either order, two apps in one process.
 //! - `raster`: the CPU scan-line renderer, and the GPU against it.
@@ -34,6 +35,7 @@ mod ecs;
 mod exercises;
 mod fuzz;
 mod gltf;
+mod gltf_fuzz;
 mod interop;
 mod light_grid;
 mod morph;
@@ -56,6 +58,56 @@ mod transparency;
 mod uv_transform;
 mod vertex_colors;
 mod warnings;
+
+use std::{
+    alloc::{GlobalAlloc, Layout, System},
+    sync::atomic::{AtomicUsize, Ordering},
+};
+
+/// The most bytes one allocation may ask for: unbounded unless a test sets
+/// it (the glTF fuzz's child process does, alone in its process).
+pub static ALLOCATION_CAP: AtomicUsize = AtomicUsize::new(usize::MAX);
+
+/// The system's allocator, refusing an allocation past [`ALLOCATION_CAP`]:
+/// the process then aborts, with the size it asked for ("memory allocation
+/// of N bytes failed"), where it would otherwise exhaust the machine.
+struct CappedAllocator;
+
+// SAFETY: every call is the system allocator's, or a null pointer (a
+// refused allocation, as `GlobalAlloc` allows).
+unsafe impl GlobalAlloc for CappedAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if layout.size() > ALLOCATION_CAP.load(Ordering::Relaxed) {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: the caller's layout, passed on.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        if layout.size() > ALLOCATION_CAP.load(Ordering::Relaxed) {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: as `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System` with `layout`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if new_size > ALLOCATION_CAP.load(Ordering::Relaxed) {
+            return std::ptr::null_mut();
+        }
+        // SAFETY: `ptr` came from `System` with `layout`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: CappedAllocator = CappedAllocator;
 
 /// Asserts that two floats are within `eps`.
 #[track_caller]
