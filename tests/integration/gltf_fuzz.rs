@@ -974,3 +974,29 @@ fn mutated_gltf_files_are_refused_by_field_or_load_without_a_panic() {
         .expect("the child's summary");
     println!("{summary}");
 }
+
+/// The real files in `assets/models` (the Khronos sample models, made by
+/// others, and the features file): each passes the pre-check, which must
+/// refuse only what is broken.
+#[test]
+fn every_model_in_the_assets_passes_the_pre_check() {
+    use bevy_phong::scene::gltf_check::check_gltf_on_disk;
+    let assets = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/assets"));
+    let mut folders = vec![assets.join("models")];
+    let mut checked = Vec::new();
+    while let Some(folder) = folders.pop() {
+        for entry in fs::read_dir(&folder).expect("the models folder") {
+            let path = entry.expect("an entry").path();
+            if path.is_dir() {
+                folders.push(path);
+            } else if path.extension().is_some_and(|e| e == "gltf" || e == "glb") {
+                let inside = path.strip_prefix(assets).expect("inside the assets");
+                let inside = inside.to_string_lossy().replace('\\', "/");
+                assert_eq!(check_gltf_on_disk(assets, &inside), Ok(()), "{inside}");
+                checked.push(inside);
+            }
+        }
+    }
+    // Box (both forms), BoxTextured, Duck, ClearCoatTest, Features.
+    assert!(checked.len() >= 6, "{checked:?}");
+}
