@@ -495,6 +495,73 @@ fn a_gltf_that_lies_or_climbs_out_is_refused_naming_what() {
 }
 
 #[test]
+fn what_made_bevys_loader_panic_is_refused_naming_the_part() {
+    use bevy_phong::scene::gltf_check::parse_gltf;
+    // A GLB whose header gives a length of 8 bytes: the `gltf` crate takes
+    // the header's own 12 from it (an overflow).
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(8u32.to_le_bytes());
+    assert_eq!(
+        parse_gltf("models/x.glb", &glb).err(),
+        Some(
+            "models/x.glb: the GLB header gives the file's length as 8 bytes, less than the \
+             header's own 12"
+                .into()
+        )
+    );
+    // A URI that climbs out only once %-decoded, as Bevy's loader reads it:
+    // models/ + ../../secret.bin is above the asset folder.
+    let encoded = r#"{"byteLength": 36, "uri": "%2e%2e/%2e%2e/secret.bin"}"#;
+    assert_eq!(
+        gltf_problem(&small_gltf(encoded, GOOD_ACCESSOR, ""), &[]),
+        Err(
+            "models/x.gltf: buffer 0's uri \"%2e%2e/%2e%2e/secret.bin\" climbs out of the \
+             asset folder (`..`)"
+                .into()
+        )
+    );
+    // No elements (the crate's readers take count - 1).
+    let empty = GOOD_ACCESSOR.replace(r#""count": 3"#, r#""count": 0"#);
+    assert_eq!(
+        gltf_problem(&small_gltf(GOOD_BUFFER, &empty, ""), &[]),
+        Err("models/x.gltf: accessor 0 has no elements (count 0; glTF asks for 1 or more)".into())
+    );
+    // Three vertices (36 bytes of zeros) and the u16 indices 0, 1, 7 (and
+    // two bytes' padding): 44 bytes; index 7 is past the 3 vertices (Bevy
+    // works the missing normals out through the indices and panics there).
+    let mut bytes = vec![0u8; 36];
+    for i in [0u16, 1, 7] {
+        bytes.extend(i.to_le_bytes());
+    }
+    bytes.extend([0, 0]);
+    let data = crate::gltf_fuzz::base64(&bytes);
+    let text = format!(
+        r#"{{"asset": {{"version": "2.0"}},
+            "buffers": [{{"byteLength": 44, "uri": "data:application/octet-stream;base64,{data}"}}],
+            "bufferViews": [{{"buffer": 0, "byteLength": 36}},
+                            {{"buffer": 0, "byteOffset": 36, "byteLength": 6}}],
+            "accessors": [{GOOD_ACCESSOR},
+                          {{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}],
+            "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}}]}}]}}"#
+    );
+    assert_eq!(
+        gltf_problem(&text, &[]),
+        Err("models/x.gltf: mesh 0 primitive 0: an index is 7, but POSITION has 3 vertices".into())
+    );
+    // The same file with index 2 instead is fine.
+    let fine = text.replace(
+        &data,
+        &crate::gltf_fuzz::base64(&{
+            let mut b = bytes.clone();
+            b[40] = 2;
+            b
+        }),
+    );
+    assert_eq!(gltf_problem(&fine, &[]), Ok(()));
+}
+
+#[test]
 fn a_scene_naming_a_lying_gltf_fails_to_load_with_the_reason() {
     use bevy::asset::LoadState;
     use bevy_phong::scene::{PhongScene, PhongSceneLoader};

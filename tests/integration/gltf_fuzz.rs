@@ -210,7 +210,7 @@ const SEED_JSON: &str = r#"{
 }"#;
 
 /// Standard base64 with padding (what a glTF data URI holds).
-fn base64(bytes: &[u8]) -> String {
+pub(crate) fn base64(bytes: &[u8]) -> String {
     const DIGITS: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::new();
     for chunk in bytes.chunks(3) {
