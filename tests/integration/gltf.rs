@@ -25,11 +25,17 @@ const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
 
 /// An app that loads glTF files from `assets/` and converts them, no GPU.
 fn gltf_app(scope: GltfScope) -> App {
+    gltf_app_in(std::path::Path::new(ASSETS), scope)
+}
+
+/// An app that loads glTF files from the asset folder `folder` and
+/// converts them, no GPU (the glTF fuzz's too).
+pub(crate) fn gltf_app_in(folder: &std::path::Path, scope: GltfScope) -> App {
     let mut app = App::new();
     app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
         .add_plugins((
             cpu_only_plugins().set(AssetPlugin {
-                file_path: ASSETS.into(),
+                file_path: folder.to_string_lossy().into_owned(),
                 ..default()
             }),
             PhongPlugin::default(),

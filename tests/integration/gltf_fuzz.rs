@@ -39,18 +39,17 @@ use std::{
 };
 
 use bevy::{
-    asset::{AssetLoadError, AssetPlugin, LoadState},
+    asset::{AssetLoadError, LoadState},
     gltf::{Gltf, GltfAssetLabel},
-    image::{CompressedImageFormatSupport, CompressedImageFormats},
     prelude::*,
 };
 use bevy_phong::{
-    PhongPlugin,
-    interop::PhongGltfPlugin,
+    interop::GltfScope,
     scene::gltf_check::{check_gltf_bounds, parse_gltf},
-    tools::headless::cpu_only_plugins,
 };
 use gltf::json::Value;
+
+use crate::fuzz::Rng;
 
 /// The largest single allocation the child process grants: 256 MiB, four
 /// times the most a file within the limits may make Bevy allocate at once
@@ -60,28 +59,6 @@ const MAX_ALLOCATION: usize = 256 << 20;
 
 /// Cases the pre-check accepted, loaded by Bevy's loader together.
 const BATCH: usize = 64;
-
-/// xorshift64*: small, seeded, the same sequence everywhere.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-
-    /// A number in `0..n` (`n > 0`).
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    /// One of `items`.
-    fn pick<'a, T>(&mut self, items: &'a [T]) -> &'a T {
-        &items[self.below(items.len())]
-    }
-}
 
 /// The seed's buffer: what each part holds, at the byte it starts (the
 /// buffer views below list the same).
@@ -703,23 +680,6 @@ fn folder() -> PathBuf {
     std::env::temp_dir().join(format!("bevy_phong_gltf_fuzz_{}", std::process::id()))
 }
 
-/// An app that loads glTF files from `folder` and converts them, no GPU.
-fn loading_app(folder: &std::path::Path) -> App {
-    let mut app = App::new();
-    app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
-        .add_plugins((
-            cpu_only_plugins().set(AssetPlugin {
-                file_path: folder.to_string_lossy().into_owned(),
-                ..default()
-            }),
-            PhongPlugin::default(),
-            PhongGltfPlugin::default(),
-        ));
-    app.finish();
-    app.cleanup();
-    app
-}
-
 /// One update of `app`; a panic in it fails the run naming `cases`.
 fn update(app: &mut App, cases: &[(u64, String)]) {
     if catch_unwind(AssertUnwindSafe(|| app.update())).is_err() {
@@ -732,7 +692,7 @@ fn update(app: &mut App, cases: &[(u64, String)]) {
 /// In an app of its own, dropped after: without a renderer, despawning
 /// what a glTF scene spawns panics in Bevy's render-world sync hooks.
 fn load_batch(folder: &std::path::Path, batch: &[(u64, String)], tally: &mut Tally) {
-    let mut app = loading_app(folder);
+    let mut app = crate::gltf::gltf_app_in(folder, GltfScope::default());
     let app = &mut app;
     let server = app.world().resource::<AssetServer>().clone();
     let handles: Vec<Handle<Gltf>> = batch
