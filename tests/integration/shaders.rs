@@ -176,16 +176,53 @@ fn def_values(names: &[String], values: &[(&str, u32)]) -> HashMap<String, Shade
         .collect()
 }
 
-/// `source` composed against the app's modules with `defs`, and validated
-/// with `capabilities`.
-fn compose_and_validate(
+/// A naga_oil composer of the app's modules for one device's capabilities,
+/// kept across the compositions of a test as Bevy's shader cache keeps its
+/// one composer: each module is added once, and naga_oil builds an imported
+/// module once for each set of the defs it reads, instead of a new composer
+/// parsing all of Bevy's modules again for every variant.
+struct ShaderComposer<'a> {
+    shaders: &'a AppShaders,
+    composer: Composer,
+    capabilities: Capabilities,
+}
+
+impl<'a> ShaderComposer<'a> {
+    fn new(shaders: &'a AppShaders, capabilities: Capabilities) -> Self {
+        Self {
+            shaders,
+            composer: Composer::default().with_capabilities(capabilities),
+            capabilities,
+        }
+    }
+
+    /// `source` composed against the app's modules with `defs`, and
+    /// validated with the composer's capabilities.
+    fn compose_and_validate(
+        &mut self,
+        source: &str,
+        file: &str,
+        defs: HashMap<String, ShaderDefValue>,
+    ) -> naga::Module {
+        compose_and_validate_with(
+            &mut self.composer,
+            self.shaders,
+            source,
+            file,
+            defs,
+            self.capabilities,
+        )
+    }
+}
+
+fn compose_and_validate_with(
+    composer: &mut Composer,
     shaders: &AppShaders,
     source: &str,
     file: &str,
     defs: HashMap<String, ShaderDefValue>,
     capabilities: Capabilities,
 ) -> naga::Module {
-    let mut composer = Composer::default().with_capabilities(capabilities);
     let (_, imports, _) = naga_oil::compose::get_preprocessor_data(source);
     for import in imports {
         // An import names a module, or an item in one.
@@ -195,7 +232,7 @@ fn compose_and_validate(
                 .rfind("::")
                 .unwrap_or_else(|| panic!("no module for {path}"))];
         }
-        add_with_imports(&mut composer, shaders, path);
+        add_with_imports(composer, shaders, path);
     }
     let module = composer
         .make_naga_module(NagaModuleDescriptor {
@@ -204,7 +241,7 @@ fn compose_and_validate(
             shader_defs: defs.clone(),
             ..Default::default()
         })
-        .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(&composer)));
+        .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(composer)));
     let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
         .validate(&module)
         .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
@@ -574,18 +611,17 @@ fn crate_modules_compose_and_validate_for_every_key() {
         return;
     };
     let shaders = app_shaders();
+    let mut composer = ShaderComposer::new(shaders, capabilities);
     for key in all_keys() {
         let (names, mut values) = key_defs(&key);
         values.push(("MATERIAL_BIND_GROUP", 3));
         // Shadows import Bevy's view bindings, which need the mesh
         // pipeline's defs.
         values.extend(MESH_PIPELINE_VALUES);
-        let module = compose_and_validate(
-            shaders,
+        let module = composer.compose_and_validate(
             CRATE_ENTRY,
             "crate_entry.wgsl",
             def_values(&names, &values),
-            capabilities,
         );
         assert_eq!(module.entry_points.len(), 2);
     }
@@ -613,20 +649,13 @@ fn blinn_def_changes_the_shader() {
         return;
     };
     let shaders = app_shaders();
+    let mut composer = ShaderComposer::new(shaders, capabilities);
     let group = [("MATERIAL_BIND_GROUP", 3)];
-    let phong = compose_and_validate(
-        shaders,
-        CRATE_ENTRY,
-        "e.wgsl",
-        def_values(&[], &group),
-        capabilities,
-    );
-    let blinn = compose_and_validate(
-        shaders,
+    let phong = composer.compose_and_validate(CRATE_ENTRY, "e.wgsl", def_values(&[], &group));
+    let blinn = composer.compose_and_validate(
         CRATE_ENTRY,
         "e.wgsl",
         def_values(&["PHONG_SPECULAR_BLINN".into()], &group),
-        capabilities,
     );
     assert_ne!(
         format!("{:?}", phong.functions),
@@ -649,6 +678,7 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
         return;
     };
     let shaders = app_shaders();
+    let mut composer = ShaderComposer::new(shaders, capabilities);
     let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
@@ -707,12 +737,10 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
                 mesh.contains(&"VERTEX_COLORS"),
                 mesh.contains(&"VERTEX_UVS_A") && mesh.contains(&"VERTEX_UVS_B"),
             )));
-            let module = compose_and_validate(
-                shaders,
+            let module = composer.compose_and_validate(
                 source,
                 &shaders.material.path,
                 def_values(&names, &values),
-                capabilities,
             );
             let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
             assert_eq!(
@@ -747,23 +775,22 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
         return;
     };
     let shaders = app_shaders();
+    let mut composer = ShaderComposer::new(shaders, capabilities);
     let source = shaders.material.source.as_str();
     let base = PhongMaterial::default()
         .with_shading(ShadingMode::Gouraud)
         .key();
-    let outputs = |key: PhongMaterialKey, fog: bool| {
+    let mut outputs = |key: PhongMaterialKey, fog: bool| {
         let (mut names, mut values) = key_defs(&key);
         values.extend(MESH_PIPELINE_VALUES);
         names.extend(["VERTEX_POSITIONS", "VERTEX_NORMALS"].map(String::from));
         if fog {
             names.push("DISTANCE_FOG".into());
         }
-        let module = compose_and_validate(
-            shaders,
+        let module = composer.compose_and_validate(
             source,
             &shaders.material.path,
             def_values(&names, &values),
-            capabilities,
         );
         vertex_output_locations(&module)
     };
@@ -869,12 +896,10 @@ fn assert_layout(module: &naga::Module, name: &str, bytes: &[u8], expected: &[(&
 fn wgsl_structs_have_the_layout_of_the_rust_types() {
     let shaders = app_shaders();
     // Layout does not depend on the device: WebGPU's baseline will do.
-    let module = compose_and_validate(
-        shaders,
+    let module = ShaderComposer::new(shaders, Capabilities::default()).compose_and_validate(
         LAYOUT_ENTRY,
         "layout.wgsl",
         HashMap::new(),
-        Capabilities::default(),
     );
 
     // Every field a different value: 1, 2, 3, ... (floats), 100+ (integers).
@@ -1172,6 +1197,7 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
         return;
     };
     let shaders = uniform_path_shaders();
+    let mut composer = ShaderComposer::new(&shaders, capabilities);
     // Every variant of the material, with the mesh Bevy's pipeline gives a
     // mesh with normals and UVs: composes and validates.
     let source = shaders.material.source.as_str();
@@ -1195,12 +1221,10 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
                 key.mesh_shader_defs(false, true, false),
             ));
             names.extend(stage.map(String::from));
-            module = Some(compose_and_validate(
-                &shaders,
+            module = Some(composer.compose_and_validate(
                 source,
                 &shaders.material.path,
                 def_values(&names, &values),
-                capabilities,
             ));
         }
     }
@@ -1300,12 +1324,10 @@ fn the_material_layout_is_what_the_wgsl_binds() {
         })
         .collect();
     defs.insert("MATERIAL_BIND_GROUP".into(), ShaderDefValue::UInt(3));
-    let module = compose_and_validate(
-        shaders,
+    let module = ShaderComposer::new(shaders, capabilities).compose_and_validate(
         bindings.source.as_str(),
         &bindings.path,
         defs,
-        capabilities,
     );
     let mut wgsl: Vec<(u32, &str)> = module
         .global_variables
