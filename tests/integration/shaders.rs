@@ -204,58 +204,44 @@ impl<'a> ShaderComposer<'a> {
         file: &str,
         defs: HashMap<String, ShaderDefValue>,
     ) -> naga::Module {
-        compose_and_validate_with(
-            &mut self.composer,
-            self.shaders,
-            source,
-            file,
-            defs,
-            self.capabilities,
-        )
-    }
-}
-
-fn compose_and_validate_with(
-    composer: &mut Composer,
-    shaders: &AppShaders,
-    source: &str,
-    file: &str,
-    defs: HashMap<String, ShaderDefValue>,
-    capabilities: Capabilities,
-) -> naga::Module {
-    let (_, imports, _) = naga_oil::compose::get_preprocessor_data(source);
-    for import in imports {
-        // An import names a module, or an item in one.
-        let mut path = import.import.as_str();
-        while !shaders.modules.contains_key(path) {
-            path = &path[..path
-                .rfind("::")
-                .unwrap_or_else(|| panic!("no module for {path}"))];
+        let (_, imports, _) = naga_oil::compose::get_preprocessor_data(source);
+        for import in imports {
+            // An import names a module, or an item in one.
+            let mut path = import.import.as_str();
+            while !self.shaders.modules.contains_key(path) {
+                path = &path[..path
+                    .rfind("::")
+                    .unwrap_or_else(|| panic!("no module for {path}"))];
+            }
+            add_with_imports(&mut self.composer, self.shaders, path);
         }
-        add_with_imports(composer, shaders, path);
+        let module = self
+            .composer
+            .make_naga_module(NagaModuleDescriptor {
+                source,
+                file_path: file,
+                shader_defs: defs.clone(),
+                ..Default::default()
+            })
+            .unwrap_or_else(|e| {
+                panic!("{file} with {defs:?}: {}", e.emit_to_string(&self.composer))
+            });
+        let info =
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), self.capabilities)
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
+        // What a browser's WebGPU gets: wgpu writes the module back as WGSL.
+        let wgsl =
+            naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
+                .unwrap_or_else(|e| panic!("{file} with {defs:?}: no WGSL written: {e}"));
+        if let Some(literal) = out_of_range_f32_literal(&wgsl) {
+            panic!(
+                "{file} with {defs:?}: the WGSL written for the browser has the f32 literal \
+                 {literal}, beyond f32's range (Chromium refuses the module)"
+            );
+        }
+        module
     }
-    let module = composer
-        .make_naga_module(NagaModuleDescriptor {
-            source,
-            file_path: file,
-            shader_defs: defs.clone(),
-            ..Default::default()
-        })
-        .unwrap_or_else(|e| panic!("{file} with {defs:?}: {}", e.emit_to_string(composer)));
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{file} with {defs:?} does not validate: {e:?}"));
-    // What a browser's WebGPU gets: wgpu writes the module back as WGSL.
-    let wgsl =
-        naga::back::wgsl::write_string(&module, &info, naga::back::wgsl::WriterFlags::empty())
-            .unwrap_or_else(|e| panic!("{file} with {defs:?}: no WGSL written: {e}"));
-    if let Some(literal) = out_of_range_f32_literal(&wgsl) {
-        panic!(
-            "{file} with {defs:?}: the WGSL written for the browser has the f32 literal \
-             {literal}, beyond f32's range (Chromium refuses the module)"
-        );
-    }
-    module
 }
 
 /// The first `f`-suffixed literal in `wgsl` whose decimal value is beyond
