@@ -23,7 +23,7 @@ use bevy::{
     transform::TransformSystems,
 };
 
-use crate::{PhongDirectionalLight, PhongPointLight, PhongSpotLight};
+use crate::light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight};
 
 /// The gizmo group of the Phong lights.
 #[derive(Clone, Reflect, GizmoConfigGroup)]
@@ -69,7 +69,7 @@ impl Plugin for PhongLightGizmoPlugin {
 /// attenuation falls to `fraction`, or `fallback` when it never does.
 pub fn gizmo_reach(
     range: Option<f32>,
-    attenuation: crate::Attenuation,
+    attenuation: crate::light::Attenuation,
     fraction: f32,
     fallback: f32,
 ) -> f32 {

@@ -2,35 +2,54 @@
 //!
 //! # Crate layout
 //!
-//! - [`reference`](mod@reference) — the equation on the CPU (glam only), the source of truth.
-//! - [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`], [`PhongSpotLight`], [`RangeFalloff`].
-//! - [`material`] — [`PhongMaterial`], its pipeline key and the scene-wide shading resolved into it.
-//! - [`settings`] — [`PhongGlobalLighting`] (`I_AL`, two-sided lighting, colour space).
-//! - [`shading`] — [`ShadingMode`] (flat, Gouraud, Phong) and the scene-wide [`PhongShading`].
-//! - [`normals`] — vertex normals: the course's unweighted average, area and angle weighted.
-//! - [`toggles`] — [`LightingToggles`], and [`PhongKeyBindings`], the keys that flip them.
-//! - [`render`] — [`PhongGatheredLights`], the shared GPU buffers' limits, the WGSL's import paths.
-//! - [`scene`] — scene files in RON: format, validation, loading, spawning.
-//! - [`interop`] — glTF scenes converted to the model as they load.
-//! - `gizmos` (crate feature `gizmos`) — the lights drawn with Bevy's gizmos.
-//! - [`tools`] — not the plugin's API, but what the crate's tools and tests are built on:
-//!   [`tools::scanline`], the lecture's scan-line algorithm as a CPU renderer, and
-//!   [`tools::world_raster`], the same on a Bevy world; `tools::headless` (crate feature
-//!   `headless`), rendering to an image without a window; [`tools::sanitize`], what bad input
-//!   becomes; [`tools::checks`], degenerate meshes and transforms; the GPU layouts
-//!   ([`tools::gpu`]) and the systems ([`tools::systems`]).
+//! The modules stand in layers; each imports only its own layer and those
+//! below it (the integration test `layers` reads the sources and fails
+//! otherwise), and inside the crate a name is imported from the module that
+//! defines it, not through the root's re-exports. From the bottom up:
+//!
+//! 1. [`reference`](mod@reference) — the equation on the CPU (glam only), the source of
+//!    truth: shading, fog, colour index, debug quantities, shadow rays,
+//!    textures as a sampler reads them, and [`reference::sanitize`], what bad
+//!    input becomes. It imports nothing else of the crate.
+//! 2. Settings: [`settings`] ([`PhongGlobalLighting`]: `I_AL`, two-sided
+//!    lighting, colour space), [`shading`] ([`ShadingMode`], the scene-wide
+//!    [`PhongShading`]), [`toggles`] ([`LightingToggles`]), the key bindings
+//!    ([`PhongKeyBindings`]), [`normals`] (the course's unweighted average,
+//!    area and angle weighted), the GPU buffers' capacities and the system
+//!    sets ([`PhongSystems`]).
+//! 3. [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`],
+//!    [`PhongSpotLight`], [`RangeFalloff`], the shadow stand-ins; and
+//!    [`palette`] ([`ColorIndexPalette`]).
+//! 4. [`render`] — the lights' GPU side: [`PhongGatheredLights`], the light
+//!    grid, the shared buffers and their limits, the shadow sources, the
+//!    WGSL's import paths.
+//! 5. [`material`] — [`PhongMaterial`], its pipeline key with the
+//!    scene-wide shading resolved into it, its checks on meshes.
+//! 6. [`scene`] — scene files in RON: format, validation, loading,
+//!    spawning; [`interop`] — glTF scenes and Bevy's lights converted to the
+//!    model.
+//! 7. The plugins ([`PhongPlugin`], [`PhongLightingPlugin`]); `gizmos` (crate
+//!    feature `gizmos`), the lights drawn with Bevy's gizmos; and [`tools`] —
+//!    not the plugin's API, but what the crate's tools and tests are built
+//!    on: [`tools::scanline`], the lecture's scan-line algorithm as a CPU
+//!    renderer, and [`tools::world_raster`], the same on a Bevy world;
+//!    `tools::headless` (crate feature `headless`), rendering to an image
+//!    without a window; the GPU layouts ([`tools::gpu`]) and the systems
+//!    ([`tools::systems`]).
 
 #[cfg(feature = "gizmos")]
 pub mod gizmos;
 mod input;
 pub mod interop;
 pub mod light;
+mod limits;
 pub mod material;
 pub mod normals;
 pub mod palette;
 pub mod reference;
 pub mod render;
 pub mod scene;
+mod schedule;
 pub mod settings;
 pub mod shading;
 pub mod toggles;
@@ -45,6 +64,7 @@ pub use material::{PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey, S
 pub use palette::ColorIndexPalette;
 pub use render::PhongGatheredLights;
 pub use scene::{PhongScene, PhongSceneRoot};
+pub use schedule::PhongSystems;
 pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
 pub use shading::{
     ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode,
@@ -83,30 +103,6 @@ pub const DEFAULT_MAX_LIGHTS: usize = if render::UNIFORM_BUFFERS {
 } else {
     1024
 };
-
-/// The system sets of the plugin, for ordering your systems against them.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PhongSystems {
-    /// `Update`: key presses flip [`LightingToggles`] and cycle
-    /// [`PhongShading`] ([`apply_key_bindings`](tools::systems::apply_key_bindings)).
-    Input,
-    /// `PostUpdate`, after transform and visibility propagation: lights are
-    /// gathered ([`gather_phong_lights`](tools::systems::gather_phong_lights)) and, with [`PhongPlugin`],
-    /// written to the GPU buffers ([`upload_phong_lights`](tools::systems::upload_phong_lights)).
-    GatherLights,
-    /// `Update`: every [`PhongSceneRoot`] whose scene is loaded and not yet
-    /// spawned (a new root, a changed handle, a reloaded file) spawns its
-    /// copy ([`mark_reloaded_phong_scenes`](tools::systems::mark_reloaded_phong_scenes),
-    /// [`spawn_phong_scenes`](tools::systems::spawn_phong_scenes)).
-    Scenes,
-    /// `PostUpdate`, before Bevy sends this frame's asset events: invalid
-    /// materials are reported, the maps whose image failed to load dropped
-    /// ([`warn_invalid_phong_materials`](tools::systems::warn_invalid_phong_materials),
-    /// [`drop_failed_textures`](tools::systems::drop_failed_textures)),
-    /// and degenerate meshes and transforms reported
-    /// ([`warn_degenerate_geometry`](tools::systems::warn_degenerate_geometry)).
-    ValidateMaterials,
-}
 
 /// The CPU side of the lighting, without rendering: the settings and toggles
 /// resources, the key bindings and the light gathering into
@@ -161,6 +157,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<PhongSceneRoot>()
             .register_type::<scene::PhongSceneInstance>()
             .register_type::<scene::PhongSceneItem>()
+            .register_type::<scene::PhongSceneRootSpawned>()
             .configure_sets(
                 PostUpdate,
                 PhongSystems::GatherLights
@@ -279,9 +276,12 @@ impl Plugin for PhongPlugin {
         }
         app.add_plugins(PhongLightingPlugin { max_lights })
             .init_resource::<render::PhongLightUpload>()
-            .init_resource::<render::ShadowStandInMap>()
+            .init_resource::<light::shadows::ShadowStandInMap>()
             .register_type::<light::PhongShadowStandIn>()
             .init_resource::<light::PhongShadowCasters>()
+            .register_type::<light::PhongShadowCasters>()
+            .register_type::<render::PhongLightUpload>()
+            .register_type::<material::PhongSceneKey>()
             .init_resource::<light::PhongShadowBudget>()
             .register_type::<light::PhongShadowBudget>()
             .configure_sets(
@@ -315,7 +315,7 @@ impl Plugin for PhongPlugin {
                 (
                     material::warn_invalid_phong_materials,
                     material::drop_failed_textures,
-                    tools::checks::warn_degenerate_geometry,
+                    material::checks::warn_degenerate_geometry,
                 )
                     .chain()
                     .in_set(PhongSystems::ValidateMaterials),
@@ -357,15 +357,15 @@ impl PhongPlugin {
             .write(&render::palette_buffer(
                 app.world().resource::<ColorIndexPalette>(),
                 app.world().resource::<PhongGlobalLighting>().color_space,
-                &mut tools::sanitize::Sanitizer::new(),
+                &mut reference::sanitize::Sanitizer::new(),
             ))
             .expect("a Vec<u8> grows to whatever is written");
         let palette = render::shared_buffer(palette.into_inner(), 0);
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
-            (&material::PHONG_LIGHTS_BUFFER, lights),
-            (&material::PHONG_LIGHT_GRID_BUFFER, words),
-            (&material::PHONG_PALETTE_BUFFER, palette),
+            (&render::PHONG_LIGHTS_BUFFER, lights),
+            (&render::PHONG_LIGHT_GRID_BUFFER, words),
+            (&render::PHONG_PALETTE_BUFFER, palette),
         ] {
             buffers
                 .insert(handle, buffer)

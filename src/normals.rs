@@ -265,3 +265,48 @@ pub fn with_face_normals(mesh: &Mesh) -> Result<Mesh, NormalsError> {
     flat.insert_attribute(Mesh::ATTRIBUTE_NORMAL, normals);
     Ok(flat)
 }
+
+/// Two unit normals closer than this (the cosine of about 2.6°) are one.
+const SAME_NORMAL_COSINE: f32 = 0.999;
+
+/// How many triangles of the triangle list `mesh` (indexed or not) have a
+/// first vertex (the one flat interpolation takes its value from) whose
+/// normal is missing or not the triangle's face normal `(b - a) × (c - a)`;
+/// zero-area triangles are left out. `None` where the mesh has no positions
+/// or normals of three floats, or is not a triangle list.
+pub fn faces_off_their_first_normal(mesh: &Mesh) -> Option<usize> {
+    if mesh.primitive_topology() != bevy::mesh::PrimitiveTopology::TriangleList {
+        return None;
+    }
+    let (
+        Some(VertexAttributeValues::Float32x3(positions)),
+        Some(VertexAttributeValues::Float32x3(normals)),
+    ) = (
+        mesh.attribute(Mesh::ATTRIBUTE_POSITION),
+        mesh.attribute(Mesh::ATTRIBUTE_NORMAL),
+    )
+    else {
+        return None;
+    };
+    let corners: Vec<usize> = match mesh.indices() {
+        Some(indices) => indices.iter().collect(),
+        None => (0..positions.len()).collect(),
+    };
+    let at = |i: usize| positions.get(i).map(|p| Vec3::from_array(*p));
+    let off = corners
+        .chunks_exact(3)
+        .filter(|t| {
+            let (Some(a), Some(b), Some(c)) = (at(t[0]), at(t[1]), at(t[2])) else {
+                return false;
+            };
+            let Some(face) = (b - a).cross(c - a).try_normalize() else {
+                return false;
+            };
+            let first = normals
+                .get(t[0])
+                .and_then(|n| Vec3::from_array(*n).try_normalize());
+            first.is_none_or(|n| n.dot(face) < SAME_NORMAL_COSINE)
+        })
+        .count();
+    Some(off)
+}

@@ -8,16 +8,17 @@ use bevy::{
 };
 
 use crate::{
-    PhongMaterial, reference::color_index::ColorIndices, settings::PhongColorSpace,
-    tools::sanitize::Sanitizer,
+    limits::{UNIFORM_BUFFERS, UNIFORM_PALETTE_CAPACITY},
+    reference::{color_index::ColorIndices, sanitize::Sanitizer},
+    settings::PhongColorSpace,
 };
 
 /// How many entries the GPU palette holds (OpenGL's 12-bit colour indices;
-/// [`UNIFORM_PALETTE_CAPACITY`](crate::render::UNIFORM_PALETTE_CAPACITY),
+/// [`UNIFORM_PALETTE_CAPACITY`],
 /// 1023, with the `uniform_buffers` feature); entries past it are left out
 /// with a warning.
-pub const PALETTE_CAPACITY: usize = if crate::render::UNIFORM_BUFFERS {
-    crate::render::UNIFORM_PALETTE_CAPACITY
+pub const PALETTE_CAPACITY: usize = if UNIFORM_BUFFERS {
+    UNIFORM_PALETTE_CAPACITY
 } else {
     4096
 };
@@ -115,30 +116,6 @@ impl ColorIndexPalette {
         ))
     }
 
-    /// Appends a ramp that follows what RGBA mode shows of `material` under
-    /// one white light of intensity 1, with the global ambient light
-    /// `global_ambient`, and returns its indices: from `U = I_E + K_A I_AL`
-    /// (unlit, `a_m`; colour-index lighting has no emission of its own, so
-    /// the ramp carries it) through `diffuse_steps` steps to `U + K_D` (full
-    /// diffuse light, `d_m`), then through `specular_steps` steps to
-    /// `U + K_D + K_S` (a full highlight, `s_m`), each clamped to 1,
-    /// in the working colour space `space` (see [`push_ramp`](Self::push_ramp)).
-    /// `None` when it does not fit.
-    pub fn push_material_ramp(
-        &mut self,
-        material: &PhongMaterial,
-        global_ambient: Color,
-        steps: [usize; 2],
-        space: PhongColorSpace,
-    ) -> Option<ColorIndices> {
-        let rgb = |c: Color| space.rgb(c);
-        let unlit = rgb(material.emissive) + rgb(material.ambient) * rgb(global_ambient);
-        let lit = unlit + rgb(material.diffuse);
-        let highlight = lit + rgb(material.specular);
-        let stops = [unlit, lit, highlight].map(|c| working_color(c.min(Vec3::ONE), space));
-        self.push_ramp(stops, steps, space)
-    }
-
     /// The entries as the equation sees them, in `space`, sanitized (at most
     /// [`PALETTE_CAPACITY`] of them); problems go to `s`.
     pub fn working_colors(&self, space: PhongColorSpace, s: &mut Sanitizer) -> Vec<Vec3> {
@@ -158,7 +135,7 @@ impl ColorIndexPalette {
 }
 
 /// The colour whose channels in `space` are `rgb`.
-fn working_color(rgb: Vec3, space: PhongColorSpace) -> Color {
+pub(crate) fn working_color(rgb: Vec3, space: PhongColorSpace) -> Color {
     match space {
         PhongColorSpace::Linear => Color::from(LinearRgba::rgb(rgb.x, rgb.y, rgb.z)),
         PhongColorSpace::Display => Color::from(Srgba::rgb(rgb.x, rgb.y, rgb.z)),

@@ -44,8 +44,12 @@ use bevy::{
 
 use super::gltf::spot_exponent_for_cones;
 use crate::{
-    Attenuation, PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
-    PhongSystems, RangeFalloff, light::PhongShadowStandIn,
+    light::{
+        Attenuation, PhongDirectionalLight, PhongPointLight, PhongShadowStandIn, PhongSpotLight,
+        RangeFalloff,
+    },
+    schedule::PhongSystems,
+    settings::PhongGlobalLighting,
 };
 
 /// The exposure Bevy's camera applies (`2^-ev100 / 1.2`).
@@ -112,7 +116,8 @@ fn candela(lumens: f32) -> f32 {
 
 /// Marks the Phong lights the bridge made, so that it removes them with
 /// Bevy's.
-#[derive(Component, Debug, Clone, Copy, Default)]
+#[derive(Component, Reflect, Debug, Clone, Copy, Default)]
+#[reflect(Component, Debug, Clone, Default)]
 pub struct BridgedLight;
 
 /// Lights `PhongMaterial` with Bevy's lights and ambient light (see the
@@ -125,7 +130,7 @@ pub struct PhongBevyLightsPlugin;
 
 impl Plugin for PhongBevyLightsPlugin {
     fn build(&self, app: &mut App) {
-        app.add_systems(
+        app.register_type::<BridgedLight>().add_systems(
             PostUpdate,
             (bridge_bevy_lights, bridge_bevy_ambient).before(PhongSystems::GatherLights),
         );

@@ -86,8 +86,9 @@ use bevy::{
 use gltf::{Node, json::Value, khr_lights_punctual::Kind};
 
 use crate::{
-    Attenuation, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
-    RangeFalloff, SpecularModel,
+    light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff},
+    material::PhongMaterial,
+    reference::SpecularModel,
 };
 
 /// The illuminance (lux) a Phong light of intensity 1 stands for: the one

@@ -36,8 +36,10 @@ use bevy::{
 
 use super::gltf::spot_exponent_for_cones;
 use crate::{
-    PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
-    SpecularModel, light::DEFAULT_SPOT_EXPONENT, tools::sanitize::Sanitizer,
+    light::{DEFAULT_SPOT_EXPONENT, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
+    material::PhongMaterial,
+    reference::{SpecularModel, sanitize::Sanitizer},
+    settings::PhongColorSpace,
 };
 
 const PI: f32 = core::f32::consts::PI;
@@ -58,7 +60,7 @@ fn lumens(i0: f32, exposure: f32) -> f32 {
 }
 
 /// A light's diffuse colour and intensity as the shader takes them (bad
-/// values become the documented fallbacks of [`crate::tools::sanitize`]).
+/// values become the documented fallbacks of [`crate::reference::sanitize`]).
 fn diffuse_and_intensity(color: Color, diffuse: Option<Color>, intensity: f32) -> (Color, f32) {
     let mut s = Sanitizer::new();
     let c = diffuse.unwrap_or(color).to_linear();
@@ -171,7 +173,7 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
         double_sided: m.double_sided,
         cull_mode: (!m.double_sided).then_some(Face::Back),
         alpha_mode: Material::alpha_mode(m),
-        uv_transform: m.sanitized_uv_transform(&mut crate::tools::sanitize::Sanitizer::new()),
+        uv_transform: m.sanitized_uv_transform(&mut crate::reference::sanitize::Sanitizer::new()),
         ..default()
     }
 }

@@ -3,7 +3,7 @@ use bevy::prelude::*;
 /// Distance attenuation `1 / (kc + kl*d + kq*d^2)` of a point or spot light.
 ///
 /// Each factor must be finite and `>= 0`, and not all may be zero; see
-/// [`crate::tools::sanitize`] for the fallbacks.
+/// [`crate::reference::sanitize`] for the fallbacks.
 #[derive(Debug, Clone, Copy, PartialEq, Reflect)]
 #[reflect(Debug, Clone, PartialEq, Default)]
 pub struct Attenuation {

@@ -1,7 +1,10 @@
 use bevy::{light::DirectionalLight, prelude::*};
 
 use super::{DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors};
-use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
+use crate::{
+    reference::{self, sanitize::Sanitizer},
+    settings::PhongColorSpace,
+};
 
 /// A directional light (the sun, a light at infinity): intensity `I0` along
 /// the entity's forward direction (`-Z` of its `GlobalTransform`), `I_L = I0`,

@@ -21,7 +21,10 @@ pub use spot::PhongSpotLight;
 
 use bevy::prelude::*;
 
-use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
+use crate::{
+    reference::{self, sanitize::Sanitizer},
+    settings::PhongColorSpace,
+};
 
 /// Default light colour: white, `srgb(1, 1, 1)` (written in sRGB, as scene
 /// files write colours, so that a file's default is exactly this value).

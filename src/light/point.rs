@@ -4,7 +4,10 @@ use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY, LightColors,
     RangeFalloff,
 };
-use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
+use crate::{
+    reference::{self, sanitize::Sanitizer},
+    settings::PhongColorSpace,
+};
 
 /// A point light (a bulb): intensity `I0` at the entity's position, shining in
 /// every direction, `I_L = I0 / (kc + kl*d + kq*d^2)`.

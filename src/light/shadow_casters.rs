@@ -94,7 +94,7 @@ impl CasterLimits {
         let webgl = bevy::pbr::MAX_CASCADES_PER_LIGHT == 1;
         let array_layers = if webgl { 1 } else { array_layers };
         Self {
-            casters: crate::render::gpu_types::MAX_SHADOW_CASTERS,
+            casters: crate::limits::MAX_SHADOW_CASTERS,
             cube_maps: if webgl { 1 } else { array_layers / 6 },
             array_layers,
             directional: bevy::pbr::MAX_DIRECTIONAL_LIGHTS,
@@ -207,7 +207,8 @@ pub fn choose_casters(requests: &mut [CasterRequest], limits: &CasterLimits) -> 
 /// The lights that cast shadows this frame (see the module docs), chosen
 /// by the stand-in system before the lights are gathered; the gathered
 /// lights of the others say `shadows: false`.
-#[derive(Resource, Debug, Default, Clone)]
+#[derive(Resource, Reflect, Debug, Default, Clone)]
+#[reflect(Resource, Debug, Default, Clone)]
 pub struct PhongShadowCasters {
     chosen: EntityHashSet,
     asked: usize,

@@ -71,6 +71,13 @@ pub const CUBE_SPOT_CUTOFF: f32 = core::f32::consts::FRAC_PI_3;
 /// (world units): its shadow map is culled beyond it.
 pub const MAX_STAND_IN_RANGE: f32 = 1.0e4;
 
+/// The main world's map from each shadow-casting Phong light to the Bevy
+/// light that renders its shadow maps (its stand-in; see
+/// the module docs), kept by the stand-in system.
+/// A light without an entry is its own source (a bridged Bevy light).
+#[derive(Resource, Debug, Default)]
+pub(crate) struct ShadowStandInMap(pub(crate) EntityHashMap<Entity>);
+
 /// Marks the Bevy light that renders a Phong light's shadow maps (see the
 /// module docs); `light` is the Phong light's entity, its parent.
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, Reflect)]
@@ -172,7 +179,7 @@ fn bias(value: f32, default: f32) -> f32 {
 
 /// How far a stand-in of a point or spot light reaches: the range, or where
 /// the attenuated light falls below one output step (see the module docs).
-fn stand_in_range(range: Option<f32>, attenuation: crate::Attenuation, peak: f32) -> f32 {
+fn stand_in_range(range: Option<f32>, attenuation: crate::light::Attenuation, peak: f32) -> f32 {
     let reach = match range {
         Some(r) if r.is_finite() && r > 0.0 => r,
         _ => {
@@ -309,11 +316,11 @@ pub(crate) fn sync_shadow_stand_ins(
     directionals: PhongLights<PhongDirectionalLight, DirectionalLight>,
     cascades: Query<&CascadeShadowConfig, Without<PhongShadowStandIn>>,
     cameras: Query<(Entity, &Camera, &GlobalTransform, Option<&RenderLayers>)>,
-    toggles: Res<crate::LightingToggles>,
+    toggles: Res<crate::toggles::LightingToggles>,
     existing: Query<(), With<PhongShadowStandIn>>,
     limits: ShadowLimits,
     mut state: Local<StandIns>,
-    mut map: ResMut<crate::render::ShadowStandInMap>,
+    mut map: ResMut<ShadowStandInMap>,
     mut casters: ResMut<PhongShadowCasters>,
     rendered: Option<Res<ShadowMapsRendered>>,
 ) {

@@ -4,7 +4,10 @@ use super::{
     Attenuation, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR, DEFAULT_LIGHT_INTENSITY,
     DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT, LightColors, RangeFalloff,
 };
-use crate::{reference, settings::PhongColorSpace, tools::sanitize::Sanitizer};
+use crate::{
+    reference::{self, sanitize::Sanitizer},
+    settings::PhongColorSpace,
+};
 
 /// A spot light (a desk lamp): intensity `I0` at the entity's position,
 /// pointing along its forward direction `D` (`-Z` of its `GlobalTransform`),

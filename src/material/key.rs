@@ -33,8 +33,9 @@ use bevy::{
 
 use super::PhongMaterial;
 use crate::{
-    PhongGatheredLights, PhongGlobalLighting,
     reference::{SpecularModel, ViewerModel},
+    render::PhongGatheredLights,
+    settings::PhongGlobalLighting,
     shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode},
 };
 
@@ -45,7 +46,7 @@ use crate::{
 /// key made in the main world ([`PhongMaterial::key`]) has the default ("no
 /// override, screen-linear, RGBA, the picture, one-sided, no shadows").
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
-#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+#[reflect(Resource, Debug, Clone, PartialEq, Hash, Default)]
 pub struct PhongSceneKey {
     shading: PhongShading,
     two_sided: bool,

@@ -1,7 +1,9 @@
 //! [`PhongMaterial`]: the surface reflectivities `K_A, K_D, K_S, n` and `I_E`,
 //! its pipeline key, and the checks the plugin runs on it.
 
+pub(crate) mod checks;
 mod key;
+mod palette_ramp;
 pub(crate) mod validate;
 
 pub use key::{PhongMaterialKey, PhongSceneKey};
@@ -13,7 +15,6 @@ pub(crate) use validate::{
 };
 
 use bevy::{
-    asset::uuid_handle,
     ecs::system::lifetimeless::SRes,
     math::Affine2,
     mesh::{MeshVertexBufferLayoutRef, UvChannel},
@@ -33,11 +34,12 @@ use bevy::{
 };
 
 use crate::{
-    reference::{self, color_index::ColorIndices},
-    render::GpuPhongMaterial,
+    reference::{self, color_index::ColorIndices, sanitize::Sanitizer},
+    render::{
+        GpuPhongMaterial, PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER, PHONG_PALETTE_BUFFER,
+    },
     settings::PhongColorSpace,
     shading::{PinnedShading, ShadingMode},
-    tools::sanitize::Sanitizer,
 };
 
 pub use crate::reference::SpecularModel;
@@ -58,23 +60,6 @@ pub const PHONG_MATERIAL_SHADER_PATH: &str =
 /// material cuts out casts no shadow and writes no depth.
 pub const PHONG_PREPASS_SHADER_PATH: &str =
     "embedded://bevy_phong/render/shaders/phong_prepass.wgsl";
-
-/// The one light buffer every [`PhongMaterial`] binds; the plugin rewrites it
-/// when the lights change (see [`crate::render`]).
-pub(crate) const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
-    uuid_handle!("3f6b1f8e-5a0c-4d55-9a43-7f2e2b9c6d10");
-
-/// The one light-grid buffer every [`PhongMaterial`] binds (a
-/// [`LightGrid`](crate::tools::gpu::LightGrid) as 32-bit words), rewritten with
-/// [`PHONG_LIGHTS_BUFFER`].
-pub(crate) const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
-    uuid_handle!("8d2c4a71-0e6b-4f39-b5d8-1a9c3e7f5b24");
-
-/// The one palette buffer every [`PhongMaterial`] binds: the
-/// [`ColorIndexPalette`](crate::palette::ColorIndexPalette) of colour-index
-/// mode, rewritten when it changes.
-pub(crate) const PHONG_PALETTE_BUFFER: Handle<ShaderBuffer> =
-    uuid_handle!("c1e4a9d2-7b36-4f0e-8a5c-2d9b6e1f3a47");
 
 /// A material lit by the classic illumination model:
 /// `I = I_E + K_A I_AL + sum [K_D (N.L) I_L + K_S (V.R)^n I_L]`.

@@ -9,13 +9,13 @@ use bevy::{
 };
 
 use super::PhongMaterial;
-use crate::{settings::PhongColorSpace, tools::sanitize::Sanitizer};
+use crate::{reference::sanitize::Sanitizer, settings::PhongColorSpace};
 
 /// Logs one warning per added or modified [`PhongMaterial`] whose values are
 /// invalid (NaN, infinite or negative colours, bad shininess), again only
 /// when what is wrong with it changes (a material re-specialized for a new
 /// scene-wide shading is not reported twice). The values are sanitized where
-/// the material is prepared for the GPU; see [`crate::tools::sanitize`].
+/// the material is prepared for the GPU; see [`crate::reference::sanitize`].
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::ValidateMaterials`](crate::PhongSystems::ValidateMaterials).
 pub fn warn_invalid_phong_materials(

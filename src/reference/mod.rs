@@ -4,7 +4,7 @@
 //! `src/render/shaders/phong_lighting.wgsl` mirrors it term for term, the tests
 //! compare against it, and it can be used on its own (by a CPU ray tracer, for
 //! instance). It takes the same inputs as the shader, *after* sanitizing (see
-//! [`crate::tools::sanitize`]): finite colours, unit directions, valid attenuation.
+//! [`crate::reference::sanitize`]): finite colours, unit directions, valid attenuation.
 //!
 //! For one light, at a surface point with unit normal `N`, unit vector `L`
 //! towards the light, unit vector `V` towards the viewer and `R = 2(N.L)N - L`:
@@ -34,6 +34,8 @@ pub mod debug;
 pub mod explain;
 pub mod fog;
 mod modes;
+pub mod sanitize;
+pub mod texture;
 pub mod visibility;
 
 pub use modes::{PhongInterpolation, ShadingMode};

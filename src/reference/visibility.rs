@@ -29,7 +29,7 @@ use super::{
     Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer,
     light_arrival, shading_normal, specular_factor,
 };
-use crate::tools::scanline::RasterTexture;
+use crate::reference::texture::RasterTexture;
 
 /// How far (world units) the shadow ray starts off the surface, along the
 /// face's geometric normal towards the light's side.

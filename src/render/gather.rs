@@ -13,20 +13,19 @@ use bevy::{
 };
 
 use super::{
-    gpu_types::{
-        GpuPhongLight, GpuPhongLights, MAX_SHADOW_CASTERS, VERTEX_SHADOW_SLOTS, flags, shadow_word,
-    },
+    gpu_types::{GpuPhongLight, GpuPhongLights, VERTEX_SHADOW_SLOTS, flags, shadow_word},
     light_grid::{LightGrid, LightGridLimits},
-    shared_buffers::{UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_LIGHTS_BYTES, shared_buffer},
+    shared_buffers::{UNIFORM_LIGHTS_BYTES, shared_buffer},
 };
 use crate::{
-    PhongDirectionalLight, PhongGlobalLighting, PhongPointLight, PhongSpotLight,
-    light::shadow_casters::PhongShadowCasters,
-    material::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
-    reference::{self, Light, ViewerModel},
-    settings::PhongColorSpace,
+    light::{
+        PhongDirectionalLight, PhongPointLight, PhongSpotLight, shadow_casters::PhongShadowCasters,
+    },
+    limits::{MAX_SHADOW_CASTERS, UNIFORM_BUFFERS, UNIFORM_GRID_WORDS},
+    reference::{self, Light, ViewerModel, sanitize::Sanitizer},
+    render::{PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER},
+    settings::{PhongColorSpace, PhongGlobalLighting},
     toggles::LightingToggles,
-    tools::sanitize::Sanitizer,
 };
 
 /// The lights of this frame, sanitized and in the working colour space,
@@ -439,7 +438,8 @@ pub fn gather_phong_lights(
 /// is in use. The buffers keep their full, fixed size; the shader reads
 /// nothing past these bytes (the count and the grid's offsets say where they
 /// end).
-#[derive(Resource, Debug, Clone, Default, PartialEq)]
+#[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
+#[reflect(Resource, Debug, Clone, Default, PartialEq)]
 pub struct PhongLightUpload {
     /// The light buffer's header and the gathered lights, in the WGSL
     /// (std430) layout of `PhongLights`.

@@ -8,8 +8,9 @@ use bevy::{
     shader::ShaderDefVal,
 };
 
-use super::shared_buffers::{
-    UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY,
+use crate::limits::{
+    MAX_SHADOW_CASTERS, UNIFORM_BUFFERS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS,
+    UNIFORM_PALETTE_CAPACITY,
 };
 use crate::reference::{self, Light, LightKind, debug::DebugView};
 
@@ -44,7 +45,7 @@ pub mod shadow_word {
     /// `fetch_point_shadow` and `fetch_spot_shadow`.
     pub const INDEX_MASK: u32 = 0xffff;
     /// Where the caster slot plus one (0: none) starts, 5 bits: the light's
-    /// place in the header's caster table ([`super::MAX_SHADOW_CASTERS`]),
+    /// place in the header's caster table ([`MAX_SHADOW_CASTERS`](crate::tools::gpu::MAX_SHADOW_CASTERS)),
     /// where the fragment stage keeps its S.
     pub const CASTER_SHIFT: u32 = 16;
     /// Where the source (below) starts.
@@ -77,12 +78,6 @@ pub mod shadow_word {
         (word & !(31 << CASTER_SHIFT)) | (caster.map_or(0, |c| (c + 1) & 31) << CASTER_SHIFT)
     }
 }
-
-/// How many lights cast shadows at once: the fragment stage looks up each
-/// one's shadow map once (kind by kind, through the header's caster table)
-/// and keeps its visibility S in a slot of its own. A light past these casts
-/// none (the gather warns once).
-pub const MAX_SHADOW_CASTERS: usize = 16;
 
 /// Where the lights start in the light buffer: the size of its header
 /// (`PhongLights` before `lights`, std430 and std140 alike).

@@ -21,9 +21,7 @@ use core::ops::Range;
 use bevy::math::{UVec3, Vec3};
 use bevy::tasks::{ComputeTaskPool, TaskPool};
 
-use super::shared_buffers::{
-    UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS,
-};
+use crate::limits::{UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS};
 
 /// How big the grid may get, in cells and in light indices; the GPU buffer
 /// holds `2 * max_cells + max_lights + max_indices` 32-bit words.

@@ -21,6 +21,10 @@ mod shared_buffers;
 pub use gather::PhongGatheredLights;
 // The GPU layouts, the grid and the systems are the crate's own (and
 // `crate::tools`' for tests and tools), not the API.
+pub use crate::limits::{
+    UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS,
+    UNIFORM_PALETTE_CAPACITY,
+};
 pub(crate) use gather::{
     PendingLightUpload, PhongLightUpload, extract_phong_light_upload, gather_phong_lights,
     initial_buffers, upload_phong_lights, write_phong_light_upload,
@@ -28,16 +32,14 @@ pub(crate) use gather::{
 pub(crate) use gpu_types::{
     GpuPhongMaterial, VERTEX_SHADOW_SLOTS, debug_view_id, shader_constant_defs,
 };
-pub(crate) use light_grid::LightGridLimits;
 pub(crate) use palette::{palette_buffer, upload_phong_palette};
-pub(crate) use shadow_sources::{
-    ShadowSources, ShadowStandInMap, extract_shadow_sources, write_shadow_words,
-};
+pub(crate) use shadow_sources::{ShadowSources, extract_shadow_sources, write_shadow_words};
 pub use shared_buffers::{
-    GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS,
-    UNIFORM_LIGHTS_BYTES, UNIFORM_MAX_LIGHTS, UNIFORM_PALETTE_CAPACITY, max_lights_within,
+    GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_LIGHTS_BYTES, max_lights_within,
 };
-pub(crate) use shared_buffers::{adapt_layout, shared_buffer};
+pub(crate) use shared_buffers::{
+    PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER, PHONG_PALETTE_BUFFER, adapt_layout, shared_buffer,
+};
 
 use bevy::{
     app::App,

@@ -4,8 +4,10 @@ use bevy::{prelude::*, render::storage::ShaderBuffer};
 
 use super::gpu_types::GpuPhongPalette;
 use crate::{
-    PhongGlobalLighting, material::PHONG_PALETTE_BUFFER, palette::ColorIndexPalette,
-    settings::PhongColorSpace, tools::sanitize::Sanitizer,
+    palette::ColorIndexPalette,
+    reference::sanitize::Sanitizer,
+    render::PHONG_PALETTE_BUFFER,
+    settings::{PhongColorSpace, PhongGlobalLighting},
 };
 
 /// The palette buffer's contents for `palette` in `space`, with the problems

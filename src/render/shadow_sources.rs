@@ -11,7 +11,6 @@
 //! same way (`phong_shadows.wgsl`).
 
 use bevy::{
-    ecs::entity::EntityHashMap,
     light::{DirectionalLight, PointLight, SpotLight},
     pbr::GlobalClusterableObjectMeta,
     prelude::*,
@@ -24,18 +23,11 @@ use bevy::{
 use super::{
     PendingLightUpload,
     gpu_types::{
-        CASTER_TABLE_OFFSET, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
-        MAX_SHADOW_CASTERS, shadow_word,
+        CASTER_TABLE_OFFSET, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, shadow_word,
     },
 };
-use crate::{PhongGatheredLights, material::PHONG_LIGHTS_BUFFER};
-
-/// The main world's map from each shadow-casting Phong light to the Bevy
-/// light that renders its shadow maps (its stand-in; see
-/// [`light::shadows`](crate::light::shadows)), kept by the stand-in system.
-/// A light without an entry is its own source (a bridged Bevy light).
-#[derive(Resource, Debug, Default)]
-pub(crate) struct ShadowStandInMap(pub(crate) EntityHashMap<Entity>);
+use super::{gather::PhongGatheredLights, shared_buffers::PHONG_LIGHTS_BUFFER};
+use crate::{light::shadows::ShadowStandInMap, limits::MAX_SHADOW_CASTERS};
 
 /// One shadow-casting light as the render world sees it this frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -6,7 +6,8 @@
 //! it runs natively too, so the same pixels are tested on any adapter. A
 //! uniform block has a fixed size (WebGL2 guarantees 16 KiB each), so the
 //! path holds at most [`UNIFORM_MAX_LIGHTS`] lights, a grid of
-//! [`UNIFORM_GRID_WORDS`] words and [`UNIFORM_PALETTE_CAPACITY`] palette
+//! [`UNIFORM_GRID_WORDS`](crate::render::UNIFORM_GRID_WORDS) words and
+//! [`UNIFORM_PALETTE_CAPACITY`](crate::render::UNIFORM_PALETTE_CAPACITY) palette
 //! entries. The bytes are the same either way: every array the shader reads
 //! has a 16-byte stride in both layouts (the grid's words are read as
 //! `vec4<u32>`s), so only the declarations in `phong_bindings.wgsl` and
@@ -23,21 +24,17 @@ use bevy::render::{
     storage::ShaderBuffer,
 };
 
-/// Whether the shared buffers are uniform buffers (the `uniform_buffers`
-/// feature).
-pub const UNIFORM_BUFFERS: bool = cfg!(feature = "uniform_buffers");
+use bevy::asset::{Handle, uuid_handle};
 
-/// Most lights the uniform path holds: the header and 128 lights of 96 bytes
-/// are 12 432 bytes, under WebGL2's 16 KiB per uniform block.
-pub const UNIFORM_MAX_LIGHTS: usize = 128;
+use super::{gpu_types::LIGHTS_HEADER_BYTES, light_grid::LightGridLimits};
+use crate::limits::{UNIFORM_BUFFERS, UNIFORM_MAX_LIGHTS};
 
 /// Length in bytes of the uniform path's light buffer: the header of
 /// `PhongLights` (144 bytes: ambient and count, the grid's origin and cell
 /// size, its dimensions and the flags, the global list's offset and length,
 /// the vertex shadow slots, the caster table) and [`UNIFORM_MAX_LIGHTS`]
 /// lights of 96 bytes.
-pub const UNIFORM_LIGHTS_BYTES: usize =
-    super::gpu_types::LIGHTS_HEADER_BYTES as usize + 96 * UNIFORM_MAX_LIGHTS;
+pub const UNIFORM_LIGHTS_BYTES: usize = LIGHTS_HEADER_BYTES as usize + 96 * UNIFORM_MAX_LIGHTS;
 
 /// The storage binding every adapter allows, in bytes: WebGPU's baseline
 /// `maxStorageBufferBindingSize` (wgpu's `Limits::default()`), 128 MiB.
@@ -46,12 +43,12 @@ pub const UNIFORM_LIGHTS_BYTES: usize =
 pub const GUARANTEED_STORAGE_BINDING_BYTES: u64 = 128 << 20;
 
 /// The most lights whose light buffer (the header and 96 bytes a light) and
-/// light grid buffer ([`LightGridLimits::for_lights`](super::LightGridLimits::for_lights))
+/// light grid buffer ([`LightGridLimits::for_lights`](crate::tools::gpu::LightGridLimits::for_lights))
 /// each fit in `bytes`.
 pub fn max_lights_within(bytes: u64) -> usize {
     let fits = |n: usize| {
-        let lights = super::gpu_types::LIGHTS_HEADER_BYTES + 96 * n as u64;
-        let grid = 4 * super::LightGridLimits::for_lights(n).buffer_words() as u64;
+        let lights = LIGHTS_HEADER_BYTES + 96 * n as u64;
+        let grid = 4 * LightGridLimits::for_lights(n).buffer_words() as u64;
         lights <= bytes && grid <= bytes
     };
     // Both sizes grow with `n`: the largest `n` that fits, by bisection.
@@ -67,16 +64,22 @@ pub fn max_lights_within(bytes: u64) -> usize {
     low
 }
 
-/// Length of the uniform path's light grid in 32-bit words: 16 KiB.
-pub const UNIFORM_GRID_WORDS: usize = 4096;
+/// The one light buffer every [`PhongMaterial`](crate::PhongMaterial) binds; the plugin rewrites it
+/// when the lights change (see [`crate::render`]).
+pub(crate) const PHONG_LIGHTS_BUFFER: Handle<ShaderBuffer> =
+    uuid_handle!("3f6b1f8e-5a0c-4d55-9a43-7f2e2b9c6d10");
 
-/// Cells of the uniform path's light grid at most (two words each); the rest
-/// of [`UNIFORM_GRID_WORDS`] holds the global list and the cells' lists.
-pub const UNIFORM_GRID_CELLS: u32 = 1024;
+/// The one light-grid buffer every [`PhongMaterial`](crate::PhongMaterial) binds (a
+/// [`LightGrid`](crate::tools::gpu::LightGrid) as 32-bit words), rewritten with
+/// [`PHONG_LIGHTS_BUFFER`].
+pub(crate) const PHONG_LIGHT_GRID_BUFFER: Handle<ShaderBuffer> =
+    uuid_handle!("8d2c4a71-0e6b-4f39-b5d8-1a9c3e7f5b24");
 
-/// Palette entries the uniform path holds: the count and 1023 entries of 16
-/// bytes are 16 KiB.
-pub const UNIFORM_PALETTE_CAPACITY: usize = 1023;
+/// The one palette buffer every [`PhongMaterial`](crate::PhongMaterial) binds: the
+/// [`ColorIndexPalette`](crate::palette::ColorIndexPalette) of colour-index
+/// mode, rewritten when it changes.
+pub(crate) const PHONG_PALETTE_BUFFER: Handle<ShaderBuffer> =
+    uuid_handle!("c1e4a9d2-7b36-4f0e-8a5c-2d9b6e1f3a47");
 
 /// The bindings of the shared buffers in the material's bind group (mirrors
 /// `phong_bindings.wgsl`).

@@ -10,8 +10,12 @@ use super::format::{
     SceneSpotLight, SceneTransform, rgb,
 };
 use crate::{
-    Attenuation, LightingToggles, PhongDirectionalLight, PhongGlobalLighting, PhongMaterial,
-    PhongPointLight, PhongShading, PhongSpotLight, reference::color_index::ColorIndices,
+    light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
+    material::PhongMaterial,
+    reference::color_index::ColorIndices,
+    settings::PhongGlobalLighting,
+    shading::PhongShading,
+    toggles::LightingToggles,
 };
 
 /// Which entry of its scene file a spawned entity is (added by

@@ -12,10 +12,15 @@ use bevy::{math::Affine2, mesh::UvChannel, prelude::*};
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    ColorMode, DebugView, LightingToggles, PhongColorSpace, PhongDirectionalLight,
-    PhongGlobalLighting, PhongInterpolation, PhongMaterial, PhongPointLight, PhongShading,
-    PhongSpotLight, PinnedShading, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
-    reference::{color_index::ColorIndices, fog::FogFalloff},
+    light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff},
+    material::PhongMaterial,
+    reference::{
+        PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, color_index::ColorIndices,
+        debug::DebugView, fog::FogFalloff,
+    },
+    settings::{PhongColorSpace, PhongGlobalLighting},
+    shading::{ColorMode, PhongShading, PinnedShading},
+    toggles::LightingToggles,
 };
 
 /// An sRGB colour as written, `(r, g, b)`.

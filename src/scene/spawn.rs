@@ -23,9 +23,13 @@ use super::{
     },
 };
 use crate::{
-    Attenuation, ColorIndexPalette, LightingToggles, PhongDirectionalLight, PhongGlobalLighting,
-    PhongMaterial, PhongPointLight, PhongShading, PhongSpotLight, palette::SCENE_RAMP_STEPS,
+    light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
+    material::PhongMaterial,
+    palette::{ColorIndexPalette, SCENE_RAMP_STEPS},
     reference::color_index::ColorIndices,
+    settings::PhongGlobalLighting,
+    shading::PhongShading,
+    toggles::LightingToggles,
 };
 
 /// A scene file's global settings as the plugin's resources.
@@ -444,7 +448,8 @@ impl PhongSceneInstance {
 }
 
 /// Marks what a [`PhongSceneRoot`] spawned, so that a reload replaces it.
-#[derive(Component, Debug, Clone, Copy)]
+#[derive(Component, Reflect, Debug, Clone, Copy)]
+#[reflect(Component, Debug, Clone)]
 pub struct PhongSceneRootSpawned;
 
 /// Marks the copies of every reloaded scene asset stale (modified, or added

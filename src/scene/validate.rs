@@ -3,7 +3,7 @@
 //! leave the asset folder, and what would exhaust memory or the GPU (the
 //! [`limits`](super::limits)). Light and material values are not rejected
 //! here: they are sanitized, with warnings, where they are used (see
-//! [`crate::tools::sanitize`]).
+//! [`crate::reference::sanitize`]).
 
 use std::path::{Component, Path};
 
@@ -74,7 +74,7 @@ impl PhongScene {
     /// the [`limits`] on tessellation, vertices, objects, lights and image
     /// size, and the palette's length. Each problem is one line of the error. (Light and material
     /// values are sanitized, with warnings, where they are used; see
-    /// [`crate::tools::sanitize`].)
+    /// [`crate::reference::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
         let mut problems = Vec::new();
         let version = self.version.0;

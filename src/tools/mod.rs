@@ -5,15 +5,12 @@
 //! components and resources. What is here serves the crate's own tests and
 //! examples (the `render` CLI, the benchmark, the soak run) and anyone
 //! building such tools: the CPU scan-line renderer and its bridge from a
-//! Bevy world, headless rendering, the layouts of the GPU buffers, the
-//! sanitizer behind the documented fallbacks, the geometry checks and the
+//! Bevy world, headless rendering, the layouts of the GPU buffers and the
 //! plugin's system functions (to run one alone in a test app). It follows
 //! the crate's needs and may change in any release; the CHANGELOG says when.
 
-pub mod checks;
 #[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
 pub mod headless;
-pub mod sanitize;
 pub mod scanline;
 pub mod world_raster;
 
@@ -22,13 +19,14 @@ pub mod world_raster;
 /// flag bits and light kinds, the shadow words, the light grid, and the
 /// bytes of one upload.
 pub mod gpu {
+    pub use crate::limits::MAX_SHADOW_CASTERS;
     pub use crate::render::{
         gather::PhongLightUpload,
         gpu_types::{
             CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
             KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET,
-            LIGHTS_HEADER_BYTES, MAX_SHADOW_CASTERS, VERTEX_SHADOW_SLOTS, debug_view_id, flags,
-            shader_constant_defs, shadow_word,
+            LIGHTS_HEADER_BYTES, VERTEX_SHADOW_SLOTS, debug_view_id, flags, shader_constant_defs,
+            shadow_word,
         },
         light_grid::{LightGrid, LightGridLimits},
     };
@@ -37,7 +35,7 @@ pub mod gpu {
 /// The plugin's systems, to run one alone in a test app (an app orders its
 /// own systems against [`PhongSystems`](crate::PhongSystems) instead).
 pub mod systems {
-    pub use super::checks::warn_degenerate_geometry;
+    pub use crate::material::checks::warn_degenerate_geometry;
     pub use crate::{
         input::apply_key_bindings,
         material::validate::{

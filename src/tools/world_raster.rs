@@ -28,15 +28,19 @@ use bevy::{
 };
 
 use crate::{
-    ColorIndexPalette, ColorMode, PhongGatheredLights, PhongMaterial, PhongShading,
-    reference::visibility::{Cutout, OccluderId, Occluders},
-    reference::{self, fog::Fog},
-    settings::PhongColorSpace,
-    tools::sanitize::Sanitizer,
-    tools::scanline::{
-        RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, RasterTexture,
-        TextureAddress,
+    material::PhongMaterial,
+    palette::ColorIndexPalette,
+    reference::{
+        self,
+        fog::Fog,
+        sanitize::Sanitizer,
+        texture::{RasterTexture, TextureAddress},
+        visibility::{Cutout, OccluderId, Occluders},
     },
+    render::PhongGatheredLights,
+    settings::PhongColorSpace,
+    shading::{ColorMode, PhongShading},
+    tools::scanline::{RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene},
 };
 
 /// Why a world could not be turned into a [`RasterScene`].
@@ -161,7 +165,7 @@ pub fn scene_from_world(
                 AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
             )
             .then(|| material.sanitized_cutoff()),
-            blend: crate::PhongBlend::of(material.alpha_mode),
+            blend: crate::material::PhongBlend::of(material.alpha_mode),
             double_sided: material.double_sided,
             shading: shading.effective_mode(material.shading),
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),

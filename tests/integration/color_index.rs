@@ -318,7 +318,7 @@ fn bad_palette_entries_are_drawn_black_and_reported() {
     let palette = ColorIndexPalette {
         colors: vec![Color::srgb(f32::NAN, 0.5, 0.5), Color::WHITE],
     };
-    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::reference::sanitize::Sanitizer::new();
     let working = palette.working_colors(PhongColorSpace::Display, &mut s);
     assert_close3(working[0], Vec3::new(0.0, 0.5, 0.5), 1e-6);
     assert!(!s.is_clean());
@@ -328,7 +328,7 @@ fn bad_palette_entries_are_drawn_black_and_reported() {
         color_indices: ColorIndices::new(f32::NAN, -1.0, f32::INFINITY),
         ..default()
     };
-    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::reference::sanitize::Sanitizer::new();
     assert_eq!(
         material.sanitized_color_indices(&mut s),
         ColorIndices::default()

@@ -3,6 +3,7 @@
 //! - `reference`: the CPU equation against values worked out by hand.
 //! - `sanitize`: bad input becomes the documented fallback, never NaN.
 //! - `ecs`: key bindings, light gathering and the GPU buffer layout.
+//! - `layers`: the crate's layers hold, read from its sources.
 //! - `light_grid`: the cells list every light that reaches into them.
 //! - `shaders`: the WGSL composed with naga_oil and validated by naga.
 //! - `normals`: vertex normals worked out by hand.
@@ -37,6 +38,7 @@ mod fuzz;
 mod gltf;
 mod gltf_fuzz;
 mod interop;
+mod layers;
 mod light_grid;
 mod morph;
 mod normals;

@@ -236,7 +236,7 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
     let world = r.world_mut();
     let gathered = world.resource::<PhongGatheredLights>().clone();
     let space = case.lighting.color_space;
-    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::reference::sanitize::Sanitizer::new();
     let material = case.material.to_reference(space, &mut s);
     let display = space == PhongColorSpace::Display;
     let mut grid = LightGrid::default();
@@ -259,10 +259,12 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
         },
     });
     // Colour-index mode: the palette as the shader sees it.
-    let palette = case
-        .palette
-        .as_ref()
-        .map(|p| p.working_colors(space, &mut bevy_phong::tools::sanitize::Sanitizer::new()));
+    let palette = case.palette.as_ref().map(|p| {
+        p.working_colors(
+            space,
+            &mut bevy_phong::reference::sanitize::Sanitizer::new(),
+        )
+    });
     // The viewer the case asks for: the eye, or the camera's backward axis.
     let camera =
         Transform::from_translation(case.eye.position).looking_at(case.eye.target, Vec3::Y);
@@ -898,7 +900,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
         let frame = r.render().expect("a frame");
         let world = r.world_mut();
         let gathered = world.resource::<PhongGatheredLights>().clone();
-        let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
+        let mut s = bevy_phong::reference::sanitize::Sanitizer::new();
         let m = material.to_reference(PhongColorSpace::Linear, &mut s);
         let projected = positions.map(|p| project(&eye, p));
         let screen = projected.map(|(s, _)| s);
@@ -1007,7 +1009,7 @@ fn a_fine_sphere_matches_the_reference_within_two_steps() {
     let frame = r.render().expect("a frame");
     let world = r.world_mut();
     let gathered = world.resource::<PhongGatheredLights>().clone();
-    let mut s = bevy_phong::tools::sanitize::Sanitizer::new();
+    let mut s = bevy_phong::reference::sanitize::Sanitizer::new();
     let m = material.to_reference(PhongColorSpace::Linear, &mut s);
     let camera = Transform::from_translation(eye.position).looking_at(eye.target, Vec3::Y);
     let tan_half = (core::f32::consts::FRAC_PI_4 / 2.0).tan();

@@ -26,9 +26,9 @@ use bevy::{
 use bevy_phong::{
     PhongGatheredLights,
     prelude::*,
+    reference::sanitize::Sanitizer,
     reference::{self, ShadedTerms, Texels, TriangleVertex, srgb_to_linear},
     tools::headless::{Frame, HeadlessRenderer},
-    tools::sanitize::Sanitizer,
 };
 
 use crate::parity::{Errors, Eye, HEIGHT, WIDTH, distance_to_segment, project, renderer};

@@ -188,57 +188,104 @@ fn every_public_component_resource_and_asset_is_reflected() {
             ..default()
         }),
         PhongPlugin::default(),
+        bevy_phong::interop::PhongGltfPlugin::default(),
+        bevy_phong::interop::PhongBevyLightsPlugin,
     ));
     app.finish();
     let registry = app.world().resource::<AppTypeRegistry>().read();
-    let has = |type_id: std::any::TypeId, name: &str, data: &dyn Fn(std::any::TypeId) -> bool| {
-        assert!(registry.get(type_id).is_some(), "{name} is not registered");
-        assert!(data(type_id), "{name} lacks its reflect data");
+    // Every public component and resource the sources derive, read from
+    // them (so that a new one cannot be left out of a list), must be in the
+    // registry with its reflect data.
+    let reflected = |data: &dyn Fn(std::any::TypeId) -> bool| -> Vec<String> {
+        registry
+            .iter()
+            .filter(|r| r.type_info().type_path().starts_with("bevy_phong::") && data(r.type_id()))
+            .map(|r| {
+                r.type_info()
+                    .type_path_table()
+                    .ident()
+                    .unwrap_or_default()
+                    .to_string()
+            })
+            .collect()
     };
-    let component = |t| registry.get_type_data::<ReflectComponent>(t).is_some();
-    let resource = |t| registry.get_type_data::<ReflectResource>(t).is_some();
-    use std::any::TypeId;
-    has(
-        TypeId::of::<PhongPointLight>(),
-        "PhongPointLight",
-        &component,
+    let components = reflected(&|t| registry.get_type_data::<ReflectComponent>(t).is_some());
+    let resources = reflected(&|t| registry.get_type_data::<ReflectResource>(t).is_some());
+    let derived = public_derives(&["Component", "Resource"]);
+    assert!(
+        derived.len() >= 15,
+        "read {} derives: {derived:?}",
+        derived.len()
     );
-    has(
-        TypeId::of::<PhongDirectionalLight>(),
-        "PhongDirectionalLight",
-        &component,
+    for (name, derive) in &derived {
+        let found = match derive.as_str() {
+            "Component" => components.contains(name),
+            _ => resources.contains(name),
+        };
+        assert!(
+            found,
+            "the public {derive} {name} is not registered with its reflect data"
+        );
+    }
+    let asset = registry
+        .get(std::any::TypeId::of::<PhongMaterial>())
+        .is_some_and(|r| r.data::<ReflectAsset>().is_some());
+    assert!(
+        asset,
+        "PhongMaterial is not registered as a reflected asset"
     );
-    has(TypeId::of::<PhongSpotLight>(), "PhongSpotLight", &component);
-    has(TypeId::of::<PhongSceneRoot>(), "PhongSceneRoot", &component);
-    has(
-        TypeId::of::<bevy_phong::scene::PhongSceneInstance>(),
-        "PhongSceneInstance",
-        &component,
-    );
-    has(
-        TypeId::of::<PhongGlobalLighting>(),
-        "PhongGlobalLighting",
-        &resource,
-    );
-    has(
-        TypeId::of::<LightingToggles>(),
-        "LightingToggles",
-        &resource,
-    );
-    has(
-        TypeId::of::<PhongKeyBindings>(),
-        "PhongKeyBindings",
-        &resource,
-    );
-    has(TypeId::of::<PhongShading>(), "PhongShading", &resource);
-    has(
-        TypeId::of::<bevy_phong::PhongGatheredLights>(),
-        "PhongGatheredLights",
-        &resource,
-    );
-    has(TypeId::of::<PhongMaterial>(), "PhongMaterial", &|t| {
-        registry.get_type_data::<ReflectAsset>(t).is_some()
-    });
+}
+
+/// The public types of the crate's sources (`pub struct` or `pub enum`,
+/// not `pub(crate)`) that derive one of `derives`, with the derive: read
+/// from `src/`, as a new type would be written.
+fn public_derives(derives: &[&str]) -> Vec<(String, String)> {
+    let mut found = Vec::new();
+    let mut dirs = vec![std::path::PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/src"
+    ))];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            for (i, line) in lines.iter().enumerate() {
+                let line = line.trim();
+                let Some(list) = line.strip_prefix("#[derive(") else {
+                    continue;
+                };
+                let Some(derive) = derives
+                    .iter()
+                    .find(|d| list.split([',', ')', ' ']).any(|w| w == **d))
+                else {
+                    continue;
+                };
+                // The item after the attributes and doc comments.
+                let item = lines[i + 1..]
+                    .iter()
+                    .map(|l| l.trim())
+                    .find(|l| !l.starts_with("#[") && !l.starts_with("///"));
+                let Some(item) = item else { continue };
+                let name = ["pub struct ", "pub enum "]
+                    .iter()
+                    .find_map(|p| item.strip_prefix(p));
+                if let Some(name) = name {
+                    let name: String = name
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    found.push((name, derive.to_string()));
+                }
+            }
+        }
+    }
+    found.sort();
+    found
 }
 
 #[test]

@@ -5,8 +5,8 @@ use bevy::prelude::*;
 use bevy_phong::{
     PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
     prelude::Attenuation,
+    reference::sanitize::Sanitizer,
     reference::{self, LightKind},
-    tools::sanitize::Sanitizer,
 };
 
 const SPACE: PhongColorSpace = PhongColorSpace::Linear;

@@ -446,11 +446,8 @@ mod gpu {
     fn compare(name: &str, text: &str, mode: ShadingMode) -> Option<Report> {
         let mut r = crate::parity::renderer_of_size(WIDTH, HEIGHT)?;
         let scene = PhongScene::from_ron(text).expect("a committed scene is valid");
-        let mut frames = Vec::new();
-        for view in [DebugView::Off, DebugView::Visibility] {
-            frames.push(scene_in_mode(&mut r, &scene, mode, view));
-        }
-        let [(gpu, cpu), (gpu_s, cpu_s)] = <[_; 2]>::try_from(frames).ok()?;
+        let [(gpu, cpu), (gpu_s, cpu_s)] = [DebugView::Off, DebugView::Visibility]
+            .map(|view| scene_in_mode(&mut r, &scene, mode, view));
         let dir = std::env::temp_dir().join("bevy_phong_shadows");
         std::fs::create_dir_all(&dir).ok();
         let label = format!("{name}_{}", mode.label().to_lowercase());

@@ -211,7 +211,7 @@ fn a_scene_that_fails_to_load_is_reported_once_per_error() {
 #[test]
 fn degenerate_meshes_and_transforms_warn_once() {
     use bevy::{asset::RenderAssetUsages, mesh::PrimitiveTopology};
-    use bevy_phong::tools::checks::warn_degenerate_geometry;
+    use bevy_phong::tools::systems::warn_degenerate_geometry;
     counting(|warnings| {
         let mut app = App::new();
         app.add_plugins((MinimalPlugins, AssetPlugin::default(), TransformPlugin))
@@ -290,7 +290,9 @@ fn flat_vertex_normals_on_a_smooth_mesh_warn_once() {
         asset::RenderAssetUsages,
         mesh::{Indices, PrimitiveTopology},
     };
-    use bevy_phong::tools::checks::{faces_off_their_first_normal, warn_degenerate_geometry};
+    use bevy_phong::{
+        normals::faces_off_their_first_normal, tools::systems::warn_degenerate_geometry,
+    };
     use core::f32::consts::FRAC_1_SQRT_2;
     // A quad of two triangles, (0, 1, 2) and (2, 1, 3), both of face normal
     // (b - a) x (c - a) = +z: (1, 0, 0) x (0, 1, 0) and (1, -1, 0) x

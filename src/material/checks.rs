@@ -1,21 +1,5 @@
-//! Degenerate geometry drawn with a [`PhongMaterial`]: what the shader falls
-//! back on, and one warning for each case.
-//!
-//! | input | what is drawn |
-//! |---|---|
-//! | a mesh without vertex normals | Phong and flat shading: the face normal (from the triangle's geometry); Gouraud: the normal is the view direction `V` at each vertex |
-//! | a vertex normal that is NaN or infinite | the view direction `V` there (Gouraud: at that vertex; Phong: across the triangles that share it, whose interpolated normal is not finite) |
-//! | a zero vertex normal (not reported: Bevy's cone gives its tip one on purpose) | Phong: nothing changes, the zero only weights the interpolation (the normal is renormalized); Gouraud: `V` at that vertex |
-//! | a zero-area triangle | nothing (the rasterizer covers no pixel); flat shading of a face whose normal is zero uses `V` |
-//! | a vertex colour with a NaN or infinite component | that component is 1 (a negative one, not reported, is 0): [`usable_vertex_color`](crate::reference::usable_vertex_color) |
-//! | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
-//! | a material with `flat_vertex_normals` on a mesh whose triangles' first vertex has another normal than the face's (a smooth mesh) | flat shading per vertex lights each such face with that vertex's normal, not the face's: use [`normals::with_face_normals`](crate::normals::with_face_normals) |
-//! | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
-//! | a light at a NaN or infinite position | the light is left out ([`crate::tools::sanitize`]) |
-//!
-//! Each case is reported once: per mesh asset (until it changes) for the
-//! mesh's own data, per entity (until its transform changes again) for the
-//! transform.
+//! Degenerate geometry drawn with a [`PhongMaterial`]: one warning for each
+//! case ([`warn_degenerate_geometry`]'s docs list what is drawn instead).
 
 use bevy::{
     ecs::entity::EntityHashSet,
@@ -24,52 +8,7 @@ use bevy::{
     prelude::*,
 };
 
-use crate::PhongMaterial;
-
-/// Two unit normals closer than this (the cosine of about 2.6°) are one.
-const SAME_NORMAL_COSINE: f32 = 0.999;
-
-/// How many triangles of the triangle list `mesh` (indexed or not) have a
-/// first vertex (the one flat interpolation takes its value from) whose
-/// normal is missing or not the triangle's face normal `(b - a) × (c - a)`;
-/// zero-area triangles are left out. `None` where the mesh has no positions
-/// or normals of three floats, or is not a triangle list.
-pub fn faces_off_their_first_normal(mesh: &Mesh) -> Option<usize> {
-    if mesh.primitive_topology() != bevy::mesh::PrimitiveTopology::TriangleList {
-        return None;
-    }
-    let (
-        Some(VertexAttributeValues::Float32x3(positions)),
-        Some(VertexAttributeValues::Float32x3(normals)),
-    ) = (
-        mesh.attribute(Mesh::ATTRIBUTE_POSITION),
-        mesh.attribute(Mesh::ATTRIBUTE_NORMAL),
-    )
-    else {
-        return None;
-    };
-    let corners: Vec<usize> = match mesh.indices() {
-        Some(indices) => indices.iter().collect(),
-        None => (0..positions.len()).collect(),
-    };
-    let at = |i: usize| positions.get(i).map(|p| Vec3::from_array(*p));
-    let off = corners
-        .chunks_exact(3)
-        .filter(|t| {
-            let (Some(a), Some(b), Some(c)) = (at(t[0]), at(t[1]), at(t[2])) else {
-                return false;
-            };
-            let Some(face) = (b - a).cross(c - a).try_normalize() else {
-                return false;
-            };
-            let first = normals
-                .get(t[0])
-                .and_then(|n| Vec3::from_array(*n).try_normalize());
-            first.is_none_or(|n| n.dot(face) < SAME_NORMAL_COSINE)
-        })
-        .count();
-    Some(off)
-}
+use crate::{material::PhongMaterial, normals::faces_off_their_first_normal};
 
 /// What is wrong with a mesh's own data, as lines for a warning (empty when
 /// nothing is): missing or bad normals, missing UVs when `textured`, and
@@ -158,10 +97,28 @@ type DrawnChanged = Or<(
     Changed<GlobalTransform>,
 )>;
 
-/// Logs one warning for each mesh drawn with a [`PhongMaterial`] whose data
-/// is degenerate ([`mesh_problems`]) and for each such entity whose
-/// transform is ([`degenerate_scale`]); see the table in the module docs for
-/// what is drawn instead. It looks only at what changed (an entity's mesh,
+/// Degenerate geometry drawn with a [`PhongMaterial`]: what the shader falls
+/// back on, and one warning for each case.
+///
+/// | input | what is drawn |
+/// |---|---|
+/// | a mesh without vertex normals | Phong and flat shading: the face normal (from the triangle's geometry); Gouraud: the normal is the view direction `V` at each vertex |
+/// | a vertex normal that is NaN or infinite | the view direction `V` there (Gouraud: at that vertex; Phong: across the triangles that share it, whose interpolated normal is not finite) |
+/// | a zero vertex normal (not reported: Bevy's cone gives its tip one on purpose) | Phong: nothing changes, the zero only weights the interpolation (the normal is renormalized); Gouraud: `V` at that vertex |
+/// | a zero-area triangle | nothing (the rasterizer covers no pixel); flat shading of a face whose normal is zero uses `V` |
+/// | a vertex colour with a NaN or infinite component | that component is 1 (a negative one, not reported, is 0): [`usable_vertex_color`](crate::reference::usable_vertex_color) |
+/// | a textured material on a mesh without UVs | the texture is not sampled: a texel of 1 (the material's own colours) |
+/// | a material with `flat_vertex_normals` on a mesh whose triangles' first vertex has another normal than the face's (a smooth mesh) | flat shading per vertex lights each such face with that vertex's normal, not the face's: use [`normals::with_face_normals`](crate::normals::with_face_normals) |
+/// | a zero, NaN or infinite scale in the entity's `GlobalTransform` | a zero scale draws nothing; a non-finite transform draws nothing (its vertices are not finite, the rasterizer drops them) |
+/// | a light at a NaN or infinite position | the light is left out ([`crate::reference::sanitize`]) |
+///
+/// Each case is reported once: per mesh asset (until it changes) for the
+/// mesh's own data, per entity (until its transform changes again) for the
+/// transform.
+///
+/// This system logs one warning for each mesh drawn with a [`PhongMaterial`]
+/// whose data is degenerate and for each such entity whose transform is (the
+/// table above says what is drawn instead). It looks only at what changed (an entity's mesh,
 /// material or transform; on a mesh asset's change, the entities drawing
 /// that mesh), so a still scene costs nothing, and it forgets the entities
 /// that are no longer drawn with a [`PhongMaterial`].
