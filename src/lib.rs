@@ -398,6 +398,9 @@ impl PhongPlugin {
                         material::resolve_phong_material_keys
                             .in_set(RenderSystems::PrepareAssets)
                             .after(prepare_erased_assets::<MeshMaterial3d<PhongMaterial>>),
+                        render::tag_directional_stand_ins
+                            .in_set(RenderSystems::CreateViews)
+                            .before(bevy::pbr::prepare_lights),
                         (render::write_phong_light_upload, render::write_shadow_words)
                             .chain()
                             .in_set(RenderSystems::PrepareResources),

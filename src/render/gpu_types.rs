@@ -42,7 +42,8 @@ pub mod flags {
 pub mod shadow_word {
     /// The light's index in Bevy's clustered lights (its stand-in's, or the
     /// Bevy light's own): the `light_id` of `bevy_pbr::shadows`'s
-    /// `fetch_point_shadow` and `fetch_spot_shadow`.
+    /// `fetch_point_shadow` and `fetch_spot_shadow`; for a directional
+    /// light, its stand-in's tag (0: its own Bevy light).
     pub const INDEX_MASK: u32 = 0xffff;
     /// Where the caster slot plus one (0: none) starts, 5 bits: the light's
     /// place in the header's caster table ([`MAX_SHADOW_CASTERS`](crate::tools::gpu::MAX_SHADOW_CASTERS)),
@@ -57,7 +58,10 @@ pub mod shadow_word {
     /// A spot light's map: `fetch_spot_shadow`.
     pub const SOURCE_SPOT: u32 = 2;
     /// A directional light's cascades: the shader finds the Bevy directional
-    /// light of the same direction with shadows in the view's lights.
+    /// light in the view's lights by the index bits, its stand-in's tag
+    /// (`sun_disk_intensity` = minus the tag), or where they are 0 (a
+    /// bridged Bevy light, the user's own) as the untagged one with shadows
+    /// that shines the same way.
     pub const SOURCE_DIRECTIONAL: u32 = 3;
     /// Where the vertex-lighting slot plus one (0: none) starts, 3 bits.
     pub const SLOT_SHIFT: u32 = 28;

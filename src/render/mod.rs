@@ -33,7 +33,9 @@ pub(crate) use gpu_types::{
     GpuPhongMaterial, VERTEX_SHADOW_SLOTS, debug_view_id, shader_constant_defs,
 };
 pub(crate) use palette::{palette_buffer, upload_phong_palette};
-pub(crate) use shadow_sources::{ShadowSources, extract_shadow_sources, write_shadow_words};
+pub(crate) use shadow_sources::{
+    ShadowSources, extract_shadow_sources, tag_directional_stand_ins, write_shadow_words,
+};
 pub use shared_buffers::{
     GUARANTEED_STORAGE_BINDING_BYTES, UNIFORM_LIGHTS_BYTES, max_lights_within,
 };

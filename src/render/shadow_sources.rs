@@ -7,12 +7,18 @@
 //! (`GlobalClusterableObjectMeta::entity_to_index`, refilled every frame by
 //! Bevy's `prepare_lights`), the same in every view. Directional lights are
 //! listed per view, filtered by render layers, so no index fits every view:
-//! the shader finds the Bevy directional light with shadows that shines the
-//! same way (`phong_shadows.wgsl`).
+//! the render world tags each directional stand-in (its extracted
+//! `sun_disk_intensity`, set to minus its tag: a stand-in's colour is zero,
+//! and Bevy's sun disk skips a negative intensity, so no picture changes)
+//! and writes the tag into the Phong light's word, and the shader looks the
+//! tag up among the view's directional lights (`phong_shadows.wgsl`). A
+//! Bevy directional light bridged into a Phong light is the app's own, not
+//! tagged: the shader takes the view's untagged light with shadows that
+//! shines the same way.
 
 use bevy::{
     light::{DirectionalLight, PointLight, SpotLight},
-    pbr::GlobalClusterableObjectMeta,
+    pbr::{ExtractedDirectionalLight, GlobalClusterableObjectMeta},
     prelude::*,
     render::{
         Extract, render_asset::RenderAssets, renderer::RenderQueue, storage::GpuShaderBuffer,
@@ -38,6 +44,14 @@ struct Source {
     slot: Option<u32>,
     /// Which of Bevy's lights renders its maps, and what kind it is.
     bevy: Option<(Entity, u32)>,
+    /// That Bevy light is the Phong light's stand-in (not its own).
+    stand_in: bool,
+}
+
+/// The tag of the directional stand-in of the `order`-th shadow source
+/// (the index bits of its light's [`shadow_word`]): 1 and up; 0 is none.
+fn directional_tag(order: usize) -> u32 {
+    order as u32 + 1
 }
 
 /// The render world's shadow sources of the frame, the words last written
@@ -75,10 +89,10 @@ pub(crate) fn extract_shadow_sources(
     sources.sources.clear();
     for (order, &light) in gathered.casters().iter().enumerate() {
         let entity = gathered.entities()[light as usize];
-        let source = stand_ins
+        let stand_in = stand_ins
             .as_ref()
-            .and_then(|map| map.0.get(&entity).copied())
-            .unwrap_or(entity);
+            .and_then(|map| map.0.get(&entity).copied());
+        let source = stand_in.unwrap_or(entity);
         let bevy = bevy_lights
             .get(source)
             .ok()
@@ -98,13 +112,36 @@ pub(crate) fn extract_shadow_sources(
             light,
             slot: (order < super::VERTEX_SHADOW_SLOTS).then_some(order as u32),
             bevy,
+            stand_in: stand_in.is_some(),
         });
+    }
+}
+
+/// Tags the extracted light of each directional stand-in with its source's
+/// [`directional_tag`]: `sun_disk_intensity` is minus the tag (see the
+/// module docs), so that the fragment stage finds the stand-in among the
+/// view's directional lights whatever else shines the same way.
+///
+/// Runs in the render world's `CreateViews` step, before Bevy's
+/// `prepare_lights` writes the view's directional lights.
+pub(crate) fn tag_directional_stand_ins(
+    sources: Res<ShadowSources>,
+    mut lights: Query<&mut ExtractedDirectionalLight>,
+) {
+    for (order, source) in sources.sources.iter().enumerate() {
+        if let (true, Some((entity, shadow_word::SOURCE_DIRECTIONAL))) =
+            (source.stand_in, source.bevy)
+            && let Ok(mut light) = lights.get_mut(entity)
+        {
+            light.sun_disk_intensity = -(directional_tag(order) as f32);
+        }
     }
 }
 
 /// Writes each shadow-casting light's [`shadow_word`] into the light buffer
 /// where it changed, or everywhere after the buffer was rewritten: Bevy's
-/// index of its light this frame (point and spot), or "directional", or
+/// index of its light this frame (point and spot), or "directional" and its
+/// stand-in's tag, or
 /// "no map" where Bevy has none for it (not extracted, hidden), and its
 /// caster slot; and the header's caster table, the lights with a map
 /// ordered by kind (cube maps, spot maps, cascades) so that the fragment
@@ -131,9 +168,16 @@ pub(crate) fn write_shadow_words(
         written_table,
     } = &mut *sources;
     current.clear();
-    current.extend(sources.iter().map(|s| {
+    current.extend(sources.iter().enumerate().map(|(order, s)| {
         let (kind, index) = match s.bevy {
-            Some((_, shadow_word::SOURCE_DIRECTIONAL)) => (shadow_word::SOURCE_DIRECTIONAL, 0),
+            Some((_, shadow_word::SOURCE_DIRECTIONAL)) => (
+                shadow_word::SOURCE_DIRECTIONAL,
+                if s.stand_in {
+                    directional_tag(order)
+                } else {
+                    0
+                },
+            ),
             Some((entity, kind)) => clustered
                 .entity_to_index
                 .get(&entity)

@@ -68,7 +68,23 @@ pub(crate) fn both_of(
     width: u32,
     height: u32,
 ) -> (Frame, Frame) {
+    both_of_after(r, scene, width, height, None)
+}
+
+/// [`both_of`], where `between` (if any) changes the world after a first
+/// frame of the scene, and the frame after it is the GPU's.
+pub(crate) fn both_of_after(
+    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    scene: &PhongScene,
+    width: u32,
+    height: u32,
+    between: Option<fn(&mut World)>,
+) -> (Frame, Frame) {
     let (root, camera) = spawn_with_camera(r, scene, width, height);
+    if let Some(between) = between {
+        r.render().expect("a first frame");
+        between(r.world_mut());
+    }
     let gpu = r.render().expect("a frame");
     let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
     let cpu = Frame::from(render(&raster, 2));

@@ -356,9 +356,10 @@ mod gpu {
     //! The GPU's shadow maps against the CPU renderer's shadow rays, on the
     //! committed shadow scenes and the room, in every mode.
 
+    use bevy::prelude::*;
     use bevy_phong::{DebugView, ShadingMode, scene::PhongScene, tools::headless::Frame};
 
-    use crate::raster::both_of;
+    use crate::raster::{both_of, both_of_after};
 
     const WIDTH: u32 = 320;
     const HEIGHT: u32 = 180;
@@ -442,12 +443,18 @@ mod gpu {
     }
 
     /// Renders `text` in `mode` with shadows on the GPU and the CPU, the
-    /// picture and the visibility view, and compares them outside the band.
-    fn compare(name: &str, text: &str, mode: ShadingMode) -> Option<Report> {
+    /// picture and the visibility view, and compares them outside the band;
+    /// `between` (if any) changes the world after a first frame of each.
+    fn compare(
+        name: &str,
+        text: &str,
+        mode: ShadingMode,
+        between: Option<fn(&mut World)>,
+    ) -> Option<Report> {
         let mut r = crate::parity::renderer_of_size(WIDTH, HEIGHT)?;
         let scene = PhongScene::from_ron(text).expect("a committed scene is valid");
         let [(gpu, cpu), (gpu_s, cpu_s)] = [DebugView::Off, DebugView::Visibility]
-            .map(|view| scene_in_mode(&mut r, &scene, mode, view));
+            .map(|view| scene_in_mode(&mut r, &scene, mode, view, between));
         let dir = std::env::temp_dir().join("bevy_phong_shadows");
         std::fs::create_dir_all(&dir).ok();
         let label = format!("{name}_{}", mode.label().to_lowercase());
@@ -490,11 +497,12 @@ mod gpu {
         scene: &PhongScene,
         mode: ShadingMode,
         view: DebugView,
+        between: Option<fn(&mut World)>,
     ) -> (Frame, Frame) {
         let mut scene = scene.clone();
         scene.shading.mode = Some(mode);
         scene.shading.debug_view = view;
-        both_of(r, &scene, WIDTH, HEIGHT)
+        both_of_after(r, &scene, WIDTH, HEIGHT, between)
     }
 
     /// The shadow scenes and the room.
@@ -523,11 +531,73 @@ mod gpu {
         let mut failures = Vec::new();
         for (name, text) in SCENES {
             for mode in ShadingMode::ALL {
-                let Some(report) = compare(name, text, mode) else {
+                let Some(report) = compare(name, text, mode, None) else {
                     return;
                 };
                 report.check(&format!("{name}, {}", mode.label()), &mut failures);
             }
+        }
+        assert!(failures.is_empty(), "{failures:#?}");
+    }
+
+    #[test]
+    fn a_bevy_sun_shining_the_same_way_leaves_the_phong_sun_its_own_maps() {
+        // The directional scene's sun casts through its stand-in. Beside it,
+        // an app's own Bevy `DirectionalLight` with shadows, 0.3° off the
+        // sun's direction (cos 0.3° = 0.999986, over the 0.9999 within which
+        // the shader once took two lights for one), with one cascade that
+        // ends 0.05 units in front of the camera: its map covers none of the
+        // scene, and a fragment that sampled it would be lit everywhere
+        // (past the last cascade `fetch_directional_shadow` gives 1). It is
+        // spawned after a first frame, once the stand-in is in the render
+        // world, so that Bevy lists it first (among lights with shadows
+        // Bevy sorts by entity, and of two render entities the later comes
+        // first: `Entity::to_bits` holds the index inverted): the direction
+        // match took it then (tried). It lights no Phong material (those
+        // read the Phong lights), so the picture must still be the sun's,
+        // shadows and all: GPU = CPU.
+        #[derive(Component)]
+        struct AppSun;
+        fn own_sun(world: &mut World) {
+            use bevy::light::{CascadeShadowConfigBuilder, DirectionalLight};
+            let old: Vec<Entity> = world
+                .query_filtered::<Entity, With<AppSun>>()
+                .iter(world)
+                .collect();
+            for entity in old {
+                world.despawn(entity);
+            }
+            let sun = Vec3::new(-0.5, -1.0, -0.35).normalize();
+            let axis = sun.any_orthonormal_vector();
+            let direction = Quat::from_axis_angle(axis, 0.3_f32.to_radians()) * sun;
+            assert!(direction.dot(sun) > 0.9999 && direction.dot(sun) < 0.99999);
+            world.spawn((
+                AppSun,
+                DirectionalLight {
+                    shadow_maps_enabled: true,
+                    illuminance: 10_000.0,
+                    ..default()
+                },
+                Transform::default().looking_to(direction, Vec3::Y),
+                CascadeShadowConfigBuilder {
+                    num_cascades: 1,
+                    minimum_distance: 0.01,
+                    maximum_distance: 0.05,
+                    first_cascade_far_bound: 0.05,
+                    overlap_proportion: 0.2,
+                }
+                .build(),
+            ));
+        }
+        let mut failures = Vec::new();
+        for mode in [ShadingMode::Phong, ShadingMode::Gouraud] {
+            let Some(report) = compare("beside_own_sun", SCENES[2].1, mode, Some(own_sun)) else {
+                return;
+            };
+            report.check(
+                &format!("beside an app's sun, {}", mode.label()),
+                &mut failures,
+            );
         }
         assert!(failures.is_empty(), "{failures:#?}");
     }
@@ -656,7 +726,7 @@ mod gpu {
         let mut failures = Vec::new();
         for (name, lights) in [("100 bulbs", bulbs), ("40 suns", suns), ("40 spots", spots)] {
             let text = under(&lights);
-            let Some(report) = compare(name, &text, ShadingMode::Phong) else {
+            let Some(report) = compare(name, &text, ShadingMode::Phong, None) else {
                 return;
             };
             report.check(name, &mut failures);

@@ -83,7 +83,8 @@ fn receives_shadows(instance_index: u32) -> bool {
 }
 
 // Two unit directions this close (the cosine of about 0.8°) are the same
-// light's: how a directional light finds its stand-in among the view's.
+// light's: how a Phong light bridged from a Bevy directional light (no
+// stand-in, no tag) finds that light among the view's.
 const SAME_DIRECTION: f32 = 0.9999;
 
 #ifdef PHONG_SHADOWS
@@ -93,16 +94,25 @@ fn caster_light(slot: u32) -> u32 {
     return lights.caster_lights[slot / 4u][slot % 4u];
 }
 
-// Bevy's index, among the view's directional lights, of the one with
-// shadows that shines as `light` does; the view's count where none does.
+// Bevy's index, among the view's directional lights with shadows, of the
+// one that renders `light`'s maps: its stand-in, whose sun-disk intensity
+// the render world set to minus the tag in the light's shadow word
+// (`shadow_sources.rs`); with no tag (a bridged Bevy light), the untagged
+// one that shines as `light` does. The view's count where none does.
 fn bevy_directional(light: PhongLight) -> u32 {
+    let tag = light.shadow & SHADOW_INDEX_MASK;
     let to_light = -light.direction;
     let count = view_bindings::lights.n_directional_lights;
     var found = count;
     for (var i = 0u; i < count; i += 1u) {
         let d = &view_bindings::lights.directional_lights[i];
-        if found == count && ((*d).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u
-            && dot((*d).direction_to_light, to_light) > SAME_DIRECTION {
+        let tagged = (*d).sun_disk_intensity < 0.0;
+        let same = select(
+            !tagged && dot((*d).direction_to_light, to_light) > SAME_DIRECTION,
+            (*d).sun_disk_intensity == -f32(tag),
+            tag != 0u
+        );
+        if found == count && ((*d).flags & DIRECTIONAL_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u && same {
             found = i;
         }
     }
