@@ -12,7 +12,7 @@ use std::hint::black_box;
 
 use bevy::math::Vec3;
 use bevy_phong::reference::{
-    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Toggles, shade,
+    Light, LightKind, Lighting, SpecularModel, SurfaceMaterial, SurfacePoint, Toggles, shade,
 };
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
@@ -42,9 +42,9 @@ fn lights(count: usize) -> Vec<Light> {
 }
 
 fn bench(c: &mut Criterion) {
-    let material = Material {
+    let material = SurfaceMaterial {
         specular_model: SpecularModel::Phong,
-        ..Material::default()
+        ..SurfaceMaterial::default()
     };
     let lighting = Lighting {
         global_ambient: Vec3::splat(0.1),

@@ -105,12 +105,12 @@ use bevy_phong::{
     normals::with_face_normals,
     prelude::*,
     reference::Light,
-    tools::headless::HeadlessRenderer,
     tools::{
         gpu::{LightGrid, LightGridLimits, PhongLightUpload},
         systems::upload_phong_lights,
     },
 };
+use bevy_phong_scanline::headless::HeadlessRenderer;
 
 /// What one run draws.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

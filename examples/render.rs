@@ -18,7 +18,7 @@
 //!
 //! - `--renderer gpu` (default) draws with the GPU (a Vulkan adapter: Mesa's
 //!   `mesa-vulkan-drivers` will do); `--renderer cpu` with
-//!   `bevy_phong::tools::scanline`, which needs no GPU at all.
+//!   `bevy_phong_scanline::scanline`, which needs no GPU at all.
 //! - `--compare DIR` draws both and writes `gpu.png`, `cpu.png` and a heat
 //!   map of their difference, `diff.png` (black equal, blue 1/255, yellow 2
 //!   or 3, red more), and prints `max N/255, P % of pixels within 1/255, K
@@ -66,9 +66,11 @@ use bevy_phong::{
     interop::PhongGltfPlugin,
     prelude::*,
     scene::{PhongScene, SceneError},
-    tools::headless::{self, Frame, HeadlessRenderer},
-    tools::scanline as raster,
-    tools::world_raster::scene_from_world,
+};
+use bevy_phong_scanline::{
+    headless::{self, Frame, HeadlessRenderer},
+    scanline as raster,
+    world_raster::scene_from_world,
 };
 
 const USAGE: &str =

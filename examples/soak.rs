@@ -61,11 +61,8 @@ use bevy::{
     prelude::*,
     render::{Render, RenderApp, render_resource::PipelineCache},
 };
-use bevy_phong::{
-    interop::PhongGltfPlugin,
-    prelude::*,
-    tools::headless::{self, HeadlessRenderer},
-};
+use bevy_phong::{interop::PhongGltfPlugin, prelude::*};
+use bevy_phong_scanline::headless::{self, HeadlessRenderer};
 
 /// The bytes Rust code holds on the heap (this app's, Bevy's, wgpu's):
 /// what the process holds apart from the driver's own allocations (on

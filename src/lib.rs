@@ -31,11 +31,14 @@
 //! 7. The plugins ([`PhongPlugin`], [`PhongLightingPlugin`]); `gizmos` (crate
 //!    feature `gizmos`), the lights drawn with Bevy's gizmos; and [`tools`] —
 //!    not the plugin's API, but what the crate's tools and tests are built
-//!    on: [`tools::scanline`], the lecture's scan-line algorithm as a CPU
-//!    renderer, and [`tools::world_raster`], the same on a Bevy world;
-//!    `tools::headless` (crate feature `headless`), rendering to an image
-//!    without a window; the GPU layouts ([`tools::gpu`]) and the systems
+//!    on: the GPU layouts ([`tools::gpu`]) and the systems
 //!    ([`tools::systems`]).
+//!
+//! Beside the plugin, in its workspace, the crate `bevy_phong_scanline`
+//! holds the lecture's scan-line algorithm as a CPU renderer (`scanline`),
+//! the same on a Bevy world (`world_raster`) and rendering to an image
+//! without a window (`headless`): the plugin's tests, its `render` CLI, its
+//! benchmark and its room are built on it.
 
 #[cfg(feature = "gizmos")]
 pub mod gizmos;

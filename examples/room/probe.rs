@@ -13,7 +13,7 @@ use bevy::{
     render::view::screenshot::{Screenshot, ScreenshotCaptured},
     window::PrimaryWindow,
 };
-use bevy_phong::tools::world_raster::trace_pixel;
+use bevy_phong_scanline::world_raster::trace_pixel;
 
 use crate::{camera::FlyCamera, overlay::Overlay};
 

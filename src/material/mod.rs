@@ -242,8 +242,12 @@ impl PhongMaterial {
     }
 
     /// The sanitized reflectivities in `space`, as the CPU reference takes them.
-    pub fn to_reference(&self, space: PhongColorSpace, s: &mut Sanitizer) -> reference::Material {
-        reference::Material {
+    pub fn to_reference(
+        &self,
+        space: PhongColorSpace,
+        s: &mut Sanitizer,
+    ) -> reference::SurfaceMaterial {
+        reference::SurfaceMaterial {
             ambient: s.color("ambient", space.rgb(self.ambient)),
             diffuse: s.color("diffuse", space.rgb(self.diffuse)),
             specular: s.color("specular", space.rgb(self.specular)),

@@ -36,7 +36,9 @@ use bevy::math::Vec3;
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
 
-use super::{Light, Lighting, Material, SurfacePoint, Viewer, light_contribution, shading_normal};
+use super::{
+    Light, Lighting, SurfaceMaterial, SurfacePoint, Viewer, light_contribution, shading_normal,
+};
 
 /// OpenGL's luminance weights of red, green and blue for colour-index
 /// lighting.
@@ -106,7 +108,7 @@ pub struct IndexSums {
 /// `d` and `s` at `point` seen from `eye`, with the material's shininess and
 /// specular model, the lighting's two-sided setting and toggles.
 pub fn index_sums(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -145,7 +147,7 @@ pub fn index_sums(
 
 /// The lit colour index at `point` (before rounding to a palette entry).
 pub fn color_index(
-    material: &Material,
+    material: &SurfaceMaterial,
     indices: ColorIndices,
     lights: &[Light],
     lighting: &Lighting,

@@ -31,8 +31,8 @@ use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
 
 use super::{
-    Light, LightKind, Lighting, Material, SurfacePoint, Viewer, light_arrival, shading_normal,
-    specular_factor,
+    Light, LightKind, Lighting, SurfaceMaterial, SurfacePoint, Viewer, light_arrival,
+    shading_normal, specular_factor,
 };
 
 /// What the picture shows: the lit scene, or one quantity of the equation.
@@ -117,7 +117,7 @@ pub struct DebugSums {
 /// The shading normal and the [`DebugSums`] at `point` seen from `eye`, with
 /// the material's shininess and specular model.
 pub fn debug_sums(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -185,7 +185,7 @@ pub fn mean_visibility(
 #[allow(clippy::too_many_arguments)]
 pub fn debug_color(
     view: DebugView,
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,

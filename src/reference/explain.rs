@@ -8,7 +8,7 @@ use core::fmt;
 use bevy::math::Vec3;
 
 use super::{
-    Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Viewer, arrival,
+    Light, LightKind, Lighting, SpecularModel, SurfaceMaterial, SurfacePoint, Viewer, arrival,
     light_contribution, normalize_or, shade, shading_normal, specular_factor,
 };
 
@@ -75,7 +75,7 @@ pub struct Explanation {
 /// The equation at `point` seen from `eye`, term by term (`texel` multiplies
 /// `K_A` and `K_D`).
 pub fn explain(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -146,8 +146,9 @@ pub fn explain(
     }
 }
 
-/// `(r, g, b)` with three decimals.
-pub(crate) struct Rgb(pub Vec3);
+/// A vector displayed as `(r, g, b)` with three decimals, as the traces
+/// print colours and directions.
+pub struct Rgb(pub Vec3);
 
 impl fmt::Display for Rgb {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

@@ -40,6 +40,7 @@ pub mod visibility;
 
 pub use modes::{PhongInterpolation, ShadingMode};
 
+use bevy::color::Srgba;
 use bevy::math::{Vec2, Vec3};
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 use serde::{Deserialize, Serialize};
@@ -196,7 +197,7 @@ impl Default for Light {
 /// Surface reflectivities of a material, in the working colour space.
 #[derive(Debug, Clone, Copy, PartialEq, Reflect)]
 #[reflect(Debug, Clone, PartialEq, Default)]
-pub struct Material {
+pub struct SurfaceMaterial {
     /// `K_A`, ambient reflectivity.
     pub ambient: Vec3,
     /// `K_D`, diffuse reflectivity.
@@ -211,7 +212,7 @@ pub struct Material {
     pub specular_model: SpecularModel,
 }
 
-impl Default for Material {
+impl Default for SurfaceMaterial {
     /// Grey, matte-ish: `K_A = K_D = 0.8`, `K_S = 0.5`, `n = 32`, no emission.
     fn default() -> Self {
         Self {
@@ -565,7 +566,7 @@ pub fn shading_normal(point: &SurfacePoint, v: Vec3, two_sided: bool) -> Vec3 {
 ///
 /// `texel` multiplies `K_A` and `K_D` (pass `Vec3::ONE` for an untextured material).
 pub fn shade(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -577,7 +578,7 @@ pub fn shade(
 
 /// [`shade`] before the final clamp to `[0, 1]`.
 pub fn shade_unclamped(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -706,7 +707,7 @@ impl ShadedTerms {
 
 /// [`shade`] with every texture map's texel at the point, clamped.
 pub fn shade_mapped(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -735,7 +736,7 @@ pub fn mapped_normal(n: Vec3, tangent: bevy::math::Vec4, texel: Vec3) -> Vec3 {
 /// The equation's terms at `point`, seen from `eye` (untextured: a texel
 /// multiplies [`ShadedTerms::ambient_diffuse`] afterwards).
 pub fn shade_terms(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     point: &SurfacePoint,
@@ -782,29 +783,15 @@ pub fn shade_terms(
     terms
 }
 
-/// The sRGB transfer function, linear → encoded, per channel (IEC 61966-2-1).
-pub fn linear_to_srgb(linear: f32) -> f32 {
-    if linear <= 0.003_130_8 {
-        linear * 12.92
-    } else {
-        1.055 * linear.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// The sRGB transfer function, encoded → linear, per channel (IEC 61966-2-1).
-pub fn srgb_to_linear(encoded: f32) -> f32 {
-    if encoded <= 0.040_45 {
-        encoded / 12.92
-    } else {
-        ((encoded + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 /// The 8-bit value written for a channel intensity `i` (already clamped to
 /// `[0, 1]`) on an sRGB target: `round(255 * i)` when the equation works on
 /// display values, `round(255 * srgb(i))` when it works on linear values.
 pub fn output_byte(i: f32, display_space: bool) -> u8 {
-    let encoded = if display_space { i } else { linear_to_srgb(i) };
+    let encoded = if display_space {
+        i
+    } else {
+        Srgba::gamma_function_inverse(i)
+    };
     (encoded.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
@@ -822,7 +809,7 @@ pub struct TriangleVertex {
 /// Gouraud shading, step one: the equation at each vertex with its own normal
 /// (clamped, as the vertex stage computes it).
 pub fn gouraud_vertex_colors(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
@@ -853,7 +840,7 @@ pub fn face_normal(vertices: &[TriangleVertex; 3]) -> Vec3 {
 /// colour). Step two, per pixel: the parts interpolated, each multiplied by
 /// its map's texel, the sum clamped ([`gouraud_textured_color`]).
 pub fn gouraud_textured_vertex_terms(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
@@ -883,7 +870,7 @@ pub fn gouraud_textured_color(interpolated: ShadedTerms, texels: Texels) -> Vec3
 /// the first (provoking) vertex, as the shader does; `texels` are the maps'
 /// at the pixel ([`Texels::NONE`] untextured).
 pub fn flat_color(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],

@@ -1,6 +1,6 @@
 //! Where the equation is evaluated (flat, Gouraud, Phong) and how vertex
 //! values are interpolated: what the shader specializes on, and what the CPU
-//! renderer ([`scanline`](crate::tools::scanline)) does the same way.
+//! renderer (`bevy_phong_scanline::scanline`) does the same way.
 
 use bevy::reflect::{Reflect, std_traits::ReflectDefault};
 

@@ -26,7 +26,7 @@ use std::sync::Arc;
 use bevy::math::{Vec2, Vec3};
 
 use super::{
-    Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer,
+    Light, LightKind, Lighting, ShadedTerms, SurfaceMaterial, SurfacePoint, Toggles, Viewer,
     light_arrival, shading_normal, specular_factor,
 };
 use crate::reference::texture::RasterTexture;
@@ -76,7 +76,7 @@ impl Cutout {
 
 /// Whether a light reaches a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Visibility {
+pub enum ShadowRay {
     /// Nothing is in the way: `S = 1`.
     Lit,
     /// The nearest triangle in the way, at `distance` from the ray's start:
@@ -89,7 +89,7 @@ pub enum Visibility {
     },
 }
 
-impl Visibility {
+impl ShadowRay {
     /// `S`: 1 lit, 0 shadowed.
     pub fn factor(&self) -> f32 {
         match self {
@@ -246,7 +246,7 @@ impl Occluders {
     /// Whether `light` reaches `position` on a face with geometric normal
     /// `face_normal` (either orientation; the ray leaves on the light's
     /// side), and if not, what blocks it (see the module docs).
-    pub fn visibility(&self, light: &Light, position: Vec3, face_normal: Vec3) -> Visibility {
+    pub fn visibility(&self, light: &Light, position: Vec3, face_normal: Vec3) -> ShadowRay {
         let towards = match light.kind {
             LightKind::Directional => -light.direction,
             LightKind::Point | LightKind::Spot => light.position - position,
@@ -263,14 +263,14 @@ impl Occluders {
                 let to_light = light.position - origin;
                 let length = to_light.length();
                 if length <= SHADOW_RAY_OFFSET {
-                    return Visibility::Lit;
+                    return ShadowRay::Lit;
                 }
                 (to_light, 1.0 - SHADOW_RAY_OFFSET / length)
             }
         };
         match self.nearest_hit(origin, direction, max_t) {
-            None => Visibility::Lit,
-            Some((t, occluder)) => Visibility::Shadowed {
+            None => ShadowRay::Lit,
+            Some((t, occluder)) => ShadowRay::Shadowed {
                 occluder,
                 distance: t * direction.length(),
             },
@@ -439,7 +439,7 @@ pub struct SlotFactors {
 /// The [`SlotFactors`] of `slots` (indices into `lights`) at `point` seen
 /// from `eye`, with the material's shininess and specular model.
 pub fn slot_factors(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     slots: &[usize],
@@ -467,7 +467,7 @@ pub fn slot_factors(
 /// and their visibilities `s` there: `K_D I_d f_d S` (diffuse part) and
 /// `K_S I_s f_s S` (specular part), gated by the term toggles.
 pub fn slot_terms(
-    material: &Material,
+    material: &SurfaceMaterial,
     lights: &[Light],
     toggles: &Toggles,
     slots: &[usize],

@@ -236,8 +236,8 @@ impl GpuPhongMaterial {
     /// The uniform of a material given in both spaces (the shininess is the
     /// same in both), its alpha and alpha cut-off.
     pub fn new(
-        linear: &reference::Material,
-        display: &reference::Material,
+        linear: &reference::SurfaceMaterial,
+        display: &reference::SurfaceMaterial,
         alpha: f32,
         alpha_cutoff: f32,
     ) -> Self {

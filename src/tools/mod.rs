@@ -4,15 +4,11 @@
 //! against [`PhongSystems`](crate::PhongSystems), and reads and writes the
 //! components and resources. What is here serves the crate's own tests and
 //! examples (the `render` CLI, the benchmark, the soak run) and anyone
-//! building such tools: the CPU scan-line renderer and its bridge from a
-//! Bevy world, headless rendering, the layouts of the GPU buffers and the
-//! plugin's system functions (to run one alone in a test app). It follows
-//! the crate's needs and may change in any release; the CHANGELOG says when.
-
-#[cfg(all(feature = "headless", not(target_arch = "wasm32")))]
-pub mod headless;
-pub mod scanline;
-pub mod world_raster;
+//! building such tools: the layouts of the GPU buffers and the plugin's
+//! system functions (to run one alone in a test app). The CPU scan-line
+//! renderer, its bridge from a Bevy world and headless rendering are a crate
+//! of their own, `bevy_phong_scanline` (in this workspace). It follows the
+//! crate's needs and may change in any release; the CHANGELOG says when.
 
 /// The GPU side's layouts, as the WGSL declares them: the buffers' Rust
 /// mirrors (checked against the shader through naga in the tests), the

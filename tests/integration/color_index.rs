@@ -7,7 +7,7 @@ use bevy_phong::{
     ColorIndexPalette, ColorMode, PhongColorSpace, PhongMaterial, PhongScene,
     palette::{GREY_RAMP_LEN, PALETTE_CAPACITY},
     reference::{
-        Light, LightKind, Lighting, Material, SpecularModel, SurfacePoint, Toggles, Viewer,
+        Light, LightKind, Lighting, SpecularModel, SurfaceMaterial, SurfacePoint, Toggles, Viewer,
         color_index::{
             ColorIndices, IndexSums, color_index, index_sums, luminance, palette_color,
             palette_entry,
@@ -31,8 +31,8 @@ fn sun(l: Vec3, diffuse: Vec3, specular: Vec3) -> Light {
     }
 }
 
-fn blinn(shininess: f32) -> Material {
-    Material {
+fn blinn(shininess: f32) -> SurfaceMaterial {
+    SurfaceMaterial {
         shininess,
         specular_model: SpecularModel::Blinn,
         ..Default::default()
@@ -137,7 +137,7 @@ fn the_textbook_specular_model_and_attenuation_count_too() {
         attenuation: Vec3::new(0.0, 0.0, 0.25),
         ..Default::default()
     };
-    let phong = Material {
+    let phong = SurfaceMaterial {
         shininess: 10.0,
         ..Default::default()
     };

@@ -7,12 +7,12 @@ use bevy_phong::{
     DebugView, PhongGatheredLights,
     prelude::*,
     reference::{
-        self, Light, LightKind, Lighting, Material, SurfacePoint, Toggles, Viewer,
+        self, Light, LightKind, Lighting, SurfaceMaterial, SurfacePoint, Toggles, Viewer,
         debug::{HEAT_MAP_FULL, debug_color, debug_sums, heat_map},
     },
     tools::gpu::LightGrid,
-    tools::headless::Frame,
 };
+use bevy_phong_scanline::headless::Frame;
 
 use crate::{assert_close, assert_close3};
 
@@ -45,7 +45,7 @@ fn the_views_sum_what_each_light_brings_by_hand() {
     // The viewer straight above. Phong, n = 2: for the bulb R = N = V,
     // (V.R)^2 = 1; for the sun R = 2 (0.5) N - L = (-sin 60, 0.5, 0),
     // V.R = 0.5, (V.R)^2 = 0.25.
-    let material = Material {
+    let material = SurfaceMaterial {
         shininess: 2.0,
         ..Default::default()
     };
@@ -145,7 +145,7 @@ fn the_view_key_cycles_through_every_view_and_back() {
 /// but bright enough that their reach (hundreds of units) covers every
 /// pixel, so the GPU's sums are the reference's.
 fn floor_scene(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     view: DebugView,
     lamps: bool,
 ) -> Entity {
@@ -205,7 +205,7 @@ fn spawn_lamps(world: &mut World) {
 #[derive(Component)]
 struct DebugCase;
 
-fn clear(r: &mut bevy_phong::tools::headless::HeadlessRenderer) {
+fn clear(r: &mut bevy_phong_scanline::headless::HeadlessRenderer) {
     let world = r.world_mut();
     let stale: Vec<Entity> = world
         .query_filtered::<Entity, With<DebugCase>>()

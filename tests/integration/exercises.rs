@@ -7,12 +7,11 @@ use bevy::{
     image::{CompressedImageFormatSupport, CompressedImageFormats},
     prelude::*,
 };
-use bevy_phong::{
-    PhongPlugin, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::headless::cpu_only_plugins,
-    tools::scanline::{RasterImage, render},
-    tools::world_raster::scene_from_world,
+use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{
+    headless::cpu_only_plugins,
+    scanline::{RasterImage, render},
+    world_raster::scene_from_world,
 };
 
 /// The exercises, as `raster` compares them on the GPU.

@@ -16,8 +16,8 @@ use bevy_phong::{
         gltf::{GltfPhongMaterial, REFERENCE_ILLUMINANCE},
     },
     prelude::*,
-    tools::headless::{Frame, HeadlessRenderer, cpu_only_plugins, default_plugins},
 };
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer, cpu_only_plugins, default_plugins};
 
 use crate::{assert_close, assert_close3};
 

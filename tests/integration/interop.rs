@@ -12,8 +12,8 @@ use bevy_phong::{
     },
     interop::{gltf::spot_exponent_for_cones, to_bevy},
     prelude::*,
-    tools::headless::{Frame, HeadlessRenderer},
 };
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
 
 use crate::assert_close;
 
@@ -384,7 +384,7 @@ fn the_light_gizmo_group_is_registered_and_draws() {
     use bevy_phong::gizmos::{PhongLightGizmoPlugin, PhongLightGizmos};
     let mut app = App::new();
     app.add_plugins((
-        bevy_phong::tools::headless::cpu_only_plugins(),
+        bevy_phong_scanline::headless::cpu_only_plugins(),
         PhongLightGizmoPlugin,
     ));
     app.finish();

@@ -9,14 +9,11 @@ use bevy::{
     },
     prelude::*,
 };
-use bevy_phong::{
-    PhongColorSpace, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::{
-        headless::{Frame, HeadlessRenderer},
-        scanline::render,
-        world_raster::scene_from_world,
-    },
+use bevy_phong::{PhongColorSpace, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{
+    headless::{Frame, HeadlessRenderer},
+    scanline::render,
+    world_raster::scene_from_world,
 };
 
 const WIDTH: u32 = 320;

@@ -11,11 +11,8 @@ use bevy::{
     prelude::*,
     render::render_resource::{Extent3d, TextureDimension, TextureFormat},
 };
-use bevy_phong::{
-    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::{headless::Frame, scanline::render, world_raster::scene_from_world},
-};
+use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 90;
@@ -79,7 +76,7 @@ fn occlude(world: &mut World, map: &Handle<Image>, strength: f32, channel: UvCha
 
 /// The red bytes left and right of the centre, GPU and CPU.
 fn left_and_right(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     camera: Entity,
 ) -> [(&'static str, [u8; 2]); 2] {
     let gpu = r.render().expect("a frame");
@@ -253,7 +250,7 @@ fn occlusion_maps_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, width, height);
     let map = r.world_mut().resource_mut::<Assets<Image>>().add(bands());
     occlude(r.world_mut(), &map, 0.8, UvChannel::Uv0);
-    let compare = |r: &mut bevy_phong::tools::headless::HeadlessRenderer, name: &str| {
+    let compare = |r: &mut bevy_phong_scanline::headless::HeadlessRenderer, name: &str| {
         for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
             r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
             let gpu = r.render().expect("a frame");

@@ -16,8 +16,8 @@ use bevy_phong::{
     prelude::*,
     reference::{self, SurfacePoint, output_byte},
     tools::gpu::LightGrid,
-    tools::headless::{Frame, HeadlessRenderer},
 };
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
 
 pub(crate) const WIDTH: u32 = 96;
 pub(crate) const HEIGHT: u32 = 72;
@@ -118,7 +118,7 @@ struct Outcome {
     name: String,
     errors: Errors,
     /// The GPU frame against the CPU scan-line renderer's of the same world.
-    cpu: bevy_phong::tools::headless::Comparison,
+    cpu: bevy_phong_scanline::headless::Comparison,
 }
 
 /// The CPU scan-line renderer's picture of what the renderer's one camera
@@ -126,7 +126,7 @@ struct Outcome {
 pub(crate) fn against_cpu(
     r: &mut HeadlessRenderer,
     frame: &Frame,
-) -> bevy_phong::tools::headless::Comparison {
+) -> bevy_phong_scanline::headless::Comparison {
     let world = r.world_mut();
     let camera = world
         .query_filtered::<Entity, With<Camera3d>>()
@@ -141,15 +141,17 @@ pub(crate) fn against_cpu_from(
     r: &mut HeadlessRenderer,
     camera: Entity,
     frame: &Frame,
-) -> bevy_phong::tools::headless::Comparison {
-    let scene = bevy_phong::tools::world_raster::scene_from_world(
+) -> bevy_phong_scanline::headless::Comparison {
+    let scene = bevy_phong_scanline::world_raster::scene_from_world(
         r.world_mut(),
         camera,
         frame.width,
         frame.height,
     )
     .expect("a raster scene");
-    frame.compare(&Frame::from(bevy_phong::tools::scanline::render(&scene, 2)))
+    frame.compare(&Frame::from(bevy_phong_scanline::scanline::render(
+        &scene, 2,
+    )))
 }
 
 fn spawn_case(r: &mut HeadlessRenderer, case: &Case) {

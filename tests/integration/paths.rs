@@ -27,9 +27,9 @@ use bevy_phong::{
     PhongGatheredLights,
     prelude::*,
     reference::sanitize::Sanitizer,
-    reference::{self, ShadedTerms, Texels, TriangleVertex, srgb_to_linear},
-    tools::headless::{Frame, HeadlessRenderer},
+    reference::{self, ShadedTerms, Texels, TriangleVertex},
 };
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
 
 use crate::parity::{Errors, Eye, HEIGHT, WIDTH, distance_to_segment, project, renderer};
 
@@ -156,7 +156,7 @@ fn unit(bytes: [u8; 4]) -> Vec3 {
 fn working(bytes: [u8; 4], space: PhongColorSpace) -> Vec3 {
     match space {
         PhongColorSpace::Display => unit(bytes),
-        PhongColorSpace::Linear => unit(bytes).map(srgb_to_linear),
+        PhongColorSpace::Linear => unit(bytes).map(Srgba::gamma_function),
     }
 }
 

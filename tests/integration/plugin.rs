@@ -2,17 +2,15 @@
 //! one process that each keep their own settings (frames rendered headless).
 
 use bevy::prelude::*;
-use bevy_phong::{
-    prelude::*,
-    tools::headless::{Frame, HeadlessRenderer, default_plugins},
-};
+use bevy_phong::prelude::*;
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer, default_plugins};
 
 const WIDTH: u32 = 80;
 const HEIGHT: u32 = 60;
 
 /// `Some(result)`, or `None` when the GPU tests are skipped on purpose.
 pub(crate) fn or_skip(
-    r: Result<HeadlessRenderer, bevy_phong::tools::headless::HeadlessError>,
+    r: Result<HeadlessRenderer, bevy_phong_scanline::headless::HeadlessError>,
 ) -> Option<HeadlessRenderer> {
     match r {
         Ok(r) => Some(r),

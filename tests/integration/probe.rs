@@ -6,12 +6,10 @@ use bevy::{
     picking::mesh_picking::ray_cast::{MeshRayCast, MeshRayCastSettings},
     prelude::*,
 };
-use bevy_phong::{
-    PhongGatheredLights, ShadingMode,
-    reference::Light,
-    scene::PhongScene,
-    tools::scanline::trace,
-    tools::world_raster::{scene_from_world, trace_pixel},
+use bevy_phong::{PhongGatheredLights, ShadingMode, reference::Light, scene::PhongScene};
+use bevy_phong_scanline::{
+    scanline::trace,
+    world_raster::{scene_from_world, trace_pixel},
 };
 
 const ROOM: &str = include_str!("../../assets/scenes/room.phong.ron");

@@ -3,10 +3,8 @@
 //! against it, pixel by pixel, on every committed scene.
 
 use bevy::prelude::*;
-use bevy_phong::{
-    scene::PhongScene, tools::headless::Frame, tools::scanline::render,
-    tools::world_raster::scene_from_world,
-};
+use bevy_phong::scene::PhongScene;
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 /// Renders a committed scene on the GPU at `width` × `height`, and the same
 /// world on the CPU; returns both.
@@ -19,7 +17,7 @@ fn both(text: &str, width: u32, height: u32) -> Option<(Frame, Frame)> {
 /// Spawns `scene` under a new root with its settings, and its camera for a
 /// `width` × `height` image; returns the root and the camera.
 pub(crate) fn spawn_with_camera(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
@@ -63,7 +61,7 @@ pub(crate) fn swap_every_mesh(world: &mut World, make: impl Fn(&Mesh) -> Mesh) {
 /// Renders `scene` with `r` (made for `width` × `height`) on the GPU, and
 /// the same world on the CPU; returns both and despawns the scene again.
 pub(crate) fn both_of(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
@@ -74,7 +72,7 @@ pub(crate) fn both_of(
 /// [`both_of`], where `between` (if any) changes the world after a first
 /// frame of the scene, and the frame after it is the GPU's.
 pub(crate) fn both_of_after(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     scene: &PhongScene,
     width: u32,
     height: u32,
@@ -227,7 +225,8 @@ fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
 #[test]
 fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
     use bevy::image::{CompressedImageFormatSupport, CompressedImageFormats};
-    use bevy_phong::{PhongPlugin, PhongShading, ShadingMode, tools::headless::cpu_only_plugins};
+    use bevy_phong::{PhongPlugin, PhongShading, ShadingMode};
+    use bevy_phong_scanline::headless::cpu_only_plugins;
     // No GPU at all: the CPU renderer on an app without a render backend.
     let mut app = App::new();
     app.insert_resource(CompressedImageFormatSupport(CompressedImageFormats::NONE))
@@ -258,7 +257,7 @@ fn the_trace_prints_the_slides_quantities_for_a_pixel_of_the_room() {
         app.update();
         let raster = scene_from_world(app.world_mut(), camera, width, height).unwrap();
         // A pixel of the floor in front of the table.
-        let trace = bevy_phong::tools::scanline::trace(&raster, 160, 150).expect("the floor");
+        let trace = bevy_phong_scanline::scanline::trace(&raster, 160, 150).expect("the floor");
         let text = trace.to_string();
         println!("{text}");
         for part in [
@@ -287,14 +286,12 @@ mod walk {
     //! `(xs / 8 - 1, 1 - ys / 8, -1)`.
 
     use bevy::math::{Mat4, Vec2, Vec3};
-    use bevy_phong::{
-        reference::{
-            self, Light, LightKind, Lighting, Material, PhongInterpolation, ShadingMode,
-            SpecularModel, Toggles, ViewerModel,
-        },
-        tools::scanline::{
-            RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, render, trace,
-        },
+    use bevy_phong::reference::{
+        self, Light, LightKind, Lighting, PhongInterpolation, ShadingMode, SpecularModel,
+        SurfaceMaterial, Toggles, ViewerModel,
+    };
+    use bevy_phong_scanline::scanline::{
+        RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene, render, trace,
     };
 
     const SIZE: u32 = 16;
@@ -307,8 +304,8 @@ mod walk {
         )
     }
 
-    fn glowing() -> Material {
-        Material {
+    fn glowing() -> SurfaceMaterial {
+        SurfaceMaterial {
             ambient: Vec3::ZERO,
             diffuse: Vec3::ZERO,
             specular: Vec3::ZERO,
@@ -319,7 +316,11 @@ mod walk {
     }
 
     /// One object of the given world triangles, double-sided.
-    fn scene(triangles: &[[Vec3; 3]], material: Material, shading: ShadingMode) -> RasterScene {
+    fn scene(
+        triangles: &[[Vec3; 3]],
+        material: SurfaceMaterial,
+        shading: ShadingMode,
+    ) -> RasterScene {
         let positions: Vec<Vec3> = triangles.iter().flatten().copied().collect();
         let mesh = RasterMesh {
             normals: Some(vec![Vec3::Z; positions.len()]),
@@ -409,7 +410,7 @@ mod walk {
             world(Vec2::new(15.0, 2.0), 4.0),
             world(Vec2::new(3.0, 15.0), 1.5),
         ];
-        let diffuse_only = Material {
+        let diffuse_only = SurfaceMaterial {
             diffuse: Vec3::ONE,
             emissive: Vec3::ZERO,
             ..glowing()
@@ -454,7 +455,7 @@ mod walk {
         // whatever the shading mode. The local viewer at the origin sees each
         // pixel along its own ray: the values spread.
         let (a, b, c, d) = ((0.0, 0.0), (16.0, 0.0), (16.0, 16.0), (0.0, 16.0));
-        let specular_only = Material {
+        let specular_only = SurfaceMaterial {
             specular: Vec3::ONE,
             emissive: Vec3::ZERO,
             ..glowing()
@@ -611,7 +612,7 @@ mod walk {
         // formulas and a barycentric evaluation on the same screen triangle.
         let mut rng = Rng(0x7ea5_u64 << 20 | 0x1234);
         let mut compared = 0;
-        let material = Material {
+        let material = SurfaceMaterial {
             ambient: Vec3::ZERO,
             diffuse: Vec3::new(0.9, 0.6, 0.3),
             specular: Vec3::ZERO,
@@ -662,7 +663,7 @@ mod walk {
         // 0.4 -> 0.66516 -> byte 169.6 = 170, 0.2 -> 0.48452 -> 123.6 = 124,
         // 0.08 -> 0.31330 -> 79.9 = 80. In every mode alike (a uniform colour
         // interpolates to itself).
-        let material = Material {
+        let material = SurfaceMaterial {
             ambient: Vec3::ONE,
             diffuse: Vec3::ZERO,
             specular: Vec3::ZERO,

@@ -1,6 +1,6 @@
 //! The CPU reference against values worked out by hand.
 
-use bevy::math::Vec3;
+use bevy::{color::Srgba, math::Vec3};
 use bevy_phong::reference::*;
 
 use crate::{assert_close, assert_close3};
@@ -26,8 +26,8 @@ fn lighting(toggles: Toggles) -> Lighting {
 }
 
 /// K_A = K_D = K_S = 1, n = 1, no emission (also used by `shading`).
-pub(crate) fn white_material() -> Material {
-    Material {
+pub(crate) fn white_material() -> SurfaceMaterial {
+    SurfaceMaterial {
         ambient: Vec3::ONE,
         diffuse: Vec3::ONE,
         specular: Vec3::ONE,
@@ -81,7 +81,7 @@ fn spot(position: Vec3, direction: Vec3, exponent: f32, cutoff_degrees: f32) -> 
     }
 }
 
-fn diffuse_only(material: &Material, light: Light, point: &SurfacePoint) -> Vec3 {
+fn diffuse_only(material: &SurfaceMaterial, light: Light, point: &SurfacePoint) -> Vec3 {
     shade(
         material,
         &[light],
@@ -95,7 +95,7 @@ fn diffuse_only(material: &Material, light: Light, point: &SurfacePoint) -> Vec3
 #[test]
 fn directional_diffuse_head_on() {
     // N = L = +Y, N.L = 1; K_D * 1 * I_L = (0.5, 0.25, 1.0) * 0.8 = (0.4, 0.2, 0.8).
-    let material = Material {
+    let material = SurfaceMaterial {
         diffuse: Vec3::new(0.5, 0.25, 1.0),
         ..white_material()
     };
@@ -246,11 +246,11 @@ fn specular_phong_vs_blinn() {
     // n = 2: cos^2 22.5 = (1 + cos 45)/2 = 0.85355339.
     let light = directional(Vec3::new(-1.0, -1.0, 0.0), 1.0);
     let eye = Vec3::new(0.0, 10.0, 0.0);
-    let mut material = Material {
+    let mut material = SurfaceMaterial {
         shininess: 2.0,
         ..white_material()
     };
-    let spec = |m: &Material| {
+    let spec = |m: &SurfaceMaterial| {
         shade(
             m,
             &[light],
@@ -277,11 +277,11 @@ fn infinite_viewer_sees_every_point_along_one_direction() {
     // Blinn, infinite: H = normalize(L + V) is 22.5 degrees off N:
     // cos^2 22.5 = 0.85355339 at both points.
     let light = directional(Vec3::new(-1.0, -1.0, 0.0), 1.0);
-    let material = Material {
+    let material = SurfaceMaterial {
         shininess: 2.0,
         ..white_material()
     };
-    let spec = |m: &Material, x: f32, viewer: Viewer| {
+    let spec = |m: &SurfaceMaterial, x: f32, viewer: Viewer| {
         let point = SurfacePoint {
             position: Vec3::new(x, 0.0, 0.0),
             ..up_facing_origin()
@@ -314,7 +314,7 @@ fn infinite_viewer_sees_every_point_along_one_direction() {
         Vec3::splat(0.5),
         EPS,
     );
-    let blinn = Material {
+    let blinn = SurfaceMaterial {
         specular_model: SpecularModel::Blinn,
         ..material
     };
@@ -334,7 +334,7 @@ fn specular_peak_in_the_mirror_direction() {
     // D = (1,-1,0)/sqrt 2, so L = (-1,1,0)/sqrt 2 and R = 2(N.L)N - L = (1,1,0)/sqrt 2.
     // Eye along R: V.R = 1 whatever n; K_S = (0.2, 0.4, 0.6).
     let light = directional(Vec3::new(1.0, -1.0, 0.0), 1.0);
-    let material = Material {
+    let material = SurfaceMaterial {
         specular: Vec3::new(0.2, 0.4, 0.6),
         shininess: 50.0,
         ..white_material()
@@ -371,7 +371,7 @@ fn ambient_global_and_per_light() {
     // K_A * I_AL = 0.5 * (0.2, 0.4, 0.6) = (0.1, 0.2, 0.3).
     // Plus a point light's ambient 1 at d = 2 with kq = 0.25: 1/(1 + 0.25*4) = 0.5,
     // times K_A 0.5 = 0.25 per channel: (0.35, 0.45, 0.55).
-    let material = Material {
+    let material = SurfaceMaterial {
         ambient: Vec3::splat(0.5),
         ..white_material()
     };
@@ -388,7 +388,7 @@ fn ambient_global_and_per_light() {
 
 #[test]
 fn emissive_alone_needs_no_light() {
-    let material = Material {
+    let material = SurfaceMaterial {
         emissive: Vec3::new(0.3, 0.6, 0.9),
         ..white_material()
     };
@@ -417,7 +417,7 @@ fn each_toggle_scene(toggles: Toggles) -> f32 {
             ..spot(Vec3::new(0.0, 2.0, 0.0), Vec3::NEG_Y, 1.0, 30.0)
         },
     ];
-    let material = Material {
+    let material = SurfaceMaterial {
         specular: Vec3::splat(0.5),
         emissive: Vec3::splat(0.01),
         ..white_material()
@@ -543,13 +543,17 @@ fn display_versus_linear_output() {
     // display: 0.5 * 0.5 = 0.25 -> 64;
     // linear: K_D = ((0.5 + 0.055)/1.055)^2.4 = 0.214041, * 0.5 = 0.107021,
     // srgb(0.107021) = 1.055 * 0.394088 - 0.055 = 0.360763 -> 91.99 -> 92.
-    assert_close(srgb_to_linear(0.5), 0.214_041_14, 1e-6);
+    assert_close(Srgba::gamma_function(0.5), 0.214_041_14, 1e-6);
     assert_eq!(output_byte(0.5 * 0.5, true), 64);
-    assert_eq!(output_byte(srgb_to_linear(0.5) * 0.5, false), 92);
+    assert_eq!(output_byte(Srgba::gamma_function(0.5) * 0.5, false), 92);
     // The two transfer functions invert each other.
     for i in 0..=255 {
         let encoded = i as f32 / 255.0;
-        assert_close(linear_to_srgb(srgb_to_linear(encoded)), encoded, 1e-5);
+        assert_close(
+            Srgba::gamma_function_inverse(Srgba::gamma_function(encoded)),
+            encoded,
+            1e-5,
+        );
     }
 }
 

@@ -141,7 +141,7 @@ fn device_capabilities() -> Option<Capabilities> {
         }
         None => panic!(
             "{}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1.",
-            bevy_phong::tools::headless::NO_ADAPTER_HELP
+            bevy_phong_scanline::headless::NO_ADAPTER_HELP
         ),
     }
 }
@@ -310,6 +310,23 @@ fn the_browser_literal_check_finds_f32_max_as_naga_writes_it() {
     );
 }
 
+/// The default material's key (opaque, its vertex colours used, nothing
+/// pinned, the default scene) with every map, the alpha mask and face
+/// normals on where `all_maps`: what the variants below vary from, so that
+/// a new key field has one default here.
+fn key_with_maps(all_maps: bool) -> PhongMaterialKey {
+    PhongMaterialKey {
+        textured: all_maps,
+        normal_mapped: all_maps,
+        emissive_textured: all_maps,
+        specular_textured: all_maps,
+        occlusion_textured: all_maps,
+        alpha_mask: all_maps,
+        flat_vertex_normals: all_maps,
+        ..PhongMaterial::default().key()
+    }
+}
+
 /// The keys the material can have: every shading mode, interpolation and
 /// specular model, with and without double-siding, each with no map, the
 /// diffuse texture alone, each other map alone, and every map with alpha
@@ -367,12 +384,10 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             occlusion_textured,
                             occlusion_uv_b: occlusion_textured && !textured,
                             alpha_mask,
-                            blend: None,
                             own_shading: shading,
                             flat_vertex_normals: specular_model == SpecularModel::Blinn,
-                            vertex_colors: true,
-                            pinned: PinnedShading::default(),
                             scene: scene(interpolation, ColorMode::Rgba, DebugView::Off),
+                            ..key_with_maps(false)
                         });
                     }
                 }
@@ -391,19 +406,9 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Blinn,
                         double_sided,
-                        textured: all_maps,
-                        normal_mapped: all_maps,
-                        emissive_textured: all_maps,
-                        specular_textured: all_maps,
-                        occlusion_textured: all_maps,
-                        occlusion_uv_b: false,
-                        alpha_mask: all_maps,
-                        blend: None,
                         own_shading: shading,
-                        flat_vertex_normals: all_maps,
-                        vertex_colors: true,
-                        pinned: PinnedShading::default(),
                         scene: scene(interpolation, ColorMode::Index, DebugView::Off),
+                        ..key_with_maps(all_maps)
                     });
                 }
             }
@@ -417,19 +422,9 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                 keys.push(PhongMaterialKey {
                     specular_model: SpecularModel::Phong,
                     double_sided: true,
-                    textured: all_maps,
-                    normal_mapped: all_maps,
-                    emissive_textured: all_maps,
-                    specular_textured: all_maps,
-                    occlusion_textured: all_maps,
-                    occlusion_uv_b: false,
-                    alpha_mask: all_maps,
-                    blend: None,
                     own_shading: shading,
-                    flat_vertex_normals: all_maps,
-                    vertex_colors: true,
-                    pinned: PinnedShading::default(),
                     scene: scene(PhongInterpolation::ScreenLinear, ColorMode::Rgba, view),
+                    ..key_with_maps(all_maps)
                 });
             }
         }
@@ -447,22 +442,13 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                     keys.push(PhongMaterialKey {
                         specular_model: SpecularModel::Phong,
                         double_sided: true,
-                        textured: all_maps,
-                        normal_mapped: all_maps,
-                        emissive_textured: all_maps,
-                        specular_textured: all_maps,
-                        occlusion_textured: all_maps,
-                        occlusion_uv_b: false,
-                        alpha_mask: all_maps,
-                        blend: None,
                         own_shading: shading,
-                        flat_vertex_normals: all_maps,
-                        vertex_colors: true,
                         pinned: PinnedShading {
                             viewer: Some(viewer),
                             interpolation: None,
                         },
                         scene: scene(PhongInterpolation::Perspective, color_mode, debug_view),
+                        ..key_with_maps(all_maps)
                     });
                 }
             }
@@ -487,19 +473,9 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         keys.push(PhongMaterialKey {
                             specular_model: SpecularModel::Phong,
                             double_sided,
-                            textured: all_maps,
-                            normal_mapped: all_maps,
-                            emissive_textured: all_maps,
-                            specular_textured: all_maps,
-                            occlusion_textured: all_maps,
-                            occlusion_uv_b: false,
-                            alpha_mask: all_maps,
-                            blend: None,
                             own_shading: shading,
-                            flat_vertex_normals: all_maps,
-                            vertex_colors: true,
-                            pinned: PinnedShading::default(),
                             scene: scene(interpolation, color_mode, debug_view).with_shadows(true),
+                            ..key_with_maps(all_maps)
                         });
                     }
                 }
@@ -1271,7 +1247,8 @@ fn the_material_layout_is_what_the_wgsl_binds() {
     let Some(capabilities) = device_capabilities() else {
         return;
     };
-    let Some(r) = crate::plugin::or_skip(bevy_phong::tools::headless::HeadlessRenderer::new(8, 8))
+    let Some(r) =
+        crate::plugin::or_skip(bevy_phong_scanline::headless::HeadlessRenderer::new(8, 8))
     else {
         return;
     };

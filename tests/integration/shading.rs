@@ -6,8 +6,8 @@ use bevy_phong::{
     PhongSceneKey,
     prelude::*,
     reference::{self, *},
-    tools::headless::cpu_only_plugins,
 };
+use bevy_phong_scanline::headless::cpu_only_plugins;
 
 use crate::{assert_close3, reference::white_material};
 
@@ -27,7 +27,7 @@ pub(crate) fn barycentric_interpolate(
 /// Gouraud shading of the pixel `p`: the vertex colours, interpolated along
 /// the scan line.
 pub(crate) fn gouraud_pixel(
-    material: &reference::Material,
+    material: &reference::SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
@@ -44,7 +44,7 @@ pub(crate) fn gouraud_pixel(
 /// perspective-correct interpolation the GPU uses for it) shaded with it.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn phong_pixel(
-    material: &reference::Material,
+    material: &reference::SurfaceMaterial,
     lights: &[Light],
     lighting: &Lighting,
     vertices: &[TriangleVertex; 3],
@@ -262,7 +262,7 @@ fn gouraud_misses_a_highlight_between_vertices() {
     let mut lighting = diffuse_lighting();
     lighting.toggles.diffuse = false;
     lighting.toggles.specular = true;
-    let material = reference::Material {
+    let material = reference::SurfaceMaterial {
         shininess: 100.0,
         ..white_material()
     };
@@ -318,7 +318,7 @@ fn textured_gouraud_clamps_each_part_at_the_vertex() {
     // vertices (N.L = 1, no attenuation) and K_S = 0.3 seen from above
     // ((V.R)^n = 1): at every vertex K_D (N.L) I_L = 1.4 and the specular
     // 0.3 * 1.4 = 0.42; the global ambient is 0.
-    let material = reference::Material {
+    let material = reference::SurfaceMaterial {
         ambient: Vec3::ZERO,
         diffuse: Vec3::ONE,
         specular: Vec3::splat(0.3),

@@ -10,8 +10,8 @@ use bevy_phong::{
         shadow_casters::{CasterLimits, CasterMap, CasterRequest, choose_casters},
     },
     render::PhongGatheredLights,
-    tools::headless::cpu_only_plugins,
 };
+use bevy_phong_scanline::headless::cpu_only_plugins;
 
 const MIB: u64 = 1 << 20;
 

@@ -5,9 +5,10 @@
 
 use bevy::math::Vec3;
 use bevy_phong::reference::{
-    Light, LightKind, Lighting, Material, ShadedTerms, SurfacePoint, Toggles, Viewer, shade_terms,
+    Light, LightKind, Lighting, ShadedTerms, SurfaceMaterial, SurfacePoint, Toggles, Viewer,
+    shade_terms,
     visibility::{
-        OccluderId, Occluders, SHADOW_RAY_OFFSET, SlotFactors, VERTEX_SHADOW_SLOTS, Visibility,
+        OccluderId, Occluders, SHADOW_RAY_OFFSET, ShadowRay, SlotFactors, VERTEX_SHADOW_SLOTS,
         shadowed_lights, slot_factors, slot_terms, vertex_shadow_slots, without_slot_direct_terms,
     },
 };
@@ -56,42 +57,42 @@ fn a_square_shadows_what_is_behind_it_from_a_bulb() {
     // the square. The ray starts SHADOW_RAY_OFFSET off the point along the
     // normal, on the bulb's side (+z): the square is 2 - 0.001 away.
     match occluders.visibility(&bulb, Vec3::new(0.0, 0.0, -2.0), Vec3::Z) {
-        Visibility::Shadowed { occluder, distance } => {
+        ShadowRay::Shadowed { occluder, distance } => {
             assert_eq!(occluder.object, 7);
             assert_close(distance, 2.0 - SHADOW_RAY_OFFSET, 1e-5);
         }
-        Visibility::Lit => panic!("behind the square is in its shadow"),
+        ShadowRay::Lit => panic!("behind the square is in its shadow"),
     }
     // (3, 0, -2): the segment reaches z = 0 at t = 2/7 of the way, where
     // x = 3 - 3 (2/7) = 15/7 = 2.14 > 1: past the square's edge, lit.
     assert_eq!(
         occluders.visibility(&bulb, Vec3::new(3.0, 0.0, -2.0), Vec3::Z),
-        Visibility::Lit
+        ShadowRay::Lit
     );
     // (0.9, 0, -0.1): crosses z = 0 at t = 0.1/5.1, x = 0.9 (1 - 1/51) =
     // 0.882 < 1: shadowed, just inside the edge.
     assert!(matches!(
         occluders.visibility(&bulb, Vec3::new(0.9, 0.0, -0.1), Vec3::Z),
-        Visibility::Shadowed { .. }
+        ShadowRay::Shadowed { .. }
     ));
     // In front of the square, between it and the bulb: lit.
     assert_eq!(
         occluders.visibility(&bulb, Vec3::new(0.0, 0.0, 1.0), Vec3::Z),
-        Visibility::Lit
+        ShadowRay::Lit
     );
     // On the square itself, facing the bulb: the offset keeps its own face
     // from shadowing it (either orientation of the normal).
     for normal in [Vec3::Z, Vec3::NEG_Z] {
         assert_eq!(
             occluders.visibility(&bulb, Vec3::new(0.2, 0.3, 0.0), normal),
-            Visibility::Lit
+            ShadowRay::Lit
         );
     }
     // Beyond the bulb the segment ends at the bulb: a point above the bulb
     // (z = 6) is lit though the square lies below both.
     assert_eq!(
         occluders.visibility(&bulb, Vec3::new(0.0, 0.0, 6.0), Vec3::Z),
-        Visibility::Lit
+        ShadowRay::Lit
     );
 }
 
@@ -107,11 +108,11 @@ fn a_square_shadows_a_directional_light_along_its_direction() {
     };
     assert!(matches!(
         occluders.visibility(&sun, Vec3::new(0.5, 0.5, -100.0), Vec3::Z),
-        Visibility::Shadowed { .. }
+        ShadowRay::Shadowed { .. }
     ));
     assert_eq!(
         occluders.visibility(&sun, Vec3::new(1.5, 0.0, -1.0), Vec3::Z),
-        Visibility::Lit
+        ShadowRay::Lit
     );
     // Slanted, (1, 0, -1)/√2: from (1.5, 0, -1) the ray goes along
     // (-1, 0, 1)/√2 and reaches z = 0 at x = 0.5: shadowed.
@@ -121,7 +122,7 @@ fn a_square_shadows_a_directional_light_along_its_direction() {
     };
     assert!(matches!(
         occluders.visibility(&slanted, Vec3::new(1.5, 0.0, -1.0), Vec3::Z),
-        Visibility::Shadowed { .. }
+        ShadowRay::Shadowed { .. }
     ));
 }
 
@@ -249,7 +250,7 @@ fn a_vertex_sends_the_slots_factors_apart() {
     // A white material lit by a bulb straight above (0, 2, 0) at a point
     // with normal +Y at the origin, seen from (0, 0, 2): L = +Y, N.L = 1,
     // attenuation 1 / (1 + 0.5 * 2) = 0.5.
-    let material = Material {
+    let material = SurfaceMaterial {
         ambient: Vec3::splat(0.5),
         diffuse: Vec3::splat(0.8),
         specular: Vec3::splat(0.6),
@@ -357,7 +358,8 @@ mod gpu {
     //! committed shadow scenes and the room, in every mode.
 
     use bevy::prelude::*;
-    use bevy_phong::{DebugView, ShadingMode, scene::PhongScene, tools::headless::Frame};
+    use bevy_phong::{DebugView, ShadingMode, scene::PhongScene};
+    use bevy_phong_scanline::headless::Frame;
 
     use crate::raster::{both_of, both_of_after};
 
@@ -493,7 +495,7 @@ mod gpu {
 
     /// One frame of `scene` in `mode` showing `view`, on both renderers.
     fn scene_in_mode(
-        r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+        r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
         scene: &PhongScene,
         mode: ShadingMode,
         view: DebugView,
@@ -746,7 +748,7 @@ mod gpu {
         };
         let scene = PhongScene::from_ron(SCENES[0].1).unwrap();
         crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
-        let stand_ins = |r: &mut bevy_phong::tools::headless::HeadlessRenderer, shadows: bool| {
+        let stand_ins = |r: &mut bevy_phong_scanline::headless::HeadlessRenderer, shadows: bool| {
             r.world_mut().resource_mut::<LightingToggles>().0.shadows = shadows;
             let frame = r.render().expect("a frame");
             let world = r.world_mut();
@@ -770,9 +772,8 @@ mod gpu {
     #[test]
     fn the_trace_names_what_blocks_each_light() {
         use bevy::prelude::*;
-        use bevy_phong::{
-            PhongPlugin, tools::headless::cpu_only_plugins, tools::world_raster::trace_pixel,
-        };
+        use bevy_phong::PhongPlugin;
+        use bevy_phong_scanline::{headless::cpu_only_plugins, world_raster::trace_pixel};
         // No GPU: the CPU renderer's trace on an app without a render backend.
         let mut app = App::new();
         app.add_plugins((cpu_only_plugins(), PhongPlugin::default()));
@@ -802,7 +803,7 @@ mod gpu {
         // sphere's centre (-0.8, 0.9, 0) meets the floor (t = 3 / 2.1 along
         // (-2.3, -2.1, -1)). Its pixel, through the camera:
         let projection = scene.camera.projection();
-        let raster_camera = bevy_phong::tools::scanline::RasterCamera {
+        let raster_camera = bevy_phong_scanline::scanline::RasterCamera {
             world_from_view: scene.camera.transform().to_matrix(),
             fov_y: projection.fov,
             near: projection.near,

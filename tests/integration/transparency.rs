@@ -3,11 +3,8 @@
 //! CPU scan-line renderer (which blends in Bevy's order) in every mode.
 
 use bevy::prelude::*;
-use bevy_phong::{
-    PhongMaterial, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::{headless::Frame, scanline::render, world_raster::scene_from_world},
-};
+use bevy_phong::{PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 90;

@@ -9,11 +9,8 @@ use bevy::{
     prelude::*,
     render::render_resource::{Extent3d, TextureDimension, TextureFormat},
 };
-use bevy_phong::{
-    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::{headless::Frame, scanline::render, world_raster::scene_from_world},
-};
+use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -61,7 +58,7 @@ fn transform() -> Affine2 {
 /// material textured and emissive-mapped by [`quadrants`], its UVs through
 /// `uv_transform`; returns the camera.
 fn textured_room(
-    r: &mut bevy_phong::tools::headless::HeadlessRenderer,
+    r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     uv_transform: Affine2,
 ) -> Entity {
     let mut scene =

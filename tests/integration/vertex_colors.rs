@@ -4,11 +4,8 @@
 //! colour `c` is the material with `K_A c` and `K_D c`).
 
 use bevy::prelude::*;
-use bevy_phong::{
-    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode,
-    scene::PhongScene,
-    tools::{headless::Frame, scanline::render, world_raster::scene_from_world},
-};
+use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;

@@ -158,14 +158,15 @@ fn light_contribution(
     return out;
 }
 
-// The sRGB transfer function (IEC 61966-2-1), as `reference::linear_to_srgb`.
+// The sRGB transfer function (IEC 61966-2-1), as the CPU's
+// (`bevy_color`'s `Srgba::gamma_function_inverse`).
 fn linear_to_srgb(linear: vec3<f32>) -> vec3<f32> {
     let low = linear * 12.92;
     let high = 1.055 * pow(max(linear, vec3(0.0)), vec3(1.0 / 2.4)) - 0.055;
     return select(high, low, linear <= vec3(0.0031308));
 }
 
-// The inverse sRGB transfer function, as `reference::srgb_to_linear`.
+// The inverse sRGB transfer function, as the CPU's (`Srgba::gamma_function`).
 fn srgb_to_linear(encoded: vec3<f32>) -> vec3<f32> {
     let low = encoded / 12.92;
     let high = pow((max(encoded, vec3(0.0)) + 0.055) / 1.055, vec3(2.4));

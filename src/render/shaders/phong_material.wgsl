@@ -197,7 +197,7 @@ struct PhongVertexOutput {
 // The vertex displaced by the mesh's morph targets, each by its weight
 // (`MeshMorphWeights`): positions, normals and tangents, in the mesh's own
 // space, before skinning (as Bevy's mesh and prepass shaders morph it, so that
-// the shadow maps see the same shape); `tools::world_raster` does the same on
+// the shadow maps see the same shape); `bevy_phong_scanline::world_raster` does the same on
 // the CPU.
 fn morphed(unmorphed: Vertex) -> Vertex {
     var v = unmorphed;
@@ -742,7 +742,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 // What the target's blend state (Bevy's, by the material's alpha mode) takes
 // for the colour `out` (as written to the target) and the alpha `a`: opaque
 // and masked, alpha 1; Blend and Premultiplied `(C, a)`; Add `(a C, 0)`;
-// Multiply `(a C, a)` (`tools::scanline`'s blending).
+// Multiply `(a C, a)` (`bevy_phong_scanline::scanline`'s blending).
 fn blended(out: vec4<f32>, a: f32) -> vec4<f32> {
     let alpha = saturate(a);
 #ifdef PHONG_BLEND_ALPHA

@@ -27,7 +27,7 @@ use bevy::{
     prelude::*,
 };
 
-use crate::{
+use bevy_phong::{
     material::PhongMaterial,
     palette::ColorIndexPalette,
     reference::{
@@ -40,8 +40,9 @@ use crate::{
     render::PhongGatheredLights,
     settings::PhongColorSpace,
     shading::{ColorMode, PhongShading},
-    tools::scanline::{RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene},
 };
+
+use crate::scanline::{RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene};
 
 /// Why a world could not be turned into a [`RasterScene`].
 #[derive(Debug, Clone, PartialEq)]
@@ -165,7 +166,7 @@ pub fn scene_from_world(
                 AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
             )
             .then(|| material.sanitized_cutoff()),
-            blend: crate::material::PhongBlend::of(material.alpha_mode),
+            blend: bevy_phong::material::PhongBlend::of(material.alpha_mode),
             double_sided: material.double_sided,
             shading: shading.effective_mode(material.shading),
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
@@ -299,7 +300,7 @@ fn occluders(
             let corner_alpha = |i: u32| match (&raster.colors, m.ignore_vertex_colors) {
                 (Some(colors), false) => colors
                     .get(i as usize)
-                    .map_or(1.0, |&c| crate::reference::usable_vertex_color(c).w),
+                    .map_or(1.0, |&c| bevy_phong::reference::usable_vertex_color(c).w),
                 _ => 1.0,
             };
             Some(std::sync::Arc::new(Cutout {
@@ -339,16 +340,16 @@ fn occluders(
 /// The equation at pixel `(x, y)` of a `width` × `height` image of what
 /// `camera` sees, as the CPU scan-line renderer draws it: the triangle, the
 /// scan line's interpolation, the equation term by term and the bytes
-/// ([`scanline::trace`](crate::tools::scanline::trace)). `None` where no triangle covers the pixel.
+/// ([`scanline::trace`](crate::scanline::trace)). `None` where no triangle covers the pixel.
 /// What the room's probe (key `P`) shows.
 pub fn trace_pixel(
     world: &mut World,
     camera: Entity,
     (width, height): (u32, u32),
     (x, y): (u32, u32),
-) -> Result<Option<crate::tools::scanline::PixelTrace>, RasterError> {
+) -> Result<Option<crate::scanline::PixelTrace>, RasterError> {
     let scene = scene_from_world(world, camera, width, height)?;
-    Ok(crate::tools::scanline::trace(&scene, x, y))
+    Ok(crate::scanline::trace(&scene, x, y))
 }
 
 /// The camera and the clear colour's bytes.

@@ -1,5 +1,5 @@
 //! The lecture's scan-line algorithm as a CPU renderer, with glam and the
-//! [`reference`](super) equation only.
+//! [`reference`](bevy_phong::reference) equation only.
 //!
 //! Each triangle is walked as the Gouraud and Phong slides walk it: for each
 //! scan line, the two edges it crosses give the intersections `x4`, `x5` and
@@ -39,11 +39,12 @@
 
 use core::fmt;
 
+use bevy::color::Srgba;
 use bevy::math::{Affine2, Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
-use crate::reference::{
-    Light, Lighting, Material, PhongInterpolation, ShadedTerms, ShadingMode, SurfacePoint, Texels,
-    Viewer, ViewerModel,
+use bevy_phong::reference::{
+    Light, Lighting, PhongInterpolation, ShadedTerms, ShadingMode, SurfaceMaterial, SurfacePoint,
+    Texels, Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
     debug::{DebugView, debug_color},
     explain::{Explanation, Rgb, explain},
@@ -51,7 +52,7 @@ use crate::reference::{
     output_byte, shade_mapped, shade_terms,
     texture::RasterTexture,
     visibility::{
-        Occluders, SlotFactors, VERTEX_SHADOW_SLOTS, Visibility, shadowed_lights, slot_factors,
+        Occluders, ShadowRay, SlotFactors, VERTEX_SHADOW_SLOTS, shadowed_lights, slot_factors,
         slot_terms, vertex_shadow_slots, without_slot_direct_terms,
     },
 };
@@ -102,7 +103,7 @@ pub struct RasterMesh {
     pub tangents: Option<Vec<Vec4>>,
     /// Vertex colours (linear RGBA, `Mesh::ATTRIBUTE_COLOR`), if the mesh
     /// has them: each multiplies `K_A`, `K_D` and the alpha
-    /// ([`crate::reference::usable_vertex_color`]) where the material
+    /// ([`bevy_phong::reference::usable_vertex_color`]) where the material
     /// uses them ([`RasterMaterial::vertex_colors`]).
     pub colors: Option<Vec<Vec4>>,
     /// Three vertex indices per triangle (a triangle list).
@@ -113,7 +114,7 @@ pub struct RasterMesh {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RasterMaterial {
     /// The reflectivities in the working colour space.
-    pub material: Material,
+    pub material: SurfaceMaterial,
     /// The texture in [`RasterScene::textures`] that multiplies `K_A` and
     /// `K_D`, if any.
     pub texture: Option<usize>,
@@ -125,7 +126,7 @@ pub struct RasterMaterial {
     /// The texture that multiplies `K_S`, if any.
     pub specular_texture: Option<usize>,
     /// The occlusion map (linear texels, red channel), if any: its factor
-    /// ([`crate::reference::occlusion_factor`]) scales the ambient terms.
+    /// ([`bevy_phong::reference::occlusion_factor`]) scales the ambient terms.
     pub occlusion_texture: Option<usize>,
     /// The occlusion map's strength (glTF's `occlusionTexture.strength`).
     pub occlusion_strength: f32,
@@ -136,11 +137,11 @@ pub struct RasterMaterial {
     pub alpha: f32,
     /// Pixels whose alpha is below this are not drawn; `None`: no mask.
     pub alpha_cutoff: Option<f32>,
-    /// How it blends over what is behind it ([`crate::PhongBlend`]): drawn
+    /// How it blends over what is behind it ([`PhongBlend`](bevy_phong::PhongBlend)): drawn
     /// after every opaque object, back to front by
     /// [`RasterObject::sort_center`], testing depth without writing it;
     /// `None`: opaque.
-    pub blend: Option<crate::material::PhongBlend>,
+    pub blend: Option<bevy_phong::material::PhongBlend>,
     /// Back faces are drawn (not culled).
     pub double_sided: bool,
     /// Where the equation is evaluated (the scene-wide override applied).
@@ -234,22 +235,22 @@ pub struct RasterScene {
     /// The bytes of pixels no triangle covers.
     pub clear: [u8; 4],
     /// Fog over everything drawn, by the distance from the eye
-    /// ([`crate::reference::fog`]); `None`: none.
+    /// ([`bevy_phong::reference::fog`]); `None`: none.
     pub fog: Option<Fog>,
-    /// Colour-index mode ([`crate::reference::color_index`]) with this palette (in the
+    /// Colour-index mode ([`bevy_phong::reference::color_index`]) with this palette (in the
     /// working colour space); `None`: RGBA mode. Texture maps are not
     /// applied in colour-index mode.
     pub palette: Option<Vec<Vec3>>,
-    /// A debug view ([`crate::reference::debug`]) instead of the picture (it replaces
+    /// A debug view ([`bevy_phong::reference::debug`]) instead of the picture (it replaces
     /// both colour modes; written as it is, without fog). Its light count is
     /// every light of the scene: this renderer walks them all.
     pub debug_view: DebugView,
     /// The camera.
     pub camera: RasterCamera,
     /// The triangles that cast shadows, for the shadow rays of the lights
-    /// whose `shadows` is on ([`crate::reference::visibility`]).
+    /// whose `shadows` is on ([`bevy_phong::reference::visibility`]).
     pub occluders: Occluders,
-    /// What each [`OccluderId::object`](crate::reference::visibility::OccluderId::object)
+    /// What each [`OccluderId::object`](bevy_phong::reference::visibility::OccluderId::object)
     /// is called (for [`trace`]).
     pub occluder_names: Vec<String>,
 }
@@ -276,7 +277,7 @@ impl RasterScene {
     /// sRGB-encoded.
     fn working(&self, texel: Vec3) -> Vec3 {
         if self.display_space {
-            texel.map(crate::reference::linear_to_srgb)
+            texel.map(Srgba::gamma_function_inverse)
         } else {
             texel
         }
@@ -516,7 +517,7 @@ fn vertex_stage(
     let colored = scene.colored(object);
     let colors = ids.map(|i| match (&mesh.colors, colored) {
         (Some(colors), true) => {
-            crate::reference::usable_vertex_color(colors.get(i).copied().unwrap_or(Vec4::ONE))
+            bevy_phong::reference::usable_vertex_color(colors.get(i).copied().unwrap_or(Vec4::ONE))
         }
         _ => Vec4::ONE,
     });
@@ -524,7 +525,7 @@ fn vertex_stage(
     let viewer = scene.viewer_of(m);
     let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
     // With shadows, the shadow slots' direct terms leave the colours for
-    // their factors (`crate::reference::visibility::VERTEX_SHADOW_SLOTS`).
+    // their factors (`bevy_phong::reference::visibility::VERTEX_SHADOW_SLOTS`).
     let slots = gouraud_shadow_slots(scene, object);
     let base_lights = without_slot_direct_terms(&scene.lights, &slots);
     let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
@@ -690,7 +691,7 @@ fn vertex_stage(
                 .copy_from_slice(&values);
         }
     }
-    let face_normal = crate::reference::normalize_or(
+    let face_normal = bevy_phong::reference::normalize_or(
         (world[1] - world[0]).cross(world[2] - world[0]),
         Vec3::ZERO,
     );
@@ -1103,7 +1104,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         specular: working(sample(m.specular_texture).map_or(Vec3::ONE, |t| t.xyz())),
         // A factor, not a colour: as sampled in either colour space.
         occlusion: occlusion.map_or(1.0, |t| {
-            crate::reference::occlusion_factor(t.x, m.occlusion_strength)
+            bevy_phong::reference::occlusion_factor(t.x, m.occlusion_strength)
         }),
     };
     let front = tri.front_facing;
@@ -1180,7 +1181,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                     terms.ambient_diffuse += slot.ambient_diffuse;
                     terms.specular += slot.specular;
                 }
-                crate::reference::gouraud_textured_color(terms, texels)
+                bevy_phong::reference::gouraud_textured_color(terms, texels)
             } else {
                 let color = f.shading(tri.layout, if front { 0 } else { 1 });
                 match slot {
@@ -1202,7 +1203,8 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 && scene.palette.is_none()
                 && let Some(map) = sample(m.normal_map)
             {
-                normal = crate::reference::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
+                normal =
+                    bevy_phong::reference::mapped_normal(normal, f.tangent(tri.layout), map.xyz());
             }
             let point = SurfacePoint {
                 position,
@@ -1234,7 +1236,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
 
 /// The bytes a blended fragment leaves over `dst`, as the GPU's blend state
 /// for `blend` gives them on an sRGB target: the fragment's colour `c` as
-/// written to the target (linear; in display space `srgb_to_linear(c)`,
+/// written to the target (linear; in display space `Srgba::gamma_function(c)`,
 /// which the target encodes back), the stored bytes decoded to linear, the
 /// blend computed there and encoded to bytes again (Bevy's blend states:
 /// `Alpha` `a s + (1 - a) d`, `Premultiplied` `s + (1 - a) d`, `Add`
@@ -1243,18 +1245,19 @@ fn blended(
     dst: [u8; 4],
     c: Vec3,
     alpha: f32,
-    blend: crate::material::PhongBlend,
+    blend: bevy_phong::material::PhongBlend,
     display: bool,
 ) -> [u8; 4] {
-    use crate::{
-        material::PhongBlend,
-        reference::{linear_to_srgb, srgb_to_linear},
+    use bevy_phong::material::PhongBlend;
+    let s = if display {
+        c.map(Srgba::gamma_function)
+    } else {
+        c
     };
-    let s = if display { c.map(srgb_to_linear) } else { c };
     let d = Vec3::new(
-        srgb_to_linear(f32::from(dst[0]) / 255.0),
-        srgb_to_linear(f32::from(dst[1]) / 255.0),
-        srgb_to_linear(f32::from(dst[2]) / 255.0),
+        Srgba::gamma_function(f32::from(dst[0]) / 255.0),
+        Srgba::gamma_function(f32::from(dst[1]) / 255.0),
+        Srgba::gamma_function(f32::from(dst[2]) / 255.0),
     );
     let a = alpha;
     let r = match blend {
@@ -1263,7 +1266,7 @@ fn blended(
         PhongBlend::Add => s * a + d,
         PhongBlend::Multiply => d * (s * a) + d * (1.0 - a),
     };
-    let byte = |v: f32| (linear_to_srgb(v.clamp(0.0, 1.0)) * 255.0).round() as u8;
+    let byte = |v: f32| (Srgba::gamma_function_inverse(v.clamp(0.0, 1.0)) * 255.0).round() as u8;
     [byte(r.x), byte(r.y), byte(r.z), dst[3]]
 }
 
@@ -1365,7 +1368,7 @@ pub struct PixelTrace {
     /// and whether it reaches the pixel's point, by a shadow ray: what
     /// blocks it (the object's name, the triangle) or lit. Empty where no
     /// shadow falls (no caster, the toggle off, the object receives none).
-    pub shadows: Vec<(usize, Visibility, Option<String>)>,
+    pub shadows: Vec<(usize, ShadowRay, Option<String>)>,
     /// The colour written.
     pub color: Vec3,
     /// Its bytes.
@@ -1479,10 +1482,10 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
             .map(|(i, light)| {
                 let v = scene.occluders.visibility(light, position, tri.face_normal);
                 let name = match v {
-                    Visibility::Shadowed { occluder, .. } => {
+                    ShadowRay::Shadowed { occluder, .. } => {
                         scene.occluder_names.get(occluder.object as usize).cloned()
                     }
-                    Visibility::Lit => None,
+                    ShadowRay::Lit => None,
                 };
                 (i, v, name)
             })
@@ -1582,8 +1585,8 @@ impl fmt::Display for PixelTrace {
         }
         for (light, visibility, name) in &self.shadows {
             match visibility {
-                Visibility::Lit => writeln!(f, "shadow ray to light {light}: lit (S = 1)")?,
-                Visibility::Shadowed { occluder, distance } => writeln!(
+                ShadowRay::Lit => writeln!(f, "shadow ray to light {light}: lit (S = 1)")?,
+                ShadowRay::Shadowed { occluder, distance } => writeln!(
                     f,
                     "shadow ray to light {light}: blocked by {}, triangle {}, {distance:.3} from the point (S = 0)",
                     name.as_deref().unwrap_or("an object"),

@@ -1,5 +1,5 @@
 //! Rendering to an image without a window: deterministic frames for tests,
-//! pictures and comparisons with the [`reference`](mod@crate::reference).
+//! pictures and comparisons with the [`reference`](mod@bevy_phong::reference).
 //!
 //! [`HeadlessRenderer`] builds an app with Bevy's `DefaultPlugins` minus the
 //! windowing, [`PhongPlugin`] and synchronous pipeline
@@ -10,7 +10,8 @@
 //!
 //! ```no_run
 //! use bevy::prelude::*;
-//! use bevy_phong::{prelude::*, tools::headless::HeadlessRenderer};
+//! use bevy_phong::prelude::*;
+//! use bevy_phong_scanline::headless::HeadlessRenderer;
 //!
 //! let mut renderer = HeadlessRenderer::new(320, 240).expect("a Vulkan adapter");
 //! let world = renderer.world_mut();
@@ -40,7 +41,7 @@ use bevy::{
     winit::WinitPlugin,
 };
 
-use crate::PhongPlugin;
+use bevy_phong::PhongPlugin;
 
 /// How a headless render failed.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -201,7 +202,7 @@ pub fn wait_for_assets(app: &mut App, handles: &[UntypedHandle]) -> Result<(), H
 
 /// [`default_plugins`] without a GPU backend: the assets load, the lights
 /// are gathered and the materials resolved, nothing is rendered. For the
-/// CPU renderer ([`scanline`](crate::tools::scanline)) on a
+/// CPU renderer ([`scanline`](crate::scanline)) on a
 /// machine without a Vulkan adapter.
 pub fn cpu_only_plugins() -> PluginGroupBuilder {
     let plugins = default_plugins().set(RenderPlugin {
@@ -290,7 +291,7 @@ impl HeadlessRenderer {
         let shader: Handle<bevy::shader::Shader> = app
             .world()
             .resource::<AssetServer>()
-            .load(crate::material::PHONG_MATERIAL_SHADER_PATH);
+            .load(bevy_phong::material::PHONG_MATERIAL_SHADER_PATH);
         for _ in 0..MAX_LOAD_UPDATES {
             if app
                 .world()
@@ -421,8 +422,8 @@ impl HeadlessRenderer {
     }
 }
 
-impl From<crate::tools::scanline::RasterImage> for Frame {
-    fn from(image: crate::tools::scanline::RasterImage) -> Self {
+impl From<crate::scanline::RasterImage> for Frame {
+    fn from(image: crate::scanline::RasterImage) -> Self {
         Self {
             width: image.width,
             height: image.height,
