@@ -279,8 +279,8 @@ impl Plugin for PhongPlugin {
         }
         app.add_plugins(PhongLightingPlugin { max_lights })
             .init_resource::<render::PhongLightUpload>()
-            .init_resource::<light::shadows::ShadowStandInMap>()
             .register_type::<light::PhongShadowStandIn>()
+            .register_type::<light::PhongLightStandIn>()
             .init_resource::<light::PhongShadowCasters>()
             .register_type::<light::PhongShadowCasters>()
             .register_type::<render::PhongLightUpload>()

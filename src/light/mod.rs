@@ -16,7 +16,7 @@ pub use attenuation::Attenuation;
 pub use directional::PhongDirectionalLight;
 pub use point::PhongPointLight;
 pub use shadow_casters::{PhongShadowBudget, PhongShadowCasters};
-pub use shadows::PhongShadowStandIn;
+pub use shadows::{PhongLightStandIn, PhongShadowStandIn};
 pub use spot::PhongSpotLight;
 
 use bevy::prelude::*;

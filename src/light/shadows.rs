@@ -3,7 +3,9 @@
 //!
 //! Bevy renders the shadow maps. Every Phong light with `shadows` on gets a
 //! *stand-in*: a child entity carrying a Bevy light of zero intensity (it
-//! lights nothing) with `shadow_maps_enabled` and the Phong light's biases:
+//! lights nothing) with `shadow_maps_enabled` and the Phong light's biases,
+//! tied to its light by a Bevy relationship ([`PhongShadowStandIn`] on the
+//! stand-in, [`PhongLightStandIn`] on the light, despawned with it):
 //! - a point light: a `PointLight` (a cube map);
 //! - a spot light: a `SpotLight` whose cone is the cut-off, or a `PointLight`
 //!   cube where the cut-off is wider than [`CUBE_SPOT_CUTOFF`] (a spot's
@@ -71,33 +73,47 @@ pub const CUBE_SPOT_CUTOFF: f32 = core::f32::consts::FRAC_PI_3;
 /// (world units): its shadow map is culled beyond it.
 pub const MAX_STAND_IN_RANGE: f32 = 1.0e4;
 
-/// The main world's map from each shadow-casting Phong light to the Bevy
-/// light that renders its shadow maps (its stand-in; see
-/// the module docs), kept by the stand-in system.
-/// A light without an entry is its own source (a bridged Bevy light).
-#[derive(Resource, Debug, Default)]
-pub(crate) struct ShadowStandInMap(pub(crate) EntityHashMap<Entity>);
-
 /// Marks the Bevy light that renders a Phong light's shadow maps (see the
-/// module docs); `light` is the Phong light's entity, its parent.
+/// module docs): a relationship whose target, on the Phong light (also its
+/// parent), is [`PhongLightStandIn`]; Bevy keeps the two sides in step and
+/// despawns the stand-in with its light.
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, Reflect)]
+#[relationship(relationship_target = PhongLightStandIn)]
 #[reflect(Component, Debug, Clone, PartialEq)]
 pub struct PhongShadowStandIn {
     /// The Phong light it stands in for.
+    #[relationship]
     pub light: Entity,
+}
+
+/// On a Phong light that casts through a stand-in: that stand-in (the
+/// other side of [`PhongShadowStandIn`], kept by Bevy). A light without it
+/// is its own source (a bridged Bevy light) or casts none. The render
+/// world reads it to find the light's shadow maps.
+#[derive(Component, Debug, Reflect)]
+#[relationship_target(relationship = PhongShadowStandIn, linked_spawn)]
+#[reflect(Component, Debug)]
+pub struct PhongLightStandIn(Entity);
+
+impl PhongLightStandIn {
+    /// The stand-in's entity.
+    pub fn stand_in(&self) -> Entity {
+        self.0
+    }
 }
 
 /// Which Bevy light a stand-in is.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum StandInKind {
+pub(crate) enum StandInKind {
     Cube,
     Spot { cutoff: f32 },
     Directional,
 }
 
-/// Everything a stand-in is made from, to see whether it must change.
-#[derive(Debug, Clone, PartialEq)]
-struct StandInParams {
+/// Everything a stand-in is made from, kept on it, to see whether it must
+/// change.
+#[derive(Component, Debug, Clone, PartialEq)]
+pub(crate) struct StandInParams {
     kind: StandInKind,
     range: f32,
     depth_bias: f32,
@@ -111,6 +127,7 @@ impl StandInParams {
     fn spawn(&self, commands: &mut Commands, light: Entity) -> Entity {
         let mut stand_in = commands.spawn((
             PhongShadowStandIn { light },
+            self.clone(),
             Transform::IDENTITY,
             self.layers.clone(),
             ChildOf(light),
@@ -222,16 +239,6 @@ fn peak_intensity(intensity: f32, colors: [Option<Color>; 3]) -> f32 {
 #[derive(Resource, Debug, Default)]
 pub(crate) struct ShadowMapsRendered;
 
-/// What [`sync_shadow_stand_ins`] keeps: each Phong light's stand-in and
-/// what it was made from.
-#[derive(Default)]
-pub(crate) struct StandIns {
-    by_light: EntityHashMap<(Entity, StandInParams)>,
-    wanted: EntityHashMap<StandInParams>,
-    /// Whether the lights past the limits were warned of.
-    warned: bool,
-}
-
 type PhongLights<'w, 's, L, B> = Query<
     'w,
     's,
@@ -317,10 +324,9 @@ pub(crate) fn sync_shadow_stand_ins(
     cascades: Query<&CascadeShadowConfig, Without<PhongShadowStandIn>>,
     cameras: Query<(Entity, &Camera, &GlobalTransform, Option<&RenderLayers>)>,
     toggles: Res<crate::toggles::LightingToggles>,
-    existing: Query<(), With<PhongShadowStandIn>>,
+    stand_ins: Query<(Entity, &PhongShadowStandIn, &StandInParams)>,
     limits: ShadowLimits,
-    mut state: Local<StandIns>,
-    mut map: ResMut<ShadowStandInMap>,
+    mut warned: Local<bool>,
     mut casters: ResMut<PhongShadowCasters>,
     rendered: Option<Res<ShadowMapsRendered>>,
 ) {
@@ -342,7 +348,6 @@ pub(crate) fn sync_shadow_stand_ins(
         .min_by_key(|(entity, camera, _, _)| (camera.order, *entity))
         .map_or(Vec3::ZERO, |(_, _, transform, _)| transform.translation());
     let layers_of = |layers: Option<&RenderLayers>| layers.unwrap_or(&camera_layers).clone();
-    let state = &mut *state;
     // Every light that asks to cast, with what its stand-in would be (none
     // where it is bridged).
     let mut asking: EntityHashMap<Option<StandInParams>> = EntityHashMap::default();
@@ -467,8 +472,8 @@ pub(crate) fn sync_shadow_stand_ins(
     let limits = limits.limits();
     let asked = requests.len();
     let chosen = choose_casters(&mut requests, &limits);
-    if chosen.len() < asked && !state.warned {
-        state.warned = true;
+    if chosen.len() < asked && !*warned {
+        *warned = true;
         warn!(
             "bevy_phong: {asked} lights cast shadows; {} do, as many as fit: at most {} \
              casters, {} cube maps, {} directional lights and {} layers of cascades and spot \
@@ -489,46 +494,24 @@ pub(crate) fn sync_shadow_stand_ins(
     if !casters.is(&chosen, asked) {
         casters.set(&chosen, asked);
     }
-    state.wanted.clear();
     if rendered.is_none() {
         return;
     }
-    for light in chosen {
-        if let Some(Some(params)) = asking.remove(&light) {
-            state.wanted.insert(light, params);
+    let mut wanted: EntityHashMap<StandInParams> = chosen
+        .into_iter()
+        .filter_map(|light| Some((light, asking.remove(&light)??)))
+        .collect();
+    // A stand-in stays while its light wants one made from the same
+    // parameters (a light's first match only); the others go. (A despawned
+    // light took its stand-in with it: `linked_spawn`.)
+    for (stand_in, of, params) in &stand_ins {
+        if wanted.get(&of.light) == Some(params) {
+            wanted.remove(&of.light);
+        } else {
+            commands.entity(stand_in).despawn();
         }
     }
-
-    // Stand-ins no longer wanted, or made from other parameters, go (a
-    // despawned light took its child with it).
-    state.by_light.retain(|light, (stand_in, params)| {
-        let keep = state.wanted.get(light) == Some(params);
-        if !keep && existing.contains(*stand_in) {
-            commands.entity(*stand_in).despawn();
-        }
-        keep && existing.contains(*stand_in)
-    });
-    for (light, params) in state.wanted.drain() {
-        if let bevy::platform::collections::hash_map::Entry::Vacant(slot) =
-            state.by_light.entry(light)
-        {
-            let stand_in = params.spawn(&mut commands, light);
-            slot.insert((stand_in, params));
-        }
-    }
-    // What the render world reads to find each light's shadow maps.
-    let differs = map.0.len() != state.by_light.len()
-        || state
-            .by_light
-            .iter()
-            .any(|(light, (stand_in, _))| map.0.get(light) != Some(stand_in));
-    if differs {
-        map.0.clear();
-        map.0.extend(
-            state
-                .by_light
-                .iter()
-                .map(|(&light, (stand_in, _))| (light, *stand_in)),
-        );
+    for (light, params) in wanted {
+        params.spawn(&mut commands, light);
     }
 }

@@ -33,7 +33,7 @@ use super::{
     },
 };
 use super::{gather::PhongGatheredLights, shared_buffers::PHONG_LIGHTS_BUFFER};
-use crate::{light::shadows::ShadowStandInMap, limits::MAX_SHADOW_CASTERS};
+use crate::{light::shadows::PhongLightStandIn, limits::MAX_SHADOW_CASTERS};
 
 /// One shadow-casting light as the render world sees it this frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,7 +81,7 @@ type BevyLightKinds<'w, 's> = Query<
 /// light that renders its maps and which kind of map it is.
 pub(crate) fn extract_shadow_sources(
     gathered: Extract<Res<PhongGatheredLights>>,
-    stand_ins: Extract<Option<Res<ShadowStandInMap>>>,
+    stand_ins: Extract<Query<&PhongLightStandIn>>,
     bevy_lights: Extract<BevyLightKinds>,
     mut sources: ResMut<ShadowSources>,
 ) {
@@ -89,9 +89,7 @@ pub(crate) fn extract_shadow_sources(
     sources.sources.clear();
     for (order, &light) in gathered.casters().iter().enumerate() {
         let entity = gathered.entities()[light as usize];
-        let stand_in = stand_ins
-            .as_ref()
-            .and_then(|map| map.0.get(&entity).copied());
+        let stand_in = stand_ins.get(entity).ok().map(PhongLightStandIn::stand_in);
         let source = stand_in.unwrap_or(entity);
         let bevy = bevy_lights
             .get(source)
