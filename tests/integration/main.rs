@@ -1,5 +1,6 @@
 //! The one integration test binary (every test binary links all of Bevy).
 //!
+//! - `common`: what the GPU-against-CPU tests share (`assert_gpu_matches_cpu`).
 //! - `reference`: the CPU equation against values worked out by hand.
 //! - `sanitize`: bad input becomes the documented fallback, never NaN.
 //! - `ecs`: key bindings, light gathering and the GPU buffer layout.
@@ -31,6 +32,7 @@
 //! - `uv_transform`: materials' UV transforms on the GPU against the CPU and against transformed UVs.
 
 mod color_index;
+mod common;
 mod debug_views;
 mod ecs;
 mod exercises;

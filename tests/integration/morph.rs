@@ -157,14 +157,8 @@ fn morph_targets_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     swap_meshes(r.world_mut(), with_targets, Some(&WEIGHTS));
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-        let gpu = r.render().expect("a frame");
-        let cpu = cpu(&mut r, camera);
-        save(&gpu, &format!("{mode:?}_gpu"));
-        save(&cpu, &format!("{mode:?}_cpu"));
-        let c = gpu.compare(&cpu);
-        println!("morph targets, {mode:?}: {c}");
-        // As the other scenes: what differs beyond 1/255 is on hard edges.
-        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
+        let (gpu, cpu) = crate::common::render_both(&mut r, camera, WIDTH, HEIGHT);
+        crate::common::assert_gpu_matches_cpu(&gpu, &cpu, "morph", &format!("{mode:?}"));
         if mode == ShadingMode::Phong {
             let moved = gpu.compare(&rest);
             assert!(

@@ -253,19 +253,13 @@ fn occlusion_maps_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let compare = |r: &mut bevy_phong_scanline::headless::HeadlessRenderer, name: &str| {
         for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
             r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-            let gpu = r.render().expect("a frame");
-            let raster =
-                scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
-            let cpu = Frame::from(render(&raster, 2));
-            let dir = std::env::temp_dir().join("bevy_phong_occlusion");
-            std::fs::create_dir_all(&dir).ok();
-            gpu.save_png(dir.join(format!("{name}_{mode:?}_gpu.png")))
-                .ok();
-            cpu.save_png(dir.join(format!("{name}_{mode:?}_cpu.png")))
-                .ok();
-            let c = gpu.compare(&cpu);
-            println!("occlusion map, {name}, {mode:?}: {c}");
-            assert!(c.within_one >= 0.999, "{name}, {mode:?}: {c}");
+            let (gpu, cpu) = crate::common::render_both(r, camera, width, height);
+            crate::common::assert_gpu_matches_cpu(
+                &gpu,
+                &cpu,
+                "occlusion",
+                &format!("{name}_{mode:?}"),
+            );
         }
     };
     compare(&mut r, "plain");

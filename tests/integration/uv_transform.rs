@@ -10,7 +10,9 @@ use bevy::{
     render::render_resource::{Extent3d, TextureDimension, TextureFormat},
 };
 use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
-use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
+use bevy_phong_scanline::headless::Frame;
+
+use crate::common::{assert_gpu_matches_cpu, render_both};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -90,18 +92,10 @@ fn uv_transforms_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let camera = textured_room(&mut r, transform());
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-        let gpu = r.render().expect("a frame");
-        let raster =
-            scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
-        let cpu = Frame::from(render(&raster, 2));
-        save(&gpu, &format!("{mode:?}_gpu"));
-        save(&cpu, &format!("{mode:?}_cpu"));
-        let c = gpu.compare(&cpu);
-        println!("UV transform, {mode:?}: {c}");
-        // As the other scenes: what differs beyond 1/255 is on hard edges
-        // (here also the quadrants' edges, where a texel's filtering weight
-        // rounds differently).
-        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
+        let (gpu, cpu) = render_both(&mut r, camera, WIDTH, HEIGHT);
+        // (Beyond 1/255: hard edges, and the quadrants' edges, where a
+        // texel's filtering weight rounds differently.)
+        assert_gpu_matches_cpu(&gpu, &cpu, "uv_transform", &format!("{mode:?}"));
     }
 }
 

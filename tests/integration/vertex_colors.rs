@@ -5,7 +5,9 @@
 
 use bevy::prelude::*;
 use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
-use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
+use bevy_phong_scanline::headless::Frame;
+
+use crate::common::{assert_gpu_matches_cpu, render_both};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -63,16 +65,8 @@ fn vertex_colours_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     });
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-        let gpu = r.render().expect("a frame");
-        let raster =
-            scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
-        let cpu = Frame::from(render(&raster, 2));
-        save(&gpu, &format!("{mode:?}_gpu"));
-        save(&cpu, &format!("{mode:?}_cpu"));
-        let c = gpu.compare(&cpu);
-        println!("vertex colours, {mode:?}: {c}");
-        // As the other scenes: what differs beyond 1/255 is on hard edges.
-        assert!(c.within_one >= 0.999, "{mode:?}: {c}");
+        let (gpu, cpu) = render_both(&mut r, camera, WIDTH, HEIGHT);
+        assert_gpu_matches_cpu(&gpu, &cpu, "vertex_colors", &format!("{mode:?}"));
         // And the colours show: most of the picture is not the plain room.
         if mode == ShadingMode::Phong {
             let unchanged = gpu.compare(&plain);

@@ -1,0 +1,50 @@
+//! What the GPU-against-CPU tests share: both renderers on one world, and
+//! the check that their pictures agree.
+
+use bevy::prelude::*;
+use bevy_phong_scanline::{
+    headless::{Comparison, Frame, HeadlessRenderer},
+    scanline::render,
+    world_raster::scene_from_world,
+};
+
+/// The GPU's next frame of `r`'s world and the CPU renderer's picture of
+/// the same world seen by `camera`, both `width` × `height`.
+pub(crate) fn render_both(
+    r: &mut HeadlessRenderer,
+    camera: Entity,
+    width: u32,
+    height: u32,
+) -> (Frame, Frame) {
+    let gpu = r.render().expect("a frame");
+    let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
+    (gpu, Frame::from(render(&raster, 2)))
+}
+
+/// Writes `gpu`, `cpu` and their heat map as `LABEL_gpu.png`,
+/// `LABEL_cpu.png` and `LABEL_diff.png` into the temp folder's
+/// `bevy_phong_DIR`, prints their comparison, and asserts that at least
+/// 99.9 % of the pixels are within 1/255 on every channel (what differs
+/// beyond lies on hard edges, where a pixel's coverage rounds differently
+/// in the two rasterizers). Returns the comparison.
+pub(crate) fn assert_gpu_matches_cpu(
+    gpu: &Frame,
+    cpu: &Frame,
+    dir: &str,
+    label: &str,
+) -> Comparison {
+    let dir = std::env::temp_dir().join(format!("bevy_phong_{dir}"));
+    std::fs::create_dir_all(&dir).ok();
+    gpu.save_png(dir.join(format!("{label}_gpu.png"))).ok();
+    cpu.save_png(dir.join(format!("{label}_cpu.png"))).ok();
+    let c = gpu.compare(cpu);
+    c.heat_map
+        .save_png(dir.join(format!("{label}_diff.png")))
+        .ok();
+    println!("{label}: {c}");
+    assert!(
+        c.within_one >= 0.999,
+        "{label}: the GPU against the CPU renderer: {c}"
+    );
+    c
+}
