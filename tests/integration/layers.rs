@@ -39,8 +39,8 @@ struct Source {
     code: String,
 }
 
-/// The crate's source files, read from `src/`.
-fn crate_sources() -> Vec<(String, String)> {
+/// The crate's source files (path under `src/`, text), read from `src/`.
+pub(crate) fn crate_sources() -> Vec<(String, String)> {
     let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src"));
     let mut files = Vec::new();
     let mut dirs = vec![root.to_path_buf()];

@@ -10,11 +10,7 @@ use bevy::{
     prelude::*,
 };
 use bevy_phong::{PhongColorSpace, PhongShading, ShadingMode, scene::PhongScene};
-use bevy_phong_scanline::{
-    headless::{Frame, HeadlessRenderer},
-    scanline::render,
-    world_raster::scene_from_world,
-};
+use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 180;
@@ -142,11 +138,6 @@ fn save(frame: &Frame, name: &str) {
     frame.save_png(dir.join(format!("{name}.png"))).ok();
 }
 
-fn cpu(r: &mut HeadlessRenderer, camera: Entity) -> Frame {
-    let raster = scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
-    Frame::from(render(&raster, 2))
-}
-
 #[test]
 fn morph_targets_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
@@ -188,14 +179,12 @@ fn weights_draw_what_displacements_added_by_hand_draw() {
             .map(|(e, m)| (e, m.clone()))
             .collect();
         swap_meshes(r.world_mut(), displaced_by_hand, None);
-        let by_hand = r.render().expect("a frame");
-        let by_hand_cpu = cpu(&mut r, camera);
+        let (by_hand, by_hand_cpu) = crate::common::render_both(&mut r, camera, WIDTH, HEIGHT);
         for (entity, mesh) in originals {
             r.world_mut().entity_mut(entity).insert(mesh);
         }
         swap_meshes(r.world_mut(), with_targets, Some(&WEIGHTS));
-        let morphed = r.render().expect("a frame");
-        let morphed_cpu = cpu(&mut r, camera);
+        let (morphed, morphed_cpu) = crate::common::render_both(&mut r, camera, WIDTH, HEIGHT);
         save(&by_hand, &format!("{mode:?}_by_hand"));
         save(&morphed, &format!("{mode:?}_morphed"));
         let gpu = morphed.compare(&by_hand);

@@ -239,46 +239,34 @@ fn every_public_component_resource_and_asset_is_reflected() {
 /// from `src/`, as a new type would be written.
 fn public_derives(derives: &[&str]) -> Vec<(String, String)> {
     let mut found = Vec::new();
-    let mut dirs = vec![std::path::PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/src"
-    ))];
-    while let Some(dir) = dirs.pop() {
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                dirs.push(path);
+    for (_, text) in crate::layers::crate_sources() {
+        let lines: Vec<&str> = text.lines().collect();
+        for (i, line) in lines.iter().enumerate() {
+            let line = line.trim();
+            let Some(list) = line.strip_prefix("#[derive(") else {
                 continue;
-            }
-            let text = std::fs::read_to_string(&path).unwrap();
-            let lines: Vec<&str> = text.lines().collect();
-            for (i, line) in lines.iter().enumerate() {
-                let line = line.trim();
-                let Some(list) = line.strip_prefix("#[derive(") else {
-                    continue;
-                };
-                let Some(derive) = derives
-                    .iter()
-                    .find(|d| list.split([',', ')', ' ']).any(|w| w == **d))
-                else {
-                    continue;
-                };
-                // The item after the attributes and doc comments.
-                let item = lines[i + 1..]
-                    .iter()
-                    .map(|l| l.trim())
-                    .find(|l| !l.starts_with("#[") && !l.starts_with("///"));
-                let Some(item) = item else { continue };
-                let name = ["pub struct ", "pub enum "]
-                    .iter()
-                    .find_map(|p| item.strip_prefix(p));
-                if let Some(name) = name {
-                    let name: String = name
-                        .chars()
-                        .take_while(|c| c.is_alphanumeric() || *c == '_')
-                        .collect();
-                    found.push((name, derive.to_string()));
-                }
+            };
+            let Some(derive) = derives
+                .iter()
+                .find(|d| list.split([',', ')', ' ']).any(|w| w == **d))
+            else {
+                continue;
+            };
+            // The item after the attributes and doc comments.
+            let item = lines[i + 1..]
+                .iter()
+                .map(|l| l.trim())
+                .find(|l| !l.starts_with("#[") && !l.starts_with("///"));
+            let Some(item) = item else { continue };
+            let name = ["pub struct ", "pub enum "]
+                .iter()
+                .find_map(|p| item.strip_prefix(p));
+            if let Some(name) = name {
+                let name: String = name
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                found.push((name, derive.to_string()));
             }
         }
     }

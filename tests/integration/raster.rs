@@ -83,9 +83,7 @@ pub(crate) fn both_of_after(
         r.render().expect("a first frame");
         between(r.world_mut());
     }
-    let gpu = r.render().expect("a frame");
-    let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
-    let cpu = Frame::from(render(&raster, 2));
+    let (gpu, cpu) = crate::common::render_both(r, camera, width, height);
     r.world_mut().despawn(root);
     r.world_mut().despawn(camera);
     (gpu, cpu)
