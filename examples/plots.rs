@@ -109,16 +109,16 @@ fn attenuation_curves(scene: &PhongScene) -> Vec<Curve> {
     let mut curves = Vec::new();
     for (i, light) in scene.lights.iter().enumerate() {
         let (kind, attenuation, range) = match light {
-            SceneLight::Point(l) => ("point", l.attenuation, l.range),
-            SceneLight::Spot(l) => ("spot", l.attenuation, l.range),
+            SceneLight::Point(l) => ("point", l.light.attenuation, l.light.range),
+            SceneLight::Spot(l) => ("spot", l.light.attenuation, l.light.range),
             SceneLight::Directional(_) => continue,
         };
         let end = range.unwrap_or(10.0).clamp(0.1, 10.0);
-        let [kc, kl, kq] = attenuation;
+        let [kc, kl, kq]: [f32; 3] = attenuation.into();
         let points = (0..=400)
             .map(|k| {
                 let d = end * k as f32 / 400.0;
-                (d, attenuation_factor(Vec3::from_array(attenuation), d))
+                (d, attenuation_factor(Vec3::new(kc, kl, kq), d))
             })
             .collect();
         curves.push(Curve {

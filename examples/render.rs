@@ -328,7 +328,7 @@ impl Loaded {
 
 /// What is rendered: a scene file, or a glTF model.
 enum Source {
-    Scene(PhongScene),
+    Scene(Box<PhongScene>),
     /// The model's asset path, inside the asset folder.
     Model(String),
 }
@@ -386,7 +386,7 @@ fn read_source(args: &Args, assets: &Path) -> Result<Source, String> {
                 .map_err(|e| format!("{shown}: {e}"))?;
         }
     }
-    Ok(Source::Scene(scene))
+    Ok(Source::Scene(Box::new(scene)))
 }
 
 fn run(args: &Args) -> Result<(), String> {

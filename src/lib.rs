@@ -40,6 +40,7 @@
 //! without a window (`headless`): the plugin's tests, its `render` CLI, its
 //! benchmark and its room are built on it.
 
+mod file_values;
 #[cfg(feature = "gizmos")]
 pub mod gizmos;
 mod input;

@@ -47,11 +47,16 @@ impl PhongColorSpace {
 /// changes pixels on triangle edges (turn it off, `Msaa::Off`, to compare
 /// every pixel). [`PhongMaterial`](crate::PhongMaterial) applies no
 /// tonemapping itself.
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Reflect)]
+#[derive(
+    Resource, Debug, Clone, Copy, PartialEq, Reflect, serde::Serialize, serde::Deserialize,
+)]
 #[reflect(Resource, Default, Debug, Clone, PartialEq)]
+// A scene file's `lighting: (ambient: (0.2, 0.2, 0.2), ..)`.
+#[serde(deny_unknown_fields, default)]
 pub struct PhongGlobalLighting {
     /// `I_AL`, the global ambient light, multiplied by each material's `K_A`.
     /// Default: `Color::srgb(0.2, 0.2, 0.2)` ([`DEFAULT_GLOBAL_AMBIENT`]).
+    #[serde(with = "crate::file_values::srgb")]
     pub ambient: Color,
     /// Two-sided lighting: back faces are lit with the normal reversed. When
     /// off (the default), a visible back face is lit with the front normal,

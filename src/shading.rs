@@ -20,11 +20,27 @@ pub use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
 /// ([`PhongSceneKey`](crate::PhongSceneKey)) and no material asset is
 /// modified, so no bind group is prepared again. Each app has its own: two
 /// apps in one process do not share it.
-#[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
+#[derive(
+    Resource,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    Reflect,
+    serde::Serialize,
+    serde::Deserialize,
+)]
 #[reflect(Resource, Default, Debug, Clone, PartialEq, Hash)]
+// A scene file's `shading: (mode: Some(Flat), ..)`.
+#[serde(deny_unknown_fields, default)]
 pub struct PhongShading {
     /// `Some(mode)`: every material is shaded in `mode`. `None` (the
     /// default): each material's own [`PhongMaterial::shading`](crate::PhongMaterial::shading).
+    /// A scene file's `mode`.
+    #[serde(rename = "mode")]
     pub override_mode: Option<ShadingMode>,
     /// Screen-linear (the default) or perspective-correct interpolation of
     /// Gouraud colours and Phong normals. World positions are always

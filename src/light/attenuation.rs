@@ -4,8 +4,10 @@ use bevy::prelude::*;
 ///
 /// Each factor must be finite and `>= 0`, and not all may be zero; see
 /// [`crate::reference::sanitize`] for the fallbacks.
-#[derive(Debug, Clone, Copy, PartialEq, Reflect)]
+#[derive(Debug, Clone, Copy, PartialEq, Reflect, serde::Serialize, serde::Deserialize)]
 #[reflect(Debug, Clone, PartialEq, Default)]
+// Written `(kc, kl, kq)` in scene files.
+#[serde(from = "[f32; 3]", into = "[f32; 3]")]
 pub struct Attenuation {
     /// `kc`, the constant factor. Default 1.
     pub constant: f32,
@@ -13,6 +15,20 @@ pub struct Attenuation {
     pub linear: f32,
     /// `kq`, the factor of `d^2` (per square world unit). Default 0.
     pub quadratic: f32,
+}
+
+impl From<[f32; 3]> for Attenuation {
+    /// `[kc, kl, kq]`.
+    fn from([constant, linear, quadratic]: [f32; 3]) -> Self {
+        Self::new(constant, linear, quadratic)
+    }
+}
+
+impl From<Attenuation> for [f32; 3] {
+    /// `[kc, kl, kq]`.
+    fn from(a: Attenuation) -> Self {
+        [a.constant, a.linear, a.quadratic]
+    }
 }
 
 impl Attenuation {

@@ -9,20 +9,29 @@ use crate::{
 /// A directional light (the sun, a light at infinity): intensity `I0` along
 /// the entity's forward direction (`-Z` of its `GlobalTransform`), `I_L = I0`,
 /// no attenuation.
-#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[derive(
+    Component, Reflect, Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize,
+)]
 #[reflect(Component, Default, Debug, Clone, PartialEq)]
 #[require(Transform, Visibility)]
+// The fields of a scene file's light, each default the component's
+// (`scene::format`).
+#[serde(deny_unknown_fields, default)]
 pub struct PhongDirectionalLight {
     /// Colour of `I0`. Default white.
+    #[serde(with = "crate::file_values::srgb")]
     pub color: Color,
     /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
     pub intensity: f32,
     /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
     /// `K_A` and `intensity`. Default black.
+    #[serde(rename = "ambient", with = "crate::file_values::srgb")]
     pub ambient_color: Color,
     /// Colour used by the diffuse term instead of `color`. Default `None`.
+    #[serde(rename = "diffuse", with = "crate::file_values::srgb_option")]
     pub diffuse_color: Option<Color>,
     /// Colour used by the specular term instead of `color`. Default `None`.
+    #[serde(rename = "specular", with = "crate::file_values::srgb_option")]
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and

@@ -11,11 +11,17 @@ use crate::{
 
 /// A point light (a bulb): intensity `I0` at the entity's position, shining in
 /// every direction, `I_L = I0 / (kc + kl*d + kq*d^2)`.
-#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[derive(
+    Component, Reflect, Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize,
+)]
 #[reflect(Component, Default, Debug, Clone, PartialEq)]
 #[require(Transform, Visibility)]
+// The fields of a scene file's light, each default the component's
+// (`scene::format`).
+#[serde(deny_unknown_fields, default)]
 pub struct PhongPointLight {
     /// Colour of `I0`. Default white.
+    #[serde(with = "crate::file_values::srgb")]
     pub color: Color,
     /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
     pub intensity: f32,
@@ -34,12 +40,15 @@ pub struct PhongPointLight {
     pub range_falloff: RangeFalloff,
     /// OpenGL-style per-light ambient colour (`GL_AMBIENT`), multiplied by
     /// `K_A`, attenuation and `intensity`. Default black.
+    #[serde(rename = "ambient", with = "crate::file_values::srgb")]
     pub ambient_color: Color,
     /// Colour used by the diffuse term instead of `color` (`GL_DIFFUSE`).
     /// Default `None`: `color`.
+    #[serde(rename = "diffuse", with = "crate::file_values::srgb_option")]
     pub diffuse_color: Option<Color>,
     /// Colour used by the specular term instead of `color` (`GL_SPECULAR`).
     /// Default `None`: `color`.
+    #[serde(rename = "specular", with = "crate::file_values::srgb_option")]
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and

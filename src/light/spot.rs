@@ -15,11 +15,17 @@ use crate::{
 /// outside, with `L'` the unit vector from the light to the lit point.
 ///
 /// The defaults (`e = 1`, cut-off 90°) are the course's spot.
-#[derive(Component, Reflect, Debug, Clone, Copy, PartialEq)]
+#[derive(
+    Component, Reflect, Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize,
+)]
 #[reflect(Component, Default, Debug, Clone, PartialEq)]
 #[require(Transform, Visibility)]
+// The fields of a scene file's light, each default the component's
+// (`scene::format`).
+#[serde(deny_unknown_fields, default)]
 pub struct PhongSpotLight {
     /// Colour of `I0`. Default white.
+    #[serde(with = "crate::file_values::srgb")]
     pub color: Color,
     /// Scalar multiplier of every colour of the light, `>= 0`. Default 1.
     pub intensity: f32,
@@ -40,13 +46,17 @@ pub struct PhongSpotLight {
     pub exponent: f32,
     /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`.
     /// Default `π/2` (90°).
+    #[serde(rename = "cutoff_degrees", with = "crate::file_values::degrees")]
     pub cutoff_angle: f32,
     /// OpenGL-style per-light ambient colour, multiplied by `K_A`,
     /// attenuation, spot factor and `intensity`. Default black.
+    #[serde(rename = "ambient", with = "crate::file_values::srgb")]
     pub ambient_color: Color,
     /// Colour used by the diffuse term instead of `color`. Default `None`.
+    #[serde(rename = "diffuse", with = "crate::file_values::srgb_option")]
     pub diffuse_color: Option<Color>,
     /// Colour used by the specular term instead of `color`. Default `None`.
+    #[serde(rename = "specular", with = "crate::file_values::srgb_option")]
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and

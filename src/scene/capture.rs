@@ -6,11 +6,11 @@ use bevy::light::{NotShadowCaster, NotShadowReceiver};
 use bevy::prelude::*;
 
 use super::format::{
-    PhongScene, SceneDirectionalLight, SceneLight, SceneLighting, SceneMaterial, ScenePointLight,
-    SceneSpotLight, SceneTransform, rgb,
+    PhongScene, SceneDirectionalLight, SceneLight, SceneMaterial, ScenePointLight, SceneSpotLight,
+    SceneTransform,
 };
 use crate::{
-    light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
+    light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
     reference::color_index::ColorIndices,
     settings::PhongGlobalLighting,
@@ -27,10 +27,6 @@ pub enum PhongSceneItem {
     Object(usize),
     /// `lights[i]`.
     Light(usize),
-}
-
-fn attenuation(a: Attenuation) -> [f32; 3] {
-    [a.constant, a.linear, a.quadratic]
 }
 
 impl SceneMaterial {
@@ -67,97 +63,29 @@ impl SceneTransform {
 }
 
 impl SceneLight {
-    /// This light with the values of the components of `entity` (those of
-    /// its own kind; a light whose kind changed keeps what the file said).
+    /// This light with the components of `entity` (its own kind's; a light
+    /// whose kind changed keeps what the file said) and its placement.
     fn with_values_of(&self, entity: EntityRef) -> Self {
         let transform = entity.get::<Transform>().copied().unwrap_or_default();
-        let forward = transform.forward().as_vec3().to_array();
+        let position = transform.translation.to_array();
+        let direction = transform.forward().as_vec3().to_array();
         match self {
-            // Each component's fields by name, no `..`: a field added to a
-            // light does not compile here until the file format keeps it.
             Self::Point(_) => match entity.get::<PhongPointLight>() {
-                Some(&PhongPointLight {
-                    color,
-                    intensity,
-                    attenuation: a,
-                    range,
-                    range_falloff,
-                    ambient_color,
-                    diffuse_color,
-                    specular_color,
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
-                }) => Self::Point(ScenePointLight {
-                    position: transform.translation.to_array(),
-                    color: rgb(color),
-                    intensity,
-                    attenuation: attenuation(a),
-                    range,
-                    range_falloff,
-                    ambient: rgb(ambient_color),
-                    diffuse: diffuse_color.map(rgb),
-                    specular: specular_color.map(rgb),
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
-                }),
+                Some(&light) => Self::Point(ScenePointLight { position, light }),
                 None => self.clone(),
             },
             Self::Spot(_) => match entity.get::<PhongSpotLight>() {
-                Some(&PhongSpotLight {
-                    color,
-                    intensity,
-                    attenuation: a,
-                    range,
-                    range_falloff,
-                    exponent,
-                    cutoff_angle,
-                    ambient_color,
-                    diffuse_color,
-                    specular_color,
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
-                }) => Self::Spot(SceneSpotLight {
-                    position: transform.translation.to_array(),
-                    direction: forward,
-                    color: rgb(color),
-                    intensity,
-                    attenuation: attenuation(a),
-                    range,
-                    range_falloff,
-                    exponent,
-                    cutoff_degrees: cutoff_angle.to_degrees(),
-                    ambient: rgb(ambient_color),
-                    diffuse: diffuse_color.map(rgb),
-                    specular: specular_color.map(rgb),
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
+                Some(&light) => Self::Spot(SceneSpotLight {
+                    position,
+                    direction,
+                    light,
                 }),
                 None => self.clone(),
             },
             Self::Directional(file) => match entity.get::<PhongDirectionalLight>() {
-                Some(&PhongDirectionalLight {
-                    color,
-                    intensity,
-                    ambient_color,
-                    diffuse_color,
-                    specular_color,
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
-                }) => Self::Directional(SceneDirectionalLight {
-                    direction: forward,
-                    color: rgb(color),
-                    intensity,
-                    ambient: rgb(ambient_color),
-                    diffuse: diffuse_color.map(rgb),
-                    specular: specular_color.map(rgb),
-                    shadows,
-                    shadow_depth_bias,
-                    shadow_normal_bias,
+                Some(&light) => Self::Directional(SceneDirectionalLight {
+                    direction,
+                    light,
                     ..*file
                 }),
                 None => self.clone(),
@@ -179,8 +107,8 @@ impl PhongScene {
         let world = &*world;
         let mut out = self.clone();
         out.version = super::format::SceneVersion::default();
-        out.lighting = SceneLighting::from(world.resource::<PhongGlobalLighting>());
-        out.shading = world.resource::<PhongShading>().into();
+        out.lighting = *world.resource::<PhongGlobalLighting>();
+        out.shading = *world.resource::<PhongShading>();
         out.toggles = *world.resource::<LightingToggles>();
         let materials = world.resource::<Assets<PhongMaterial>>();
         let (_, ramps) = self.palette();

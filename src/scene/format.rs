@@ -9,17 +9,16 @@
 use std::collections::BTreeMap;
 
 use bevy::{math::Affine2, mesh::UvChannel, prelude::*};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, de::MapAccess, ser::SerializeStruct};
 
+use super::light_entry::{self, LightEntry};
 use crate::{
-    light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff},
+    file_values,
+    light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
-    reference::{
-        PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, color_index::ColorIndices,
-        debug::DebugView, fog::FogFalloff,
-    },
-    settings::{PhongColorSpace, PhongGlobalLighting},
-    shading::{ColorMode, PhongShading, PinnedShading},
+    reference::{ShadingMode, SpecularModel, color_index::ColorIndices, fog::FogFalloff},
+    settings::PhongGlobalLighting,
+    shading::{PhongShading, PinnedShading},
     toggles::LightingToggles,
 };
 
@@ -28,13 +27,12 @@ pub type Rgb = [f32; 3];
 
 /// The colour `(r, g, b)` as written in a file.
 pub(crate) fn srgb(c: Rgb) -> Color {
-    Color::srgb(c[0], c[1], c[2])
+    file_values::from_srgb_triple(c)
 }
 
 /// `color` as a file writes it (its sRGB channels; alpha is not written).
 pub(crate) fn rgb(color: Color) -> Rgb {
-    let c = color.to_srgba();
-    [c.red, c.green, c.blue]
+    file_values::to_srgb_triple(color)
 }
 
 pub(crate) fn v3(v: [f32; 3]) -> Vec3 {
@@ -51,10 +49,14 @@ pub struct PhongScene {
     pub version: SceneVersion,
     /// Where the camera is and what it sees.
     pub camera: SceneCamera,
-    /// Global ambient light, two-sided lighting, colour space.
-    pub lighting: SceneLighting,
-    /// The scene-wide shading override and interpolation.
-    pub shading: SceneShading,
+    /// Global ambient light, two-sided lighting, colour space, viewer:
+    /// `lighting: (ambient: (0.2, 0.2, 0.2), two_sided: false, color_space:
+    /// Linear, viewer: Local)`, the resource's fields.
+    pub lighting: PhongGlobalLighting,
+    /// The scene-wide shading override, interpolation, colour mode, debug
+    /// view: `shading: (mode: Some(Flat), interpolation: ScreenLinear,
+    /// color_mode: Rgba, debug_view: Off)`, the resource's fields.
+    pub shading: PhongShading,
     /// Which light types and terms are on (all by default).
     pub toggles: LightingToggles,
     /// Materials by name, used by `objects`.
@@ -159,95 +161,6 @@ impl SceneCamera {
             fov: self.fov_y_degrees.to_radians(),
             aspect_ratio: self.size[0] as f32 / self.size[1].max(1) as f32,
             ..default()
-        }
-    }
-}
-
-/// Scene-wide lighting: [`PhongGlobalLighting`] as a file writes it.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SceneLighting {
-    /// `I_AL`. Default [`PhongGlobalLighting::default`]'s, `(0.2, 0.2, 0.2)`.
-    pub ambient: Rgb,
-    /// Two-sided lighting. Default off.
-    pub two_sided: bool,
-    /// `Linear` (default) or `Display`.
-    pub color_space: PhongColorSpace,
-    /// `Local` (default, `V` towards the eye) or `Infinite` (OpenGL's
-    /// default: `V` along the camera's backward axis everywhere).
-    pub viewer: ViewerModel,
-}
-
-impl Default for SceneLighting {
-    fn default() -> Self {
-        Self::from(&PhongGlobalLighting::default())
-    }
-}
-
-impl From<&PhongGlobalLighting> for SceneLighting {
-    fn from(l: &PhongGlobalLighting) -> Self {
-        Self {
-            ambient: rgb(l.ambient),
-            two_sided: l.two_sided,
-            color_space: l.color_space,
-            viewer: l.viewer,
-        }
-    }
-}
-
-impl SceneLighting {
-    /// As the plugin's resource.
-    pub fn to_resource(&self) -> PhongGlobalLighting {
-        PhongGlobalLighting {
-            ambient: srgb(self.ambient),
-            two_sided: self.two_sided,
-            color_space: self.color_space,
-            viewer: self.viewer,
-        }
-    }
-}
-
-/// Scene-wide shading: [`PhongShading`] as a file writes it.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SceneShading {
-    /// `Some(mode)` shades every object in `mode`; `None` (default): each
-    /// material's own.
-    pub mode: Option<ShadingMode>,
-    /// `ScreenLinear` (default) or `Perspective`.
-    pub interpolation: PhongInterpolation,
-    /// `Rgba` (default) or `Index`, OpenGL's colour-index lighting.
-    pub color_mode: ColorMode,
-    /// `Off` (default, the picture), `Normals`, `NDotL`, `Attenuation`,
-    /// `Specular` or `LightCount` ([`DebugView`]).
-    pub debug_view: DebugView,
-}
-
-impl Default for SceneShading {
-    fn default() -> Self {
-        Self::from(&PhongShading::default())
-    }
-}
-
-impl From<&PhongShading> for SceneShading {
-    fn from(s: &PhongShading) -> Self {
-        Self {
-            mode: s.override_mode,
-            interpolation: s.interpolation,
-            color_mode: s.color_mode,
-            debug_view: s.debug_view,
-        }
-    }
-}
-
-impl SceneShading {
-    /// As the plugin's resource.
-    pub fn to_resource(&self) -> PhongShading {
-        PhongShading {
-            override_mode: self.mode,
-            interpolation: self.interpolation,
-            color_mode: self.color_mode,
-            debug_view: self.debug_view,
         }
     }
 }
@@ -673,90 +586,177 @@ pub enum SceneLight {
 /// transform's forward, `-Z` by default.)
 pub const DEFAULT_SCENE_LIGHT_DIRECTION: [f32; 3] = [0.0, -1.0, 0.0];
 
-/// A [`PhongPointLight`] as a file writes it; each default is the
+/// A point light as a file writes it: `position` beside the fields of
+/// [`PhongPointLight`] (its serde names: `ambient`, `diffuse`, `specular`
+/// for the colours, `attenuation: (kc, kl, kq)`), each default the
 /// component's.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ScenePointLight {
     /// Position. Default the origin.
     pub position: [f32; 3],
-    /// Colour of `I0`. Default white.
-    pub color: Rgb,
-    /// Multiplier. Default 1.
-    pub intensity: f32,
-    /// `(kc, kl, kq)`. Default `(1, 0, 0)`.
-    pub attenuation: [f32; 3],
-    /// Reach in world units. Default `None`: no limit; see
-    /// [`PhongPointLight::range`].
-    pub range: Option<f32>,
-    /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
-    pub range_falloff: RangeFalloff,
-    /// Per-light ambient. Default black.
-    pub ambient: Rgb,
-    /// Diffuse colour instead of `color`. Default none.
-    pub diffuse: Option<Rgb>,
-    /// Specular colour instead of `color`. Default none.
-    pub specular: Option<Rgb>,
-    /// Whether the light casts shadows. Default `false`; see
-    /// [`PhongPointLight::shadows`].
-    pub shadows: bool,
-    /// Shadow-map depth bias (world units). Default the component's.
-    pub shadow_depth_bias: f32,
-    /// Shadow-map normal bias (texels). Default the component's.
-    pub shadow_normal_bias: f32,
+    /// The light.
+    pub light: PhongPointLight,
 }
 
-impl Default for ScenePointLight {
-    fn default() -> Self {
-        let l = PhongPointLight::default();
-        let a = l.attenuation;
-        Self {
-            position: Transform::default().translation.to_array(),
-            color: rgb(l.color),
-            intensity: l.intensity,
-            attenuation: [a.constant, a.linear, a.quadratic],
-            range: l.range,
-            range_falloff: l.range_falloff,
-            ambient: rgb(l.ambient_color),
-            diffuse: l.diffuse_color.map(rgb),
-            specular: l.specular_color.map(rgb),
-            shadows: l.shadows,
-            shadow_depth_bias: l.shadow_depth_bias,
-            shadow_normal_bias: l.shadow_normal_bias,
-        }
-    }
-}
-
-/// A [`PhongDirectionalLight`] as a file writes it; each default is the
+/// A directional light as a file writes it: `direction` and `cascades`
+/// beside the fields of [`PhongDirectionalLight`], each default the
 /// component's.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneDirectionalLight {
     /// The direction the light travels. Default straight down
     /// ([`DEFAULT_SCENE_LIGHT_DIRECTION`]).
     pub direction: [f32; 3],
-    /// Colour of `I0`. Default white.
-    pub color: Rgb,
-    /// Multiplier. Default 1.
-    pub intensity: f32,
-    /// Per-light ambient. Default black.
-    pub ambient: Rgb,
-    /// Diffuse colour instead of `color`. Default none.
-    pub diffuse: Option<Rgb>,
-    /// Specular colour instead of `color`. Default none.
-    pub specular: Option<Rgb>,
-    /// Whether the light casts shadows. Default `false`; see
-    /// [`PhongDirectionalLight::shadows`].
-    pub shadows: bool,
-    /// Shadow-map depth bias (world units). Default the component's.
-    pub shadow_depth_bias: f32,
-    /// Shadow-map normal bias (texels). Default the component's.
-    pub shadow_normal_bias: f32,
     /// The shadow cascades: `cascades: Some(count: 1, maximum_distance: 15.0)`
     /// suits a room, whose far wall is near. Default `None`: Bevy's
     /// (`CascadeShadowConfigBuilder::default()`: 4 cascades to 150 m, the
     /// first to 10 m; 1 on WebGL2).
     pub cascades: Option<SceneCascades>,
+    /// The light.
+    pub light: PhongDirectionalLight,
+}
+
+impl Default for SceneDirectionalLight {
+    fn default() -> Self {
+        Self {
+            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
+            cascades: None,
+            light: default(),
+        }
+    }
+}
+
+/// A spot light as a file writes it: `position` and `direction` beside the
+/// fields of [`PhongSpotLight`] (its cut-off as `cutoff_degrees`), each
+/// default the component's.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneSpotLight {
+    /// Position. Default the origin.
+    pub position: [f32; 3],
+    /// The direction it points. Default straight down
+    /// ([`DEFAULT_SCENE_LIGHT_DIRECTION`]).
+    pub direction: [f32; 3],
+    /// The light.
+    pub light: PhongSpotLight,
+}
+
+impl Default for SceneSpotLight {
+    fn default() -> Self {
+        Self {
+            position: [0.0; 3],
+            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
+            light: default(),
+        }
+    }
+}
+
+/// The serde of the three entries, through [`light_entry`].
+macro_rules! light_entry_serde {
+    ($entry:ty) => {
+        impl Serialize for $entry {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                light_entry::serialize(self, s)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $entry {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                light_entry::deserialize(d)
+            }
+        }
+    };
+}
+
+light_entry_serde!(ScenePointLight);
+light_entry_serde!(SceneDirectionalLight);
+light_entry_serde!(SceneSpotLight);
+
+impl LightEntry for ScenePointLight {
+    type Light = PhongPointLight;
+    const NAME: &'static str = "ScenePointLight";
+    const PLACEMENT: &'static [&'static str] = &["position"];
+
+    fn light(&self) -> &PhongPointLight {
+        &self.light
+    }
+
+    fn light_mut(&mut self) -> &mut PhongPointLight {
+        &mut self.light
+    }
+
+    fn read_placement<'de, A: MapAccess<'de>>(
+        &mut self,
+        _: &str,
+        map: &mut A,
+    ) -> Result<(), A::Error> {
+        self.position = map.next_value()?;
+        Ok(())
+    }
+
+    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+        out.serialize_field("position", &self.position)
+    }
+}
+
+impl LightEntry for SceneDirectionalLight {
+    type Light = PhongDirectionalLight;
+    const NAME: &'static str = "SceneDirectionalLight";
+    const PLACEMENT: &'static [&'static str] = &["direction", "cascades"];
+
+    fn light(&self) -> &PhongDirectionalLight {
+        &self.light
+    }
+
+    fn light_mut(&mut self) -> &mut PhongDirectionalLight {
+        &mut self.light
+    }
+
+    fn read_placement<'de, A: MapAccess<'de>>(
+        &mut self,
+        key: &str,
+        map: &mut A,
+    ) -> Result<(), A::Error> {
+        match key {
+            "direction" => self.direction = map.next_value()?,
+            _ => self.cascades = map.next_value()?,
+        }
+        Ok(())
+    }
+
+    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+        out.serialize_field("direction", &self.direction)?;
+        out.serialize_field("cascades", &self.cascades)
+    }
+}
+
+impl LightEntry for SceneSpotLight {
+    type Light = PhongSpotLight;
+    const NAME: &'static str = "SceneSpotLight";
+    const PLACEMENT: &'static [&'static str] = &["position", "direction"];
+
+    fn light(&self) -> &PhongSpotLight {
+        &self.light
+    }
+
+    fn light_mut(&mut self) -> &mut PhongSpotLight {
+        &mut self.light
+    }
+
+    fn read_placement<'de, A: MapAccess<'de>>(
+        &mut self,
+        key: &str,
+        map: &mut A,
+    ) -> Result<(), A::Error> {
+        match key {
+            "position" => self.position = map.next_value()?,
+            _ => self.direction = map.next_value()?,
+        }
+        Ok(())
+    }
+
+    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+        out.serialize_field("position", &self.position)?;
+        out.serialize_field("direction", &self.direction)
+    }
 }
 
 /// A directional light's shadow cascades, as Bevy's
@@ -830,88 +830,6 @@ impl SceneCascades {
             ..Default::default()
         }
         .build()
-    }
-}
-
-impl Default for SceneDirectionalLight {
-    fn default() -> Self {
-        let l = PhongDirectionalLight::default();
-        Self {
-            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
-            color: rgb(l.color),
-            intensity: l.intensity,
-            ambient: rgb(l.ambient_color),
-            diffuse: l.diffuse_color.map(rgb),
-            specular: l.specular_color.map(rgb),
-            shadows: l.shadows,
-            shadow_depth_bias: l.shadow_depth_bias,
-            shadow_normal_bias: l.shadow_normal_bias,
-            cascades: None,
-        }
-    }
-}
-
-/// A [`PhongSpotLight`] as a file writes it; each default is the
-/// component's.
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq)]
-#[serde(deny_unknown_fields, default)]
-pub struct SceneSpotLight {
-    /// Position. Default the origin.
-    pub position: [f32; 3],
-    /// The direction it points. Default straight down
-    /// ([`DEFAULT_SCENE_LIGHT_DIRECTION`]).
-    pub direction: [f32; 3],
-    /// Colour of `I0`. Default white.
-    pub color: Rgb,
-    /// Multiplier. Default 1.
-    pub intensity: f32,
-    /// `(kc, kl, kq)`. Default `(1, 0, 0)`.
-    pub attenuation: [f32; 3],
-    /// Reach in world units. Default `None`: no limit; see
-    /// [`PhongSpotLight::range`].
-    pub range: Option<f32>,
-    /// `Hard` (default) or `Smooth`; see [`RangeFalloff`].
-    pub range_falloff: RangeFalloff,
-    /// Spot exponent. Default 1.
-    pub exponent: f32,
-    /// Cut-off half-angle in degrees, in `(0, 90]`. Default 90.
-    pub cutoff_degrees: f32,
-    /// Per-light ambient. Default black.
-    pub ambient: Rgb,
-    /// Diffuse colour instead of `color`. Default none.
-    pub diffuse: Option<Rgb>,
-    /// Specular colour instead of `color`. Default none.
-    pub specular: Option<Rgb>,
-    /// Whether the light casts shadows. Default `false`; see
-    /// [`PhongSpotLight::shadows`].
-    pub shadows: bool,
-    /// Shadow-map depth bias (world units). Default the component's.
-    pub shadow_depth_bias: f32,
-    /// Shadow-map normal bias (texels). Default the component's.
-    pub shadow_normal_bias: f32,
-}
-
-impl Default for SceneSpotLight {
-    fn default() -> Self {
-        let l = PhongSpotLight::default();
-        let a = l.attenuation;
-        Self {
-            position: Transform::default().translation.to_array(),
-            direction: DEFAULT_SCENE_LIGHT_DIRECTION,
-            color: rgb(l.color),
-            intensity: l.intensity,
-            attenuation: [a.constant, a.linear, a.quadratic],
-            range: l.range,
-            range_falloff: l.range_falloff,
-            exponent: l.exponent,
-            cutoff_degrees: l.cutoff_angle.to_degrees(),
-            ambient: rgb(l.ambient_color),
-            diffuse: l.diffuse_color.map(rgb),
-            specular: l.specular_color.map(rgb),
-            shadows: l.shadows,
-            shadow_depth_bias: l.shadow_depth_bias,
-            shadow_normal_bias: l.shadow_normal_bias,
-        }
     }
 }
 

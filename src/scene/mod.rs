@@ -40,6 +40,7 @@
 mod capture;
 pub mod format;
 pub mod gltf_check;
+mod light_entry;
 pub mod limits;
 pub mod loader;
 pub mod save;
@@ -49,9 +50,8 @@ mod validate;
 pub use capture::PhongSceneItem;
 pub use format::{
     DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneAlphaMode, SceneCamera, SceneCascades,
-    SceneDirectionalLight, SceneError, SceneLight, SceneLighting, SceneMaterial, SceneMesh,
-    SceneObject, ScenePointLight, SceneShading, SceneSpotLight, SceneTransform, SceneUvChannel,
-    SceneVersion,
+    SceneDirectionalLight, SceneError, SceneLight, SceneMaterial, SceneMesh, SceneObject,
+    ScenePointLight, SceneSpotLight, SceneTransform, SceneUvChannel, SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use save::SceneSaveError;

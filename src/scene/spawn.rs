@@ -23,7 +23,7 @@ use super::{
     },
 };
 use crate::{
-    light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
+    light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
     palette::{ColorIndexPalette, SCENE_RAMP_STEPS},
     reference::color_index::ColorIndices,
@@ -196,29 +196,10 @@ impl SceneMesh {
     }
 }
 
-fn attenuation(a: [f32; 3]) -> Attenuation {
-    Attenuation::new(a[0], a[1], a[2])
-}
-
 impl ScenePointLight {
     /// The component and where it is.
     pub fn to_component(&self) -> (PhongPointLight, Transform) {
-        (
-            PhongPointLight {
-                color: srgb(self.color),
-                intensity: self.intensity,
-                attenuation: attenuation(self.attenuation),
-                range: self.range,
-                range_falloff: self.range_falloff,
-                ambient_color: srgb(self.ambient),
-                diffuse_color: self.diffuse.map(srgb),
-                specular_color: self.specular.map(srgb),
-                shadows: self.shadows,
-                shadow_depth_bias: self.shadow_depth_bias,
-                shadow_normal_bias: self.shadow_normal_bias,
-            },
-            Transform::from_translation(v3(self.position)),
-        )
+        (self.light, Transform::from_translation(v3(self.position)))
     }
 }
 
@@ -226,26 +207,19 @@ impl SceneSpotLight {
     /// The component and where it is.
     pub fn to_component(&self) -> (PhongSpotLight, Transform) {
         (
-            PhongSpotLight {
-                color: srgb(self.color),
-                intensity: self.intensity,
-                attenuation: attenuation(self.attenuation),
-                range: self.range,
-                range_falloff: self.range_falloff,
-                exponent: self.exponent,
-                cutoff_angle: self.cutoff_degrees.to_radians(),
-                ambient_color: srgb(self.ambient),
-                diffuse_color: self.diffuse.map(srgb),
-                specular_color: self.specular.map(srgb),
-                shadows: self.shadows,
-                shadow_depth_bias: self.shadow_depth_bias,
-                shadow_normal_bias: self.shadow_normal_bias,
-            },
+            self.light,
             Transform {
                 translation: v3(self.position),
                 ..look_rotation(self.direction)
             },
         )
+    }
+}
+
+impl SceneDirectionalLight {
+    /// The component and which way it shines.
+    pub fn to_component(&self) -> (PhongDirectionalLight, Transform) {
+        (self.light, look_rotation(self.direction))
     }
 }
 
@@ -263,7 +237,7 @@ impl PhongScene {
             },
             None => ColorIndexPalette::default(),
         };
-        let lighting = self.lighting.to_resource();
+        let lighting = self.lighting;
         let mut ramps = BTreeMap::new();
         let mut left_out = 0;
         for (name, m) in self
@@ -296,8 +270,8 @@ impl PhongScene {
     /// The file's global settings as the plugin's resources.
     pub fn settings(&self) -> SceneSettings {
         SceneSettings {
-            lighting: self.lighting.to_resource(),
-            shading: self.shading.to_resource(),
+            lighting: self.lighting,
+            shading: self.shading,
             toggles: self.toggles,
             palette: self.palette().0,
         }
@@ -359,19 +333,7 @@ impl PhongScene {
             spawned.push(entity.id());
             match light {
                 SceneLight::Point(light) => entity.insert(light.to_component()),
-                SceneLight::Directional(light) => entity.insert((
-                    PhongDirectionalLight {
-                        color: srgb(light.color),
-                        intensity: light.intensity,
-                        ambient_color: srgb(light.ambient),
-                        diffuse_color: light.diffuse.map(srgb),
-                        specular_color: light.specular.map(srgb),
-                        shadows: light.shadows,
-                        shadow_depth_bias: light.shadow_depth_bias,
-                        shadow_normal_bias: light.shadow_normal_bias,
-                    },
-                    look_rotation(light.direction),
-                )),
+                SceneLight::Directional(light) => entity.insert(light.to_component()),
                 SceneLight::Spot(light) => entity.insert(light.to_component()),
             };
             if let SceneLight::Directional(SceneDirectionalLight {

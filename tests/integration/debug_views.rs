@@ -366,7 +366,7 @@ fn the_gpu_and_the_cpu_renderer_agree_on_every_view_and_mode() {
         ] {
             for mode in ShadingMode::ALL {
                 let mut scene = PhongScene::from_ron(text).expect("a valid scene");
-                scene.shading.mode = Some(mode);
+                scene.shading.override_mode = Some(mode);
                 scene.shading.debug_view = view;
                 let (gpu, cpu) = crate::raster::both_of(&mut r, &scene, 160, 90);
                 let c = gpu.compare(&cpu);

@@ -16,9 +16,16 @@ const LAYERS: [&[&str]; 7] = [
     // The equation, its sanitizing, textures, visibility: imports nothing of the crate.
     &["reference"],
     // Settings: scene-wide lighting, shading, toggles, key bindings, normals,
-    // the buffers' capacities, the system sets.
+    // the buffers' capacities, the system sets, how values are written in files.
     &[
-        "settings", "shading", "toggles", "input", "normals", "limits", "schedule",
+        "settings",
+        "shading",
+        "toggles",
+        "input",
+        "normals",
+        "limits",
+        "schedule",
+        "file_values",
     ],
     // The lights and the colour-index palette.
     &["light", "palette"],

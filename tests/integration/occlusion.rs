@@ -141,7 +141,7 @@ fn gouraud_clamps_the_ambient_part_at_the_vertex_before_the_map() {
         return;
     };
     let mut scene = PhongScene::from_ron(WALL).unwrap();
-    scene.lighting.ambient = [2.0, 2.0, 2.0];
+    scene.lighting.ambient = Color::srgb(2.0, 2.0, 2.0);
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
     let map = r
         .world_mut()

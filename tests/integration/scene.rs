@@ -29,21 +29,88 @@ fn an_empty_scene_takes_every_default() {
     assert_eq!(scene, PhongScene::default());
     assert_eq!(scene.camera.fov_y_degrees, 45.0);
     assert_eq!(scene.camera.size, [1280, 720]);
-    assert_eq!(scene.lighting.ambient, [0.2; 3]);
+    assert_eq!(srgb_of(scene.lighting.ambient), [0.2; 3]);
     assert!(scene.toggles.specular && scene.toggles.emissive);
     // A light names only its position; the rest are the documented defaults.
     let scene = PhongScene::from_ron("(lights: [Spot(position: (0, 3, 0))])").unwrap();
     let SceneLight::Spot(spot) = &scene.lights[0] else {
         panic!("a spot");
     };
+    let light = &spot.light;
     assert_eq!(
-        (spot.direction, spot.color, spot.intensity),
+        (spot.direction, srgb_of(light.color), light.intensity),
         ([0.0, -1.0, 0.0], [1.0; 3], 1.0)
     );
     assert_eq!(
-        (spot.attenuation, spot.exponent, spot.cutoff_degrees),
-        ([1.0, 0.0, 0.0], 1.0, 90.0)
+        (light.attenuation, light.exponent, light.cutoff_angle),
+        (
+            Attenuation::new(1.0, 0.0, 0.0),
+            1.0,
+            core::f32::consts::FRAC_PI_2
+        )
     );
+}
+
+/// A colour's sRGB channels, as a file writes them.
+fn srgb_of(color: Color) -> [f32; 3] {
+    let c = color.to_srgba();
+    [c.red, c.green, c.blue]
+}
+
+#[test]
+fn a_light_is_its_components_fields_beside_its_placement() {
+    // The component's fields and the placement in one struct, in any
+    // order; a placement given twice is an error, as any field is.
+    let scene = PhongScene::from_ron(
+        "(lights: [Spot(intensity: 0.5, position: (1, 2, 3), ambient: (0.5, 0, 0), direction: (0, 0, -1))])",
+    )
+    .unwrap();
+    let SceneLight::Spot(spot) = &scene.lights[0] else {
+        panic!("a spot");
+    };
+    assert_eq!(
+        (spot.position, spot.direction),
+        ([1.0, 2.0, 3.0], [0.0, 0.0, -1.0])
+    );
+    assert_eq!(spot.light.intensity, 0.5);
+    assert_eq!(srgb_of(spot.light.ambient_color), [0.5, 0.0, 0.0]);
+    for twice in [
+        "(lights: [Point(position: (0, 1, 0), position: (0, 2, 0))])",
+        "(lights: [Point(intensity: 1, intensity: 2)])",
+    ] {
+        match PhongScene::from_ron(twice) {
+            Err(SceneError::Syntax { message, .. }) => {
+                assert!(message.contains("duplicate"), "{message}")
+            }
+            other => panic!("{twice}: expected a duplicate-field error, got {other:?}"),
+        }
+    }
+    // A placement of another kind is an unknown field: a point light has no
+    // direction.
+    assert!(PhongScene::from_ron("(lights: [Point(direction: (0, 1, 0))])").is_err());
+}
+
+#[test]
+fn a_spot_cutoff_is_written_in_the_degrees_it_was_read_in() {
+    // 30° is read as 30 · π / 180 rad; written, it is 30.0 again (not
+    // 30.0000001 from the f32 radians), and it reads back as the same f32.
+    let mut scene = PhongScene::from_ron("(lights: [Spot(cutoff_degrees: 30.0)])").unwrap();
+    let text = scene.to_ron().unwrap();
+    assert!(text.contains("cutoff_degrees: 30.0,"), "{text}");
+    // Angles set in code (f32 arithmetic, not the file's) read back exactly.
+    for angle in [
+        20f32.to_radians(),
+        1.0e-7,
+        1.234_567_8,
+        core::f32::consts::FRAC_PI_2,
+    ] {
+        let SceneLight::Spot(spot) = &mut scene.lights[0] else {
+            panic!("a spot");
+        };
+        spot.light.cutoff_angle = angle;
+        let back = PhongScene::from_ron(&scene.to_ron().unwrap()).unwrap();
+        assert_eq!(back, scene, "{angle}");
+    }
 }
 
 #[test]
@@ -939,7 +1006,10 @@ fn an_optional_colour_is_written_as_some_of_its_channels() {
     let SceneLight::Point(point) = &scene.lights[0] else {
         panic!("a point light");
     };
-    assert_eq!(point.diffuse, Some([1.0, 0.5, 0.0]));
+    assert_eq!(
+        point.light.diffuse_color.map(srgb_of),
+        Some([1.0, 0.5, 0.0])
+    );
     assert!(
         PhongScene::from_ron("(lights: [Point(position: (0, 1, 0), diffuse: Some((1, 0.5, 0)))])")
             .is_err()
@@ -1035,13 +1105,13 @@ fn a_captured_scene_has_the_values_changed_at_run_time() {
     let SceneLight::Point(point) = &captured.lights[0] else {
         panic!("a point light");
     };
-    assert_eq!(point.intensity, 0.5);
+    assert_eq!(point.light.intensity, 0.5);
     assert_eq!(point.position, [1.0, 2.0, 3.0]);
     let SceneLight::Spot(spot) = &captured.lights[1] else {
         panic!("a spot light");
     };
-    assert!((spot.cutoff_degrees - 20.0).abs() < 1e-4);
-    assert_eq!(spot.exponent, 4.0);
+    assert_eq!(spot.light.cutoff_angle, 20f32.to_radians());
+    assert_eq!(spot.light.exponent, 4.0);
     assert_close3(Vec3::from_array(spot.direction), Vec3::NEG_Y, 1e-6);
     // 90 degrees about Y, written as degrees about X, Y, Z.
     let t: &SceneTransform = &captured.objects[1].transform;

@@ -502,7 +502,7 @@ mod gpu {
         between: Option<fn(&mut World)>,
     ) -> (Frame, Frame) {
         let mut scene = scene.clone();
-        scene.shading.mode = Some(mode);
+        scene.shading.override_mode = Some(mode);
         scene.shading.debug_view = view;
         both_of_after(r, &scene, WIDTH, HEIGHT, between)
     }
