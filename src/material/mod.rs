@@ -52,9 +52,13 @@ pub const BLEND_SHADOW_CUTOFF: f32 = 0.05;
 /// Default shininess exponent `n`.
 pub const DEFAULT_SHININESS: f32 = 32.0;
 
-/// The asset path of the material's WGSL (vertex and fragment stages).
-pub const PHONG_MATERIAL_SHADER_PATH: &str =
-    "embedded://bevy_phong/render/shaders/phong_material.wgsl";
+/// The asset path of the material's vertex stage (its output, which the
+/// fragment stage reads, is the shader library `bevy_phong::io`).
+pub const PHONG_VERTEX_SHADER_PATH: &str = "embedded://bevy_phong/render/shaders/phong_vertex.wgsl";
+
+/// The asset path of the material's fragment stage.
+pub const PHONG_FRAGMENT_SHADER_PATH: &str =
+    "embedded://bevy_phong/render/shaders/phong_fragment.wgsl";
 
 /// The asset path of the material's prepass fragment shader: what a masked
 /// material cuts out casts no shadow and writes no depth.
@@ -449,11 +453,11 @@ impl AsBindGroup for PhongMaterial {
 
 impl Material for PhongMaterial {
     fn vertex_shader() -> ShaderRef {
-        PHONG_MATERIAL_SHADER_PATH.into()
+        PHONG_VERTEX_SHADER_PATH.into()
     }
 
     fn fragment_shader() -> ShaderRef {
-        PHONG_MATERIAL_SHADER_PATH.into()
+        PHONG_FRAGMENT_SHADER_PATH.into()
     }
 
     fn prepass_fragment_shader() -> ShaderRef {

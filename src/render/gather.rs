@@ -202,9 +202,9 @@ impl PhongGatheredLights {
                 self.casters
                     .get(slot)
                     .filter(|_| slot < VERTEX_SHADOW_SLOTS)
-                    .map_or(0, |&i| (i + 1).min(0xffff))
+                    .map_or(0, |&i| (i + 1).min(shadow_word::SLOT_LIGHT_MASK))
             };
-            entry(2 * k) | (entry(2 * k + 1) << 16)
+            entry(2 * k) | (entry(2 * k + 1) << shadow_word::SLOT_LIGHT_BITS)
         };
         out.shadow_slots = bevy::math::UVec2::new(slot_word(0), slot_word(1));
         out.ambient = self.lighting.global_ambient;

@@ -49,6 +49,8 @@ pub mod shadow_word {
     /// place in the header's caster table ([`MAX_SHADOW_CASTERS`](crate::tools::gpu::MAX_SHADOW_CASTERS)),
     /// where the fragment stage keeps its S.
     pub const CASTER_SHIFT: u32 = 16;
+    /// The caster slot's 5 bits, after [`CASTER_SHIFT`].
+    pub const CASTER_MASK: u32 = 31;
     /// Where the source (below) starts.
     pub const SOURCE_SHIFT: u32 = 24;
     /// No shadow map (yet): the light reaches everywhere.
@@ -65,6 +67,13 @@ pub mod shadow_word {
     pub const SOURCE_DIRECTIONAL: u32 = 3;
     /// Where the vertex-lighting slot plus one (0: none) starts, 3 bits.
     pub const SLOT_SHIFT: u32 = 28;
+    /// The vertex-lighting slot's 3 bits, after [`SLOT_SHIFT`].
+    pub const SLOT_MASK: u32 = 7;
+    /// The bits of one entry of [`GpuPhongLights::shadow_slots`](super::GpuPhongLights::shadow_slots)
+    /// (the light in a vertex-lighting slot plus one, two to a word).
+    pub const SLOT_LIGHT_BITS: u32 = 16;
+    /// The mask of one entry of `shadow_slots`.
+    pub const SLOT_LIGHT_MASK: u32 = (1 << SLOT_LIGHT_BITS) - 1;
     /// The light casts shadows (its `shadows` is on).
     pub const CASTS: u32 = 1 << 31;
 
@@ -74,12 +83,13 @@ pub mod shadow_word {
         CASTS
             | (index & INDEX_MASK)
             | ((source & 3) << SOURCE_SHIFT)
-            | (slot.map_or(0, |s| (s + 1) & 7) << SLOT_SHIFT)
+            | (slot.map_or(0, |s| (s + 1) & SLOT_MASK) << SLOT_SHIFT)
     }
 
     /// The word with caster slot `caster` (`None`: no slot, S = 1).
     pub fn with_caster(word: u32, caster: Option<u32>) -> u32 {
-        (word & !(31 << CASTER_SHIFT)) | (caster.map_or(0, |c| (c + 1) & 31) << CASTER_SHIFT)
+        (word & !(CASTER_MASK << CASTER_SHIFT))
+            | (caster.map_or(0, |c| (c + 1) & CASTER_MASK) << CASTER_SHIFT)
     }
 }
 
@@ -154,6 +164,10 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         ),
         uint("PHONG_SHADOW_SLOT_SHIFT", shadow_word::SLOT_SHIFT),
         uint("PHONG_SHADOW_CASTER_SHIFT", shadow_word::CASTER_SHIFT),
+        uint("PHONG_SHADOW_CASTER_MASK", shadow_word::CASTER_MASK),
+        uint("PHONG_SHADOW_SLOT_MASK", shadow_word::SLOT_MASK),
+        uint("PHONG_SLOT_LIGHT_BITS", shadow_word::SLOT_LIGHT_BITS),
+        uint("PHONG_SLOT_LIGHT_MASK", shadow_word::SLOT_LIGHT_MASK),
         uint("PHONG_MAX_SHADOW_CASTERS", MAX_SHADOW_CASTERS as u32),
         uint("PHONG_SHADOW_CASTS", shadow_word::CASTS),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),

@@ -51,12 +51,13 @@ use bevy::{
 
 /// The import paths of the WGSL modules, for users writing their own shaders
 /// on top of the crate's.
-pub const SHADER_IMPORT_PATHS: [&str; 5] = [
+pub const SHADER_IMPORT_PATHS: [&str; 6] = [
     "bevy_phong::types",
     "bevy_phong::bindings",
     "bevy_phong::lighting",
     "bevy_phong::shadows",
     "bevy_phong::shading",
+    "bevy_phong::io",
 ];
 
 /// Embeds the WGSL in the binary: a user needs no files in their `assets/`.
@@ -76,6 +77,8 @@ pub(crate) fn embed_shaders(app: &mut App) {
     load_shader_library!(app, "shaders/phong_lighting.wgsl");
     load_shader_library!(app, "shaders/phong_shadows.wgsl");
     load_shader_library!(app, "shaders/phong_shading.wgsl");
-    embedded_asset!(app, "shaders/phong_material.wgsl");
+    load_shader_library!(app, "shaders/phong_io.wgsl");
+    embedded_asset!(app, "shaders/phong_vertex.wgsl");
+    embedded_asset!(app, "shaders/phong_fragment.wgsl");
     embedded_asset!(app, "shaders/phong_prepass.wgsl");
 }

@@ -321,8 +321,17 @@ fn run_case(r: &mut HeadlessRenderer, case: &Case) -> Outcome {
                 ),
             };
             if let Some(fog) = &fog {
-                expected =
-                    reference::fog::apply_fog(expected, fog, hit.distance(case.eye.position));
+                let z = hit.distance(case.eye.position);
+                // At the end of a fog that ends where it starts (a step), the
+                // GPU's distance may round to either side.
+                if let reference::fog::FogFalloff::Linear { start, end } = fog.falloff
+                    && end <= start
+                    && (z - end).abs() < 1e-3 * end.abs().max(1.0)
+                {
+                    errors.skipped += 1;
+                    continue;
+                }
+                expected = reference::fog::apply_fog(expected, fog, z);
             }
             errors.add(expected, frame.pixel(x, y), display);
             errors.listed += grid.lights_at(hit).len();
@@ -572,6 +581,22 @@ fn cases() -> Vec<Case> {
             "exponential-squared fog, display space",
             FogFalloff::ExponentialSquared { density: 0.12 },
             PhongColorSpace::Display,
+        ),
+        // Parameters Bevy's formulas divide by zero or grow on, read the
+        // reference's way: a step at 9 (nearer points clear, farther ones
+        // all fog), and no fog at all.
+        (
+            "linear fog that ends where it starts",
+            FogFalloff::Linear {
+                start: 9.0,
+                end: 9.0,
+            },
+            PhongColorSpace::Linear,
+        ),
+        (
+            "exponential fog of a negative density",
+            FogFalloff::Exponential { density: -0.2 },
+            PhongColorSpace::Linear,
         ),
     ];
     for (name, falloff, space) in fogs {

@@ -33,7 +33,7 @@ use bevy_phong::{
     ColorMode, DebugView, PhongBlend, PhongInterpolation, PhongMaterial, PhongMaterialKey,
     PhongPlugin, PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel,
     ViewerModel,
-    material::PHONG_MATERIAL_SHADER_PATH,
+    material::{PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH},
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
         self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
@@ -46,10 +46,11 @@ use naga_oil::compose::{
 };
 
 /// The shaders an app with the plugin loads, by import path, and the
-/// material's own.
+/// material's two stages.
 struct AppShaders {
     modules: HashMap<String, Shader>,
-    material: Shader,
+    vertex: Shader,
+    fragment: Shader,
 }
 
 /// Loaded once for every test of this module.
@@ -87,16 +88,16 @@ fn load_app_shaders() -> AppShaders {
     }
     app.finish();
     app.cleanup();
-    let material: Handle<Shader> = app
-        .world()
-        .resource::<AssetServer>()
-        .load(PHONG_MATERIAL_SHADER_PATH);
+    let [vertex, fragment]: [Handle<Shader>; 2] =
+        [PHONG_VERTEX_SHADER_PATH, PHONG_FRAGMENT_SHADER_PATH]
+            .map(|path| app.world().resource::<AssetServer>().load(path));
     // The libraries' loads started when the plugins were built; wait until
     // the material is loaded and the number of shaders stops growing.
     let (mut count, mut steady) = (0, 0);
     for _ in 0..5000 {
         app.update();
-        let loaded = app.world().resource::<AssetServer>().is_loaded(&material);
+        let server = app.world().resource::<AssetServer>();
+        let loaded = server.is_loaded(&vertex) && server.is_loaded(&fragment);
         let now = app.world().resource::<Assets<Shader>>().len();
         steady = if loaded && now == count {
             steady + 1
@@ -119,7 +120,8 @@ fn load_app_shaders() -> AppShaders {
         .collect();
     AppShaders {
         modules,
-        material: shaders.get(&material).expect("loaded above").clone(),
+        vertex: shaders.get(&vertex).expect("loaded above").clone(),
+        fragment: shaders.get(&fragment).expect("loaded above").clone(),
     }
 }
 
@@ -641,7 +643,6 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
     };
     let shaders = app_shaders();
     let mut composer = ShaderComposer::new(shaders, capabilities);
-    let source = shaders.material.source.as_str();
     // The mesh attribute variants Bevy's mesh pipeline sets, with and without
     // UVs and normals, and skinning.
     let mesh_variants: [&[&str]; 7] = [
@@ -699,16 +700,24 @@ fn material_shader_composes_with_bevy_modules_for_every_variant() {
                 mesh.contains(&"VERTEX_COLORS"),
                 mesh.contains(&"VERTEX_UVS_A") && mesh.contains(&"VERTEX_UVS_B"),
             )));
-            let module = composer.compose_and_validate(
-                source,
-                &shaders.material.path,
-                def_values(&names, &values),
-            );
-            let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
-            assert_eq!(
-                stages,
-                [naga::ShaderStage::Vertex, naga::ShaderStage::Fragment]
-            );
+            // Each stage with its defs: the vertex stage's get
+            // PHONG_VERTEX_STAGE, as `PhongMaterial::specialize` adds it.
+            for (shader, stage) in [
+                (&shaders.vertex, naga::ShaderStage::Vertex),
+                (&shaders.fragment, naga::ShaderStage::Fragment),
+            ] {
+                let mut names = names.clone();
+                if stage == naga::ShaderStage::Vertex {
+                    names.push("PHONG_VERTEX_STAGE".into());
+                }
+                let module = composer.compose_and_validate(
+                    shader.source.as_str(),
+                    &shader.path,
+                    def_values(&names, &values),
+                );
+                let stages: Vec<_> = module.entry_points.iter().map(|e| e.stage).collect();
+                assert_eq!(stages, [stage]);
+            }
         }
     }
 }
@@ -738,7 +747,6 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
     };
     let shaders = app_shaders();
     let mut composer = ShaderComposer::new(shaders, capabilities);
-    let source = shaders.material.source.as_str();
     let base = PhongMaterial::default()
         .with_shading(ShadingMode::Gouraud)
         .key();
@@ -749,9 +757,10 @@ fn the_vertex_stage_sends_only_what_the_fragment_stage_reads() {
         if fog {
             names.push("DISTANCE_FOG".into());
         }
+        names.push("PHONG_VERTEX_STAGE".into());
         let module = composer.compose_and_validate(
-            source,
-            &shaders.material.path,
+            shaders.vertex.source.as_str(),
+            &shaders.vertex.path,
             def_values(&names, &values),
         );
         vertex_output_locations(&module)
@@ -1067,6 +1076,10 @@ fn wgsl_constants_are_the_rust_values() {
         ),
         ("PHONG_SHADOW_SLOT_SHIFT", gpu::shadow_word::SLOT_SHIFT),
         ("PHONG_SHADOW_CASTER_SHIFT", gpu::shadow_word::CASTER_SHIFT),
+        ("PHONG_SHADOW_CASTER_MASK", gpu::shadow_word::CASTER_MASK),
+        ("PHONG_SHADOW_SLOT_MASK", gpu::shadow_word::SLOT_MASK),
+        ("PHONG_SLOT_LIGHT_BITS", gpu::shadow_word::SLOT_LIGHT_BITS),
+        ("PHONG_SLOT_LIGHT_MASK", gpu::shadow_word::SLOT_LIGHT_MASK),
         ("PHONG_MAX_SHADOW_CASTERS", gpu::MAX_SHADOW_CASTERS as u32),
         ("PHONG_SHADOW_CASTS", gpu::shadow_word::CASTS),
         (
@@ -1111,7 +1124,7 @@ fn wgsl_constants_are_the_rust_values() {
     let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
     assert_eq!(
         defs.len() + 1 - uniform,
-        33,
+        37,
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
@@ -1149,7 +1162,8 @@ fn uniform_path_shaders() -> AppShaders {
     }
     AppShaders {
         modules,
-        material: shaders.material.clone(),
+        vertex: shaders.vertex.clone(),
+        fragment: shaders.fragment.clone(),
     }
 }
 
@@ -1162,12 +1176,15 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
     let mut composer = ShaderComposer::new(&shaders, capabilities);
     // Every variant of the material, with the mesh Bevy's pipeline gives a
     // mesh with normals and UVs: composes and validates.
-    let source = shaders.material.source.as_str();
     let mut module = None;
     for key in all_keys() {
-        // As the fragment stage and (with PHONG_VERTEX_STAGE, which makes
-        // the vertex stage walk every light) the vertex stage get it.
-        for stage in [None, Some("PHONG_VERTEX_STAGE")] {
+        // As the vertex stage (with PHONG_VERTEX_STAGE, which makes it walk
+        // every light) and the fragment stage get it; the fragment stage's
+        // module, composed last, binds all three buffers.
+        for (shader, stage) in [
+            (&shaders.vertex, Some("PHONG_VERTEX_STAGE")),
+            (&shaders.fragment, None),
+        ] {
             let (mut names, mut values) = key_defs(&key);
             values.extend(MESH_PIPELINE_VALUES);
             names.extend(
@@ -1184,8 +1201,8 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
             ));
             names.extend(stage.map(String::from));
             module = Some(composer.compose_and_validate(
-                source,
-                &shaders.material.path,
+                shader.source.as_str(),
+                &shader.path,
                 def_values(&names, &values),
             ));
         }

@@ -287,17 +287,16 @@ impl HeadlessRenderer {
             });
         }
 
-        // The material's WGSL loads asynchronously: wait for it and its imports.
-        let shader: Handle<bevy::shader::Shader> = app
-            .world()
-            .resource::<AssetServer>()
-            .load(bevy_phong::material::PHONG_MATERIAL_SHADER_PATH);
+        // The material's WGSL loads asynchronously: wait for both stages and
+        // their imports.
+        let stages: [Handle<bevy::shader::Shader>; 2] = [
+            bevy_phong::material::PHONG_VERTEX_SHADER_PATH,
+            bevy_phong::material::PHONG_FRAGMENT_SHADER_PATH,
+        ]
+        .map(|path| app.world().resource::<AssetServer>().load(path));
         for _ in 0..MAX_LOAD_UPDATES {
-            if app
-                .world()
-                .resource::<AssetServer>()
-                .is_loaded_with_dependencies(&shader)
-            {
+            let server = app.world().resource::<AssetServer>();
+            if stages.iter().all(|s| server.is_loaded_with_dependencies(s)) {
                 break;
             }
             app.update();

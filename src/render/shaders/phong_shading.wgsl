@@ -7,7 +7,7 @@
     PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
     DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_VISIBILITY, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
-    FLAG_SHADOWS,
+    FLAG_SHADOWS, SLOT_LIGHT_BITS, SLOT_LIGHT_MASK,
 }
 #import bevy_phong::bindings::{material, lights, grid_word, palette}
 #import bevy_phong::lighting::{
@@ -124,9 +124,7 @@ fn shade_terms(
     viewer: vec4<f32>,
     site: ShadowSite,
 ) -> ShadedTerms {
-    let v = view_vector(viewer, position, normal);
-    let n = shading_normal(normal, v, front_facing);
-    return terms_of(r, light_sums(position, n, v, r.shininess, site));
+    return shade_terms_split(r, position, normal, front_facing, viewer, site, false).terms;
 }
 
 // The reflectivities times what the lights bring, each term gated by its
@@ -167,53 +165,27 @@ struct LightSums {
     specular: vec3<f32>,
 }
 
-// The sums at `position` with the unit normal `n` and view vector `v`, the
-// direct terms of each shadow-casting light scaled by its visibility S at
-// `site` (the ambient terms are not).
-fn light_sums(
-    position: vec3<f32>,
-    n: vec3<f32>,
-    v: vec3<f32>,
-    shininess: f32,
-    site: ShadowSite,
-) -> LightSums {
-    var sums: LightSums;
-    sums.ambient = lights.ambient;
-    sums.diffuse = vec3(0.0);
-    sums.specular = vec3(0.0);
-    let walk = light_walk(position);
-    for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let light = walked_light(walk, k);
-        let c = light_contribution(light, position, n, v, shininess);
-        sums.ambient += c.ambient;
-#ifdef PHONG_SHADOWS
-        let s = visibility(light, site);
-        sums.diffuse += c.diffuse * s;
-        sums.specular += c.specular * s;
-#else
-        sums.diffuse += c.diffuse;
-        sums.specular += c.specular;
-#endif
-    }
-    return sums;
-}
-
-// The vertex stage's sums with shadows (`ShadingMode::Gouraud`): without
-// the direct terms of the lights in a shadow slot, whose diffuse factor
-// (N.L) att spot and specular factor go apart, by slot, for the fragment
-// stage to scale by S (`slot_terms`). With `split` false (shadows off, a
-// mesh that receives none), the sums of every light and no factors.
+// The sums at `position` with the unit normal `n` and view vector `v`: the
+// one walk of the lights, per pixel and per vertex. Each shadow-casting
+// light's direct terms are scaled by its visibility S at `site` (the
+// ambient terms are not; the vertex stage's site has S = 1 everywhere).
+// With shadow slots and `split` (the vertex stage of Gouraud and flat per
+// vertex, shadows on, a mesh that receives them), the lights in a slot
+// leave their direct terms out of the sums and send their diffuse factor
+// (N.L) att spot and specular factor apart, by slot, for the fragment stage
+// to scale by S (`slot_terms`).
 struct SplitSums {
     sums: LightSums,
     diffuse: vec4<f32>,
     specular: vec4<f32>,
 }
 
-fn light_sums_split(
+fn light_sums(
     position: vec3<f32>,
     n: vec3<f32>,
     v: vec3<f32>,
     shininess: f32,
+    site: ShadowSite,
     split: bool,
 ) -> SplitSums {
     var out: SplitSums;
@@ -225,30 +197,38 @@ fn light_sums_split(
     let walk = light_walk(position);
     for (var k = 0u; k < walk_len(walk); k += 1u) {
         let light = walked_light(walk, k);
+#ifdef PHONG_SHADOW_SLOTS
         let slot = shadow_slot(light);
-        if !split || slot < 0 {
-            let c = light_contribution(light, position, n, v, shininess);
-            out.sums.ambient += c.ambient;
-            out.sums.diffuse += c.diffuse;
-            out.sums.specular += c.specular;
+        if split && slot >= 0 {
+            let arrival = light_arrival(light, position);
+            if !arrival.reaches {
+                continue;
+            }
+            out.sums.ambient += light.ambient * arrival.factor;
+            let n_dot_l = dot(n, arrival.l);
+            if n_dot_l > 0.0 {
+                out.diffuse[slot] = n_dot_l * arrival.factor;
+                out.specular[slot] = specular_factor(n, arrival.l, v, shininess) * arrival.factor;
+            }
             continue;
         }
-        let arrival = light_arrival(light, position);
-        if !arrival.reaches {
-            continue;
-        }
-        out.sums.ambient += light.ambient * arrival.factor;
-        let n_dot_l = dot(n, arrival.l);
-        if n_dot_l > 0.0 {
-            out.diffuse[slot] = n_dot_l * arrival.factor;
-            out.specular[slot] = specular_factor(n, arrival.l, v, shininess) * arrival.factor;
-        }
+#endif
+        let c = light_contribution(light, position, n, v, shininess);
+        out.sums.ambient += c.ambient;
+#ifdef PHONG_SHADOWS
+        let s = visibility(light, site);
+        out.sums.diffuse += c.diffuse * s;
+        out.sums.specular += c.specular * s;
+#else
+        out.sums.diffuse += c.diffuse;
+        out.sums.specular += c.specular;
+#endif
     }
     return out;
 }
 
-// The base terms of the vertex stage with shadows and the slots' factors
-// (`light_sums_split`).
+// The terms (`shade_terms`) and, with `split`, the shadow slots' factors
+// apart (`light_sums`).
 struct SplitTerms {
     terms: ShadedTerms,
     diffuse: vec4<f32>,
@@ -261,11 +241,12 @@ fn shade_terms_split(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
+    site: ShadowSite,
     split: bool,
 ) -> SplitTerms {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
-    let sums = light_sums_split(position, n, v, r.shininess, split);
+    let sums = light_sums(position, n, v, r.shininess, site, split);
     var out: SplitTerms;
     out.terms = terms_of(r, sums.sums);
     out.diffuse = sums.diffuse;
@@ -276,7 +257,7 @@ fn shade_terms_split(
 // The light in shadow slot `slot` (0 to 3), plus one; 0 for an empty slot.
 fn slot_light(slot: u32) -> u32 {
     let word = select(lights.shadow_slots.y, lights.shadow_slots.x, slot < 2u);
-    return (word >> (16u * (slot % 2u))) & 0xffffu;
+    return (word >> (SLOT_LIGHT_BITS * (slot % 2u))) & SLOT_LIGHT_MASK;
 }
 
 // What the slots' lights bring at a fragment: each light's interpolated
@@ -474,7 +455,7 @@ fn color_index(
 ) -> f32 {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
-    let sums = light_sums(position, n, v, material.shininess, site);
+    let sums = light_sums(position, n, v, material.shininess, site, false).sums;
     let d = select(0.0, dot(sums.diffuse, LUMINANCE_WEIGHTS), has_flag(FLAG_DIFFUSE));
     let s = min(select(0.0, dot(sums.specular, LUMINANCE_WEIGHTS), has_flag(FLAG_SPECULAR)), 1.0);
     let c = material.color_indices;

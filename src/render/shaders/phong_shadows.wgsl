@@ -13,8 +13,8 @@
 // every light the loop visits.
 
 #import bevy_phong::types::{
-    PhongLight, SHADOW_INDEX_MASK, SHADOW_SLOT_SHIFT, SHADOW_CASTER_SHIFT, SHADOW_CASTS,
-    MAX_SHADOW_CASTERS,
+    PhongLight, SHADOW_INDEX_MASK, SHADOW_SLOT_SHIFT, SHADOW_SLOT_MASK, SHADOW_CASTER_SHIFT,
+    SHADOW_CASTER_MASK, SHADOW_CASTS, MAX_SHADOW_CASTERS,
 }
 #ifdef PHONG_SHADOWS
 #import bevy_phong::bindings::lights
@@ -63,13 +63,13 @@ fn casts(light: PhongLight) -> bool {
 
 // The light's vertex-lighting slot (0 to 3), or -1.
 fn shadow_slot(light: PhongLight) -> i32 {
-    return i32((light.shadow >> SHADOW_SLOT_SHIFT) & 7u) - 1;
+    return i32((light.shadow >> SHADOW_SLOT_SHIFT) & SHADOW_SLOT_MASK) - 1;
 }
 
 // The light's slot in the caster table (0 to MAX_SHADOW_CASTERS - 1), or -1
 // where it has no shadow map (yet, or past the table).
 fn caster_slot(light: PhongLight) -> i32 {
-    return i32((light.shadow >> SHADOW_CASTER_SHIFT) & 31u) - 1;
+    return i32((light.shadow >> SHADOW_CASTER_SHIFT) & SHADOW_CASTER_MASK) - 1;
 }
 
 // Whether the mesh drawn as instance `instance_index` receives shadows
