@@ -23,16 +23,8 @@ pub(crate) fn render_both(
 
 /// Writes `gpu`, `cpu` and their heat map as `LABEL_gpu.png`,
 /// `LABEL_cpu.png` and `LABEL_diff.png` into the temp folder's
-/// `bevy_phong_DIR`, prints their comparison, and asserts that at least
-/// 99.9 % of the pixels are within 1/255 on every channel (what differs
-/// beyond lies on hard edges, where a pixel's coverage rounds differently
-/// in the two rasterizers). Returns the comparison.
-pub(crate) fn assert_gpu_matches_cpu(
-    gpu: &Frame,
-    cpu: &Frame,
-    dir: &str,
-    label: &str,
-) -> Comparison {
+/// `bevy_phong_DIR`, prints their comparison and returns it.
+pub(crate) fn compare_and_save(gpu: &Frame, cpu: &Frame, dir: &str, label: &str) -> Comparison {
     let dir = std::env::temp_dir().join(format!("bevy_phong_{dir}"));
     std::fs::create_dir_all(&dir).ok();
     gpu.save_png(dir.join(format!("{label}_gpu.png"))).ok();
@@ -42,6 +34,19 @@ pub(crate) fn assert_gpu_matches_cpu(
         .save_png(dir.join(format!("{label}_diff.png")))
         .ok();
     println!("{label}: {c}");
+    c
+}
+
+/// [`compare_and_save`], asserting that at least 99.9 % of the pixels are
+/// within 1/255 on every channel (what differs beyond lies on hard edges,
+/// where a pixel's coverage rounds differently in the two rasterizers).
+pub(crate) fn assert_gpu_matches_cpu(
+    gpu: &Frame,
+    cpu: &Frame,
+    dir: &str,
+    label: &str,
+) -> Comparison {
+    let c = compare_and_save(gpu, cpu, dir, label);
     assert!(
         c.within_one >= 0.999,
         "{label}: the GPU against the CPU renderer: {c}"

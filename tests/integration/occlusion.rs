@@ -12,7 +12,7 @@ use bevy::{
     render::render_resource::{Extent3d, TextureDimension, TextureFormat},
 };
 use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
-use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
+use bevy_phong_scanline::headless::Frame;
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 90;
@@ -79,9 +79,7 @@ fn left_and_right(
     r: &mut bevy_phong_scanline::headless::HeadlessRenderer,
     camera: Entity,
 ) -> [(&'static str, [u8; 2]); 2] {
-    let gpu = r.render().expect("a frame");
-    let raster = scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
-    let cpu = Frame::from(render(&raster, 2));
+    let (gpu, cpu) = crate::common::render_both(r, camera, WIDTH, HEIGHT);
     let bytes = |f: &Frame| {
         [
             f.pixel(WIDTH / 2 - 20, HEIGHT / 2)[0],

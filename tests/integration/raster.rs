@@ -118,20 +118,11 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
             return;
         };
         let (gpu, cpu) = both_of(&mut r, &scene, 320, 180);
-        let c = gpu.compare(&cpu);
-        println!("{name}: {c}");
-        let dir = std::env::temp_dir().join("bevy_phong_raster");
-        std::fs::create_dir_all(&dir).ok();
-        gpu.save_png(dir.join(format!("{name}_gpu.png"))).ok();
-        cpu.save_png(dir.join(format!("{name}_cpu.png"))).ok();
-        c.heat_map
-            .save_png(dir.join(format!("{name}_diff.png")))
-            .ok();
         // What remains above 1/255 lies on hard edges, where a float rounding
         // puts a pixel centre on the other side on one of the two: range
         // edges and silhouettes in the room, the spot's cut-off circle in
         // `spot_edge` (a lit pixel of 177 against a dark one).
-        assert!(c.within_one >= 0.999, "{name}: {c}");
+        crate::common::assert_gpu_matches_cpu(&gpu, &cpu, "raster", name);
     }
 }
 
@@ -163,12 +154,7 @@ fn two_sided_back_faces_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let Some((gpu, cpu)) = both(TWO_SIDED_PLANES, 320, 180) else {
         return;
     };
-    let c = gpu.compare(&cpu);
-    println!("two-sided planes: {c}");
-    let dir = std::env::temp_dir().join("bevy_phong_raster");
-    std::fs::create_dir_all(&dir).ok();
-    gpu.save_png(dir.join("two_sided_gpu.png")).ok();
-    assert!(c.within_one >= 0.999, "{c}");
+    crate::common::assert_gpu_matches_cpu(&gpu, &cpu, "raster", "two_sided");
     // The back faces are lit: the middle of each plane is brighter than the
     // ambient alone (0.05 * 0.8 = 0.04, byte 10 in linear space after the
     // sRGB encoding: 56).
@@ -203,21 +189,16 @@ fn flat_shading_per_vertex_draws_the_per_pixel_picture() {
     for (_, material) in world.resource_mut::<Assets<PhongMaterial>>().iter_mut() {
         material.flat_vertex_normals = true;
     }
-    let per_vertex = r.render().expect("a frame");
-    let raster = scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
-    let cpu = Frame::from(render(&raster, 2));
-
-    let dir = std::env::temp_dir().join("bevy_phong_raster");
-    std::fs::create_dir_all(&dir).ok();
-    per_pixel.save_png(dir.join("flat_per_pixel.png")).ok();
-    per_vertex.save_png(dir.join("flat_per_vertex.png")).ok();
-    let same = per_vertex.compare(&per_pixel);
-    println!("flat per vertex against per pixel: {same}");
-    let reference = per_vertex.compare(&cpu);
-    println!("flat per vertex against the CPU: {reference}");
+    let (per_vertex, cpu) = crate::common::render_both(&mut r, camera, width, height);
     // As the other scenes: what differs beyond 1/255 is on hard edges.
+    let same = crate::common::compare_and_save(
+        &per_vertex,
+        &per_pixel,
+        "raster",
+        "flat_per_vertex_against_per_pixel",
+    );
     assert!(same.within_one >= 0.999, "{same}");
-    assert!(reference.within_one >= 0.999, "{reference}");
+    crate::common::assert_gpu_matches_cpu(&per_vertex, &cpu, "raster", "flat_per_vertex");
 }
 
 #[test]

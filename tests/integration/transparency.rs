@@ -4,7 +4,6 @@
 
 use bevy::prelude::*;
 use bevy_phong::{PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
-use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 90;
@@ -67,10 +66,7 @@ fn each_blend_mode_over_a_wall_by_hand() {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
         for (alpha_mode, expected) in cases {
             set_pane(r.world_mut(), alpha_mode, 0.5);
-            let gpu = r.render().expect("a frame");
-            let raster =
-                scene_from_world(r.world_mut(), camera, WIDTH, HEIGHT).expect("a raster scene");
-            let cpu = Frame::from(render(&raster, 2));
+            let (gpu, cpu) = crate::common::render_both(&mut r, camera, WIDTH, HEIGHT);
             for (name, frame) in [("GPU", &gpu), ("CPU", &cpu)] {
                 let [r, g, b, _] = frame.pixel(WIDTH / 2, HEIGHT / 2);
                 let close = [r, g, b]
@@ -153,19 +149,8 @@ fn overlapping_transparent_objects_agree_on_the_gpu_and_the_cpu_in_every_mode() 
     }
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
-        let gpu = r.render().expect("a frame");
-        let raster =
-            scene_from_world(r.world_mut(), camera, width, height).expect("a raster scene");
-        let cpu = Frame::from(render(&raster, 2));
-        let dir = std::env::temp_dir().join("bevy_phong_transparency");
-        std::fs::create_dir_all(&dir).ok();
-        gpu.save_png(dir.join(format!("{mode:?}_gpu.png"))).ok();
-        cpu.save_png(dir.join(format!("{mode:?}_cpu.png"))).ok();
-        let c = gpu.compare(&cpu);
-        c.heat_map
-            .save_png(dir.join(format!("{mode:?}_diff.png")))
-            .ok();
-        println!("overlapping transparent objects, {mode:?}: {c}");
+        let (gpu, cpu) = crate::common::render_both(&mut r, camera, width, height);
+        let c = crate::common::compare_and_save(&gpu, &cpu, "transparency", &format!("{mode:?}"));
         // Each blended layer is rounded to the target's 8-bit sRGB bytes
         // and read back by the next: the GPU's conversions there (lavapipe's)
         // are off the exact curve by up to a byte, which two or three
