@@ -5,7 +5,9 @@
 //! here: they are sanitized, with warnings, where they are used (see
 //! [`crate::reference::sanitize`]).
 
-use std::path::{Component, Path};
+use std::path::Component;
+
+use bevy::asset::{AssetPath, io::AssetSourceId};
 
 use super::{
     format::{PhongScene, SceneDirectionalLight, SceneError, SceneLight, SceneMesh, v3},
@@ -39,32 +41,28 @@ pub fn mesh_vertex_count(mesh: &SceneMesh) -> Option<u64> {
 }
 
 /// Why `path` is not a path inside the asset folder, if it is not: it must
-/// be relative, name a file, and never climb above the folder with `..`.
+/// parse as Bevy's `AssetPath` of the default source, name a file, and
+/// never leave the folder, by Bevy's own rule (`AssetPath::is_unapproved`:
+/// absolute, or climbing above it with `..`).
 pub fn asset_path_problem(path: &str) -> Option<String> {
-    let file = path.split('#').next().unwrap_or(path);
-    if file.is_empty() {
-        return Some("is empty".into());
+    let parsed = match AssetPath::try_parse(path) {
+        Ok(parsed) => parsed,
+        Err(e) => return Some(format!("is not an asset path ({e})")),
+    };
+    let file = parsed.path();
+    if !matches!(parsed.source(), AssetSourceId::Default) {
+        Some("names an asset source (`source://`); give a path in the asset folder".into())
+    } else if file.as_os_str().is_empty() {
+        Some("is empty".into())
+    } else if file.has_root() || matches!(file.components().next(), Some(Component::Prefix(_))) {
+        Some("is absolute; give a path relative to the asset folder".into())
+    } else if parsed.is_unapproved() {
+        Some("climbs out of the asset folder (`..`)".into())
+    } else if file.file_name().is_none() {
+        Some("names no file".into())
+    } else {
+        None
     }
-    if file.contains("://") {
-        return Some("names an asset source (`source://`); give a path in the asset folder".into());
-    }
-    let mut depth: i64 = 0;
-    for component in Path::new(file).components() {
-        match component {
-            Component::Normal(_) => depth += 1,
-            Component::CurDir => {}
-            Component::ParentDir => {
-                depth -= 1;
-                if depth < 0 {
-                    return Some("climbs out of the asset folder (`..`)".into());
-                }
-            }
-            Component::RootDir | Component::Prefix(_) => {
-                return Some("is absolute; give a path relative to the asset folder".into());
-            }
-        }
-    }
-    (depth == 0).then(|| "names no file".into())
 }
 
 impl PhongScene {
