@@ -11,20 +11,27 @@
 //!    truth: shading, fog, colour index, debug quantities, shadow rays,
 //!    textures as a sampler reads them, and [`reference::sanitize`], what bad
 //!    input becomes. It imports nothing else of the crate.
-//! 2. Settings: [`settings`] ([`PhongGlobalLighting`]: `I_AL`, two-sided
-//!    lighting, colour space), [`shading`] ([`ShadingMode`], the scene-wide
-//!    [`PhongShading`]), [`toggles`] ([`LightingToggles`]), the key bindings
+//! 2. Settings: `settings` ([`PhongGlobalLighting`]: `I_AL`, two-sided
+//!    lighting, colour space), `shading` (the scene-wide [`PhongShading`]),
+//!    `toggles` ([`LightingToggles`]), the key bindings
 //!    ([`PhongKeyBindings`]), [`normals`] (the course's unweighted average,
-//!    area and angle weighted), the GPU buffers' capacities and the system
-//!    sets ([`PhongSystems`]).
-//! 3. [`light`] — [`PhongPointLight`], [`PhongDirectionalLight`],
-//!    [`PhongSpotLight`], [`RangeFalloff`], the shadow stand-ins; and
-//!    [`palette`] ([`ColorIndexPalette`]).
+//!    area and angle weighted), the GPU buffers' capacities, the system
+//!    sets ([`PhongSystems`]) and how values are written in scene files.
+//! 3. `light` — [`PhongPointLight`], [`PhongDirectionalLight`],
+//!    [`PhongSpotLight`], [`RangeFalloff`], the shadow stand-ins
+//!    ([`PhongShadowStandIn`]) and casters ([`PhongShadowBudget`]); and
+//!    `palette` ([`ColorIndexPalette`]).
 //! 4. [`render`] — the lights' GPU side: [`PhongGatheredLights`], the light
 //!    grid, the shared buffers and their limits, the shadow sources, the
 //!    WGSL's import paths.
-//! 5. [`material`] — [`PhongMaterial`], its pipeline key with the
+//! 5. `material` — [`PhongMaterial`], its pipeline key with the
 //!    scene-wide shading resolved into it, its checks on meshes.
+//!
+//! The modules in code font are private: what they define is named at the
+//! crate root, one path per item (as `bevy_pbr` names its own). The public
+//! modules are namespaces of their own: [`reference`](mod@reference) (whose
+//! modes, [`ShadingMode`] and its kin, the root names too, for apps),
+//! [`render`], [`scene`], [`interop`], [`normals`] and [`tools`].
 //! 6. [`scene`] — scene files in RON: format, validation, loading,
 //!    spawning; [`interop`] — glTF scenes and Bevy's lights converted to the
 //!    model.
@@ -45,34 +52,41 @@ mod file_values;
 pub mod gizmos;
 mod input;
 pub mod interop;
-pub mod light;
+mod light;
 mod limits;
-pub mod material;
+mod material;
 pub mod normals;
-pub mod palette;
+mod palette;
 pub mod reference;
 pub mod render;
 pub mod scene;
 mod schedule;
-pub mod settings;
-pub mod shading;
-pub mod toggles;
+mod settings;
+mod shading;
+mod toggles;
 pub mod tools;
 
 pub use input::{KeyBinding, PhongAction, PhongKeyBindings};
 pub use light::{
-    Attenuation, PhongDirectionalLight, PhongPointLight, PhongShadowBudget, PhongSpotLight,
-    RangeFalloff,
+    Attenuation, CUBE_SPOT_CUTOFF, DEFAULT_LIGHT_AMBIENT, DEFAULT_LIGHT_COLOR,
+    DEFAULT_LIGHT_INTENSITY, DEFAULT_SHADOW_MAP_BYTES, DEFAULT_SPOT_CUTOFF, DEFAULT_SPOT_EXPONENT,
+    MAX_STAND_IN_RANGE, PhongDirectionalLight, PhongLightStandIn, PhongPointLight,
+    PhongShadowBudget, PhongShadowCasters, PhongShadowStandIn, PhongSpotLight, RangeFalloff,
+    SHADOW_TEXEL_BYTES,
 };
-pub use material::{PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey, SpecularModel};
-pub use palette::ColorIndexPalette;
-pub use render::PhongGatheredLights;
-pub use scene::{PhongScene, PhongSceneRoot};
+pub use material::{
+    BLEND_SHADOW_CUTOFF, DEFAULT_SHININESS, PHONG_FRAGMENT_SHADER_PATH, PHONG_PREPASS_SHADER_PATH,
+    PHONG_VERTEX_SHADER_PATH, PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey,
+};
+pub use palette::{ColorIndexPalette, GREY_RAMP_LEN, PALETTE_CAPACITY, SCENE_RAMP_STEPS};
+// The model's modes are the equation's (`reference`), named here for apps.
+pub use reference::{
+    PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, debug::DebugView,
+};
+pub use render::gather::PhongGatheredLights;
 pub use schedule::PhongSystems;
-pub use settings::{PhongColorSpace, PhongGlobalLighting, ViewerModel};
-pub use shading::{
-    ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode,
-};
+pub use settings::{DEFAULT_GLOBAL_AMBIENT, PhongColorSpace, PhongGlobalLighting};
+pub use shading::{ColorMode, PhongShading, PinnedShading};
 pub use toggles::{LightingToggle, LightingToggles};
 
 /// `use bevy_phong::prelude::*;` brings into scope what an app writes: the
@@ -83,8 +97,9 @@ pub mod prelude {
         Attenuation, ColorIndexPalette, ColorMode, DebugView, LightingToggle, LightingToggles,
         PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
         PhongInterpolation, PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin,
-        PhongPointLight, PhongScene, PhongSceneRoot, PhongShading, PhongSpotLight, PhongSystems,
-        PinnedShading, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
+        PhongPointLight, PhongShading, PhongSpotLight, PhongSystems, PinnedShading, RangeFalloff,
+        ShadingMode, SpecularModel, ViewerModel,
+        scene::{PhongScene, PhongSceneRoot},
     };
 }
 
@@ -95,7 +110,7 @@ use bevy::{
     prelude::*,
     render::{
         ExtractSchedule, Render, RenderApp, RenderPlugin, RenderSystems,
-        erased_render_asset::prepare_erased_assets, render_resource::encase, storage::ShaderBuffer,
+        erased_render_asset::prepare_erased_assets, storage::ShaderBuffer,
     },
     transform::TransformSystems,
 };
@@ -158,7 +173,7 @@ impl Plugin for PhongLightingPlugin {
             .register_type::<ColorIndexPalette>()
             .register_type::<reference::color_index::ColorIndices>()
             .register_type::<PhongGatheredLights>()
-            .register_type::<PhongSceneRoot>()
+            .register_type::<scene::PhongSceneRoot>()
             .register_type::<scene::PhongSceneInstance>()
             .register_type::<scene::PhongSceneItem>()
             .register_type::<scene::PhongSceneRootSpawned>()
@@ -188,7 +203,7 @@ impl Plugin for PhongLightingPlugin {
 /// it panics saying so.
 ///
 /// On top of [`PhongLightingPlugin`]'s resources and systems it adds:
-/// - the [`PhongMaterial`] and [`PhongScene`] assets (both reflected), the
+/// - the [`PhongMaterial`] and [`PhongScene`](scene::PhongScene) assets (both reflected), the
 ///   `.phong.ron` loader;
 /// - `Update`, [`PhongSystems::Scenes`]: [`report_failed_phong_scenes`](tools::systems::report_failed_phong_scenes),
 ///   [`mark_reloaded_phong_scenes`](tools::systems::mark_reloaded_phong_scenes) and [`spawn_phong_scenes`](tools::systems::spawn_phong_scenes);
@@ -208,7 +223,7 @@ impl Plugin for PhongLightingPlugin {
 /// - `PostUpdate`, after `AssetEventSystems`: [`drop_oversized_textures`](tools::systems::drop_oversized_textures)
 ///   (images added or modified this frame);
 /// - `PostUpdate`, before transform propagation: the shadow stand-ins of
-///   the lights whose `shadows` is on ([`light::shadows`]);
+///   the lights whose `shadows` is on ([`PhongShadowStandIn`]);
 /// - `PostUpdate`, after visibility: [`refresh_morphed_meshes`](tools::systems::refresh_morphed_meshes),
 ///   a workaround that makes Bevy 0.19.1 draw a morphed mesh morphed when
 ///   its entity was spawned before it was visible (every glTF scene's).
@@ -280,11 +295,13 @@ impl Plugin for PhongPlugin {
         }
         app.add_plugins(PhongLightingPlugin { max_lights })
             .init_resource::<render::PhongLightUpload>()
+            .init_resource::<render::PhongPaletteUpload>()
             .register_type::<light::PhongShadowStandIn>()
             .register_type::<light::PhongLightStandIn>()
             .init_resource::<light::PhongShadowCasters>()
             .register_type::<light::PhongShadowCasters>()
             .register_type::<render::PhongLightUpload>()
+            .register_type::<render::PhongPaletteUpload>()
             .register_type::<material::PhongSceneKey>()
             .init_resource::<light::PhongShadowBudget>()
             .register_type::<light::PhongShadowBudget>()
@@ -350,21 +367,20 @@ impl PhongPlugin {
                     .after(PhongSystems::GatherLights)
                     .after(check_entities_needing_specialization::<PhongMaterial>),
             )
-            .init_asset::<PhongScene>()
+            .init_asset::<scene::PhongScene>()
             .init_asset_loader::<scene::PhongSceneLoader>();
 
         // The buffers at their full, fixed size from the start.
         let (lights, words) =
             render::initial_buffers(app.world().resource::<PhongGatheredLights>());
-        let mut palette = encase::StorageBuffer::new(Vec::new());
-        palette
-            .write(&render::palette_buffer(
+        let palette = render::shared_buffer(
+            render::palette_bytes(&render::palette_buffer(
                 app.world().resource::<ColorIndexPalette>(),
                 app.world().resource::<PhongGlobalLighting>().color_space,
                 &mut reference::sanitize::Sanitizer::new(),
-            ))
-            .expect("a Vec<u8> grows to whatever is written");
-        let palette = render::shared_buffer(palette.into_inner(), 0);
+            )),
+            0,
+        );
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();
         for (handle, buffer) in [
             (&render::PHONG_LIGHTS_BUFFER, lights),
@@ -386,12 +402,14 @@ impl PhongPlugin {
         if let Some(render_app) = app.get_sub_app_mut(RenderApp) {
             render_app
                 .init_resource::<render::PendingLightUpload>()
+                .init_resource::<render::PendingPaletteUpload>()
                 .init_resource::<material::PhongSceneKey>()
                 .init_resource::<render::ShadowSources>()
                 .add_systems(
                     ExtractSchedule,
                     (
                         render::extract_phong_light_upload,
+                        render::extract_phong_palette_upload,
                         material::extract_phong_scene_key,
                         render::extract_shadow_sources,
                     ),
@@ -405,8 +423,10 @@ impl PhongPlugin {
                         render::tag_directional_stand_ins
                             .in_set(RenderSystems::CreateViews)
                             .before(bevy::pbr::prepare_lights),
-                        (render::write_phong_light_upload, render::write_shadow_words)
-                            .chain()
+                        (
+                            (render::write_phong_light_upload, render::write_shadow_words).chain(),
+                            render::write_phong_palette_upload,
+                        )
                             .in_set(RenderSystems::PrepareResources),
                     ),
                 );

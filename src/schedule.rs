@@ -12,7 +12,7 @@ pub enum PhongSystems {
     /// gathered ([`gather_phong_lights`](crate::tools::systems::gather_phong_lights)) and, with [`PhongPlugin`](crate::PhongPlugin),
     /// written to the GPU buffers ([`upload_phong_lights`](crate::tools::systems::upload_phong_lights)).
     GatherLights,
-    /// `Update`: every [`PhongSceneRoot`](crate::PhongSceneRoot) whose scene is loaded and not yet
+    /// `Update`: every [`PhongSceneRoot`](crate::scene::PhongSceneRoot) whose scene is loaded and not yet
     /// spawned (a new root, a changed handle, a reloaded file) spawns its
     /// copy ([`mark_reloaded_phong_scenes`](crate::tools::systems::mark_reloaded_phong_scenes),
     /// [`spawn_phong_scenes`](crate::tools::systems::spawn_phong_scenes)).

@@ -3,7 +3,7 @@
 
 use bevy::prelude::*;
 
-pub use crate::reference::ViewerModel;
+use crate::reference::ViewerModel;
 
 /// The colour space the equation is evaluated in.
 #[derive(

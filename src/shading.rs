@@ -9,7 +9,7 @@
 use bevy::prelude::*;
 
 use crate::reference::ViewerModel;
-pub use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
+use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
 
 /// Scene-wide shading: an override of every material's [`ShadingMode`], the
 /// interpolation and the colour mode.

@@ -17,8 +17,7 @@ use bevy::{
     world_serialization::WorldInstanceReady,
 };
 use bevy_phong::{
-    gizmos::PhongLightGizmos, palette::SCENE_RAMP_STEPS, prelude::*,
-    reference::color_index::ColorIndices,
+    SCENE_RAMP_STEPS, gizmos::PhongLightGizmos, prelude::*, reference::color_index::ColorIndices,
 };
 
 use crate::cli::Options;

@@ -34,7 +34,7 @@
 //! ramp in `cos θ`, here `(D.L')^e`), its specular term (GGX, not Phong) and
 //! its light radius. Shadows are: a Bevy light's `shadow_maps_enabled` and
 //! biases become the Phong light's, and its own shadow map is the one the
-//! Phong light samples ([`shadows`](crate::light::shadows)).
+//! Phong light samples (see [`PhongShadowStandIn`]).
 
 use bevy::{
     camera::{Exposure, visibility::RenderLayers},

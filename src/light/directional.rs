@@ -35,7 +35,7 @@ pub struct PhongDirectionalLight {
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and
-    /// specular terms, `SPEC.md` §7. Estimated from the cascaded shadow maps Bevy renders for a stand-in light ([`shadows`](super::shadows); a `CascadeShadowConfig` on the light's entity sets the cascades).
+    /// specular terms, `SPEC.md` §7. Estimated from the cascaded shadow maps Bevy renders for a stand-in light ([`PhongShadowStandIn`](crate::PhongShadowStandIn); a `CascadeShadowConfig` on the light's entity sets the cascades).
     /// Default `false`: the course's model has no shadows.
     pub shadows: bool,
     /// How far (world units) the shadow-map lookup moves the point towards

@@ -15,8 +15,10 @@ mod spot;
 pub use attenuation::Attenuation;
 pub use directional::PhongDirectionalLight;
 pub use point::PhongPointLight;
-pub use shadow_casters::{PhongShadowBudget, PhongShadowCasters};
-pub use shadows::{PhongLightStandIn, PhongShadowStandIn};
+pub use shadow_casters::{
+    DEFAULT_SHADOW_MAP_BYTES, PhongShadowBudget, PhongShadowCasters, SHADOW_TEXEL_BYTES,
+};
+pub use shadows::{CUBE_SPOT_CUTOFF, MAX_STAND_IN_RANGE, PhongLightStandIn, PhongShadowStandIn};
 pub use spot::PhongSpotLight;
 
 use bevy::prelude::*;

@@ -52,7 +52,7 @@ pub struct PhongPointLight {
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and
-    /// specular terms, `SPEC.md` §7. Estimated from a cube shadow map that Bevy renders for a stand-in light ([`shadows`](super::shadows)).
+    /// specular terms, `SPEC.md` §7. Estimated from a cube shadow map that Bevy renders for a stand-in light ([`PhongShadowStandIn`](crate::PhongShadowStandIn)).
     /// Default `false`: the course's model has no shadows.
     pub shadows: bool,
     /// How far (world units) the shadow-map lookup moves the point towards

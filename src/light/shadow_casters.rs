@@ -1,37 +1,5 @@
-//! Which of the shadowed lights cast: never more than the caster table,
-//! Bevy and the device hold, within a memory budget, chosen by one rule.
-//!
-//! Every shadow-casting light costs Bevy a map: a cube map (six layers of
-//! `PointLightShadowMap::size`² depth texels) for a point light or a wide
-//! spot, one layer of `DirectionalLightShadowMap::size`² for a spot light,
-//! and one such layer per cascade for a directional light, 4 bytes a texel.
-//! Bevy allocates them for every light that asks, however many: 100
-//! shadowed bulbs at Bevy's default size are 2.4 GB of cube maps, past what
-//! a device holds, and wgpu's out-of-memory error quits the app. So each
-//! frame, before any stand-in is made, [`choose_casters`] takes the shadowed
-//! lights in the order of the rule, and each that still fits casts:
-//!
-//! - **the rule**: directional lights first (they reach every point; in
-//!   entity order), then point and spot lights, nearest to the camera
-//!   first (ties in entity order), re-chosen every frame as they and the
-//!   camera move;
-//! - **what fits** ([`CasterLimits`]): the shader's caster table
-//!   ([`MAX_SHADOW_CASTERS`]); Bevy's directional lights
-//!   ([`MAX_DIRECTIONAL_LIGHTS`], less the app's own directional lights)
-//!   and cascades ([`MAX_CASCADES_PER_LIGHT`]); the device's texture array
-//!   layers (`max_texture_array_layers`: its cube maps are a sixth of them,
-//!   the cascades and spot maps share them; one layer on Bevy's WebGL2
-//!   path), less the maps of the app's own shadowed Bevy lights; and the
-//!   bytes of [`PhongShadowBudget`] (wgpu tells no device's free memory,
-//!   so the budget is a setting, 512 MiB by default).
-//!
-//! A light that does not fit casts no shadow on the GPU and in the CPU
-//! reference alike (its `S` is 1), and gets no stand-in. One warning (once
-//! per app) names how many asked, how many cast, the limits and the rule.
-//!
-//! [`MAX_SHADOW_CASTERS`]: crate::tools::gpu::MAX_SHADOW_CASTERS
-//! [`MAX_DIRECTIONAL_LIGHTS`]: bevy::pbr::MAX_DIRECTIONAL_LIGHTS
-//! [`MAX_CASCADES_PER_LIGHT`]: bevy::pbr::MAX_CASCADES_PER_LIGHT
+//! Which of the shadowed lights cast (the rule is documented on
+//! [`PhongShadowBudget`]).
 
 use bevy::{ecs::entity::EntityHashSet, prelude::*};
 
@@ -43,9 +11,46 @@ pub const DEFAULT_SHADOW_MAP_BYTES: u64 = 512 << 20;
 /// The bytes of one depth texel of Bevy's shadow maps (`Depth32Float`).
 pub const SHADOW_TEXEL_BYTES: u64 = 4;
 
-/// The most memory the Phong lights' shadow maps may take (see the module
-/// docs). Lower it for a small device, raise it for many shadowed lights
-/// on a large one; it is read every frame.
+/// The most memory the Phong lights' shadow maps may take. Lower it for a
+/// small device, raise it for many shadowed lights on a large one; it is
+/// read every frame.
+///
+/// # Which shadowed lights cast
+///
+/// Never more than the caster table, Bevy and the device hold, within a
+/// memory budget, chosen by one rule.
+///
+/// Every shadow-casting light costs Bevy a map: a cube map (six layers of
+/// `PointLightShadowMap::size`² depth texels) for a point light or a wide
+/// spot, one layer of `DirectionalLightShadowMap::size`² for a spot light,
+/// and one such layer per cascade for a directional light, 4 bytes a texel.
+/// Bevy allocates them for every light that asks, however many: 100
+/// shadowed bulbs at Bevy's default size are 2.4 GB of cube maps, past what
+/// a device holds, and wgpu's out-of-memory error quits the app. So each
+/// frame, before any stand-in is made, [`choose_casters`] takes the shadowed
+/// lights in the order of the rule, and each that still fits casts:
+///
+/// - **the rule**: directional lights first (they reach every point; in
+///   entity order), then point and spot lights, nearest to the camera
+///   first (ties in entity order), re-chosen every frame as they and the
+///   camera move;
+/// - **what fits** ([`CasterLimits`]): the shader's caster table
+///   ([`MAX_SHADOW_CASTERS`]); Bevy's directional lights
+///   ([`MAX_DIRECTIONAL_LIGHTS`], less the app's own directional lights)
+///   and cascades ([`MAX_CASCADES_PER_LIGHT`]); the device's texture array
+///   layers (`max_texture_array_layers`: its cube maps are a sixth of them,
+///   the cascades and spot maps share them; one layer on Bevy's WebGL2
+///   path), less the maps of the app's own shadowed Bevy lights; and the
+///   bytes of [`PhongShadowBudget`] (wgpu tells no device's free memory,
+///   so the budget is a setting, 512 MiB by default).
+///
+/// A light that does not fit casts no shadow on the GPU and in the CPU
+/// reference alike (its `S` is 1), and gets no stand-in. One warning (once
+/// per app) names how many asked, how many cast, the limits and the rule.
+///
+/// [`MAX_SHADOW_CASTERS`]: crate::tools::gpu::MAX_SHADOW_CASTERS
+/// [`MAX_DIRECTIONAL_LIGHTS`]: bevy::pbr::MAX_DIRECTIONAL_LIGHTS
+/// [`MAX_CASCADES_PER_LIGHT`]: bevy::pbr::MAX_CASCADES_PER_LIGHT
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Reflect)]
 #[reflect(Resource, Debug, Clone, PartialEq, Default)]
 pub struct PhongShadowBudget {
@@ -62,7 +67,7 @@ impl Default for PhongShadowBudget {
 }
 
 /// What one frame's shadow maps may hold: the caster table, Bevy's counts,
-/// the device's layers and the budget (see the module docs).
+/// the device's layers and the budget (see [`PhongShadowBudget`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CasterLimits {
     /// Casting lights in all (the shader's caster table).
@@ -150,8 +155,8 @@ pub struct CasterRequest {
     pub distance: f32,
 }
 
-/// The lights of `requests` that cast, in the order of the rule (see the
-/// module docs): each, in that order, that still fits `limits`.
+/// The lights of `requests` that cast, in the order of the rule (see
+/// [`PhongShadowBudget`]): each, in that order, that still fits `limits`.
 pub fn choose_casters(requests: &mut [CasterRequest], limits: &CasterLimits) -> Vec<Entity> {
     requests.sort_by(|a, b| {
         let rank = |r: &CasterRequest| !matches!(r.map, CasterMap::Directional { .. });
@@ -204,7 +209,7 @@ pub fn choose_casters(requests: &mut [CasterRequest], limits: &CasterLimits) -> 
     chosen
 }
 
-/// The lights that cast shadows this frame (see the module docs), chosen
+/// The lights that cast shadows this frame (see [`PhongShadowBudget`]), chosen
 /// by the stand-in system before the lights are gathered; the gathered
 /// lights of the others say `shadows: false`.
 #[derive(Resource, Reflect, Debug, Default, Clone)]

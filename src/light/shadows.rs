@@ -1,47 +1,5 @@
-//! Shadows: where a light's visibility `S` (`SPEC.md` §7) comes from on the
-//! GPU.
-//!
-//! Bevy renders the shadow maps. Every Phong light with `shadows` on gets a
-//! *stand-in*: a child entity carrying a Bevy light of zero intensity (it
-//! lights nothing) with `shadow_maps_enabled` and the Phong light's biases,
-//! tied to its light by a Bevy relationship ([`PhongShadowStandIn`] on the
-//! stand-in, [`PhongLightStandIn`] on the light, despawned with it):
-//! - a point light: a `PointLight` (a cube map);
-//! - a spot light: a `SpotLight` whose cone is the cut-off, or a `PointLight`
-//!   cube where the cut-off is wider than [`CUBE_SPOT_CUTOFF`] (a spot's
-//!   single map cannot cover the course's 90° spot, and beyond about 63° a
-//!   cube face has the finer texels);
-//! - a directional light: a `DirectionalLight` with cascades (the Phong
-//!   light's entity's `CascadeShadowConfig` if it has one, else Bevy's
-//!   default).
-//!
-//! So Bevy culls and draws the casters (`NotShadowCaster` honoured,
-//! alpha-masked materials cut out by their prepass), sizes the maps
-//! (`PointLightShadowMap`, `DirectionalLightShadowMap`) and filters them (the
-//! camera's `ShadowFilteringMethod`: `Hardware2x2`, `Gaussian` (Bevy's
-//! default) or `Temporal`); [`PhongMaterial`](crate::PhongMaterial) samples
-//! them with `bevy_pbr::shadows`. A stand-in's point or spot light reaches
-//! the Phong light's `range` (or, unranged, where its attenuation has fallen
-//! below what one output step can show), and it is on the Phong light's
-//! `RenderLayers`, or on every layer a camera renders where the Phong light
-//! has none.
-//!
-//! Only the lights that fit the device, Bevy and the shadow budget get
-//! stand-ins, chosen each frame by a stated rule
-//! ([`shadow_casters`](super::shadow_casters)).
-//!
-//! While shadows are toggled off scene-wide
-//! ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows), key `H`)
-//! there are no stand-ins, so no map is rendered for a Phong light.
-//!
-//! An entity with both a Bevy light and a Phong light of the same kind (what
-//! [`PhongBevyLightsPlugin`](crate::interop::bevy_lights::PhongBevyLightsPlugin)
-//! makes) gets no stand-in: the Bevy light's own shadow map is used, with its
-//! own settings.
-//!
-//! Stand-ins are ordinary Bevy lights: `Query<&PointLight>` sees them; filter
-//! them out with `Without<PhongShadowStandIn>`. Their cost to
-//! `StandardMaterial` meshes is a shadow lookup per fragment they reach.
+//! Shadows: the stand-in lights that render a Phong light's shadow maps
+//! (documented on [`PhongShadowStandIn`]).
 
 use bevy::{
     camera::visibility::RenderLayers,
@@ -73,10 +31,54 @@ pub const CUBE_SPOT_CUTOFF: f32 = core::f32::consts::FRAC_PI_3;
 /// (world units): its shadow map is culled beyond it.
 pub const MAX_STAND_IN_RANGE: f32 = 1.0e4;
 
-/// Marks the Bevy light that renders a Phong light's shadow maps (see the
-/// module docs): a relationship whose target, on the Phong light (also its
-/// parent), is [`PhongLightStandIn`]; Bevy keeps the two sides in step and
-/// despawns the stand-in with its light.
+/// Marks the Bevy light that renders a Phong light's shadow maps: a
+/// relationship whose target, on the Phong light (also its parent), is
+/// [`PhongLightStandIn`]; Bevy keeps the two sides in step and despawns the
+/// stand-in with its light.
+///
+/// # Where a light's visibility `S` (`SPEC.md` §7) comes from on the GPU
+///
+/// Bevy renders the shadow maps. Every Phong light with `shadows` on gets a
+/// *stand-in*: a child entity carrying a Bevy light of zero intensity (it
+/// lights nothing) with `shadow_maps_enabled` and the Phong light's biases,
+/// tied to its light by a Bevy relationship ([`PhongShadowStandIn`] on the
+/// stand-in, [`PhongLightStandIn`] on the light, despawned with it):
+/// - a point light: a `PointLight` (a cube map);
+/// - a spot light: a `SpotLight` whose cone is the cut-off, or a `PointLight`
+///   cube where the cut-off is wider than [`CUBE_SPOT_CUTOFF`] (a spot's
+///   single map cannot cover the course's 90° spot, and beyond about 63° a
+///   cube face has the finer texels);
+/// - a directional light: a `DirectionalLight` with cascades (the Phong
+///   light's entity's `CascadeShadowConfig` if it has one, else Bevy's
+///   default).
+///
+/// So Bevy culls and draws the casters (`NotShadowCaster` honoured,
+/// alpha-masked materials cut out by their prepass), sizes the maps
+/// (`PointLightShadowMap`, `DirectionalLightShadowMap`) and filters them (the
+/// camera's `ShadowFilteringMethod`: `Hardware2x2`, `Gaussian` (Bevy's
+/// default) or `Temporal`); [`PhongMaterial`](crate::PhongMaterial) samples
+/// them with `bevy_pbr::shadows`. A stand-in's point or spot light reaches
+/// the Phong light's `range` (or, unranged, where its attenuation has fallen
+/// below what one output step can show), and it is on the Phong light's
+/// `RenderLayers`, or on every layer a camera renders where the Phong light
+/// has none.
+///
+/// Only the lights that fit the device, Bevy and the shadow budget get
+/// stand-ins, chosen each frame by a stated rule
+/// ([`PhongShadowBudget`](crate::PhongShadowBudget)).
+///
+/// While shadows are toggled off scene-wide
+/// ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows), key `H`)
+/// there are no stand-ins, so no map is rendered for a Phong light.
+///
+/// An entity with both a Bevy light and a Phong light of the same kind (what
+/// [`PhongBevyLightsPlugin`](crate::interop::bevy_lights::PhongBevyLightsPlugin)
+/// makes) gets no stand-in: the Bevy light's own shadow map is used, with its
+/// own settings.
+///
+/// Stand-ins are ordinary Bevy lights: `Query<&PointLight>` sees them; filter
+/// them out with `Without<PhongShadowStandIn>`. Their cost to
+/// `StandardMaterial` meshes is a shadow lookup per fragment they reach.
 #[derive(Component, Debug, Clone, Copy, PartialEq, Eq, Reflect)]
 #[relationship(relationship_target = PhongLightStandIn)]
 #[reflect(Component, Debug, Clone, PartialEq)]

@@ -60,7 +60,7 @@ pub struct PhongSpotLight {
     pub specular_color: Option<Color>,
     /// Whether the light casts shadows: its visibility `S` (0 where
     /// something lies between it and the point) scales its diffuse and
-    /// specular terms, `SPEC.md` §7. Estimated from a shadow map that Bevy renders for a stand-in light (a cube map beyond a 60° cut-off, see [`shadows`](super::shadows)).
+    /// specular terms, `SPEC.md` §7. Estimated from a shadow map that Bevy renders for a stand-in light (a cube map beyond a 60° cut-off, see [`PhongShadowStandIn`](crate::PhongShadowStandIn)).
     /// Default `false`: the course's model has no shadows.
     pub shadows: bool,
     /// How far (world units) the shadow-map lookup moves the point towards

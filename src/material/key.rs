@@ -33,10 +33,10 @@ use bevy::{
 
 use super::PhongMaterial;
 use crate::{
-    reference::{SpecularModel, ViewerModel},
-    render::PhongGatheredLights,
+    reference::{PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, debug::DebugView},
+    render::gather::PhongGatheredLights,
     settings::PhongGlobalLighting,
-    shading::{ColorMode, DebugView, PhongInterpolation, PhongShading, PinnedShading, ShadingMode},
+    shading::{ColorMode, PhongShading, PinnedShading},
 };
 
 /// The scene-wide settings that choose shader variants: [`PhongShading`],

@@ -34,15 +34,13 @@ use bevy::{
 };
 
 use crate::{
-    reference::{self, color_index::ColorIndices, sanitize::Sanitizer},
+    reference::{self, ShadingMode, SpecularModel, color_index::ColorIndices, sanitize::Sanitizer},
     render::{
         GpuPhongMaterial, PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER, PHONG_PALETTE_BUFFER,
     },
     settings::PhongColorSpace,
-    shading::{PinnedShading, ShadingMode},
+    shading::PinnedShading,
 };
-
-pub use crate::reference::SpecularModel;
 pub use key::PhongBlend;
 
 /// The alpha below which a blended material (`Blend`, `Premultiplied`,

@@ -18,7 +18,6 @@ pub(crate) mod palette;
 mod shadow_sources;
 mod shared_buffers;
 
-pub use gather::PhongGatheredLights;
 // The GPU layouts, the grid and the systems are the crate's own (and
 // `crate::tools`' for tests and tools), not the API.
 pub use crate::limits::{
@@ -32,7 +31,10 @@ pub(crate) use gather::{
 pub(crate) use gpu_types::{
     GpuPhongMaterial, VERTEX_SHADOW_SLOTS, debug_view_id, shader_constant_defs,
 };
-pub(crate) use palette::{palette_buffer, upload_phong_palette};
+pub(crate) use palette::{
+    PendingPaletteUpload, PhongPaletteUpload, extract_phong_palette_upload, palette_buffer,
+    palette_bytes, upload_phong_palette, write_phong_palette_upload,
+};
 pub(crate) use shadow_sources::{
     ShadowSources, extract_shadow_sources, tag_directional_stand_ins, write_shadow_words,
 };

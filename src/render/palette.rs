@@ -1,6 +1,12 @@
 //! Uploading the [`ColorIndexPalette`] to the shared palette buffer.
 
-use bevy::{prelude::*, render::storage::ShaderBuffer};
+use bevy::{
+    prelude::*,
+    render::{
+        Extract, render_asset::RenderAssets, render_resource::encase, renderer::RenderQueue,
+        storage::GpuShaderBuffer,
+    },
+};
 
 use super::gpu_types::GpuPhongPalette;
 use crate::{
@@ -20,15 +26,27 @@ pub(crate) fn palette_buffer(
     GpuPhongPalette::new(&palette.working_colors(space, s))
 }
 
-/// Writes the [`ColorIndexPalette`] into the shared palette buffer, in the
-/// working colour space, when it or the colour space changed; its problems
-/// (too many entries, bad colours) are warned once per change.
+/// What the render world writes over the shared palette buffer when the
+/// palette or the colour space changes: the whole buffer (it keeps its
+/// size, [`GpuPhongPalette`]'s), in the WGSL layout of `PhongPalette`.
+#[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
+#[reflect(Resource, Debug, Clone, Default, PartialEq)]
+pub struct PhongPaletteUpload {
+    /// The buffer's bytes.
+    pub bytes: Vec<u8>,
+}
+
+/// Encodes the [`ColorIndexPalette`], in the working colour space, into
+/// [`PhongPaletteUpload`] when it or the colour space changed; its problems
+/// (too many entries, bad colours) are warned once per change. The render
+/// world then writes it into the shared buffer in place, as it writes the
+/// lights (`write_phong_palette_upload`).
 ///
 /// Runs in `PostUpdate`, in [`PhongSystems::GatherLights`](crate::PhongSystems::GatherLights).
 pub fn upload_phong_palette(
     palette: Res<ColorIndexPalette>,
     settings: Res<PhongGlobalLighting>,
-    mut buffers: ResMut<Assets<ShaderBuffer>>,
+    mut upload: ResMut<PhongPaletteUpload>,
     mut uploaded: Local<Option<PhongColorSpace>>,
 ) {
     let space = settings.color_space;
@@ -40,8 +58,54 @@ pub fn upload_phong_palette(
     if palette.is_changed() && !s.is_clean() {
         s.warn("ColorIndexPalette");
     }
-    if let Some(mut buffer) = buffers.get_mut(&PHONG_PALETTE_BUFFER) {
-        buffer.set_data(contents);
-        *uploaded = Some(space);
+    upload.bytes = palette_bytes(&contents);
+    *uploaded = Some(space);
+}
+
+/// `palette` as the buffer holds it.
+pub(crate) fn palette_bytes(palette: &GpuPhongPalette) -> Vec<u8> {
+    let mut writer = encase::StorageBuffer::new(Vec::new());
+    writer
+        .write(palette)
+        .expect("a Vec<u8> grows to whatever is written");
+    writer.into_inner()
+}
+
+/// The render world's copy of [`PhongPaletteUpload`], while it still has to
+/// be written (the buffer may not be on the GPU yet).
+#[derive(Resource, Default)]
+pub(crate) struct PendingPaletteUpload {
+    bytes: Vec<u8>,
+    pending: bool,
+}
+
+/// Copies a changed [`PhongPaletteUpload`] into the render world.
+pub(crate) fn extract_phong_palette_upload(
+    main: Extract<Res<PhongPaletteUpload>>,
+    mut render: ResMut<PendingPaletteUpload>,
+) {
+    if main.is_changed() && !main.bytes.is_empty() {
+        render.bytes.clone_from(&main.bytes);
+        render.pending = true;
     }
+}
+
+/// Writes the extracted palette over the palette buffer, in place, once it
+/// is on the GPU.
+pub(crate) fn write_phong_palette_upload(
+    mut pending: ResMut<PendingPaletteUpload>,
+    buffers: Res<RenderAssets<GpuShaderBuffer>>,
+    queue: Res<RenderQueue>,
+) {
+    if !pending.pending {
+        return;
+    }
+    let Some(palette) = buffers.get(&PHONG_PALETTE_BUFFER) else {
+        return;
+    };
+    // The same size by construction (`GpuPhongPalette::new`).
+    if pending.bytes.len() as u64 <= palette.buffer.size() {
+        queue.write_buffer(&palette.buffer, 0, &pending.bytes);
+    }
+    pending.pending = false;
 }

@@ -21,10 +21,18 @@ pub mod gpu {
         gpu_types::{
             CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
             KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET,
-            LIGHTS_HEADER_BYTES, VERTEX_SHADOW_SLOTS, debug_view_id, flags, shader_constant_defs,
-            shadow_word,
+            LIGHTS_HEADER_BYTES, debug_view_id, flags, shader_constant_defs, shadow_word,
         },
         light_grid::{LightGrid, LightGridLimits},
+        palette::PhongPaletteUpload,
+    };
+}
+
+/// The rule that chooses which shadowed lights cast (documented on
+/// [`PhongShadowBudget`](crate::PhongShadowBudget)), to run it alone.
+pub mod shadows {
+    pub use crate::light::shadow_casters::{
+        CasterLimits, CasterMap, CasterRequest, choose_casters,
     };
 }
 

@@ -4,8 +4,7 @@
 
 use bevy::prelude::*;
 use bevy_phong::{
-    ColorIndexPalette, ColorMode, PhongColorSpace, PhongMaterial, PhongScene,
-    palette::{GREY_RAMP_LEN, PALETTE_CAPACITY},
+    ColorIndexPalette, ColorMode, GREY_RAMP_LEN, PALETTE_CAPACITY, PhongColorSpace, PhongMaterial,
     reference::{
         Light, LightKind, Lighting, SpecularModel, SurfaceMaterial, SurfacePoint, Toggles, Viewer,
         color_index::{
@@ -13,6 +12,7 @@ use bevy_phong::{
             palette_entry,
         },
     },
+    scene::PhongScene,
 };
 
 use crate::{assert_close, assert_close3};

@@ -30,10 +30,9 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, DebugView, PhongBlend, PhongInterpolation, PhongMaterial, PhongMaterialKey,
-    PhongPlugin, PhongSceneKey, PhongShading, PinnedShading, ShadingMode, SpecularModel,
-    ViewerModel,
-    material::{PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH},
+    ColorMode, DebugView, PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH, PhongBlend,
+    PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin, PhongSceneKey, PhongShading,
+    PinnedShading, ShadingMode, SpecularModel, ViewerModel,
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
         self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,

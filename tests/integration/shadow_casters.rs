@@ -4,12 +4,8 @@
 
 use bevy::prelude::*;
 use bevy_phong::{
-    PhongPlugin, PhongPointLight,
-    light::{
-        PhongShadowCasters, PhongShadowStandIn,
-        shadow_casters::{CasterLimits, CasterMap, CasterRequest, choose_casters},
-    },
-    render::PhongGatheredLights,
+    PhongGatheredLights, PhongPlugin, PhongPointLight, PhongShadowCasters, PhongShadowStandIn,
+    tools::shadows::{CasterLimits, CasterMap, CasterRequest, choose_casters},
 };
 use bevy_phong_scanline::headless::cpu_only_plugins;
 

@@ -742,7 +742,7 @@ mod gpu {
         // them); on again: they come back. The point scene has one bulb
         // casting shadows.
         use bevy::prelude::*;
-        use bevy_phong::{LightingToggles, light::shadows::PhongShadowStandIn};
+        use bevy_phong::{LightingToggles, PhongShadowStandIn};
         let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
             return;
         };

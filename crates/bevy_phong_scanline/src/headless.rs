@@ -290,8 +290,8 @@ impl HeadlessRenderer {
         // The material's WGSL loads asynchronously: wait for both stages and
         // their imports.
         let stages: [Handle<bevy::shader::Shader>; 2] = [
-            bevy_phong::material::PHONG_VERTEX_SHADER_PATH,
-            bevy_phong::material::PHONG_FRAGMENT_SHADER_PATH,
+            bevy_phong::PHONG_VERTEX_SHADER_PATH,
+            bevy_phong::PHONG_FRAGMENT_SHADER_PATH,
         ]
         .map(|path| app.world().resource::<AssetServer>().load(path));
         for _ in 0..MAX_LOAD_UPDATES {

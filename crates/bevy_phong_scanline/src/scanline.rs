@@ -141,7 +141,7 @@ pub struct RasterMaterial {
     /// after every opaque object, back to front by
     /// [`RasterObject::sort_center`], testing depth without writing it;
     /// `None`: opaque.
-    pub blend: Option<bevy_phong::material::PhongBlend>,
+    pub blend: Option<bevy_phong::PhongBlend>,
     /// Back faces are drawn (not culled).
     pub double_sided: bool,
     /// Where the equation is evaluated (the scene-wide override applied).
@@ -1245,10 +1245,10 @@ fn blended(
     dst: [u8; 4],
     c: Vec3,
     alpha: f32,
-    blend: bevy_phong::material::PhongBlend,
+    blend: bevy_phong::PhongBlend,
     display: bool,
 ) -> [u8; 4] {
-    use bevy_phong::material::PhongBlend;
+    use bevy_phong::PhongBlend;
     let s = if display {
         c.map(Srgba::gamma_function)
     } else {

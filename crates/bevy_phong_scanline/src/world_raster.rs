@@ -28,8 +28,8 @@ use bevy::{
 };
 
 use bevy_phong::{
-    material::PhongMaterial,
-    palette::ColorIndexPalette,
+    ColorIndexPalette, ColorMode, PhongColorSpace, PhongGatheredLights, PhongMaterial,
+    PhongShading,
     reference::{
         self,
         fog::Fog,
@@ -37,9 +37,6 @@ use bevy_phong::{
         texture::{RasterTexture, TextureAddress},
         visibility::{Cutout, OccluderId, Occluders},
     },
-    render::PhongGatheredLights,
-    settings::PhongColorSpace,
-    shading::{ColorMode, PhongShading},
 };
 
 use crate::scanline::{RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene};
@@ -166,7 +163,7 @@ pub fn scene_from_world(
                 AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
             )
             .then(|| material.sanitized_cutoff()),
-            blend: bevy_phong::material::PhongBlend::of(material.alpha_mode),
+            blend: bevy_phong::PhongBlend::of(material.alpha_mode),
             double_sided: material.double_sided,
             shading: shading.effective_mode(material.shading),
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
