@@ -3,7 +3,11 @@
 //! triples `(r, g, b)`, angles in degrees. The components are the scene
 //! format's one source: a field added to one is in the file with them.
 
-use bevy::color::{Color, ColorToComponents, Srgba};
+use bevy::{
+    color::{Color, ColorToComponents, Srgba},
+    math::Affine2,
+    mesh::UvChannel,
+};
 
 /// A colour as a file writes it: its sRGB channels (alpha is not written).
 pub(crate) fn to_srgb_triple(color: Color) -> [f32; 3] {
@@ -78,5 +82,70 @@ pub(crate) mod degrees {
 
     pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
         f64::deserialize(d).map(radians)
+    }
+}
+
+/// Whether `v` is 1 (a default not written).
+pub(crate) fn is_one(v: &f32) -> bool {
+    *v == 1.0
+}
+
+/// Whether `channel` is the first UV set (the default, not written).
+pub(crate) fn is_first_uv_set(channel: &UvChannel) -> bool {
+    *channel == UvChannel::Uv0
+}
+
+/// Whether `t` is the identity (the default, not written).
+pub(crate) fn is_identity(t: &Affine2) -> bool {
+    *t == Affine2::IDENTITY
+}
+
+/// A mesh's UV set as `Uv0` or `Uv1` (Bevy's `UvChannel`).
+pub(crate) mod uv_channel {
+    use bevy::mesh::UvChannel;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// The file's names.
+    #[derive(Serialize, Deserialize)]
+    enum UvSet {
+        Uv0,
+        Uv1,
+    }
+
+    pub(crate) fn serialize<S: Serializer>(channel: &UvChannel, s: S) -> Result<S::Ok, S::Error> {
+        match channel {
+            UvChannel::Uv0 => UvSet::Uv0,
+            UvChannel::Uv1 => UvSet::Uv1,
+        }
+        .serialize(s)
+    }
+
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<UvChannel, D::Error> {
+        UvSet::deserialize(d).map(|set| match set {
+            UvSet::Uv0 => UvChannel::Uv0,
+            UvSet::Uv1 => UvChannel::Uv1,
+        })
+    }
+}
+
+/// A 2D affine map as `Some((xx, xy, yx, yy, tx, ty))`, the 2 × 3 matrix
+/// by columns (`None`: the identity).
+pub(crate) mod uv_transform {
+    use bevy::math::Affine2;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub(crate) fn serialize<S: Serializer>(t: &Affine2, s: S) -> Result<S::Ok, S::Error> {
+        (*t != Affine2::IDENTITY)
+            .then(|| {
+                let [xx, xy, yx, yy] = t.matrix2.to_cols_array();
+                let [tx, ty] = t.translation.to_array();
+                [xx, xy, yx, yy, tx, ty]
+            })
+            .serialize(s)
+    }
+
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Affine2, D::Error> {
+        <Option<[f32; 6]>>::deserialize(d)
+            .map(|t| t.map_or(Affine2::IDENTITY, |cols| Affine2::from_cols_array(&cols)))
     }
 }

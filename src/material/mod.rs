@@ -70,24 +70,33 @@ pub const PHONG_PREPASS_SHADER_PATH: &str =
 /// says whether the equation sees their linear or their display (sRGB-encoded)
 /// values. Changing a field re-prepares this material only; lights and
 /// toggles never touch material assets.
-#[derive(Asset, Reflect, Debug, Clone, PartialEq)]
+#[derive(Asset, Reflect, Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[reflect(Default, Debug, Clone, PartialEq)]
+// The values of a scene file's material, each default the material's
+// (`scene::format`); the maps (handles), the alpha mode and the colour
+// indices are the file's own fields.
+#[serde(deny_unknown_fields, default)]
 pub struct PhongMaterial {
     /// `K_A`, ambient reflectivity. Default `srgb(0.8, 0.8, 0.8)`.
+    #[serde(with = "crate::file_values::srgb")]
     pub ambient: Color,
     /// `K_D`, diffuse reflectivity. Default `srgb(0.8, 0.8, 0.8)`.
+    #[serde(with = "crate::file_values::srgb")]
     pub diffuse: Color,
     /// `K_S`, specular reflectivity. Default `srgb(0.5, 0.5, 0.5)`.
+    #[serde(with = "crate::file_values::srgb")]
     pub specular: Color,
     /// `n`, the shininess exponent, `>= 0`. Default [`DEFAULT_SHININESS`] (32).
     pub shininess: f32,
     /// `I_E`, light the surface emits without any light. Default black.
+    #[serde(with = "crate::file_values::srgb")]
     pub emissive: Color,
     /// A texture whose colour multiplies `K_A` and `K_D` (needs UVs on the
     /// mesh). Default `None`. Every map: if its image fails to load, or is
     /// larger than the GPU takes, a warning is logged and the field is reset
     /// to `None` (the mesh is drawn without the map); the image itself is
     /// not removed ([`drop_failed_textures`], [`drop_oversized_textures`]).
+    #[serde(skip)]
     pub diffuse_texture: Option<Handle<Image>>,
     /// A tangent-space normal map (mikktspace, as glTF's `normalTexture` and
     /// Bevy's `StandardMaterial::normal_map_texture`), a linear (not sRGB)
@@ -97,12 +106,15 @@ pub struct PhongMaterial {
     /// vertex, which a per-pixel map cannot change). Needs tangents on the
     /// mesh (`Mesh::generate_tangents`; Bevy's glTF loader makes them for
     /// normal-mapped primitives). Default `None`.
+    #[serde(skip)]
     pub normal_map: Option<Handle<Image>>,
     /// A texture whose colour multiplies `I_E` (an emissive map, sRGB).
     /// Default `None`.
+    #[serde(skip)]
     pub emissive_texture: Option<Handle<Image>>,
     /// A texture whose colour multiplies `K_S` (a specular map, sRGB).
     /// Default `None`.
+    #[serde(skip)]
     pub specular_texture: Option<Handle<Image>>,
     /// An ambient-occlusion map (glTF's `occlusionTexture`, three.js's
     /// `aoMap`), a linear (not sRGB) image: its red channel `r` gives the
@@ -113,16 +125,22 @@ pub struct PhongMaterial {
     /// apply it per pixel; Gouraud sends the ambient part apart from the
     /// diffuse one (each clamped at the vertex) and scales it per pixel.
     /// Colour-index mode and the debug views leave it out. Default `None`.
+    #[serde(skip)]
     pub occlusion_texture: Option<Handle<Image>>,
     /// How much the occlusion map darkens: 0 not at all, 1 (the default)
     /// as the map says (glTF's `occlusionTexture.strength`). One that is not
     /// finite is 1, with a warning.
+    #[serde(skip_serializing_if = "crate::file_values::is_one")]
     pub occlusion_strength: f32,
     /// The UV set the occlusion map reads: `Uv0` (the default) or `Uv1` (the
     /// mesh's `Mesh::ATTRIBUTE_UV_1`, glTF's `TEXCOORD_1`; a mesh without
     /// one reads `Uv0`, as Bevy's `StandardMaterial` does). The other maps
     /// read `Uv0`. Either set goes through [`uv_transform`](Self::uv_transform),
     /// as every map's UVs do (Bevy's `StandardMaterial` the same).
+    #[serde(
+        with = "crate::file_values::uv_channel",
+        skip_serializing_if = "crate::file_values::is_first_uv_set"
+    )]
     pub occlusion_channel: UvChannel,
     /// How the alpha (the `diffuse` colour's alpha times the diffuse
     /// texture's and the vertex colour's) is used, Bevy's [`AlphaMode`] and
@@ -136,6 +154,7 @@ pub struct PhongMaterial {
     /// cast shadows where the alpha is at least 0.05, Multiply everywhere
     /// (Bevy's `StandardMaterial` the same). `AlphaToCoverage` is a mask at
     /// 0.5. Colour-index mode and the debug views take the alpha as 1.
+    #[serde(skip)]
     pub alpha_mode: AlphaMode,
     /// Phong's `(V.R)^n` (default) or Blinn's `(N.H)^n`.
     pub specular_model: SpecularModel,
@@ -149,6 +168,7 @@ pub struct PhongMaterial {
     /// full diffuse light takes it and where it ends. Each must be finite and
     /// `>= 0` (else its default, with a warning). Default `(0, 204, 255)`,
     /// a grey ramp in the default palette.
+    #[serde(skip)]
     pub color_indices: ColorIndices,
     /// Where the equation is evaluated: flat, Gouraud or Phong (the default).
     /// [`PhongShading::override_mode`](crate::PhongShading::override_mode)
@@ -163,6 +183,7 @@ pub struct PhongMaterial {
     /// same picture, at about Gouraud's cost. On any other mesh it would
     /// shade each face with a vertex normal instead of the face's: leave it
     /// `false` (the default) there.
+    #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub flat_vertex_normals: bool,
     /// Leave the mesh's vertex colours (`Mesh::ATTRIBUTE_COLOR`, glTF's
     /// `COLOR_0`) out. Default `false`: where the mesh has them, a vertex's
@@ -173,14 +194,20 @@ pub struct PhongMaterial {
     /// interpolates the lit colour; Phong interpolates the colour and
     /// multiplies per pixel; flat takes the first (provoking) vertex's.
     /// Colour-index mode and the debug views do not use them.
+    #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub ignore_vertex_colors: bool,
     /// What every map's UVs go through (`(u, v) -> uv_transform (u, v)`):
     /// glTF's `KHR_texture_transform`, Bevy's
     /// `StandardMaterial::uv_transform`. Default the identity. One that is
     /// not finite is the identity, with a warning.
+    #[serde(
+        with = "crate::file_values::uv_transform",
+        skip_serializing_if = "crate::file_values::is_identity"
+    )]
     pub uv_transform: Affine2,
     /// Scene-wide settings this material keeps its own value of (the viewer
     /// model, the interpolation); default: none, the scene's everywhere.
+    #[serde(skip_serializing_if = "PinnedShading::is_none")]
     pub pinned: PinnedShading,
 }
 

@@ -8,17 +8,17 @@
 
 use std::collections::BTreeMap;
 
-use bevy::{math::Affine2, mesh::UvChannel, prelude::*};
+use bevy::prelude::*;
 use serde::{Deserialize, Serialize, de::MapAccess, ser::SerializeStruct};
 
-use super::light_entry::{self, LightEntry};
+use super::entry::{self, FileEntry};
 use crate::{
     file_values,
     light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
-    reference::{ShadingMode, SpecularModel, color_index::ColorIndices, fog::FogFalloff},
+    reference::{color_index::ColorIndices, fog::FogFalloff},
     settings::PhongGlobalLighting,
-    shading::{PhongShading, PinnedShading},
+    shading::PhongShading,
     toggles::LightingToggles,
 };
 
@@ -30,13 +30,25 @@ pub(crate) fn srgb(c: Rgb) -> Color {
     file_values::from_srgb_triple(c)
 }
 
-/// `color` as a file writes it (its sRGB channels; alpha is not written).
-pub(crate) fn rgb(color: Color) -> Rgb {
-    file_values::to_srgb_triple(color)
-}
-
 pub(crate) fn v3(v: [f32; 3]) -> Vec3 {
     Vec3::from_array(v)
+}
+
+/// The serde of the entries, through [`entry`].
+macro_rules! entry_serde {
+    ($entry:ty) => {
+        impl Serialize for $entry {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                entry::serialize(self, s)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $entry {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                entry::deserialize(d)
+            }
+        }
+    };
 }
 
 /// A whole scene.
@@ -165,131 +177,53 @@ impl SceneCamera {
     }
 }
 
-/// A [`PhongMaterial`] as a file writes it; each default is
-/// [`PhongMaterial::default`]'s.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields, default)]
+/// A [`PhongMaterial`] as a file writes it: the material's values (its
+/// serde fields: `ambient`, `diffuse`, `specular`, `shininess`, `emissive`
+/// as sRGB triples and numbers, `specular_model`, `double_sided`,
+/// `shading`, `occlusion_strength`, `occlusion_channel`, `flat_vertex_normals`,
+/// `ignore_vertex_colors`, `uv_transform`, `pinned`; each default the
+/// material's) beside the file's own fields below, in one struct:
+/// `(diffuse: (1, 0, 0), texture: Some("wood.png"), alpha_cutoff: Some(0.5))`.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SceneMaterial {
-    /// `K_A`. Default `(0.8, 0.8, 0.8)`.
-    pub ambient: Rgb,
-    /// `K_D`. Default `(0.8, 0.8, 0.8)`.
-    pub diffuse: Rgb,
-    /// `K_S`. Default `(0.5, 0.5, 0.5)`.
-    pub specular: Rgb,
-    /// `n`. Default 32.
-    pub shininess: f32,
-    /// `I_E`. Default black.
-    pub emissive: Rgb,
-    /// `Phong` (default) or `Blinn`.
-    pub specular_model: SpecularModel,
-    /// No back-face culling. Default off.
-    pub double_sided: bool,
-    /// `Flat`, `Gouraud` or `Phong` (default).
-    pub shading: ShadingMode,
     /// A diffuse texture, an asset path. Default none.
     pub texture: Option<String>,
     /// A tangent-space normal map ([`PhongMaterial::normal_map`]), an asset
     /// path. Default none (and not written).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub normal_map: Option<String>,
     /// An emissive map ([`PhongMaterial::emissive_texture`]), an asset path.
     /// Default none (and not written).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub emissive_texture: Option<String>,
     /// A specular map ([`PhongMaterial::specular_texture`]), an asset path.
     /// Default none (and not written).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub specular_texture: Option<String>,
     /// An ambient-occlusion map ([`PhongMaterial::occlusion_texture`]), an
     /// asset path, loaded as linear data (not sRGB). Default none (and not
     /// written).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub occlusion_texture: Option<String>,
-    /// How much the occlusion map darkens
-    /// ([`PhongMaterial::occlusion_strength`]). Default 1 (and not written).
-    #[serde(skip_serializing_if = "is_one")]
-    pub occlusion_strength: f32,
-    /// The UV set the occlusion map reads
-    /// ([`PhongMaterial::occlusion_channel`]): `Uv0` or `Uv1`. Default `Uv0`
-    /// (and not written).
-    #[serde(skip_serializing_if = "SceneUvChannel::is_first")]
-    pub occlusion_channel: SceneUvChannel,
-    /// Each triangle lit with its first vertex's normal
-    /// ([`PhongMaterial::flat_vertex_normals`]). Default off (and not
-    /// written).
-    #[serde(skip_serializing_if = "core::ops::Not::not")]
-    pub flat_vertex_normals: bool,
-    /// The mesh's vertex colours left out
-    /// ([`PhongMaterial::ignore_vertex_colors`]). Default off: a glTF mesh's
-    /// `COLOR_0` multiplies `ambient` and `diffuse` (not written).
-    #[serde(skip_serializing_if = "core::ops::Not::not")]
-    pub ignore_vertex_colors: bool,
-    /// What every map's UVs go through ([`PhongMaterial::uv_transform`]):
-    /// the 2 × 3 matrix by columns, `Some((xx, xy, yx, yy, tx, ty))`, so
-    /// `(u, v) -> (xx u + yx v + tx, xy u + yy v + ty)`. Default none: the
-    /// identity (and not written).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub uv_transform: Option<[f32; 6]>,
     /// How the alpha is used ([`PhongMaterial::alpha_mode`]): `Opaque`,
     /// `Mask`, `Blend`, `Premultiplied`, `Add`, `Multiply` or
     /// `AlphaToCoverage`. Default none (and not written): `Mask` where
     /// `alpha_cutoff` is given (as files before it wrote), else `Opaque`.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha_mode: Option<SceneAlphaMode>,
     /// A mask's cut-off: where the alpha is below it, the material is not
     /// drawn and casts no shadow. Only with `alpha_mode` `Mask` or none;
     /// default none (and not written): 0.5 for a `Mask`.
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha_cutoff: Option<f32>,
     /// Colour-index mode's `a_m`, `d_m`, `s_m`, indices into the scene's
     /// `palette`: `color_indices: Some(ambient: 16, diffuse: 47, specular: 79)`.
     /// Default none: a ramp of the material's own colours is added to the
     /// palette for it.
     pub color_indices: Option<ColorIndices>,
-    /// Scene-wide settings the material keeps its own value of
-    /// ([`PhongMaterial::pinned`]): `pinned: (viewer: Some(Infinite))`,
-    /// `pinned: (interpolation: Some(Perspective))`. Default none (and not
-    /// written).
-    #[serde(skip_serializing_if = "PinnedShading::is_none")]
-    pub pinned: PinnedShading,
+    /// The material's values; its maps, alpha mode and colour indices are
+    /// the fields above (a loaded handle names no path), and stay at their
+    /// defaults here.
+    pub material: PhongMaterial,
 }
 
-/// Whether `v` is 1 (a default not written).
-fn is_one(v: &f32) -> bool {
-    *v == 1.0
-}
-
-/// A mesh's UV set in a file (Bevy's `UvChannel`).
-#[derive(Serialize, Deserialize, Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SceneUvChannel {
-    /// `Mesh::ATTRIBUTE_UV_0` (glTF's `TEXCOORD_0`).
-    #[default]
-    Uv0,
-    /// `Mesh::ATTRIBUTE_UV_1` (glTF's `TEXCOORD_1`).
-    Uv1,
-}
-
-impl SceneUvChannel {
-    /// Whether it is the first set (the default, not written).
-    pub fn is_first(&self) -> bool {
-        *self == Self::Uv0
-    }
-
-    /// As Bevy's.
-    pub fn to_bevy(self) -> UvChannel {
-        match self {
-            Self::Uv0 => UvChannel::Uv0,
-            Self::Uv1 => UvChannel::Uv1,
-        }
-    }
-}
-
-impl From<UvChannel> for SceneUvChannel {
-    fn from(channel: UvChannel) -> Self {
-        match channel {
-            UvChannel::Uv0 => Self::Uv0,
-            UvChannel::Uv1 => Self::Uv1,
-        }
+impl Default for SceneMaterial {
+    fn default() -> Self {
+        Self::from(&PhongMaterial::default())
     }
 }
 
@@ -329,15 +263,7 @@ impl SceneMaterial {
             Some(SceneAlphaMode::AlphaToCoverage) => AlphaMode::AlphaToCoverage,
         }
     }
-}
 
-impl Default for SceneMaterial {
-    fn default() -> Self {
-        Self::from(&PhongMaterial::default())
-    }
-}
-
-impl SceneMaterial {
     /// The asset paths of its texture and maps, each after the name a
     /// message gives it (`texture`, `normal_map`, ...).
     pub fn map_paths(&self) -> [(&'static str, Option<&str>); 5] {
@@ -354,57 +280,15 @@ impl SceneMaterial {
 impl From<&PhongMaterial> for SceneMaterial {
     /// The material's values (its maps, handles, are not paths: `None`).
     fn from(m: &PhongMaterial) -> Self {
-        // Every field by name, no `..`: a field added to the material does
-        // not compile here until the file format says what becomes of it.
-        let PhongMaterial {
-            ambient,
-            diffuse,
-            specular,
-            shininess,
-            emissive,
-            diffuse_texture: _,
-            normal_map: _,
-            emissive_texture: _,
-            specular_texture: _,
-            occlusion_texture: _,
-            occlusion_strength,
-            occlusion_channel,
-            alpha_mode,
-            specular_model,
-            double_sided,
-            color_indices,
-            shading,
-            flat_vertex_normals,
-            ignore_vertex_colors,
-            uv_transform,
-            pinned,
-        } = m;
         Self {
-            ambient: rgb(*ambient),
-            diffuse: rgb(*diffuse),
-            specular: rgb(*specular),
-            shininess: *shininess,
-            emissive: rgb(*emissive),
-            specular_model: *specular_model,
-            double_sided: *double_sided,
-            shading: *shading,
             texture: None,
             normal_map: None,
             emissive_texture: None,
             specular_texture: None,
             occlusion_texture: None,
-            occlusion_strength: *occlusion_strength,
-            occlusion_channel: occlusion_channel.clone().into(),
-            flat_vertex_normals: *flat_vertex_normals,
-            ignore_vertex_colors: *ignore_vertex_colors,
-            uv_transform: (*uv_transform != Affine2::IDENTITY).then(|| {
-                let [xx, xy, yx, yy] = uv_transform.matrix2.to_cols_array();
-                let [tx, ty] = uv_transform.translation.to_array();
-                [xx, xy, yx, yy, tx, ty]
-            }),
             // A mask as files before `alpha_mode` wrote it (the cut-off
             // alone).
-            alpha_mode: match alpha_mode {
+            alpha_mode: match m.alpha_mode {
                 AlphaMode::Opaque | AlphaMode::Mask(_) => None,
                 AlphaMode::Blend => Some(SceneAlphaMode::Blend),
                 AlphaMode::Premultiplied => Some(SceneAlphaMode::Premultiplied),
@@ -412,13 +296,87 @@ impl From<&PhongMaterial> for SceneMaterial {
                 AlphaMode::Multiply => Some(SceneAlphaMode::Multiply),
                 AlphaMode::AlphaToCoverage => Some(SceneAlphaMode::AlphaToCoverage),
             },
-            alpha_cutoff: match alpha_mode {
-                AlphaMode::Mask(cutoff) => Some(*cutoff),
+            alpha_cutoff: match m.alpha_mode {
+                AlphaMode::Mask(cutoff) => Some(cutoff),
                 _ => None,
             },
-            color_indices: (*color_indices != ColorIndices::default()).then_some(*color_indices),
-            pinned: *pinned,
+            color_indices: (m.color_indices != ColorIndices::default()).then_some(m.color_indices),
+            material: PhongMaterial {
+                diffuse_texture: None,
+                normal_map: None,
+                emissive_texture: None,
+                specular_texture: None,
+                occlusion_texture: None,
+                alpha_mode: AlphaMode::Opaque,
+                color_indices: ColorIndices::default(),
+                ..m.clone()
+            },
         }
+    }
+}
+
+entry_serde!(SceneMaterial);
+
+impl FileEntry for SceneMaterial {
+    type Component = PhongMaterial;
+    const NAME: &'static str = "SceneMaterial";
+    const OWN: &'static [&'static str] = &[
+        "texture",
+        "normal_map",
+        "emissive_texture",
+        "specular_texture",
+        "occlusion_texture",
+        "alpha_mode",
+        "alpha_cutoff",
+        "color_indices",
+    ];
+    const OWN_FIRST: bool = false;
+
+    fn component(&self) -> &PhongMaterial {
+        &self.material
+    }
+
+    fn component_mut(&mut self) -> &mut PhongMaterial {
+        &mut self.material
+    }
+
+    fn read_own<'de, A: MapAccess<'de>>(&mut self, key: &str, map: &mut A) -> Result<(), A::Error> {
+        match key {
+            "texture" => self.texture = map.next_value()?,
+            "normal_map" => self.normal_map = map.next_value()?,
+            "emissive_texture" => self.emissive_texture = map.next_value()?,
+            "specular_texture" => self.specular_texture = map.next_value()?,
+            "occlusion_texture" => self.occlusion_texture = map.next_value()?,
+            "alpha_mode" => self.alpha_mode = map.next_value()?,
+            "alpha_cutoff" => self.alpha_cutoff = map.next_value()?,
+            _ => self.color_indices = map.next_value()?,
+        }
+        Ok(())
+    }
+
+    fn write_own<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+        // The texture and the colour indices always; the rest where given.
+        out.serialize_field("texture", &self.texture)?;
+        for (key, path) in [
+            ("normal_map", &self.normal_map),
+            ("emissive_texture", &self.emissive_texture),
+            ("specular_texture", &self.specular_texture),
+            ("occlusion_texture", &self.occlusion_texture),
+        ] {
+            match path {
+                Some(_) => out.serialize_field(key, path)?,
+                None => out.skip_field(key)?,
+            }
+        }
+        match self.alpha_mode {
+            Some(_) => out.serialize_field("alpha_mode", &self.alpha_mode)?,
+            None => out.skip_field("alpha_mode")?,
+        }
+        match self.alpha_cutoff {
+            Some(_) => out.serialize_field("alpha_cutoff", &self.alpha_cutoff)?,
+            None => out.skip_field("alpha_cutoff")?,
+        }
+        out.serialize_field("color_indices", &self.color_indices)
     }
 }
 
@@ -649,72 +607,49 @@ impl Default for SceneSpotLight {
     }
 }
 
-/// The serde of the three entries, through [`light_entry`].
-macro_rules! light_entry_serde {
-    ($entry:ty) => {
-        impl Serialize for $entry {
-            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-                light_entry::serialize(self, s)
-            }
-        }
+entry_serde!(ScenePointLight);
+entry_serde!(SceneDirectionalLight);
+entry_serde!(SceneSpotLight);
 
-        impl<'de> Deserialize<'de> for $entry {
-            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-                light_entry::deserialize(d)
-            }
-        }
-    };
-}
-
-light_entry_serde!(ScenePointLight);
-light_entry_serde!(SceneDirectionalLight);
-light_entry_serde!(SceneSpotLight);
-
-impl LightEntry for ScenePointLight {
-    type Light = PhongPointLight;
+impl FileEntry for ScenePointLight {
+    type Component = PhongPointLight;
     const NAME: &'static str = "ScenePointLight";
-    const PLACEMENT: &'static [&'static str] = &["position"];
+    const OWN: &'static [&'static str] = &["position"];
+    const OWN_FIRST: bool = true;
 
-    fn light(&self) -> &PhongPointLight {
+    fn component(&self) -> &PhongPointLight {
         &self.light
     }
 
-    fn light_mut(&mut self) -> &mut PhongPointLight {
+    fn component_mut(&mut self) -> &mut PhongPointLight {
         &mut self.light
     }
 
-    fn read_placement<'de, A: MapAccess<'de>>(
-        &mut self,
-        _: &str,
-        map: &mut A,
-    ) -> Result<(), A::Error> {
+    fn read_own<'de, A: MapAccess<'de>>(&mut self, _: &str, map: &mut A) -> Result<(), A::Error> {
         self.position = map.next_value()?;
         Ok(())
     }
 
-    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+    fn write_own<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
         out.serialize_field("position", &self.position)
     }
 }
 
-impl LightEntry for SceneDirectionalLight {
-    type Light = PhongDirectionalLight;
+impl FileEntry for SceneDirectionalLight {
+    type Component = PhongDirectionalLight;
     const NAME: &'static str = "SceneDirectionalLight";
-    const PLACEMENT: &'static [&'static str] = &["direction", "cascades"];
+    const OWN: &'static [&'static str] = &["direction", "cascades"];
+    const OWN_FIRST: bool = true;
 
-    fn light(&self) -> &PhongDirectionalLight {
+    fn component(&self) -> &PhongDirectionalLight {
         &self.light
     }
 
-    fn light_mut(&mut self) -> &mut PhongDirectionalLight {
+    fn component_mut(&mut self) -> &mut PhongDirectionalLight {
         &mut self.light
     }
 
-    fn read_placement<'de, A: MapAccess<'de>>(
-        &mut self,
-        key: &str,
-        map: &mut A,
-    ) -> Result<(), A::Error> {
+    fn read_own<'de, A: MapAccess<'de>>(&mut self, key: &str, map: &mut A) -> Result<(), A::Error> {
         match key {
             "direction" => self.direction = map.next_value()?,
             _ => self.cascades = map.next_value()?,
@@ -722,30 +657,27 @@ impl LightEntry for SceneDirectionalLight {
         Ok(())
     }
 
-    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+    fn write_own<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
         out.serialize_field("direction", &self.direction)?;
         out.serialize_field("cascades", &self.cascades)
     }
 }
 
-impl LightEntry for SceneSpotLight {
-    type Light = PhongSpotLight;
+impl FileEntry for SceneSpotLight {
+    type Component = PhongSpotLight;
     const NAME: &'static str = "SceneSpotLight";
-    const PLACEMENT: &'static [&'static str] = &["position", "direction"];
+    const OWN: &'static [&'static str] = &["position", "direction"];
+    const OWN_FIRST: bool = true;
 
-    fn light(&self) -> &PhongSpotLight {
+    fn component(&self) -> &PhongSpotLight {
         &self.light
     }
 
-    fn light_mut(&mut self) -> &mut PhongSpotLight {
+    fn component_mut(&mut self) -> &mut PhongSpotLight {
         &mut self.light
     }
 
-    fn read_placement<'de, A: MapAccess<'de>>(
-        &mut self,
-        key: &str,
-        map: &mut A,
-    ) -> Result<(), A::Error> {
+    fn read_own<'de, A: MapAccess<'de>>(&mut self, key: &str, map: &mut A) -> Result<(), A::Error> {
         match key {
             "position" => self.position = map.next_value()?,
             _ => self.direction = map.next_value()?,
@@ -753,7 +685,7 @@ impl LightEntry for SceneSpotLight {
         Ok(())
     }
 
-    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
+    fn write_own<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error> {
         out.serialize_field("position", &self.position)?;
         out.serialize_field("direction", &self.direction)
     }

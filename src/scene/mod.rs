@@ -38,9 +38,9 @@
 //! ```
 
 mod capture;
+mod entry;
 pub mod format;
 pub mod gltf_check;
-mod light_entry;
 pub mod limits;
 pub mod loader;
 pub mod save;
@@ -51,7 +51,7 @@ pub use capture::PhongSceneItem;
 pub use format::{
     DEFAULT_SCENE_LIGHT_DIRECTION, PhongScene, Rgb, SceneAlphaMode, SceneCamera, SceneCascades,
     SceneDirectionalLight, SceneError, SceneLight, SceneMaterial, SceneMesh, SceneObject,
-    ScenePointLight, SceneSpotLight, SceneTransform, SceneUvChannel, SceneVersion,
+    ScenePointLight, SceneSpotLight, SceneTransform, SceneVersion,
 };
 pub use loader::{PhongSceneLoader, SceneLoadError};
 pub use save::SceneSaveError;

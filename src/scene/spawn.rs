@@ -10,7 +10,6 @@ use bevy::{
     gltf::GltfAssetLabel,
     image::ImageLoaderSettings,
     light::{NotShadowCaster, NotShadowReceiver},
-    math::Affine2,
     platform::collections::HashMap,
     prelude::*,
 };
@@ -111,34 +110,10 @@ impl SceneMaterial {
 
     /// As a [`PhongMaterial`] without its texture and maps (nothing loaded).
     pub fn to_material_values(&self) -> PhongMaterial {
-        // Every field by name, no `..default()`: a field added to the
-        // material does not compile here until the format gives it a value.
         PhongMaterial {
             color_indices: self.color_indices.unwrap_or_default(),
-            ambient: srgb(self.ambient),
-            diffuse: srgb(self.diffuse),
-            specular: srgb(self.specular),
-            shininess: self.shininess,
-            emissive: srgb(self.emissive),
-            specular_model: self.specular_model,
-            double_sided: self.double_sided,
-            shading: self.shading,
-            pinned: self.pinned,
             alpha_mode: self.to_alpha_mode(),
-            flat_vertex_normals: self.flat_vertex_normals,
-            ignore_vertex_colors: self.ignore_vertex_colors,
-            occlusion_strength: self.occlusion_strength,
-            occlusion_channel: self.occlusion_channel.to_bevy(),
-            uv_transform: self
-                .uv_transform
-                .map_or(Affine2::IDENTITY, |[xx, xy, yx, yy, tx, ty]| {
-                    Affine2::from_cols_array(&[xx, xy, yx, yy, tx, ty])
-                }),
-            diffuse_texture: None,
-            normal_map: None,
-            emissive_texture: None,
-            specular_texture: None,
-            occlusion_texture: None,
+            ..self.material.clone()
         }
     }
 }

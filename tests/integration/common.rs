@@ -1,6 +1,11 @@
 //! What the GPU-against-CPU tests share: both renderers on one world, and
 //! the check that their pictures agree.
 
+use std::sync::{
+    Once,
+    atomic::{AtomicUsize, Ordering},
+};
+
 use bevy::prelude::*;
 use bevy_phong_scanline::{
     headless::{Comparison, Frame, HeadlessRenderer},
@@ -52,4 +57,38 @@ pub(crate) fn assert_gpu_matches_cpu(
         "{label}: the GPU against the CPU renderer: {c}"
     );
     c
+}
+
+/// How many GPU checks this run skipped (`BEVY_PHONG_SKIP_GPU_TESTS`).
+static GPU_SKIPS: AtomicUsize = AtomicUsize::new(0);
+
+// The C library's `atexit`: the count is printed when the test binary
+// exits, after the harness's summary (libtest has no hook of its own).
+unsafe extern "C" {
+    fn atexit(callback: extern "C" fn()) -> core::ffi::c_int;
+}
+
+extern "C" fn report_gpu_skips() {
+    eprintln!(
+        "bevy_phong: {} GPU checks skipped (no adapter; BEVY_PHONG_SKIP_GPU_TESTS is set): \
+         their tests passed without rendering",
+        GPU_SKIPS.load(Ordering::Relaxed)
+    );
+}
+
+/// The GPU `what` needs is not there (`why`). With
+/// `BEVY_PHONG_SKIP_GPU_TESTS` set, the check is skipped and counted (the
+/// count is printed as the test binary exits); without, the test fails
+/// saying how to skip.
+pub(crate) fn skip_gpu_check(what: &str, why: impl core::fmt::Display) {
+    if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_none() {
+        panic!("{why}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1.");
+    }
+    static REPORT: Once = Once::new();
+    // SAFETY: `atexit` takes a function of no arguments, called once at exit.
+    REPORT.call_once(|| unsafe {
+        atexit(report_gpu_skips);
+    });
+    GPU_SKIPS.fetch_add(1, Ordering::Relaxed);
+    eprintln!("skipping {what} (BEVY_PHONG_SKIP_GPU_TESTS is set): {why}");
 }

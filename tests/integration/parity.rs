@@ -34,11 +34,10 @@ pub(crate) use crate::plugin::or_skip;
 pub(crate) fn renderer_of_size(width: u32, height: u32) -> Option<HeadlessRenderer> {
     match HeadlessRenderer::new(width, height) {
         Ok(r) => Some(r),
-        Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
-            eprintln!("skipping the GPU parity tests (BEVY_PHONG_SKIP_GPU_TESTS is set): {e}");
+        Err(e) => {
+            crate::common::skip_gpu_check("a GPU rendering", e);
             None
         }
-        Err(e) => panic!("{e}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1."),
     }
 }
 

@@ -14,11 +14,10 @@ pub(crate) fn or_skip(
 ) -> Option<HeadlessRenderer> {
     match r {
         Ok(r) => Some(r),
-        Err(e) if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
-            eprintln!("skipping (BEVY_PHONG_SKIP_GPU_TESTS is set): {e}");
+        Err(e) => {
+            crate::common::skip_gpu_check("a GPU rendering", e);
             None
         }
-        Err(e) => panic!("{e}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1."),
     }
 }
 

@@ -20,7 +20,12 @@ fn the_room_scene_parses_and_validates() {
     assert_eq!(kinds(|l| matches!(l, SceneLight::Directional(_))), 1);
     assert_eq!(kinds(|l| matches!(l, SceneLight::Spot(_))), 1);
     assert!(scene.objects.len() > 40);
-    assert!(scene.materials.values().any(|m| m.emissive != [0.0; 3]));
+    assert!(
+        scene
+            .materials
+            .values()
+            .any(|m| srgb_of(m.material.emissive) != [0.0; 3])
+    );
 }
 
 #[test]
@@ -88,6 +93,29 @@ fn a_light_is_its_components_fields_beside_its_placement() {
     // A placement of another kind is an unknown field: a point light has no
     // direction.
     assert!(PhongScene::from_ron("(lights: [Point(direction: (0, 1, 0))])").is_err());
+    // A material the same way: the file's own fields (paths, alpha, colour
+    // indices) beside `PhongMaterial`'s, in any order, each once.
+    let scene = PhongScene::from_ron(
+        r#"(materials: { "m": (shininess: 8, texture: Some("a.png"), diffuse: (1, 0, 0), alpha_cutoff: Some(0.25)) })"#,
+    )
+    .unwrap();
+    let m = &scene.materials["m"];
+    assert_eq!(m.texture.as_deref(), Some("a.png"));
+    assert_eq!(m.material.shininess, 8.0);
+    assert_eq!(srgb_of(m.material.diffuse), [1.0, 0.0, 0.0]);
+    assert_eq!(m.to_material_values().alpha_mode, AlphaMode::Mask(0.25));
+    for (text, says) in [
+        (
+            r#"(materials: { "m": (texture: None, shininess: 2, texture: None) })"#,
+            "duplicate",
+        ),
+        (r#"(materials: { "m": (difuse: (1, 0, 0)) })"#, "difuse"),
+    ] {
+        match PhongScene::from_ron(text) {
+            Err(SceneError::Syntax { message, .. }) => assert!(message.contains(says), "{message}"),
+            other => panic!("{text}: expected an error naming {says}, got {other:?}"),
+        }
+    }
 }
 
 #[test]
@@ -203,7 +231,7 @@ fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
             interpolation: Some(PhongInterpolation::Perspective),
         }
     );
-    assert!(scene.materials["plain"].pinned.is_none());
+    assert!(scene.materials["plain"].material.pinned.is_none());
     // The pipeline key: the pinned interpolation wins over the scene's
     // (screen-linear by default), the viewer becomes a key of its own.
     let key = both.key();
@@ -1099,7 +1127,11 @@ fn a_captured_scene_has_the_values_changed_at_run_time() {
 
     let captured = scene.captured(world, root);
     let m = &captured.materials["m"];
-    assert_close3(Vec3::from_array(m.diffuse), Vec3::new(0.1, 0.2, 0.3), 1e-6);
+    assert_close3(
+        Vec3::from_array(srgb_of(m.material.diffuse)),
+        Vec3::new(0.1, 0.2, 0.3),
+        1e-6,
+    );
     assert_eq!(m.texture.as_deref(), Some("textures/wood.png"));
     assert_eq!(captured.materials["n"], scene.materials["n"]);
     let SceneLight::Point(point) = &captured.lights[0] else {

@@ -136,14 +136,13 @@ fn device_capabilities() -> Option<Capabilities> {
             adapter.features(),
             adapter.get_downlevel_capabilities().flags,
         )),
-        None if std::env::var_os("BEVY_PHONG_SKIP_GPU_TESTS").is_some() => {
-            eprintln!("skipping shader validation (no adapter, BEVY_PHONG_SKIP_GPU_TESTS is set)");
+        None => {
+            crate::common::skip_gpu_check(
+                "a shader validation",
+                bevy_phong_scanline::headless::NO_ADAPTER_HELP,
+            );
             None
         }
-        None => panic!(
-            "{}. To skip the GPU tests instead, set BEVY_PHONG_SKIP_GPU_TESTS=1.",
-            bevy_phong_scanline::headless::NO_ADAPTER_HELP
-        ),
     }
 }
 

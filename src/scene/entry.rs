@@ -1,14 +1,17 @@
-//! A light as a scene file writes it: where it is (`position`, `direction`,
-//! a sun's `cascades`) and its component's fields side by side in one
-//! struct, `Point(position: (0, 4, 0), color: (1, 1, 1), intensity: 0.8)`.
+//! An entry of a scene file: the fields of a component and the file's own
+//! beside them, in one struct: a light's placement (`position`,
+//! `direction`, a sun's `cascades`) beside its component's fields,
+//! `Point(position: (0, 4, 0), color: (1, 1, 1), intensity: 0.8)`; a
+//! material's map paths, alpha mode and colour indices beside
+//! [`PhongMaterial`](crate::PhongMaterial)'s values.
 //!
-//! The component's own serde derive is the file's list of the light's
-//! fields, so a field added to a light component is in the files with no
-//! line here. Serde's `flatten` would write the two as a RON map (`{"color":
+//! The component's own serde derive is the file's list of its fields, so a
+//! field added to a light or to the material is in the files with no line
+//! here. Serde's `flatten` would write the two as a RON map (`{"color":
 //! ..}`, not the format) and lose `deny_unknown_fields`; instead, reading
-//! hands the component's deserializer the file's map with the placement's
+//! hands the component's deserializer the file's map with the entry's own
 //! keys taken out, and writing puts the component's fields into the entry's
-//! own struct.
+//! struct.
 
 use core::fmt;
 
@@ -22,80 +25,80 @@ use serde::{
     ser::{self, Impossible, SerializeStruct},
 };
 
-/// A light entry of a scene file: a placement and a light component.
-pub(super) trait LightEntry: Default {
-    /// The light component, whose serde derive lists the light's fields.
-    type Light: Serialize + DeserializeOwned + Typed;
+/// An entry of a scene file: the file's own fields and a component.
+pub(super) trait FileEntry: Default {
+    /// The component, whose serde derive lists its fields.
+    type Component: Serialize + DeserializeOwned + Typed;
     /// The struct's name, for the serializer.
     const NAME: &'static str;
-    /// The placement's keys, in the order they are written.
-    const PLACEMENT: &'static [&'static str];
+    /// The entry's own keys, in the order they are written.
+    const OWN: &'static [&'static str];
+    /// Whether the entry's own fields are written before the component's
+    /// (a light's placement) or after them (a material's maps).
+    const OWN_FIRST: bool;
 
-    /// The light.
-    fn light(&self) -> &Self::Light;
-    /// The light, to be filled in.
-    fn light_mut(&mut self) -> &mut Self::Light;
-    /// Reads the value of `key`, one of [`PLACEMENT`](Self::PLACEMENT).
-    fn read_placement<'de, A: MapAccess<'de>>(
-        &mut self,
-        key: &str,
-        map: &mut A,
-    ) -> Result<(), A::Error>;
-    /// Writes the placement's fields.
-    fn write_placement<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error>;
+    /// The component.
+    fn component(&self) -> &Self::Component;
+    /// The component, to be filled in.
+    fn component_mut(&mut self) -> &mut Self::Component;
+    /// Reads the value of `key`, one of [`OWN`](Self::OWN).
+    fn read_own<'de, A: MapAccess<'de>>(&mut self, key: &str, map: &mut A) -> Result<(), A::Error>;
+    /// Writes the entry's own fields (`skip_field` for one left out).
+    fn write_own<S: SerializeStruct>(&self, out: &mut S) -> Result<(), S::Error>;
 }
 
-/// Writes `entry` as one struct: its placement, then its light's fields.
-pub(super) fn serialize<E: LightEntry, S: Serializer>(entry: &E, s: S) -> Result<S::Ok, S::Error> {
-    let light_fields = match E::Light::type_info() {
+/// Writes `entry` as one struct: its own fields and its component's.
+pub(super) fn serialize<E: FileEntry, S: Serializer>(entry: &E, s: S) -> Result<S::Ok, S::Error> {
+    let component_fields = match E::Component::type_info() {
         TypeInfo::Struct(info) => info.field_len(),
         _ => 0,
     };
-    let mut out = s.serialize_struct(E::NAME, E::PLACEMENT.len() + light_fields)?;
-    entry.write_placement(&mut out)?;
-    entry.light().serialize(FieldsInto(&mut out))?;
+    let mut out = s.serialize_struct(E::NAME, E::OWN.len() + component_fields)?;
+    if E::OWN_FIRST {
+        entry.write_own(&mut out)?;
+    }
+    entry.component().serialize(FieldsInto(&mut out))?;
+    if !E::OWN_FIRST {
+        entry.write_own(&mut out)?;
+    }
     out.end()
 }
 
 /// Reads an entry written by [`serialize`] (or by hand, in any order).
-pub(super) fn deserialize<'de, E: LightEntry, D: Deserializer<'de>>(d: D) -> Result<E, D::Error> {
-    d.deserialize_struct(
-        E::NAME,
-        E::PLACEMENT,
-        EntryVisitor(core::marker::PhantomData),
-    )
+pub(super) fn deserialize<'de, E: FileEntry, D: Deserializer<'de>>(d: D) -> Result<E, D::Error> {
+    d.deserialize_struct(E::NAME, E::OWN, EntryVisitor(core::marker::PhantomData))
 }
 
 struct EntryVisitor<E>(core::marker::PhantomData<E>);
 
-impl<'de, E: LightEntry> Visitor<'de> for EntryVisitor<E> {
+impl<'de, E: FileEntry> Visitor<'de> for EntryVisitor<E> {
     type Value = E;
 
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "a light's fields")
+        write!(f, "the fields of {}", E::NAME)
     }
 
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<E, A::Error> {
         let mut entry = E::default();
-        let light = E::Light::deserialize(MapAccessDeserializer::new(WithoutPlacement {
+        let component = E::Component::deserialize(MapAccessDeserializer::new(WithoutOwn {
             map,
             entry: &mut entry,
             seen: Vec::new(),
         }))?;
-        *entry.light_mut() = light;
+        *entry.component_mut() = component;
         Ok(entry)
     }
 }
 
-/// The file's map as the light component's deserializer sees it: the
-/// placement's keys are read into `entry` on the way and left out.
-struct WithoutPlacement<'a, A, E> {
+/// The file's map as the component's deserializer sees it: the entry's own
+/// keys are read into `entry` on the way and left out.
+struct WithoutOwn<'a, A, E> {
     map: A,
     entry: &'a mut E,
     seen: Vec<&'static str>,
 }
 
-impl<'de, A: MapAccess<'de>, E: LightEntry> MapAccess<'de> for WithoutPlacement<'_, A, E> {
+impl<'de, A: MapAccess<'de>, E: FileEntry> MapAccess<'de> for WithoutOwn<'_, A, E> {
     type Error = A::Error;
 
     fn next_key_seed<K: DeserializeSeed<'de>>(
@@ -103,14 +106,14 @@ impl<'de, A: MapAccess<'de>, E: LightEntry> MapAccess<'de> for WithoutPlacement<
         seed: K,
     ) -> Result<Option<K::Value>, A::Error> {
         while let Some(key) = self.map.next_key_seed(FieldName)? {
-            let Some(&placement) = E::PLACEMENT.iter().find(|&&p| p == key) else {
+            let Some(&own) = E::OWN.iter().find(|&&p| p == key) else {
                 return seed.deserialize(key.into_deserializer()).map(Some);
             };
-            if self.seen.contains(&placement) {
-                return Err(de::Error::duplicate_field(placement));
+            if self.seen.contains(&own) {
+                return Err(de::Error::duplicate_field(own));
             }
-            self.seen.push(placement);
-            self.entry.read_placement(placement, &mut self.map)?;
+            self.seen.push(own);
+            self.entry.read_own(own, &mut self.map)?;
         }
         Ok(None)
     }
@@ -168,9 +171,9 @@ impl<S: SerializeStruct> SerializeStruct for FieldsInto<'_, S> {
     }
 }
 
-/// The error of a light component that is not a struct (none is).
+/// The error of a component that is not a struct (none is).
 fn not_a_struct<E: ser::Error>() -> E {
-    E::custom("a light component is written as a struct")
+    E::custom("a component is written as a struct")
 }
 
 /// The `Serializer` methods [`FieldsInto`] refuses.
