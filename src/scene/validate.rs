@@ -65,6 +65,50 @@ pub fn asset_path_problem(path: &str) -> Option<String> {
     }
 }
 
+/// Whether every coordinate of `v` lies within [`limits::MAX_COORDINATE`].
+fn sane(v: [f32; 3]) -> bool {
+    v.iter().all(|c| c.abs() <= limits::MAX_COORDINATE)
+}
+
+/// Whether `mesh`'s sizes are positive, finite and within
+/// [`limits::MAX_COORDINATE`], with at least 3 segments around (2 from pole
+/// to pole); a glTF mesh's are its file's.
+fn has_valid_sizes(mesh: &SceneMesh) -> bool {
+    let positive = |v: f32| v.is_finite() && v > 0.0 && v <= limits::MAX_COORDINATE;
+    match mesh {
+        SceneMesh::Cube { size } => size.iter().all(|&v| positive(v)),
+        SceneMesh::Sphere {
+            radius,
+            sectors,
+            stacks,
+        } => positive(*radius) && *sectors >= 3 && *stacks >= 2,
+        SceneMesh::Plane { size, .. } => size.iter().all(|&v| positive(v)),
+        SceneMesh::Cylinder {
+            radius,
+            height,
+            resolution,
+        } => positive(*radius) && positive(*height) && *resolution >= 3,
+        SceneMesh::Torus {
+            minor_radius,
+            major_radius,
+            minor_resolution,
+            major_resolution,
+        } => {
+            positive(*minor_radius)
+                && positive(*major_radius)
+                && *minor_resolution >= 3
+                && *major_resolution >= 3
+        }
+        SceneMesh::Cone {
+            radius,
+            height,
+            resolution,
+        } => positive(*radius) && positive(*height) && *resolution >= 3,
+        SceneMesh::Tetrahedron => true,
+        SceneMesh::Gltf { .. } => true,
+    }
+}
+
 impl PhongScene {
     /// Checks the values a file can get wrong: unknown material names, mesh
     /// sizes, the camera, non-finite numbers and numbers beyond
@@ -75,6 +119,22 @@ impl PhongScene {
     /// [`crate::reference::sanitize`].)
     pub fn validate(&self) -> Result<(), SceneError> {
         let mut problems = Vec::new();
+        self.version_problems(&mut problems);
+        self.camera_problems(&mut problems);
+        self.count_problems(&mut problems);
+        self.object_problems(&mut problems);
+        self.light_problems(&mut problems);
+        self.material_problems(&mut problems);
+        self.fog_problems(&mut problems);
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(SceneError::Invalid(problems))
+        }
+    }
+
+    /// A version this crate does not read.
+    fn version_problems(&self, problems: &mut Vec<String>) {
         let version = self.version.0;
         if !(1..=Self::FORMAT_VERSION).contains(&version) {
             problems.push(format!(
@@ -83,6 +143,10 @@ impl PhongScene {
                 Self::FORMAT_VERSION
             ));
         }
+    }
+
+    /// The camera's field of view, image size, placement and up vector.
+    fn camera_problems(&self, problems: &mut Vec<String>) {
         let c = &self.camera;
         if !(c.fov_y_degrees > 0.0 && c.fov_y_degrees < 180.0) {
             problems.push(format!(
@@ -100,7 +164,6 @@ impl PhongScene {
                 limits::MAX_IMAGE_SIDE
             ));
         }
-        let sane = |v: [f32; 3]| v.iter().all(|c| c.abs() <= limits::MAX_COORDINATE);
         if v3(c.position) == v3(c.target)
             || !v3(c.position).is_finite()
             || !v3(c.target).is_finite()
@@ -117,6 +180,10 @@ impl PhongScene {
         {
             problems.push("camera.up must be finite and not along the view direction".into());
         }
+    }
+
+    /// More objects, lights, materials or palette entries than the limits.
+    fn count_problems(&self, problems: &mut Vec<String>) {
         for (what, count, limit) in [
             ("objects", self.objects.len(), limits::MAX_OBJECTS),
             ("lights", self.lights.len(), limits::MAX_SCENE_LIGHTS),
@@ -137,6 +204,10 @@ impl PhongScene {
                 crate::palette::PALETTE_CAPACITY
             ));
         }
+    }
+
+    /// Each object's material, mesh sizes, vertex counts and transform, and the vertices in all.
+    fn object_problems(&self, problems: &mut Vec<String>) {
         let mut total_vertices: u64 = 0;
         for (i, object) in self.objects.iter().enumerate() {
             if !self.materials.contains_key(&object.material) {
@@ -145,44 +216,12 @@ impl PhongScene {
                     object.material
                 ));
             }
-            let positive = |v: f32| v.is_finite() && v > 0.0 && v <= limits::MAX_COORDINATE;
-            let ok = match &object.mesh {
-                SceneMesh::Cube { size } => size.iter().all(|&v| positive(v)),
-                SceneMesh::Sphere {
-                    radius,
-                    sectors,
-                    stacks,
-                } => positive(*radius) && *sectors >= 3 && *stacks >= 2,
-                SceneMesh::Plane { size, .. } => size.iter().all(|&v| positive(v)),
-                SceneMesh::Cylinder {
-                    radius,
-                    height,
-                    resolution,
-                } => positive(*radius) && positive(*height) && *resolution >= 3,
-                SceneMesh::Torus {
-                    minor_radius,
-                    major_radius,
-                    minor_resolution,
-                    major_resolution,
-                } => {
-                    positive(*minor_radius)
-                        && positive(*major_radius)
-                        && *minor_resolution >= 3
-                        && *major_resolution >= 3
-                }
-                SceneMesh::Cone {
-                    radius,
-                    height,
-                    resolution,
-                } => positive(*radius) && positive(*height) && *resolution >= 3,
-                SceneMesh::Tetrahedron => true,
-                SceneMesh::Gltf { path } => {
-                    if let Some(problem) = asset_path_problem(path) {
-                        problems.push(format!("objects[{i}]: the path \"{path}\" {problem}"));
-                    }
-                    true
-                }
-            };
+            if let SceneMesh::Gltf { path } = &object.mesh
+                && let Some(problem) = asset_path_problem(path)
+            {
+                problems.push(format!("objects[{i}]: the path \"{path}\" {problem}"));
+            }
+            let ok = has_valid_sizes(&object.mesh);
             if !ok {
                 problems.push(format!(
                     "objects[{i}]: {:?} needs positive finite sizes up to {} (and at least 3 segments)",
@@ -219,6 +258,10 @@ impl PhongScene {
                 limits::MAX_SCENE_VERTICES
             ));
         }
+    }
+
+    /// Each light's cascades and position.
+    fn light_problems(&self, problems: &mut Vec<String>) {
         for (i, light) in self.lights.iter().enumerate() {
             let position = match light {
                 SceneLight::Point(l) => Some(l.position),
@@ -245,6 +288,10 @@ impl PhongScene {
                 ));
             }
         }
+    }
+
+    /// Each material's alpha settings and map paths.
+    fn material_problems(&self, problems: &mut Vec<String>) {
         for (name, material) in &self.materials {
             if material.alpha_cutoff.is_some()
                 && !matches!(
@@ -267,6 +314,10 @@ impl PhongScene {
                 }
             }
         }
+    }
+
+    /// The fog's colour, alpha and falloff.
+    fn fog_problems(&self, problems: &mut Vec<String>) {
         if let Some(fog) = &self.fog {
             let ok = |v: f32| v.is_finite() && (0.0..=limits::MAX_COORDINATE).contains(&v);
             let valid = v3(fog.color).is_finite()
@@ -290,11 +341,6 @@ impl PhongScene {
                     limits::MAX_COORDINATE
                 ));
             }
-        }
-        if problems.is_empty() {
-            Ok(())
-        } else {
-            Err(SceneError::Invalid(problems))
         }
     }
 
