@@ -197,7 +197,7 @@ fn bias(value: f32, default: f32) -> f32 {
 }
 
 /// How far a stand-in of a point or spot light reaches: the range, or where
-/// the attenuated light falls below one output step (see the module docs).
+/// the attenuated light falls below one output step (see [`PhongShadowStandIn`]).
 fn stand_in_range(range: Option<f32>, attenuation: crate::light::Attenuation, peak: f32) -> f32 {
     let reach = match range {
         Some(r) if r.is_finite() && r > 0.0 => r,
@@ -256,7 +256,7 @@ type PhongLights<'w, 's, L, B> = Query<
 >;
 
 /// What bounds the shadow maps of a frame (see
-/// [`shadow_casters`](super::shadow_casters)): the device, Bevy's map sizes,
+/// [`PhongShadowBudget`]): the device, Bevy's map sizes,
 /// the budget, and the app's own shadowed Bevy lights (neither stand-ins nor
 /// Phong lights).
 #[derive(SystemParam)]
@@ -311,8 +311,8 @@ impl ShadowLimits<'_, '_> {
 }
 
 /// Chooses the lights that cast this frame
-/// ([`shadow_casters`](super::shadow_casters)), then spawns, updates and
-/// despawns the stand-ins (see the module docs): one per chosen Phong light
+/// ([`PhongShadowBudget`]), then spawns, updates and
+/// despawns the stand-ins (see [`PhongShadowStandIn`]): one per chosen Phong light
 /// with no Bevy light of its kind on its entity.
 ///
 /// Runs in `PostUpdate`, before transform propagation, so that a new
@@ -332,23 +332,7 @@ pub(crate) fn sync_shadow_stand_ins(
     mut casters: ResMut<PhongShadowCasters>,
     rendered: Option<Res<ShadowMapsRendered>>,
 ) {
-    // Every layer a camera renders: where a light without layers casts.
-    let camera_layers = cameras
-        .iter()
-        .fold(RenderLayers::none(), |all, (_, _, _, layers)| {
-            all.union(layers.unwrap_or(&RenderLayers::default()))
-        });
-    let camera_layers = if camera_layers == RenderLayers::none() {
-        RenderLayers::default()
-    } else {
-        camera_layers
-    };
-    // The camera the rule measures from: the active one drawn first.
-    let eye = cameras
-        .iter()
-        .filter(|(_, camera, _, _)| camera.is_active)
-        .min_by_key(|(entity, camera, _, _)| (camera.order, *entity))
-        .map_or(Vec3::ZERO, |(_, _, transform, _)| transform.translation());
+    let (camera_layers, eye) = camera_view(&cameras);
     let layers_of = |layers: Option<&RenderLayers>| layers.unwrap_or(&camera_layers).clone();
     // Every light that asks to cast, with what its stand-in would be (none
     // where it is bridged).
@@ -378,95 +362,29 @@ pub(crate) fn sync_shadow_stand_ins(
         };
     for (entity, light, transform, visible, layers, bridged) in &points {
         if on && t.point && light.shadows && visible.get() {
-            let peak = peak_intensity(
-                light.intensity,
-                [Some(light.color), light.diffuse_color, light.specular_color],
-            );
             ask(
                 entity,
                 transform,
                 bridged,
-                StandInParams {
-                    kind: StandInKind::Cube,
-                    range: stand_in_range(light.range, light.attenuation, peak),
-                    depth_bias: bias(
-                        light.shadow_depth_bias,
-                        PointLight::DEFAULT_SHADOW_DEPTH_BIAS,
-                    ),
-                    normal_bias: bias(
-                        light.shadow_normal_bias,
-                        PointLight::DEFAULT_SHADOW_NORMAL_BIAS,
-                    ),
-                    layers: layers_of(layers),
-                    cascades: None,
-                },
+                StandInParams::of_point(light, layers_of(layers)),
             );
         }
     }
     for (entity, light, transform, visible, layers, bridged) in &spots {
         if on && t.spot && light.shadows && visible.get() {
-            let peak = peak_intensity(
-                light.intensity,
-                [Some(light.color), light.diffuse_color, light.specular_color],
-            );
-            let cutoff = if light.cutoff_angle.is_finite() {
-                light.cutoff_angle
-            } else {
-                crate::light::DEFAULT_SPOT_CUTOFF
-            };
-            let kind = if cutoff > CUBE_SPOT_CUTOFF {
-                StandInKind::Cube
-            } else {
-                StandInKind::Spot {
-                    cutoff: cutoff.max(1.0e-3),
-                }
-            };
             ask(
                 entity,
                 transform,
                 bridged,
-                StandInParams {
-                    kind,
-                    range: stand_in_range(light.range, light.attenuation, peak),
-                    depth_bias: bias(
-                        light.shadow_depth_bias,
-                        SpotLight::DEFAULT_SHADOW_DEPTH_BIAS,
-                    ),
-                    normal_bias: bias(
-                        light.shadow_normal_bias,
-                        SpotLight::DEFAULT_SHADOW_NORMAL_BIAS,
-                    ),
-                    layers: layers_of(layers),
-                    cascades: None,
-                },
+                StandInParams::of_spot(light, layers_of(layers)),
             );
         }
     }
     for (entity, light, transform, visible, layers, bridged) in &directionals {
         if on && t.directional && light.shadows && visible.get() {
-            let cascades = cascades
-                .get(entity)
-                .ok()
-                .map(|c| (c.bounds.clone(), c.overlap_proportion, c.minimum_distance));
-            ask(
-                entity,
-                transform,
-                bridged,
-                StandInParams {
-                    kind: StandInKind::Directional,
-                    range: f32::INFINITY,
-                    depth_bias: bias(
-                        light.shadow_depth_bias,
-                        DirectionalLight::DEFAULT_SHADOW_DEPTH_BIAS,
-                    ),
-                    normal_bias: bias(
-                        light.shadow_normal_bias,
-                        DirectionalLight::DEFAULT_SHADOW_NORMAL_BIAS,
-                    ),
-                    layers: layers_of(layers),
-                    cascades,
-                },
-            );
+            let params =
+                StandInParams::of_directional(light, cascades.get(entity).ok(), layers_of(layers));
+            ask(entity, transform, bridged, params);
         }
     }
 
@@ -476,22 +394,7 @@ pub(crate) fn sync_shadow_stand_ins(
     let chosen = choose_casters(&mut requests, &limits);
     if chosen.len() < asked && !*warned {
         *warned = true;
-        warn!(
-            "bevy_phong: {asked} lights cast shadows; {} do, as many as fit: at most {} \
-             casters, {} cube maps, {} directional lights and {} layers of cascades and spot \
-             maps on this device, {} MiB of maps (`PhongShadowBudget`; a cube map is {} MiB, \
-             a cascade or spot map {} MiB). Chosen: directional lights first, then the point \
-             and spot lights nearest to the camera, again every frame; the others cast none. \
-             (Warned once.)",
-            chosen.len(),
-            limits.casters,
-            limits.cube_maps,
-            limits.directional,
-            limits.array_layers,
-            limits.max_bytes >> 20,
-            limits.cube_bytes as f64 / f64::from(1 << 20),
-            limits.layer_bytes as f64 / f64::from(1 << 20),
-        );
+        warn_casters_left_out(asked, chosen.len(), &limits);
     }
     if !casters.is(&chosen, asked) {
         casters.set(&chosen, asked);
@@ -515,5 +418,132 @@ pub(crate) fn sync_shadow_stand_ins(
     }
     for (light, params) in wanted {
         params.spawn(&mut commands, light);
+    }
+}
+
+/// Every layer a camera renders (where a light without layers casts; the
+/// default layer where none is given) and where the camera the caster rule
+/// measures from stands: the active one drawn first.
+fn camera_view(
+    cameras: &Query<(Entity, &Camera, &GlobalTransform, Option<&RenderLayers>)>,
+) -> (RenderLayers, Vec3) {
+    let layers = cameras
+        .iter()
+        .fold(RenderLayers::none(), |all, (_, _, _, layers)| {
+            all.union(layers.unwrap_or(&RenderLayers::default()))
+        });
+    let layers = if layers == RenderLayers::none() {
+        RenderLayers::default()
+    } else {
+        layers
+    };
+    let eye = cameras
+        .iter()
+        .filter(|(_, camera, _, _)| camera.is_active)
+        .min_by_key(|(entity, camera, _, _)| (camera.order, *entity))
+        .map_or(Vec3::ZERO, |(_, _, transform, _)| transform.translation());
+    (layers, eye)
+}
+
+/// The one warning when fewer lights cast than ask.
+fn warn_casters_left_out(asked: usize, chosen: usize, limits: &CasterLimits) {
+    warn!(
+        "bevy_phong: {asked} lights cast shadows; {} do, as many as fit: at most {} \
+         casters, {} cube maps, {} directional lights and {} layers of cascades and spot \
+         maps on this device, {} MiB of maps (`PhongShadowBudget`; a cube map is {} MiB, \
+         a cascade or spot map {} MiB). Chosen: directional lights first, then the point \
+         and spot lights nearest to the camera, again every frame; the others cast none. \
+         (Warned once.)",
+        chosen,
+        limits.casters,
+        limits.cube_maps,
+        limits.directional,
+        limits.array_layers,
+        limits.max_bytes >> 20,
+        limits.cube_bytes as f64 / f64::from(1 << 20),
+        limits.layer_bytes as f64 / f64::from(1 << 20),
+    );
+}
+
+impl StandInParams {
+    /// A point light's stand-in: a cube map reaching its range.
+    fn of_point(light: &PhongPointLight, layers: RenderLayers) -> Self {
+        let peak = peak_intensity(
+            light.intensity,
+            [Some(light.color), light.diffuse_color, light.specular_color],
+        );
+        Self {
+            kind: StandInKind::Cube,
+            range: stand_in_range(light.range, light.attenuation, peak),
+            depth_bias: bias(
+                light.shadow_depth_bias,
+                PointLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            ),
+            normal_bias: bias(
+                light.shadow_normal_bias,
+                PointLight::DEFAULT_SHADOW_NORMAL_BIAS,
+            ),
+            layers,
+            cascades: None,
+        }
+    }
+
+    /// A spot light's stand-in: a spot map of its cut-off, or a cube map
+    /// past [`CUBE_SPOT_CUTOFF`].
+    fn of_spot(light: &PhongSpotLight, layers: RenderLayers) -> Self {
+        let peak = peak_intensity(
+            light.intensity,
+            [Some(light.color), light.diffuse_color, light.specular_color],
+        );
+        let cutoff = if light.cutoff_angle.is_finite() {
+            light.cutoff_angle
+        } else {
+            crate::light::DEFAULT_SPOT_CUTOFF
+        };
+        let kind = if cutoff > CUBE_SPOT_CUTOFF {
+            StandInKind::Cube
+        } else {
+            StandInKind::Spot {
+                cutoff: cutoff.max(1.0e-3),
+            }
+        };
+        Self {
+            kind,
+            range: stand_in_range(light.range, light.attenuation, peak),
+            depth_bias: bias(
+                light.shadow_depth_bias,
+                SpotLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            ),
+            normal_bias: bias(
+                light.shadow_normal_bias,
+                SpotLight::DEFAULT_SHADOW_NORMAL_BIAS,
+            ),
+            layers,
+            cascades: None,
+        }
+    }
+
+    /// A directional light's stand-in: cascades as the light's entity's
+    /// `cascades` (Bevy's default without).
+    fn of_directional(
+        light: &PhongDirectionalLight,
+        cascades: Option<&CascadeShadowConfig>,
+        layers: RenderLayers,
+    ) -> Self {
+        Self {
+            kind: StandInKind::Directional,
+            range: f32::INFINITY,
+            depth_bias: bias(
+                light.shadow_depth_bias,
+                DirectionalLight::DEFAULT_SHADOW_DEPTH_BIAS,
+            ),
+            normal_bias: bias(
+                light.shadow_normal_bias,
+                DirectionalLight::DEFAULT_SHADOW_NORMAL_BIAS,
+            ),
+            layers,
+            cascades: cascades
+                .map(|c| (c.bounds.clone(), c.overlap_proportion, c.minimum_distance)),
+        }
     }
 }
