@@ -458,99 +458,20 @@ fn vertex_stage(
     t: usize,
     clip_from_world: Mat4,
 ) -> Option<([ClipVertex; 3], Vec3, Vec3, Vec4, Layout)> {
-    let mesh = &scene.meshes[object.mesh];
-    let index = |k: usize| mesh.indices.get(3 * t + k).map(|&i| i as usize);
-    let ids = [index(0)?, index(1)?, index(2)?];
-    if ids.iter().any(|&i| i >= mesh.positions.len()) {
-        return None;
-    }
-    let normal_from_local = Mat3::from_mat4(object.world_from_local)
-        .inverse()
-        .transpose();
-    let world = ids.map(|i| object.world_from_local.transform_point3(mesh.positions[i]));
-    // Bevy's `mesh_normal_local_to_world`: normalized, a zero normal kept.
-    let normal = |i: usize| -> Vec3 {
-        match &mesh.normals {
-            Some(normals) => {
-                let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
-                if n == Vec3::ZERO {
-                    n
-                } else {
-                    (normal_from_local * n).normalize()
-                }
-            }
-            None => Vec3::ZERO,
-        }
-    };
-    let normals = ids.map(normal);
-    // Bevy's `mesh_tangent_local_to_world`: normalized, the handedness times
-    // the sign of the matrix's determinant, a zero tangent kept.
-    let linear_from_local = Mat3::from_mat4(object.world_from_local);
-    let sign = linear_from_local.determinant().signum();
-    let tangents = ids.map(|i| {
-        let t = mesh
-            .tangents
-            .as_ref()
-            .and_then(|t| t.get(i).copied())
-            .unwrap_or(Vec4::ZERO);
-        if t == Vec4::ZERO {
-            t
-        } else {
-            (linear_from_local * t.truncate())
-                .normalize()
-                .extend(t.w * sign)
-        }
-    });
+    let attributes = VertexAttributes::of(scene, object, t)?;
+    let VertexAttributes {
+        world,
+        normals,
+        tangents,
+        uvs,
+        uvs_b,
+        colors,
+        colored,
+    } = attributes;
     let m = &object.material;
-    // A UV set's coordinates at the three vertices, through the transform.
-    let mapped = |set: &Option<Vec<Vec2>>| {
-        ids.map(|i| {
-            m.uv_transform.transform_point2(
-                set.as_ref()
-                    .and_then(|uvs| uvs.get(i).copied())
-                    .unwrap_or(Vec2::ZERO),
-            )
-        })
-    };
-    let uvs = mapped(&mesh.uvs);
-    let uvs_b = mapped(&mesh.uvs_b);
-    let colored = scene.colored(object);
-    let colors = ids.map(|i| match (&mesh.colors, colored) {
-        (Some(colors), true) => {
-            bevy_phong::reference::usable_vertex_color(colors.get(i).copied().unwrap_or(Vec4::ONE))
-        }
-        _ => Vec4::ONE,
-    });
-    let textured = has_maps(m) && mesh.uvs.is_some();
     let viewer = scene.viewer_of(m);
     let shading_linear = scene.interpolation_of(m) == PhongInterpolation::ScreenLinear;
-    // With shadows, the shadow slots' direct terms leave the colours for
-    // their factors (`bevy_phong::reference::visibility::VERTEX_SHADOW_SLOTS`).
-    let slots = gouraud_shadow_slots(scene, object);
-    let base_lights = without_slot_direct_terms(&scene.lights, &slots);
-    let gouraud_terms = |position: Vec3, normal: Vec3, front: bool| {
-        let point = SurfacePoint {
-            position,
-            normal,
-            front_facing: front,
-        };
-        shade_terms(&m.material, &base_lights, &scene.lighting, &point, viewer)
-    };
-    let factors = |position: Vec3, normal: Vec3, front: bool| {
-        let point = SurfacePoint {
-            position,
-            normal,
-            front_facing: front,
-        };
-        slot_factors(
-            &m.material,
-            &scene.lights,
-            &scene.lighting,
-            &slots,
-            &point,
-            viewer,
-        )
-    };
+    let gouraud = Gouraud::new(scene, object, viewer);
     let mut vertices = [0, 1, 2].map(|k| ClipVertex {
         clip: clip_from_world * world[k].extend(1.0),
         linear: [0.0; MAX_VARYINGS],
@@ -560,7 +481,14 @@ fn vertex_stage(
         v.perspective[POSITION..POSITION + 3].copy_from_slice(&world[k].to_array());
         v.perspective[UV..UV + 2].copy_from_slice(&uvs[k].to_array());
         v.perspective[UV_B..UV_B + 2].copy_from_slice(&uvs_b[k].to_array());
-        let values: Vec<f32> = match m.shading {
+        let point = |front: bool| SurfacePoint {
+            position: world[k],
+            normal: normals[k],
+            front_facing: front,
+        };
+        // The back face only differs with two-sided lighting.
+        let back = !scene.lighting.two_sided;
+        let mut values: Vec<f32> = match m.shading {
             ShadingMode::Phong => normals[k]
                 .to_array()
                 .into_iter()
@@ -569,16 +497,8 @@ fn vertex_stage(
             ShadingMode::Flat => Vec::new(),
             ShadingMode::Gouraud if scene.debug_view != DebugView::Off => {
                 // A debug view: its colour at the vertex, for each face.
-                let color = |front: bool| {
-                    let point = SurfacePoint {
-                        position: world[k],
-                        normal: normals[k],
-                        front_facing: front,
-                    };
-                    scene.lit_color(m, &point, Texels::NONE, None)
-                };
-                let back = color(!scene.lighting.two_sided);
-                [color(true), back]
+                let color = |front: bool| scene.lit_color(m, &point(front), Texels::NONE, None);
+                [color(true), color(back)]
                     .iter()
                     .flat_map(|c| c.to_array())
                     .collect()
@@ -586,99 +506,21 @@ fn vertex_stage(
             ShadingMode::Gouraud if scene.palette.is_some() => {
                 // Colour-index mode: the lit index of each face, in `x`.
                 let index = |front: bool| {
-                    let point = SurfacePoint {
-                        position: world[k],
-                        normal: normals[k],
-                        front_facing: front,
-                    };
                     color_index(
                         &m.material,
                         m.color_indices,
                         &scene.lights,
                         &scene.lighting,
-                        &point,
+                        &point(front),
                         viewer,
                     )
                 };
-                let back = if scene.lighting.two_sided {
-                    index(false)
-                } else {
-                    index(true)
-                };
-                vec![index(true), 0.0, 0.0, back, 0.0, 0.0]
+                vec![index(true), 0.0, 0.0, index(back), 0.0, 0.0]
             }
-            ShadingMode::Gouraud => {
-                // Both faces; the back one only differs with two-sided
-                // lighting. The vertex colour multiplies K_A and K_D: the
-                // lit vertex colour is interpolated.
-                let tint = scene.working(colors[k].xyz());
-                let tinted = |mut t: ShadedTerms| {
-                    t.ambient_diffuse *= tint;
-                    t.ambient *= tint;
-                    t
-                };
-                let front = tinted(gouraud_terms(world[k], normals[k], true));
-                let back = if scene.lighting.two_sided {
-                    tinted(gouraud_terms(world[k], normals[k], false))
-                } else {
-                    front
-                };
-                // With an occlusion map the ambient part is clamped apart
-                // and sent apart (the map scales it per pixel).
-                let occluded = textured && m.occlusion_texture.is_some();
-                let clamped = |t: ShadedTerms| {
-                    if occluded {
-                        t.clamped_apart()
-                    } else {
-                        t.clamped()
-                    }
-                };
-                let mut values: Vec<f32> = if textured {
-                    let (f, b) = (clamped(front), clamped(back));
-                    [
-                        f.ambient_diffuse,
-                        f.emissive,
-                        f.specular,
-                        b.ambient_diffuse,
-                        b.emissive,
-                        b.specular,
-                    ]
-                    .iter()
-                    .flat_map(|c| c.to_array())
-                    .collect()
-                } else {
-                    let color =
-                        |t: ShadedTerms| t.combine(Texels::NONE).clamp(Vec3::ZERO, Vec3::ONE);
-                    [color(front), color(back)]
-                        .iter()
-                        .flat_map(|c| c.to_array())
-                        .collect()
-                };
-                if !slots.is_empty() {
-                    let front = factors(world[k], normals[k], true);
-                    let back = if scene.lighting.two_sided {
-                        factors(world[k], normals[k], false)
-                    } else {
-                        front
-                    };
-                    values.resize(SLOT_VARYINGS, 0.0);
-                    for f in [front, back] {
-                        values.extend(f.diffuse);
-                        values.extend(f.specular);
-                    }
-                }
-                if occluded {
-                    values.resize(AMBIENT_VARYINGS, 0.0);
-                    let (f, b) = (clamped(front), clamped(back));
-                    values.extend(f.ambient.to_array());
-                    values.extend(b.ambient.to_array());
-                }
-                values
-            }
+            ShadingMode::Gouraud => gouraud.varyings(world[k], normals[k], colors[k]),
         };
         // The vertex colour, as the mode interpolates (flat: the first
         // vertex's, kept by the triangle).
-        let mut values = values;
         if colored && m.shading != ShadingMode::Flat {
             // In its place, before the ambient parts that may follow.
             values.resize(values.len().max(COLOR_VARYINGS + 4), 0.0);
@@ -702,6 +544,233 @@ fn vertex_stage(
         colors[0],
         Layout { shading_linear },
     ))
+}
+
+/// A triangle's vertices as the vertex stage reads them: world positions,
+/// normals and tangents, both UV sets through the material's transform,
+/// and the vertex colours (white where the mesh has none or the material
+/// leaves them out, `colored` false).
+struct VertexAttributes {
+    world: [Vec3; 3],
+    normals: [Vec3; 3],
+    tangents: [Vec4; 3],
+    uvs: [Vec2; 3],
+    uvs_b: [Vec2; 3],
+    colors: [Vec4; 3],
+    colored: bool,
+}
+
+impl VertexAttributes {
+    /// Triangle `t` of `object`'s mesh; `None` where its indices are not
+    /// the mesh's.
+    fn of(scene: &RasterScene, object: &RasterObject, t: usize) -> Option<Self> {
+        let mesh = &scene.meshes[object.mesh];
+        let index = |k: usize| mesh.indices.get(3 * t + k).map(|&i| i as usize);
+        let ids = [index(0)?, index(1)?, index(2)?];
+        if ids.iter().any(|&i| i >= mesh.positions.len()) {
+            return None;
+        }
+        let normal_from_local = Mat3::from_mat4(object.world_from_local)
+            .inverse()
+            .transpose();
+        let world = ids.map(|i| object.world_from_local.transform_point3(mesh.positions[i]));
+        // Bevy's `mesh_normal_local_to_world`: normalized, a zero normal kept.
+        let normal = |i: usize| -> Vec3 {
+            match &mesh.normals {
+                Some(normals) => {
+                    let n = normals.get(i).copied().unwrap_or(Vec3::ZERO);
+                    if n == Vec3::ZERO {
+                        n
+                    } else {
+                        (normal_from_local * n).normalize()
+                    }
+                }
+                None => Vec3::ZERO,
+            }
+        };
+        let normals = ids.map(normal);
+        // Bevy's `mesh_tangent_local_to_world`: normalized, the handedness times
+        // the sign of the matrix's determinant, a zero tangent kept.
+        let linear_from_local = Mat3::from_mat4(object.world_from_local);
+        let sign = linear_from_local.determinant().signum();
+        let tangents = ids.map(|i| {
+            let t = mesh
+                .tangents
+                .as_ref()
+                .and_then(|t| t.get(i).copied())
+                .unwrap_or(Vec4::ZERO);
+            if t == Vec4::ZERO {
+                t
+            } else {
+                (linear_from_local * t.truncate())
+                    .normalize()
+                    .extend(t.w * sign)
+            }
+        });
+        let m = &object.material;
+        // A UV set's coordinates at the three vertices, through the transform.
+        let mapped = |set: &Option<Vec<Vec2>>| {
+            ids.map(|i| {
+                m.uv_transform.transform_point2(
+                    set.as_ref()
+                        .and_then(|uvs| uvs.get(i).copied())
+                        .unwrap_or(Vec2::ZERO),
+                )
+            })
+        };
+        let uvs = mapped(&mesh.uvs);
+        let uvs_b = mapped(&mesh.uvs_b);
+        let colored = scene.colored(object);
+        let colors = ids.map(|i| match (&mesh.colors, colored) {
+            (Some(colors), true) => bevy_phong::reference::usable_vertex_color(
+                colors.get(i).copied().unwrap_or(Vec4::ONE),
+            ),
+            _ => Vec4::ONE,
+        });
+        Some(Self {
+            world,
+            normals,
+            tangents,
+            uvs,
+            uvs_b,
+            colors,
+            colored,
+        })
+    }
+}
+
+/// What Gouraud shading's vertices share: the material, its lights without
+/// the shadow slots' direct terms, the slots, the viewer, whether it is
+/// textured (the parts sent apart).
+struct Gouraud<'a> {
+    scene: &'a RasterScene,
+    m: &'a RasterMaterial,
+    slots: Vec<usize>,
+    base_lights: Vec<Light>,
+    viewer: Viewer,
+    textured: bool,
+}
+
+impl<'a> Gouraud<'a> {
+    fn new(scene: &'a RasterScene, object: &'a RasterObject, viewer: Viewer) -> Self {
+        let m = &object.material;
+        // With shadows, the shadow slots' direct terms leave the colours for
+        // their factors (`bevy_phong::reference::visibility::VERTEX_SHADOW_SLOTS`).
+        let slots = gouraud_shadow_slots(scene, object);
+        let base_lights = without_slot_direct_terms(&scene.lights, &slots);
+        let textured = has_maps(m) && scene.meshes[object.mesh].uvs.is_some();
+        Self {
+            scene,
+            m,
+            slots,
+            base_lights,
+            viewer,
+            textured,
+        }
+    }
+
+    /// The terms of one face at a vertex, without the slots' direct terms.
+    fn terms(&self, position: Vec3, normal: Vec3, front: bool) -> ShadedTerms {
+        let point = SurfacePoint {
+            position,
+            normal,
+            front_facing: front,
+        };
+        shade_terms(
+            &self.m.material,
+            &self.base_lights,
+            &self.scene.lighting,
+            &point,
+            self.viewer,
+        )
+    }
+
+    /// The slots' diffuse and specular factors of one face at a vertex.
+    fn factors(&self, position: Vec3, normal: Vec3, front: bool) -> SlotFactors {
+        let point = SurfacePoint {
+            position,
+            normal,
+            front_facing: front,
+        };
+        slot_factors(
+            &self.m.material,
+            &self.scene.lights,
+            &self.scene.lighting,
+            &self.slots,
+            &point,
+            self.viewer,
+        )
+    }
+
+    /// A vertex's varyings: both faces' colour (or, textured, their parts),
+    /// then with shadow slots the slots' factors, then with an occlusion map
+    /// the ambient parts. The vertex colour multiplies K_A and K_D: the lit
+    /// vertex colour is interpolated.
+    fn varyings(&self, position: Vec3, normal: Vec3, color: Vec4) -> Vec<f32> {
+        // The back face only differs with two-sided lighting.
+        let tint = self.scene.working(color.xyz());
+        let tinted = |mut t: ShadedTerms| {
+            t.ambient_diffuse *= tint;
+            t.ambient *= tint;
+            t
+        };
+        let front = tinted(self.terms(position, normal, true));
+        let back = if self.scene.lighting.two_sided {
+            tinted(self.terms(position, normal, false))
+        } else {
+            front
+        };
+        // With an occlusion map the ambient part is clamped apart
+        // and sent apart (the map scales it per pixel).
+        let occluded = self.textured && self.m.occlusion_texture.is_some();
+        let clamped = |t: ShadedTerms| {
+            if occluded {
+                t.clamped_apart()
+            } else {
+                t.clamped()
+            }
+        };
+        let mut values: Vec<f32> = if self.textured {
+            let (f, b) = (clamped(front), clamped(back));
+            [
+                f.ambient_diffuse,
+                f.emissive,
+                f.specular,
+                b.ambient_diffuse,
+                b.emissive,
+                b.specular,
+            ]
+            .iter()
+            .flat_map(|c| c.to_array())
+            .collect()
+        } else {
+            let lit = |t: ShadedTerms| t.combine(Texels::NONE).clamp(Vec3::ZERO, Vec3::ONE);
+            [lit(front), lit(back)]
+                .iter()
+                .flat_map(|c| c.to_array())
+                .collect()
+        };
+        if !self.slots.is_empty() {
+            let front = self.factors(position, normal, true);
+            let back = if self.scene.lighting.two_sided {
+                self.factors(position, normal, false)
+            } else {
+                front
+            };
+            values.resize(SLOT_VARYINGS, 0.0);
+            for f in [front, back] {
+                values.extend(f.diffuse);
+                values.extend(f.specular);
+            }
+        }
+        if occluded {
+            values.resize(AMBIENT_VARYINGS, 0.0);
+            let (f, b) = (clamped(front), clamped(back));
+            values.extend(f.ambient.to_array());
+            values.extend(b.ambient.to_array());
+        }
+        values
+    }
 }
 
 /// The point between `a` and `b` at `t` in clip space, with its varyings as
