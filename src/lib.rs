@@ -26,12 +26,6 @@
 //!    WGSL's import paths.
 //! 5. `material` — [`PhongMaterial`], its pipeline key with the
 //!    scene-wide shading resolved into it, its checks on meshes.
-//!
-//! The modules in code font are private: what they define is named at the
-//! crate root, one path per item (as `bevy_pbr` names its own). The public
-//! modules are namespaces of their own: [`reference`](mod@reference) (whose
-//! modes, [`ShadingMode`] and its kin, the root names too, for apps),
-//! [`render`], [`scene`], [`interop`], [`normals`] and [`tools`].
 //! 6. [`scene`] — scene files in RON: format, validation, loading,
 //!    spawning; [`interop`] — glTF scenes and Bevy's lights converted to the
 //!    model.
@@ -40,6 +34,12 @@
 //!    not the plugin's API, but what the crate's tools and tests are built
 //!    on: the GPU layouts ([`tools::gpu`]) and the systems
 //!    ([`tools::systems`]).
+//!
+//! The modules in code font are private: what they define is named at the
+//! crate root, one path per item (as `bevy_pbr` names its own). The public
+//! modules are namespaces of their own: [`reference`](mod@reference) (whose
+//! modes, [`ShadingMode`] and its kin, the root names too, for apps),
+//! [`render`], [`scene`], [`interop`], [`normals`] and [`tools`].
 //!
 //! Beside the plugin, in its workspace, the crate `bevy_phong_scanline`
 //! holds the lecture's scan-line algorithm as a CPU renderer (`scanline`),

@@ -123,6 +123,19 @@ impl<'de, A: MapAccess<'de>, E: FileEntry> MapAccess<'de> for WithoutOwn<'_, A, 
     }
 }
 
+/// Writes `key` where `value` is given, skips it where it is `None` (for
+/// [`FileEntry::write_own`]).
+pub(super) fn serialize_if_some<S: SerializeStruct, T: Serialize>(
+    out: &mut S,
+    key: &'static str,
+    value: &Option<T>,
+) -> Result<(), S::Error> {
+    match value {
+        Some(_) => out.serialize_field(key, value),
+        None => out.skip_field(key),
+    }
+}
+
 /// A struct field's name, as the format reads identifiers.
 struct FieldName;
 

@@ -25,11 +25,6 @@ use crate::{
 /// An sRGB colour as written, `(r, g, b)`.
 pub type Rgb = [f32; 3];
 
-/// The colour `(r, g, b)` as written in a file.
-pub(crate) fn srgb(c: Rgb) -> Color {
-    file_values::from_srgb_triple(c)
-}
-
 pub(crate) fn v3(v: [f32; 3]) -> Vec3 {
     Vec3::from_array(v)
 }
@@ -124,7 +119,7 @@ impl SceneFog {
     /// As Bevy's fog, for the camera.
     pub fn to_component(&self) -> bevy::pbr::DistanceFog {
         bevy::pbr::DistanceFog {
-            color: srgb(self.color).with_alpha(self.alpha),
+            color: file_values::from_srgb_triple(self.color).with_alpha(self.alpha),
             falloff: self.falloff.into(),
             ..default()
         }
@@ -363,19 +358,10 @@ impl FileEntry for SceneMaterial {
             ("specular_texture", &self.specular_texture),
             ("occlusion_texture", &self.occlusion_texture),
         ] {
-            match path {
-                Some(_) => out.serialize_field(key, path)?,
-                None => out.skip_field(key)?,
-            }
+            entry::serialize_if_some(out, key, path)?;
         }
-        match self.alpha_mode {
-            Some(_) => out.serialize_field("alpha_mode", &self.alpha_mode)?,
-            None => out.skip_field("alpha_mode")?,
-        }
-        match self.alpha_cutoff {
-            Some(_) => out.serialize_field("alpha_cutoff", &self.alpha_cutoff)?,
-            None => out.skip_field("alpha_cutoff")?,
-        }
+        entry::serialize_if_some(out, "alpha_mode", &self.alpha_mode)?;
+        entry::serialize_if_some(out, "alpha_cutoff", &self.alpha_cutoff)?;
         out.serialize_field("color_indices", &self.color_indices)
     }
 }

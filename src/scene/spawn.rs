@@ -18,10 +18,11 @@ use super::{
     capture::PhongSceneItem,
     format::{
         PhongScene, SceneDirectionalLight, SceneLight, SceneMaterial, SceneMesh, ScenePointLight,
-        SceneSpotLight, srgb, v3,
+        SceneSpotLight, v3,
     },
 };
 use crate::{
+    file_values,
     light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
     palette::{ColorIndexPalette, SCENE_RAMP_STEPS},
@@ -208,7 +209,10 @@ impl PhongScene {
     pub fn palette(&self) -> (ColorIndexPalette, BTreeMap<&str, ColorIndices>) {
         let mut palette = match &self.palette {
             Some(colors) => ColorIndexPalette {
-                colors: colors.iter().map(|&c| srgb(c)).collect(),
+                colors: colors
+                    .iter()
+                    .map(|&c| file_values::from_srgb_triple(c))
+                    .collect(),
             },
             None => ColorIndexPalette::default(),
         };
