@@ -8,6 +8,7 @@
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --compare out/ [--max-error 1]
 //! cargo run --release --example render -- assets/scenes/room.phong.ron --renderer cpu --trace 640,500
 //! cargo run --release --example render -- path/to/model.glb --out model.png [--camera 0]
+//! cargo run --release --example render -- path/to/model.glb --compare-standard out/
 //! ```
 //!
 //! A glTF model (`.gltf`, `.glb`, from any path; its folder is the asset
@@ -18,7 +19,15 @@
 //!
 //! - `--renderer gpu` (default) draws with the GPU (a Vulkan adapter: Mesa's
 //!   `mesa-vulkan-drivers` will do); `--renderer cpu` with
-//!   `bevy_phong_scanline::scanline`, which needs no GPU at all.
+//!   `bevy_phong_scanline::scanline`, which needs no GPU at all;
+//!   `--renderer standard` the same scene or model with Bevy's
+//!   `StandardMaterial` and Bevy's lights (`bevy_phong::interop::to_bevy`),
+//!   to see beside the Phong picture what Bevy's PBR makes of it; by design
+//!   they differ in the specular lobe (Bevy's GGX with Fresnel), the
+//!   falloff (Bevy's inverse square) and the ambient (Bevy's reflects off
+//!   the base colour); tonemapping is off in both.
+//! - `--compare-standard DIR` draws the Phong and the `StandardMaterial`
+//!   pictures and writes `phong.png`, `standard.png` and `side_by_side.png`.
 //! - `--compare DIR` draws both and writes `gpu.png`, `cpu.png` and a heat
 //!   map of their difference, `diff.png` (black equal, blue 1/255, yellow 2
 //!   or 3, red more), and prints `max N/255, P % of pixels within 1/255, K
@@ -76,7 +85,8 @@ use bevy_phong_scanline::{
 const USAGE: &str =
     "usage: render SCENE.phong.ron|MODEL.gltf|MODEL.glb [--out OUT.png] [--size WxH]
               [--assets DIR] [--camera N]
-              [--renderer gpu|cpu] [--compare DIR [--max-error N]] [--trace X,Y] [--threads N]
+              [--renderer gpu|cpu|standard] [--compare DIR [--max-error N]]
+              [--compare-standard DIR] [--trace X,Y] [--threads N]
               [--terms ambient,diffuse,specular,emissive] [--lights point,directional,spot]
               [--shading flat|gouraud|phong] [--viewer local|infinite]
               [--color-mode rgba|index] [--shadows on|off]
@@ -86,6 +96,8 @@ const USAGE: &str =
 enum Renderer {
     Gpu,
     Cpu,
+    /// The same scene with Bevy's `StandardMaterial` and Bevy's lights.
+    Standard,
 }
 
 struct Args {
@@ -95,6 +107,9 @@ struct Args {
     size: Option<(u32, u32)>,
     renderer: Renderer,
     compare: Option<PathBuf>,
+    /// `--compare-standard DIR`: the Phong and the `StandardMaterial`
+    /// pictures and the two side by side.
+    compare_standard: Option<PathBuf>,
     max_error: Option<u8>,
     trace: Option<(u32, u32)>,
     camera: Option<usize>,
@@ -114,7 +129,12 @@ struct Args {
 impl Args {
     /// Whether the GPU draws (alone or to compare).
     fn needs_gpu(&self) -> bool {
-        self.renderer == Renderer::Gpu || self.compare.is_some()
+        self.renderer != Renderer::Cpu || self.compare.is_some() || self.compare_standard.is_some()
+    }
+
+    /// Whether the `StandardMaterial` picture is drawn.
+    fn needs_standard(&self) -> bool {
+        self.renderer == Renderer::Standard || self.compare_standard.is_some()
     }
 }
 
@@ -149,6 +169,7 @@ fn parse_args() -> Result<Args, String> {
         size: None,
         renderer: Renderer::Gpu,
         compare: None,
+        compare_standard: None,
         max_error: None,
         trace: None,
         camera: None,
@@ -168,6 +189,9 @@ fn parse_args() -> Result<Args, String> {
             "--out" => parsed.out = Some(PathBuf::from(value("a path")?)),
             "--assets" => parsed.assets = Some(PathBuf::from(value("a folder")?)),
             "--compare" => parsed.compare = Some(PathBuf::from(value("a folder")?)),
+            "--compare-standard" => {
+                parsed.compare_standard = Some(PathBuf::from(value("a folder")?))
+            }
             "--size" => {
                 let size = pair(&value("WxH")?, 'x', "--size")?;
                 if size.0 == 0 || size.1 == 0 {
@@ -198,10 +222,13 @@ fn parse_args() -> Result<Args, String> {
                     .ok_or("--threads: a number from 1")?
             }
             "--renderer" => {
-                parsed.renderer = match value("gpu or cpu")?.as_str() {
+                parsed.renderer = match value("gpu, cpu or standard")?.as_str() {
                     "gpu" => Renderer::Gpu,
                     "cpu" => Renderer::Cpu,
-                    other => return Err(format!("--renderer: `{other}` is not gpu or cpu")),
+                    "standard" => Renderer::Standard,
+                    other => {
+                        return Err(format!("--renderer: `{other}` is not gpu, cpu or standard"));
+                    }
                 }
             }
             "--terms" => {
@@ -254,8 +281,12 @@ fn parse_args() -> Result<Args, String> {
         }
     }
     parsed.scene = scene.ok_or("no scene file given")?;
-    if parsed.out.is_none() && parsed.compare.is_none() && parsed.trace.is_none() {
-        return Err("nothing to do: give --out, --compare or --trace".into());
+    if parsed.out.is_none()
+        && parsed.compare.is_none()
+        && parsed.compare_standard.is_none()
+        && parsed.trace.is_none()
+    {
+        return Err("nothing to do: give --out, --compare, --compare-standard or --trace".into());
     }
     if parsed.max_error.is_some() && parsed.compare.is_none() {
         return Err("--max-error goes with --compare".into());
@@ -523,10 +554,19 @@ fn run(args: &Args) -> Result<(), String> {
         image
     });
 
+    // Last: it swaps the scene's materials and lights for Bevy's.
+    let standard = match &mut loaded {
+        Loaded::Gpu(renderer) if args.needs_standard() => {
+            Some(draw_with_standard_material(renderer, camera)?)
+        }
+        _ => None,
+    };
+
     if let Some(out) = &args.out {
         let frame = match args.renderer {
             Renderer::Gpu => gpu.as_ref(),
             Renderer::Cpu => cpu.as_ref(),
+            Renderer::Standard => standard.as_ref(),
         }
         .expect("drawn above");
         frame
@@ -568,7 +608,54 @@ fn run(args: &Args) -> Result<(), String> {
             ));
         }
     }
+    if let (Some(dir), Some(phong), Some(standard)) = (&args.compare_standard, &gpu, &standard) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for (name, frame) in [
+            ("phong", phong),
+            ("standard", standard),
+            ("side_by_side", &side_by_side(phong, standard)),
+        ] {
+            let path = dir.join(format!("{name}.png"));
+            frame
+                .save_png(&path)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        println!(
+            "render: wrote phong.png, standard.png and side_by_side.png in {}",
+            dir.display()
+        );
+    }
     Ok(())
+}
+
+/// `left` and `right` side by side, in one picture as wide as both.
+fn side_by_side(left: &Frame, right: &Frame) -> Frame {
+    let (width, height) = (left.width + right.width, left.height.max(right.height));
+    let mut pixels = vec![[0, 0, 0, 255]; (width * height) as usize];
+    for (frame, x0) in [(left, 0), (right, left.width)] {
+        for y in 0..frame.height {
+            for x in 0..frame.width {
+                pixels[(y * width + x0 + x) as usize] = frame.pixel(x, y);
+            }
+        }
+    }
+    Frame {
+        width,
+        height,
+        pixels,
+    }
+}
+
+/// Draws the scene again with Bevy's physically based renderer
+/// (`bevy_phong::interop::to_bevy::swap_to_standard`: the nearest
+/// `StandardMaterial`s and Bevy's lights; tonemapping off, as for the Phong
+/// picture).
+fn draw_with_standard_material(
+    renderer: &mut HeadlessRenderer,
+    camera: Entity,
+) -> Result<Frame, String> {
+    bevy_phong::interop::to_bevy::swap_to_standard(renderer.world_mut(), camera);
+    renderer.render().map_err(|e| e.to_string())
 }
 
 /// The debug view a `--debug-view` value names.

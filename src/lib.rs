@@ -76,7 +76,8 @@ pub use light::{
 };
 pub use material::{
     BLEND_SHADOW_CUTOFF, DEFAULT_SHININESS, PHONG_FRAGMENT_SHADER_PATH, PHONG_PREPASS_SHADER_PATH,
-    PHONG_VERTEX_SHADER_PATH, PhongBlend, PhongMaterial, PhongMaterialKey, PhongSceneKey,
+    PHONG_VERTEX_SHADER_PATH, PhongBlend, PhongMaterial, PhongMaterialKey, PhongMetallicRoughness,
+    PhongSceneKey,
 };
 pub use palette::{ColorIndexPalette, GREY_RAMP_LEN, PALETTE_CAPACITY, SCENE_RAMP_STEPS};
 // The model's modes are the equation's (`reference`), named here for apps.

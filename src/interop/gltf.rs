@@ -23,6 +23,7 @@
 //! | `shininess` `n` | `2 / α² − 2` with `α = roughnessFactor²`, the Blinn-Phong exponent whose lobe matches Beckmann's of roughness `α` (Walter et al. 2007), kept in `[1, 10 000]` |
 //! | `specular_model` | Blinn (the correspondence is Blinn-Phong's) |
 //! | `specular` `K_S` | `F0 × (n + 8) / 8`, at most 1: the reflectance at normal incidence, `F0 = 0.04 × specularFactor × specularColorFactor` for a dielectric (`KHR_materials_specular`; 1 and white without it) and `baseColorFactor.rgb` for a metal, blended by `metallicFactor`; times the Blinn-Phong lobe's normalization against Lambert's diffuse, `(n + 8) / (8π)` over `1 / π` (Akenine-Möller et al., *Real-Time Rendering*) |
+//! | `metallic_roughness` | `metallicRoughnessTexture` with the factors above ([`PhongMetallicRoughness`]): `K_A`, `K_D`, `K_S` and `n` as in the rows above per texel, `metallicFactor × b` and `roughnessFactor × g` of the texel, the base colour texture's texel reaching a metal's `F0` (`K_S = base` for `m = 1`); the material's own `K_A`, `K_D`, `K_S`, `n` are the factors' (colour-index mode and the debug views use them) |
 //! | `specular_texture` | `KHR_materials_specular.specularColorTexture` |
 //! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`) |
 //! | `emissive_texture` | `emissiveTexture` |
@@ -35,9 +36,8 @@
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped, with one warning per material naming them
-//! ([`unmapped_gltf_fields`]): the metallic-roughness texture (no
-//! per-texel shininess), transmission, volume, clearcoat, anisotropy and
-//! the maps but the occlusion map on a second UV set.
+//! ([`unmapped_gltf_fields`]): transmission, volume, clearcoat, anisotropy
+//! and the maps but the occlusion map on a second UV set.
 //!
 //! Meshes, as Bevy's loader reads them into `Mesh` attributes (the CPU
 //! renderer reads the same):
@@ -87,8 +87,11 @@ use gltf::{Node, json::Value, khr_lights_punctual::Kind};
 
 use crate::{
     light::{Attenuation, PhongDirectionalLight, PhongPointLight, PhongSpotLight, RangeFalloff},
-    material::PhongMaterial,
-    reference::SpecularModel,
+    material::{PhongMaterial, PhongMetallicRoughness},
+    reference::{
+        SpecularModel,
+        metallic_roughness::{DIELECTRIC_REFLECTANCE, MetallicRoughness},
+    },
 };
 
 /// The illuminance (lux) a Phong light of intensity 1 stands for: the one
@@ -97,7 +100,7 @@ use crate::{
 pub const REFERENCE_ILLUMINANCE: f32 = core::f32::consts::PI * 1.2 * 831.746_8;
 
 /// The largest shininess a glTF roughness maps to.
-pub const MAX_GLTF_SHININESS: f32 = 10_000.0;
+pub const MAX_GLTF_SHININESS: f32 = crate::reference::metallic_roughness::MAX_SHININESS;
 
 /// Which glTF scenes [`PhongGltfPlugin`] converts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Reflect)]
@@ -267,16 +270,17 @@ pub fn phong_from_gltf(
         .map(|(index, lc)| {
             lc.get_label_handle::<Image>(GltfAssetLabel::Texture(index as usize).to_string())
         });
-    let roughness = asset.perceptual_roughness.clamp(0.0, 1.0);
-    let alpha = roughness * roughness;
-    let shininess = if alpha > 0.0 {
-        (2.0 / (alpha * alpha) - 2.0).clamp(1.0, MAX_GLTF_SHININESS)
-    } else {
-        MAX_GLTF_SHININESS
+    let parameters = MetallicRoughness {
+        base_color: base_rgb,
+        metallic,
+        roughness: asset.perceptual_roughness.clamp(0.0, 1.0),
+        dielectric_reflectance: DIELECTRIC_REFLECTANCE * factor * color_factor,
+        ambient_factor: mapping.ambient_factor,
     };
-    let f0 = (0.04 * factor * color_factor).lerp(base_rgb, metallic);
-    let k_s = (f0 * (shininess + 8.0) / 8.0).min(Vec3::ONE);
-    let diffuse = base_rgb * (1.0 - metallic);
+    // The factors' reflectivities (what the material's own fields hold:
+    // colour-index mode and the debug views use them, and every mode
+    // without the texture).
+    let factors = parameters.at_texel(Vec3::ONE, Vec3::ONE);
     let linear = |c: Vec3, a: f32| Color::linear_rgba(c.x, c.y, c.z, a);
     let emissive = Vec3::new(
         asset.emissive.red,
@@ -302,11 +306,25 @@ pub fn phong_from_gltf(
             ..default()
         };
     }
+    let linear_color = |c: Vec3| Color::linear_rgb(c.x, c.y, c.z);
+    let metallic_roughness =
+        asset
+            .metallic_roughness_texture
+            .clone()
+            .map(|texture| PhongMetallicRoughness {
+                texture,
+                base_color: linear_color(parameters.base_color),
+                metallic: parameters.metallic,
+                roughness: parameters.roughness,
+                dielectric_reflectance: linear_color(parameters.dielectric_reflectance),
+                ambient_factor: parameters.ambient_factor,
+            });
     PhongMaterial {
-        ambient: linear(mapping.ambient_factor * diffuse, 1.0),
-        diffuse: linear(diffuse, base.alpha),
-        specular: linear(k_s, 1.0),
-        shininess,
+        ambient: linear(factors.ambient, 1.0),
+        diffuse: linear(factors.diffuse, base.alpha),
+        specular: linear(factors.specular, 1.0),
+        shininess: factors.shininess,
+        metallic_roughness,
         emissive: linear(emissive, 1.0),
         diffuse_texture: asset.base_color_texture.clone(),
         normal_map: asset.normal_map_texture.clone(),
@@ -324,7 +342,7 @@ pub fn phong_from_gltf(
 }
 
 /// What a glTF material has that the conversion leaves out (named as the
-/// glTF file names it): the metallic-roughness texture, transmission,
+/// glTF file names it): transmission,
 /// volume, clearcoat and anisotropy (by their factors: Bevy's loader reads
 /// their textures only with features this crate leaves off), and the maps
 /// but the occlusion map on a second UV set (the converted maps read
@@ -333,10 +351,6 @@ pub fn phong_from_gltf(
 pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
     let mut unmapped = Vec::new();
     for (present, field) in [
-        (
-            asset.metallic_roughness_texture.is_some(),
-            "metallicRoughnessTexture",
-        ),
         (
             asset.specular_transmission > 0.0,
             "KHR_materials_transmission",

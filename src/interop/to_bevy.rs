@@ -18,6 +18,7 @@
 //! | `perceptual_roughness` | `(2 / (n' + 2))^¼`, Beckmann's roughness whose lobe is Blinn-Phong's of exponent `n'`: `n' = n` for Blinn's `(N·H)^n`, `4n` for Phong's `(V·R)^n` (about `(N·H)^4n`) |
 //! | `reflectance`, `specular_tint` | `F0 = K_S × 8 / (n' + 8)`: `reflectance = √(max F0 / 0.16)` (at most 1), the tint `√(F0 / max F0)` (Bevy's `F0 = 0.16 (tint × reflectance)²`) |
 //! | `emissive` | `I_E`, with `emissive_exposure_weight` 0 (not scaled by the exposure) |
+//! | `metallic`, `perceptual_roughness`, `metallic_roughness_texture`, `base_color` | with a [`PhongMetallicRoughness`](crate::PhongMetallicRoughness): its factors and texture as they are (the glTF file's); `reflectance` and `specular_tint` from its dielectric `F0` as above |
 //! | `occlusion_texture`, `occlusion_channel` | the occlusion map and its UV set (Bevy's PBR scales its ambient light by the map's red at strength 1: `occlusion_strength` has no counterpart) |
 //!
 //! What cannot be the same: Bevy's inverse-square falloff replaces
@@ -30,6 +31,7 @@
 use bevy::{
     light::{DirectionalLight, PointLight, SpotLight},
     pbr::StandardMaterial,
+    platform::collections::HashMap,
     prelude::*,
     render::render_resource::Face,
 };
@@ -39,7 +41,7 @@ use crate::{
     light::{DEFAULT_SPOT_EXPONENT, PhongDirectionalLight, PhongPointLight, PhongSpotLight},
     material::PhongMaterial,
     reference::{SpecularModel, sanitize::Sanitizer},
-    settings::PhongColorSpace,
+    settings::{PhongColorSpace, PhongGlobalLighting},
 };
 
 const PI: f32 = core::f32::consts::PI;
@@ -154,7 +156,7 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
     } else {
         Vec3::ONE
     };
-    StandardMaterial {
+    let mut standard = StandardMaterial {
         base_color: Color::linear_rgba(r.diffuse.x, r.diffuse.y, r.diffuse.z, m.alpha()),
         base_color_texture: m.diffuse_texture.clone(),
         perceptual_roughness: (2.0 / (n + 2.0)).powf(0.25).clamp(0.089, 1.0),
@@ -175,5 +177,114 @@ pub fn standard_material_like(m: &PhongMaterial) -> StandardMaterial {
         alpha_mode: Material::alpha_mode(m),
         uv_transform: m.sanitized_uv_transform(&mut crate::reference::sanitize::Sanitizer::new()),
         ..default()
+    };
+    // A metallic-roughness material: the parameters it was made from, as
+    // they are, its texture Bevy's.
+    if let Some(mr) = &m.metallic_roughness {
+        let p = mr.to_reference(&mut Sanitizer::new());
+        let f0 = p.dielectric_reflectance;
+        let f0_max = f0.max_element();
+        let tint = if f0_max > 0.0 {
+            (f0 / f0_max).map(f32::sqrt)
+        } else {
+            Vec3::ONE
+        };
+        let b = p.base_color;
+        standard.base_color = Color::linear_rgba(b.x, b.y, b.z, m.alpha());
+        standard.metallic = p.metallic;
+        standard.perceptual_roughness = p.roughness;
+        standard.metallic_roughness_texture = Some(mr.texture.clone());
+        standard.reflectance = (f0_max / 0.16).sqrt().min(1.0);
+        standard.specular_tint = Color::linear_rgb(tint.x, tint.y, tint.z);
     }
+    standard
+}
+
+/// Swaps the world's Phong picture for Bevy's physically based one, for
+/// drawing the same scene both ways (`render --renderer standard`): each
+/// `PhongMaterial` of a mesh for the `StandardMaterial` nearest to it
+/// ([`standard_material_like`]: for a glTF material with a
+/// metallic-roughness texture, the file's own parameters), each Phong light
+/// joined by a Bevy light that lights as it does, where it is (the Phong
+/// light and its shadow stand-in stay: the `StandardMaterial`s ignore
+/// them), the global ambient light as Bevy's `AmbientLight` on `camera`,
+/// all under `camera`'s exposure. What differs by design: Bevy's GGX
+/// specular with Fresnel, its inverse-square falloff (no `kc`, `kl`, `kq`),
+/// its spot cones, no `K_A` or per-light ambient colours (see the module
+/// docs).
+pub fn swap_to_standard(world: &mut World, camera: Entity) {
+    let exposure = world
+        .get::<bevy::camera::Exposure>(camera)
+        .copied()
+        .unwrap_or_default()
+        .exposure();
+    let drawn: Vec<(Entity, Handle<PhongMaterial>)> = world
+        .query::<(Entity, &MeshMaterial3d<PhongMaterial>)>()
+        .iter(world)
+        .map(|(e, m)| (e, m.0.clone()))
+        .collect();
+    // One StandardMaterial per PhongMaterial, shared as the Phong one was.
+    let mut converted: HashMap<AssetId<PhongMaterial>, Handle<StandardMaterial>> =
+        HashMap::default();
+    for (entity, handle) in drawn {
+        let standard = match converted.get(&handle.id()) {
+            Some(standard) => standard.clone(),
+            None => {
+                let Some(phong) = world.resource::<Assets<PhongMaterial>>().get(&handle) else {
+                    continue;
+                };
+                let standard = standard_material_like(phong);
+                let standard = world
+                    .resource_mut::<Assets<StandardMaterial>>()
+                    .add(standard);
+                converted.insert(handle.id(), standard.clone());
+                standard
+            }
+        };
+        world
+            .entity_mut(entity)
+            .remove::<MeshMaterial3d<PhongMaterial>>()
+            .insert(MeshMaterial3d(standard));
+    }
+    // Each Phong light's Bevy light, where the Phong light is (its own
+    // entity keeps the Phong light and its shadow stand-in).
+    let placed = |world: &mut World, entity: Entity| {
+        world
+            .get::<GlobalTransform>(entity)
+            .map_or_else(Transform::default, GlobalTransform::compute_transform)
+    };
+    let points: Vec<(Entity, PhongPointLight)> = world
+        .query::<(Entity, &PhongPointLight)>()
+        .iter(world)
+        .map(|(e, l)| (e, *l))
+        .collect();
+    for (entity, light) in points {
+        let at = placed(world, entity);
+        world.spawn((bevy_point_light(&light, exposure), at));
+    }
+    let spots: Vec<(Entity, PhongSpotLight)> = world
+        .query::<(Entity, &PhongSpotLight)>()
+        .iter(world)
+        .map(|(e, l)| (e, *l))
+        .collect();
+    for (entity, light) in spots {
+        let at = placed(world, entity);
+        world.spawn((bevy_spot_light(&light, exposure), at));
+    }
+    let suns: Vec<(Entity, PhongDirectionalLight)> = world
+        .query::<(Entity, &PhongDirectionalLight)>()
+        .iter(world)
+        .map(|(e, l)| (e, *l))
+        .collect();
+    for (entity, light) in suns {
+        let at = placed(world, entity);
+        world.spawn((bevy_directional_light(&light, exposure), at));
+    }
+    let ambient = world.resource::<PhongGlobalLighting>().ambient;
+    let (color, brightness) = bevy_ambient(ambient, exposure);
+    world.entity_mut(camera).insert(AmbientLight {
+        color,
+        brightness,
+        ..default()
+    });
 }

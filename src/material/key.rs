@@ -172,6 +172,9 @@ pub struct PhongMaterialKey {
     /// ([`PhongMaterial::occlusion_channel`]; `PHONG_OCCLUSION_UV_B` on a
     /// mesh that has one, see [`mesh_shader_defs`](Self::mesh_shader_defs)).
     pub occlusion_uv_b: bool,
+    /// A metallic-roughness texture is bound, its factors in the uniform
+    /// ([`PhongMaterial::metallic_roughness`]; `PHONG_METALLIC_ROUGHNESS`).
+    pub metallic_roughness_textured: bool,
     /// Alpha masking in the picture (`PHONG_ALPHA_MASK`): `Mask` and
     /// `AlphaToCoverage`.
     pub alpha_mask: bool,
@@ -252,9 +255,19 @@ impl PhongMaterialKey {
     pub fn vertex_lighting(&self) -> bool {
         match self.shading() {
             ShadingMode::Gouraud => true,
-            ShadingMode::Flat => self.flat_vertex_normals,
+            ShadingMode::Flat => self.flat_per_vertex(),
             ShadingMode::Phong => false,
         }
+    }
+
+    /// Whether flat shading evaluates the equation per vertex
+    /// (`PHONG_FLAT_PER_VERTEX`): on a mesh whose normals are its faces',
+    /// unless a metallic-roughness texture changes the reflectivities
+    /// across the face (then per pixel, the same picture as on any mesh).
+    pub fn flat_per_vertex(&self) -> bool {
+        self.shading() == ShadingMode::Flat
+            && self.flat_vertex_normals
+            && !self.metallic_roughness_textured
     }
 
     /// Whether the lighting computes colour indices.
@@ -298,6 +311,7 @@ impl PhongMaterialKey {
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),
             (self.specular_textured, "PHONG_SPECULAR_TEXTURE"),
             (self.occlusion_textured, "PHONG_OCCLUSION_TEXTURE"),
+            (self.metallic_roughness_textured, "PHONG_METALLIC_ROUGHNESS"),
             (self.alpha_mask, "PHONG_ALPHA_MASK"),
             (self.shadow_cutout(), "PHONG_SHADOW_CUTOUT"),
         ] {
@@ -328,7 +342,7 @@ impl PhongMaterialKey {
         match shading {
             ShadingMode::Flat => {
                 defs.push("PHONG_SHADING_FLAT".into());
-                if self.flat_vertex_normals {
+                if self.flat_per_vertex() {
                     defs.push("PHONG_FLAT_PER_VERTEX".into());
                 }
             }

@@ -3,6 +3,7 @@
 
 pub(crate) mod checks;
 mod key;
+mod metallic_roughness;
 mod palette_ramp;
 pub(crate) mod validate;
 
@@ -10,6 +11,7 @@ pub use key::{PhongMaterialKey, PhongSceneKey};
 pub(crate) use key::{
     extract_phong_scene_key, resolve_phong_material_keys, respecialize_on_scene_change,
 };
+pub use metallic_roughness::PhongMetallicRoughness;
 pub(crate) use validate::{
     drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials,
 };
@@ -142,6 +144,14 @@ pub struct PhongMaterial {
         skip_serializing_if = "crate::file_values::is_first_uv_set"
     )]
     pub occlusion_channel: UvChannel,
+    /// glTF's metallic-roughness texture with the factors it multiplies:
+    /// where set, `K_A`, `K_D`, `K_S` and `n` are worked out per texel from
+    /// it ([`PhongMetallicRoughness`]) and the four fields above are not
+    /// used in the picture (colour-index mode and the debug views still use
+    /// them). Default `None`. In scene files its texture is the material's
+    /// `metallic_roughness_texture` path.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub metallic_roughness: Option<PhongMetallicRoughness>,
     /// How the alpha (the `diffuse` colour's alpha times the diffuse
     /// texture's and the vertex colour's) is used, Bevy's [`AlphaMode`] and
     /// its phases: `Opaque` (the default: alpha ignored); `Mask(cutoff)`
@@ -182,7 +192,9 @@ pub struct PhongMaterial {
     /// per pixel, and a face shows its first (provoking) vertex's value: the
     /// same picture, at about Gouraud's cost. On any other mesh it would
     /// shade each face with a vertex normal instead of the face's: leave it
-    /// `false` (the default) there.
+    /// `false` (the default) there. With a
+    /// [`metallic_roughness`](Self::metallic_roughness) texture, whose texel
+    /// changes across a face, flat shading stays per pixel.
     #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub flat_vertex_normals: bool,
     /// Leave the mesh's vertex colours (`Mesh::ATTRIBUTE_COLOR`, glTF's
@@ -226,6 +238,7 @@ impl Default for PhongMaterial {
             occlusion_texture: None,
             occlusion_strength: 1.0,
             occlusion_channel: UvChannel::Uv0,
+            metallic_roughness: None,
             alpha_mode: AlphaMode::Opaque,
             specular_model: SpecularModel::Phong,
             double_sided: false,
@@ -339,6 +352,7 @@ impl PhongMaterial {
             specular_textured: self.specular_texture.is_some(),
             occlusion_textured: self.occlusion_texture.is_some(),
             occlusion_uv_b: self.occlusion_channel == UvChannel::Uv1,
+            metallic_roughness_textured: self.metallic_roughness.is_some(),
             alpha_mask: matches!(
                 self.alpha_mode,
                 AlphaMode::Mask(_) | AlphaMode::AlphaToCoverage
@@ -363,6 +377,11 @@ impl PhongMaterial {
             .with_color_indices(self.sanitized_color_indices(&mut s))
             .with_uv_transform(self.sanitized_uv_transform(&mut s))
             .with_occlusion_strength(self.sanitized_occlusion_strength(&mut s))
+            .with_metallic_roughness(
+                self.metallic_roughness
+                    .as_ref()
+                    .map(|mr| mr.to_reference(&mut s)),
+            )
     }
 
     /// The diffuse colour's alpha (1 where it is not a finite number in
@@ -401,6 +420,10 @@ impl PhongMaterial {
             emissive_texture: self.emissive_texture.clone(),
             specular_texture: self.specular_texture.clone(),
             occlusion_texture: self.occlusion_texture.clone(),
+            metallic_roughness_texture: self
+                .metallic_roughness
+                .as_ref()
+                .map(|mr| mr.texture.clone()),
             lights: PHONG_LIGHTS_BUFFER,
             light_grid: PHONG_LIGHT_GRID_BUFFER,
             palette: PHONG_PALETTE_BUFFER,
@@ -414,8 +437,10 @@ impl PhongMaterial {
 struct PhongMaterialBindings {
     #[uniform(0, visibility(vertex, fragment))]
     uniform: GpuPhongMaterial,
-    #[texture(1)]
-    #[sampler(2)]
+    // The vertex-lighting modes read it at the vertex too, for a metal's
+    // specular colour (`PhongMetallicRoughness`).
+    #[texture(1, visibility(vertex, fragment))]
+    #[sampler(2, visibility(vertex, fragment))]
     diffuse_texture: Option<Handle<Image>>,
     #[storage(3, read_only, visibility(vertex, fragment))]
     lights: Handle<ShaderBuffer>,
@@ -435,6 +460,10 @@ struct PhongMaterialBindings {
     #[texture(12)]
     #[sampler(13)]
     occlusion_texture: Option<Handle<Image>>,
+    // The vertex-lighting modes read it at the vertex.
+    #[texture(14, visibility(vertex, fragment))]
+    #[sampler(15, visibility(vertex, fragment))]
+    metallic_roughness_texture: Option<Handle<Image>>,
 }
 
 impl AsBindGroup for PhongMaterial {

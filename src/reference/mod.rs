@@ -33,6 +33,7 @@ pub mod color_index;
 pub mod debug;
 pub mod explain;
 pub mod fog;
+pub mod metallic_roughness;
 mod modes;
 pub mod sanitize;
 pub mod texture;

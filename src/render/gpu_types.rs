@@ -194,6 +194,10 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
             reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
         ),
+        uint(
+            "PHONG_MAX_SHININESS_BITS",
+            reference::metallic_roughness::MAX_SHININESS.to_bits(),
+        ),
         // The uniform path's array lengths (`render::UNIFORM_*`).
         uint("PHONG_UNIFORM_MAX_LIGHTS", UNIFORM_MAX_LIGHTS as u32),
         uint("PHONG_UNIFORM_GRID_VEC4S", UNIFORM_GRID_WORDS as u32 / 4),
@@ -244,6 +248,18 @@ pub struct GpuPhongMaterial {
     /// The occlusion map's strength, finite
     /// ([`PhongMaterial::occlusion_strength`](crate::PhongMaterial::occlusion_strength)).
     pub occlusion_strength: f32,
+    /// The metallic-roughness parameters (`PHONG_METALLIC_ROUGHNESS`,
+    /// [`PhongMaterial::metallic_roughness`](crate::PhongMaterial::metallic_roughness)):
+    /// the base colour factor, linear.
+    pub base_color: Vec3,
+    /// The metalness factor.
+    pub metallic: f32,
+    /// The dielectric's `F0`, linear.
+    pub dielectric_reflectance: Vec3,
+    /// The roughness factor.
+    pub roughness: f32,
+    /// `K_A = ambient_factor × K_D`.
+    pub ambient_factor: f32,
 }
 
 impl GpuPhongMaterial {
@@ -270,7 +286,28 @@ impl GpuPhongMaterial {
             color_indices: indices_vec3(reference::color_index::ColorIndices::default()),
             uv_transform: Mat3::IDENTITY,
             occlusion_strength: 1.0,
+            base_color: Vec3::ZERO,
+            metallic: 0.0,
+            dielectric_reflectance: Vec3::ZERO,
+            roughness: 0.0,
+            ambient_factor: 0.0,
         }
+    }
+
+    /// The same with the metallic-roughness parameters `parameters` (none:
+    /// all zero, unread).
+    pub fn with_metallic_roughness(
+        mut self,
+        parameters: Option<reference::metallic_roughness::MetallicRoughness>,
+    ) -> Self {
+        if let Some(p) = parameters {
+            self.base_color = p.base_color;
+            self.metallic = p.metallic;
+            self.dielectric_reflectance = p.dielectric_reflectance;
+            self.roughness = p.roughness;
+            self.ambient_factor = p.ambient_factor;
+        }
+        self
     }
 
     /// The same with the occlusion map's strength `strength`.

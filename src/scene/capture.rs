@@ -42,6 +42,7 @@ impl SceneMaterial {
             emissive_texture: self.emissive_texture.clone(),
             specular_texture: self.specular_texture.clone(),
             occlusion_texture: self.occlusion_texture.clone(),
+            metallic_roughness_texture: self.metallic_roughness_texture.clone(),
             color_indices: (self.color_indices.is_some() || m.color_indices != given)
                 .then_some(m.color_indices),
             ..SceneMaterial::from(m)

@@ -15,7 +15,7 @@ use super::entry::{self, FileEntry};
 use crate::{
     file_values,
     light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
-    material::PhongMaterial,
+    material::{PhongMaterial, PhongMetallicRoughness},
     reference::{color_index::ColorIndices, fog::FogFalloff},
     settings::PhongGlobalLighting,
     shading::PhongShading,
@@ -196,6 +196,13 @@ pub struct SceneMaterial {
     /// asset path, loaded as linear data (not sRGB). Default none (and not
     /// written).
     pub occlusion_texture: Option<String>,
+    /// The metallic-roughness texture of the material's `metallic_roughness`
+    /// ([`PhongMetallicRoughness::texture`](crate::PhongMetallicRoughness::texture)),
+    /// an asset path, loaded as linear data (not sRGB); with no
+    /// `metallic_roughness`, it reads with glTF's default factors
+    /// ([`PhongMetallicRoughness::default`](crate::PhongMetallicRoughness::default)).
+    /// Default none (and not written).
+    pub metallic_roughness_texture: Option<String>,
     /// How the alpha is used ([`PhongMaterial::alpha_mode`]): `Opaque`,
     /// `Mask`, `Blend`, `Premultiplied`, `Add`, `Multiply` or
     /// `AlphaToCoverage`. Default none (and not written): `Mask` where
@@ -261,13 +268,17 @@ impl SceneMaterial {
 
     /// The asset paths of its texture and maps, each after the name a
     /// message gives it (`texture`, `normal_map`, ...).
-    pub fn map_paths(&self) -> [(&'static str, Option<&str>); 5] {
+    pub fn map_paths(&self) -> [(&'static str, Option<&str>); 6] {
         [
             ("texture", self.texture.as_deref()),
             ("normal_map", self.normal_map.as_deref()),
             ("emissive_texture", self.emissive_texture.as_deref()),
             ("specular_texture", self.specular_texture.as_deref()),
             ("occlusion_texture", self.occlusion_texture.as_deref()),
+            (
+                "metallic_roughness_texture",
+                self.metallic_roughness_texture.as_deref(),
+            ),
         ]
     }
 }
@@ -281,6 +292,7 @@ impl From<&PhongMaterial> for SceneMaterial {
             emissive_texture: None,
             specular_texture: None,
             occlusion_texture: None,
+            metallic_roughness_texture: None,
             // A mask as files before `alpha_mode` wrote it (the cut-off
             // alone).
             alpha_mode: match m.alpha_mode {
@@ -302,6 +314,13 @@ impl From<&PhongMaterial> for SceneMaterial {
                 emissive_texture: None,
                 specular_texture: None,
                 occlusion_texture: None,
+                metallic_roughness: m
+                    .metallic_roughness
+                    .clone()
+                    .map(|mr| PhongMetallicRoughness {
+                        texture: Handle::default(),
+                        ..mr
+                    }),
                 alpha_mode: AlphaMode::Opaque,
                 color_indices: ColorIndices::default(),
                 ..m.clone()
@@ -321,6 +340,7 @@ impl FileEntry for SceneMaterial {
         "emissive_texture",
         "specular_texture",
         "occlusion_texture",
+        "metallic_roughness_texture",
         "alpha_mode",
         "alpha_cutoff",
         "color_indices",
@@ -342,6 +362,7 @@ impl FileEntry for SceneMaterial {
             "emissive_texture" => self.emissive_texture = map.next_value()?,
             "specular_texture" => self.specular_texture = map.next_value()?,
             "occlusion_texture" => self.occlusion_texture = map.next_value()?,
+            "metallic_roughness_texture" => self.metallic_roughness_texture = map.next_value()?,
             "alpha_mode" => self.alpha_mode = map.next_value()?,
             "alpha_cutoff" => self.alpha_cutoff = map.next_value()?,
             _ => self.color_indices = map.next_value()?,
@@ -357,6 +378,10 @@ impl FileEntry for SceneMaterial {
             ("emissive_texture", &self.emissive_texture),
             ("specular_texture", &self.specular_texture),
             ("occlusion_texture", &self.occlusion_texture),
+            (
+                "metallic_roughness_texture",
+                &self.metallic_roughness_texture,
+            ),
         ] {
             entry::serialize_if_some(out, key, path)?;
         }

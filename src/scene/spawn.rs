@@ -24,7 +24,7 @@ use super::{
 use crate::{
     file_values,
     light::{PhongDirectionalLight, PhongPointLight, PhongSpotLight},
-    material::PhongMaterial,
+    material::{PhongMaterial, PhongMetallicRoughness},
     palette::{ColorIndexPalette, SCENE_RAMP_STEPS},
     reference::color_index::ColorIndices,
     settings::PhongGlobalLighting,
@@ -105,6 +105,16 @@ impl SceneMaterial {
             emissive_texture: load(&self.emissive_texture),
             specular_texture: load(&self.specular_texture),
             occlusion_texture: load_linear(&self.occlusion_texture),
+            metallic_roughness: match (
+                load_linear(&self.metallic_roughness_texture),
+                &self.material.metallic_roughness,
+            ) {
+                (Some(texture), given) => Some(PhongMetallicRoughness {
+                    texture,
+                    ..given.clone().unwrap_or_default()
+                }),
+                (None, given) => given.clone(),
+            },
             ..self.to_material_values()
         }
     }

@@ -48,7 +48,7 @@ pub(crate) fn gltf_app_in(folder: &std::path::Path, scope: GltfScope) -> App {
 
 /// Spawns scene 0 of `path` under a root with `extra`, and runs the app
 /// until its meshes are there.
-fn spawn_scene(app: &mut App, path: &str, extra: impl Bundle) -> Entity {
+pub(crate) fn spawn_scene(app: &mut App, path: &str, extra: impl Bundle) -> Entity {
     let handle = app
         .world()
         .resource::<AssetServer>()
@@ -635,11 +635,7 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
     };
     assert_eq!(
         unmapped_gltf_fields(&material),
-        [
-            "metallicRoughnessTexture",
-            "KHR_materials_clearcoat",
-            "texCoord 1 (a second UV set)"
-        ]
+        ["KHR_materials_clearcoat", "texCoord 1 (a second UV set)"]
     );
     let first_set = GltfMaterial {
         base_color_texture: Some(Handle::default()),

@@ -42,6 +42,7 @@ mod gltf_fuzz;
 mod interop;
 mod layers;
 mod light_grid;
+mod metal_rough;
 mod morph;
 mod normals;
 mod occlusion;

@@ -335,6 +335,7 @@ mod walk {
                     interpolation: None,
                     vertex_colors: true,
                     uv_transform: bevy::math::Affine2::IDENTITY,
+                    metallic_roughness: None,
                 },
                 receive_shadows: true,
                 sort_center: Vec3::ZERO,

@@ -1179,6 +1179,15 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         occlusion_texture: None,
         occlusion_strength: 0.625,
         occlusion_channel: bevy::mesh::UvChannel::Uv1,
+        // (Its texture is the file's `metallic_roughness_texture` path.)
+        metallic_roughness: Some(bevy_phong::PhongMetallicRoughness {
+            texture: Handle::default(),
+            base_color: Color::srgb(0.25, 0.5, 0.125),
+            metallic: 0.75,
+            roughness: 0.375,
+            dielectric_reflectance: Color::srgb(0.0625, 0.125, 0.25),
+            ambient_factor: 0.5,
+        }),
         alpha_mode: AlphaMode::Mask(0.25),
         specular_model: SpecularModel::Blinn,
         double_sided: true,
@@ -1203,6 +1212,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
     file.emissive_texture = Some("textures/glow.png".into());
     file.specular_texture = Some("textures/shine.png".into());
     file.occlusion_texture = Some("textures/occlusion.png".into());
+    file.metallic_roughness_texture = Some("textures/metal_rough.png".into());
     let scene = PhongScene {
         materials: [("m".to_string(), file)].into_iter().collect(),
         ..default()
@@ -1220,6 +1230,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
             Some("textures/glow.png"),
             Some("textures/shine.png"),
             Some("textures/occlusion.png"),
+            Some("textures/metal_rough.png"),
         ]
     );
 }

@@ -321,6 +321,7 @@ fn key_with_maps(all_maps: bool) -> PhongMaterialKey {
         emissive_textured: all_maps,
         specular_textured: all_maps,
         occlusion_textured: all_maps,
+        metallic_roughness_textured: all_maps,
         alpha_mask: all_maps,
         flat_vertex_normals: all_maps,
         ..PhongMaterial::default().key()
@@ -345,17 +346,21 @@ fn all_keys() -> Vec<PhongMaterialKey> {
             true,
         )
     };
-    // (diffuse, normal, emissive, specular, occlusion, alpha mask); the
-    // occlusion map alone on the second UV set (where the mesh has one), with
-    // every map on the first.
+    // (diffuse, normal, emissive, specular, occlusion, alpha mask,
+    // metallic-roughness); the occlusion map alone on the second UV set
+    // (where the mesh has one), with every map on the first; the
+    // metallic-roughness texture alone and with the diffuse texture (which
+    // the vertex stage then samples too).
     let maps = [
-        (false, false, false, false, false, false),
-        (true, false, false, false, false, false),
-        (false, true, false, false, false, false),
-        (false, false, true, false, false, false),
-        (false, false, false, true, false, false),
-        (false, false, false, false, true, false),
-        (true, true, true, true, true, true),
+        (false, false, false, false, false, false, false),
+        (true, false, false, false, false, false, false),
+        (false, true, false, false, false, false, false),
+        (false, false, true, false, false, false, false),
+        (false, false, false, true, false, false, false),
+        (false, false, false, false, true, false, false),
+        (false, false, false, false, false, false, true),
+        (true, false, false, false, false, false, true),
+        (true, true, true, true, true, true, true),
     ];
     let mut keys = Vec::new();
     for specular_model in [SpecularModel::Phong, SpecularModel::Blinn] {
@@ -367,6 +372,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                 specular_textured,
                 occlusion_textured,
                 alpha_mask,
+                metallic_roughness_textured,
             ) in maps
             {
                 for shading in ShadingMode::ALL {
@@ -383,6 +389,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             specular_textured,
                             occlusion_textured,
                             occlusion_uv_b: occlusion_textured && !textured,
+                            metallic_roughness_textured,
                             alpha_mask,
                             own_shading: shading,
                             flat_vertex_normals: specular_model == SpecularModel::Blinn,
@@ -470,13 +477,23 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         (ColorMode::Index, DebugView::Off),
                         (ColorMode::Rgba, DebugView::Visibility),
                     ] {
-                        keys.push(PhongMaterialKey {
+                        let key = PhongMaterialKey {
                             specular_model: SpecularModel::Phong,
                             double_sided,
                             own_shading: shading,
                             scene: scene(interpolation, color_mode, debug_view).with_shadows(true),
                             ..key_with_maps(all_maps)
-                        });
+                        };
+                        keys.push(key);
+                        // Every map but the metallic-roughness texture (with
+                        // it, flat shading is per pixel): flat per vertex
+                        // with maps.
+                        if all_maps {
+                            keys.push(PhongMaterialKey {
+                                metallic_roughness_textured: false,
+                                ..key
+                            });
+                        }
                     }
                 }
             }
@@ -986,6 +1003,11 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             81.0, 82.0, 83.0, 84.0, 85.0, 86.0, 87.0, 88.0, 89.0,
         ]),
         occlusion_strength: 90.0,
+        base_color: Vec3::new(91.0, 92.0, 93.0),
+        metallic: 94.0,
+        dielectric_reflectance: Vec3::new(95.0, 96.0, 97.0),
+        roughness: 98.0,
+        ambient_factor: 99.0,
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -1010,6 +1032,11 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             // Its first column (each column is padded to 16 bytes).
             ("uv_transform", f(&[81.0, 82.0, 83.0])),
             ("occlusion_strength", f(&[90.0])),
+            ("base_color", f(&[91.0, 92.0, 93.0])),
+            ("metallic", f(&[94.0])),
+            ("dielectric_reflectance", f(&[95.0, 96.0, 97.0])),
+            ("roughness", f(&[98.0])),
+            ("ambient_factor", f(&[99.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");
@@ -1110,6 +1137,8 @@ fn wgsl_constants_are_the_rust_values() {
             "PHONG_MIN_ATTENUATION_DENOMINATOR_BITS",
             reference::MIN_ATTENUATION_DENOMINATOR.to_bits(),
         ),
+        // 10 000 as an f32's bits: 0x461c4000.
+        ("PHONG_MAX_SHININESS_BITS", 0x461c_4000),
         // The uniform path's arrays: 128 lights, 4096 / 4 grid vec4s, 1023
         // palette entries (16 KiB blocks at most, WebGL2's guarantee).
         ("PHONG_UNIFORM_MAX_LIGHTS", 128),
@@ -1122,7 +1151,7 @@ fn wgsl_constants_are_the_rust_values() {
     let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
     assert_eq!(
         defs.len() + 1 - uniform,
-        37,
+        38,
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
@@ -1330,7 +1359,7 @@ fn the_material_layout_is_what_the_wgsl_binds() {
         rust, wgsl,
         "PhongMaterial's layout (left) against the WGSL (right)"
     );
-    // 14 bindings: the material, three shared buffers, five maps with
+    // 16 bindings: the material, three shared buffers, six maps with
     // their samplers.
-    assert_eq!(rust.len(), 14);
+    assert_eq!(rust.len(), 16);
 }

@@ -49,6 +49,7 @@ use bevy_phong::reference::{
     debug::{DebugView, debug_color},
     explain::{Explanation, Rgb, explain},
     fog::{Fog, apply_fog},
+    metallic_roughness::MetallicRoughness,
     output_byte, shade_mapped, shade_terms,
     texture::RasterTexture,
     visibility::{
@@ -160,6 +161,24 @@ pub struct RasterMaterial {
     /// What every map's UVs go through (applied at the vertices: an affine
     /// map commutes with the interpolation).
     pub uv_transform: Affine2,
+    /// A metallic-roughness material's parameters and texture
+    /// ([`bevy_phong::PhongMetallicRoughness`]): in RGBA mode, in the
+    /// picture, its reflectivities are worked out per texel instead of
+    /// taken from [`material`](Self::material); `None`: they are
+    /// `material`'s.
+    pub metallic_roughness: Option<RasterMetallicRoughness>,
+}
+
+/// A metallic-roughness material's parameters and its texture, as
+/// [`RasterMaterial::metallic_roughness`] holds them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RasterMetallicRoughness {
+    /// The parameters (linear).
+    pub parameters: MetallicRoughness,
+    /// The metallic-roughness texture (linear texels: roughness in green,
+    /// metalness in blue) in [`RasterScene::textures`]; `None`: every texel
+    /// 1, the factors alone.
+    pub texture: Option<usize>,
 }
 
 /// A mesh of [`RasterScene::meshes`] placed in the world with a material.
@@ -280,6 +299,42 @@ impl RasterScene {
             texel.map(Srgba::gamma_function_inverse)
         } else {
             texel
+        }
+    }
+
+    /// `m` with a metallic-roughness material's reflectivities (in the
+    /// working colour space) at the texel of `mesh` at `uv`, `base_texel`
+    /// (linear: the diffuse texture's texel times the vertex colour) in a
+    /// metal's `F0`, as the shader's `metallic_roughness_reflectivities`;
+    /// `m` itself without the parameters, in colour-index mode and in the
+    /// debug views. The texel is 1 where the mesh has no UVs.
+    fn at_texel(
+        &self,
+        m: &RasterMaterial,
+        mesh: &RasterMesh,
+        uv: Vec2,
+        base_texel: Vec3,
+    ) -> RasterMaterial {
+        let Some(mr) = m.metallic_roughness else {
+            return *m;
+        };
+        if self.palette.is_some() || self.debug_view != DebugView::Off {
+            return *m;
+        }
+        let texel = match (mr.texture, &mesh.uvs) {
+            (Some(t), Some(_)) => self.textures[t].sample4(uv).xyz(),
+            _ => Vec3::ONE,
+        };
+        let r = mr.parameters.at_texel(texel, base_texel);
+        RasterMaterial {
+            material: SurfaceMaterial {
+                ambient: self.working(r.ambient),
+                diffuse: self.working(r.diffuse),
+                specular: self.working(r.specular),
+                shininess: r.shininess,
+                ..m.material
+            },
+            ..*m
         }
     }
 
@@ -517,7 +572,7 @@ fn vertex_stage(
                 };
                 vec![index(true), 0.0, 0.0, index(back), 0.0, 0.0]
             }
-            ShadingMode::Gouraud => gouraud.varyings(world[k], normals[k], colors[k]),
+            ShadingMode::Gouraud => gouraud.varyings(world[k], normals[k], colors[k], uvs[k]),
         };
         // The vertex colour, as the mode interpolates (flat: the first
         // vertex's, kept by the triangle).
@@ -645,6 +700,7 @@ impl VertexAttributes {
 struct Gouraud<'a> {
     scene: &'a RasterScene,
     m: &'a RasterMaterial,
+    mesh: usize,
     slots: Vec<usize>,
     base_lights: Vec<Light>,
     viewer: Viewer,
@@ -662,6 +718,7 @@ impl<'a> Gouraud<'a> {
         Self {
             scene,
             m,
+            mesh: object.mesh,
             slots,
             base_lights,
             viewer,
@@ -669,15 +726,22 @@ impl<'a> Gouraud<'a> {
         }
     }
 
-    /// The terms of one face at a vertex, without the slots' direct terms.
-    fn terms(&self, position: Vec3, normal: Vec3, front: bool) -> ShadedTerms {
+    /// The terms of one face of `material` at a vertex, without the slots'
+    /// direct terms.
+    fn terms(
+        &self,
+        material: &SurfaceMaterial,
+        position: Vec3,
+        normal: Vec3,
+        front: bool,
+    ) -> ShadedTerms {
         let point = SurfacePoint {
             position,
             normal,
             front_facing: front,
         };
         shade_terms(
-            &self.m.material,
+            material,
             &self.base_lights,
             &self.scene.lighting,
             &point,
@@ -685,15 +749,22 @@ impl<'a> Gouraud<'a> {
         )
     }
 
-    /// The slots' diffuse and specular factors of one face at a vertex.
-    fn factors(&self, position: Vec3, normal: Vec3, front: bool) -> SlotFactors {
+    /// The slots' diffuse and specular factors of one face of `material`
+    /// at a vertex.
+    fn factors(
+        &self,
+        material: &SurfaceMaterial,
+        position: Vec3,
+        normal: Vec3,
+        front: bool,
+    ) -> SlotFactors {
         let point = SurfacePoint {
             position,
             normal,
             front_facing: front,
         };
         slot_factors(
-            &self.m.material,
+            material,
             &self.scene.lights,
             &self.scene.lighting,
             &self.slots,
@@ -705,8 +776,19 @@ impl<'a> Gouraud<'a> {
     /// A vertex's varyings: both faces' colour (or, textured, their parts),
     /// then with shadow slots the slots' factors, then with an occlusion map
     /// the ambient parts. The vertex colour multiplies K_A and K_D: the lit
-    /// vertex colour is interpolated.
-    fn varyings(&self, position: Vec3, normal: Vec3, color: Vec4) -> Vec<f32> {
+    /// vertex colour is interpolated. A metallic-roughness material is lit
+    /// with its reflectivities at the vertex's texel (`uv`), the diffuse
+    /// texture's there and the vertex colour in a metal's `F0`.
+    fn varyings(&self, position: Vec3, normal: Vec3, color: Vec4, uv: Vec2) -> Vec<f32> {
+        let mesh = &self.scene.meshes[self.mesh];
+        let base_texel = match (self.m.texture, &mesh.uvs) {
+            (Some(t), Some(_)) if self.m.metallic_roughness.is_some() => {
+                self.scene.textures[t].sample4(uv).xyz() * color.xyz()
+            }
+            _ => color.xyz(),
+        };
+        let material = self.scene.at_texel(self.m, mesh, uv, base_texel).material;
+        let material = &material;
         // The back face only differs with two-sided lighting.
         let tint = self.scene.working(color.xyz());
         let tinted = |mut t: ShadedTerms| {
@@ -714,9 +796,9 @@ impl<'a> Gouraud<'a> {
             t.ambient *= tint;
             t
         };
-        let front = tinted(self.terms(position, normal, true));
+        let front = tinted(self.terms(material, position, normal, true));
         let back = if self.scene.lighting.two_sided {
-            tinted(self.terms(position, normal, false))
+            tinted(self.terms(material, position, normal, false))
         } else {
             front
         };
@@ -751,9 +833,9 @@ impl<'a> Gouraud<'a> {
                 .collect()
         };
         if !self.slots.is_empty() {
-            let front = self.factors(position, normal, true);
+            let front = self.factors(material, position, normal, true);
             let back = if self.scene.lighting.two_sided {
-                self.factors(position, normal, false)
+                self.factors(material, position, normal, false)
             } else {
                 front
             };
@@ -883,6 +965,7 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                 }
                 let m = &object.material;
                 let constant = m.shading == ShadingMode::Flat
+                    && m.metallic_roughness.is_none()
                     && !(has_maps(m) || m.alpha_cutoff.is_some() || scene.shadows_on(object));
                 let flat_color = constant.then(|| {
                     let point = SurfacePoint {
@@ -1176,6 +1259,11 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             bevy_phong::reference::occlusion_factor(t.x, m.occlusion_strength)
         }),
     };
+    // A metallic-roughness material's reflectivities at this pixel's texel
+    // (the diffuse texel and the vertex colour in a metal's F0), as the
+    // per-pixel modes and the vertex-lit modes' shadow slots take them.
+    let base_texel = diffuse.map_or(Vec3::ONE, |d| d.xyz()) * vertex_color.xyz();
+    let here = scene.at_texel(m, mesh, uv, base_texel);
     let front = tri.front_facing;
     // Where shadow rays start: this pixel's point, off its face.
     let position = f.vec3_perspective(POSITION);
@@ -1189,7 +1277,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal: tri.face_normal,
                 front_facing: front,
             };
-            scene.lit_color(m, &point, texels, site)
+            scene.lit_color(&here, &point, texels, site)
         }),
         ShadingMode::Gouraud if scene.debug_view == DebugView::Visibility && site.is_some() => {
             // The visibility view, per pixel (the vertex saw no shadow).
@@ -1222,7 +1310,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                     s[k] = scene.visibility(&scene.lights[i], position, tri.face_normal);
                 }
                 let mut terms = slot_terms(
-                    &m.material,
+                    &here.material,
                     &scene.lights,
                     &scene.lighting.toggles,
                     &slots,
@@ -1280,7 +1368,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                 normal,
                 front_facing: front,
             };
-            scene.lit_color(m, &point, texels, site)
+            scene.lit_color(&here, &point, texels, site)
         }
     };
     // Colour-index mode and the debug views take the alpha as 1.

@@ -39,7 +39,9 @@ use bevy_phong::{
     },
 };
 
-use crate::scanline::{RasterCamera, RasterMaterial, RasterMesh, RasterObject, RasterScene};
+use crate::scanline::{
+    RasterCamera, RasterMaterial, RasterMesh, RasterMetallicRoughness, RasterObject, RasterScene,
+};
 
 /// Why a world could not be turned into a [`RasterScene`].
 #[derive(Debug, Clone, PartialEq)]
@@ -171,6 +173,12 @@ pub fn scene_from_world(
             interpolation: material.pinned.interpolation,
             vertex_colors: !material.ignore_vertex_colors,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),
+            metallic_roughness: material.metallic_roughness.as_ref().map(|mr| {
+                RasterMetallicRoughness {
+                    parameters: mr.to_reference(&mut Sanitizer::new()),
+                    texture: texture(&Some(mr.texture.clone())),
+                }
+            }),
         };
         let morphed = morph.is_some() && data.get_morph_targets().is_some();
         let (mesh, world_from_local) = match (skin, morphed) {

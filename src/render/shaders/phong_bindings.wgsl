@@ -37,6 +37,10 @@
 // The ambient-occlusion map (linear; its red channel).
 @group(#{MATERIAL_BIND_GROUP}) @binding(12) var occlusion_texture: texture_2d<f32>;
 @group(#{MATERIAL_BIND_GROUP}) @binding(13) var occlusion_sampler: sampler;
+// The metallic-roughness texture (linear; roughness in green, metalness in
+// blue), read by both stages.
+@group(#{MATERIAL_BIND_GROUP}) @binding(14) var metallic_roughness_texture: texture_2d<f32>;
+@group(#{MATERIAL_BIND_GROUP}) @binding(15) var metallic_roughness_sampler: sampler;
 
 // The occlusion factor of the occlusion map's red `red`
 // (`reference::occlusion_factor`): 1 + strength (red - 1) in [0, 1]; a red

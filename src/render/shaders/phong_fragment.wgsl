@@ -21,6 +21,9 @@
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
     occlusion_texture, occlusion_sampler, occlusion_factor,
 }
+#ifdef PHONG_METALLIC_ROUGHNESS
+#import bevy_phong::bindings::{metallic_roughness_texture, metallic_roughness_sampler}
+#endif
 #import bevy_phong::io::{PhongVertexOutput, camera_viewer, vertex_part, side_times}
 // (Only the vertex-lighting modes have the sides' members.)
 #ifdef PHONG_VERTEX_LIGHTING
@@ -141,6 +144,14 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let normal_texel = textureSample(normal_map, normal_map_sampler, in.uv.xy).rgb;
 #endif
 #endif
+    // The metallic-roughness texel (roughness in g, metalness in b): 1
+    // without UVs, the factors alone.
+#ifdef PHONG_METALLIC_ROUGHNESS
+    var metal_texel = vec3(1.0);
+#ifdef VERTEX_UVS_A
+    metal_texel = textureSample(metallic_roughness_texture, metallic_roughness_sampler, in.uv.xy).rgb;
+#endif
+#endif
     // The vertex colour times the diffuse texel (glTF's base colour times
     // COLOR_0), in the per-fragment modes; the vertex-lighting modes have it
     // in their colours already (and in the shadow slots' reflectivities).
@@ -176,9 +187,18 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #ifdef PHONG_SHADOW_SLOTS
     // What the slots' lights bring here, scaled by their visibility.
 #ifdef PHONG_VERTEX_COLORS
-    let slot_reflectivities = shading::reflectivities(vertex_color.rgb);
+    let tint = vertex_color.rgb;
 #else
-    let slot_reflectivities = shading::reflectivities(vec3(1.0));
+    let tint = vec3(1.0);
+#endif
+#ifdef PHONG_METALLIC_ROUGHNESS
+    // A metallic-roughness material's at this pixel's texel (the diffuse
+    // and specular texels multiply the slots' terms below).
+    let slot_reflectivities = shading::metallic_roughness_reflectivities(
+        metal_texel, diffuse_texel * tint, tint, vec3(1.0), vec3(1.0),
+    );
+#else
+    let slot_reflectivities = shading::reflectivities(tint);
 #endif
     let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, site);
 #endif
@@ -250,8 +270,15 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else ifdef PHONG_COLOR_INDEX
     let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer(), site));
 #else
+#ifdef PHONG_METALLIC_ROUGHNESS
+    let reflectivities = shading::metallic_roughness_reflectivities(
+        metal_texel, diffuse_texel, diffuse_texel, emissive_texel, specular_texel,
+    );
+#else
+    let reflectivities = shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
+#endif
     let color = shading::shade(
-        shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel),
+        reflectivities,
         position,
         normal,
         is_front,

@@ -7,7 +7,7 @@
     PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
     FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
     DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_VISIBILITY, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
-    FLAG_SHADOWS, SLOT_LIGHT_BITS, SLOT_LIGHT_MASK,
+    FLAG_SHADOWS, SLOT_LIGHT_BITS, SLOT_LIGHT_MASK, max_shininess,
 }
 #import bevy_phong::bindings::{material, lights, grid_word, palette}
 #import bevy_phong::lighting::{
@@ -49,6 +49,44 @@ fn reflectivities_mapped(
         r.emissive = material.linear_emissive * e;
     }
     r.shininess = material.shininess;
+    return r;
+}
+
+// The Blinn-Phong exponent of a roughness
+// (`reference::metallic_roughness::shininess_for_roughness`): 2 / r^4 - 2 in
+// [1, max_shininess()], the maximum where r^4 is 0.
+fn shininess_for_roughness(roughness: f32) -> f32 {
+    let r = clamp(roughness, 0.0, 1.0);
+    let alpha = r * r;
+    let alpha_squared = alpha * alpha;
+    let top = max_shininess();
+    return select(top, clamp(2.0 / max(alpha_squared, 1e-30) - 2.0, 1.0, top), alpha_squared > 0.0);
+}
+
+// The reflectivities of a metallic-roughness material at a texel
+// (`reference::metallic_roughness::MetallicRoughness::at_texel`, linear,
+// then in the working colour space): `metal_texel` (the texture's: roughness
+// in g, metalness in b) and `base_texel` (what multiplies the base colour in
+// a metal's F0: the diffuse texel and the vertex colour, linear); the
+// diffuse, emissive and specular texels multiply as in
+// `reflectivities_mapped`.
+fn metallic_roughness_reflectivities(
+    metal_texel: vec3<f32>,
+    base_texel: vec3<f32>,
+    diffuse_texel: vec3<f32>,
+    emissive_texel: vec3<f32>,
+    specular_texel: vec3<f32>,
+) -> Reflectivities {
+    var r = reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
+    let metallic = clamp(material.metallic * metal_texel.z, 0.0, 1.0);
+    let shininess = shininess_for_roughness(material.roughness * metal_texel.y);
+    let f0 = mix(material.dielectric_reflectance, material.base_color * base_texel, metallic);
+    let diffuse = material.base_color * (1.0 - metallic);
+    let t = working_texel(diffuse_texel);
+    r.ambient = working_texel(material.ambient_factor * diffuse) * t;
+    r.diffuse = working_texel(diffuse) * t;
+    r.specular = working_texel(min(f0 * (shininess + 8.0) / 8.0, vec3(1.0))) * working_texel(specular_texel);
+    r.shininess = shininess;
     return r;
 }
 

@@ -53,6 +53,11 @@ fn min_attenuation_denominator() -> f32 {
     return bitcast<f32>(#{PHONG_MIN_ATTENUATION_DENOMINATOR_BITS}u);
 }
 
+// `reference::metallic_roughness::MAX_SHININESS`, likewise.
+fn max_shininess() -> f32 {
+    return bitcast<f32>(#{PHONG_MAX_SHININESS_BITS}u);
+}
+
 struct PhongLight {
     position: vec3<f32>,
     kind: u32,
@@ -124,6 +129,13 @@ struct PhongMaterial {
     // The occlusion map's strength: its factor is 1 + strength (red - 1)
     // (`reference::occlusion_factor`).
     occlusion_strength: f32,
+    // The metallic-roughness parameters (PHONG_METALLIC_ROUGHNESS,
+    // `reference::metallic_roughness::MetallicRoughness`), linear.
+    base_color: vec3<f32>,
+    metallic: f32,
+    dielectric_reflectance: vec3<f32>,
+    roughness: f32,
+    ambient_factor: f32,
 }
 
 // The palette of colour-index mode (`ColorIndexPalette`), in the working

@@ -21,6 +21,11 @@
 #import bevy_phong::shadows::{no_shadows, receives_shadows}
 #import bevy_phong::types::Reflectivities
 #import bevy_phong::bindings::{map_uv, usable_vertex_color}
+#ifdef PHONG_METALLIC_ROUGHNESS
+#import bevy_phong::bindings::{
+    diffuse_texture, diffuse_sampler, metallic_roughness_texture, metallic_roughness_sampler,
+}
+#endif
 #import bevy_phong::io::{PhongVertexOutput, FaceSide, camera_viewer, vertex_part, side_times}
 // (Only the vertex-lighting modes have the sides' members.)
 #ifdef PHONG_VERTEX_LIGHTING
@@ -149,9 +154,26 @@ fn vertex(
         // The vertex colour multiplies K_A and K_D here: the lit vertex
         // colour is interpolated.
 #ifdef PHONG_VERTEX_COLORS
-        let r = shading::reflectivities(vertex_color.rgb);
+        let tint = vertex_color.rgb;
 #else
-        let r = shading::reflectivities(vec3(1.0));
+        let tint = vec3(1.0);
+#endif
+#ifdef PHONG_METALLIC_ROUGHNESS
+        // A metallic-roughness material: its reflectivities at the vertex's
+        // texel (mip level 0), the base colour texture's there reaching a
+        // metal's F0 (the diffuse texel multiplies per pixel).
+        var metal_texel = vec3(1.0);
+        var base_texel = tint;
+#ifdef VERTEX_UVS_A
+        let uv = map_uv(vertex.uv);
+        metal_texel = textureSampleLevel(metallic_roughness_texture, metallic_roughness_sampler, uv, 0.0).rgb;
+#ifdef PHONG_DIFFUSE_TEXTURE
+        base_texel *= textureSampleLevel(diffuse_texture, diffuse_sampler, uv, 0.0).rgb;
+#endif
+#endif
+        let r = shading::metallic_roughness_reflectivities(metal_texel, base_texel, tint, vec3(1.0), vec3(1.0));
+#else
+        let r = shading::reflectivities(tint);
 #endif
         // With shadow slots, a mesh that receives shadows under the shadow
         // toggle sends the slots' factors apart (else, and without slots,
