@@ -45,6 +45,14 @@ done
 "$render" "$scene" --size "$size" --debug-view specular --out "$out/debug_specular.png"
 "$render" assets/scenes/many_lights.phong.ron --size "$size" --debug-view lights --out "$out/debug_lights.png"
 "$render" assets/models/khronos/Duck.gltf --size 480x360 --out "$out/duck.png"
+# glTF's metallic-roughness texture: the props drawn with PhongMaterial and
+# with Bevy's StandardMaterial under the same lights, and the metalness x
+# roughness grid.
+props=$(mktemp -d)
+"$render" assets/models/metal_rough/TexturedProps.gltf --size 480x240 --compare-standard "$props"
+cp "$props/phong.png" "$out/props_phong.png"
+cp "$props/standard.png" "$out/props_standard.png"
+"$render" assets/models/metal_rough/MetalRoughGrid.gltf --size 360x360 --out "$out/metal_rough_grid.png"
 # Attenuation curves of the room's lights and the specular lobe.
 "${CARGO_TARGET_DIR:-target}/release/examples/plots" "$scene" --out "$out"
 # The exercise scenes (docs/EXERCISES.md), in each shading mode.

@@ -22,10 +22,10 @@
 //! | `ambient` `K_A` | `ambient_factor × K_D` ([`GltfMaterialMapping::ambient_factor`], default 1) |
 //! | `shininess` `n` | `2 / α² − 2` with `α = roughnessFactor²`, the Blinn-Phong exponent whose lobe matches Beckmann's of roughness `α` (Walter et al. 2007), kept in `[1, 10 000]` |
 //! | `specular_model` | Blinn (the correspondence is Blinn-Phong's) |
-//! | `specular` `K_S` | `F0 × (n + 8) / 8`, at most 1: the reflectance at normal incidence, `F0 = 0.04 × specularFactor × specularColorFactor` for a dielectric (`KHR_materials_specular`; 1 and white without it) and `baseColorFactor.rgb` for a metal, blended by `metallicFactor`; times the Blinn-Phong lobe's normalization against Lambert's diffuse, `(n + 8) / (8π)` over `1 / π` (Akenine-Möller et al., *Real-Time Rendering*) |
+//! | `specular` `K_S` | `F0 × (n + 8) / 8`, at most 1: the reflectance at normal incidence, `F0 = ((ior − 1) / (ior + 1))² × specularFactor × specularColorFactor` for a dielectric ([`dielectric_reflectance`]: `KHR_materials_ior`, 0.04 at its default 1.5; `KHR_materials_specular`, 1 and white without it) and `baseColorFactor.rgb` for a metal, blended by `metallicFactor`; times the Blinn-Phong lobe's normalization against Lambert's diffuse, `(n + 8) / (8π)` over `1 / π` (Akenine-Möller et al., *Real-Time Rendering*) |
 //! | `metallic_roughness` | `metallicRoughnessTexture` with the factors above ([`PhongMetallicRoughness`]): `K_A`, `K_D`, `K_S` and `n` as in the rows above per texel, `metallicFactor × b` and `roughnessFactor × g` of the texel, the base colour texture's texel reaching a metal's `F0` (`K_S = base` for `m = 1`); the material's own `K_A`, `K_D`, `K_S`, `n` are the factors' (colour-index mode and the debug views use them) |
 //! | `specular_texture` | `KHR_materials_specular.specularColorTexture` |
-//! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`) |
+//! | `emissive` `I_E` | `emissiveFactor × emissiveStrength` (`KHR_materials_emissive_strength`; with an `emissiveTexture` too, which multiplies it as glTF's `emissive = factor × strength × texel` does) |
 //! | `emissive_texture` | `emissiveTexture` |
 //! | `normal_map` | `normalTexture` (Bevy's loader generates the tangents when the primitive has none) |
 //! | `occlusion_texture`, `occlusion_strength`, `occlusion_channel` | `occlusionTexture`, its `strength` (default 1; Bevy's `StandardMaterial` leaves it out) and its `texCoord` (`TEXCOORD_1`: the mesh's `Mesh::ATTRIBUTE_UV_1`): the factor `1 + strength (r − 1)` scales the ambient terms only; its UVs go through `uv_transform` too (the occlusion map's own `KHR_texture_transform` is not read, as in Bevy's loader) |
@@ -36,8 +36,18 @@
 //! | the mesh's `COLOR_0` | kept on the mesh (`Mesh::ATTRIBUTE_COLOR`, linear RGBA); it multiplies `K_A`, `K_D` and the alpha per vertex, glTF's `baseColor × COLOR_0` ([`PhongMaterial::ignore_vertex_colors`](crate::PhongMaterial::ignore_vertex_colors) leaves it out) |
 //!
 //! Not mapped, with one warning per material naming them
-//! ([`unmapped_gltf_fields`]): transmission, volume, clearcoat, anisotropy
-//! and the maps but the occlusion map on a second UV set.
+//! ([`unmapped_gltf_fields`]), and the nearest Phong reading of each, left
+//! out because it would not be honest:
+//!
+//! | glTF | the nearest Phong reading, and why not |
+//! |---|---|
+//! | `KHR_materials_transmission` | alpha blending at `1 − transmission`: but blending fades the highlight and the emission with the surface, where transmission keeps them and lets the light behind through |
+//! | `KHR_materials_volume` | none: the model has no path length inside a surface |
+//! | `KHR_materials_clearcoat` | a second specular term `K_S2 (N.H)^n2`: the model has one lobe, and adding a term changes the equation the course teaches |
+//! | `KHR_materials_anisotropy` | an anisotropic lobe (Ashikhmin-Shirley): not in the model |
+//! | `KHR_materials_specular.specularTexture` | its alpha times `specularFactor` per texel: a map of its own beside `specularColorTexture`'s (which is mapped); left for a round that binds it |
+//! | `KHR_materials_sheen`, `KHR_materials_iridescence` | none in the model (Bevy's loader does not read them either) |
+//! | maps on `TEXCOORD_1` but the occlusion map | the map on the second UV set: only the occlusion map has one here; the others read `TEXCOORD_0` |
 //!
 //! Meshes, as Bevy's loader reads them into `Mesh` attributes (the CPU
 //! renderer reads the same):
@@ -274,7 +284,7 @@ pub fn phong_from_gltf(
         base_color: base_rgb,
         metallic,
         roughness: asset.perceptual_roughness.clamp(0.0, 1.0),
-        dielectric_reflectance: DIELECTRIC_REFLECTANCE * factor * color_factor,
+        dielectric_reflectance: dielectric_reflectance(asset.ior) * factor * color_factor,
         ambient_factor: mapping.ambient_factor,
     };
     // The factors' reflectivities (what the material's own fields hold:
@@ -341,14 +351,38 @@ pub fn phong_from_gltf(
     }
 }
 
+/// The reflectance at normal incidence of a dielectric of index of
+/// refraction `ior` (`KHR_materials_ior`): `((ior - 1) / (ior + 1))²`, glTF's
+/// 4 % at its default 1.5 (exactly [`DIELECTRIC_REFLECTANCE`]), 1 at the
+/// extension's 0 (an infinite index); an `ior` that is neither 0 nor at
+/// least 1 (or not a number) reads as 1.5.
+pub fn dielectric_reflectance(ior: f32) -> f32 {
+    if ior == 1.5 || !(ior == 0.0 || ior >= 1.0) {
+        return DIELECTRIC_REFLECTANCE;
+    }
+    if ior.is_infinite() {
+        return 1.0;
+    }
+    let r = (ior - 1.0) / (ior + 1.0);
+    r * r
+}
+
 /// What a glTF material has that the conversion leaves out (named as the
-/// glTF file names it): transmission,
-/// volume, clearcoat and anisotropy (by their factors: Bevy's loader reads
-/// their textures only with features this crate leaves off), and the maps
-/// but the occlusion map on a second UV set (the converted maps read
-/// `TEXCOORD_0`). Each converted material with any logs one warning naming
-/// them.
-pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
+/// glTF file names it): transmission, volume, clearcoat and anisotropy (by
+/// their factors: Bevy's loader reads their textures only with features
+/// this crate leaves off), `KHR_materials_specular`'s `specularTexture`,
+/// sheen and iridescence (from the material's JSON, `raw`: Bevy's loader
+/// does not read them), and the maps but the occlusion map on a second UV
+/// set (the converted maps read `TEXCOORD_0`). Each converted material with
+/// any logs one warning naming them; the module docs say what the nearest
+/// Phong reading of each would be, and why it is not made.
+pub fn unmapped_gltf_fields(
+    raw: Option<&gltf_types::Material>,
+    asset: &GltfMaterial,
+) -> Vec<&'static str> {
+    let extension = |name: &str| raw.and_then(|m| m.extensions()?.get(name).cloned());
+    let specular_texture =
+        extension("KHR_materials_specular").is_some_and(|s| s.get("specularTexture").is_some());
     let mut unmapped = Vec::new();
     for (present, field) in [
         (
@@ -358,11 +392,24 @@ pub fn unmapped_gltf_fields(asset: &GltfMaterial) -> Vec<&'static str> {
         (asset.thickness > 0.0, "KHR_materials_volume"),
         (asset.clearcoat > 0.0, "KHR_materials_clearcoat"),
         (asset.anisotropy_strength > 0.0, "KHR_materials_anisotropy"),
+        (specular_texture, "KHR_materials_specular.specularTexture"),
+        (
+            extension("KHR_materials_sheen").is_some(),
+            "KHR_materials_sheen",
+        ),
+        (
+            extension("KHR_materials_iridescence").is_some(),
+            "KHR_materials_iridescence",
+        ),
         (
             [
                 (
                     asset.base_color_texture.is_some(),
                     &asset.base_color_channel,
+                ),
+                (
+                    asset.metallic_roughness_texture.is_some(),
+                    &asset.metallic_roughness_channel,
                 ),
                 (asset.emissive_texture.is_some(), &asset.emissive_channel),
                 (
@@ -486,7 +533,7 @@ impl GltfExtensionHandler for PhongGltfHandler {
         material_asset: &GltfMaterial,
         material_label: &str,
     ) {
-        let unmapped = unmapped_gltf_fields(material_asset);
+        let unmapped = unmapped_gltf_fields(Some(gltf_material), material_asset);
         if !unmapped.is_empty() {
             warn!(
                 "bevy_phong: glTF material {material_label} of {}: {} not mapped to PhongMaterial \

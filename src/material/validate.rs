@@ -34,6 +34,9 @@ pub fn warn_invalid_phong_materials(
                 material.sanitized_color_indices(&mut s);
                 material.sanitized_uv_transform(&mut s);
                 material.sanitized_occlusion_strength(&mut s);
+                if let Some(mr) = &material.metallic_roughness {
+                    mr.to_reference(&mut s);
+                }
                 if reported.get(id).map(Vec::as_slice) != Some(s.problems()) {
                     s.warn(&format!("PhongMaterial {id}"));
                     reported.insert(*id, s.problems().to_vec());
@@ -69,6 +72,9 @@ fn uses(m: &PhongMaterial, image: AssetId<Image>) -> bool {
     ]
     .iter()
     .any(|map| map.as_ref().map(Handle::id) == Some(image))
+        || m.metallic_roughness
+            .as_ref()
+            .is_some_and(|mr| mr.texture.id() == image)
 }
 
 /// Sets every map of the materials using `image` to `None`, with one
@@ -95,12 +101,27 @@ fn drop_image_from_materials(
                 dropped += 1;
             }
         }
+        // The metallic-roughness texture goes with its parameters: the
+        // material's own reflectivities are drawn.
+        if material
+            .metallic_roughness
+            .as_ref()
+            .is_some_and(|mr| mr.texture.id() == image)
+        {
+            warn!(
+                "bevy_phong: PhongMaterial {id}: metallic-roughness texture {why}; \
+                 drawing its own reflectivities"
+            );
+            material.metallic_roughness = None;
+            dropped += 1;
+        }
     }
     dropped
 }
 
 /// Resets to `None` (with a warning) every map (diffuse, normal, emissive,
-/// specular) of every material whose image failed to load, so the mesh is
+/// specular, occlusion, and the metallic-roughness texture with its
+/// parameters) of every material whose image failed to load, so the mesh is
 /// drawn without that map instead of not at all (its bind group would wait
 /// for the image forever).
 ///

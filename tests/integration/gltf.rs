@@ -620,9 +620,9 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
     use bevy::{gltf::GltfMaterial, mesh::UvChannel};
     use bevy_phong::interop::gltf::unmapped_gltf_fields;
     // The default material has nothing left out.
-    assert!(unmapped_gltf_fields(&GltfMaterial::default()).is_empty());
-    // A metallic-roughness map, clearcoat and a base colour map on the
-    // second UV set: each named; a map on the first set is not, nor the
+    assert!(unmapped_gltf_fields(None, &GltfMaterial::default()).is_empty());
+    // Clearcoat and a base colour map on the second UV set: each named; a
+    // metallic-roughness map and a map on the first set are not, nor the
     // occlusion map on the second (it is mapped there).
     let material = GltfMaterial {
         metallic_roughness_texture: Some(Handle::default()),
@@ -634,14 +634,76 @@ fn what_a_gltf_material_has_that_is_not_mapped_is_named() {
         ..default()
     };
     assert_eq!(
-        unmapped_gltf_fields(&material),
+        unmapped_gltf_fields(None, &material),
         ["KHR_materials_clearcoat", "texCoord 1 (a second UV set)"]
     );
     let first_set = GltfMaterial {
         base_color_texture: Some(Handle::default()),
         ..default()
     };
-    assert!(unmapped_gltf_fields(&first_set).is_empty());
+    assert!(unmapped_gltf_fields(None, &first_set).is_empty());
+    // A metallic-roughness map on the second set is named too (it is read
+    // on the first).
+    let second_set_metal = GltfMaterial {
+        metallic_roughness_texture: Some(Handle::default()),
+        metallic_roughness_channel: UvChannel::Uv1,
+        ..default()
+    };
+    assert_eq!(
+        unmapped_gltf_fields(None, &second_set_metal),
+        ["texCoord 1 (a second UV set)"]
+    );
+    // What Bevy's loader does not read, from the material's JSON: the
+    // specular extension's specularTexture (its specularColorTexture is
+    // mapped), sheen and iridescence.
+    let json = r#"{"asset": {"version": "2.0"},
+        "materials": [{"extensions": {
+            "KHR_materials_specular": {"specularTexture": {"index": 0},
+                                       "specularColorTexture": {"index": 0}},
+            "KHR_materials_sheen": {"sheenColorFactor": [1, 1, 1]},
+            "KHR_materials_iridescence": {"iridescenceFactor": 1}}}],
+        "textures": [{"source": 0}], "images": [{"uri": "x.png"}]}"#;
+    let file = gltf::Gltf::from_slice(json.as_bytes()).expect("a glTF");
+    let raw = file.materials().next().expect("a material");
+    assert_eq!(
+        unmapped_gltf_fields(Some(&raw), &GltfMaterial::default()),
+        [
+            "KHR_materials_specular.specularTexture",
+            "KHR_materials_sheen",
+            "KHR_materials_iridescence"
+        ]
+    );
+}
+
+#[test]
+fn an_index_of_refraction_sets_the_dielectrics_reflectance() {
+    use bevy::gltf::GltfMaterial;
+    use bevy_phong::interop::gltf::{GltfMaterialMapping, dielectric_reflectance, phong_from_gltf};
+    // ((ior - 1) / (ior + 1))^2: 1.5 gives glTF's 0.04 exactly (the
+    // constant, so that no default material changes), 2 gives (1/3)^2 =
+    // 0.111111, 0 (KHR_materials_ior's infinite index) and infinity 1;
+    // an index below 1 (but 0), or NaN, reads as 1.5.
+    assert_eq!(dielectric_reflectance(1.5), 0.04);
+    assert_close(dielectric_reflectance(2.0), 1.0 / 9.0, 1e-7);
+    assert_eq!(dielectric_reflectance(0.0), 1.0);
+    assert_eq!(dielectric_reflectance(f32::INFINITY), 1.0);
+    assert_eq!(dielectric_reflectance(0.5), 0.04);
+    assert_eq!(dielectric_reflectance(f32::NAN), 0.04);
+    // A white dielectric of ior 2 and roughness 0.5: n = 2 / 0.5^4 - 2 = 30,
+    // K_S = F0 (n + 8) / 8 = 0.111111 x 4.75 = 0.527778.
+    let m = phong_from_gltf(
+        None,
+        &GltfMaterial {
+            ior: 2.0,
+            metallic: 0.0,
+            perceptual_roughness: 0.5,
+            ..default()
+        },
+        &GltfMaterialMapping::default(),
+        None,
+    );
+    assert_close(m.shininess, 30.0, 1e-4);
+    assert_close3(rgb(m.specular), Vec3::splat(0.527_778), 1e-5);
 }
 
 /// `assets/models/features/Features.gltf` (made for these tests by

@@ -305,6 +305,10 @@ fn a_map_that_fails_to_load_or_is_too_large_is_dropped_and_the_mesh_drawn() {
         .add(PhongMaterial {
             normal_map: Some(missing.clone()),
             emissive_texture: Some(huge.clone()),
+            metallic_roughness: Some(bevy_phong::PhongMetallicRoughness {
+                texture: missing.clone(),
+                ..default()
+            }),
             ..PhongMaterial::from(Color::srgb(0.8, 0.3, 0.2))
         });
     let mesh = world
@@ -337,6 +341,8 @@ fn a_map_that_fails_to_load_or_is_too_large_is_dropped_and_the_mesh_drawn() {
         .get(&material)
         .unwrap();
     assert!(m.normal_map.is_none() && m.emissive_texture.is_none());
+    // The metallic-roughness texture went with its parameters.
+    assert!(m.metallic_roughness.is_none());
     // The large image is still there, for whoever else uses it, kept off the
     // GPU.
     let image = world.resource::<Assets<Image>>().get(&huge).expect("kept");

@@ -164,6 +164,18 @@ fn a_bad_material_warns_once_per_change() {
         app.update();
         app.update();
         assert_eq!(warnings.count(), 2);
+        // A metallic-roughness factor that is not a number: one more.
+        app.world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .get_mut(&bad)
+            .unwrap()
+            .metallic_roughness = Some(bevy_phong::PhongMetallicRoughness {
+            roughness: f32::NAN,
+            ..default()
+        });
+        app.update();
+        app.update();
+        assert_eq!(warnings.count(), 3);
     });
 }
 
