@@ -10,6 +10,7 @@ use bevy::math::Vec3;
 use super::{
     Light, LightKind, Lighting, SpecularModel, SurfaceMaterial, SurfacePoint, Viewer, arrival,
     light_contribution, normalize_or, shade, shading_normal, specular_factor,
+    visibility::shadowed_lights,
 };
 
 /// One light's share of the equation at a point.
@@ -32,11 +33,15 @@ pub struct LightTerms {
     pub reflection: Vec3,
     /// `(V . R)^n` or `(N . H)^n` where `N . L > 0`, else 0.
     pub specular_factor: f32,
-    /// `K_A * ambient_i * attenuation * spot` (before the toggle).
+    /// `S`, the light's visibility at the point (`SPEC.md` §7): 1 where it
+    /// casts no shadow, the shadow toggle is off or no shadow is looked up.
+    pub visibility: f32,
+    /// `K_A * ambient_i * attenuation * spot` (before the toggle; `S` does
+    /// not scale it).
     pub ambient: Vec3,
-    /// `K_D (N.L) I_L * attenuation * spot`.
+    /// `S K_D (N.L) I_L * attenuation * spot`.
     pub diffuse: Vec3,
-    /// `K_S (V.R)^n I_L * attenuation * spot`.
+    /// `S K_S (V.R)^n I_L * attenuation * spot`.
     pub specular: Vec3,
 }
 
@@ -73,7 +78,7 @@ pub struct Explanation {
 }
 
 /// The equation at `point` seen from `eye`, term by term (`texel` multiplies
-/// `K_A` and `K_D`).
+/// `K_A` and `K_D`), with no shadow: every `S` is 1.
 pub fn explain(
     material: &SurfaceMaterial,
     lights: &[Light],
@@ -82,15 +87,44 @@ pub fn explain(
     eye: impl Into<Viewer>,
     texel: Vec3,
 ) -> Explanation {
+    explain_shadowed(material, lights, lighting, point, eye, texel, |_, _| 1.0)
+}
+
+/// [`explain`] where each shadow-casting light (with the shadow toggle on)
+/// has the visibility `visibility(i, light)` at the point: its `S` is shown,
+/// and scales its diffuse and specular terms, as in the colour
+/// ([`shadowed_lights`]), so that the terms add up to it.
+pub fn explain_shadowed(
+    material: &SurfaceMaterial,
+    lights: &[Light],
+    lighting: &Lighting,
+    point: &SurfacePoint,
+    eye: impl Into<Viewer>,
+    texel: Vec3,
+    mut visibility: impl FnMut(usize, &Light) -> f32,
+) -> Explanation {
     let eye: Viewer = eye.into();
     let v = eye.view_vector(point.position, point.normal);
     let n = shading_normal(point, v, lighting.two_sided);
     let toggles = &lighting.toggles;
     let (ka, kd) = (material.ambient * texel, material.diffuse * texel);
+    // Each light's S, and the lights with their direct terms scaled by it.
+    let mut seen = vec![1.0; lights.len()];
+    let mut shadowed = Vec::new();
+    shadowed_lights(
+        lights,
+        toggles,
+        |i, light| {
+            seen[i] = visibility(i, light);
+            seen[i]
+        },
+        &mut shadowed,
+    );
     let mut terms = Vec::new();
-    for light in lights
+    for (light, &s) in shadowed
         .iter()
-        .filter(|light| toggles.light_kind_enabled(light.kind))
+        .zip(&seen)
+        .filter(|(light, _)| toggles.light_kind_enabled(light.kind))
     {
         let c = light_contribution(
             light,
@@ -122,6 +156,7 @@ pub fn explain(
             n_dot_l,
             reflection,
             specular_factor,
+            visibility: s,
             ambient: ka * c.ambient,
             diffuse: kd * c.diffuse,
             specular: material.specular * c.specular,
@@ -141,7 +176,7 @@ pub fn explain(
         diffuse: on(toggles.diffuse, sum(|t| t.diffuse)),
         specular: on(toggles.specular, sum(|t| t.specular)),
         texel,
-        color: shade(material, lights, lighting, point, eye, texel),
+        color: shade(material, &shadowed, lighting, point, eye, texel),
         lights: terms,
     }
 }
@@ -173,7 +208,7 @@ impl fmt::Display for Explanation {
         for (i, t) in self.lights.iter().enumerate() {
             writeln!(
                 f,
-                "light {i} ({:?}): L = {}  d = {:.3}  att = {:.4}  spot = {:.4}  N.L = {:.4}  {r} = {}  ({dot})^{} = {:.4}",
+                "light {i} ({:?}): L = {}  d = {:.3}  att = {:.4}  spot = {:.4}  N.L = {:.4}  {r} = {}  ({dot})^{} = {:.4}  S = {:.3}",
                 t.kind,
                 Rgb(t.l),
                 t.distance,
@@ -183,10 +218,11 @@ impl fmt::Display for Explanation {
                 Rgb(t.reflection),
                 self.shininess,
                 t.specular_factor,
+                t.visibility,
             )?;
             writeln!(
                 f,
-                "    ambient {}  diffuse K_D (N.L) I_L = {}  specular K_S ({dot})^n I_L = {}",
+                "    ambient {}  diffuse S K_D (N.L) I_L = {}  specular S K_S ({dot})^n I_L = {}",
                 Rgb(t.ambient),
                 Rgb(t.diffuse),
                 Rgb(t.specular)
@@ -194,7 +230,7 @@ impl fmt::Display for Explanation {
         }
         writeln!(
             f,
-            "I = I_E + K_A I_AL + sum(ambient) + sum(K_D (N.L) I_L) + sum(K_S ({dot})^n I_L)"
+            "I = I_E + K_A I_AL + sum(ambient) + sum(S K_D (N.L) I_L) + sum(S K_S ({dot})^n I_L)"
         )?;
         write!(
             f,

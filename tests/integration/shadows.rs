@@ -829,6 +829,26 @@ mod gpu {
             text.contains("shadow ray to light 0: blocked by object 1 (red)"),
             "{text}"
         );
+        // The equation printed says S = 0 for the bulb (which faces the
+        // floor there: N.L > 0), its direct terms are 0, and the printed
+        // terms add up to the colour, the colour drawn (SPEC.md §7).
+        let equation = &trace.equations[0];
+        let bulb = &equation.lights[0];
+        assert_eq!(bulb.visibility, 0.0);
+        assert!(
+            bulb.n_dot_l > 0.0,
+            "the bulb faces the floor: {}",
+            bulb.n_dot_l
+        );
+        assert_eq!((bulb.diffuse, bulb.specular), (Vec3::ZERO, Vec3::ZERO));
+        assert!(text.contains("S = 0.000"), "{text}");
+        let sum = equation.emissive
+            + equation.global_ambient
+            + equation.ambient
+            + equation.diffuse
+            + equation.specular;
+        crate::assert_close3(sum.clamp(Vec3::ZERO, Vec3::ONE), equation.color, 1e-6);
+        crate::assert_close3(equation.color, trace.color, 1e-6);
         // A floor point in front of everything, near the camera: lit.
         let near = pixel_of(Vec3::new(0.0, 0.0, 2.5));
         let trace = trace_pixel(world, camera, (WIDTH, HEIGHT), near)
@@ -840,5 +860,6 @@ mod gpu {
                 .contains("shadow ray to light 0: lit (S = 1)"),
             "{trace}"
         );
+        assert_eq!(trace.equations[0].lights[0].visibility, 1.0);
     }
 }

@@ -47,7 +47,7 @@ use bevy_phong::reference::{
     Texels, Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
     debug::{DebugView, debug_color},
-    explain::{Explanation, Rgb, explain},
+    explain::{Explanation, Rgb, explain_shadowed},
     fog::{Fog, apply_fog},
     metallic_roughness::MetallicRoughness,
     output_byte, shade_mapped, shade_terms,
@@ -1208,6 +1208,37 @@ fn has_maps(m: &RasterMaterial) -> bool {
         || m.occlusion_texture.is_some()
 }
 
+/// The vertex colour at a fragment of `tri`: the first vertex's in flat
+/// shading, else interpolated as the shading values are (white where the
+/// object's vertex colours are not used).
+fn fragment_vertex_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Vec4 {
+    let object = &scene.objects[tri.object];
+    if !scene.colored(object) {
+        Vec4::ONE
+    } else if object.material.shading == ShadingMode::Flat {
+        tri.flat_vertex_color
+    } else {
+        Vec4::from_array([0, 1, 2, 3].map(|i| f.shading_value(tri.layout, COLOR_VARYINGS + i)))
+    }
+}
+
+/// The material of a fragment of `tri`: with a metallic-roughness
+/// material's reflectivities at its texel (the diffuse texel and the vertex
+/// colour in a metal's F0), as the per-pixel modes and the vertex-lit
+/// modes' shadow slots take them; the object's material otherwise.
+fn fragment_material(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> RasterMaterial {
+    let object = &scene.objects[tri.object];
+    let m = &object.material;
+    let mesh = &scene.meshes[object.mesh];
+    let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
+    let diffuse = match (m.texture, &mesh.uvs) {
+        (Some(t), Some(_)) => scene.textures[t].sample4(uv).xyz(),
+        _ => Vec3::ONE,
+    };
+    let base_texel = diffuse * fragment_vertex_color(scene, tri, f).xyz();
+    scene.at_texel(m, mesh, uv, base_texel)
+}
+
 /// The colour of a fragment of `tri`, before the output encoding, and its
 /// alpha; `None` where alpha masking discards it.
 fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Option<(Vec3, f32)> {
@@ -1229,15 +1260,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     };
     // As the equation uses them: in display space, sRGB-encoded.
     let working = |texel: Vec3| scene.working(texel);
-    // The vertex colour: the first vertex's in flat shading, else
-    // interpolated as the shading values are.
-    let vertex_color = if !scene.colored(object) {
-        Vec4::ONE
-    } else if m.shading == ShadingMode::Flat {
-        tri.flat_vertex_color
-    } else {
-        Vec4::from_array([0, 1, 2, 3].map(|i| f.shading_value(tri.layout, COLOR_VARYINGS + i)))
-    };
+    let vertex_color = fragment_vertex_color(scene, tri, f);
     let diffuse = sample(m.texture);
     let alpha = m.alpha * diffuse.map_or(1.0, |d| d.w) * vertex_color.w;
     if m.alpha_cutoff.is_some_and(|cutoff| alpha < cutoff) {
@@ -1259,11 +1282,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             bevy_phong::reference::occlusion_factor(t.x, m.occlusion_strength)
         }),
     };
-    // A metallic-roughness material's reflectivities at this pixel's texel
-    // (the diffuse texel and the vertex colour in a metal's F0), as the
-    // per-pixel modes and the vertex-lit modes' shadow slots take them.
-    let base_texel = diffuse.map_or(Vec3::ONE, |d| d.xyz()) * vertex_color.xyz();
-    let here = scene.at_texel(m, mesh, uv, base_texel);
+    let here = fragment_material(scene, tri, f);
     let front = tri.front_facing;
     // Where shadow rays start: this pixel's point, off its face.
     let position = f.vec3_perspective(POSITION);
@@ -1519,7 +1538,11 @@ pub struct PixelTrace {
     /// `(xp - x4) / (x5 - x4)`.
     pub along: f32,
     /// The equation at the pixel (Phong), at the first vertex (flat), or at
-    /// each vertex (Gouraud).
+    /// each vertex (Gouraud); in Phong and flat shading with each
+    /// shadow-casting light's `S` at the pixel, which scales its direct
+    /// terms there, so that the terms add up to the colour (a Gouraud
+    /// vertex sees no shadow: `S` is looked up per pixel for the shadow
+    /// slots).
     pub equations: Vec<Explanation>,
     /// Each shadow-casting light (its index in [`RasterScene::lights`])
     /// and whether it reaches the pixel's point, by a shadow ray: what
@@ -1585,26 +1608,35 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
             f.shading(layout, 0),
         )
     });
-    let explain_at = |position: Vec3, normal: Vec3| {
+    // The pixel's material (a metallic-roughness one at its texel), and
+    // where its shadow rays start (the per-pixel modes look S up there; a
+    // Gouraud vertex sees no shadow).
+    let here = fragment_material(scene, tri, &f);
+    let site = scene
+        .shadows_on(object)
+        .then_some((f.vec3_perspective(POSITION), tri.face_normal));
+    let explain_at = |position: Vec3, normal: Vec3, site: Option<(Vec3, Vec3)>| {
         let point = SurfacePoint {
             position,
             normal,
             front_facing: tri.front_facing,
         };
-        explain(
-            &m.material,
+        explain_shadowed(
+            &here.material,
             &scene.lights,
             &scene.lighting,
             &point,
             viewer,
             Vec3::ONE,
+            |_, light| site.map_or(1.0, |(p, n)| scene.visibility(light, p, n)),
         )
     };
     let equations = match m.shading {
-        ShadingMode::Flat => vec![explain_at(tri.flat_position, tri.face_normal)],
+        ShadingMode::Flat => vec![explain_at(tri.flat_position, tri.face_normal, site)],
         ShadingMode::Phong => vec![explain_at(
             f.vec3_perspective(POSITION),
             f.shading(layout, 0),
+            site,
         )],
         ShadingMode::Gouraud => (0..3)
             .map(|k| {
@@ -1624,7 +1656,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
                             * n)
                             .normalize_or_zero()
                     });
-                explain_at(position, normal)
+                explain_at(position, normal, None)
             })
             .collect(),
     };
