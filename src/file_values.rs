@@ -86,6 +86,11 @@ pub(crate) mod degrees {
 }
 
 /// Whether `v` is 1 (a default not written).
+/// Whether a value is its type's default (not written).
+pub(crate) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
+}
+
 pub(crate) fn is_one(v: &f32) -> bool {
     *v == 1.0
 }

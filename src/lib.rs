@@ -82,7 +82,7 @@ pub use material::{
 pub use palette::{ColorIndexPalette, GREY_RAMP_LEN, PALETTE_CAPACITY, SCENE_RAMP_STEPS};
 // The model's modes are the equation's (`reference`), named here for apps.
 pub use reference::{
-    PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, debug::DebugView,
+    PhongInterpolation, ShadingMode, SpecularModel, VertexColorMode, ViewerModel, debug::DebugView,
 };
 pub use render::gather::PhongGatheredLights;
 pub use schedule::PhongSystems;

@@ -103,9 +103,11 @@ pub fn inner_angle_for_exponent(exponent: f32, outer: f32) -> f32 {
 pub fn bevy_spot_light(light: &PhongSpotLight, exposure: f32) -> SpotLight {
     let (color, i0) = diffuse_and_intensity(light.color, light.diffuse_color, light.intensity);
     let mut s = Sanitizer::new();
-    // Bevy's spot needs `outer_angle < π/2` (it clamps, with a warning).
+    // Bevy's spot needs `outer_angle < π/2` (it clamps, with a warning); a
+    // spot of 180° is a point light ([`swap_to_standard`] spawns one).
     let outer = s
         .spot_cos_cutoff("cutoff_angle", light.cutoff_angle)
+        .max(0.0)
         .acos()
         .min(core::f32::consts::FRAC_PI_2 - 1e-4);
     let exponent = s.non_negative("exponent", light.exponent, DEFAULT_SPOT_EXPONENT);
@@ -269,7 +271,12 @@ pub fn swap_to_standard(world: &mut World, camera: Entity) {
         .collect();
     for (entity, light) in spots {
         let at = placed(world, entity);
-        world.spawn((bevy_spot_light(&light, exposure), at));
+        if crate::reference::is_not_a_spot(light.cutoff_angle) {
+            // 180°: light in every direction, as Bevy's point light.
+            world.spawn((bevy_point_light(&light.as_point_light(), exposure), at));
+        } else {
+            world.spawn((bevy_spot_light(&light, exposure), at));
+        }
     }
     let suns: Vec<(Entity, PhongDirectionalLight)> = world
         .query::<(Entity, &PhongDirectionalLight)>()

@@ -44,8 +44,10 @@ pub struct PhongSpotLight {
     pub range_falloff: RangeFalloff,
     /// Spot exponent `e` (`GL_SPOT_EXPONENT`), `>= 0`. Default 1.
     pub exponent: f32,
-    /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`.
-    /// Default `π/2` (90°).
+    /// Cut-off half-angle in radians (`GL_SPOT_CUTOFF`), in `(0, π/2]`, or
+    /// π (180°: OpenGL's "not a spot", light in every direction and the
+    /// exponent ignored, as a point light lights; its shadows from a cube
+    /// map). Another angle is π/2, with a warning. Default `π/2` (90°).
     #[serde(rename = "cutoff_degrees", with = "crate::file_values::degrees")]
     pub cutoff_angle: f32,
     /// OpenGL-style per-light ambient colour, multiplied by `K_A`,
@@ -94,6 +96,25 @@ impl Default for PhongSpotLight {
 }
 
 impl PhongSpotLight {
+    /// The point light that lights as this spot does where its cut-off is
+    /// 180° (OpenGL's "not a spot"): the same colours, intensity,
+    /// attenuation, range, shadows and biases.
+    pub fn as_point_light(&self) -> super::PhongPointLight {
+        super::PhongPointLight {
+            color: self.color,
+            intensity: self.intensity,
+            attenuation: self.attenuation,
+            range: self.range,
+            range_falloff: self.range_falloff,
+            ambient_color: self.ambient_color,
+            diffuse_color: self.diffuse_color,
+            specular_color: self.specular_color,
+            shadows: self.shadows,
+            shadow_depth_bias: self.shadow_depth_bias,
+            shadow_normal_bias: self.shadow_normal_bias,
+        }
+    }
+
     /// The sanitized light at `transform`, as the reference and the GPU use it.
     pub fn to_reference(
         &self,
@@ -120,7 +141,12 @@ impl PhongSpotLight {
                 diffuse,
                 specular,
                 attenuation: s.attenuation(a.constant, a.linear, a.quadratic),
-                spot_exponent: s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT),
+                // OpenGL ignores the exponent of a spot that is not one.
+                spot_exponent: if reference::is_not_a_spot(self.cutoff_angle) {
+                    0.0
+                } else {
+                    s.non_negative("exponent", self.exponent, DEFAULT_SPOT_EXPONENT)
+                },
                 spot_cos_cutoff: s.spot_cos_cutoff("cutoff_angle", self.cutoff_angle),
                 range: s.range("range", self.range),
                 smooth_range: self.range_falloff == RangeFalloff::Smooth,

@@ -33,7 +33,10 @@ use bevy::{
 
 use super::PhongMaterial;
 use crate::{
-    reference::{PhongInterpolation, ShadingMode, SpecularModel, ViewerModel, debug::DebugView},
+    reference::{
+        PhongInterpolation, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
+        debug::DebugView,
+    },
     render::gather::PhongGatheredLights,
     settings::PhongGlobalLighting,
     shading::{ColorMode, PhongShading, PinnedShading},
@@ -190,6 +193,11 @@ pub struct PhongMaterialKey {
     /// (`PHONG_VERTEX_COLORS`, see [`mesh_shader_defs`](Self::mesh_shader_defs));
     /// `false` with [`PhongMaterial::ignore_vertex_colors`].
     pub vertex_colors: bool,
+    /// What the vertex colours do ([`PhongMaterial::vertex_color_mode`]):
+    /// multiply, or replace a colour (`PHONG_VERTEX_COLOR_REPLACES` and
+    /// `PHONG_VERTEX_COLOR_EMISSION`, `_AMBIENT`, `_DIFFUSE`, `_SPECULAR`,
+    /// with `PHONG_VERTEX_COLORS`).
+    pub vertex_color_mode: VertexColorMode,
     /// The scene-wide settings the material keeps its own value of.
     pub pinned: PinnedShading,
     /// The scene's settings, as the render world resolved them.
@@ -408,6 +416,38 @@ impl PhongMaterialKey {
             && self.debug_view() == DebugView::Off
         {
             defs.push("PHONG_VERTEX_COLORS".into());
+            let mode = self.vertex_color_mode;
+            if mode.replaces() {
+                defs.push("PHONG_VERTEX_COLOR_REPLACES".into());
+            }
+            for (on, def) in [
+                (
+                    mode == VertexColorMode::Emission,
+                    "PHONG_VERTEX_COLOR_EMISSION",
+                ),
+                (
+                    matches!(
+                        mode,
+                        VertexColorMode::Ambient | VertexColorMode::AmbientAndDiffuse
+                    ),
+                    "PHONG_VERTEX_COLOR_AMBIENT",
+                ),
+                (
+                    matches!(
+                        mode,
+                        VertexColorMode::Diffuse | VertexColorMode::AmbientAndDiffuse
+                    ),
+                    "PHONG_VERTEX_COLOR_DIFFUSE",
+                ),
+                (
+                    mode == VertexColorMode::Specular,
+                    "PHONG_VERTEX_COLOR_SPECULAR",
+                ),
+            ] {
+                if on {
+                    defs.push(def.into());
+                }
+            }
         }
         if self.occlusion_textured && self.occlusion_uv_b && mesh_has_both_uv_sets {
             defs.push("PHONG_OCCLUSION_UV_B".into());

@@ -36,7 +36,10 @@ use bevy::{
 };
 
 use crate::{
-    reference::{self, ShadingMode, SpecularModel, color_index::ColorIndices, sanitize::Sanitizer},
+    reference::{
+        self, ShadingMode, SpecularModel, VertexColorMode, color_index::ColorIndices,
+        sanitize::Sanitizer,
+    },
     render::{
         GpuPhongMaterial, PHONG_LIGHT_GRID_BUFFER, PHONG_LIGHTS_BUFFER, PHONG_PALETTE_BUFFER,
     },
@@ -208,6 +211,14 @@ pub struct PhongMaterial {
     /// Colour-index mode and the debug views do not use them.
     #[serde(skip_serializing_if = "core::ops::Not::not")]
     pub ignore_vertex_colors: bool,
+    /// What the mesh's vertex colours do: multiply `K_A`, `K_D` and the
+    /// alpha (`Multiply`, the default: glTF's `COLOR_0`), or replace `I_E`,
+    /// `K_A`, `K_D`, `K_S` or `K_A` and `K_D` (OpenGL's `glColorMaterial`;
+    /// the diffuse modes take the vertex's alpha for the material's, the
+    /// others leave it out). [`ignore_vertex_colors`](Self::ignore_vertex_colors)
+    /// leaves the colours out whatever the mode.
+    #[serde(skip_serializing_if = "crate::file_values::is_default")]
+    pub vertex_color_mode: VertexColorMode,
     /// What every map's UVs go through (`(u, v) -> uv_transform (u, v)`):
     /// glTF's `KHR_texture_transform`, Bevy's
     /// `StandardMaterial::uv_transform`. Default the identity. One that is
@@ -246,6 +257,7 @@ impl Default for PhongMaterial {
             shading: ShadingMode::Phong,
             flat_vertex_normals: false,
             ignore_vertex_colors: false,
+            vertex_color_mode: VertexColorMode::Multiply,
             uv_transform: Affine2::IDENTITY,
             pinned: PinnedShading::default(),
         }
@@ -361,6 +373,7 @@ impl PhongMaterial {
             own_shading: self.shading,
             flat_vertex_normals: self.flat_vertex_normals,
             vertex_colors: !self.ignore_vertex_colors,
+            vertex_color_mode: self.vertex_color_mode,
             pinned: self.pinned,
             scene: PhongSceneKey::default(),
         }

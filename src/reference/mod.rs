@@ -30,6 +30,7 @@
 //! inspector, scene files) uses them as they are instead of copies.
 
 pub mod color_index;
+mod color_material;
 pub mod debug;
 pub mod explain;
 pub mod fog;
@@ -39,6 +40,7 @@ pub mod sanitize;
 pub mod texture;
 pub mod visibility;
 
+pub use color_material::VertexColorMode;
 pub use modes::{PhongInterpolation, ShadingMode};
 
 use bevy::color::Srgba;
@@ -421,6 +423,18 @@ pub fn range_window(distance: f32, range: f32) -> f32 {
     let x2 = x * x;
     let w = (1.0 - x2 * x2).max(0.0);
     w * w
+}
+
+/// The cosine cut-off of a spot light of cut-off 180° (OpenGL's "not a
+/// spot", `GL_SPOT_CUTOFF` 180): below every cosine, so the light reaches
+/// every direction; its exponent is taken as 0 (OpenGL ignores it there), so
+/// its spot factor is 1 everywhere.
+pub const NOT_A_SPOT_COS_CUTOFF: f32 = -2.0;
+
+/// Whether a spot cut-off angle (radians) is 180°, OpenGL's "not a spot":
+/// within 1e-5 of π (180 degrees in radians, as `f32` rounds it).
+pub fn is_not_a_spot(cutoff_angle: f32) -> bool {
+    (cutoff_angle - core::f32::consts::PI).abs() <= 1e-5
 }
 
 /// The spot factor `(D . L')^e` for the unit direction `to_point` from the

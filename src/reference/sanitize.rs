@@ -106,14 +106,20 @@ impl Sanitizer {
         }
     }
 
-    /// The cosine of a spot cut-off angle in radians, which must lie in `(0, π/2]`.
+    /// The cosine of a spot cut-off angle in radians, which must lie in
+    /// `(0, π/2]` or be π (180°, OpenGL's "not a spot": within 1e-5 rad, so
+    /// that 180 degrees converted to radians counts): then
+    /// [`NOT_A_SPOT_COS_CUTOFF`](crate::reference::NOT_A_SPOT_COS_CUTOFF),
+    /// below every cosine.
     pub fn spot_cos_cutoff(&mut self, field: &str, angle: f32) -> f32 {
-        if angle > 0.0 && angle < core::f32::consts::FRAC_PI_2 {
+        if crate::reference::is_not_a_spot(angle) {
+            crate::reference::NOT_A_SPOT_COS_CUTOFF
+        } else if angle > 0.0 && angle < core::f32::consts::FRAC_PI_2 {
             angle.cos()
         } else {
             if angle != core::f32::consts::FRAC_PI_2 {
                 self.problems.push(format!(
-                    "`{field}` is {angle} rad, outside (0, π/2]; using π/2 (90°)"
+                    "`{field}` is {angle} rad, neither in (0, π/2] nor π (180°); using π/2 (90°)"
                 ));
             }
             // Exactly 0: `cos(π/2)` in f32 is -4.4e-8, which would let the cone

@@ -176,7 +176,8 @@ impl SceneCamera {
 /// serde fields: `ambient`, `diffuse`, `specular`, `shininess`, `emissive`
 /// as sRGB triples and numbers, `specular_model`, `double_sided`,
 /// `shading`, `occlusion_strength`, `occlusion_channel`, `flat_vertex_normals`,
-/// `ignore_vertex_colors`, `uv_transform`, `pinned`; each default the
+/// `ignore_vertex_colors`, `vertex_color_mode`, `uv_transform`, `pinned`,
+/// `metallic_roughness`; each default the
 /// material's) beside the file's own fields below, in one struct:
 /// `(diffuse: (1, 0, 0), texture: Some("wood.png"), alpha_cutoff: Some(0.5))`.
 #[derive(Debug, Clone, PartialEq)]

@@ -466,6 +466,20 @@ fn cases() -> Vec<Case> {
         Vec3::new(0.0, 6.0, -8.0),
     )];
     cases.push(c);
+    // OpenGL's spot of 180 degrees: light in every direction, its exponent
+    // ignored, though it points away from the floor.
+    let mut c = case("spot of 180 degrees pointing up (not a spot)");
+    c.lights = vec![(
+        LightSpec::Spot(PhongSpotLight {
+            intensity: 1.5,
+            attenuation: Attenuation::new(1.0, 0.1, 0.05),
+            exponent: 10.0,
+            cutoff_angle: 180f32.to_radians(),
+            ..default()
+        }),
+        Transform::from_xyz(0.3, 1.5, -0.8).looking_to(Vec3::Y, Vec3::X),
+    )];
+    cases.push(c);
     let mut c = case("spot alone, across the cone edge");
     c.lights = vec![desk_lamp()];
     cases.push(c);

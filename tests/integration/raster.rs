@@ -336,6 +336,7 @@ mod walk {
                     vertex_colors: true,
                     uv_transform: bevy::math::Affine2::IDENTITY,
                     metallic_roughness: None,
+                    vertex_color_mode: bevy_phong::VertexColorMode::Multiply,
                 },
                 receive_shadows: true,
                 sort_center: Vec3::ZERO,

@@ -227,6 +227,61 @@ fn spot_light_gives_nothing_behind_or_beside_it() {
 }
 
 #[test]
+fn a_spot_of_180_degrees_lights_every_way_as_a_point_light() {
+    use bevy::prelude::{GlobalTransform, Transform};
+    use bevy_phong::{PhongColorSpace, PhongSpotLight, reference::sanitize::Sanitizer};
+    // OpenGL's GL_SPOT_CUTOFF 180: not a spot. 180 degrees in radians as f32
+    // rounds it is accepted without a warning, the exponent ignored.
+    let mut s = Sanitizer::new();
+    assert_eq!(
+        s.spot_cos_cutoff("c", 180f32.to_radians()),
+        NOT_A_SPOT_COS_CUTOFF
+    );
+    assert_eq!(
+        s.spot_cos_cutoff("c", core::f32::consts::PI),
+        NOT_A_SPOT_COS_CUTOFF
+    );
+    assert!(s.is_clean(), "{:?}", s.problems());
+    // Between 90 and 180 degrees: 90, with a warning.
+    assert_eq!(s.spot_cos_cutoff("c", 120f32.to_radians()), 0.0);
+    assert_eq!(s.problems().len(), 1);
+    // A spot pointing up, 2 above a floor point, kc = 1, kq = 0.25: with a
+    // cut-off of 180 degrees the point below it (D.L' = -1) is lit as by a
+    // point light: N.L = 1, 1 / (1 + 0.25 * 4) = 0.5 (the exponent 10 would
+    // give 0 inside any cone).
+    let spot = PhongSpotLight {
+        attenuation: bevy_phong::Attenuation::new(1.0, 0.0, 0.25),
+        exponent: 10.0,
+        cutoff_angle: 180f32.to_radians(),
+        ..Default::default()
+    };
+    let at = GlobalTransform::from(Transform::from_xyz(0.0, 2.0, 0.0).looking_to(Vec3::Y, Vec3::X));
+    let mut s = Sanitizer::new();
+    let light = spot
+        .to_reference(&at, PhongColorSpace::Linear, &mut s)
+        .expect("a light");
+    assert!(s.is_clean(), "{:?}", s.problems());
+    assert_eq!(
+        (light.spot_exponent, light.spot_cos_cutoff),
+        (0.0, NOT_A_SPOT_COS_CUTOFF)
+    );
+    let below = up_facing_origin();
+    assert_close3(
+        diffuse_only(&white_material(), light, &below),
+        Vec3::splat(0.5),
+        EPS,
+    );
+    let point = spot
+        .as_point_light()
+        .to_reference(&at, PhongColorSpace::Linear, &mut s)
+        .expect("a light");
+    assert_eq!(
+        diffuse_only(&white_material(), light, &below),
+        diffuse_only(&white_material(), point, &below)
+    );
+}
+
+#[test]
 fn spot_light_attenuation() {
     // Straight below at d = 2: D.L' = 1; denominator 1 + 0.5*2 = 2; N.L = 1: 0.5.
     let mut light = spot(Vec3::new(0.0, 2.0, 0.0), Vec3::NEG_Y, 3.0, 20.0);

@@ -1199,6 +1199,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         shading: ShadingMode::Flat,
         flat_vertex_normals: true,
         ignore_vertex_colors: true,
+        vertex_color_mode: bevy_phong::VertexColorMode::AmbientAndDiffuse,
         uv_transform: bevy::math::Affine2::from_cols_array(&[0.5, 0.25, -0.25, 2.0, 0.125, -1.5]),
         pinned: PinnedShading {
             viewer: Some(ViewerModel::Infinite),

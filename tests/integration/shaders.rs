@@ -32,7 +32,7 @@ use bevy::{
 use bevy_phong::{
     ColorMode, DebugView, PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH, PhongBlend,
     PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin, PhongSceneKey, PhongShading,
-    PinnedShading, ShadingMode, SpecularModel, ViewerModel,
+    PinnedShading, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
         self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
@@ -495,6 +495,30 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                             });
                         }
                     }
+                }
+            }
+        }
+    }
+    // OpenGL's colour material: each mode that replaces a colour, in each
+    // shading mode, with no map and with every map, with and without
+    // shadows (double-sided Blinn: the vertex-coloured mesh's variant below).
+    for mode in VertexColorMode::ALL.into_iter().filter(|m| m.replaces()) {
+        for all_maps in [false, true] {
+            for shading in ShadingMode::ALL {
+                for shadows in [false, true] {
+                    keys.push(PhongMaterialKey {
+                        specular_model: SpecularModel::Blinn,
+                        double_sided: true,
+                        own_shading: shading,
+                        vertex_color_mode: mode,
+                        scene: scene(
+                            PhongInterpolation::ScreenLinear,
+                            ColorMode::Rgba,
+                            DebugView::Off,
+                        )
+                        .with_shadows(shadows),
+                        ..key_with_maps(all_maps)
+                    });
                 }
             }
         }

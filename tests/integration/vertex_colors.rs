@@ -4,7 +4,9 @@
 //! colour `c` is the material with `K_A c` and `K_D c`).
 
 use bevy::prelude::*;
-use bevy_phong::{PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, scene::PhongScene};
+use bevy_phong::{
+    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, VertexColorMode, scene::PhongScene,
+};
 use bevy_phong_scanline::headless::Frame;
 
 use crate::common::{assert_gpu_matches_cpu, render_both};
@@ -157,6 +159,119 @@ fn a_uniform_vertex_colour_draws_what_the_material_times_it_draws() {
         }
         for (entity, mesh) in meshes_before {
             r.world_mut().entity_mut(entity).insert(mesh);
+        }
+    }
+}
+
+/// Sets every material's colour-material mode to `mode`.
+fn every_material_takes(world: &mut World, mode: VertexColorMode) {
+    for (_, m) in world.resource_mut::<Assets<PhongMaterial>>().iter_mut() {
+        m.vertex_color_mode = mode;
+    }
+}
+
+#[test]
+fn opengl_colour_material_agrees_on_the_gpu_and_the_cpu_in_every_mode() {
+    // glColorMaterial: the varying colours of the first test become each of
+    // the material's colours in turn, in each shading mode.
+    let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+        return;
+    };
+    let scene = room(PhongColorSpace::Linear);
+    let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+    color_every_mesh(r.world_mut(), |p| {
+        [
+            0.55 + 0.45 * (3.0 * p.x).sin(),
+            0.55 + 0.45 * (2.0 * p.y + 1.0).sin(),
+            0.55 + 0.45 * (5.0 * p.z + 2.0).sin(),
+            1.0,
+        ]
+    });
+    for mode in VertexColorMode::ALL.into_iter().filter(|m| m.replaces()) {
+        every_material_takes(r.world_mut(), mode);
+        for shading in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+            r.world_mut().resource_mut::<PhongShading>().override_mode = Some(shading);
+            let (gpu, cpu) = render_both(&mut r, camera, WIDTH, HEIGHT);
+            assert_gpu_matches_cpu(
+                &gpu,
+                &cpu,
+                "vertex_colors",
+                &format!("{mode:?}_{shading:?}"),
+            );
+        }
+    }
+}
+
+#[test]
+fn a_uniform_colour_material_draws_the_material_of_that_colour() {
+    // A second method: c = (0.6, 0.3, 0.9) on every vertex in each mode that
+    // replaces a colour, against no vertex colours and every material with
+    // that colour set to c (emission, ambient, diffuse, specular, or ambient
+    // and diffuse), in Gouraud and Phong shading.
+    let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+        return;
+    };
+    let c = Vec3::new(0.6, 0.3, 0.9);
+    let colour = Color::linear_rgb(c.x, c.y, c.z);
+    let scene = room(PhongColorSpace::Linear);
+    crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+    let originals: Vec<(AssetId<PhongMaterial>, PhongMaterial)> = r
+        .world()
+        .resource::<Assets<PhongMaterial>>()
+        .iter()
+        .map(|(id, m)| (id, m.clone()))
+        .collect();
+    let meshes_before: Vec<(Entity, Mesh3d)> = r
+        .world_mut()
+        .query::<(Entity, &Mesh3d)>()
+        .iter(r.world())
+        .map(|(e, m)| (e, m.clone()))
+        .collect();
+    for mode in VertexColorMode::ALL.into_iter().filter(|m| m.replaces()) {
+        for shading in [ShadingMode::Gouraud, ShadingMode::Phong] {
+            r.world_mut().resource_mut::<PhongShading>().override_mode = Some(shading);
+            // The materials with their colour set to c, no vertex colours.
+            for (_, m) in r
+                .world_mut()
+                .resource_mut::<Assets<PhongMaterial>>()
+                .iter_mut()
+            {
+                match mode {
+                    VertexColorMode::Emission => m.emissive = colour,
+                    VertexColorMode::Ambient => m.ambient = colour,
+                    VertexColorMode::Diffuse => m.diffuse = colour.with_alpha(m.diffuse.alpha()),
+                    VertexColorMode::Specular => m.specular = colour,
+                    VertexColorMode::AmbientAndDiffuse => {
+                        m.ambient = colour;
+                        m.diffuse = colour.with_alpha(m.diffuse.alpha());
+                    }
+                    VertexColorMode::Multiply => unreachable!(),
+                }
+            }
+            let by_material = r.render().expect("a frame");
+            // The materials back, taking the vertex colour c for that colour.
+            let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
+            for (id, m) in &originals {
+                *materials.get_mut(*id).unwrap() = PhongMaterial {
+                    vertex_color_mode: mode,
+                    ..m.clone()
+                };
+            }
+            color_every_mesh(r.world_mut(), |_| [c.x, c.y, c.z, 1.0]);
+            let by_vertex = r.render().expect("a frame");
+            save(&by_material, &format!("{mode:?}_{shading:?}_by_material"));
+            save(&by_vertex, &format!("{mode:?}_{shading:?}_by_vertex"));
+            let same = by_vertex.compare(&by_material);
+            println!("colour material {mode:?}, {shading:?}: {same}");
+            assert!(same.within_one >= 0.999, "{mode:?}, {shading:?}: {same}");
+            // The room as it was.
+            let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
+            for (id, m) in &originals {
+                *materials.get_mut(*id).unwrap() = m.clone();
+            }
+            for (entity, mesh) in &meshes_before {
+                r.world_mut().entity_mut(*entity).insert(mesh.clone());
+            }
         }
     }
 }

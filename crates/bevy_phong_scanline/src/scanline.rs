@@ -44,7 +44,7 @@ use bevy::math::{Affine2, Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use bevy_phong::reference::{
     Light, Lighting, PhongInterpolation, ShadedTerms, ShadingMode, SurfaceMaterial, SurfacePoint,
-    Texels, Viewer, ViewerModel,
+    Texels, VertexColorMode, Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
     debug::{DebugView, debug_color},
     explain::{Explanation, Rgb, explain_shadowed},
@@ -155,9 +155,12 @@ pub struct RasterMaterial {
     /// The interpolation this material pins; `None`: the scene's
     /// ([`RasterScene::interpolation`]).
     pub interpolation: Option<PhongInterpolation>,
-    /// The mesh's vertex colours multiply `K_A` and `K_D` where it has them
-    /// (RGBA mode, the picture); `false`: they are ignored.
+    /// The mesh's vertex colours are used where it has them (RGBA mode, the
+    /// picture); `false`: they are ignored.
     pub vertex_colors: bool,
+    /// What they do: multiply `K_A`, `K_D` and the alpha, or replace one of
+    /// the material's colours (OpenGL's colour material).
+    pub vertex_color_mode: VertexColorMode,
     /// What every map's UVs go through (applied at the vertices: an affine
     /// map commutes with the interpolation).
     pub uv_transform: Affine2,
@@ -701,6 +704,8 @@ struct Gouraud<'a> {
     scene: &'a RasterScene,
     m: &'a RasterMaterial,
     mesh: usize,
+    /// Whether the object's vertex colours are used.
+    colored: bool,
     slots: Vec<usize>,
     base_lights: Vec<Light>,
     viewer: Viewer,
@@ -719,6 +724,7 @@ impl<'a> Gouraud<'a> {
             scene,
             m,
             mesh: object.mesh,
+            colored: scene.colored(object),
             slots,
             base_lights,
             viewer,
@@ -781,16 +787,22 @@ impl<'a> Gouraud<'a> {
     /// texture's there and the vertex colour in a metal's `F0`.
     fn varyings(&self, position: Vec3, normal: Vec3, color: Vec4, uv: Vec2) -> Vec<f32> {
         let mesh = &self.scene.meshes[self.mesh];
+        let mode = self.m.vertex_color_mode;
+        let multiplier = mode.tint(color.xyz());
         let base_texel = match (self.m.texture, &mesh.uvs) {
             (Some(t), Some(_)) if self.m.metallic_roughness.is_some() => {
-                self.scene.textures[t].sample4(uv).xyz() * color.xyz()
+                self.scene.textures[t].sample4(uv).xyz() * multiplier
             }
-            _ => color.xyz(),
+            _ => multiplier,
         };
-        let material = self.scene.at_texel(self.m, mesh, uv, base_texel).material;
+        let mut material = self.scene.at_texel(self.m, mesh, uv, base_texel).material;
+        // OpenGL's colour material: the vertex colour one of the colours.
+        if self.colored {
+            material = mode.apply(&material, self.scene.working(color.xyz()));
+        }
         let material = &material;
         // The back face only differs with two-sided lighting.
-        let tint = self.scene.working(color.xyz());
+        let tint = self.scene.working(multiplier);
         let tinted = |mut t: ShadedTerms| {
             t.ambient_diffuse *= tint;
             t.ambient *= tint;
@@ -973,8 +985,17 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                         normal: face_normal,
                         front_facing,
                     };
-                    let tint = scene.working(flat_vertex_color.xyz());
-                    scene.lit_color(m, &point, Texels::diffuse(tint), None)
+                    let color = flat_vertex_color.xyz();
+                    let tint = scene.working(m.vertex_color_mode.tint(color));
+                    let lit = RasterMaterial {
+                        material: if scene.colored(object) {
+                            m.vertex_color_mode.apply(&m.material, scene.working(color))
+                        } else {
+                            m.material
+                        },
+                        ..*m
+                    };
+                    scene.lit_color(&lit, &point, Texels::diffuse(tint), None)
                 });
                 let top = tri.iter().map(|v| v.screen.y).fold(f32::MAX, f32::min);
                 let bottom = tri.iter().map(|v| v.screen.y).fold(f32::MIN, f32::max);
@@ -1224,8 +1245,9 @@ fn fragment_vertex_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment
 
 /// The material of a fragment of `tri`: with a metallic-roughness
 /// material's reflectivities at its texel (the diffuse texel and the vertex
-/// colour in a metal's F0), as the per-pixel modes and the vertex-lit
-/// modes' shadow slots take them; the object's material otherwise.
+/// colour in a metal's F0) and the vertex colour where its colour-material
+/// mode puts it, as the per-pixel modes and the vertex-lit modes' shadow
+/// slots take them.
 fn fragment_material(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> RasterMaterial {
     let object = &scene.objects[tri.object];
     let m = &object.material;
@@ -1235,8 +1257,16 @@ fn fragment_material(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) ->
         (Some(t), Some(_)) => scene.textures[t].sample4(uv).xyz(),
         _ => Vec3::ONE,
     };
-    let base_texel = diffuse * fragment_vertex_color(scene, tri, f).xyz();
-    scene.at_texel(m, mesh, uv, base_texel)
+    let color = fragment_vertex_color(scene, tri, f).xyz();
+    let base_texel = diffuse * m.vertex_color_mode.tint(color);
+    let mut here = scene.at_texel(m, mesh, uv, base_texel);
+    // OpenGL's colour material: the vertex colour one of the colours.
+    if scene.colored(object) {
+        here.material = m
+            .vertex_color_mode
+            .apply(&here.material, scene.working(color));
+    }
+    here
 }
 
 /// The colour of a fragment of `tri`, before the output encoding, and its
@@ -1262,7 +1292,11 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     let working = |texel: Vec3| scene.working(texel);
     let vertex_color = fragment_vertex_color(scene, tri, f);
     let diffuse = sample(m.texture);
-    let alpha = m.alpha * diffuse.map_or(1.0, |d| d.w) * vertex_color.w;
+    let alpha = if scene.colored(object) {
+        m.vertex_color_mode.alpha(m.alpha, vertex_color.w)
+    } else {
+        m.alpha
+    } * diffuse.map_or(1.0, |d| d.w);
     if m.alpha_cutoff.is_some_and(|cutoff| alpha < cutoff) {
         return None;
     }
@@ -1271,7 +1305,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
     let diffuse_tint = if m.shading == ShadingMode::Gouraud {
         Vec3::ONE
     } else {
-        vertex_color.xyz()
+        m.vertex_color_mode.tint(vertex_color.xyz())
     };
     let texels = Texels {
         diffuse: working(diffuse.map_or(Vec3::ONE, |d| d.xyz()) * diffuse_tint),
@@ -1336,7 +1370,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
                     &factors,
                     s,
                 );
-                terms.ambient_diffuse *= working(vertex_color.xyz());
+                terms.ambient_diffuse *= working(m.vertex_color_mode.tint(vertex_color.xyz()));
                 terms
             });
             if has_maps(m) && mesh.uvs.is_some() {

@@ -172,6 +172,7 @@ pub fn scene_from_world(
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
             vertex_colors: !material.ignore_vertex_colors,
+            vertex_color_mode: material.vertex_color_mode,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),
             metallic_roughness: material.metallic_roughness.as_ref().map(|mr| {
                 RasterMetallicRoughness {
@@ -302,11 +303,20 @@ fn occluders(
             };
             // The vertex colours' alpha multiplies the material's, as in the
             // prepass.
-            let corner_alpha = |i: u32| match (&raster.colors, m.ignore_vertex_colors) {
-                (Some(colors), false) => colors
-                    .get(i as usize)
-                    .map_or(1.0, |&c| bevy_phong::reference::usable_vertex_color(c).w),
+            // (The alpha of a colour that replaces the diffuse colour replaces
+            // the material's; that of one that replaces another is unused.)
+            let mode = m.vertex_color_mode;
+            let colored = raster.colors.is_some() && !m.ignore_vertex_colors;
+            let corner_alpha = |i: u32| match (&raster.colors, colored) {
+                (Some(colors), true) => colors.get(i as usize).map_or(1.0, |&c| {
+                    mode.alpha(1.0, bevy_phong::reference::usable_vertex_color(c).w)
+                }),
                 _ => 1.0,
+            };
+            let material_alpha = if colored {
+                mode.alpha(m.alpha(), 1.0)
+            } else {
+                m.alpha()
             };
             Some(std::sync::Arc::new(Cutout {
                 uv: [uv(tri[0]), uv(tri[1]), uv(tri[2])],
@@ -315,7 +325,7 @@ fn occluders(
                     corner_alpha(tri[1]),
                     corner_alpha(tri[2]),
                 ],
-                alpha: m.alpha(),
+                alpha: material_alpha,
                 cutoff: m.sanitized_cutoff(),
                 texture: texture.clone().filter(|_| raster.uvs.is_some()),
             }))

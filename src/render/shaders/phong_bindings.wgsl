@@ -63,6 +63,20 @@ fn usable_vertex_color(color: vec4<f32>) -> vec4<f32> {
     return max(select(color, vec4(1.0), non_finite_components(color)), vec4(0.0));
 }
 
+// The material's alpha with the vertex colour's `a`
+// (`reference::VertexColorMode::alpha`): times it (glTF's COLOR_0), the
+// vertex's where the vertex colour is the diffuse colour (OpenGL's colour
+// material), else the material's.
+fn alpha_with_vertex(a: f32) -> f32 {
+#ifdef PHONG_VERTEX_COLOR_DIFFUSE
+    return a;
+#else ifdef PHONG_VERTEX_COLOR_REPLACES
+    return material.alpha;
+#else
+    return material.alpha * a;
+#endif
+}
+
 // Word `i` of the light grid (`LightGrid::to_words`).
 fn grid_word(i: u32) -> u32 {
 #ifdef PHONG_UNIFORM_BUFFERS

@@ -19,7 +19,7 @@
 #import bevy_phong::bindings::{
     material, diffuse_texture, diffuse_sampler, normal_map, normal_map_sampler,
     emissive_texture, emissive_sampler, specular_texture, specular_sampler,
-    occlusion_texture, occlusion_sampler, occlusion_factor,
+    occlusion_texture, occlusion_sampler, occlusion_factor, alpha_with_vertex,
 }
 #ifdef PHONG_METALLIC_ROUGHNESS
 #import bevy_phong::bindings::{metallic_roughness_texture, metallic_roughness_sampler}
@@ -118,7 +118,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     let vertex_color = in.color * unscale;
 #endif
-    alpha *= vertex_color.a;
+    alpha = alpha_with_vertex(vertex_color.a);
 #endif
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
@@ -157,7 +157,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // in their colours already (and in the shadow slots' reflectivities).
 #ifdef PHONG_VERTEX_COLORS
 #ifndef PHONG_VERTEX_LIGHTING
+#ifndef PHONG_VERTEX_COLOR_REPLACES
     diffuse_texel *= vertex_color.rgb;
+#endif
 #endif
 #endif
 #ifdef PHONG_ALPHA_MASK
@@ -187,18 +189,27 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #ifdef PHONG_SHADOW_SLOTS
     // What the slots' lights bring here, scaled by their visibility.
 #ifdef PHONG_VERTEX_COLORS
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+    let tint = vec3(1.0);
+#else
     let tint = vertex_color.rgb;
+#endif
 #else
     let tint = vec3(1.0);
 #endif
 #ifdef PHONG_METALLIC_ROUGHNESS
     // A metallic-roughness material's at this pixel's texel (the diffuse
     // and specular texels multiply the slots' terms below).
-    let slot_reflectivities = shading::metallic_roughness_reflectivities(
+    let slot_material = shading::metallic_roughness_reflectivities(
         metal_texel, diffuse_texel * tint, tint, vec3(1.0), vec3(1.0),
     );
 #else
-    let slot_reflectivities = shading::reflectivities(tint);
+    let slot_material = shading::reflectivities(tint);
+#endif
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+    let slot_reflectivities = shading::with_vertex_color(slot_material, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
+#else
+    let slot_reflectivities = slot_material;
 #endif
     let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, site);
 #endif
@@ -219,7 +230,14 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // the material, as the vertex would have sent it.
     terms.ambient = side.emissive;
     terms.ambient_diffuse = side.color + terms.ambient;
+#ifdef PHONG_VERTEX_COLOR_EMISSION
+    // The vertex colour is I_E (interpolated as the vertex sent it).
+    terms.emissive = vertex_part(shading::emissive_term(
+        shading::with_vertex_color(shading::reflectivities(vec3(1.0)), vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0)),
+    ));
+#else
     terms.emissive = vertex_part(shading::emissive_term(shading::reflectivities(vec3(1.0))));
+#endif
 #else
     terms.ambient_diffuse = side.color;
     terms.ambient = vec3(0.0);
@@ -271,11 +289,19 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer(), site));
 #else
 #ifdef PHONG_METALLIC_ROUGHNESS
-    let reflectivities = shading::metallic_roughness_reflectivities(
+    let material_reflectivities = shading::metallic_roughness_reflectivities(
         metal_texel, diffuse_texel, diffuse_texel, emissive_texel, specular_texel,
     );
 #else
-    let reflectivities = shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
+    let material_reflectivities = shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
+#endif
+    // OpenGL's colour material: the vertex colour one of the colours.
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+    let reflectivities = shading::with_vertex_color(
+        material_reflectivities, vertex_color.rgb, diffuse_texel, emissive_texel, specular_texel,
+    );
+#else
+    let reflectivities = material_reflectivities;
 #endif
     let color = shading::shade(
         reflectivities,

@@ -8,20 +8,20 @@
 
 #import bevy_pbr::prepass_io
 #import bevy_phong::bindings::{
-    material, diffuse_texture, diffuse_sampler, map_uv, usable_vertex_color,
+    material, diffuse_texture, diffuse_sampler, map_uv, usable_vertex_color, alpha_with_vertex,
 }
 
 // Whether the fragment is cut out.
 fn cut_out(in: prepass_io::VertexOutput) -> bool {
 #ifdef PHONG_SHADOW_CUTOUT
     var alpha = material.alpha;
+#ifdef PHONG_VERTEX_COLORS
+    alpha = alpha_with_vertex(usable_vertex_color(in.color).a);
+#endif
 #ifdef VERTEX_UVS_A
 #ifdef PHONG_DIFFUSE_TEXTURE
     alpha *= textureSample(diffuse_texture, diffuse_sampler, map_uv(in.uv)).a;
 #endif
-#endif
-#ifdef PHONG_VERTEX_COLORS
-    alpha *= usable_vertex_color(in.color).a;
 #endif
     return alpha < material.alpha_cutoff;
 #else

@@ -52,6 +52,34 @@ fn reflectivities_mapped(
     return r;
 }
 
+// `r` with the vertex colour `color` (as sampled, linear) where the
+// material's colour-material mode puts it (`reference::VertexColorMode::apply`),
+// in the working colour space and times the texel that multiplies that part
+// (1 where the vertex stage lights: the texels multiply there per pixel).
+fn with_vertex_color(
+    r_in: Reflectivities,
+    color: vec3<f32>,
+    diffuse_texel: vec3<f32>,
+    emissive_texel: vec3<f32>,
+    specular_texel: vec3<f32>,
+) -> Reflectivities {
+    var r = r_in;
+    let c = working_texel(color);
+#ifdef PHONG_VERTEX_COLOR_EMISSION
+    r.emissive = c * working_texel(emissive_texel);
+#endif
+#ifdef PHONG_VERTEX_COLOR_AMBIENT
+    r.ambient = c * working_texel(diffuse_texel);
+#endif
+#ifdef PHONG_VERTEX_COLOR_DIFFUSE
+    r.diffuse = c * working_texel(diffuse_texel);
+#endif
+#ifdef PHONG_VERTEX_COLOR_SPECULAR
+    r.specular = c * working_texel(specular_texel);
+#endif
+    return r;
+}
+
 // The Blinn-Phong exponent of a roughness
 // (`reference::metallic_roughness::shininess_for_roughness`): 2 / r^4 - 2 in
 // [1, max_shininess()], the maximum where r^4 is 0.

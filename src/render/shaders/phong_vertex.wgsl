@@ -153,8 +153,14 @@ fn vertex(
         let viewer = camera_viewer();
         // The vertex colour multiplies K_A and K_D here: the lit vertex
         // colour is interpolated.
+        // What multiplies K_A and K_D: the vertex colour, unless it replaces
+        // a colour of the material (OpenGL's colour material).
 #ifdef PHONG_VERTEX_COLORS
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+        let tint = vec3(1.0);
+#else
         let tint = vertex_color.rgb;
+#endif
 #else
         let tint = vec3(1.0);
 #endif
@@ -171,9 +177,14 @@ fn vertex(
         base_texel *= textureSampleLevel(diffuse_texture, diffuse_sampler, uv, 0.0).rgb;
 #endif
 #endif
-        let r = shading::metallic_roughness_reflectivities(metal_texel, base_texel, tint, vec3(1.0), vec3(1.0));
+        let material_r = shading::metallic_roughness_reflectivities(metal_texel, base_texel, tint, vec3(1.0), vec3(1.0));
 #else
-        let r = shading::reflectivities(tint);
+        let material_r = shading::reflectivities(tint);
+#endif
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+        let r = shading::with_vertex_color(material_r, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
+#else
+        let r = material_r;
 #endif
         // With shadow slots, a mesh that receives shadows under the shadow
         // toggle sends the slots' factors apart (else, and without slots,
