@@ -157,9 +157,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // in their colours already (and in the shadow slots' reflectivities).
 #ifdef PHONG_VERTEX_COLORS
 #ifndef PHONG_VERTEX_LIGHTING
-#ifndef PHONG_VERTEX_COLOR_REPLACES
-    diffuse_texel *= vertex_color.rgb;
-#endif
+    diffuse_texel *= shading::vertex_color_tint(vertex_color.rgb);
 #endif
 #endif
 #ifdef PHONG_ALPHA_MASK
@@ -189,11 +187,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #ifdef PHONG_SHADOW_SLOTS
     // What the slots' lights bring here, scaled by their visibility.
 #ifdef PHONG_VERTEX_COLORS
-#ifdef PHONG_VERTEX_COLOR_REPLACES
-    let tint = vec3(1.0);
-#else
-    let tint = vertex_color.rgb;
-#endif
+    let tint = shading::vertex_color_tint(vertex_color.rgb);
 #else
     let tint = vec3(1.0);
 #endif
@@ -206,7 +200,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     let slot_material = shading::reflectivities(tint);
 #endif
-#ifdef PHONG_VERTEX_COLOR_REPLACES
+#ifdef PHONG_VERTEX_COLORS
     let slot_reflectivities = shading::with_vertex_color(slot_material, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
 #else
     let slot_reflectivities = slot_material;
@@ -230,8 +224,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // the material, as the vertex would have sent it.
     terms.ambient = side.emissive;
     terms.ambient_diffuse = side.color + terms.ambient;
-#ifdef PHONG_VERTEX_COLOR_EMISSION
-    // The vertex colour is I_E (interpolated as the vertex sent it).
+#ifdef PHONG_VERTEX_COLORS
+    // (Or the vertex colour, where it is I_E: interpolated as the vertex
+    // sent it.)
     terms.emissive = vertex_part(shading::emissive_term(
         shading::with_vertex_color(shading::reflectivities(vec3(1.0)), vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0)),
     ));
@@ -296,7 +291,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let material_reflectivities = shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
 #endif
     // OpenGL's colour material: the vertex colour one of the colours.
-#ifdef PHONG_VERTEX_COLOR_REPLACES
+#ifdef PHONG_VERTEX_COLORS
     let reflectivities = shading::with_vertex_color(
         material_reflectivities, vertex_color.rgb, diffuse_texel, emissive_texel, specular_texel,
     );

@@ -52,10 +52,22 @@ fn reflectivities_mapped(
     return r;
 }
 
+// What the vertex colour `color` multiplies K_A and K_D by
+// (`reference::VertexColorMode::tint`): itself, unless it replaces a colour
+// of the material (OpenGL's colour material).
+fn vertex_color_tint(color: vec3<f32>) -> vec3<f32> {
+#ifdef PHONG_VERTEX_COLOR_REPLACES
+    return vec3(1.0);
+#else
+    return color;
+#endif
+}
+
 // `r` with the vertex colour `color` (as sampled, linear) where the
 // material's colour-material mode puts it (`reference::VertexColorMode::apply`),
 // in the working colour space and times the texel that multiplies that part
-// (1 where the vertex stage lights: the texels multiply there per pixel).
+// (1 where the vertex stage lights: the texels multiply there per pixel);
+// `r` as it is where the colour multiplies (no PHONG_VERTEX_COLOR_* def).
 fn with_vertex_color(
     r_in: Reflectivities,
     color: vec3<f32>,

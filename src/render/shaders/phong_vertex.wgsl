@@ -151,16 +151,10 @@ fn vertex(
     var back: FaceSide;
     if seen {
         let viewer = camera_viewer();
-        // The vertex colour multiplies K_A and K_D here: the lit vertex
-        // colour is interpolated.
-        // What multiplies K_A and K_D: the vertex colour, unless it replaces
-        // a colour of the material (OpenGL's colour material).
+        // The vertex colour multiplies K_A and K_D here (the lit vertex
+        // colour is interpolated), or replaces a colour of the material.
 #ifdef PHONG_VERTEX_COLORS
-#ifdef PHONG_VERTEX_COLOR_REPLACES
-        let tint = vec3(1.0);
-#else
-        let tint = vertex_color.rgb;
-#endif
+        let tint = shading::vertex_color_tint(vertex_color.rgb);
 #else
         let tint = vec3(1.0);
 #endif
@@ -181,7 +175,7 @@ fn vertex(
 #else
         let material_r = shading::reflectivities(tint);
 #endif
-#ifdef PHONG_VERTEX_COLOR_REPLACES
+#ifdef PHONG_VERTEX_COLORS
         let r = shading::with_vertex_color(material_r, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
 #else
         let r = material_r;
