@@ -341,6 +341,33 @@ impl RasterScene {
         }
     }
 
+    /// `object`'s material at a point of UV `uv` (through the transform),
+    /// diffuse texel `diffuse` and vertex colour `color` (both linear; white
+    /// where there is none or it is not used): a metallic-roughness
+    /// material's reflectivities at its texel (the diffuse texel times the
+    /// vertex colour's tint in a metal's `F0`), and the vertex colour where
+    /// its colour-material mode puts it. What the per-pixel modes shade
+    /// with, a Gouraud vertex (its texels at the vertex's UV) and the
+    /// vertex-lit modes' shadow slots (at the pixel's).
+    fn material_at(
+        &self,
+        object: &RasterObject,
+        uv: Vec2,
+        diffuse: Vec3,
+        color: Vec3,
+    ) -> RasterMaterial {
+        let m = &object.material;
+        let base_texel = diffuse * m.vertex_color_mode.tint(color);
+        let mut here = self.at_texel(m, &self.meshes[object.mesh], uv, base_texel);
+        // OpenGL's colour material: the vertex colour one of the colours.
+        if self.colored(object) {
+            here.material = m
+                .vertex_color_mode
+                .apply(&here.material, self.working(color));
+        }
+        here
+    }
+
     /// Whether `object`'s vertex colours multiply its reflectivities: its
     /// mesh has them, its material uses them, in RGBA mode, in the picture.
     fn colored(&self, object: &RasterObject) -> bool {
@@ -702,10 +729,8 @@ impl VertexAttributes {
 /// textured (the parts sent apart).
 struct Gouraud<'a> {
     scene: &'a RasterScene,
+    object: &'a RasterObject,
     m: &'a RasterMaterial,
-    mesh: usize,
-    /// Whether the object's vertex colours are used.
-    colored: bool,
     slots: Vec<usize>,
     base_lights: Vec<Light>,
     viewer: Viewer,
@@ -722,9 +747,8 @@ impl<'a> Gouraud<'a> {
         let textured = has_maps(m) && scene.meshes[object.mesh].uvs.is_some();
         Self {
             scene,
+            object,
             m,
-            mesh: object.mesh,
-            colored: scene.colored(object),
             slots,
             base_lights,
             viewer,
@@ -786,23 +810,23 @@ impl<'a> Gouraud<'a> {
     /// with its reflectivities at the vertex's texel (`uv`), the diffuse
     /// texture's there and the vertex colour in a metal's `F0`.
     fn varyings(&self, position: Vec3, normal: Vec3, color: Vec4, uv: Vec2) -> Vec<f32> {
-        let mesh = &self.scene.meshes[self.mesh];
-        let mode = self.m.vertex_color_mode;
-        let multiplier = mode.tint(color.xyz());
-        let base_texel = match (self.m.texture, &mesh.uvs) {
+        // The diffuse texel at the vertex only reaches a metal's F0 (it
+        // multiplies K_A and K_D per pixel), so only a metallic-roughness
+        // material reads it here, as the vertex stage does.
+        let diffuse = match (self.m.texture, &self.scene.meshes[self.object.mesh].uvs) {
             (Some(t), Some(_)) if self.m.metallic_roughness.is_some() => {
-                self.scene.textures[t].sample4(uv).xyz() * multiplier
+                self.scene.textures[t].sample4(uv).xyz()
             }
-            _ => multiplier,
+            _ => Vec3::ONE,
         };
-        let mut material = self.scene.at_texel(self.m, mesh, uv, base_texel).material;
-        // OpenGL's colour material: the vertex colour one of the colours.
-        if self.colored {
-            material = mode.apply(&material, self.scene.working(color.xyz()));
-        }
-        let material = &material;
+        let material = &self
+            .scene
+            .material_at(self.object, uv, diffuse, color.xyz())
+            .material;
         // The back face only differs with two-sided lighting.
-        let tint = self.scene.working(multiplier);
+        let tint = self
+            .scene
+            .working(self.m.vertex_color_mode.tint(color.xyz()));
         let tinted = |mut t: ShadedTerms| {
             t.ambient_diffuse *= tint;
             t.ambient *= tint;
@@ -1243,32 +1267,6 @@ fn fragment_vertex_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment
     }
 }
 
-/// The material of a fragment of `tri`: with a metallic-roughness
-/// material's reflectivities at its texel (the diffuse texel and the vertex
-/// colour in a metal's F0) and the vertex colour where its colour-material
-/// mode puts it, as the per-pixel modes and the vertex-lit modes' shadow
-/// slots take them.
-fn fragment_material(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> RasterMaterial {
-    let object = &scene.objects[tri.object];
-    let m = &object.material;
-    let mesh = &scene.meshes[object.mesh];
-    let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
-    let diffuse = match (m.texture, &mesh.uvs) {
-        (Some(t), Some(_)) => scene.textures[t].sample4(uv).xyz(),
-        _ => Vec3::ONE,
-    };
-    let color = fragment_vertex_color(scene, tri, f).xyz();
-    let base_texel = diffuse * m.vertex_color_mode.tint(color);
-    let mut here = scene.at_texel(m, mesh, uv, base_texel);
-    // OpenGL's colour material: the vertex colour one of the colours.
-    if scene.colored(object) {
-        here.material = m
-            .vertex_color_mode
-            .apply(&here.material, scene.working(color));
-    }
-    here
-}
-
 /// The colour of a fragment of `tri`, before the output encoding, and its
 /// alpha; `None` where alpha masking discards it.
 fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Option<(Vec3, f32)> {
@@ -1316,7 +1314,12 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             bevy_phong::reference::occlusion_factor(t.x, m.occlusion_strength)
         }),
     };
-    let here = fragment_material(scene, tri, f);
+    let here = scene.material_at(
+        object,
+        uv,
+        diffuse.map_or(Vec3::ONE, |d| d.xyz()),
+        vertex_color.xyz(),
+    );
     let front = tri.front_facing;
     // Where shadow rays start: this pixel's point, off its face.
     let position = f.vec3_perspective(POSITION);
@@ -1645,7 +1648,17 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
     // The pixel's material (a metallic-roughness one at its texel), and
     // where its shadow rays start (the per-pixel modes look S up there; a
     // Gouraud vertex sees no shadow).
-    let here = fragment_material(scene, tri, &f);
+    let uv = Vec2::new(f.perspective(UV), f.perspective(UV + 1));
+    let diffuse = match (m.texture, &scene.meshes[object.mesh].uvs) {
+        (Some(t), Some(_)) => scene.textures[t].sample4(uv).xyz(),
+        _ => Vec3::ONE,
+    };
+    let here = scene.material_at(
+        object,
+        uv,
+        diffuse,
+        fragment_vertex_color(scene, tri, &f).xyz(),
+    );
     let site = scene
         .shadows_on(object)
         .then_some((f.vec3_perspective(POSITION), tri.face_normal));
