@@ -316,17 +316,16 @@ pub fn phong_from_gltf(
             ..default()
         };
     }
-    let linear_color = |c: Vec3| Color::linear_rgb(c.x, c.y, c.z);
     let metallic_roughness =
         asset
             .metallic_roughness_texture
             .clone()
             .map(|texture| PhongMetallicRoughness {
                 texture,
-                base_color: linear_color(parameters.base_color),
+                base_color: linear(parameters.base_color, 1.0),
                 metallic: parameters.metallic,
                 roughness: parameters.roughness,
-                dielectric_reflectance: linear_color(parameters.dielectric_reflectance),
+                dielectric_reflectance: linear(parameters.dielectric_reflectance, 1.0),
                 ambient_factor: parameters.ambient_factor,
             });
     PhongMaterial {

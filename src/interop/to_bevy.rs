@@ -250,43 +250,20 @@ pub fn swap_to_standard(world: &mut World, camera: Entity) {
     }
     // Each Phong light's Bevy light, where the Phong light is (its own
     // entity keeps the Phong light and its shadow stand-in).
-    let placed = |world: &mut World, entity: Entity| {
-        world
-            .get::<GlobalTransform>(entity)
-            .map_or_else(Transform::default, GlobalTransform::compute_transform)
-    };
-    let points: Vec<(Entity, PhongPointLight)> = world
-        .query::<(Entity, &PhongPointLight)>()
-        .iter(world)
-        .map(|(e, l)| (e, *l))
-        .collect();
-    for (entity, light) in points {
-        let at = placed(world, entity);
-        world.spawn((bevy_point_light(&light, exposure), at));
-    }
-    let spots: Vec<(Entity, PhongSpotLight)> = world
-        .query::<(Entity, &PhongSpotLight)>()
-        .iter(world)
-        .map(|(e, l)| (e, *l))
-        .collect();
-    for (entity, light) in spots {
-        let at = placed(world, entity);
+    spawn_bevy_lights::<PhongPointLight>(world, |light, bevy| {
+        bevy.insert(bevy_point_light(light, exposure));
+    });
+    spawn_bevy_lights::<PhongSpotLight>(world, |light, bevy| {
         if crate::reference::is_not_a_spot(light.cutoff_angle) {
             // 180°: light in every direction, as Bevy's point light.
-            world.spawn((bevy_point_light(&light.as_point_light(), exposure), at));
+            bevy.insert(bevy_point_light(&light.as_point_light(), exposure));
         } else {
-            world.spawn((bevy_spot_light(&light, exposure), at));
+            bevy.insert(bevy_spot_light(light, exposure));
         }
-    }
-    let suns: Vec<(Entity, PhongDirectionalLight)> = world
-        .query::<(Entity, &PhongDirectionalLight)>()
-        .iter(world)
-        .map(|(e, l)| (e, *l))
-        .collect();
-    for (entity, light) in suns {
-        let at = placed(world, entity);
-        world.spawn((bevy_directional_light(&light, exposure), at));
-    }
+    });
+    spawn_bevy_lights::<PhongDirectionalLight>(world, |light, bevy| {
+        bevy.insert(bevy_directional_light(light, exposure));
+    });
     let ambient = world.resource::<PhongGlobalLighting>().ambient;
     let (color, brightness) = bevy_ambient(ambient, exposure);
     world.entity_mut(camera).insert(AmbientLight {
@@ -294,4 +271,23 @@ pub fn swap_to_standard(world: &mut World, camera: Entity) {
         brightness,
         ..default()
     });
+}
+
+/// For each entity with the Phong light `L`, an entity placed where it is
+/// (its `GlobalTransform`) that `insert` gives the Bevy light of.
+fn spawn_bevy_lights<L: Component + Copy>(
+    world: &mut World,
+    insert: impl Fn(&L, &mut EntityWorldMut),
+) {
+    let placed: Vec<(L, Transform)> = world
+        .query::<(&L, Option<&GlobalTransform>)>()
+        .iter(world)
+        .map(|(light, at)| {
+            let at = at.map_or_else(Transform::default, GlobalTransform::compute_transform);
+            (*light, at)
+        })
+        .collect();
+    for (light, at) in placed {
+        insert(&light, &mut world.spawn(at));
+    }
 }
