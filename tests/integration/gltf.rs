@@ -21,10 +21,10 @@ use bevy_phong_scanline::headless::{Frame, HeadlessRenderer, cpu_only_plugins, d
 
 use crate::{assert_close, assert_close3};
 
-const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
+pub(crate) const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
 
 /// An app that loads glTF files from `assets/` and converts them, no GPU.
-fn gltf_app(scope: GltfScope) -> App {
+pub(crate) fn gltf_app(scope: GltfScope) -> App {
     gltf_app_in(std::path::Path::new(ASSETS), scope)
 }
 
@@ -44,6 +44,22 @@ pub(crate) fn gltf_app_in(folder: &std::path::Path, scope: GltfScope) -> App {
     app.finish();
     app.cleanup();
     app
+}
+
+/// A GPU renderer of `width` × `height` that loads glTF files from
+/// `assets/` and converts them (`None`, counted, where there is no GPU and
+/// the GPU checks are skipped).
+pub(crate) fn gltf_renderer(width: u32, height: u32) -> Option<HeadlessRenderer> {
+    let mut app = App::new();
+    app.add_plugins((
+        default_plugins().set(AssetPlugin {
+            file_path: ASSETS.into(),
+            ..default()
+        }),
+        PhongPlugin::default(),
+        PhongGltfPlugin::default(),
+    ));
+    crate::parity::or_skip(HeadlessRenderer::from_app(app, width, height))
 }
 
 /// Spawns scene 0 of `path` under a root with `extra`, and runs the app
@@ -343,16 +359,7 @@ fn punctual_lights_become_phong_lights() {
 
 #[test]
 fn the_duck_on_the_gpu_matches_the_cpu_renderer() {
-    let mut app = App::new();
-    app.add_plugins((
-        default_plugins().set(AssetPlugin {
-            file_path: ASSETS.into(),
-            ..default()
-        }),
-        PhongPlugin::default(),
-        PhongGltfPlugin::default(),
-    ));
-    let Some(mut r) = crate::parity::or_skip(HeadlessRenderer::from_app(app, 160, 120)) else {
+    let Some(mut r) = gltf_renderer(160, 120) else {
         return;
     };
     spawn_scene(r.app_mut(), "models/khronos/Duck.gltf", ());
@@ -712,17 +719,8 @@ fn an_index_of_refraction_sets_the_dielectrics_reflectance() {
 /// map on `TEXCOORD_1` and a `BLEND` pane.
 #[test]
 fn the_features_scene_on_the_gpu_matches_the_cpu_renderer_in_every_mode() {
-    let mut app = App::new();
-    app.add_plugins((
-        default_plugins().set(AssetPlugin {
-            file_path: ASSETS.into(),
-            ..default()
-        }),
-        PhongPlugin::default(),
-        PhongGltfPlugin::default(),
-    ));
     let (width, height) = (320, 180);
-    let Some(mut r) = crate::parity::or_skip(HeadlessRenderer::from_app(app, width, height)) else {
+    let Some(mut r) = gltf_renderer(width, height) else {
         return;
     };
     spawn_scene(r.app_mut(), "models/features/Features.gltf", ());

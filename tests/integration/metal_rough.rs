@@ -7,25 +7,23 @@
 //! plastic non-metal), each drawn on the GPU against the CPU renderer, the
 //! props also beside what Bevy's `StandardMaterial` makes of the same file.
 
-use bevy::{asset::AssetPlugin, core_pipeline::tonemapping::Tonemapping, prelude::*};
+use bevy::{core_pipeline::tonemapping::Tonemapping, prelude::*};
 use bevy_phong::{
     LightingToggles, PhongMetallicRoughness,
-    interop::{GltfScope, PhongGltfPlugin, to_bevy::swap_to_standard},
+    interop::{GltfScope, to_bevy::swap_to_standard},
     prelude::*,
     reference::{
         self,
         metallic_roughness::{MAX_SHININESS, MetallicRoughness, shininess_for_roughness},
     },
 };
-use bevy_phong_scanline::{
-    headless::{Frame, HeadlessRenderer, default_plugins},
-    scanline::render,
-    world_raster::scene_from_world,
+use bevy_phong_scanline::{headless::Frame, scanline::render, world_raster::scene_from_world};
+
+use crate::{
+    assert_close, assert_close3,
+    gltf::{gltf_app, gltf_renderer, spawn_scene},
 };
 
-use crate::{assert_close, assert_close3, gltf::spawn_scene};
-
-const ASSETS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets");
 const GRID: &str = "models/metal_rough/MetalRoughGrid.gltf";
 const PROPS: &str = "models/metal_rough/TexturedProps.gltf";
 
@@ -72,11 +70,6 @@ fn a_texel_gives_the_reflectivities_worked_out_by_hand() {
     .to_reference(&mut s);
     assert_eq!((odd.metallic, odd.roughness), (1.0, 1.0));
     assert_eq!(s.problems().len(), 1, "{:?}", s.problems());
-}
-
-/// A CPU-only app that converts the glTF files it loads.
-fn cpu_app() -> App {
-    crate::gltf::gltf_app_in(std::path::Path::new(ASSETS), GltfScope::All)
 }
 
 /// The grid's lights: a sun from the upper left in front, a dim ambient.
@@ -150,7 +143,7 @@ fn grid_picture(app: &mut App, camera: Entity, toggles: reference::Toggles) -> F
 // Rows and columns index the grid's arrays together.
 #[expect(clippy::needless_range_loop)]
 fn the_grid_follows_metalness_down_and_roughness_across() {
-    let mut app = cpu_app();
+    let mut app = gltf_app(GltfScope::All);
     spawn_scene(&mut app, GRID, ());
     light_the_grid(app.world_mut());
     let camera = app
@@ -271,7 +264,7 @@ fn the_grid_follows_metalness_down_and_roughness_across() {
 
 #[test]
 fn the_converted_grid_keeps_the_factors_and_the_texture() {
-    let mut app = cpu_app();
+    let mut app = gltf_app(GltfScope::All);
     spawn_scene(&mut app, GRID, ());
     let world = app.world_mut();
     let handles: Vec<Handle<PhongMaterial>> = world
@@ -306,23 +299,9 @@ fn the_converted_grid_keeps_the_factors_and_the_texture() {
     assert!(m.diffuse_texture.is_some());
 }
 
-/// A GPU renderer of `width` × `height` that loads and converts glTF files.
-fn gpu_renderer(width: u32, height: u32) -> Option<HeadlessRenderer> {
-    let mut app = App::new();
-    app.add_plugins((
-        default_plugins().set(AssetPlugin {
-            file_path: ASSETS.into(),
-            ..default()
-        }),
-        PhongPlugin::default(),
-        PhongGltfPlugin::default(),
-    ));
-    crate::parity::or_skip(HeadlessRenderer::from_app(app, width, height))
-}
-
 #[test]
 fn the_grid_on_the_gpu_matches_the_cpu_renderer_in_every_mode() {
-    let Some(mut r) = gpu_renderer(GRID_SIZE, GRID_SIZE) else {
+    let Some(mut r) = gltf_renderer(GRID_SIZE, GRID_SIZE) else {
         return;
     };
     spawn_scene(r.app_mut(), GRID, ());
@@ -397,7 +376,7 @@ fn mean_color(frame: &Frame, pixels: &[(u32, u32)]) -> Vec3 {
 #[test]
 fn the_props_keep_their_colours_on_the_gpu_the_cpu_and_beside_standard_material() {
     let (width, height) = PROPS_SIZE;
-    let Some(mut r) = gpu_renderer(width, height) else {
+    let Some(mut r) = gltf_renderer(width, height) else {
         return;
     };
     spawn_scene(r.app_mut(), PROPS, ());

@@ -39,6 +39,57 @@ fn color_every_mesh(world: &mut World, color: impl Fn(Vec3) -> [f32; 4]) {
     });
 }
 
+/// A colour that varies across every mesh, by the vertex's local position,
+/// so that each mode's interpolation of it shows.
+fn varying_color(p: Vec3) -> [f32; 4] {
+    [
+        0.55 + 0.45 * (3.0 * p.x).sin(),
+        0.55 + 0.45 * (2.0 * p.y + 1.0).sin(),
+        0.55 + 0.45 * (5.0 * p.z + 2.0).sin(),
+        1.0,
+    ]
+}
+
+/// The world's materials and the meshes its entities draw, to put back.
+struct Snapshot {
+    materials: Vec<(AssetId<PhongMaterial>, PhongMaterial)>,
+    meshes: Vec<(Entity, Mesh3d)>,
+}
+
+impl Snapshot {
+    fn take(world: &mut World) -> Self {
+        let materials = world
+            .resource::<Assets<PhongMaterial>>()
+            .iter()
+            .map(|(id, m)| (id, m.clone()))
+            .collect();
+        let meshes = world
+            .query::<(Entity, &Mesh3d)>()
+            .iter(world)
+            .map(|(e, m)| (e, m.clone()))
+            .collect();
+        Self { materials, meshes }
+    }
+
+    /// Every material as it was, then changed by `change`.
+    fn restore_materials(&self, world: &mut World, change: impl Fn(&mut PhongMaterial)) {
+        let mut materials = world.resource_mut::<Assets<PhongMaterial>>();
+        for (id, m) in &self.materials {
+            let mut restored = m.clone();
+            change(&mut restored);
+            *materials.get_mut(*id).unwrap() = restored;
+        }
+    }
+
+    /// The materials and the meshes as they were.
+    fn restore(&self, world: &mut World) {
+        self.restore_materials(world, |_| {});
+        for (entity, mesh) in &self.meshes {
+            world.entity_mut(*entity).insert(mesh.clone());
+        }
+    }
+}
+
 fn save(frame: &Frame, name: &str) {
     let dir = std::env::temp_dir().join("bevy_phong_vertex_colors");
     std::fs::create_dir_all(&dir).ok();
@@ -57,14 +108,7 @@ fn vertex_colours_agree_on_the_gpu_and_the_cpu_in_every_mode() {
     let scene = room(PhongColorSpace::Linear);
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
     let plain = r.render().expect("a frame");
-    color_every_mesh(r.world_mut(), |p| {
-        [
-            0.55 + 0.45 * (3.0 * p.x).sin(),
-            0.55 + 0.45 * (2.0 * p.y + 1.0).sin(),
-            0.55 + 0.45 * (5.0 * p.z + 2.0).sin(),
-            1.0,
-        ]
-    });
+    color_every_mesh(r.world_mut(), varying_color);
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
         let (gpu, cpu) = render_both(&mut r, camera, WIDTH, HEIGHT);
@@ -104,12 +148,7 @@ fn a_uniform_vertex_colour_draws_what_the_material_times_it_draws() {
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
         let plain = r.render().expect("a frame");
-        let originals: Vec<(AssetId<PhongMaterial>, PhongMaterial)> = r
-            .world()
-            .resource::<Assets<PhongMaterial>>()
-            .iter()
-            .map(|(id, m)| (id, m.clone()))
-            .collect();
+        let before = Snapshot::take(r.world_mut());
         for (_, m) in r
             .world_mut()
             .resource_mut::<Assets<PhongMaterial>>()
@@ -120,16 +159,7 @@ fn a_uniform_vertex_colour_draws_what_the_material_times_it_draws() {
         }
         let by_material = r.render().expect("a frame");
         // The materials back, the colour on the meshes.
-        let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
-        for (id, m) in &originals {
-            *materials.get_mut(*id).unwrap() = m.clone();
-        }
-        let meshes_before: Vec<(Entity, Mesh3d)> = r
-            .world_mut()
-            .query::<(Entity, &Mesh3d)>()
-            .iter(r.world())
-            .map(|(e, m)| (e, m.clone()))
-            .collect();
+        before.restore_materials(r.world_mut(), |_| {});
         color_every_mesh(r.world_mut(), |_| [c.x, c.y, c.z, 1.0]);
         let by_vertex = r.render().expect("a frame");
         save(&by_material, &format!("{mode:?}_by_material"));
@@ -142,24 +172,12 @@ fn a_uniform_vertex_colour_draws_what_the_material_times_it_draws() {
             "{mode:?}: the colour changes the room"
         );
         // Ignored: the plain room again.
-        for (_, m) in r
-            .world_mut()
-            .resource_mut::<Assets<PhongMaterial>>()
-            .iter_mut()
-        {
-            m.ignore_vertex_colors = true;
-        }
+        before.restore_materials(r.world_mut(), |m| m.ignore_vertex_colors = true);
         let ignored = r.render().expect("a frame");
         let back = ignored.compare(&plain);
         assert!(back.within_one >= 0.999, "{mode:?}, ignored: {back}");
         // The room as it was for the next mode.
-        let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
-        for (id, m) in &originals {
-            *materials.get_mut(*id).unwrap() = m.clone();
-        }
-        for (entity, mesh) in meshes_before {
-            r.world_mut().entity_mut(entity).insert(mesh);
-        }
+        before.restore(r.world_mut());
     }
 }
 
@@ -179,14 +197,7 @@ fn opengl_colour_material_agrees_on_the_gpu_and_the_cpu_in_every_mode() {
     };
     let scene = room(PhongColorSpace::Linear);
     let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
-    color_every_mesh(r.world_mut(), |p| {
-        [
-            0.55 + 0.45 * (3.0 * p.x).sin(),
-            0.55 + 0.45 * (2.0 * p.y + 1.0).sin(),
-            0.55 + 0.45 * (5.0 * p.z + 2.0).sin(),
-            1.0,
-        ]
-    });
+    color_every_mesh(r.world_mut(), varying_color);
     for mode in VertexColorMode::ALL.into_iter().filter(|m| m.replaces()) {
         every_material_takes(r.world_mut(), mode);
         for shading in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
@@ -215,18 +226,7 @@ fn a_uniform_colour_material_draws_the_material_of_that_colour() {
     let colour = Color::linear_rgb(c.x, c.y, c.z);
     let scene = room(PhongColorSpace::Linear);
     crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
-    let originals: Vec<(AssetId<PhongMaterial>, PhongMaterial)> = r
-        .world()
-        .resource::<Assets<PhongMaterial>>()
-        .iter()
-        .map(|(id, m)| (id, m.clone()))
-        .collect();
-    let meshes_before: Vec<(Entity, Mesh3d)> = r
-        .world_mut()
-        .query::<(Entity, &Mesh3d)>()
-        .iter(r.world())
-        .map(|(e, m)| (e, m.clone()))
-        .collect();
+    let before = Snapshot::take(r.world_mut());
     for mode in VertexColorMode::ALL.into_iter().filter(|m| m.replaces()) {
         for shading in [ShadingMode::Gouraud, ShadingMode::Phong] {
             r.world_mut().resource_mut::<PhongShading>().override_mode = Some(shading);
@@ -250,13 +250,7 @@ fn a_uniform_colour_material_draws_the_material_of_that_colour() {
             }
             let by_material = r.render().expect("a frame");
             // The materials back, taking the vertex colour c for that colour.
-            let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
-            for (id, m) in &originals {
-                *materials.get_mut(*id).unwrap() = PhongMaterial {
-                    vertex_color_mode: mode,
-                    ..m.clone()
-                };
-            }
+            before.restore_materials(r.world_mut(), |m| m.vertex_color_mode = mode);
             color_every_mesh(r.world_mut(), |_| [c.x, c.y, c.z, 1.0]);
             let by_vertex = r.render().expect("a frame");
             save(&by_material, &format!("{mode:?}_{shading:?}_by_material"));
@@ -265,13 +259,7 @@ fn a_uniform_colour_material_draws_the_material_of_that_colour() {
             println!("colour material {mode:?}, {shading:?}: {same}");
             assert!(same.within_one >= 0.999, "{mode:?}, {shading:?}: {same}");
             // The room as it was.
-            let mut materials = r.world_mut().resource_mut::<Assets<PhongMaterial>>();
-            for (id, m) in &originals {
-                *materials.get_mut(*id).unwrap() = m.clone();
-            }
-            for (entity, mesh) in &meshes_before {
-                r.world_mut().entity_mut(*entity).insert(mesh.clone());
-            }
+            before.restore(r.world_mut());
         }
     }
 }
