@@ -16,29 +16,13 @@ Standard library only; run from anywhere: python3 make_features.py
 (the output is deterministic, so a re-run changes nothing).
 """
 
-import base64
-import json
 import math
 import os
-import struct
-import zlib
+import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-def png(width, height, rgba_rows):
-    """An RGBA8 PNG of `height` rows of `width` (r, g, b, a) tuples."""
-
-    def chunk(kind, data):
-        body = kind + data
-        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
-
-    raw = b"".join(b"\x00" + bytes(c for px in row for c in px) for row in rgba_rows)
-    header = struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)
-    return (
-        b"\x89PNG\r\n\x1a\n"
-        + chunk(b"IHDR", header)
-        + chunk(b"IDAT", zlib.compress(raw, 9))
-        + chunk(b"IEND", b"")
-    )
+from gltf_parts import Buffer, box, image, png, write  # noqa: E402
 
 
 # The maps are fine enough that bilinear filtering between two texels
@@ -65,64 +49,6 @@ def occlusion():
             row.append((v, v, v, 255))
         rows.append(row)
     return png(64, 64, rows)
-
-
-class Buffer:
-    """One binary buffer and its views and accessors."""
-
-    def __init__(self):
-        self.data = bytearray()
-        self.views = []
-        self.accessors = []
-
-    def add(self, fmt, values, component, kind, count, target, minmax=False):
-        while len(self.data) % 4:
-            self.data.append(0)
-        offset = len(self.data)
-        self.data += struct.pack("<" + fmt * (len(values)), *values)
-        view = {"buffer": 0, "byteOffset": offset, "byteLength": len(self.data) - offset}
-        if target:
-            view["target"] = target
-        self.views.append(view)
-        accessor = {"bufferView": len(self.views) - 1, "componentType": component, "count": count, "type": kind}
-        if minmax:
-            n = {"VEC3": 3, "VEC2": 2, "VEC4": 4}[kind]
-            columns = [values[i::n] for i in range(n)]
-            accessor["min"] = [min(c) for c in columns]
-            accessor["max"] = [max(c) for c in columns]
-        self.accessors.append(accessor)
-        return len(self.accessors) - 1
-
-    def floats(self, kind, vectors, minmax=False):
-        flat = [c for v in vectors for c in v]
-        return self.add("f", flat, 5126, kind, len(vectors), 34962, minmax)
-
-    def indices(self, values):
-        return self.add("H", values, 5123, "SCALAR", len(values), 34963)
-
-
-def box(size):
-    """24 vertices (4 per face) and 36 indices of an axis-aligned box:
-    positions, normals, face UVs."""
-    h = [s / 2 for s in size]
-    faces = [
-        ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
-        ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-        ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
-        ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
-        ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
-        ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-    ]
-    positions, normals, uvs, indices = [], [], [], []
-    for n, u, v in faces:
-        base = len(positions)
-        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-            p = [h[i] * (n[i] + su * u[i] + sv * v[i]) for i in range(3)]
-            positions.append(p)
-            normals.append(list(n))
-            uvs.append([(su + 1) / 2, (1 - sv) / 2])
-        indices += [base, base + 1, base + 2, base, base + 2, base + 3]
-    return positions, normals, uvs, indices
 
 
 def main():
@@ -239,8 +165,8 @@ def main():
     )
 
     images = [
-        {"name": "checker", "uri": "data:image/png;base64," + base64.b64encode(checker()).decode()},
-        {"name": "occlusion", "uri": "data:image/png;base64," + base64.b64encode(occlusion()).decode()},
+        image("checker", checker()),
+        image("occlusion", occlusion()),
     ]
     materials = [
         {
@@ -309,17 +235,11 @@ def main():
             {"magFilter": 9729, "minFilter": 9729, "wrapS": 33071, "wrapT": 33071},
         ],
         "images": images,
-        "buffers": [
-            {"byteLength": len(buf.data), "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(buf.data)).decode()}
-        ],
+        "buffers": [buf.gltf_buffer()],
         "bufferViews": buf.views,
         "accessors": buf.accessors,
     }
-    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "Features.gltf")
-    with open(out, "w") as f:
-        json.dump(gltf, f, indent=1)
-        f.write("\n")
-    print(f"{out}: {os.path.getsize(out)} bytes")
+    write(os.path.join(os.path.dirname(os.path.abspath(__file__)), "Features.gltf"), gltf)
 
 
 if __name__ == "__main__":

@@ -19,73 +19,13 @@ Standard library only; run from anywhere: python3 make_metal_rough.py
 (the output is deterministic, so a re-run changes nothing).
 """
 
-import base64
-import json
 import math
 import os
-import struct
-import zlib
+import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
-def png(width, height, rgba_rows):
-    """An RGBA8 PNG of `height` rows of `width` (r, g, b, a) tuples."""
-
-    def chunk(kind, data):
-        body = kind + data
-        return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
-
-    raw = b"".join(b"\x00" + bytes(c for px in row for c in px) for row in rgba_rows)
-    header = struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)
-    return (
-        b"\x89PNG\r\n\x1a\n"
-        + chunk(b"IHDR", header)
-        + chunk(b"IDAT", zlib.compress(raw, 9))
-        + chunk(b"IEND", b"")
-    )
-
-
-def image(name, data):
-    return {"name": name, "uri": "data:image/png;base64," + base64.b64encode(data).decode()}
-
-
-class Buffer:
-    """One binary buffer and its views and accessors."""
-
-    def __init__(self):
-        self.data = bytearray()
-        self.views = []
-        self.accessors = []
-
-    def add(self, fmt, values, component, kind, count, target, minmax=False):
-        while len(self.data) % 4:
-            self.data.append(0)
-        offset = len(self.data)
-        self.data += struct.pack("<" + fmt * (len(values)), *values)
-        view = {"buffer": 0, "byteOffset": offset, "byteLength": len(self.data) - offset}
-        if target:
-            view["target"] = target
-        self.views.append(view)
-        accessor = {"bufferView": len(self.views) - 1, "componentType": component, "count": count, "type": kind}
-        if minmax:
-            n = {"VEC3": 3, "VEC2": 2, "VEC4": 4}[kind]
-            columns = [values[i::n] for i in range(n)]
-            accessor["min"] = [min(c) for c in columns]
-            accessor["max"] = [max(c) for c in columns]
-        self.accessors.append(accessor)
-        return len(self.accessors) - 1
-
-    def floats(self, kind, vectors, minmax=False):
-        flat = [c for v in vectors for c in v]
-        return self.add("f", flat, 5126, kind, len(vectors), 34962, minmax)
-
-    def indices(self, values):
-        return self.add("H", values, 5123, "SCALAR", len(values), 34963)
-
-    def gltf_buffer(self):
-        return {
-            "byteLength": len(self.data),
-            "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(self.data)).decode(),
-        }
+from gltf_parts import Buffer, box, image, png, write  # noqa: E402
 
 
 def sphere(radius, sectors=32, stacks=16):
@@ -108,30 +48,6 @@ def sphere(radius, sectors=32, stacks=16):
     return positions, normals, uvs, indices
 
 
-def box(size):
-    """24 vertices (4 per face) and 36 indices of an axis-aligned box:
-    positions, normals, face UVs."""
-    h = [s / 2 for s in size]
-    faces = [
-        ((1, 0, 0), (0, 0, -1), (0, 1, 0)),
-        ((-1, 0, 0), (0, 0, 1), (0, 1, 0)),
-        ((0, 1, 0), (1, 0, 0), (0, 0, -1)),
-        ((0, -1, 0), (1, 0, 0), (0, 0, 1)),
-        ((0, 0, 1), (1, 0, 0), (0, 1, 0)),
-        ((0, 0, -1), (-1, 0, 0), (0, 1, 0)),
-    ]
-    positions, normals, uvs, indices = [], [], [], []
-    for n, u, v in faces:
-        base = len(positions)
-        for su, sv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
-            p = [h[i] * (n[i] + su * u[i] + sv * v[i]) for i in range(3)]
-            positions.append(p)
-            normals.append(list(n))
-            uvs.append([(su + 1) / 2, (1 - sv) / 2])
-        indices += [base, base + 1, base + 2, base, base + 2, base + 3]
-    return positions, normals, uvs, indices
-
-
 def primitive(buf, geometry, material):
     positions, normals, uvs, indices = geometry
     return {
@@ -145,13 +61,27 @@ def primitive(buf, geometry, material):
     }
 
 
-def write(name, gltf):
-    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
-    with open(out, "w") as f:
-        json.dump(gltf, f, indent=1)
-        f.write("\n")
-    print(f"{out}: {os.path.getsize(out)} bytes")
+HERE = os.path.dirname(os.path.abspath(__file__))
 
+
+def write_scene(name, nodes, meshes, materials, textures, sampler, images, buf):
+    """Writes `NAME.gltf` beside this script: one scene `name` of every node,
+    one sampler, the buffer `buf`."""
+    gltf = {
+        "asset": {"version": "2.0", "generator": "bevy_phong assets/models/metal_rough/make_metal_rough.py"},
+        "scene": 0,
+        "scenes": [{"name": name, "nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "textures": textures,
+        "samplers": [sampler],
+        "images": images,
+        "buffers": [buf.gltf_buffer()],
+        "bufferViews": buf.views,
+        "accessors": buf.accessors,
+    }
+    write(os.path.join(HERE, f"{name}.gltf"), gltf)
 
 # The grid: CELLS x CELLS spheres, each texture cell CELL texels wide (a
 # sphere's UV at the middle of its cell reads one texel value exactly, with
@@ -199,13 +129,11 @@ def make_grid():
             x = (column - (CELLS - 1) / 2) * spacing
             y = ((CELLS - 1) / 2 - row) * spacing
             nodes.append({"name": f"Sphere_m{row}_r{column}", "mesh": len(meshes) - 1, "translation": [x, y, 0.0]})
-    gltf = {
-        "asset": {"version": "2.0", "generator": "bevy_phong assets/models/metal_rough/make_metal_rough.py"},
-        "scene": 0,
-        "scenes": [{"name": "MetalRoughGrid", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": [
+    write_scene(
+        "MetalRoughGrid",
+        nodes,
+        meshes,
+        [
             {
                 "name": "MetalRough",
                 "pbrMetallicRoughness": {
@@ -214,14 +142,11 @@ def make_grid():
                 },
             }
         ],
-        "textures": [{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}],
-        "samplers": [{"magFilter": 9729, "minFilter": 9729, "wrapS": 33071, "wrapT": 33071}],
-        "images": [image("gold", grid_base_color()), image("metal_rough", grid_metal_rough())],
-        "buffers": [buf.gltf_buffer()],
-        "bufferViews": buf.views,
-        "accessors": buf.accessors,
-    }
-    write("MetalRoughGrid.gltf", gltf)
+        [{"source": 0, "sampler": 0}, {"source": 1, "sampler": 0}],
+        {"magFilter": 9729, "minFilter": 9729, "wrapS": 33071, "wrapT": 33071},
+        [image("gold", grid_base_color()), image("metal_rough", grid_metal_rough())],
+        buf,
+    )
 
 
 # The props' textures: 32 x 32, patterns in blocks of 4 texels or more (so
@@ -302,21 +227,16 @@ def make_props():
                 },
             }
         )
-    gltf = {
-        "asset": {"version": "2.0", "generator": "bevy_phong assets/models/metal_rough/make_metal_rough.py"},
-        "scene": 0,
-        "scenes": [{"name": "TexturedProps", "nodes": list(range(len(nodes)))}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "textures": textures,
-        "samplers": [{"magFilter": 9729, "minFilter": 9729, "wrapS": 10497, "wrapT": 10497}],
-        "images": images,
-        "buffers": [buf.gltf_buffer()],
-        "bufferViews": buf.views,
-        "accessors": buf.accessors,
-    }
-    write("TexturedProps.gltf", gltf)
+    write_scene(
+        "TexturedProps",
+        nodes,
+        meshes,
+        materials,
+        textures,
+        {"magFilter": 9729, "minFilter": 9729, "wrapS": 10497, "wrapT": 10497},
+        images,
+        buf,
+    )
 
 
 if __name__ == "__main__":
