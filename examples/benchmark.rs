@@ -7,15 +7,17 @@
 //!
 //! ```text
 //! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--repeat R]
-//!     [--budget SECONDS] [--quick] [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]...
+//!     [--budget SECONDS] [--quick]
+//!     [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]]...
 //!     [--save DIR] [--markdown FILE] [--key-change OBJECTS]
 //! ```
 //!
 //! Configurations vary one factor at a time around a base of 8 lights, 100
 //! objects (spheres sharing one mesh and one material) and 1280×720: the
 //! number of lights (1 to 1024 at 640×360, and 10 000), still or moving, of
-//! objects (1, 100, 10 000), the resolution, Bevy's camera defaults, and
-//! 1024 lights without a range. Each run shows `W` frames, then times `N`
+//! objects (1, 100, 1000, 10 000), a material per object (still, or each
+//! changed every frame: Bevy's `many_materials`), the resolution, shadows,
+//! Bevy's camera defaults, and 1024 lights without a range. Each run shows `W` frames, then times `N`
 //! (wall time per frame, `App::update`, which waits for the previous frame's
 //! rendering; and the GPU's own clock where the device has timestamp queries
 //! inside passes), or what fits `--budget` seconds; the whole run is repeated
@@ -179,9 +181,41 @@ struct Config {
     /// Every light casts shadows (Phong: `shadows`; Bevy:
     /// `shadow_maps_enabled`), over a floor under the objects.
     shadows: bool,
+    /// One material shared by every object, or one each.
+    materials: Materials,
+}
+
+/// How the objects hold their materials.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Materials {
+    /// One material shared by every object (and one mesh).
+    Shared,
+    /// A material of its own for each object, each a slightly other colour.
+    PerObject,
+    /// A material each, and every material's colour changed every frame
+    /// (Bevy's `many_materials` stress test).
+    Changing,
+}
+
+impl Materials {
+    fn label(self) -> &'static str {
+        match self {
+            Self::Shared => "shared",
+            Self::PerObject => "per_object",
+            Self::Changing => "changing",
+        }
+    }
 }
 
 impl Config {
+    /// Whether the configuration draws `kind`: those with a material per
+    /// object draw the floor, `StandardMaterial`, Phong and Gouraud (the
+    /// material's path is the same in every shading mode; flat per vertex
+    /// at 10 000 objects takes tens of seconds a frame here).
+    fn draws(&self, kind: Kind) -> bool {
+        self.materials == Materials::Shared || !matches!(kind, Kind::Flat | Kind::FlatPerPixel)
+    }
+
     /// The light capacity the configuration needs (`PhongPlugin::max_lights`
     /// and the light buffer).
     fn max_lights(&self) -> usize {
@@ -232,6 +266,7 @@ fn configs(quick: bool) -> Vec<Config> {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        materials: Materials::Shared,
     };
     if quick {
         return vec![base];
@@ -280,8 +315,19 @@ fn configs(quick: bool) -> Vec<Config> {
         ranged: false,
         ..small
     });
-    for objects in [1, 10_000] {
+    for objects in [1, 1000, 10_000] {
         out.push(Config { objects, ..base });
+    }
+    // A material per object, still and changed every frame, against the
+    // shared material of the two rows above.
+    for objects in [1000, 10_000] {
+        for materials in [Materials::PerObject, Materials::Changing] {
+            out.push(Config {
+                objects,
+                materials,
+                ..base
+            });
+        }
     }
     // 640×360 is the base of the lights sweep above.
     out.push(Config {
@@ -310,6 +356,46 @@ struct Orbit {
     home: Vec3,
     radius: f32,
     phase: f32,
+}
+
+/// Whether [`change_materials`] changes every material every frame.
+#[derive(Resource, Default)]
+struct ChangingMaterials(bool);
+
+/// The colour of material `i` at frame `frame`: a hue of its own, turning a
+/// little each frame (as Bevy's `many_materials`).
+fn material_color(i: usize, frame: u32) -> Color {
+    let hue = (i as f32 * 37.0 + frame as f32 * 3.0) % 360.0;
+    Color::hsl(hue, 0.5, 0.5)
+}
+
+/// Gives every `PhongMaterial` and `StandardMaterial` the colour of its
+/// place in its `Assets` at `frame`, which marks each one changed.
+fn recolor_materials(world: &mut World, frame: u32) {
+    for (i, (_, m)) in world
+        .resource_mut::<Assets<PhongMaterial>>()
+        .iter_mut()
+        .enumerate()
+    {
+        m.diffuse = material_color(i, frame);
+        m.ambient = m.diffuse;
+    }
+    for (i, (_, m)) in world
+        .resource_mut::<Assets<StandardMaterial>>()
+        .iter_mut()
+        .enumerate()
+    {
+        m.base_color = material_color(i, frame);
+    }
+}
+
+/// Changes every material every frame, where [`ChangingMaterials`] says so.
+fn change_materials(world: &mut World, mut frame: Local<u32>) {
+    if !world.resource::<ChangingMaterials>().0 {
+        return;
+    }
+    *frame = frame.wrapping_add(1);
+    recolor_materials(world, *frame);
 }
 
 /// Moves every orbiting light one step (every frame: each light changes).
@@ -383,6 +469,11 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             ));
         }
     }
+    if config.materials != Materials::Shared {
+        give_each_object_its_material(world);
+        recolor_materials(world, 0);
+    }
+    world.resource_mut::<ChangingMaterials>().0 = config.materials == Materials::Changing;
     if config.shadows {
         // The floor the shadows fall on, in each kind's material.
         let floor_mesh = world
@@ -449,7 +540,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     };
 }
 
-/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows]`, e.g.
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]`, e.g.
 /// `1024,100,640x360,moving`.
 fn parse_config(text: &str) -> Option<Config> {
     let parts: Vec<&str> = text.split(',').collect();
@@ -463,6 +554,7 @@ fn parse_config(text: &str) -> Option<Config> {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        materials: Materials::Shared,
     };
     for flag in &parts[3..] {
         match *flag {
@@ -470,6 +562,8 @@ fn parse_config(text: &str) -> Option<Config> {
             "moving" => config.moving = true,
             "defaults" => config.bevy_defaults = true,
             "shadows" => config.shadows = true,
+            "own_materials" => config.materials = Materials::PerObject,
+            "changing_materials" => config.materials = Materials::Changing,
             _ => return None,
         }
     }
@@ -535,6 +629,9 @@ struct Timing {
     gpu: Vec<f64>,
     /// Warnings logged during the run (warm-up included).
     warnings: usize,
+    /// The first frame after the objects were spawned (preparing their
+    /// materials and pipelines), in milliseconds.
+    first_frame: Option<f64>,
 }
 
 /// GPU time of the latest frame whose timestamps came back, in milliseconds,
@@ -580,11 +677,14 @@ fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
         done >= least && length.budget.is_some_and(|b| start.elapsed() > b)
     };
     let start = Instant::now();
+    let mut first_frame = None;
     for done in 0..length.warmup {
         if over(start, done, 2) {
             break;
         }
+        let frame = Instant::now();
         r.app_mut().update();
+        first_frame.get_or_insert(frame.elapsed().as_secs_f64() * 1000.0);
     }
     let mut since = Instant::now();
     let mut timing = Timing::default();
@@ -603,6 +703,7 @@ fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
         }
     }
     timing.warnings = WARNINGS.load(Ordering::Relaxed) - warnings;
+    timing.first_frame = first_frame;
     timing
 }
 
@@ -852,6 +953,12 @@ impl Row {
         Some((m, spread))
     }
 
+    /// The median over the repetitions of the first frame after spawning.
+    fn first_frame(&self) -> Option<f64> {
+        let firsts: Vec<f64> = self.runs.iter().filter_map(|t| t.first_frame).collect();
+        (!firsts.is_empty()).then(|| median(&sorted(firsts)))
+    }
+
     /// The 95th percentile by nearest rank over every timed frame, and how
     /// many there were.
     fn p95(&self, gpu: bool) -> (f64, usize) {
@@ -868,15 +975,15 @@ impl Row {
     }
 }
 
-const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,objects,width,height,\
-samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,\
+const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,materials,objects,width,height,\
+samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,first_frame_ms,\
 gpu_samples,gpu_median_ms,gpu_p95_ms,gpu_spread_pct,gpu_ratio_to_standard,\
 batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
 
 const USAGE: &str =
     "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
-    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults]]... [--save DIR] [--markdown FILE]
-    [--key-change OBJECTS]";
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]]...
+    [--save DIR] [--markdown FILE] [--key-change OBJECTS]";
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -1025,7 +1132,7 @@ fn main() {
             let r = &mut renderer.as_mut().unwrap().1;
             let mut kinds = Kind::ALL;
             kinds.rotate_left(repetition % Kind::ALL.len());
-            for kind in kinds {
+            for kind in kinds.into_iter().filter(|&k| config.draws(k)) {
                 eprintln!(
                     "[{:6.0} s] repetition {}/{repeat}, configuration {}/{}, {}",
                     started.elapsed().as_secs_f64(),
@@ -1071,7 +1178,7 @@ fn main() {
                     }
                     if let Some(dir) = &save {
                         let name = format!(
-                            "{}_{}{}{}{}{}lights_{}objects_{}x{}.png",
+                            "{}_{}{}{}{}{}{}lights_{}objects_{}x{}.png",
                             kind.label(),
                             if config.ranged { "" } else { "unranged_" },
                             if config.moving { "moving_" } else { "" },
@@ -1081,6 +1188,11 @@ fn main() {
                                 ""
                             },
                             if config.shadows { "shadows_" } else { "" },
+                            match config.materials {
+                                Materials::Shared => "",
+                                Materials::PerObject => "own_materials_",
+                                Materials::Changing => "changing_materials_",
+                            },
                             config.lights,
                             config.objects,
                             config.width,
@@ -1143,6 +1255,7 @@ fn key_change(objects: usize) {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        materials: Materials::Shared,
     };
     for kind in [Kind::Phong, Kind::Standard] {
         for own_materials in [false, true] {
@@ -1239,7 +1352,8 @@ fn bench_renderer(width: u32, height: u32, plugin: PhongPlugin) -> HeadlessRende
             RenderDiagnosticsPlugin,
             MaterialPlugin::<FloorMaterial>::default(),
         ))
-        .add_systems(Update, move_lights);
+        .init_resource::<ChangingMaterials>()
+        .add_systems(Update, (move_lights, change_materials));
         app.world_mut()
             .resource_mut::<Assets<Shader>>()
             .insert(&FLOOR_SHADER, Shader::from_wgsl(FLOOR_WGSL, "floor.wgsl"))
@@ -1304,13 +1418,13 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
         out.push_str(&format!("    {line}\n"));
     }
     out.push_str(
-        "\n| lights | range | moving | camera | shadows | objects | size | clear | floor | standard | \
+        "\n| lights | range | moving | camera | shadows | materials | objects | size | clear | floor | standard | \
          phong (ratio) | gouraud (ratio) | flat (ratio) | flat per pixel (ratio) | \
          lighting: phong / gouraud / flat | \
-         spread % (standard / phong) | frames | lights walked / reaching |\n",
+         spread % (standard / phong) | first frame: standard / phong | frames | lights walked / reaching |\n",
     );
     out.push_str(
-        "|---:|---|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---|\n",
+        "|---:|---|---|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|---|\n",
     );
     for chunk in rows.chunks(Kind::ALL.len()) {
         let of = |kind: Kind| chunk.iter().find(|r| r.kind == kind);
@@ -1335,17 +1449,27 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             .join(" / ");
         let phong_spread = stats(Kind::Phong).map_or(f64::NAN, |s| s.1);
         let frames = of(Kind::Phong).map_or(0, |r| r.p95(false).1);
+        let first = |kind: Kind| {
+            of(kind)
+                .and_then(Row::first_frame)
+                .map_or("-".to_string(), |m| format!("{m:.0}"))
+        };
         let walk = of(Kind::Phong)
             .and_then(|r| r.walk)
             .map_or("-".to_string(), |(w, r)| format!("{w:.1} / {r:.1}"));
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
-             {standard_spread:.0} / {phong_spread:.0} | {frames} | {walk} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
+             {standard_spread:.0} / {phong_spread:.0} | {} / {} | {frames} | {walk} |\n",
             c.lights,
             if c.ranged { "3 spacings" } else { "none" },
             if c.moving { "yes" } else { "no" },
             if c.bevy_defaults { "Bevy's defaults" } else { "bare" },
             if c.shadows { "every light" } else { "no" },
+            match c.materials {
+                Materials::Shared => "one",
+                Materials::PerObject => "one each",
+                Materials::Changing => "one each, changed every frame",
+            },
             c.objects,
             c.width,
             c.height,
@@ -1355,6 +1479,8 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             with_ratio(Kind::Gouraud),
             with_ratio(Kind::Flat),
             with_ratio(Kind::FlatPerPixel),
+            first(Kind::Standard),
+            first(Kind::Phong),
         ));
     }
     out
@@ -1404,19 +1530,21 @@ fn print_rows(rows: &[Row]) {
                 .clusters
                 .map_or(String::new(), |d| format!("{}x{}x{}", d.x, d.y, d.z));
             println!(
-                "{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
+                "{},{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
                 row.kind.label(),
                 c.lights,
                 c.ranged,
                 c.moving,
                 c.bevy_defaults,
                 c.shadows,
+                c.materials.label(),
                 c.objects,
                 c.width,
                 c.height,
                 opt(standard.map(|s| median / s)),
                 opt(above),
                 opt(lighting),
+                opt(row.first_frame()),
                 row.batch_sets,
                 row.unbatched,
                 row.runs.iter().map(|t| t.warnings).sum::<usize>(),
