@@ -251,7 +251,7 @@ pub struct PhongPlugin {
     /// buffers within the storage binding every GPU allows
     /// ([`render::max_lights_within`] of
     /// [`GUARANTEED_STORAGE_BINDING_BYTES`](render::GUARANTEED_STORAGE_BINDING_BYTES):
-    /// 81 707 lights, lowered with a warning).
+    /// 78 983 lights, lowered with a warning).
     pub max_lights: usize,
 }
 

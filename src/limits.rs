@@ -7,15 +7,16 @@
 pub const UNIFORM_BUFFERS: bool = cfg!(feature = "uniform_buffers");
 
 /// Most lights the uniform path holds: the header and 128 lights of 96 bytes
-/// are 12 432 bytes, under WebGL2's 16 KiB per uniform block.
+/// are 12 448 bytes, under WebGL2's 16 KiB per uniform block.
 pub const UNIFORM_MAX_LIGHTS: usize = 128;
 
 /// Length of the uniform path's light grid in 32-bit words: 16 KiB.
 pub const UNIFORM_GRID_WORDS: usize = 4096;
 
-/// Cells of the uniform path's light grid at most (two words each); the rest
-/// of [`UNIFORM_GRID_WORDS`] holds the global list and the cells' lists.
-pub const UNIFORM_GRID_CELLS: u32 = 1024;
+/// Cells of the uniform path's light grid at most (three words each: 2304);
+/// the rest of [`UNIFORM_GRID_WORDS`] holds the global list and the cells'
+/// lists.
+pub const UNIFORM_GRID_CELLS: u32 = 768;
 
 /// Palette entries the uniform path holds: the count and 1023 entries of 16
 /// bytes are 16 KiB.

@@ -38,21 +38,24 @@ use crate::{
         debug::DebugView,
     },
     render::gather::PhongGatheredLights,
-    settings::PhongGlobalLighting,
+    settings::{PhongColorSpace, PhongGlobalLighting},
     shading::{ColorMode, PhongShading, PinnedShading},
 };
 
 /// The scene-wide settings that choose shader variants: [`PhongShading`],
-/// two-sided lighting ([`PhongGlobalLighting::two_sided`]) and whether any
-/// light casts shadows. The render world holds the current ones as a
+/// two-sided lighting ([`PhongGlobalLighting::two_sided`]), the colour space
+/// the equation works in ([`PhongGlobalLighting::color_space`]) and whether
+/// any light casts shadows. The render world holds the current ones as a
 /// resource and resolves them into every prepared [`PhongMaterial`]'s key; a
 /// key made in the main world ([`PhongMaterial::key`]) has the default ("no
-/// override, screen-linear, RGBA, the picture, one-sided, no shadows").
+/// override, screen-linear, RGBA, the picture, one-sided, linear, no
+/// shadows").
 #[derive(Resource, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect)]
 #[reflect(Resource, Debug, Clone, PartialEq, Hash, Default)]
 pub struct PhongSceneKey {
     shading: PhongShading,
     two_sided: bool,
+    display_space: bool,
     shadows: bool,
 }
 
@@ -63,6 +66,7 @@ impl PhongSceneKey {
         Self {
             shading,
             two_sided,
+            display_space: false,
             shadows: false,
         }
     }
@@ -70,6 +74,15 @@ impl PhongSceneKey {
     /// The same with some light casting shadows (`PHONG_SHADOWS`) or none.
     pub fn with_shadows(self, shadows: bool) -> Self {
         Self { shadows, ..self }
+    }
+
+    /// The same with the equation in display space (`PHONG_DISPLAY_SPACE`)
+    /// or linear.
+    pub fn with_color_space(self, space: PhongColorSpace) -> Self {
+        Self {
+            display_space: space == PhongColorSpace::Display,
+            ..self
+        }
     }
 
     /// The settings of an app's resources (one-sided without
@@ -80,6 +93,7 @@ impl PhongSceneKey {
         gathered: Option<&PhongGatheredLights>,
     ) -> Self {
         Self::new(*shading, lighting.is_some_and(|l| l.two_sided))
+            .with_color_space(lighting.map_or(PhongColorSpace::default(), |l| l.color_space))
             .with_shadows(gathered.is_some_and(PhongGatheredLights::casts_shadows))
     }
 
@@ -96,6 +110,11 @@ impl PhongSceneKey {
     /// Whether some light casts shadows.
     pub fn shadows(&self) -> bool {
         self.shadows
+    }
+
+    /// Whether the equation works on display (sRGB-encoded) values.
+    pub fn display_space(&self) -> bool {
+        self.display_space
     }
 }
 
@@ -314,6 +333,7 @@ impl PhongMaterialKey {
         }
         for (on, def) in [
             (self.two_sided(), "PHONG_TWO_SIDED"),
+            (self.scene.display_space, "PHONG_DISPLAY_SPACE"),
             (self.textured, "PHONG_DIFFUSE_TEXTURE"),
             (self.normal_mapped, "PHONG_NORMAL_MAP"),
             (self.emissive_textured, "PHONG_EMISSIVE_TEXTURE"),

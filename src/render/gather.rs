@@ -71,13 +71,16 @@ impl PhongGatheredLights {
 
     /// A set of lights made by hand (for a CPU renderer, a benchmark, a
     /// test), as if gathered from entities that do not exist
-    /// ([`Entity::PLACEHOLDER`]); lights past `capacity` are dropped.
+    /// ([`Entity::PLACEHOLDER`]): put in the gathered order (point, then
+    /// directional, then spot lights, each kind in the order given), and
+    /// past `capacity` dropped.
     pub fn from_lights(
         mut lights: Vec<Light>,
         lighting: reference::Lighting,
         color_space: PhongColorSpace,
         capacity: usize,
     ) -> Self {
+        lights.sort_by_key(|l| kind_order(l.kind));
         let dropped = lights.len().saturating_sub(capacity);
         lights.truncate(capacity);
         let mut casters = Vec::new();
@@ -175,10 +178,6 @@ impl PhongGatheredLights {
                 self.lighting.viewer == ViewerModel::Infinite,
                 flags::INFINITE_VIEWER,
             ),
-            (
-                self.color_space == PhongColorSpace::Display,
-                flags::DISPLAY_SPACE,
-            ),
         ] {
             if on {
                 bits |= bit;
@@ -215,6 +214,28 @@ impl PhongGatheredLights {
         out.flags = bits;
         out.grid_global_offset = grid.global_offset();
         out.grid_global_count = grid.global.len() as u32;
+        let (points, directionals) = self.kind_counts();
+        out.point_lights = points;
+        out.directional_lights = directionals;
+        // The global list is in light order: its point lights first, then
+        // its directional lights, then its spot lights.
+        out.grid_global_points = grid.global.partition_point(|&i| i < points) as u32;
+        out.grid_global_directionals = grid
+            .global
+            .partition_point(|&i| i < points + directionals)
+            as u32
+            - out.grid_global_points;
+    }
+
+    /// How many of [`lights`](Self::lights) are point lights (the first
+    /// ones) and how many directional lights (the next ones).
+    pub fn kind_counts(&self) -> (u32, u32) {
+        let points = self
+            .lights
+            .partition_point(|l| l.kind == reference::LightKind::Point);
+        let directionals = self.lights[points..]
+            .partition_point(|l| l.kind == reference::LightKind::Directional);
+        (points as u32, directionals as u32)
     }
 
     /// How far from a light the GPU evaluates it: its
@@ -240,6 +261,16 @@ impl PhongGatheredLights {
         scratch.clear();
         scratch.extend(self.lights.iter().map(|l| (l.position, self.reach(l))));
         grid.rebuild(scratch, LightGridLimits::for_shared_buffer(self.capacity));
+    }
+}
+
+/// Where a light of this kind stands in the gathered order (point,
+/// directional, spot), which the shader's loops rely on.
+fn kind_order(kind: reference::LightKind) -> u8 {
+    match kind {
+        reference::LightKind::Point => 0,
+        reference::LightKind::Directional => 1,
+        reference::LightKind::Spot => 2,
     }
 }
 
@@ -466,7 +497,8 @@ impl UploadScratch {
         upload: &mut PhongLightUpload,
     ) {
         gathered.build_grid(&mut self.grid, &mut self.spheres);
-        self.grid.to_words(&mut upload.grid);
+        self.grid
+            .to_words(&mut upload.grid, gathered.kind_counts().0);
         gathered.write_gpu_in_use(&self.grid, &mut self.lights);
         upload.lights.clear();
         let mut writer = encase::StorageBuffer::new(core::mem::take(&mut upload.lights));
@@ -557,7 +589,7 @@ pub(crate) fn write_phong_light_upload(
 pub(crate) fn initial_buffers(gathered: &PhongGatheredLights) -> (ShaderBuffer, ShaderBuffer) {
     let (mut grid, mut spheres, mut words) = (LightGrid::default(), Vec::new(), Vec::new());
     gathered.build_grid(&mut grid, &mut spheres);
-    grid.to_words(&mut words);
+    grid.to_words(&mut words, gathered.kind_counts().0);
     words.resize(
         LightGridLimits::for_shared_buffer(gathered.capacity)
             .buffer_words()

@@ -27,8 +27,8 @@ pub mod flags {
     pub const EMISSIVE: u32 = 1 << 3;
     /// Two-sided lighting.
     pub const TWO_SIDED: u32 = 1 << 4;
-    /// The equation works on display (sRGB-encoded) values.
-    pub const DISPLAY_SPACE: u32 = 1 << 5;
+    // (1 << 5 was the display colour space, now the pipeline key's
+    // `PHONG_DISPLAY_SPACE`.)
     /// OpenGL's infinite viewer: `V` is the camera's backward axis.
     pub const INFINITE_VIEWER: u32 = 1 << 6;
     /// Shadows are on ([`LightingToggle::Shadows`](crate::LightingToggle::Shadows)).
@@ -74,6 +74,11 @@ pub mod shadow_word {
     pub const SLOT_LIGHT_BITS: u32 = 16;
     /// The mask of one entry of `shadow_slots`.
     pub const SLOT_LIGHT_MASK: u32 = (1 << SLOT_LIGHT_BITS) - 1;
+    /// The bits of each of the three counts in
+    /// [`GpuPhongLights::caster_counts`](super::GpuPhongLights::caster_counts)'
+    /// `w`: how many of the cube-map, spot-map and cascade casters (the
+    /// first of each) are in a vertex-lighting slot.
+    pub const SLOT_COUNT_BITS: u32 = 8;
     /// The light casts shadows (its `shadows` is on).
     pub const CASTS: u32 = 1 << 31;
 
@@ -95,11 +100,11 @@ pub mod shadow_word {
 
 /// Where the lights start in the light buffer: the size of its header
 /// (`PhongLights` before `lights`, std430 and std140 alike).
-pub const LIGHTS_HEADER_BYTES: u64 = 144;
+pub const LIGHTS_HEADER_BYTES: u64 = 160;
 /// Where the caster table ([`GpuPhongLights::caster_counts`] and
 /// [`GpuPhongLights::caster_lights`]) is in the header: the render world
 /// writes it there alone, with the lights' shadow words.
-pub const CASTER_TABLE_OFFSET: u64 = 64;
+pub const CASTER_TABLE_OFFSET: u64 = 80;
 /// One light's size in the light buffer ([`GpuPhongLight`]).
 pub const LIGHT_BYTES: u64 = 96;
 /// Where [`GpuPhongLight::shadow`] is in a light: the render world writes
@@ -151,7 +156,6 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_FLAG_SPECULAR", flags::SPECULAR),
         uint("PHONG_FLAG_EMISSIVE", flags::EMISSIVE),
         uint("PHONG_FLAG_TWO_SIDED", flags::TWO_SIDED),
-        uint("PHONG_FLAG_DISPLAY_SPACE", flags::DISPLAY_SPACE),
         uint("PHONG_FLAG_INFINITE_VIEWER", flags::INFINITE_VIEWER),
         uint("PHONG_FLAG_SHADOWS", flags::SHADOWS),
         uint("PHONG_SHADOW_INDEX_MASK", shadow_word::INDEX_MASK),
@@ -168,7 +172,9 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_SHADOW_SLOT_MASK", shadow_word::SLOT_MASK),
         uint("PHONG_SLOT_LIGHT_BITS", shadow_word::SLOT_LIGHT_BITS),
         uint("PHONG_SLOT_LIGHT_MASK", shadow_word::SLOT_LIGHT_MASK),
+        uint("PHONG_SLOT_COUNT_BITS", shadow_word::SLOT_COUNT_BITS),
         uint("PHONG_MAX_SHADOW_CASTERS", MAX_SHADOW_CASTERS as u32),
+        uint("PHONG_GRID_CELL_WORDS", crate::render::light_grid::CELL_WORDS),
         uint("PHONG_SHADOW_CASTS", shadow_word::CASTS),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
         uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),
@@ -421,16 +427,32 @@ pub struct GpuPhongLights {
     pub grid_global_offset: u32,
     /// How many lights are on the global list.
     pub grid_global_count: u32,
+    /// How many of the global list's lights are point lights (they come
+    /// first) and how many directional lights (next; spot lights after
+    /// them): the shader walks each kind in a loop of its own.
+    pub grid_global_points: u32,
+    /// See [`grid_global_points`](Self::grid_global_points).
+    pub grid_global_directionals: u32,
+    /// How many of `lights` are point lights (the first ones) and how many
+    /// directional lights (next; spot lights after them): what the uniform
+    /// path's vertex stage, which walks `lights` without the grid, needs.
+    pub point_lights: u32,
+    /// See [`point_lights`](Self::point_lights).
+    pub directional_lights: u32,
     /// The lights in the [`VERTEX_SHADOW_SLOTS`] vertex-lighting slots, each
     /// as its index plus one in 16 bits (0: the slot is empty), two per word.
     pub shadow_slots: bevy::math::UVec2,
     /// How many lights of the caster table cast through a cube map (x), a
-    /// spot light's map (y) and a directional light's cascades (z); `w` is
-    /// unused. Written by the render world (`render::shadow_sources`).
+    /// spot light's map (y) and a directional light's cascades (z); `w`:
+    /// how many of each (the first ones) are in a vertex-lighting slot,
+    /// [`shadow_word::SLOT_COUNT_BITS`] bits each, the only ones the
+    /// vertex-lighting modes look up. Written by the render world
+    /// (`render::shadow_sources`).
     pub caster_counts: UVec4,
     /// The caster table: the light buffer's indices of the lights whose
     /// maps the fragment stage looks up, cube maps first, then spot maps,
-    /// then cascades (the counts above), four per vector.
+    /// then cascades (the counts above), within each kind those in a
+    /// vertex-lighting slot first, four per vector.
     pub caster_lights: [UVec4; MAX_SHADOW_CASTERS / 4],
     /// Always `capacity` entries long, so the buffer never changes size.
     #[shader(size(runtime))]

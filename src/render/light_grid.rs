@@ -24,10 +24,10 @@ use bevy::tasks::{ComputeTaskPool, TaskPool};
 use crate::limits::{UNIFORM_BUFFERS, UNIFORM_GRID_CELLS, UNIFORM_GRID_WORDS, UNIFORM_MAX_LIGHTS};
 
 /// How big the grid may get, in cells and in light indices; the GPU buffer
-/// holds `2 * max_cells + max_lights + max_indices` 32-bit words.
+/// holds `CELL_WORDS * max_cells + max_lights + max_indices` 32-bit words.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LightGridLimits {
-    /// Most cells (each an offset and a count).
+    /// Most cells (each [`CELL_WORDS`] words in the buffer).
     pub max_cells: u32,
     /// Most light indices in all the cells' lists together.
     pub max_indices: u32,
@@ -68,7 +68,7 @@ impl LightGridLimits {
         let max_lights = max_lights.min(UNIFORM_MAX_LIGHTS) as u32;
         Self {
             max_cells: UNIFORM_GRID_CELLS,
-            max_indices: UNIFORM_GRID_WORDS as u32 - 2 * UNIFORM_GRID_CELLS - max_lights,
+            max_indices: UNIFORM_GRID_WORDS as u32 - CELL_WORDS * UNIFORM_GRID_CELLS - max_lights,
             max_lights,
             min_bounded_lights: 16,
             min_parallel_lights: MIN_PARALLEL_LIGHTS,
@@ -89,7 +89,9 @@ impl LightGridLimits {
 
     /// Length in 32-bit words of the GPU buffer holding a grid.
     pub fn buffer_words(&self) -> usize {
-        2 * self.max_cells as usize + self.max_lights as usize + self.max_indices as usize
+        CELL_WORDS as usize * self.max_cells as usize
+            + self.max_lights as usize
+            + self.max_indices as usize
     }
 }
 
@@ -375,16 +377,24 @@ impl LightGrid {
         Some(cell_index(f.as_uvec3(), self.dims))
     }
 
-    /// The grid as the shader reads it: the cell table (offset, count; offsets
-    /// counted from the start of the buffer), the global list, the cells'
-    /// lists. Only the
+    /// The grid as the shader reads it: the cell table ([`CELL_WORDS`] per
+    /// cell: where its list starts, counted from the start of the buffer,
+    /// then how many of its lights are point lights and how many spot
+    /// lights), the global list, the cells' lists. The lights
+    /// `0..point_lights` are point lights: the light buffer holds point,
+    /// then directional, then spot lights, and every list is in light
+    /// order, so a cell's point lights come first (a cell holds no
+    /// directional light: they reach everywhere). The shader walks each kind
+    /// in a loop of its own. Only the
     /// words in use: the buffer (`limits.buffer_words()` long) is written
     /// from its start, and the shader reads nothing past them.
-    pub fn to_words(&self, words: &mut Vec<u32>) {
+    pub fn to_words(&self, words: &mut Vec<u32>, point_lights: u32) {
         words.clear();
         let lists = self.global_offset() + self.global.len() as u32;
-        for [start, len] in &self.cells {
-            words.extend([lists + start, *len]);
+        for &[start, len] in &self.cells {
+            let list = &self.indices[start as usize..(start + len) as usize];
+            let points = list.partition_point(|&i| i < point_lights) as u32;
+            words.extend([lists + start, points, len - points]);
         }
         words.extend_from_slice(&self.global);
         words.extend_from_slice(&self.indices);
@@ -392,9 +402,13 @@ impl LightGrid {
 
     /// Where the global list starts in [`to_words`](Self::to_words)' output.
     pub fn global_offset(&self) -> u32 {
-        2 * self.cells.len() as u32
+        CELL_WORDS * self.cells.len() as u32
     }
 }
+
+/// Words per cell in the cell table ([`LightGrid::to_words`]): where its
+/// list starts, its point lights, its spot lights.
+pub const CELL_WORDS: u32 = 3;
 
 /// Whether a reach stands for "everywhere".
 fn is_everywhere(reach: f32) -> bool {

@@ -194,15 +194,23 @@ pub(crate) fn write_shadow_words(
     .into_iter()
     .zip(0..)
     {
-        for (light, word) in current.iter_mut() {
-            let source = (*word >> shadow_word::SOURCE_SHIFT) & 3;
-            if source != kind || table.len >= MAX_SHADOW_CASTERS {
-                continue;
+        // The lights in a vertex-lighting slot first: the vertex-lighting
+        // modes look up only theirs (`slot_counts`).
+        for in_slot in [true, false] {
+            for (light, word) in current.iter_mut() {
+                let source = (*word >> shadow_word::SOURCE_SHIFT) & 3;
+                let slot = (*word >> shadow_word::SLOT_SHIFT) & shadow_word::SLOT_MASK;
+                if source != kind || (slot != 0) != in_slot || table.len >= MAX_SHADOW_CASTERS {
+                    continue;
+                }
+                *word = shadow_word::with_caster(*word, Some(table.len as u32));
+                table.lights[table.len] = *light;
+                table.counts[count] += 1;
+                if in_slot {
+                    table.slot_counts[count] += 1;
+                }
+                table.len += 1;
             }
-            *word = shadow_word::with_caster(*word, Some(table.len as u32));
-            table.lights[table.len] = *light;
-            table.counts[count] += 1;
-            table.len += 1;
         }
     }
     for (i, &(light, word)) in current.iter().enumerate() {
@@ -227,6 +235,9 @@ pub(crate) fn write_shadow_words(
 struct CasterTable {
     /// How many lights cast through cube maps, spot maps, cascades.
     counts: [u32; 3],
+    /// How many of each kind's (the first ones) are in a vertex-lighting
+    /// slot.
+    slot_counts: [u32; 3],
     /// The lights' indices in the light buffer, in that order.
     lights: [u32; MAX_SHADOW_CASTERS],
     /// How many entries of `lights` are in use.
@@ -235,10 +246,16 @@ struct CasterTable {
 
 impl CasterTable {
     /// The table's bytes as the header holds them: the counts as a
-    /// `vec4<u32>`, then the lights.
+    /// `vec4<u32>` (`w`: the slot counts, [`shadow_word::SLOT_COUNT_BITS`]
+    /// bits each), then the lights.
     fn to_bytes(self) -> [u8; 16 + 4 * MAX_SHADOW_CASTERS] {
         let mut bytes = [0; 16 + 4 * MAX_SHADOW_CASTERS];
-        let words = self.counts.into_iter().chain([0]).chain(self.lights);
+        let slots = self
+            .slot_counts
+            .iter()
+            .zip(0..)
+            .fold(0, |w, (&n, k)| w | (n << (k * shadow_word::SLOT_COUNT_BITS)));
+        let words = self.counts.into_iter().chain([slots]).chain(self.lights);
         for (chunk, word) in bytes.chunks_exact_mut(4).zip(words) {
             chunk.copy_from_slice(&word.to_le_bytes());
         }

@@ -30,9 +30,10 @@ use super::{gpu_types::LIGHTS_HEADER_BYTES, light_grid::LightGridLimits};
 use crate::limits::{UNIFORM_BUFFERS, UNIFORM_MAX_LIGHTS};
 
 /// Length in bytes of the uniform path's light buffer: the header of
-/// `PhongLights` (144 bytes: ambient and count, the grid's origin and cell
-/// size, its dimensions and the flags, the global list's offset and length,
-/// the vertex shadow slots, the caster table) and [`UNIFORM_MAX_LIGHTS`]
+/// `PhongLights` (160 bytes: ambient and count, the grid's origin and cell
+/// size, its dimensions and the flags, the global list's offset, length and
+/// counts by kind, the lights' counts by kind, the vertex shadow slots, the
+/// caster table) and [`UNIFORM_MAX_LIGHTS`]
 /// lights of 96 bytes.
 pub const UNIFORM_LIGHTS_BYTES: usize = LIGHTS_HEADER_BYTES as usize + 96 * UNIFORM_MAX_LIGHTS;
 

@@ -23,7 +23,7 @@ pub mod gpu {
             KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET,
             LIGHTS_HEADER_BYTES, debug_view_id, flags, shader_constant_defs, shadow_word,
         },
-        light_grid::{LightGrid, LightGridLimits},
+        light_grid::{CELL_WORDS, LightGrid, LightGridLimits},
         palette::PhongPaletteUpload,
     };
 }

@@ -291,9 +291,18 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
             | flags::EMISSIVE
             | flags::SHADOWS
             | flags::TWO_SIDED
-            | flags::DISPLAY_SPACE
             | flags::INFINITE_VIEWER
     );
+    // The colour space is no flag: it chooses the shader variant
+    // (`PHONG_DISPLAY_SPACE`).
+    let scene_key = |app: &App| {
+        bevy_phong::PhongSceneKey::of(
+            app.world().resource::<PhongShading>(),
+            app.world().get_resource::<PhongGlobalLighting>(),
+            None,
+        )
+    };
+    assert!(scene_key(&app).display_space());
 
     // Linear space: ((0.5 + 0.055) / 1.055)^2.4 = 0.214041.
     app.world_mut()
@@ -305,6 +314,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
         Vec3::splat(0.214_041),
         1e-5,
     );
+    assert!(!scene_key(&app).display_space());
 }
 
 #[test]
@@ -351,9 +361,11 @@ fn upload_writes_the_wgsl_layout() {
     // out by hand from `phong_types.wgsl`:
     // PhongLights: ambient vec3 @0, count u32 @12, grid_origin vec3 @16,
     // grid_inverse_cell_size @28, grid_dims vec3<u32> @32, flags @44,
-    // grid_global_offset @48, grid_global_count @52, shadow_slots vec2<u32>
-    // @56, caster_counts vec4<u32> @64, caster_lights array<vec4<u32>, 4>
-    // @80 (64 bytes), lights @144 (array of a 16-aligned struct).
+    // grid_global_offset @48, grid_global_count @52, grid_global_points @56,
+    // grid_global_directionals @60, point_lights @64, directional_lights @68,
+    // shadow_slots vec2<u32> @72, caster_counts vec4<u32> @80, caster_lights
+    // array<vec4<u32>, 4> @96 (64 bytes), lights @160 (array of a 16-aligned
+    // struct).
     // PhongLight, stride 96: position @0, kind @12, direction @16,
     // spot_exponent @28, ambient @32, spot_cos_cutoff @44, diffuse @48,
     // constant @60, specular @64, linear @76, quadratic @80, range @84,
@@ -372,7 +384,7 @@ fn upload_writes_the_wgsl_layout() {
 
     let bytes = app.world().resource::<PhongLightUpload>().lights.clone();
     // Only what is in use is uploaded: not the 4 lights of the capacity.
-    assert_eq!(bytes.len(), 144 + 96, "header plus the one light");
+    assert_eq!(bytes.len(), 160 + 96, "header plus the one light");
     assert_eq!(read_u32(&bytes, 12), 1, "count");
     // Ambient, diffuse, specular, emissive (bits 0 to 3) and shadows (bit 7).
     assert_eq!(
@@ -384,9 +396,15 @@ fn upload_writes_the_wgsl_layout() {
     // list holds every light.
     assert_eq!(read_u32(&bytes, 32), 0, "no grid");
     assert_eq!(read_u32(&bytes, 52), 1, "global count");
+    // The one light is a spot light: no point or directional light, on the
+    // global list or in the buffer.
+    assert_eq!(read_u32(&bytes, 56), 0, "global points");
+    assert_eq!(read_u32(&bytes, 60), 0, "global directionals");
+    assert_eq!(read_u32(&bytes, 64), 0, "point lights");
+    assert_eq!(read_u32(&bytes, 68), 0, "directional lights");
     // Default global ambient srgb(0.2) in linear space: ((0.2+0.055)/1.055)^2.4 = 0.033105.
     assert_close(read_f32(&bytes, 0), 0.033_105, 1e-5);
-    let light = 144;
+    let light = 160;
     assert_eq!(
         [
             read_f32(&bytes, light),
@@ -432,8 +450,8 @@ fn upload_writes_the_light_grid() {
     // ceil(62.0017 / 0.25) = 249 by ceil(2.0017 / 0.25) = 9 by 9 = 20 169
     // cells: too many. Side 0.375, margin m = 0.000375 + 0.00061 = 0.000985:
     // ceil(62.002 / 0.375) = 166 by ceil(2.002 / 0.375) = 6 by 6 = 5976 cells,
-    // the table 11 952 words long; the bulbs' boxes (at most 7 x 6 x 6 cells
-    // each, 4032 in all) fit the 65 536 indices.
+    // the table 3 x 5976 = 17 928 words long; the bulbs' boxes (at most 7 x 6
+    // x 6 cells each, 4032 in all) fit the 65 536 indices.
     let mut app = upload_app(32);
     for i in 0..16 {
         app.world_mut().spawn((
@@ -463,21 +481,26 @@ fn upload_writes_the_light_grid() {
         [166, 6, 6]
     );
     // The global list (the sun, gathered after the point lights: index 16)
-    // right after the table.
-    assert_eq!(read_u32(header, 48), 11_952, "global offset");
+    // right after the table: no point light on it, one directional light.
+    assert_eq!(read_u32(header, 48), 17_928, "global offset");
     assert_eq!(read_u32(header, 52), 1, "global count");
+    assert_eq!(read_u32(header, 56), 0, "global points");
+    assert_eq!(read_u32(header, 60), 1, "global directionals");
+    // In the buffer: 16 point lights, then 1 directional light.
+    assert_eq!(read_u32(header, 64), 16, "point lights");
+    assert_eq!(read_u32(header, 68), 1, "directional lights");
 
     let word = |i: usize| upload.grid[i];
-    assert_eq!(word(11_952), 16, "the sun");
+    assert_eq!(word(17_928), 16, "the sun");
     // The origin (0, 0, 0) is in cell floor(1.000985 / 0.375) = 2 along each
-    // axis: index 2 + 166 * (2 + 6 * 2) = 2326, table words 4652 and 4653.
-    // Only bulb 0 reaches it (the cell ends at x = 0.124; bulb 1 is 3.876
-    // units from it).
-    let (start, len) = (word(4652) as usize, word(4653));
-    assert_eq!(len, 1);
+    // axis: index 2 + 166 * (2 + 6 * 2) = 2326, table words 6978 to 6980
+    // (start, point lights, spot lights). Only bulb 0 reaches it (the cell
+    // ends at x = 0.124; bulb 1 is 3.876 units from it).
+    let (start, points, spots) = (word(6978) as usize, word(6979), word(6980));
+    assert_eq!((points, spots), (1, 0));
     assert_eq!(word(start), 0);
     // x = 30 is halfway between bulbs 7 and 8: cell floor(31.000985 / 0.375)
     // = 82, x in [29.749, 30.124], 1.749 and 1.876 from them: index
     // 82 + 2324 = 2406, empty.
-    assert_eq!(word(2 * 2406 + 1), 0);
+    assert_eq!((word(3 * 2406 + 1), word(3 * 2406 + 2)), (0, 0));
 }

@@ -168,17 +168,18 @@ fn a_grid_that_would_overflow_its_buffer_gets_coarser_and_stays_complete() {
     );
     assert_complete(&grid, &lights, &mut rng, -15.0, 15.0, 5_000);
     let mut words = Vec::new();
-    grid.to_words(&mut words);
+    grid.to_words(&mut words, 100);
     assert!(words.len() <= limits.buffer_words());
 }
 
 #[test]
 fn the_buffer_layout_by_hand() {
-    // Two bulbs of reach 1 at x = 0 and x = 10 and a sun.
+    // In the light buffer's order: a point light of reach 1 at x = 0, a
+    // sun, a spot light of reach 1 at x = 10.
     let lights = [
         (Vec3::ZERO, 1.0),
-        (Vec3::new(10.0, 0.0, 0.0), 1.0),
         (Vec3::ZERO, f32::INFINITY),
+        (Vec3::new(10.0, 0.0, 0.0), 1.0),
     ];
     let limits = LightGridLimits {
         max_cells: 8,
@@ -194,21 +195,26 @@ fn the_buffer_layout_by_hand() {
     // are 15.7 at c = 1.817, over 0.9 * 16 = 14.4; 13.8 at c * 1.1 = 1.999.
     // Then ceil(12.006 / 1.999) = 7 by ceil(2.006 / 1.999) = 2 by 2 = 28 cells:
     // too many; side * 1.5 = 2.998: 5 x 1 x 1 cells. Measured from the origin
-    // (-1 - m), bulb 0 spans [0, 2 + 2m]: cell 0; bulb 1 spans [10 + m,
+    // (-1 - m), light 0 spans [0, 2 + 2m]: cell 0; light 2 spans [10 + m,
     // 12 + m], cells 3 ([8.99, 11.99)) and 4.
     assert_eq!(grid.dims, UVec3::new(5, 1, 1));
     let mut words = Vec::new();
-    grid.to_words(&mut words);
-    // The words in use: the table (2 * 5), the global list (1), the cells'
-    // lists (1 + 1 + 1) = 14, under the buffer's 2 * 8 cells + 3 lights + 16
-    // indices = 35 words.
-    assert_eq!(limits.buffer_words(), 35);
-    assert_eq!(words.len(), 14);
-    // Cell table (offset, count) of the 5 cells, offsets from the buffer's
-    // start: the global list at 10, then the lists of cells 0, 3 and 4.
-    assert_eq!(&words[..10], &[11, 1, 12, 0, 12, 0, 12, 1, 13, 1]);
-    assert_eq!(grid.global_offset(), 10);
-    assert_eq!(&words[10..14], &[2, 0, 1, 1]);
+    // Light 0 is the one point light.
+    grid.to_words(&mut words, 1);
+    // The words in use: the table (3 * 5), the global list (1), the cells'
+    // lists (1 + 1 + 1) = 19, under the buffer's 3 * 8 cells + 3 lights + 16
+    // indices = 43 words.
+    assert_eq!(limits.buffer_words(), 43);
+    assert_eq!(words.len(), 19);
+    // Cell table (offset, point lights, spot lights) of the 5 cells, offsets
+    // from the buffer's start: the global list at 15, then the lists of
+    // cells 0 (the point light), 3 and 4 (the spot light).
+    assert_eq!(
+        &words[..15],
+        &[16, 1, 0, 17, 0, 0, 17, 0, 0, 17, 0, 1, 18, 0, 1]
+    );
+    assert_eq!(grid.global_offset(), 15);
+    assert_eq!(&words[15..19], &[1, 0, 2, 2]);
 }
 
 /// Lights walked against lights that reach, per point, for bulbs laid out as
@@ -369,12 +375,12 @@ fn a_grid_built_in_slabs_lists_exactly_the_lights_touching_each_cell() {
 
 #[test]
 fn the_uniform_buffers_grid_fits_its_16_kib() {
-    // 1024 cells (2048 words), 128 lights on the global list at most, and
-    // 4096 - 2048 - 128 = 1920 indices: 4096 words, 16 384 bytes.
+    // 768 cells (3 words each: 2304), 128 lights on the global list at
+    // most, and 4096 - 2304 - 128 = 1664 indices: 4096 words, 16 384 bytes.
     let limits = LightGridLimits::for_uniform_buffer(128);
     assert_eq!(
         (limits.max_cells, limits.max_lights, limits.max_indices),
-        (1024, 128, 1920)
+        (768, 128, 1664)
     );
     assert_eq!(limits.buffer_words(), 4096);
     // More lights than the buffer holds: 128 of them.
@@ -390,9 +396,9 @@ fn the_uniform_buffers_grid_fits_its_16_kib() {
     let mut grid = LightGrid::default();
     grid.rebuild(&lights, limits);
     assert_ne!(grid.dims, UVec3::ZERO);
-    assert!(grid.cells.len() <= 1024 && grid.indices.len() <= 1920);
+    assert!(grid.cells.len() <= 768 && grid.indices.len() <= 1664);
     let mut words = Vec::new();
-    grid.to_words(&mut words);
+    grid.to_words(&mut words, 128);
     assert!(words.len() <= 4096);
     assert_complete(&grid, &lights, &mut Lcg(5), -2.0, 16.0, 5_000);
 }
@@ -400,16 +406,16 @@ fn the_uniform_buffers_grid_fits_its_16_kib() {
 #[test]
 fn max_lights_keeps_both_buffers_within_a_binding() {
     use bevy_phong::render::{GUARANTEED_STORAGE_BINDING_BYTES, max_lights_within};
-    // The grid's buffer is the larger: 2 max_cells + n + max_indices words,
+    // The grid's buffer is the larger: 3 max_cells + n + max_indices words,
     // max_cells = clamp(64 n, 16 384, 2^20), max_indices = max(384 n, 65 536).
-    // In 128 MiB = 33 554 432 words, for large n: 2 x 2^20 + 385 n <=
-    // 33 554 432, n <= 31 457 280 / 385 = 81 707.2 (the lights' own buffer,
-    // 144 + 96 n bytes, is 7.8 MB then).
+    // In 128 MiB = 33 554 432 words, for large n: 3 x 2^20 + 385 n <=
+    // 33 554 432, n <= 30 408 704 / 385 = 78 983.6 (the lights' own buffer,
+    // 160 + 96 n bytes, is 7.6 MB then).
     assert_eq!(GUARANTEED_STORAGE_BINDING_BYTES, 134_217_728);
-    assert_eq!(max_lights_within(GUARANTEED_STORAGE_BINDING_BYTES), 81_707);
-    // In 1 MiB = 262 144 words: 2 x 64 n + n + 384 n = 513 n <= 262 144,
-    // n <= 511.0 (511: 262 143 words; 512: 262 656).
-    assert_eq!(max_lights_within(1 << 20), 511);
-    // Less than the smallest grid (2 x 16 384 + 65 536 words): none.
+    assert_eq!(max_lights_within(GUARANTEED_STORAGE_BINDING_BYTES), 78_983);
+    // In 1 MiB = 262 144 words: 3 x 64 n + n + 384 n = 577 n <= 262 144,
+    // n <= 454.3 (454: 261 958 words; 455: 262 535).
+    assert_eq!(max_lights_within(1 << 20), 454);
+    // Less than the smallest grid (3 x 16 384 + 65 536 words): none.
     assert_eq!(max_lights_within(1000), 0);
 }

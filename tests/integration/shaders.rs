@@ -589,21 +589,24 @@ fn names(defs: Vec<ShaderDefVal>) -> Vec<String> {
 const CRATE_ENTRY: &str = r#"
 #import bevy_phong::shading
 #import bevy_phong::shadows::no_shadows
-#import bevy_phong::lighting::{light_contribution, clamped_pow}
+#import bevy_phong::lighting::{light_arrival, light_contribution, clamped_pow}
 #import bevy_phong::bindings::lights
 
 @fragment
 fn fragment(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>, @builtin(front_facing) f: bool) -> @location(0) vec4<f32> {
     let r = shading::reflectivities(vec3(1.0));
-    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)), no_shadows(), 1.0);
-    let one = light_contribution(lights.lights[0], p, normalize(n), vec3(0.0, 1.0, 0.0), clamped_pow(0.5, 2.0));
+    var site = no_shadows();
+    let c = shading::shade(r, p, n, f, shading::viewer(vec3(0.0, 5.0, 5.0), vec3(0.0, 0.0, 1.0)), &site, 1.0);
+    let light = lights.lights[0];
+    let one = light_contribution(light, light_arrival(light, p), normalize(n), vec3(0.0, 1.0, 0.0), clamped_pow(0.5, 2.0));
     return shading::encode_output(c + one.diffuse * 0.0);
 }
 
 @vertex
 fn vertex(@location(0) p: vec3<f32>, @location(1) n: vec3<f32>) -> @builtin(position) vec4<f32> {
     // The equation in the vertex stage too (Gouraud shading needs it there).
-    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0), no_shadows(), 1.0);
+    var site = no_shadows();
+    let c = shading::shade(shading::reflectivities(vec3(1.0)), p, n, true, vec4(0.0, 0.0, 0.0, 1.0), &site, 1.0);
     return vec4(p + c * 0.0, 1.0);
 }
 "#;
@@ -961,13 +964,17 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         flags: 142,
         grid_global_offset: 143,
         grid_global_count: 144,
-        shadow_slots: UVec2::new(145, 146),
-        caster_counts: UVec4::new(147, 148, 149, 150),
+        grid_global_points: 145,
+        grid_global_directionals: 146,
+        point_lights: 147,
+        directional_lights: 148,
+        shadow_slots: UVec2::new(149, 150),
+        caster_counts: UVec4::new(151, 152, 153, 154),
         caster_lights: [
-            UVec4::new(151, 152, 153, 154),
             UVec4::new(155, 156, 157, 158),
             UVec4::new(159, 160, 161, 162),
             UVec4::new(163, 164, 165, 166),
+            UVec4::new(167, 168, 169, 170),
         ],
         lights: vec![light, GpuPhongLight::default()],
     };
@@ -987,19 +994,23 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("flags", vec![142]),
             ("grid_global_offset", vec![143]),
             ("grid_global_count", vec![144]),
-            ("shadow_slots", vec![145, 146]),
-            ("caster_counts", vec![147, 148, 149, 150]),
-            ("caster_lights", (151..=166).collect()),
+            ("grid_global_points", vec![145]),
+            ("grid_global_directionals", vec![146]),
+            ("point_lights", vec![147]),
+            ("directional_lights", vec![148]),
+            ("shadow_slots", vec![149, 150]),
+            ("caster_counts", vec![151, 152, 153, 154]),
+            ("caster_lights", (155..=170).collect()),
             // The array starts with the first light's position.
             ("lights", f(&[1.0, 2.0, 3.0])),
         ],
     );
     // Where the render world writes a light's shadow word: the header is
-    // 3 x 16 bytes of vec3 + scalar, then 2 + 2 words (64), the caster
-    // table's 4 + 16 words (80 more: 144), a light 96 bytes, its last word
-    // at 92: light 1's at 144 + 96 + 92 = 332. The caster table at 64.
-    assert_eq!(LIGHTS_HEADER_BYTES, 144);
-    assert_eq!(CASTER_TABLE_OFFSET, 64);
+    // 3 x 16 bytes of vec3 + scalar, then 2 + 4 + 2 words (80), the caster
+    // table's 4 + 16 words (80 more: 160), a light 96 bytes, its last word
+    // at 92: light 1's at 160 + 96 + 92 = 348. The caster table at 80.
+    assert_eq!(LIGHTS_HEADER_BYTES, 160);
+    assert_eq!(CASTER_TABLE_OFFSET, 80);
     assert_eq!(LIGHT_BYTES, 96);
     assert_eq!(LIGHT_SHADOW_OFFSET, 92);
     let mut two = lights.clone();
@@ -1112,7 +1123,6 @@ fn wgsl_constants_are_the_rust_values() {
         ("PHONG_FLAG_SPECULAR", gpu::flags::SPECULAR),
         ("PHONG_FLAG_EMISSIVE", gpu::flags::EMISSIVE),
         ("PHONG_FLAG_TWO_SIDED", gpu::flags::TWO_SIDED),
-        ("PHONG_FLAG_DISPLAY_SPACE", gpu::flags::DISPLAY_SPACE),
         ("PHONG_FLAG_INFINITE_VIEWER", gpu::flags::INFINITE_VIEWER),
         ("PHONG_FLAG_SHADOWS", gpu::flags::SHADOWS),
         ("PHONG_SHADOW_INDEX_MASK", gpu::shadow_word::INDEX_MASK),
@@ -1129,7 +1139,9 @@ fn wgsl_constants_are_the_rust_values() {
         ("PHONG_SHADOW_SLOT_MASK", gpu::shadow_word::SLOT_MASK),
         ("PHONG_SLOT_LIGHT_BITS", gpu::shadow_word::SLOT_LIGHT_BITS),
         ("PHONG_SLOT_LIGHT_MASK", gpu::shadow_word::SLOT_LIGHT_MASK),
+        ("PHONG_SLOT_COUNT_BITS", gpu::shadow_word::SLOT_COUNT_BITS),
         ("PHONG_MAX_SHADOW_CASTERS", gpu::MAX_SHADOW_CASTERS as u32),
+        ("PHONG_GRID_CELL_WORDS", gpu::CELL_WORDS),
         ("PHONG_SHADOW_CASTS", gpu::shadow_word::CASTS),
         (
             "PHONG_DEBUG_VISIBILITY",
@@ -1175,7 +1187,7 @@ fn wgsl_constants_are_the_rust_values() {
     let uniform = usize::from(bevy_phong::render::UNIFORM_BUFFERS);
     assert_eq!(
         defs.len() + 1 - uniform,
-        38,
+        39,
         "every def the module gets is checked"
     );
     // The debug views' numbers tell them apart, and none is 0 (no view).
@@ -1260,7 +1272,7 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
     }
     let module = module.expect("at least one key");
     // The three shared buffers are uniform blocks, as long as the buffers
-    // the plugin makes for them: 144 + 96 * 128 = 12 432 bytes of lights,
+    // the plugin makes for them: 160 + 96 * 128 = 12 448 bytes of lights,
     // 4 * 4096 = 16 384 of grid, 16 + 16 * 1023 = 16 384 of palette (WebGL2
     // guarantees 16 384 per block).
     let mut layouter = naga::proc::Layouter::default();
@@ -1283,9 +1295,9 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
         assert_eq!(*space, naga::AddressSpace::Uniform, "{name}");
         *size
     };
-    // 144 bytes of header and 128 lights of 96 bytes.
-    assert_eq!(block("lights"), 12_432);
-    assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_432);
+    // 160 bytes of header and 128 lights of 96 bytes.
+    assert_eq!(block("lights"), 12_448);
+    assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_448);
     assert_eq!(block("light_grid"), 16_384);
     assert_eq!(4 * bevy_phong::render::UNIFORM_GRID_WORDS, 16_384);
     assert_eq!(block("palette"), 16_384);

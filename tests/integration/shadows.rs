@@ -737,6 +737,44 @@ mod gpu {
     }
 
     #[test]
+    fn vertex_lighting_looks_up_the_slots_lights_of_each_kind() {
+        // Seven shadowed lights, in the light buffer's order three bulbs,
+        // two suns, two spots: the first four casters (the bulbs and the
+        // first sun) have the vertex-lighting slots. The caster table puts
+        // each kind's slot lights first and counts them
+        // (`render::shadow_sources`), so Gouraud's fragment stage looks up
+        // three cube maps and one sun's cascades, not the spots' maps or the
+        // second sun's, and shades the four with S, as the CPU renderer's
+        // slots do; a wrong count would leave a slot light unshadowed (or
+        // black, S = 0) and the pictures apart.
+        let lights: Vec<String> = [(-2.0, -1.0), (0.0, 1.0), (2.0, -1.0)]
+            .iter()
+            .map(|(x, z)| {
+                format!(
+                    "Point(position: ({x}, 3.0, {z}), intensity: 0.3, \
+                     attenuation: (1.0, 0.05, 0.02), shadows: true)"
+                )
+            })
+            .chain([(0.3, 0.2), (-0.4, -0.1)].iter().map(|(x, z)| {
+                format!("Directional(direction: ({x}, -2.0, {z}), intensity: 0.2, shadows: true)")
+            }))
+            .chain([(-1.0, 1.0), (1.0, -1.0)].iter().map(|(x, z)| {
+                format!(
+                    "Spot(position: ({x}, 3.2, {z}), direction: (0.0, -1.0, 0.0), intensity: 0.4, \
+                     attenuation: (1.0, 0.05, 0.02), cutoff_degrees: 40.0, shadows: true)"
+                )
+            }))
+            .collect();
+        let text = under(&lights);
+        let Some(report) = compare("seven casters", &text, ShadingMode::Gouraud, None) else {
+            return;
+        };
+        let mut failures = Vec::new();
+        report.check("seven casters, Gouraud", &mut failures);
+        assert!(failures.is_empty(), "{failures:#?}");
+    }
+
+    #[test]
     fn shadows_toggled_off_render_no_shadow_maps() {
         // Key H off: the Phong lights' stand-ins go (Bevy renders no map for
         // them); on again: they come back. The point scene has one bulb

@@ -170,14 +170,14 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     // Where shadows are looked up: this fragment, biased along the normal
     // facing the viewer's side.
 #ifdef PHONG_SHADOWS
-    let site = shadow_site(
+    var site = shadow_site(
         in.world_position,
         site_normal(in, is_front),
         in.position.xy,
         shading::shadows_on() && receives_shadows(in.instance_index),
     );
 #else
-    let site = no_shadows();
+    var site = no_shadows();
 #endif
 
 #ifdef PHONG_VERTEX_LIGHTING
@@ -205,14 +205,14 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     let slot_reflectivities = slot_material;
 #endif
-    let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, site);
+    let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, &site);
 #endif
 #ifdef PHONG_DEBUG_VIEW
     var color = side.color;
 #ifdef PHONG_SHADOWS
     // The visibility view, per fragment (the vertex saw no shadow).
     if shading::DEBUG_VIEW == DEBUG_VISIBILITY {
-        color = shading::debug_color(in.world_position, site.normal, true, camera_viewer(), site);
+        color = shading::debug_color(in.world_position, site.normal, true, camera_viewer(), &site);
     }
 #endif
 #else ifdef PHONG_COLOR_INDEX
@@ -279,9 +279,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let position = in.world_position;
 #endif
 #ifdef PHONG_DEBUG_VIEW
-    let color = shading::debug_color(position, normal, is_front, camera_viewer(), site);
+    let color = shading::debug_color(position, normal, is_front, camera_viewer(), &site);
 #else ifdef PHONG_COLOR_INDEX
-    let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer(), site));
+    let color = shading::palette_color(shading::color_index(position, normal, is_front, camera_viewer(), &site));
 #else
 #ifdef PHONG_METALLIC_ROUGHNESS
     let material_reflectivities = shading::metallic_roughness_reflectivities(
@@ -304,7 +304,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
         normal,
         is_front,
         camera_viewer(),
-        site,
+        &site,
         occlusion,
     );
 #endif

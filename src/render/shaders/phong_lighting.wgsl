@@ -87,24 +87,31 @@ fn specular_factor(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, shininess: f32) -> 
 // How a light arrives at a point (`reference::light_arrival`): the unit
 // vector L towards it and the factor its colours are scaled by there
 // (attenuation, range window, spot factor); `reaches` is false where it
-// brings nothing.
+// brings nothing. One function per kind, so that a loop over one kind of
+// light runs only its own arithmetic (a software rasterizer runs both sides
+// of every branch); `light_arrival` chooses by the light's kind.
 struct Arrival {
     l: vec3<f32>,
     factor: f32,
     reaches: bool,
 }
 
-fn light_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
+// A directional light: from -D, unattenuated, everywhere.
+fn directional_arrival(light: PhongLight) -> Arrival {
+    var out: Arrival;
+    out.l = -light.direction;
+    out.factor = 1.0;
+    out.reaches = true;
+    return out;
+}
+
+// A point light: attenuated with the distance, within its range, faded by
+// its range window.
+fn point_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
     var out: Arrival;
     out.l = vec3(0.0);
     out.factor = 0.0;
     out.reaches = false;
-    if light.kind == KIND_DIRECTIONAL {
-        out.l = -light.direction;
-        out.factor = 1.0;
-        out.reaches = true;
-        return out;
-    }
     let to_light = light.position - position;
     // Beyond its reach (most of a grid cell's lights, for most points),
     // told from the squared distance, before any square root.
@@ -122,17 +129,35 @@ fn light_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
     if light.window_inverse_range > 0.0 {
         factor *= range_window(distance * light.window_inverse_range);
     }
-    if light.kind == KIND_SPOT {
-        factor *= spot_factor(light, -out.l);
-    }
     out.factor = factor;
     out.reaches = true;
     return out;
 }
 
+// A spot light: a point light times the spot factor.
+fn spot_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
+    var out = point_arrival(light, position);
+    if out.reaches {
+        out.factor *= spot_factor(light, -out.l);
+    }
+    return out;
+}
+
+fn light_arrival(light: PhongLight, position: vec3<f32>) -> Arrival {
+    if light.kind == KIND_DIRECTIONAL {
+        return directional_arrival(light);
+    }
+    if light.kind == KIND_SPOT {
+        return spot_arrival(light, position);
+    }
+    return point_arrival(light, position);
+}
+
+// What a light that arrives as `arrival` brings with the unit normal `n`
+// and view vector `v`.
 fn light_contribution(
     light: PhongLight,
-    position: vec3<f32>,
+    arrival: Arrival,
     n: vec3<f32>,
     v: vec3<f32>,
     shininess: f32,
@@ -141,8 +166,6 @@ fn light_contribution(
     out.ambient = vec3(0.0);
     out.diffuse = vec3(0.0);
     out.specular = vec3(0.0);
-
-    let arrival = light_arrival(light, position);
     if !arrival.reaches {
         return out;
     }

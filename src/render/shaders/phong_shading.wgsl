@@ -5,18 +5,30 @@
 
 #import bevy_phong::types::{
     PhongLight, Reflectivities, FLAG_AMBIENT, FLAG_DIFFUSE, FLAG_SPECULAR, FLAG_EMISSIVE, FLAG_TWO_SIDED,
-    FLAG_DISPLAY_SPACE, FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
+    FLAG_INFINITE_VIEWER, DEBUG_NORMALS, DEBUG_N_DOT_L, DEBUG_ATTENUATION,
     DEBUG_SPECULAR, DEBUG_LIGHT_COUNT, DEBUG_VISIBILITY, DEBUG_HEAT_MAP_FULL, KIND_DIRECTIONAL,
-    FLAG_SHADOWS, SLOT_LIGHT_BITS, SLOT_LIGHT_MASK, max_shininess,
+    FLAG_SHADOWS, SLOT_LIGHT_BITS, SLOT_LIGHT_MASK, GRID_CELL_WORDS, max_shininess,
 }
 #import bevy_phong::bindings::{material, lights, grid_word, palette}
 #import bevy_phong::lighting::{
-    light_arrival, light_contribution, normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
+    Arrival, light_arrival, directional_arrival, point_arrival, spot_arrival, light_contribution,
+    normalize_or, specular_factor, linear_to_srgb, srgb_to_linear,
 }
 #import bevy_phong::shadows::{ShadowSite, visibility, casts, shadow_slot}
 
 fn has_flag(flag: u32) -> bool {
     return (lights.flags & flag) != 0u;
+}
+
+// Whether the equation works on display (sRGB-encoded) values: a pipeline
+// key (`PhongSceneKey`), not a flag, so that a linear picture pays for no
+// transfer function.
+fn display_space() -> bool {
+#ifdef PHONG_DISPLAY_SPACE
+    return true;
+#else
+    return false;
+#endif
 }
 
 // The material's reflectivities in the working colour space; `texel` (the
@@ -37,7 +49,7 @@ fn reflectivities_mapped(
     let t = working_texel(diffuse_texel);
     let e = working_texel(emissive_texel);
     let s = working_texel(specular_texel);
-    if has_flag(FLAG_DISPLAY_SPACE) {
+    if display_space() {
         r.ambient = material.display_ambient * t;
         r.diffuse = material.display_diffuse * t;
         r.specular = material.display_specular * s;
@@ -200,7 +212,7 @@ fn shade_terms(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
 ) -> ShadedTerms {
     return shade_terms_split(r, position, normal, front_facing, viewer, site, false).terms;
 }
@@ -263,7 +275,7 @@ fn light_sums(
     n: vec3<f32>,
     v: vec3<f32>,
     shininess: f32,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
     split: bool,
 ) -> SplitSums {
     var out: SplitSums;
@@ -272,37 +284,60 @@ fn light_sums(
     out.sums.specular = vec3(0.0);
     out.diffuse = vec4(0.0);
     out.specular = vec4(0.0);
+    // One loop per kind (the lists hold point, directional, spot lights in
+    // that order): each runs only its own kind's arithmetic.
     let walk = light_walk(position);
-    for (var k = 0u; k < walk_len(walk); k += 1u) {
-        let light = walked_light(walk, k);
-#ifdef PHONG_SHADOW_SLOTS
-        let slot = shadow_slot(light);
-        if split && slot >= 0 {
-            let arrival = light_arrival(light, position);
-            if !arrival.reaches {
-                continue;
-            }
-            out.sums.ambient += light.ambient * arrival.factor;
-            let n_dot_l = dot(n, arrival.l);
-            if n_dot_l > 0.0 {
-                out.diffuse[slot] = n_dot_l * arrival.factor;
-                out.specular[slot] = specular_factor(n, arrival.l, v, shininess) * arrival.factor;
-            }
-            continue;
-        }
-#endif
-        let c = light_contribution(light, position, n, v, shininess);
-        out.sums.ambient += c.ambient;
-#ifdef PHONG_SHADOWS
-        let s = visibility(light, site);
-        out.sums.diffuse += c.diffuse * s;
-        out.sums.specular += c.specular * s;
-#else
-        out.sums.diffuse += c.diffuse;
-        out.sums.specular += c.specular;
-#endif
+    for (var k = 0u; k < walk_points(walk); k += 1u) {
+        let light = walked_point(walk, k);
+        add_light(&out, light, point_arrival(light, position), n, v, shininess, site, split);
+    }
+    for (var k = 0u; k < walk.global_directionals; k += 1u) {
+        let light = walked_directional(walk, k);
+        add_light(&out, light, directional_arrival(light), n, v, shininess, site, split);
+    }
+    for (var k = 0u; k < walk_spots(walk); k += 1u) {
+        let light = walked_spot(walk, k);
+        add_light(&out, light, spot_arrival(light, position), n, v, shininess, site, split);
     }
     return out;
+}
+
+// Adds what `light`, arriving as `arrival`, brings to `out` (`light_sums`).
+fn add_light(
+    out: ptr<function, SplitSums>,
+    light: PhongLight,
+    arrival: Arrival,
+    n: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+    site: ptr<function, ShadowSite>,
+    split: bool,
+) {
+#ifdef PHONG_SHADOW_SLOTS
+    let slot = shadow_slot(light);
+    if split && slot >= 0 {
+        if !arrival.reaches {
+            return;
+        }
+        (*out).sums.ambient += light.ambient * arrival.factor;
+        let n_dot_l = dot(n, arrival.l);
+        if n_dot_l > 0.0 {
+            (*out).diffuse[slot] = n_dot_l * arrival.factor;
+            (*out).specular[slot] = specular_factor(n, arrival.l, v, shininess) * arrival.factor;
+        }
+        return;
+    }
+#endif
+    let c = light_contribution(light, arrival, n, v, shininess);
+    (*out).sums.ambient += c.ambient;
+#ifdef PHONG_SHADOWS
+    let s = visibility(light, site);
+    (*out).sums.diffuse += c.diffuse * s;
+    (*out).sums.specular += c.specular * s;
+#else
+    (*out).sums.diffuse += c.diffuse;
+    (*out).sums.specular += c.specular;
+#endif
 }
 
 // The terms (`shade_terms`) and, with `split`, the shadow slots' factors
@@ -319,7 +354,7 @@ fn shade_terms_split(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
     split: bool,
 ) -> SplitTerms {
     let v = view_vector(viewer, position, normal);
@@ -346,7 +381,7 @@ fn slot_terms(
     r: Reflectivities,
     diffuse: vec4<f32>,
     specular: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
 ) -> ShadedTerms {
     var out: ShadedTerms;
     out.emissive = vec3(0.0);
@@ -385,59 +420,109 @@ fn shadows_on() -> bool {
     return has_flag(FLAG_SHADOWS);
 }
 
-// The lights a point walks: the global list, then the list of the cell
-// holding it, as one sequence (one loop keeps the shader small). Without a
-// grid the global list holds every light. Indices written by
-// `LightGrid::to_words`, all below `lights.count` (and wgpu bounds-checks
-// every access anyway).
+// The lights a point walks, kind by kind: the global list's point lights,
+// then its cell's; the global list's directional lights (a cell holds
+// none); the global list's spot lights, then its cell's. The global list
+// and each cell's list hold point, directional and spot lights in that
+// order (`LightGrid::to_words`, the header's counts). Without a grid the
+// global list holds every light. Indices written by `LightGrid::to_words`,
+// all below `lights.count` (and wgpu bounds-checks every access anyway).
 struct LightWalk {
     global_start: u32,
-    global_len: u32,
+    global_points: u32,
+    global_directionals: u32,
+    global_spots: u32,
     cell_start: u32,
-    cell_len: u32,
+    cell_points: u32,
+    cell_spots: u32,
 }
 
 fn light_walk(position: vec3<f32>) -> LightWalk {
     var walk: LightWalk;
+    walk.cell_start = 0u;
+    walk.cell_points = 0u;
+    walk.cell_spots = 0u;
 #ifdef PHONG_UNIFORM_BUFFERS
 #ifdef PHONG_VERTEX_STAGE
     // The uniform path's vertex stage walks every light (at most 128), not
     // the grid: lavapipe (Mesa 22.3.6) aborts compiling a vertex stage that
     // reads the grid's uniform block. The grid only skips lights that reach
     // nowhere near, which `light_arrival` skips too: the same colours.
+    // (`listed_light` reads `lights.lights` directly.)
     walk.global_start = 0u;
-    walk.global_len = lights.count;
-    walk.cell_start = 0u;
-    walk.cell_len = 0u;
+    walk.global_points = lights.point_lights;
+    walk.global_directionals = lights.directional_lights;
+    walk.global_spots = lights.count - lights.point_lights - lights.directional_lights;
     return walk;
 #endif
 #endif
     walk.global_start = lights.grid_global_offset;
-    walk.global_len = lights.grid_global_count;
-    walk.cell_start = 0u;
-    walk.cell_len = 0u;
+    walk.global_points = lights.grid_global_points;
+    walk.global_directionals = lights.grid_global_directionals;
+    walk.global_spots = lights.grid_global_count - lights.grid_global_points - lights.grid_global_directionals;
     let cell = grid_cell(position);
     if cell >= 0 {
-        walk.cell_start = grid_word(2u * u32(cell));
-        walk.cell_len = grid_word(2u * u32(cell) + 1u);
+        let entry = GRID_CELL_WORDS * u32(cell);
+        walk.cell_start = grid_word(entry);
+        walk.cell_points = grid_word(entry + 1u);
+        walk.cell_spots = grid_word(entry + 2u);
     }
     return walk;
 }
 
 // How many lights the walk visits.
 fn walk_len(walk: LightWalk) -> u32 {
-    return walk.global_len + walk.cell_len;
+    return walk_points(walk) + walk.global_directionals + walk_spots(walk);
 }
 
-// The walk's light number `k` (below `walk_len`).
-fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
+// How many point lights it visits, and spot lights.
+fn walk_points(walk: LightWalk) -> u32 {
+    return walk.global_points + walk.cell_points;
+}
+
+fn walk_spots(walk: LightWalk) -> u32 {
+    return walk.global_spots + walk.cell_spots;
+}
+
+// The light at word `at` of the grid's lists.
+fn listed_light(at: u32) -> PhongLight {
 #ifdef PHONG_UNIFORM_BUFFERS
 #ifdef PHONG_VERTEX_STAGE
-    return lights.lights[k];
+    return lights.lights[at];
 #endif
 #endif
-    let at = select(walk.cell_start + (k - walk.global_len), walk.global_start + k, k < walk.global_len);
     return lights.lights[grid_word(at)];
+}
+
+// The walk's point light `k` (below `walk_points`), directional light `k`
+// (below `global_directionals`) and spot light `k` (below `walk_spots`).
+fn walked_point(walk: LightWalk, k: u32) -> PhongLight {
+    let g = walk.global_points;
+    return listed_light(select(walk.cell_start + (k - g), walk.global_start + k, k < g));
+}
+
+fn walked_directional(walk: LightWalk, k: u32) -> PhongLight {
+    return listed_light(walk.global_start + walk.global_points + k);
+}
+
+fn walked_spot(walk: LightWalk, k: u32) -> PhongLight {
+    let g = walk.global_spots;
+    let global = walk.global_start + walk.global_points + walk.global_directionals;
+    return listed_light(select(walk.cell_start + walk.cell_points + (k - g), global + k, k < g));
+}
+
+// The walk's light `k` of any kind (below `walk_len`), in the order of the
+// three loops: for what walks every light alike (the debug views).
+fn walked_light(walk: LightWalk, k: u32) -> PhongLight {
+    let points = walk_points(walk);
+    let directionals = walk.global_directionals;
+    if k < points {
+        return walked_point(walk, k);
+    }
+    if k < points + directionals {
+        return walked_directional(walk, k - points);
+    }
+    return walked_spot(walk, k - points - directionals);
 }
 
 // The grid cell holding `position` (x fastest), or -1 outside the grid; the
@@ -488,7 +573,7 @@ fn shade(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
     occlusion: f32,
 ) -> vec3<f32> {
     return combine(shade_terms(r, position, normal, front_facing, viewer, site), vec3(1.0), vec3(1.0), vec3(1.0), occlusion);
@@ -497,7 +582,7 @@ fn shade(
 // A texel as the equation uses it: as sampled (linear), or in display space
 // its sRGB-encoded value.
 fn working_texel(texel: vec3<f32>) -> vec3<f32> {
-    if has_flag(FLAG_DISPLAY_SPACE) {
+    if display_space() {
         return linear_to_srgb(texel);
     }
     return texel;
@@ -512,7 +597,7 @@ fn two_sided() -> bool {
 // linear intensity as is, or, in display space, the value decoded so that the
 // target's encoding gives back `round(255 * I)`.
 fn encode_output(color: vec3<f32>) -> vec4<f32> {
-    if has_flag(FLAG_DISPLAY_SPACE) {
+    if display_space() {
         return vec4(srgb_to_linear(color), 1.0);
     }
     return vec4(color, 1.0);
@@ -529,7 +614,7 @@ fn color_index(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
 ) -> f32 {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
@@ -582,7 +667,7 @@ fn debug_color(
     normal: vec3<f32>,
     front_facing: bool,
     viewer: vec4<f32>,
-    site: ShadowSite,
+    site: ptr<function, ShadowSite>,
 ) -> vec3<f32> {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);

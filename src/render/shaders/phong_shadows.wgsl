@@ -14,7 +14,7 @@
 
 #import bevy_phong::types::{
     PhongLight, SHADOW_INDEX_MASK, SHADOW_SLOT_SHIFT, SHADOW_SLOT_MASK, SHADOW_CASTER_SHIFT,
-    SHADOW_CASTER_MASK, SHADOW_CASTS, MAX_SHADOW_CASTERS,
+    SHADOW_CASTER_MASK, SHADOW_CASTS, MAX_SHADOW_CASTERS, SLOT_COUNT_BITS,
 }
 #ifdef PHONG_SHADOWS
 #import bevy_phong::bindings::lights
@@ -121,6 +121,17 @@ fn bevy_directional(light: PhongLight) -> u32 {
 #endif
 #endif
 
+#ifdef PHONG_SHADOWS
+#ifndef PHONG_VERTEX_STAGE
+// Whether a point or spot light can reach `position` (its `range`, as
+// `lighting::point_arrival` tells it first).
+fn within_reach(light: PhongLight, position: vec3<f32>) -> bool {
+    let to_light = light.position - position;
+    return dot(to_light, to_light) <= light.range * light.range;
+}
+#endif
+#endif
+
 // The site of a fragment at `position` with the lookup normal `normal` and
 // window position `frag_coord`, with the S of every light of the caster
 // table (1 where Bevy has no map for it); `on` false: no shadows at all.
@@ -135,24 +146,42 @@ fn shadow_site(position: vec3<f32>, normal: vec3<f32>, frag_coord: vec2<f32>, on
     let p = vec4(position, 1.0);
     // No lookup at all where shadows do not apply.
     let counts = select(vec4(0u), lights.caster_counts, on);
-    let spots_end = counts.x + counts.y;
-    let end = min(spots_end + counts.z, MAX_SHADOW_CASTERS);
-    for (var slot = 0u; slot < counts.x; slot += 1u) {
-        let id = lights.lights[caster_light(slot)].shadow & SHADOW_INDEX_MASK;
+    let spots_start = counts.x;
+    let directionals_start = counts.x + counts.y;
+#ifdef PHONG_SHADOW_SLOTS
+    // The vertex-lighting modes shade only the slots' lights with their S:
+    // only theirs are looked up, the first of each kind in the table.
+    let bits = counts.w;
+    let mask = (1u << SLOT_COUNT_BITS) - 1u;
+    let points_end = bits & mask;
+    let spots_end = spots_start + ((bits >> SLOT_COUNT_BITS) & mask);
+    let end = min(directionals_start + ((bits >> (2u * SLOT_COUNT_BITS)) & mask), MAX_SHADOW_CASTERS);
+#else
+    let points_end = counts.x;
+    let spots_end = directionals_start;
+    let end = min(directionals_start + counts.z, MAX_SHADOW_CASTERS);
+#endif
+    // A point or spot caster's map is looked up only within the light's
+    // reach: beyond it the light brings nothing, whatever S is.
+    for (var slot = 0u; slot < points_end; slot += 1u) {
+        let light = &lights.lights[caster_light(slot)];
+        let id = (*light).shadow & SHADOW_INDEX_MASK;
         site.s[slot] = 1.0;
-        if (view_bindings::clustered_lights.data[id].flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+        if (view_bindings::clustered_lights.data[id].flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u
+            && within_reach(*light, position) {
             site.s[slot] = shadows::fetch_point_shadow(id, p, normal, frag_coord);
         }
     }
-    for (var slot = counts.x; slot < spots_end; slot += 1u) {
-        let id = lights.lights[caster_light(slot)].shadow & SHADOW_INDEX_MASK;
+    for (var slot = spots_start; slot < spots_end; slot += 1u) {
+        let light = &lights.lights[caster_light(slot)];
+        let id = (*light).shadow & SHADOW_INDEX_MASK;
         let bevy_light = &view_bindings::clustered_lights.data[id];
         site.s[slot] = 1.0;
-        if ((*bevy_light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u {
+        if ((*bevy_light).flags & POINT_LIGHT_FLAGS_SHADOWS_ENABLED_BIT) != 0u && within_reach(*light, position) {
             site.s[slot] = shadows::fetch_spot_shadow(id, p, normal, (*bevy_light).shadow_map_near_z, frag_coord);
         }
     }
-    for (var slot = spots_end; slot < end; slot += 1u) {
+    for (var slot = directionals_start; slot < end; slot += 1u) {
         let i = bevy_directional(lights.lights[caster_light(slot)]);
         site.s[slot] = 1.0;
         if i < view_bindings::lights.n_directional_lights {
@@ -167,12 +196,13 @@ fn shadow_site(position: vec3<f32>, normal: vec3<f32>, frag_coord: vec2<f32>, on
 }
 
 // S of `light` at `site`: 1 where it has no shadow map (yet, or past
-// Bevy's limits or the caster table), or where shadows do not apply.
-fn visibility(light: PhongLight, site: ShadowSite) -> f32 {
+// Bevy's limits or the caster table), or where shadows do not apply. The
+// site comes by pointer: a copy of its array for each light cost more than
+// the lookup.
+fn visibility(light: PhongLight, site: ptr<function, ShadowSite>) -> f32 {
     let slot = caster_slot(light);
-    if !site.on || slot < 0 {
+    if !(*site).on || slot < 0 {
         return 1.0;
     }
-    var s = site.s;
-    return s[slot];
+    return (*site).s[slot];
 }

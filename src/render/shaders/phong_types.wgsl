@@ -13,7 +13,6 @@ const FLAG_DIFFUSE: u32 = #{PHONG_FLAG_DIFFUSE}u;
 const FLAG_SPECULAR: u32 = #{PHONG_FLAG_SPECULAR}u;
 const FLAG_EMISSIVE: u32 = #{PHONG_FLAG_EMISSIVE}u;
 const FLAG_TWO_SIDED: u32 = #{PHONG_FLAG_TWO_SIDED}u;
-const FLAG_DISPLAY_SPACE: u32 = #{PHONG_FLAG_DISPLAY_SPACE}u;
 const FLAG_INFINITE_VIEWER: u32 = #{PHONG_FLAG_INFINITE_VIEWER}u;
 const FLAG_SHADOWS: u32 = #{PHONG_FLAG_SHADOWS}u;
 
@@ -29,6 +28,11 @@ const SHADOW_CASTER_MASK: u32 = #{PHONG_SHADOW_CASTER_MASK}u;
 const SHADOW_SLOT_MASK: u32 = #{PHONG_SHADOW_SLOT_MASK}u;
 const SLOT_LIGHT_BITS: u32 = #{PHONG_SLOT_LIGHT_BITS}u;
 const SLOT_LIGHT_MASK: u32 = #{PHONG_SLOT_LIGHT_MASK}u;
+// The bits of each count of the caster table's slot counts (`caster_counts.w`).
+const SLOT_COUNT_BITS: u32 = #{PHONG_SLOT_COUNT_BITS}u;
+// Words per cell in the light grid's cell table (`light_grid::CELL_WORDS`):
+// where its list starts, its point lights, its spot lights.
+const GRID_CELL_WORDS: u32 = #{PHONG_GRID_CELL_WORDS}u;
 // How many lights' visibilities a fragment keeps (`render::MAX_SHADOW_CASTERS`).
 const MAX_SHADOW_CASTERS: u32 = #{PHONG_MAX_SHADOW_CASTERS}u;
 const SHADOW_CASTS: u32 = #{PHONG_SHADOW_CASTS}u;
@@ -93,12 +97,22 @@ struct PhongLights {
     // Where the global list starts in `light_grid`, and its length.
     grid_global_offset: u32,
     grid_global_count: u32,
+    // How many of the global list's lights are point lights (first) and
+    // directional lights (next; spot lights after them).
+    grid_global_points: u32,
+    grid_global_directionals: u32,
+    // How many of `lights` are point lights (first) and directional lights
+    // (next): the uniform path's vertex stage walks `lights` itself.
+    point_lights: u32,
+    directional_lights: u32,
     // The lights of the vertex-lighting shadow slots, index + 1 in 16 bits
     // (0: empty), slots 0 and 1 in `x`, 2 and 3 in `y`.
     shadow_slots: vec2<u32>,
     // The caster table (`render::shadow_sources`): how many of
     // `caster_lights` sample a cube map (x), a spot map (y), cascades (z),
-    // and the lights' indices in that order, four per vector.
+    // how many of each (the first ones) are in a vertex-lighting slot (w,
+    // SLOT_COUNT_BITS each), and the lights' indices in that order, four per
+    // vector.
     caster_counts: vec4<u32>,
     caster_lights: array<vec4<u32>, #{PHONG_MAX_SHADOW_CASTERS}u / 4u>,
 #ifdef PHONG_UNIFORM_BUFFERS

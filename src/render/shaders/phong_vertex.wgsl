@@ -241,16 +241,16 @@ fn lit_side(
 ) -> FaceSide {
     var side: FaceSide;
     // The vertex stage sees no shadow (S looked up per fragment).
-    let site = no_shadows();
+    var site = no_shadows();
 #ifdef PHONG_DEBUG_VIEW
     // A debug view: its colour at the vertex, interpolated.
-    side.color = shading::debug_color(p, normal, front_facing, viewer, site);
+    side.color = shading::debug_color(p, normal, front_facing, viewer, &site);
 #else ifdef PHONG_COLOR_INDEX
     // Colour-index mode: the vertex's lit index, interpolated (in `x`) and
     // rounded per pixel.
-    side.color = vec3(shading::color_index(p, normal, front_facing, viewer, site), 0.0, 0.0);
+    side.color = vec3(shading::color_index(p, normal, front_facing, viewer, &site), 0.0, 0.0);
 #else
-    let lit = shading::shade_terms_split(r, p, normal, front_facing, viewer, site, split);
+    let lit = shading::shade_terms_split(r, p, normal, front_facing, viewer, &site, split);
     side.slot_diffuse = lit.diffuse;
     side.slot_specular = lit.specular;
 #ifdef PHONG_VERTEX_AMBIENT
