@@ -8,7 +8,7 @@
 //! ```text
 //! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--repeat R]
 //!     [--budget SECONDS] [--quick]
-//!     [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]]...
+//!     [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]]...
 //!     [--save DIR] [--markdown FILE] [--key-change OBJECTS]
 //! ```
 //!
@@ -21,7 +21,8 @@
 //! (wall time per frame, `App::update`, which waits for the previous frame's
 //! rendering; and the GPU's own clock where the device has timestamp queries
 //! inside passes), or what fits `--budget` seconds; the whole run is repeated
-//! `R` times with the kinds' order rotated. It first measures the CPU side of
+//! `R` times with the kinds' order rotated (`--kinds phong,gouraud`: only
+//! those, with the floor and `standard`). It first measures the CPU side of
 //! a change of lights. `--key-change OBJECTS` measures only the frame of a
 //! scene-wide shading change (key `G`) on that many objects, against the
 //! frames around it and against a `StandardMaterial` key change. `--save DIR` writes the last frame of each
@@ -181,6 +182,13 @@ struct Config {
     /// Every light casts shadows (Phong: `shadows`; Bevy:
     /// `shadow_maps_enabled`), over a floor under the objects.
     shadows: bool,
+    /// Two-sided lighting on double-sided materials (`two_sided` in a
+    /// `--config`): the vertex-lighting modes light both faces of every
+    /// vertex.
+    two_sided: bool,
+    /// The camera's shadow filter: Bevy's default `Gaussian`, or
+    /// `Hardware2x2` (`hardware2x2` in a `--config`).
+    hardware_filter: bool,
     /// One material shared by every object, or one each.
     materials: Materials,
 }
@@ -266,6 +274,8 @@ fn configs(quick: bool) -> Vec<Config> {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        hardware_filter: false,
+        two_sided: false,
         materials: Materials::Shared,
     };
     if quick {
@@ -283,10 +293,20 @@ fn configs(quick: bool) -> Vec<Config> {
             bevy_defaults: true,
             ..base
         },
-        // Shadows from every light, over a floor, and the same floor
-        // without them.
+        // Shadows from every light, over a floor, with Bevy's default
+        // filter and with the cheapest.
         Config {
             shadows: true,
+            ..base
+        },
+        Config {
+            shadows: true,
+            hardware_filter: true,
+            ..base
+        },
+        // Two-sided lighting: the vertex-lighting modes light both faces.
+        Config {
+            two_sided: true,
             ..base
         },
     ];
@@ -433,11 +453,16 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
         .resource_mut::<Assets<PhongMaterial>>()
         .add(PhongMaterial {
             flat_vertex_normals: kind == Kind::Flat,
+            double_sided: config.two_sided,
             ..PhongMaterial::from(color).with_specular(Color::WHITE, 32.0)
         });
     let standard = world
         .resource_mut::<Assets<StandardMaterial>>()
-        .add(StandardMaterial::from(color));
+        .add(StandardMaterial {
+            double_sided: config.two_sided,
+            cull_mode: (!config.two_sided).then_some(bevy::render::render_resource::Face::Back),
+            ..StandardMaterial::from(color)
+        });
     let floor = world
         .resource_mut::<Assets<FloorMaterial>>()
         .add(FloorMaterial {
@@ -533,6 +558,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             });
         }
     }
+    world.resource_mut::<PhongGlobalLighting>().two_sided = config.two_sided;
     world.resource_mut::<PhongShading>().override_mode = match kind {
         Kind::Gouraud => Some(ShadingMode::Gouraud),
         Kind::Flat | Kind::FlatPerPixel => Some(ShadingMode::Flat),
@@ -540,7 +566,7 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     };
 }
 
-/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]`, e.g.
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]`, e.g.
 /// `1024,100,640x360,moving`.
 fn parse_config(text: &str) -> Option<Config> {
     let parts: Vec<&str> = text.split(',').collect();
@@ -554,6 +580,8 @@ fn parse_config(text: &str) -> Option<Config> {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        hardware_filter: false,
+        two_sided: false,
         materials: Materials::Shared,
     };
     for flag in &parts[3..] {
@@ -562,6 +590,8 @@ fn parse_config(text: &str) -> Option<Config> {
             "moving" => config.moving = true,
             "defaults" => config.bevy_defaults = true,
             "shadows" => config.shadows = true,
+            "hardware2x2" => config.hardware_filter = true,
+            "two_sided" => config.two_sided = true,
             "own_materials" => config.materials = Materials::PerObject,
             "changing_materials" => config.materials = Materials::Changing,
             _ => return None,
@@ -975,15 +1005,16 @@ impl Row {
     }
 }
 
-const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,materials,objects,width,height,\
+const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,shadow_filter,two_sided,materials,objects,width,height,\
 samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,first_frame_ms,\
 gpu_samples,gpu_median_ms,gpu_p95_ms,gpu_spread_pct,gpu_ratio_to_standard,\
 batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
 
 const USAGE: &str =
     "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
-    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,own_materials|,changing_materials]]...
-    [--save DIR] [--markdown FILE] [--key-change OBJECTS]";
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]]...
+    [--kinds KIND,...] [--save DIR] [--markdown FILE] [--key-change OBJECTS]
+  KIND: clear, floor, standard, phong, gouraud, flat, flat_per_pixel";
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -993,6 +1024,9 @@ fn main() {
         budget: None,
     };
     let (mut repeat, mut quick) = (3usize, false);
+    // `--kinds`: only these kinds (and the floor and `standard`, which the
+    // ratios need).
+    let mut only: Option<Vec<Kind>> = None;
     let mut save: Option<std::path::PathBuf> = None;
     let mut markdown: Option<std::path::PathBuf> = None;
     let mut chosen: Vec<Config> = Vec::new();
@@ -1019,6 +1053,17 @@ fn main() {
             "--repeat" => repeat = (number("--repeat") as usize).max(1),
             "--budget" => length.budget = Some(Duration::from_secs_f64(number("--budget"))),
             "--quick" => quick = true,
+            "--kinds" => {
+                let text = value("--kinds");
+                let kinds: Option<Vec<Kind>> = text
+                    .split(',')
+                    .map(|label| Kind::ALL.into_iter().find(|k| k.label() == label))
+                    .collect();
+                only = Some(kinds.unwrap_or_else(|| {
+                    eprintln!("benchmark: bad --kinds `{text}`\n{USAGE}");
+                    std::process::exit(2)
+                }));
+            }
             "--config" => {
                 let text = value("--config");
                 chosen.push(parse_config(&text).unwrap_or_else(|| {
@@ -1132,7 +1177,15 @@ fn main() {
             let r = &mut renderer.as_mut().unwrap().1;
             let mut kinds = Kind::ALL;
             kinds.rotate_left(repetition % Kind::ALL.len());
-            for kind in kinds.into_iter().filter(|&k| config.draws(k)) {
+            let chosen = |k: Kind| {
+                only.as_ref().is_none_or(|only| {
+                    only.contains(&k) || matches!(k, Kind::Floor | Kind::Standard)
+                })
+            };
+            for kind in kinds
+                .into_iter()
+                .filter(|&k| config.draws(k) && chosen(k))
+            {
                 eprintln!(
                     "[{:6.0} s] repetition {}/{repeat}, configuration {}/{}, {}",
                     started.elapsed().as_secs_f64(),
@@ -1149,6 +1202,9 @@ fn main() {
                 let mut camera =
                     r.world_mut()
                         .spawn((BenchEntity, camera, bevy::camera::ShadowLodOrigin));
+                if config.hardware_filter {
+                    camera.insert(bevy::light::ShadowFilteringMethod::Hardware2x2);
+                }
                 if config.bevy_defaults {
                     camera.insert((
                         Msaa::Sample4,
@@ -1178,7 +1234,7 @@ fn main() {
                     }
                     if let Some(dir) = &save {
                         let name = format!(
-                            "{}_{}{}{}{}{}{}lights_{}objects_{}x{}.png",
+                            "{}_{}{}{}{}{}{}{}lights_{}objects_{}x{}.png",
                             kind.label(),
                             if config.ranged { "" } else { "unranged_" },
                             if config.moving { "moving_" } else { "" },
@@ -1187,7 +1243,12 @@ fn main() {
                             } else {
                                 ""
                             },
-                            if config.shadows { "shadows_" } else { "" },
+                            match (config.shadows, config.hardware_filter) {
+                                (false, _) => "",
+                                (true, false) => "shadows_",
+                                (true, true) => "shadows_hardware2x2_",
+                            },
+                            if config.two_sided { "two_sided_" } else { "" },
                             match config.materials {
                                 Materials::Shared => "",
                                 Materials::PerObject => "own_materials_",
@@ -1255,6 +1316,8 @@ fn key_change(objects: usize) {
         moving: false,
         bevy_defaults: false,
         shadows: false,
+        hardware_filter: false,
+        two_sided: false,
         materials: Materials::Shared,
     };
     for kind in [Kind::Phong, Kind::Standard] {
@@ -1463,8 +1526,17 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             c.lights,
             if c.ranged { "3 spacings" } else { "none" },
             if c.moving { "yes" } else { "no" },
-            if c.bevy_defaults { "Bevy's defaults" } else { "bare" },
-            if c.shadows { "every light" } else { "no" },
+            match (c.bevy_defaults, c.two_sided) {
+                (false, false) => "bare",
+                (false, true) => "bare, two-sided",
+                (true, false) => "Bevy's defaults",
+                (true, true) => "Bevy's defaults, two-sided",
+            },
+            match (c.shadows, c.hardware_filter) {
+                (false, _) => "no",
+                (true, false) => "every light (Gaussian)",
+                (true, true) => "every light (Hardware2x2)",
+            },
             match c.materials {
                 Materials::Shared => "one",
                 Materials::PerObject => "one each",
@@ -1530,13 +1602,15 @@ fn print_rows(rows: &[Row]) {
                 .clusters
                 .map_or(String::new(), |d| format!("{}x{}x{}", d.x, d.y, d.z));
             println!(
-                "{},{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
                 row.kind.label(),
                 c.lights,
                 c.ranged,
                 c.moving,
                 c.bevy_defaults,
                 c.shadows,
+                if c.hardware_filter { "hardware2x2" } else { "gaussian" },
+                c.two_sided,
                 c.materials.label(),
                 c.objects,
                 c.width,

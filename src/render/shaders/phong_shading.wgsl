@@ -278,12 +278,7 @@ fn light_sums(
     site: ptr<function, ShadowSite>,
     split: bool,
 ) -> SplitSums {
-    var out: SplitSums;
-    out.sums.ambient = lights.ambient;
-    out.sums.diffuse = vec3(0.0);
-    out.sums.specular = vec3(0.0);
-    out.diffuse = vec4(0.0);
-    out.specular = vec4(0.0);
+    var out = no_sums();
     // One loop per kind (the lists hold point, directional, spot lights in
     // that order): each runs only its own kind's arithmetic.
     let walk = light_walk(position);
@@ -300,6 +295,59 @@ fn light_sums(
         add_light(&out, light, spot_arrival(light, position), n, v, shininess, site, split);
     }
     return out;
+}
+
+// The sums before any light: I_AL.
+fn no_sums() -> SplitSums {
+    var out: SplitSums;
+    out.sums.ambient = lights.ambient;
+    out.sums.diffuse = vec3(0.0);
+    out.sums.specular = vec3(0.0);
+    out.diffuse = vec4(0.0);
+    out.specular = vec4(0.0);
+    return out;
+}
+
+// The front face's and the back face's sums at once (two-sided lighting in
+// a vertex stage): one walk, each light's arrival computed once for both
+// unit normals (`n_front`, `n_back`); each side's the same as its own
+// `light_sums`, term for term and in the same order.
+struct BothSums {
+    front: SplitSums,
+    back: SplitSums,
+}
+
+fn light_sums_both(
+    position: vec3<f32>,
+    n_front: vec3<f32>,
+    n_back: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+    site: ptr<function, ShadowSite>,
+    split: bool,
+) -> BothSums {
+    var front = no_sums();
+    var back = no_sums();
+    let walk = light_walk(position);
+    for (var k = 0u; k < walk_points(walk); k += 1u) {
+        let light = walked_point(walk, k);
+        let arrival = point_arrival(light, position);
+        add_light(&front, light, arrival, n_front, v, shininess, site, split);
+        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+    }
+    for (var k = 0u; k < walk.global_directionals; k += 1u) {
+        let light = walked_directional(walk, k);
+        let arrival = directional_arrival(light);
+        add_light(&front, light, arrival, n_front, v, shininess, site, split);
+        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+    }
+    for (var k = 0u; k < walk_spots(walk); k += 1u) {
+        let light = walked_spot(walk, k);
+        let arrival = spot_arrival(light, position);
+        add_light(&front, light, arrival, n_front, v, shininess, site, split);
+        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+    }
+    return BothSums(front, back);
 }
 
 // Adds what `light`, arriving as `arrival`, brings to `out` (`light_sums`).
@@ -359,12 +407,38 @@ fn shade_terms_split(
 ) -> SplitTerms {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
-    let sums = light_sums(position, n, v, r.shininess, site, split);
+    return split_terms(r, light_sums(position, n, v, r.shininess, site, split));
+}
+
+// The terms of `sums`, the slots' factors kept apart.
+fn split_terms(r: Reflectivities, sums: SplitSums) -> SplitTerms {
     var out: SplitTerms;
     out.terms = terms_of(r, sums.sums);
     out.diffuse = sums.diffuse;
     out.specular = sums.specular;
     return out;
+}
+
+// Both faces' split terms (`shade_terms_split` of each) in one walk of the
+// lights (`light_sums_both`): two-sided lighting in a vertex stage.
+struct BothSides {
+    front: SplitTerms,
+    back: SplitTerms,
+}
+
+fn shade_terms_both_sides(
+    r: Reflectivities,
+    position: vec3<f32>,
+    normal: vec3<f32>,
+    viewer: vec4<f32>,
+    site: ptr<function, ShadowSite>,
+    split: bool,
+) -> BothSides {
+    let v = view_vector(viewer, position, normal);
+    let n_front = shading_normal(normal, v, true);
+    let n_back = shading_normal(normal, v, false);
+    let both = light_sums_both(position, n_front, n_back, v, r.shininess, site, split);
+    return BothSides(split_terms(r, both.front), split_terms(r, both.back));
 }
 
 // The light in shadow slot `slot` (0 to 3), plus one; 0 for an empty slot.

@@ -188,9 +188,12 @@ fn vertex(
 #else
         let split = false;
 #endif
-        front = lit_side(r, world_position.xyz, world_normal, true, viewer, split);
 #ifdef PHONG_TWO_SIDED
-        back = lit_side(r, world_position.xyz, world_normal, false, viewer, split);
+        let sides = lit_sides(r, world_position.xyz, world_normal, viewer, split);
+        front = sides.front;
+        back = sides.back;
+#else
+        front = lit_side(r, world_position.xyz, world_normal, true, viewer, split);
 #endif
     }
 #ifdef PHONG_SHADING_GOURAUD
@@ -250,7 +253,34 @@ fn lit_side(
     // rounded per pixel.
     side.color = vec3(shading::color_index(p, normal, front_facing, viewer, &site), 0.0, 0.0);
 #else
-    let lit = shading::shade_terms_split(r, p, normal, front_facing, viewer, &site, split);
+    side = side_of(shading::shade_terms_split(r, p, normal, front_facing, viewer, &site, split));
+#endif
+    return side;
+}
+
+// Both sides (two-sided lighting): in the picture, from one walk of the
+// lights (`shading::shade_terms_both_sides`); a debug view or colour index,
+// side by side.
+struct Sides {
+    front: FaceSide,
+    back: FaceSide,
+}
+
+fn lit_sides(r: Reflectivities, p: vec3<f32>, normal: vec3<f32>, viewer: vec4<f32>, split: bool) -> Sides {
+#ifdef PHONG_DEBUG_VIEW
+    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r, p, normal, false, viewer, split));
+#else ifdef PHONG_COLOR_INDEX
+    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r, p, normal, false, viewer, split));
+#else
+    var site = no_shadows();
+    let both = shading::shade_terms_both_sides(r, p, normal, viewer, &site, split);
+    return Sides(side_of(both.front), side_of(both.back));
+#endif
+}
+
+// What a side sends of its lit terms (`lit_side`).
+fn side_of(lit: shading::SplitTerms) -> FaceSide {
+    var side: FaceSide;
     side.slot_diffuse = lit.diffuse;
     side.slot_specular = lit.specular;
 #ifdef PHONG_VERTEX_AMBIENT
@@ -267,7 +297,6 @@ fn lit_side(
     side.specular = vertex_part(lit.terms.specular);
 #else
     side.color = shading::combine(lit.terms, vec3(1.0), vec3(1.0), vec3(1.0), 1.0);
-#endif
 #endif
     return side;
 }
