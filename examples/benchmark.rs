@@ -659,8 +659,9 @@ struct Timing {
     gpu: Vec<f64>,
     /// Warnings logged during the run (warm-up included).
     warnings: usize,
-    /// The first frame after the objects were spawned (preparing their
-    /// materials and pipelines), in milliseconds.
+    /// From spawning the scene to its first frame rendered (the first two
+    /// updates: extracting it, then rendering it, preparing its materials
+    /// and pipelines), in milliseconds.
     first_frame: Option<f64>,
 }
 
@@ -700,6 +701,21 @@ struct RunLength {
     budget: Option<Duration>,
 }
 
+/// Despawns the benchmark's entities and runs one update, in which the
+/// previous scene's last frame finishes rendering: the next scene's first
+/// frame (`Timing::first_frame`) then does not wait for it.
+fn clear_scene(r: &mut HeadlessRenderer) {
+    let stale: Vec<Entity> = r
+        .world_mut()
+        .query_filtered::<Entity, With<BenchEntity>>()
+        .iter(r.world())
+        .collect();
+    for e in stale {
+        r.world_mut().despawn(e);
+    }
+    r.app_mut().update();
+}
+
 /// Shows the warm-up frames, then times frames, as `length` says.
 fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
     let warnings = WARNINGS.load(Ordering::Relaxed);
@@ -707,15 +723,23 @@ fn time_frames(r: &mut HeadlessRenderer, length: RunLength) -> Timing {
         done >= least && length.budget.is_some_and(|b| start.elapsed() > b)
     };
     let start = Instant::now();
-    let mut first_frame = None;
+    // Rendering is pipelined: an update extracts the world and waits for the
+    // frame the previous one extracted. The scene's first frame is rendered
+    // when its second update returns (the caller emptied the scene and let
+    // the previous one finish, see `clear_scene`).
+    let mut first_frame = 0.0;
     for done in 0..length.warmup {
         if over(start, done, 2) {
             break;
         }
         let frame = Instant::now();
         r.app_mut().update();
-        first_frame.get_or_insert(frame.elapsed().as_secs_f64() * 1000.0);
+        if done < 2 {
+            first_frame += frame.elapsed().as_secs_f64() * 1000.0;
+        }
     }
+    // (Fewer than two warm-up frames: not measured.)
+    let first_frame = (length.warmup >= 2).then_some(first_frame);
     let mut since = Instant::now();
     let mut timing = Timing::default();
     let start = Instant::now();
@@ -1194,6 +1218,7 @@ fn main() {
                     run.len(),
                     kind.label()
                 );
+                clear_scene(r);
                 spawn(r.world_mut(), *config, kind);
                 size_bevy_clustering(r.world_mut(), config.lights);
                 let camera = r.camera_bundle(eye);
