@@ -1206,10 +1206,7 @@ fn main() {
                     only.contains(&k) || matches!(k, Kind::Floor | Kind::Standard)
                 })
             };
-            for kind in kinds
-                .into_iter()
-                .filter(|&k| config.draws(k) && chosen(k))
-            {
+            for kind in kinds.into_iter().filter(|&k| config.draws(k) && chosen(k)) {
                 eprintln!(
                     "[{:6.0} s] repetition {}/{repeat}, configuration {}/{}, {}",
                     started.elapsed().as_secs_f64(),
@@ -1634,7 +1631,11 @@ fn print_rows(rows: &[Row]) {
                 c.moving,
                 c.bevy_defaults,
                 c.shadows,
-                if c.hardware_filter { "hardware2x2" } else { "gaussian" },
+                if c.hardware_filter {
+                    "hardware2x2"
+                } else {
+                    "gaussian"
+                },
                 c.two_sided,
                 c.materials.label(),
                 c.objects,

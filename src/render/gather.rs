@@ -220,9 +220,7 @@ impl PhongGatheredLights {
         // The global list is in light order: its point lights first, then
         // its directional lights, then its spot lights.
         out.grid_global_points = grid.global.partition_point(|&i| i < points) as u32;
-        out.grid_global_directionals = grid
-            .global
-            .partition_point(|&i| i < points + directionals)
+        out.grid_global_directionals = grid.global.partition_point(|&i| i < points + directionals)
             as u32
             - out.grid_global_points;
     }
@@ -233,8 +231,8 @@ impl PhongGatheredLights {
         let points = self
             .lights
             .partition_point(|l| l.kind == reference::LightKind::Point);
-        let directionals = self.lights[points..]
-            .partition_point(|l| l.kind == reference::LightKind::Directional);
+        let directionals =
+            self.lights[points..].partition_point(|l| l.kind == reference::LightKind::Directional);
         (points as u32, directionals as u32)
     }
 

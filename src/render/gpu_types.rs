@@ -174,7 +174,10 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_SLOT_LIGHT_MASK", shadow_word::SLOT_LIGHT_MASK),
         uint("PHONG_SLOT_COUNT_BITS", shadow_word::SLOT_COUNT_BITS),
         uint("PHONG_MAX_SHADOW_CASTERS", MAX_SHADOW_CASTERS as u32),
-        uint("PHONG_GRID_CELL_WORDS", crate::render::light_grid::CELL_WORDS),
+        uint(
+            "PHONG_GRID_CELL_WORDS",
+            crate::render::light_grid::CELL_WORDS,
+        ),
         uint("PHONG_SHADOW_CASTS", shadow_word::CASTS),
         uint("PHONG_DEBUG_NORMALS", debug_view_id(DebugView::Normals)),
         uint("PHONG_DEBUG_N_DOT_L", debug_view_id(DebugView::NDotL)),

@@ -250,11 +250,9 @@ impl CasterTable {
     /// bits each), then the lights.
     fn to_bytes(self) -> [u8; 16 + 4 * MAX_SHADOW_CASTERS] {
         let mut bytes = [0; 16 + 4 * MAX_SHADOW_CASTERS];
-        let slots = self
-            .slot_counts
-            .iter()
-            .zip(0..)
-            .fold(0, |w, (&n, k)| w | (n << (k * shadow_word::SLOT_COUNT_BITS)));
+        let slots = self.slot_counts.iter().zip(0..).fold(0, |w, (&n, k)| {
+            w | (n << (k * shadow_word::SLOT_COUNT_BITS))
+        });
         let words = self.counts.into_iter().chain([slots]).chain(self.lights);
         for (chunk, word) in bytes.chunks_exact_mut(4).zip(words) {
             chunk.copy_from_slice(&word.to_le_bytes());
