@@ -186,25 +186,19 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let side = side_times(drawn_side(in, is_front), unscale);
 #ifdef PHONG_SHADOW_SLOTS
     // What the slots' lights bring here, scaled by their visibility.
-#ifdef PHONG_VERTEX_COLORS
-    let tint = shading::vertex_color_tint(vertex_color.rgb);
-#else
-    let tint = vec3(1.0);
-#endif
-#ifdef PHONG_METALLIC_ROUGHNESS
     // A metallic-roughness material's at this pixel's texel (the diffuse
     // and specular texels multiply the slots' terms below).
-    let slot_material = shading::metallic_roughness_reflectivities(
-        metal_texel, diffuse_texel * tint, tint, vec3(1.0), vec3(1.0),
-    );
-#else
-    let slot_material = shading::reflectivities(tint);
-#endif
 #ifdef PHONG_VERTEX_COLORS
-    let slot_reflectivities = shading::with_vertex_color(slot_material, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
+    let slot_color = vertex_color.rgb;
 #else
-    let slot_reflectivities = slot_material;
+    let slot_color = vec3(1.0);
 #endif
+#ifdef PHONG_METALLIC_ROUGHNESS
+    let slot_texel = metal_texel;
+#else
+    let slot_texel = vec3(1.0);
+#endif
+    let slot_reflectivities = shading::vertex_lighting_reflectivities(slot_texel, diffuse_texel, slot_color);
     let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, &site);
 #endif
 #ifdef PHONG_DEBUG_VIEW

@@ -104,6 +104,35 @@ fn with_vertex_color(
     return r;
 }
 
+// The reflectivities the vertex-lighting modes light with, in the vertex
+// stage and for the fragment stage's shadow slots (the maps' texels multiply
+// per pixel there): the material's, with the vertex colour `vertex_color`
+// (1 without one) tinting K_A and K_D (`vertex_color_tint`); a
+// metallic-roughness material's at `metal_texel`, the diffuse texel
+// `diffuse_texel` times that tint in a metal's F0; then the vertex colour
+// where colour material puts it (`with_vertex_color`).
+fn vertex_lighting_reflectivities(
+    metal_texel: vec3<f32>,
+    diffuse_texel: vec3<f32>,
+    vertex_color: vec3<f32>,
+) -> Reflectivities {
+#ifdef PHONG_VERTEX_COLORS
+    let tint = vertex_color_tint(vertex_color);
+#else
+    let tint = vec3(1.0);
+#endif
+#ifdef PHONG_METALLIC_ROUGHNESS
+    let material_r = metallic_roughness_reflectivities(metal_texel, diffuse_texel * tint, tint, vec3(1.0), vec3(1.0));
+#else
+    let material_r = reflectivities(tint);
+#endif
+#ifdef PHONG_VERTEX_COLORS
+    return with_vertex_color(material_r, vertex_color, vec3(1.0), vec3(1.0), vec3(1.0));
+#else
+    return material_r;
+#endif
+}
+
 // The Blinn-Phong exponent of a roughness
 // (`reference::metallic_roughness::shininess_for_roughness`): 2 / r^4 - 2 in
 // [1, max_shininess()], the maximum where r^4 is 0.
@@ -278,23 +307,9 @@ fn light_sums(
     site: ptr<function, ShadowSite>,
     split: bool,
 ) -> SplitSums {
-    var out = no_sums();
-    // One loop per kind (the lists hold point, directional, spot lights in
-    // that order): each runs only its own kind's arithmetic.
-    let walk = light_walk(position);
-    for (var k = 0u; k < walk_points(walk); k += 1u) {
-        let light = walked_point(walk, k);
-        add_light(&out, light, point_arrival(light, position), n, v, shininess, site, split);
-    }
-    for (var k = 0u; k < walk.global_directionals; k += 1u) {
-        let light = walked_directional(walk, k);
-        add_light(&out, light, directional_arrival(light), n, v, shininess, site, split);
-    }
-    for (var k = 0u; k < walk_spots(walk); k += 1u) {
-        let light = walked_spot(walk, k);
-        add_light(&out, light, spot_arrival(light, position), n, v, shininess, site, split);
-    }
-    return out;
+    // One walk for one side: `light_sums_sides` with `both` false, which
+    // leaves the back's sums out (a constant the shader compiler folds).
+    return light_sums_sides(position, n, n, v, shininess, site, split, false).front;
 }
 
 // The sums before any light: I_AL.
@@ -308,16 +323,18 @@ fn no_sums() -> SplitSums {
     return out;
 }
 
-// The front face's and the back face's sums at once (two-sided lighting in
-// a vertex stage): one walk, each light's arrival computed once for both
-// unit normals (`n_front`, `n_back`); each side's the same as its own
-// `light_sums`, term for term and in the same order.
+// The front face's sums and, with `both` (two-sided lighting in a vertex
+// stage), the back face's in the same walk: one loop per kind (the lists
+// hold point, directional, spot lights in that order), each running only its
+// own kind's arithmetic, each light's arrival computed once for both unit
+// normals (`n_front`, `n_back`); each side's the same as a walk of its own,
+// term for term and in the same order.
 struct BothSums {
     front: SplitSums,
     back: SplitSums,
 }
 
-fn light_sums_both(
+fn light_sums_sides(
     position: vec3<f32>,
     n_front: vec3<f32>,
     n_back: vec3<f32>,
@@ -325,29 +342,45 @@ fn light_sums_both(
     shininess: f32,
     site: ptr<function, ShadowSite>,
     split: bool,
+    both: bool,
 ) -> BothSums {
     var front = no_sums();
     var back = no_sums();
     let walk = light_walk(position);
     for (var k = 0u; k < walk_points(walk); k += 1u) {
         let light = walked_point(walk, k);
-        let arrival = point_arrival(light, position);
-        add_light(&front, light, arrival, n_front, v, shininess, site, split);
-        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+        add_to_sides(&front, &back, light, point_arrival(light, position), n_front, n_back, v, shininess, site, split, both);
     }
     for (var k = 0u; k < walk.global_directionals; k += 1u) {
         let light = walked_directional(walk, k);
-        let arrival = directional_arrival(light);
-        add_light(&front, light, arrival, n_front, v, shininess, site, split);
-        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+        add_to_sides(&front, &back, light, directional_arrival(light), n_front, n_back, v, shininess, site, split, both);
     }
     for (var k = 0u; k < walk_spots(walk); k += 1u) {
         let light = walked_spot(walk, k);
-        let arrival = spot_arrival(light, position);
-        add_light(&front, light, arrival, n_front, v, shininess, site, split);
-        add_light(&back, light, arrival, n_back, v, shininess, site, split);
+        add_to_sides(&front, &back, light, spot_arrival(light, position), n_front, n_back, v, shininess, site, split, both);
     }
     return BothSums(front, back);
+}
+
+// Adds what `light` brings to the front's sums and, with `both`, to the
+// back's (`light_sums_sides`).
+fn add_to_sides(
+    front: ptr<function, SplitSums>,
+    back: ptr<function, SplitSums>,
+    light: PhongLight,
+    arrival: Arrival,
+    n_front: vec3<f32>,
+    n_back: vec3<f32>,
+    v: vec3<f32>,
+    shininess: f32,
+    site: ptr<function, ShadowSite>,
+    split: bool,
+    both: bool,
+) {
+    add_light(front, light, arrival, n_front, v, shininess, site, split);
+    if both {
+        add_light(back, light, arrival, n_back, v, shininess, site, split);
+    }
 }
 
 // Adds what `light`, arriving as `arrival`, brings to `out` (`light_sums`).
@@ -420,7 +453,7 @@ fn split_terms(r: Reflectivities, sums: SplitSums) -> SplitTerms {
 }
 
 // Both faces' split terms (`shade_terms_split` of each) in one walk of the
-// lights (`light_sums_both`): two-sided lighting in a vertex stage.
+// lights (`light_sums_sides`): two-sided lighting in a vertex stage.
 struct BothSides {
     front: SplitTerms,
     back: SplitTerms,
@@ -437,7 +470,7 @@ fn shade_terms_both_sides(
     let v = view_vector(viewer, position, normal);
     let n_front = shading_normal(normal, v, true);
     let n_back = shading_normal(normal, v, false);
-    let both = light_sums_both(position, n_front, n_back, v, r.shininess, site, split);
+    let both = light_sums_sides(position, n_front, n_back, v, r.shininess, site, split, true);
     return BothSides(split_terms(r, both.front), split_terms(r, both.back));
 }
 

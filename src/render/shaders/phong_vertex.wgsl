@@ -154,32 +154,25 @@ fn vertex(
         // The vertex colour multiplies K_A and K_D here (the lit vertex
         // colour is interpolated), or replaces a colour of the material.
 #ifdef PHONG_VERTEX_COLORS
-        let tint = shading::vertex_color_tint(vertex_color.rgb);
+        let color = vertex_color.rgb;
 #else
-        let tint = vec3(1.0);
+        let color = vec3(1.0);
 #endif
-#ifdef PHONG_METALLIC_ROUGHNESS
         // A metallic-roughness material: its reflectivities at the vertex's
         // texel (mip level 0), the base colour texture's there reaching a
         // metal's F0 (the diffuse texel multiplies per pixel).
         var metal_texel = vec3(1.0);
-        var base_texel = tint;
+        var diffuse_texel = vec3(1.0);
+#ifdef PHONG_METALLIC_ROUGHNESS
 #ifdef VERTEX_UVS_A
         let uv = map_uv(vertex.uv);
         metal_texel = textureSampleLevel(metallic_roughness_texture, metallic_roughness_sampler, uv, 0.0).rgb;
 #ifdef PHONG_DIFFUSE_TEXTURE
-        base_texel *= textureSampleLevel(diffuse_texture, diffuse_sampler, uv, 0.0).rgb;
+        diffuse_texel = textureSampleLevel(diffuse_texture, diffuse_sampler, uv, 0.0).rgb;
 #endif
 #endif
-        let material_r = shading::metallic_roughness_reflectivities(metal_texel, base_texel, tint, vec3(1.0), vec3(1.0));
-#else
-        let material_r = shading::reflectivities(tint);
 #endif
-#ifdef PHONG_VERTEX_COLORS
-        let r = shading::with_vertex_color(material_r, vertex_color.rgb, vec3(1.0), vec3(1.0), vec3(1.0));
-#else
-        let r = material_r;
-#endif
+        let r = shading::vertex_lighting_reflectivities(metal_texel, diffuse_texel, color);
         // With shadow slots, a mesh that receives shadows under the shadow
         // toggle sends the slots' factors apart (else, and without slots,
         // every light is in the colours).
