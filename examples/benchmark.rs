@@ -8,7 +8,7 @@
 //! ```text
 //! cargo run --release --example benchmark -- [--frames N] [--warmup W] [--repeat R]
 //!     [--budget SECONDS] [--quick]
-//!     [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]]...
+//!     [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials][,many_lights|,many_cubes|,many_morph_targets]]...
 //!     [--save DIR] [--markdown FILE] [--key-change OBJECTS]
 //! ```
 //!
@@ -86,6 +86,10 @@ use bevy::{
     light::{
         PointLight as BevyPointLight,
         cluster::{ClusterableObjects, Clusters, GlobalClusterSettings},
+    },
+    mesh::{
+        VertexAttributeValues,
+        morph::{MeshMorphWeights, MorphAttributes},
     },
     pbr::{
         GPU_CLUSTERING_INITIAL_INDEX_LIST_CAPACITY, GPU_CLUSTERING_INITIAL_Z_SLICE_LIST_CAPACITY,
@@ -191,6 +195,58 @@ struct Config {
     hardware_filter: bool,
     /// One material shared by every object, or one each.
     materials: Materials,
+    /// What is drawn: the spheres under a grid of lights, or one of Bevy's
+    /// stress tests.
+    scene: Scene,
+}
+
+/// The scene of a configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scene {
+    /// `OBJECTS` spheres on a square grid under `LIGHTS` point lights on a
+    /// grid above them, seen from above at an angle.
+    Spheres,
+    /// Bevy's `many_lights` (`examples/stress_tests/many_lights.rs`): the
+    /// camera at the centre of an inside-out sphere of radius 50, `LIGHTS`
+    /// point lights of range 0.3 on it (a Fibonacci spiral, hues of their
+    /// own) and a cube of side 5 at its top.
+    ManyLights,
+    /// Bevy's `many_cubes` with `--vary-material-data-per-instance`:
+    /// `OBJECTS` unit cubes on a Fibonacci sphere, each facing its centre
+    /// with a material (colour) of its own, the camera at the centre, one
+    /// directional light and an inside-out box around them. Bevy's 1.6
+    /// million cubes on a radius of 500 are `OBJECTS` here at the same
+    /// spacing (radius `500 √(OBJECTS / 1.6 million)`).
+    ManyCubes,
+    /// Bevy's `many_morph_targets`: `OBJECTS` copies of a mesh with eight
+    /// morph targets on a square grid, every copy's weights changed every
+    /// frame. Bevy's loads `MorphStressTest.gltf` (Khronos), which this
+    /// repository does not hold: here a UV sphere (32 × 16) whose eight
+    /// targets are bumps of its own.
+    ManyMorphTargets,
+}
+
+impl Scene {
+    fn label(self) -> &'static str {
+        match self {
+            Self::Spheres => "spheres",
+            Self::ManyLights => "many_lights",
+            Self::ManyCubes => "many_cubes",
+            Self::ManyMorphTargets => "many_morph_targets",
+        }
+    }
+
+    /// Where the camera stands.
+    fn eye(self) -> Transform {
+        match self {
+            Self::Spheres | Self::ManyMorphTargets => {
+                Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y)
+            }
+            // As Bevy's: at the centre, looking down −Z (its camera turns
+            // slowly; this one stands still, for frames alike).
+            Self::ManyLights | Self::ManyCubes => Transform::IDENTITY,
+        }
+    }
 }
 
 /// How the objects hold their materials.
@@ -277,6 +333,7 @@ fn configs(quick: bool) -> Vec<Config> {
         hardware_filter: false,
         two_sided: false,
         materials: Materials::Shared,
+        scene: Scene::Spheres,
     };
     if quick {
         return vec![base];
@@ -355,7 +412,41 @@ fn configs(quick: bool) -> Vec<Config> {
         height: 1080,
         ..base
     });
+    // Bevy's stress tests, sized to what lavapipe draws in a few seconds a
+    // frame. `many_lights` has Bevy's 100 000 lights lowered to the most
+    // that `PhongPlugin` holds in the storage binding every GPU allows
+    // (both materials get the same lights).
+    out.push(Config {
+        lights: many_lights(),
+        objects: 1,
+        scene: Scene::ManyLights,
+        ..base
+    });
+    out.push(Config {
+        lights: 1,
+        objects: 10_000,
+        materials: Materials::PerObject,
+        scene: Scene::ManyCubes,
+        ..base
+    });
+    out.push(Config {
+        lights: 8,
+        objects: 256,
+        scene: Scene::ManyMorphTargets,
+        ..base
+    });
     out
+}
+
+/// The lights of the `many_lights` configuration: Bevy's 100 000, or the
+/// most `PhongPlugin` holds if fewer.
+const MANY_LIGHTS: usize = 100_000;
+
+/// [`MANY_LIGHTS`] within what `PhongPlugin` holds.
+fn many_lights() -> usize {
+    MANY_LIGHTS.min(bevy_phong::render::max_lights_within(
+        bevy_phong::render::GUARANTEED_STORAGE_BINDING_BYTES,
+    ))
 }
 
 /// A point on a grid of `count` cells over a square of side `size`.
@@ -439,6 +530,333 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
     if kind == Kind::Clear {
         return;
     }
+    world.resource_mut::<ChangingMaterials>().0 = config.materials == Materials::Changing;
+    world.resource_mut::<MorphingWeights>().0 = config.scene == Scene::ManyMorphTargets;
+    set_shading(world, config, kind);
+    match config.scene {
+        Scene::Spheres => spawn_spheres(world, config, kind),
+        Scene::ManyLights => spawn_many_lights(world, config, kind),
+        Scene::ManyCubes => spawn_many_cubes(world, config, kind),
+        Scene::ManyMorphTargets => spawn_many_morph_targets(world, config, kind),
+    }
+}
+
+/// The scene-wide settings of `kind`: its shading mode, and two-sided
+/// lighting where the configuration has it.
+fn set_shading(world: &mut World, config: Config, kind: Kind) {
+    world.resource_mut::<PhongGlobalLighting>().two_sided = config.two_sided;
+    world.resource_mut::<PhongShading>().override_mode = match kind {
+        Kind::Gouraud => Some(ShadingMode::Gouraud),
+        Kind::Flat | Kind::FlatPerPixel => Some(ShadingMode::Flat),
+        _ => Some(ShadingMode::Phong),
+    };
+}
+
+/// A material of the kind's type, to give to an entity.
+#[derive(Clone)]
+enum KindMaterial {
+    Standard(Handle<StandardMaterial>),
+    Floor(Handle<FloorMaterial>),
+    Phong(Handle<PhongMaterial>),
+}
+
+impl KindMaterial {
+    /// A new material of `color` for `kind` (Phong's with a white
+    /// highlight of shininess 32; flat per vertex with its face normals).
+    fn new(world: &mut World, kind: Kind, color: Color) -> Self {
+        match kind {
+            Kind::Standard => Self::Standard(
+                world
+                    .resource_mut::<Assets<StandardMaterial>>()
+                    .add(StandardMaterial::from(color)),
+            ),
+            Kind::Floor | Kind::Clear => Self::Floor(
+                world
+                    .resource_mut::<Assets<FloorMaterial>>()
+                    .add(FloorMaterial {
+                        color: color.into(),
+                    }),
+            ),
+            _ => Self::Phong(
+                world
+                    .resource_mut::<Assets<PhongMaterial>>()
+                    .add(PhongMaterial {
+                        flat_vertex_normals: kind == Kind::Flat,
+                        ..PhongMaterial::from(color).with_specular(Color::WHITE, 32.0)
+                    }),
+            ),
+        }
+    }
+
+    fn insert(&self, mut entity: EntityWorldMut<'_>) {
+        match self {
+            Self::Standard(h) => entity.insert(MeshMaterial3d(h.clone())),
+            Self::Floor(h) => entity.insert(MeshMaterial3d(h.clone())),
+            Self::Phong(h) => entity.insert(MeshMaterial3d(h.clone())),
+        };
+    }
+}
+
+/// `mesh` as `kind` draws it (flat per vertex: the face-normal copy), added.
+fn kind_mesh(world: &mut World, kind: Kind, mesh: Mesh) -> Handle<Mesh> {
+    let mesh = if kind == Kind::Flat {
+        with_face_normals(&mesh).expect("the benchmark's meshes are triangle lists")
+    } else {
+        mesh
+    };
+    world.resource_mut::<Assets<Mesh>>().add(mesh)
+}
+
+/// A point on a Fibonacci spiral over the unit sphere, point `i` of `n`
+/// (Bevy's stress tests' `fibonacci_spiral_on_sphere`, with its offset
+/// 0.36, and `spherical_polar_to_cartesian`).
+fn fibonacci_on_sphere(i: usize, n: usize) -> Vec3 {
+    const EPSILON: f64 = 0.36;
+    let golden_ratio = 0.5 * (1.0 + 5.0f64.sqrt());
+    let theta = core::f64::consts::TAU * (i as f64 / golden_ratio);
+    let phi = (1.0 - 2.0 * (i as f64 + EPSILON) / (n as f64 - 1.0 + 2.0 * EPSILON))
+        .clamp(-1.0, 1.0)
+        .acos();
+    let (sin_theta, cos_theta) = theta.sin_cos();
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    Vec3::new(
+        (cos_theta * sin_phi) as f32,
+        (sin_theta * sin_phi) as f32,
+        cos_phi as f32,
+    )
+}
+
+/// The radius of `many_lights`' sphere.
+const MANY_LIGHTS_RADIUS: f32 = 50.0;
+
+/// Bevy's `many_lights` (see [`Scene::ManyLights`]).
+fn spawn_many_lights(world: &mut World, config: Config, kind: Kind) {
+    const LIGHT_RANGE: f32 = 0.3;
+    let sphere = Sphere::new(MANY_LIGHTS_RADIUS)
+        .mesh()
+        .ico(9)
+        .expect("9 subdivisions are within the icosphere's limit");
+    let sphere = kind_mesh(world, kind, sphere);
+    let white = KindMaterial::new(world, kind, Color::WHITE);
+    let inside_out = world
+        .spawn((
+            BenchEntity,
+            Mesh3d(sphere),
+            Transform::from_scale(Vec3::NEG_ONE),
+        ))
+        .id();
+    white.insert(world.entity_mut(inside_out));
+    let cube = kind_mesh(world, kind, Cuboid::default().mesh().build());
+    let pink = KindMaterial::new(world, kind, Color::srgb_u8(255, 20, 147));
+    let top = world
+        .spawn((
+            BenchEntity,
+            Mesh3d(cube),
+            Transform::from_xyz(0.0, MANY_LIGHTS_RADIUS, 0.0).with_scale(Vec3::splat(5.0)),
+        ))
+        .id();
+    pink.insert(world.entity_mut(top));
+    if !kind.lit() {
+        return;
+    }
+    let n = config.lights;
+    let lights: Vec<_> = (0..n)
+        .map(|i| {
+            let transform =
+                Transform::from_translation(MANY_LIGHTS_RADIUS * fibonacci_on_sphere(i, n));
+            // A hue of its own (Bevy's are random): the golden angle apart.
+            let color = Color::hsl((i as f32 * 137.507_76) % 360.0, 1.0, 0.5);
+            (BenchEntity, transform, color)
+        })
+        .collect();
+    if kind == Kind::Standard {
+        world.spawn_batch(lights.into_iter().map(|(marker, transform, color)| {
+            (
+                marker,
+                transform,
+                BevyPointLight {
+                    range: LIGHT_RANGE,
+                    intensity: 1000.0,
+                    color,
+                    ..default()
+                },
+            )
+        }));
+    } else {
+        world.spawn_batch(lights.into_iter().map(|(marker, transform, color)| {
+            (
+                marker,
+                transform,
+                PhongPointLight {
+                    color,
+                    intensity: 1.5,
+                    attenuation: Attenuation::new(1.0, 0.0, 100.0 / (LIGHT_RANGE * LIGHT_RANGE)),
+                    range: Some(LIGHT_RANGE),
+                    ..default()
+                },
+            )
+        }));
+    }
+}
+
+/// Bevy's `many_cubes --vary-material-data-per-instance` (see
+/// [`Scene::ManyCubes`]).
+fn spawn_many_cubes(world: &mut World, config: Config, kind: Kind) {
+    let n = config.objects;
+    let radius = 500.0 * (n as f32 / 1.6e6).sqrt();
+    let cube = kind_mesh(world, kind, Cuboid::default().mesh().build());
+    let shared = KindMaterial::new(world, kind, Color::WHITE);
+    for i in 0..n {
+        let material = if config.materials == Materials::Shared {
+            shared.clone()
+        } else {
+            // Bevy's are random bytes; these, a hue each.
+            KindMaterial::new(world, kind, material_color(i, 0))
+        };
+        let entity = world
+            .spawn((
+                BenchEntity,
+                Mesh3d(cube.clone()),
+                Transform::from_translation(radius * fibonacci_on_sphere(i, n))
+                    .looking_at(Vec3::ZERO, Vec3::Y),
+            ))
+            .id();
+        material.insert(world.entity_mut(entity));
+    }
+    let box_mesh = kind_mesh(
+        world,
+        kind,
+        Cuboid::from_size(Vec3::splat(radius * 2.2)).mesh().build(),
+    );
+    let around = world
+        .spawn((
+            BenchEntity,
+            Mesh3d(box_mesh),
+            Transform::from_scale(-Vec3::ONE),
+        ))
+        .id();
+    shared.insert(world.entity_mut(around));
+    if !kind.lit() {
+        return;
+    }
+    let transform = Transform::IDENTITY.looking_at(Vec3::new(0.0, -1.0, -1.0), Vec3::Y);
+    if kind == Kind::Standard {
+        world.spawn((BenchEntity, DirectionalLight::default(), transform));
+    } else {
+        world.spawn((
+            BenchEntity,
+            PhongDirectionalLight {
+                intensity: 1.0,
+                ..default()
+            },
+            transform,
+        ));
+    }
+}
+
+/// The eight morph targets of `many_morph_targets`' sphere: target `t`
+/// lifts the vertices around its own direction along their normals (a bump
+/// of height 0.3 radius) and tilts their normals.
+fn bump_targets(mesh: &Mesh, radius: f32) -> Vec<MorphAttributes> {
+    let Some(VertexAttributeValues::Float32x3(positions)) =
+        mesh.attribute(Mesh::ATTRIBUTE_POSITION)
+    else {
+        return Vec::new();
+    };
+    (0..MORPH_TARGETS)
+        .flat_map(|t| {
+            let centre = fibonacci_on_sphere(t, MORPH_TARGETS);
+            positions.iter().map(move |p| {
+                let n = Vec3::from_array(*p).normalize_or_zero();
+                let closeness = n.dot(centre).max(0.0).powi(8);
+                MorphAttributes::new(
+                    0.3 * radius * closeness * n,
+                    0.5 * closeness * (centre - n),
+                    Vec3::ZERO,
+                )
+            })
+        })
+        .collect()
+}
+
+/// How many morph targets `many_morph_targets`' mesh has.
+const MORPH_TARGETS: usize = 8;
+
+/// Bevy's `many_morph_targets` (see [`Scene::ManyMorphTargets`]).
+fn spawn_many_morph_targets(world: &mut World, config: Config, kind: Kind) {
+    const AREA: f32 = 20.0;
+    let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
+    let sphere = Sphere::new(radius).mesh().uv(32, 16);
+    let targets = bump_targets(&sphere, radius);
+    // The face-normal copy first (it splits the vertices), then the
+    // targets of its vertices.
+    let sphere = if kind == Kind::Flat {
+        with_face_normals(&sphere).expect("a sphere is a triangle list")
+    } else {
+        sphere
+    };
+    let targets = if kind == Kind::Flat {
+        bump_targets(&sphere, radius)
+    } else {
+        targets
+    };
+    let mesh = world
+        .resource_mut::<Assets<Mesh>>()
+        .add(sphere.with_morph_targets(targets));
+    let material = KindMaterial::new(world, kind, Color::srgb(0.7, 0.5, 0.3));
+    for i in 0..config.objects {
+        let p = grid(i, config.objects, AREA);
+        let entity = world
+            .spawn((
+                BenchEntity,
+                Mesh3d(mesh.clone()),
+                Transform::from_xyz(p.x, radius, p.y),
+                MeshMorphWeights::Value {
+                    weights: vec![0.0; MORPH_TARGETS],
+                },
+                MorphPhase(i as f32 * 0.37),
+            ))
+            .id();
+        material.insert(world.entity_mut(entity));
+    }
+    if kind.lit() {
+        spawn_grid_lights(world, config, kind, radius);
+    }
+}
+
+/// Whether [`change_morph_weights`] changes the weights every frame.
+#[derive(Resource, Default)]
+struct MorphingWeights(bool);
+
+/// A copy's phase in the weights' cycle.
+#[derive(Component)]
+struct MorphPhase(f32);
+
+/// Turns every copy's morph weights one step (every frame, each copy
+/// changes): target `t`'s weight rises and falls once every 64 frames,
+/// the targets an eighth of the cycle apart.
+fn change_morph_weights(
+    morphing: Res<MorphingWeights>,
+    mut copies: Query<(&MorphPhase, &mut MeshMorphWeights)>,
+    mut frame: Local<u32>,
+) {
+    if !morphing.0 {
+        return;
+    }
+    *frame = frame.wrapping_add(1);
+    let t = *frame as f32 * core::f32::consts::TAU / 64.0;
+    for (phase, mut weights) in &mut copies {
+        if let MeshMorphWeights::Value { weights } = weights.as_mut() {
+            for (k, w) in weights.iter_mut().enumerate() {
+                let a = t + phase.0 + k as f32 * core::f32::consts::TAU / MORPH_TARGETS as f32;
+                *w = 0.5 + 0.5 * a.sin();
+            }
+        }
+    }
+}
+
+/// The spheres of the base scene (see [`Scene::Spheres`]).
+fn spawn_spheres(world: &mut World, config: Config, kind: Kind) {
     const AREA: f32 = 20.0;
     let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
     let sphere = Sphere::new(radius).mesh().uv(32, 16);
@@ -498,7 +916,6 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
         give_each_object_its_material(world);
         recolor_materials(world, 0);
     }
-    world.resource_mut::<ChangingMaterials>().0 = config.materials == Materials::Changing;
     if config.shadows {
         // The floor the shadows fall on, in each kind's material.
         let floor_mesh = world
@@ -511,9 +928,14 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             _ => entity.insert(MeshMaterial3d(phong.clone())),
         };
     }
-    if !kind.lit() {
-        return;
+    if kind.lit() {
+        spawn_grid_lights(world, config, kind, radius);
     }
+}
+
+/// The configuration's point lights over objects of `radius`.
+fn spawn_grid_lights(world: &mut World, config: Config, kind: Kind, radius: f32) {
+    const AREA: f32 = 20.0;
     // Lights on a grid of spacing `s`, `s` above the spheres' tops, reaching
     // three spacings: about the same number of lights reach each point
     // whatever their count, as in any many-lights scene. The attenuation
@@ -558,15 +980,9 @@ fn spawn(world: &mut World, config: Config, kind: Kind) {
             });
         }
     }
-    world.resource_mut::<PhongGlobalLighting>().two_sided = config.two_sided;
-    world.resource_mut::<PhongShading>().override_mode = match kind {
-        Kind::Gouraud => Some(ShadingMode::Gouraud),
-        Kind::Flat | Kind::FlatPerPixel => Some(ShadingMode::Flat),
-        _ => Some(ShadingMode::Phong),
-    };
 }
 
-/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]`, e.g.
+/// `LIGHTS,OBJECTS,WIDTHxHEIGHT[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials][,many_lights|,many_cubes|,many_morph_targets]`, e.g.
 /// `1024,100,640x360,moving`.
 fn parse_config(text: &str) -> Option<Config> {
     let parts: Vec<&str> = text.split(',').collect();
@@ -583,6 +999,7 @@ fn parse_config(text: &str) -> Option<Config> {
         hardware_filter: false,
         two_sided: false,
         materials: Materials::Shared,
+        scene: Scene::Spheres,
     };
     for flag in &parts[3..] {
         match *flag {
@@ -594,6 +1011,9 @@ fn parse_config(text: &str) -> Option<Config> {
             "two_sided" => config.two_sided = true,
             "own_materials" => config.materials = Materials::PerObject,
             "changing_materials" => config.materials = Materials::Changing,
+            "many_lights" => config.scene = Scene::ManyLights,
+            "many_cubes" => config.scene = Scene::ManyCubes,
+            "many_morph_targets" => config.scene = Scene::ManyMorphTargets,
             _ => return None,
         }
     }
@@ -922,35 +1342,59 @@ fn grid_walk(world: &World, config: Config) -> (f64, f64) {
     let gathered = world.resource::<PhongGatheredLights>();
     let (mut light_grid, mut scratch) = (LightGrid::default(), Vec::new());
     gathered.build_grid(&mut light_grid, &mut scratch);
+    let points = walk_points(config);
+    let (mut walked, mut reaching) = (0usize, 0usize);
+    for &point in &points {
+        walked += light_grid.lights_at(point).len();
+        reaching += gathered
+            .lights()
+            .iter()
+            .filter(|l| l.position.distance(point) < gathered.reach(l))
+            .count();
+    }
+    let n = points.len().max(1) as f64;
+    (walked as f64 / n, reaching as f64 / n)
+}
+
+/// Surface points of the configuration's scene where [`grid_walk`] counts
+/// lights: on the spheres (at most ~2000 points, a sample of the spheres
+/// when there are many), on `many_lights`' sphere just inside its surface;
+/// the cubes' points are their centres.
+fn walk_points(config: Config) -> Vec<Vec3> {
     const AREA: f32 = 20.0;
-    let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
-    let (mut walked, mut reaching, mut points) = (0usize, 0usize, 0usize);
-    let s = core::f32::consts::FRAC_1_SQRT_2;
-    let directions = [
-        Vec3::Y,
-        Vec3::new(s, s, 0.0),
-        Vec3::new(-s, s, 0.0),
-        Vec3::new(0.0, s, s),
-        Vec3::new(0.0, s, -s),
-    ];
-    // At most ~2000 points: a sample of the spheres when there are many.
-    let step = (config.objects / 400).max(1);
-    for i in (0..config.objects).step_by(step) {
-        let p = grid(i, config.objects, AREA);
-        let centre = Vec3::new(p.x, radius, p.y);
-        for d in directions {
-            let point = centre + radius * d;
-            walked += light_grid.lights_at(point).len();
-            reaching += gathered
-                .lights()
-                .iter()
-                .filter(|l| l.position.distance(point) < gathered.reach(l))
-                .count();
-            points += 1;
+    match config.scene {
+        Scene::Spheres | Scene::ManyMorphTargets => {
+            let radius = 0.4 * AREA / (config.objects as f32).sqrt().ceil();
+            let s = core::f32::consts::FRAC_1_SQRT_2;
+            let directions = [
+                Vec3::Y,
+                Vec3::new(s, s, 0.0),
+                Vec3::new(-s, s, 0.0),
+                Vec3::new(0.0, s, s),
+                Vec3::new(0.0, s, -s),
+            ];
+            let step = (config.objects / 400).max(1);
+            (0..config.objects)
+                .step_by(step)
+                .flat_map(|i| {
+                    let p = grid(i, config.objects, AREA);
+                    let centre = Vec3::new(p.x, radius, p.y);
+                    directions.map(|d| centre + radius * d)
+                })
+                .collect()
+        }
+        Scene::ManyLights => (0..2000)
+            .map(|i| (MANY_LIGHTS_RADIUS - 0.05) * fibonacci_on_sphere(i, 2000))
+            .collect(),
+        Scene::ManyCubes => {
+            let radius = 500.0 * (config.objects as f32 / 1.6e6).sqrt();
+            let step = (config.objects / 2000).max(1);
+            (0..config.objects)
+                .step_by(step)
+                .map(|i| radius * fibonacci_on_sphere(i, config.objects))
+                .collect()
         }
     }
-    let points = points.max(1) as f64;
-    (walked as f64 / points, reaching as f64 / points)
 }
 
 /// For Bevy: the mean number of lights in the clusters of the camera that
@@ -1032,11 +1476,11 @@ impl Row {
 const HEADER: &str = "material,lights,ranged,moving,bevy_defaults,shadows,shadow_filter,two_sided,materials,objects,width,height,\
 samples,median_ms,p95_ms,spread_pct,ratio_to_standard,above_floor_ms,lighting_ratio,first_frame_ms,\
 gpu_samples,gpu_median_ms,gpu_p95_ms,gpu_spread_pct,gpu_ratio_to_standard,\
-batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings";
+batch_sets,unbatched,lights_walked,lights_reaching,bevy_clusters,warnings,scene";
 
 const USAGE: &str =
     "usage: benchmark [--frames N] [--warmup W] [--repeat R] [--budget SECONDS] [--quick]
-    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials]]...
+    [--config LIGHTS,OBJECTS,WxH[,unranged][,moving][,defaults][,shadows][,hardware2x2][,two_sided][,own_materials|,changing_materials][,many_lights|,many_cubes|,many_morph_targets]]...
     [--kinds KIND,...] [--save DIR] [--markdown FILE] [--key-change OBJECTS]
   KIND: clear, floor, standard, phong, gouraud, flat, flat_per_pixel";
 
@@ -1159,7 +1603,6 @@ fn main() {
         .collect();
     let mut renderer: Option<((u32, u32, usize), HeadlessRenderer)> = None;
     let mut timestamps_reported = false;
-    let eye = Transform::from_xyz(0.0, 14.0, 16.0).looking_at(Vec3::ZERO, Vec3::Y);
     // Every configuration once per repetition, its kinds in an order that
     // rotates with the repetition: slow drift of the machine (heat, other
     // work) falls on every kind alike.
@@ -1184,6 +1627,19 @@ fn main() {
                             "yes (gpu_* columns: Bevy's render diagnostics)"
                         } else {
                             "not supported by this device (gpu_* columns empty)"
+                        }
+                    ));
+                    // A material per object batches only where Bevy's
+                    // materials are bindless (one batch set per slab of
+                    // materials instead of one per material).
+                    let bindless =
+                        StandardMaterial::bindless_supported(r.world().resource::<RenderDevice>());
+                    note(format!(
+                        "bindless materials (StandardMaterial): {}",
+                        if bindless {
+                            "yes"
+                        } else {
+                            "not supported by this device (one batch set per material)"
                         }
                     ));
                     let adapter = r.world().resource::<RenderAdapterInfo>();
@@ -1218,7 +1674,7 @@ fn main() {
                 clear_scene(r);
                 spawn(r.world_mut(), *config, kind);
                 size_bevy_clustering(r.world_mut(), config.lights);
-                let camera = r.camera_bundle(eye);
+                let camera = r.camera_bundle(config.scene.eye());
                 // The camera is where shadow LODs are measured from (Bevy
                 // warns when no camera renders to a window and none is).
                 let mut camera =
@@ -1256,8 +1712,12 @@ fn main() {
                     }
                     if let Some(dir) = &save {
                         let name = format!(
-                            "{}_{}{}{}{}{}{}{}lights_{}objects_{}x{}.png",
+                            "{}_{}{}{}{}{}{}{}{}lights_{}objects_{}x{}.png",
                             kind.label(),
+                            match config.scene {
+                                Scene::Spheres => String::new(),
+                                scene => format!("{}_", scene.label()),
+                            },
                             if config.ranged { "" } else { "unranged_" },
                             if config.moving { "moving_" } else { "" },
                             if config.bevy_defaults {
@@ -1341,6 +1801,7 @@ fn key_change(objects: usize) {
         hardware_filter: false,
         two_sided: false,
         materials: Materials::Shared,
+        scene: Scene::Spheres,
     };
     for kind in [Kind::Phong, Kind::Standard] {
         for own_materials in [false, true] {
@@ -1438,7 +1899,11 @@ fn bench_renderer(width: u32, height: u32, plugin: PhongPlugin) -> HeadlessRende
             MaterialPlugin::<FloorMaterial>::default(),
         ))
         .init_resource::<ChangingMaterials>()
-        .add_systems(Update, (move_lights, change_materials));
+        .init_resource::<MorphingWeights>()
+        .add_systems(
+            Update,
+            (move_lights, change_materials, change_morph_weights),
+        );
         app.world_mut()
             .resource_mut::<Assets<Shader>>()
             .insert(&FLOOR_SHADER, Shader::from_wgsl(FLOOR_WGSL, "floor.wgsl"))
@@ -1564,7 +2029,10 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
                 Materials::PerObject => "one each",
                 Materials::Changing => "one each, changed every frame",
             },
-            c.objects,
+            match c.scene {
+                Scene::Spheres => c.objects.to_string(),
+                scene => format!("{} ({})", c.objects, scene.label()),
+            },
             c.width,
             c.height,
             ms(Kind::Clear),
@@ -1624,7 +2092,7 @@ fn print_rows(rows: &[Row]) {
                 .clusters
                 .map_or(String::new(), |d| format!("{}x{}x{}", d.x, d.y, d.z));
             println!(
-                "{},{},{},{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{samples},{median:.3},{p95:.3},{spread:.1},{},{},{},{},{gpu_columns},{},{},{walked},{reaching},{clusters},{},{}",
                 row.kind.label(),
                 c.lights,
                 c.ranged,
@@ -1648,6 +2116,7 @@ fn print_rows(rows: &[Row]) {
                 row.batch_sets,
                 row.unbatched,
                 row.runs.iter().map(|t| t.warnings).sum::<usize>(),
+                c.scene.label(),
             );
         }
     }
