@@ -15,9 +15,11 @@
 //! Configurations vary one factor at a time around a base of 8 lights, 100
 //! objects (spheres sharing one mesh and one material) and 1280×720: the
 //! number of lights (1 to 1024 at 640×360, and 10 000), still or moving, of
-//! objects (1, 100, 1000, 10 000), a material per object (still, or each
-//! changed every frame: Bevy's `many_materials`), the resolution, shadows,
-//! Bevy's camera defaults, and 1024 lights without a range. Each run shows `W` frames, then times `N`
+//! objects (1, 100, 1000, 10 000), a material per object for 1000 (still,
+//! or each changed every frame: Bevy's `many_materials`), the resolution, shadows,
+//! Bevy's camera defaults, and 1024 lights without a range; and three more
+//! of Bevy's stress tests as scenes of their own (`many_lights`,
+//! `many_cubes` with a material per cube, `many_morph_targets`: [`Scene`]). Each run shows `W` frames, then times `N`
 //! (wall time per frame, `App::update`, which waits for the previous frame's
 //! rendering; and the GPU's own clock where the device has timestamp queries
 //! inside passes), or what fits `--budget` seconds; the whole run is repeated
@@ -396,15 +398,16 @@ fn configs(quick: bool) -> Vec<Config> {
         out.push(Config { objects, ..base });
     }
     // A material per object, still and changed every frame, against the
-    // shared material of the two rows above.
-    for objects in [1000, 10_000] {
-        for materials in [Materials::PerObject, Materials::Changing] {
-            out.push(Config {
-                objects,
-                materials,
-                ..base
-            });
-        }
+    // shared material of the rows above. Not 10 000 spheres each with its
+    // own, all in view: more than 18 s a frame here (one batch set per
+    // material without bindless, docs/PERFORMANCE.md); `many_cubes` below
+    // has 10 000 materials, most of them out of view as in Bevy's.
+    for materials in [Materials::PerObject, Materials::Changing] {
+        out.push(Config {
+            objects: 1000,
+            materials,
+            ..base
+        });
     }
     // 640×360 is the base of the lights sweep above.
     out.push(Config {

@@ -405,6 +405,7 @@ impl PhongPlugin {
                 .init_resource::<render::PendingLightUpload>()
                 .init_resource::<render::PendingPaletteUpload>()
                 .init_resource::<material::PhongSceneKey>()
+                .init_resource::<material::UnresolvedPhongMaterials>()
                 .init_resource::<render::ShadowSources>()
                 .add_systems(
                     ExtractSchedule,
@@ -418,6 +419,9 @@ impl PhongPlugin {
                 .add_systems(
                     Render,
                     (
+                        material::collect_unresolved_phong_materials
+                            .in_set(RenderSystems::PrepareAssets)
+                            .before(prepare_erased_assets::<MeshMaterial3d<PhongMaterial>>),
                         material::resolve_phong_material_keys
                             .in_set(RenderSystems::PrepareAssets)
                             .after(prepare_erased_assets::<MeshMaterial3d<PhongMaterial>>),

@@ -263,17 +263,28 @@ pub fn run_for_frames(
 /// Frames shown before timing a mode: its pipelines compile, caches warm up.
 const WARM_UP_FRAMES: usize = 60;
 
-/// The modes timed by `--benchmark`, in order.
-const TIMED_MODES: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+/// What `--benchmark` times, in order: each shading mode with the scene's
+/// shadows, then without them (key `H`: no shadow map is rendered).
+const TIMED: [(ShadingMode, bool); 6] = [
+    (ShadingMode::Flat, true),
+    (ShadingMode::Gouraud, true),
+    (ShadingMode::Phong, true),
+    (ShadingMode::Flat, false),
+    (ShadingMode::Gouraud, false),
+    (ShadingMode::Phong, false),
+];
 
-/// `--benchmark N`: shows each shading mode for a warm-up, then records the
-/// wall time of `N` frames, prints the median and p95 per mode, and exits.
+/// `--benchmark N`: shows each shading mode, with shadows and without, for a
+/// warm-up, then records the wall time of `N` frames, prints the median and
+/// p95 of each (and what shadows cost each mode, as the ratio of the
+/// medians), and exits.
 pub fn benchmark_modes(
     options: Res<Options>,
     time: Res<Time<Real>>,
     mut shading: ResMut<PhongShading>,
+    mut toggles: ResMut<LightingToggles>,
     mut samples: Local<Vec<f64>>,
-    mut results: Local<Vec<(ShadingMode, f64, f64)>>,
+    mut results: Local<Vec<(ShadingMode, bool, f64, f64)>>,
     mut frame: Local<usize>,
     mut exit: MessageWriter<AppExit>,
 ) {
@@ -284,16 +295,25 @@ pub fn benchmark_modes(
     let mode_index = *frame / per_mode;
     let in_mode = *frame % per_mode;
     *frame += 1;
-    let Some(&mode) = TIMED_MODES.get(mode_index) else {
-        println!("mode,frames,median_ms,p95_ms");
-        for (mode, median, p95) in results.iter() {
-            println!("{},{frames},{median:.3},{p95:.3}", mode.label());
+    let Some(&(mode, shadows)) = TIMED.get(mode_index) else {
+        println!("mode,shadows,frames,median_ms,p95_ms,shadowed_over_unshadowed");
+        for &(mode, shadows, median, p95) in results.iter() {
+            let unshadowed = results.iter().find(|r| r.0 == mode && !r.1).map(|r| r.2);
+            let ratio = unshadowed.map_or(String::new(), |u| format!("{:.3}", median / u));
+            println!(
+                "{},{shadows},{frames},{median:.3},{p95:.3},{}",
+                mode.label(),
+                if shadows { ratio } else { String::new() }
+            );
         }
         exit.write(AppExit::Success);
         return;
     };
     if shading.override_mode != Some(mode) {
         shading.override_mode = Some(mode);
+    }
+    if toggles.get(LightingToggle::Shadows) != shadows {
+        toggles.set(LightingToggle::Shadows, shadows);
     }
     if in_mode >= WARM_UP_FRAMES {
         samples.push(time.delta_secs_f64() * 1000.0);
@@ -302,7 +322,7 @@ pub fn benchmark_modes(
         samples.sort_by(f64::total_cmp);
         let median = samples[samples.len() / 2];
         let p95 = samples[(samples.len() * 95 / 100).min(samples.len() - 1)];
-        results.push((mode, median, p95));
+        results.push((mode, shadows, median, p95));
         samples.clear();
     }
 }

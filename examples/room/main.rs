@@ -58,7 +58,8 @@
 //! `--interpolation linear|perspective` and `--color-mode rgba|index` set the
 //! scene-wide shading, `--probe X,Y` starts with the probe on that pixel,
 //! `--side-by-side gouraud-phong|phong-blinn` with the window split, and
-//! `--benchmark N` prints each mode's median frame time over `N` frames.
+//! `--benchmark N` prints each mode's median frame time over `N` frames,
+//! with the scene's shadows and without them.
 
 mod camera;
 mod cli;

@@ -12,9 +12,9 @@
 //!   touches no material, so no bind group is prepared again;
 //! - the render world keeps the settings in a [`PhongSceneKey`] resource and
 //!   writes them into the key of each prepared material, after Bevy prepares
-//!   materials and before it specializes meshes, on the frames where
-//!   materials were prepared or the settings changed
-//!   ([`resolve_phong_material_keys`]).
+//!   materials and before it specializes meshes: into the materials
+//!   prepared since the last frame, and into all of them when the settings
+//!   changed ([`resolve_phong_material_keys`]).
 //!
 //! No process-wide state: two apps in one process each keep their own
 //! [`PhongShading`].
@@ -27,7 +27,10 @@ use bevy::{
     pbr::PrepassFragmentShader,
     pbr::{EntitiesNeedingSpecialization, MeshMaterial3d, PreparedMaterial},
     prelude::*,
-    render::{Extract, erased_render_asset::ErasedRenderAssets},
+    render::{
+        Extract,
+        erased_render_asset::{ErasedRenderAssets, ExtractedAssets},
+    },
     shader::ShaderDefVal,
 };
 
@@ -515,11 +518,34 @@ pub(crate) fn extract_phong_scene_key(
     ));
 }
 
-/// Writes the render world's [`PhongSceneKey`] into the key of every
-/// prepared [`PhongMaterial`] that has other settings in it: the ones Bevy
-/// prepared this frame (their key came from the asset, with the default
-/// settings) and, when the settings changed, all of them. Frames where no
-/// material was prepared and the settings did not change do nothing.
+/// The [`PhongMaterial`]s whose key [`resolve_phong_material_keys`] has
+/// yet to resolve: the ones Bevy extracted and has not prepared yet (a
+/// material waiting for its textures is prepared on a later frame).
+#[derive(Resource, Default)]
+pub(crate) struct UnresolvedPhongMaterials(
+    bevy::platform::collections::HashSet<AssetId<PhongMaterial>>,
+);
+
+/// Adds the materials extracted this frame (new or changed, whose key Bevy
+/// is about to make from the asset alone) to [`UnresolvedPhongMaterials`]
+/// and drops the ones removed. Runs before Bevy prepares materials.
+pub(crate) fn collect_unresolved_phong_materials(
+    extracted: Res<ExtractedAssets<MeshMaterial3d<PhongMaterial>>>,
+    mut unresolved: ResMut<UnresolvedPhongMaterials>,
+) {
+    for id in &extracted.removed {
+        unresolved.0.remove(id);
+    }
+    unresolved.0.extend(extracted.added.iter().copied());
+}
+
+/// Writes the render world's [`PhongSceneKey`] into the key of the
+/// prepared [`PhongMaterial`]s that have other settings in it: the ones Bevy
+/// prepared since the last frame (their key came from the asset, with the
+/// default settings: [`UnresolvedPhongMaterials`]) and, when the settings
+/// changed, all of them. Frames where no material was prepared and the
+/// settings did not change do nothing, and a frame that prepares one
+/// material of ten thousand looks at that one.
 ///
 /// It also drops the prepass fragment shader from the materials that do not
 /// cut out (masks, and the blend modes but `Multiply`): Bevy 0.19 binds a material's bind group and runs a fragment stage in
@@ -532,29 +558,46 @@ pub(crate) fn extract_phong_scene_key(
 /// materials, so the meshes are specialized with the resolved keys.
 pub(crate) fn resolve_phong_material_keys(
     scene: Res<PhongSceneKey>,
+    mut unresolved: ResMut<UnresolvedPhongMaterials>,
     mut prepared: ResMut<ErasedRenderAssets<PreparedMaterial>>,
 ) {
-    if !scene.is_changed() && !prepared.is_changed() {
+    let prepared = prepared.bypass_change_detection();
+    if scene.is_changed() {
+        let phong = TypeId::of::<PhongMaterial>();
+        for (id, material) in prepared.iter_mut() {
+            if id.type_id() == phong {
+                resolve_key(material, *scene);
+            }
+        }
+        unresolved.0.retain(|id| prepared.get(*id).is_none());
         return;
     }
-    let phong = TypeId::of::<PhongMaterial>();
-    for (id, material) in prepared.bypass_change_detection().iter_mut() {
-        if id.type_id() != phong {
-            continue;
+    // The ones still waiting (not prepared yet) stay.
+    unresolved.0.retain(|id| match prepared.get_mut(*id) {
+        Some(material) => {
+            resolve_key(material, *scene);
+            false
         }
-        let key: PhongMaterialKey = material.properties.material_key.to_key();
-        let unused_prepass_shader = !key.shadow_cutout()
-            && material
-                .properties
-                .get_shader(PrepassFragmentShader)
-                .is_some();
-        if key.scene != *scene || unused_prepass_shader {
-            material.properties = Arc::new(with_material_key(
-                &material.properties,
-                ErasedMaterialKey::new(key.in_scene(*scene)),
-                !key.shadow_cutout(),
-            ));
-        }
+        None => true,
+    });
+}
+
+/// A prepared [`PhongMaterial`] with `scene` in its key, and without its
+/// prepass fragment shader where it does not cut out (see
+/// [`resolve_phong_material_keys`]); untouched if it has both already.
+fn resolve_key(material: &mut PreparedMaterial, scene: PhongSceneKey) {
+    let key: PhongMaterialKey = material.properties.material_key.to_key();
+    let unused_prepass_shader = !key.shadow_cutout()
+        && material
+            .properties
+            .get_shader(PrepassFragmentShader)
+            .is_some();
+    if key.scene != scene || unused_prepass_shader {
+        material.properties = Arc::new(with_material_key(
+            &material.properties,
+            ErasedMaterialKey::new(key.in_scene(scene)),
+            !key.shadow_cutout(),
+        ));
     }
 }
 

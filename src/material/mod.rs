@@ -9,7 +9,8 @@ pub(crate) mod validate;
 
 pub use key::{PhongMaterialKey, PhongSceneKey};
 pub(crate) use key::{
-    extract_phong_scene_key, resolve_phong_material_keys, respecialize_on_scene_change,
+    UnresolvedPhongMaterials, collect_unresolved_phong_materials, extract_phong_scene_key,
+    resolve_phong_material_keys, respecialize_on_scene_change,
 };
 pub use metallic_roughness::PhongMetallicRoughness;
 pub(crate) use validate::{

@@ -577,3 +577,91 @@ fn a_normal_map_turns_the_normal_in_the_tangent_frame() {
         1e-6,
     );
 }
+
+#[test]
+fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
+    use bevy::{
+        asset::RenderAssetUsages,
+        render::render_resource::{Extent3d, TextureDimension, TextureFormat},
+    };
+    use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
+    // A cube's face lit from close in front: Phong shows the highlight in
+    // its middle, Gouraud (the corners' colours blended) does not.
+    fn scene(r: &mut HeadlessRenderer, mode: ShadingMode, texture: Option<Handle<Image>>) {
+        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+        let camera = r.camera_bundle(Transform::from_xyz(0.0, 0.0, 3.0));
+        r.world_mut().spawn(camera);
+        r.world_mut().spawn((
+            PhongPointLight::default(),
+            Transform::from_xyz(0.0, 0.0, 1.2),
+        ));
+        let material = r
+            .world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .add(PhongMaterial {
+                diffuse_texture: texture,
+                ..PhongMaterial::from(Color::srgb(0.2, 0.3, 0.6)).with_specular(Color::WHITE, 32.0)
+            });
+        let mesh = r
+            .world_mut()
+            .resource_mut::<Assets<Mesh>>()
+            .add(Cuboid::default());
+        r.world_mut()
+            .spawn((Mesh3d(mesh), MeshMaterial3d(material)));
+    }
+    let white_texel = || {
+        Image::new_fill(
+            Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            TextureDimension::D2,
+            &[255, 255, 255, 255],
+            TextureFormat::Rgba8UnormSrgb,
+            RenderAssetUsages::default(),
+        )
+    };
+    let render_at_once = |mode: ShadingMode| -> Option<Frame> {
+        let mut r = crate::parity::renderer()?;
+        let texture = r
+            .world_mut()
+            .resource_mut::<Assets<Image>>()
+            .add(white_texel());
+        scene(&mut r, mode, Some(texture));
+        Some(r.render().expect("a frame"))
+    };
+    let (Some(gouraud), Some(phong)) = (
+        render_at_once(ShadingMode::Gouraud),
+        render_at_once(ShadingMode::Phong),
+    ) else {
+        return;
+    };
+    // The scene tells the modes apart.
+    assert!(
+        gouraud.compare(&phong).max > 8,
+        "{}",
+        gouraud.compare(&phong)
+    );
+
+    // The scene overrides the mode with Gouraud from the start, and the
+    // material's texture is not there yet: Bevy cannot prepare it (its bind
+    // group waits for the image) and tries again every frame.
+    let mut r = crate::parity::renderer().expect("it rendered above");
+    let texture = r.world().resource::<Assets<Image>>().reserve_handle();
+    scene(&mut r, ShadingMode::Gouraud, Some(texture.clone()));
+    for _ in 0..4 {
+        r.app_mut().update();
+    }
+    // The texture arrives four frames after the material was extracted.
+    r.world_mut()
+        .resource_mut::<Assets<Image>>()
+        .insert(&texture, white_texel())
+        .expect("a reserved handle's id is valid");
+    let late = r.render().expect("a frame");
+    // Prepared late, it has the scene's Gouraud in its key (the asset's own
+    // key says Phong: the default scene), as the one prepared at once.
+    let c = late.compare(&gouraud);
+    assert!(c.max <= 1, "late against Gouraud at once: {c}");
+    assert!(late.compare(&phong).max > 8, "{}", late.compare(&phong));
+}
