@@ -202,29 +202,41 @@ struct Config {
     scene: Scene,
 }
 
-/// The scene of a configuration.
+/// The scene of a configuration. Bevy's stress tests open a 1920×1080
+/// window; their configurations here draw at the base's 1280×720.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Scene {
     /// `OBJECTS` spheres on a square grid under `LIGHTS` point lights on a
     /// grid above them, seen from above at an angle.
     Spheres,
     /// Bevy's `many_lights` (`examples/stress_tests/many_lights.rs`): the
-    /// camera at the centre of an inside-out sphere of radius 50, `LIGHTS`
-    /// point lights of range 0.3 on it (a Fibonacci spiral, hues of their
-    /// own) and a cube of side 5 at its top.
+    /// camera at the centre of an inside-out sphere of radius 50 (an
+    /// icosphere of 9 subdivisions), `LIGHTS` point lights of range 0.3 on
+    /// it (a Fibonacci spiral, hues of their own) and a cube of side 5 at its
+    /// top. Differences: Bevy's 100 000 lights are 78 983 in the default
+    /// configurations (the most `PhongPlugin` holds), the hues follow the
+    /// golden angle instead of a random generator, and the camera stands
+    /// still (Bevy's turns).
     ManyLights,
     /// Bevy's `many_cubes` with `--vary-material-data-per-instance`:
-    /// `OBJECTS` unit cubes on a Fibonacci sphere, each facing its centre
-    /// with a material (colour) of its own, the camera at the centre, one
-    /// directional light and an inside-out box around them. Bevy's 1.6
-    /// million cubes on a radius of 500 are `OBJECTS` here at the same
-    /// spacing (radius `500 √(OBJECTS / 1.6 million)`).
+    /// `OBJECTS` cubes on a Fibonacci sphere, each facing its centre, the
+    /// camera at the centre, one directional light and an inside-out box
+    /// around them. Bevy's 1.6 million cubes on a radius of 500 are
+    /// `OBJECTS` here at the same spacing (radius `500 √(OBJECTS / 1.6
+    /// million)`). Differences: Bevy's cubes have random half sizes from 0.25
+    /// to 0.75 and materials drawn at random (with replacement) from as many
+    /// as there are cubes; here every cube is a unit cube (half size 0.5,
+    /// their mean) with a material of its own (`own_materials`) or all one.
     ManyCubes,
-    /// Bevy's `many_morph_targets`: `OBJECTS` copies of a mesh with eight
-    /// morph targets on a square grid, every copy's weights changed every
-    /// frame. Bevy's loads `MorphStressTest.gltf` (Khronos), which this
-    /// repository does not hold: here a UV sphere (32 × 16) whose eight
-    /// targets are bumps of its own.
+    /// After Bevy's `many_morph_targets`: `OBJECTS` copies of a mesh with
+    /// eight morph targets (as `MorphStressTest.gltf`) on a square grid,
+    /// every copy's weights changed every frame. Differences: Bevy loads
+    /// Khronos's `MorphStressTest.gltf`, which this repository does not
+    /// hold (here a UV sphere, 32 × 16, whose targets are bumps of its
+    /// own), spawns 1024 copies in a vertical grid lit by one directional
+    /// light and animates the weights with an `AnimationPlayer`; here 256
+    /// copies in the spheres' scene (their grid, camera and `LIGHTS` point
+    /// lights), the weights set by a system.
     ManyMorphTargets,
 }
 
@@ -1019,6 +1031,15 @@ fn parse_config(text: &str) -> Option<Config> {
             "many_morph_targets" => config.scene = Scene::ManyMorphTargets,
             _ => return None,
         }
+    }
+    // Bevy's stress tests have their own lights and no floor: the flags of
+    // the spheres' lights and shadows would label rows with what they do
+    // not do. Only `many_cubes` has materials to give each object.
+    let stress = config.scene != Scene::Spheres;
+    let lights_flags = config.moving || !config.ranged || config.shadows || config.two_sided;
+    let own = config.materials != Materials::Shared;
+    if stress && (lights_flags || (own && config.scene != Scene::ManyCubes)) {
+        return None;
     }
     Some(config)
 }
@@ -2014,7 +2035,12 @@ fn markdown_tables(rows: &[Row], notes: &[String]) -> String {
             "| {} | {} | {} | {} | {} | {} | {} | {}×{} | {} | {} | {standard:.1} | {} | {} | {} | {} | {lighting} | \
              {standard_spread:.0} / {phong_spread:.0} | {} / {} | {frames} | {walk} |\n",
             c.lights,
-            if c.ranged { "3 spacings" } else { "none" },
+            match (c.scene, c.ranged) {
+                (Scene::ManyLights, _) => "0.3",
+                (Scene::ManyCubes, _) => "directional",
+                (_, true) => "3 spacings",
+                (_, false) => "none",
+            },
             if c.moving { "yes" } else { "no" },
             match (c.bevy_defaults, c.two_sided) {
                 (false, false) => "bare",

@@ -520,7 +520,10 @@ pub(crate) fn extract_phong_scene_key(
 
 /// The [`PhongMaterial`]s whose key [`resolve_phong_material_keys`] has
 /// yet to resolve: the ones Bevy extracted and has not prepared yet (a
-/// material waiting for its textures is prepared on a later frame).
+/// material waiting for its textures is prepared on a later frame). An id
+/// leaves it once prepared or when its asset is dropped, so it holds at
+/// most the live materials (one Bevy drops from its retry queue when the
+/// device is recovered stays until its handles are dropped).
 #[derive(Resource, Default)]
 pub(crate) struct UnresolvedPhongMaterials(
     bevy::platform::collections::HashSet<AssetId<PhongMaterial>>,
@@ -543,9 +546,9 @@ pub(crate) fn collect_unresolved_phong_materials(
 /// prepared [`PhongMaterial`]s that have other settings in it: the ones Bevy
 /// prepared since the last frame (their key came from the asset, with the
 /// default settings: [`UnresolvedPhongMaterials`]) and, when the settings
-/// changed, all of them. Frames where no material was prepared and the
-/// settings did not change do nothing, and a frame that prepares one
-/// material of ten thousand looks at that one.
+/// changed, all of them. A frame where the settings did not change looks
+/// only at the materials Bevy extracted and has not prepared yet: one
+/// material of ten thousand re-prepared is one looked at.
 ///
 /// It also drops the prepass fragment shader from the materials that do not
 /// cut out (masks, and the blend modes but `Multiply`): Bevy 0.19 binds a material's bind group and runs a fragment stage in

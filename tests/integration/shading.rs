@@ -586,9 +586,15 @@ fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
     };
     use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
     // A cube's face lit from close in front: Phong shows the highlight in
-    // its middle, Gouraud (the corners' colours blended) does not.
-    fn scene(r: &mut HeadlessRenderer, mode: ShadingMode, texture: Option<Handle<Image>>) {
-        r.world_mut().resource_mut::<PhongShading>().override_mode = Some(mode);
+    // its middle, Gouraud (the corners' colours blended) does not. `own`:
+    // the material's own shading mode; `scene`: the scene-wide override.
+    fn scene(
+        r: &mut HeadlessRenderer,
+        own: ShadingMode,
+        scene: Option<ShadingMode>,
+        texture: Handle<Image>,
+    ) {
+        r.world_mut().resource_mut::<PhongShading>().override_mode = scene;
         let camera = r.camera_bundle(Transform::from_xyz(0.0, 0.0, 3.0));
         r.world_mut().spawn(camera);
         r.world_mut().spawn((
@@ -599,8 +605,10 @@ fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
             .world_mut()
             .resource_mut::<Assets<PhongMaterial>>()
             .add(PhongMaterial {
-                diffuse_texture: texture,
-                ..PhongMaterial::from(Color::srgb(0.2, 0.3, 0.6)).with_specular(Color::WHITE, 32.0)
+                diffuse_texture: Some(texture),
+                ..PhongMaterial::from(Color::srgb(0.2, 0.3, 0.6))
+                    .with_specular(Color::WHITE, 32.0)
+                    .with_shading(own)
             });
         let mesh = r
             .world_mut()
@@ -622,13 +630,15 @@ fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
             RenderAssetUsages::default(),
         )
     };
-    let render_at_once = |mode: ShadingMode| -> Option<Frame> {
+    // The expected pictures: the material's own mode, no override (the
+    // key the asset makes has the mode, whatever resolves the scene).
+    let render_at_once = |own: ShadingMode| -> Option<Frame> {
         let mut r = crate::parity::renderer()?;
         let texture = r
             .world_mut()
             .resource_mut::<Assets<Image>>()
             .add(white_texel());
-        scene(&mut r, mode, Some(texture));
+        scene(&mut r, own, None, texture);
         Some(r.render().expect("a frame"))
     };
     let (Some(gouraud), Some(phong)) = (
@@ -644,23 +654,40 @@ fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
         gouraud.compare(&phong)
     );
 
-    // The scene overrides the mode with Gouraud from the start, and the
-    // material's texture is not there yet: Bevy cannot prepare it (its bind
-    // group waits for the image) and tries again every frame.
+    // A Phong material in a scene that overrides the mode with flat
+    // shading, whose texture is not there yet: Bevy cannot prepare it (its
+    // bind group waits for the image) and tries again every frame; the
+    // cube is not drawn.
     let mut r = crate::parity::renderer().expect("it rendered above");
     let texture = r.world().resource::<Assets<Image>>().reserve_handle();
-    scene(&mut r, ShadingMode::Gouraud, Some(texture.clone()));
-    for _ in 0..4 {
+    scene(
+        &mut r,
+        ShadingMode::Phong,
+        Some(ShadingMode::Flat),
+        texture.clone(),
+    );
+    let waiting = r.render().expect("a frame");
+    let (centre, corner) = (
+        waiting.pixel(crate::parity::WIDTH / 2, crate::parity::HEIGHT / 2),
+        waiting.pixel(0, 0),
+    );
+    assert_eq!(
+        centre, corner,
+        "the cube is drawn before its texture is there"
+    );
+    // While it waits, the scene changes to Gouraud.
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Gouraud);
+    for _ in 0..3 {
         r.app_mut().update();
     }
-    // The texture arrives four frames after the material was extracted.
+    // Then the texture arrives.
     r.world_mut()
         .resource_mut::<Assets<Image>>()
         .insert(&texture, white_texel())
         .expect("a reserved handle's id is valid");
     let late = r.render().expect("a frame");
-    // Prepared late, it has the scene's Gouraud in its key (the asset's own
-    // key says Phong: the default scene), as the one prepared at once.
+    // Prepared late, it has the scene's Gouraud in its key, not its own
+    // Phong nor the flat shading of the scene when it was added.
     let c = late.compare(&gouraud);
     assert!(c.max <= 1, "late against Gouraud at once: {c}");
     assert!(late.compare(&phong).max > 8, "{}", late.compare(&phong));
