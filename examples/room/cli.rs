@@ -274,6 +274,17 @@ const TIMED: [(ShadingMode, bool); 6] = [
     (ShadingMode::Phong, false),
 ];
 
+/// What `--benchmark` has recorded so far.
+#[derive(Default)]
+pub struct BenchmarkState {
+    /// The frame times of the row being timed, in milliseconds.
+    samples: Vec<f64>,
+    /// Each row timed: its mode, whether shadows were on, median and p95.
+    results: Vec<(ShadingMode, bool, f64, f64)>,
+    /// Frames since the benchmark began.
+    frame: usize,
+}
+
 /// `--benchmark N`: shows each shading mode, with shadows and without, for a
 /// warm-up, then records the wall time of `N` frames, prints the median and
 /// p95 of each (and what shadows cost each mode, as the ratio of the
@@ -283,14 +294,17 @@ pub fn benchmark_modes(
     time: Res<Time<Real>>,
     mut shading: ResMut<PhongShading>,
     mut toggles: ResMut<LightingToggles>,
-    mut samples: Local<Vec<f64>>,
-    mut results: Local<Vec<(ShadingMode, bool, f64, f64)>>,
-    mut frame: Local<usize>,
+    mut state: Local<BenchmarkState>,
     mut exit: MessageWriter<AppExit>,
 ) {
     let Some(frames) = options.benchmark else {
         return;
     };
+    let BenchmarkState {
+        samples,
+        results,
+        frame,
+    } = &mut *state;
     let per_mode = WARM_UP_FRAMES + frames as usize;
     let mode_index = *frame / per_mode;
     let in_mode = *frame % per_mode;

@@ -127,7 +127,7 @@ const SPECULAR_BYTES: [u8; 4] = [80, 160, 240, 255];
 const NORMAL_BYTES: [u8; 4] = [160, 110, 230, 255];
 
 /// A 4 × 4 texture of one colour.
-fn texture_of(bytes: [u8; 4], format: TextureFormat) -> Image {
+pub(crate) fn texture_of(bytes: [u8; 4], format: TextureFormat) -> Image {
     Image::new_fill(
         Extent3d {
             width: 4,

@@ -580,10 +580,7 @@ fn a_normal_map_turns_the_normal_in_the_tangent_frame() {
 
 #[test]
 fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
-    use bevy::{
-        asset::RenderAssetUsages,
-        render::render_resource::{Extent3d, TextureDimension, TextureFormat},
-    };
+    use bevy::render::render_resource::TextureFormat;
     use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
     // A cube's face lit from close in front: Phong shows the highlight in
     // its middle, Gouraud (the corners' colours blended) does not. `own`:
@@ -617,19 +614,8 @@ fn a_material_prepared_frames_after_it_was_added_gets_the_scene_settings() {
         r.world_mut()
             .spawn((Mesh3d(mesh), MeshMaterial3d(material)));
     }
-    let white_texel = || {
-        Image::new_fill(
-            Extent3d {
-                width: 1,
-                height: 1,
-                depth_or_array_layers: 1,
-            },
-            TextureDimension::D2,
-            &[255, 255, 255, 255],
-            TextureFormat::Rgba8UnormSrgb,
-            RenderAssetUsages::default(),
-        )
-    };
+    let white_texel =
+        || crate::paths::texture_of([255, 255, 255, 255], TextureFormat::Rgba8UnormSrgb);
     // The expected pictures: the material's own mode, no override (the
     // key the asset makes has the mode, whatever resolves the scene).
     let render_at_once = |own: ShadingMode| -> Option<Frame> {
