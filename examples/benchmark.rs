@@ -19,7 +19,7 @@
 //! or each changed every frame: Bevy's `many_materials`), the resolution, shadows,
 //! Bevy's camera defaults, and 1024 lights without a range; and three more
 //! of Bevy's stress tests as scenes of their own (`many_lights`,
-//! `many_cubes` with a material per cube, `many_morph_targets`: [`Scene`]). Each run shows `W` frames, then times `N`
+//! `many_cubes` with a material per cube, `many_morph_targets`: the `Scene` enum). Each run shows `W` frames, then times `N`
 //! (wall time per frame, `App::update`, which waits for the previous frame's
 //! rendering; and the GPU's own clock where the device has timestamp queries
 //! inside passes), or what fits `--budget` seconds; the whole run is repeated
