@@ -77,12 +77,13 @@ pub use light::{
 pub use material::{
     BLEND_SHADOW_CUTOFF, DEFAULT_SHININESS, PHONG_FRAGMENT_SHADER_PATH, PHONG_PREPASS_SHADER_PATH,
     PHONG_VERTEX_SHADER_PATH, PhongBlend, PhongMaterial, PhongMaterialKey, PhongMetallicRoughness,
-    PhongSceneKey,
+    PhongProvokedMesh, PhongSceneKey, with_provoking_vertex_first,
 };
 pub use palette::{ColorIndexPalette, GREY_RAMP_LEN, PALETTE_CAPACITY, SCENE_RAMP_STEPS};
 // The model's modes are the equation's (`reference`), named here for apps.
 pub use reference::{
-    PhongInterpolation, ShadingMode, SpecularModel, VertexColorMode, ViewerModel, debug::DebugView,
+    ColorControl, PhongInterpolation, ProvokingVertex, ShadingMode, SpecularModel, VertexColorMode,
+    ViewerModel, debug::DebugView,
 };
 pub use render::gather::PhongGatheredLights;
 pub use schedule::PhongSystems;
@@ -95,11 +96,11 @@ pub use toggles::{LightingToggle, LightingToggles};
 /// toggles, the key bindings and scene roots.
 pub mod prelude {
     pub use crate::{
-        Attenuation, ColorIndexPalette, ColorMode, DebugView, LightingToggle, LightingToggles,
-        PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
+        Attenuation, ColorControl, ColorIndexPalette, ColorMode, DebugView, LightingToggle,
+        LightingToggles, PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
         PhongInterpolation, PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin,
-        PhongPointLight, PhongShading, PhongSpotLight, PhongSystems, PinnedShading, RangeFalloff,
-        ShadingMode, SpecularModel, ViewerModel,
+        PhongPointLight, PhongShading, PhongSpotLight, PhongSystems, PinnedShading,
+        ProvokingVertex, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
         scene::{PhongScene, PhongSceneRoot},
     };
 }
@@ -345,6 +346,16 @@ impl Plugin for PhongPlugin {
             .add_systems(
                 PostUpdate,
                 material::drop_oversized_textures.after(AssetEventSystems),
+            )
+            .init_resource::<material::RotatedMeshes>()
+            .register_type::<material::PhongProvokedMesh>()
+            .add_systems(
+                PostUpdate,
+                // Before the asset events go out, so that a copy made this
+                // frame is prepared this frame.
+                material::apply_provoking_vertex
+                    .before(AssetEventSystems)
+                    .before(VisibilitySystems::CalculateBounds),
             )
             .add_systems(
                 PostUpdate,

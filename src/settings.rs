@@ -3,7 +3,7 @@
 
 use bevy::prelude::*;
 
-use crate::reference::ViewerModel;
+use crate::reference::{ColorControl, ViewerModel};
 
 /// The colour space the equation is evaluated in.
 #[derive(
@@ -69,6 +69,13 @@ pub struct PhongGlobalLighting {
     /// infinity ([`ViewerModel::Infinite`], `GL_LIGHT_MODEL_LOCAL_VIEWER`
     /// false), which sees every point along the camera's backward axis.
     pub viewer: ViewerModel,
+    /// What a diffuse texture multiplies (`GL_LIGHT_MODEL_COLOR_CONTROL`
+    /// with OpenGL's `GL_MODULATE`): `K_A` and `K_D` (the default, glTF's
+    /// rule), the whole lit colour ([`ColorControl::SingleColor`]), or all of
+    /// it but the highlight ([`ColorControl::SeparateSpecularColor`]); a
+    /// material's own in [`PinnedShading::color_control`](crate::PinnedShading::color_control).
+    /// A shader variant: changing it re-specializes the textured materials.
+    pub color_control: ColorControl,
 }
 
 /// The default global ambient light, OpenGL's `GL_LIGHT_MODEL_AMBIENT` (0.2, 0.2, 0.2).
@@ -81,6 +88,7 @@ impl Default for PhongGlobalLighting {
             two_sided: false,
             color_space: PhongColorSpace::Linear,
             viewer: ViewerModel::Local,
+            color_control: ColorControl::AmbientDiffuse,
         }
     }
 }

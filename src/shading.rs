@@ -8,8 +8,8 @@
 
 use bevy::prelude::*;
 
-use crate::reference::ViewerModel;
-use crate::reference::{PhongInterpolation, ShadingMode, debug::DebugView};
+use crate::reference::{ColorControl, ViewerModel};
+use crate::reference::{PhongInterpolation, ProvokingVertex, ShadingMode, debug::DebugView};
 
 /// Scene-wide shading: an override of every material's [`ShadingMode`], the
 /// interpolation and the colour mode.
@@ -52,6 +52,11 @@ pub struct PhongShading {
     /// The picture (the default) or a debug view of one quantity of the
     /// equation ([`DebugView`]); a debug view replaces both colour modes.
     pub debug_view: DebugView,
+    /// Which vertex of a triangle flat shading takes its values from: the
+    /// first (the GPU's, the default) or OpenGL's last
+    /// ([`ProvokingVertex::Last`]: drawn with rotated copies of the flat
+    /// meshes, see [`PhongProvokedMesh`](crate::PhongProvokedMesh)).
+    pub provoking_vertex: ProvokingVertex,
 }
 
 /// What the lighting computes: colours, or colour indices into the
@@ -127,6 +132,11 @@ pub struct PinnedShading {
     /// [`PhongShading::interpolation`].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub interpolation: Option<PhongInterpolation>,
+    /// What the diffuse texture multiplies instead of
+    /// [`PhongGlobalLighting::color_control`](crate::PhongGlobalLighting::color_control)
+    /// (a pipeline key: `PHONG_COLOR_SINGLE`, `PHONG_COLOR_SEPARATE_SPECULAR`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub color_control: Option<ColorControl>,
 }
 
 impl PinnedShading {
@@ -143,5 +153,10 @@ impl PinnedShading {
     /// The interpolation under a scene whose own is `scene`.
     pub fn interpolation_or(&self, scene: PhongInterpolation) -> PhongInterpolation {
         self.interpolation.unwrap_or(scene)
+    }
+
+    /// The colour control under a scene whose own is `scene`.
+    pub fn color_control_or(&self, scene: ColorControl) -> ColorControl {
+        self.color_control.unwrap_or(scene)
     }
 }

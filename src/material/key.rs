@@ -37,7 +37,7 @@ use bevy::{
 use super::PhongMaterial;
 use crate::{
     reference::{
-        PhongInterpolation, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
+        ColorControl, PhongInterpolation, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
         debug::DebugView,
     },
     render::gather::PhongGatheredLights,
@@ -60,6 +60,7 @@ pub struct PhongSceneKey {
     two_sided: bool,
     display_space: bool,
     shadows: bool,
+    color_control: ColorControl,
 }
 
 impl PhongSceneKey {
@@ -71,6 +72,7 @@ impl PhongSceneKey {
             two_sided,
             display_space: false,
             shadows: false,
+            color_control: ColorControl::AmbientDiffuse,
         }
     }
 
@@ -88,6 +90,15 @@ impl PhongSceneKey {
         }
     }
 
+    /// The same with the colour control `control` (what a diffuse texture
+    /// multiplies).
+    pub fn with_color_control(self, control: ColorControl) -> Self {
+        Self {
+            color_control: control,
+            ..self
+        }
+    }
+
     /// The settings of an app's resources (one-sided without
     /// [`PhongGlobalLighting`]; shadows where a gathered light casts them).
     pub fn of(
@@ -98,6 +109,7 @@ impl PhongSceneKey {
         Self::new(*shading, lighting.is_some_and(|l| l.two_sided))
             .with_color_space(lighting.map_or(PhongColorSpace::default(), |l| l.color_space))
             .with_shadows(gathered.is_some_and(PhongGatheredLights::casts_shadows))
+            .with_color_control(lighting.map_or(ColorControl::default(), |l| l.color_control))
     }
 
     /// The scene-wide shading.
@@ -118,6 +130,11 @@ impl PhongSceneKey {
     /// Whether the equation works on display (sRGB-encoded) values.
     pub fn display_space(&self) -> bool {
         self.display_space
+    }
+
+    /// What a diffuse texture multiplies, the scene's.
+    pub fn color_control(&self) -> ColorControl {
+        self.color_control
     }
 }
 
@@ -258,6 +275,44 @@ impl PhongMaterialKey {
     /// buffer.
     pub fn viewer(&self) -> Option<ViewerModel> {
         self.pinned.viewer
+    }
+
+    /// What the diffuse texture multiplies, the material's pinned rule or
+    /// the scene's ([`ColorControl`]).
+    pub fn color_control(&self) -> ColorControl {
+        self.pinned.color_control_or(self.scene.color_control)
+    }
+
+    /// The colour control's shader defs: the rule (`PHONG_COLOR_SINGLE`,
+    /// `PHONG_COLOR_SEPARATE_SPECULAR`) where a diffuse texture multiplies
+    /// more than `K_A` and `K_D` (RGBA mode, the picture: the other views
+    /// apply no map), and in the vertex-lighting modes the parts the vertex
+    /// adds to the ambient and diffuse one before its clamp
+    /// (`PHONG_FOLD_EMISSIVE`, `PHONG_FOLD_SPECULAR`: those the texture
+    /// multiplies that have no map of their own,
+    /// [`ShadedTerms::folded`](crate::reference::ShadedTerms::folded)).
+    fn color_control_defs(&self) -> Vec<&'static str> {
+        let control = self.color_control();
+        if !self.textured
+            || control == ColorControl::AmbientDiffuse
+            || self.color_index()
+            || self.debug_view() != DebugView::Off
+        {
+            return Vec::new();
+        }
+        let mut defs = vec![match control {
+            ColorControl::SingleColor => "PHONG_COLOR_SINGLE",
+            _ => "PHONG_COLOR_SEPARATE_SPECULAR",
+        }];
+        if self.vertex_lighting() {
+            if control.textures_emission() && !self.emissive_textured {
+                defs.push("PHONG_FOLD_EMISSIVE");
+            }
+            if control.textures_specular() && !self.specular_textured {
+                defs.push("PHONG_FOLD_SPECULAR");
+            }
+        }
+        defs
     }
 
     /// RGBA or colour-index lighting (`PHONG_COLOR_INDEX`; the texture maps
@@ -403,6 +458,11 @@ impl PhongMaterialKey {
         if self.color_index() {
             defs.push("PHONG_COLOR_INDEX".into());
         }
+        defs.extend(
+            self.color_control_defs()
+                .into_iter()
+                .map(ShaderDefVal::from),
+        );
         if debug_view != DebugView::Off {
             defs.push(ShaderDefVal::UInt(
                 "PHONG_DEBUG_VIEW".into(),

@@ -5,6 +5,7 @@ pub(crate) mod checks;
 mod key;
 mod metallic_roughness;
 mod palette_ramp;
+mod provoking_vertex;
 pub(crate) mod validate;
 
 pub use key::{PhongMaterialKey, PhongSceneKey};
@@ -13,6 +14,8 @@ pub(crate) use key::{
     resolve_phong_material_keys, respecialize_on_scene_change,
 };
 pub use metallic_roughness::PhongMetallicRoughness;
+pub use provoking_vertex::{PhongProvokedMesh, with_provoking_vertex_first};
+pub(crate) use provoking_vertex::{RotatedMeshes, apply_provoking_vertex};
 pub(crate) use validate::{
     drop_failed_textures, drop_oversized_textures, warn_invalid_phong_materials,
 };

@@ -29,6 +29,7 @@
 //! `Reflect` and serde's traits, so that the Bevy side (resources, the
 //! inspector, scene files) uses them as they are instead of copies.
 
+mod color_control;
 pub mod color_index;
 mod color_material;
 pub mod debug;
@@ -40,8 +41,9 @@ pub mod sanitize;
 pub mod texture;
 pub mod visibility;
 
+pub use color_control::ColorControl;
 pub use color_material::VertexColorMode;
-pub use modes::{PhongInterpolation, ShadingMode};
+pub use modes::{PhongInterpolation, ProvokingVertex, ShadingMode};
 
 use bevy::color::Srgba;
 use bevy::math::{Vec2, Vec3};

@@ -28,6 +28,10 @@ pub enum ShadingMode {
     /// texel multiplies per pixel, and the emissive + specular part (OpenGL's
     /// separate specular colour), added after; the sum is clamped again
     /// ([`reference::gouraud_textured_vertex_terms`](super::gouraud_textured_vertex_terms)).
+    /// Under a [`ColorControl`](super::ColorControl) other than the
+    /// default, the terms its texture multiplies (without a map of their
+    /// own) join the ambient + diffuse part before the clamp
+    /// ([`ShadedTerms::folded`](super::ShadedTerms::folded)).
     ///
     /// With shadows (a vertex cannot look up a shadow map: Bevy binds them
     /// for the fragment stage only), the first
@@ -63,6 +67,52 @@ impl ShadingMode {
             Self::Flat => "flat",
             Self::Gouraud => "Gouraud",
             Self::Phong => "Phong",
+        }
+    }
+}
+
+/// Which vertex of a triangle flat shading takes its values from (the
+/// position the equation is evaluated at, a per-vertex flat mesh's normal,
+/// the vertex colour): OpenGL's `glProvokingVertex`.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Reflect, serde::Deserialize, serde::Serialize,
+)]
+#[reflect(Debug, Clone, PartialEq, Hash, Default)]
+pub enum ProvokingVertex {
+    /// The first (Vulkan's, WebGPU's and Direct3D's convention, and
+    /// `GL_FIRST_VERTEX_CONVENTION`): what the GPU's flat interpolation
+    /// gives.
+    #[default]
+    First,
+    /// The last: OpenGL's default (`GL_LAST_VERTEX_CONVENTION`, the only
+    /// one of OpenGL 1.x), what a course program's flat shading shows.
+    Last,
+}
+
+impl ProvokingVertex {
+    /// The provoking vertex's index in a triangle's three (0 or 2).
+    pub fn index(self) -> usize {
+        match self {
+            Self::First => 0,
+            Self::Last => 2,
+        }
+    }
+
+    /// A triangle's three vertices in the order that puts the provoking
+    /// vertex first: `[a, b, c]` as it is (first), `[c, a, b]` (last). A
+    /// cyclic rotation: the same triangle with the same winding.
+    pub fn provoking_first<T: Copy>(self, vertices: [T; 3]) -> [T; 3] {
+        match self {
+            Self::First => vertices,
+            Self::Last => [vertices[2], vertices[0], vertices[1]],
+        }
+    }
+
+    /// "first" or "last".
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::First => "first",
+            Self::Last => "last",
         }
     }
 }

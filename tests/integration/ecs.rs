@@ -274,6 +274,7 @@ fn settings_and_toggles_reach_the_gathered_lighting() {
         two_sided: true,
         color_space: PhongColorSpace::Display,
         viewer: ViewerModel::Infinite,
+        color_control: ColorControl::SingleColor,
     });
     tap(&mut app, KeyCode::Digit6);
     app.update();

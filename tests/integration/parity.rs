@@ -930,6 +930,7 @@ fn gouraud_triangle_matches_the_scanline_interpolation() {
                 PinnedShading {
                     viewer: Some(viewer),
                     interpolation: Some(interpolation),
+                    color_control: None,
                 }
             } else {
                 PinnedShading::default()

@@ -24,10 +24,11 @@ use bevy::{
     render::render_resource::{Extent3d, TextureDimension, TextureFormat},
 };
 use bevy_phong::{
-    PhongGatheredLights,
+    PhongGatheredLights, PhongProvokedMesh,
     prelude::*,
     reference::sanitize::Sanitizer,
     reference::{self, ShadedTerms, Texels, TriangleVertex},
+    with_provoking_vertex_first,
 };
 use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
 
@@ -251,6 +252,15 @@ struct Expectation {
     normal_map: Option<Vec3>,
     /// Whether the front of the triangles faces the camera.
     front_facing: bool,
+    /// What the diffuse texture (`texels.diffuse`) multiplies, and whether
+    /// the material has an emissive and a specular map of its own (Gouraud
+    /// shading clamps the other textured terms with the diffuse part).
+    control: ColorControl,
+    emissive_map: bool,
+    specular_map: bool,
+    /// The vertex flat shading takes the position (and per-vertex normal)
+    /// from.
+    provoking: ProvokingVertex,
 }
 
 impl Expectation {
@@ -261,6 +271,10 @@ impl Expectation {
             texels: None,
             normal_map: None,
             front_facing: true,
+            control: ColorControl::AmbientDiffuse,
+            emissive_map: false,
+            specular_map: false,
+            provoking: ProvokingVertex::First,
         }
     }
 }
@@ -279,6 +293,9 @@ fn compare(
     let m = material.to_reference(space, &mut Sanitizer::new());
     let (lights, lighting) = (gathered.lights(), gathered.lighting());
     let texels = expect.texels.unwrap_or(Texels::NONE);
+    // The colour control's rule: the diffuse texel (here the texture's
+    // alone) also multiplies the terms it names.
+    let texels = expect.control.texels(texels, texels.diffuse);
     let mut errors = Errors::default();
     for tri in triangles {
         let projected = tri.positions.map(|p| project(eye, p));
@@ -291,16 +308,30 @@ fn compare(
         let front = expect.front_facing;
         let colors =
             reference::gouraud_vertex_colors(&m, lights, lighting, &vertices, eye.position, front);
-        let terms = reference::gouraud_textured_vertex_terms(
+        // Gouraud, textured: the parts at each vertex, those the colour
+        // control's texture multiplies without a map of their own added to
+        // the ambient and diffuse part, each clamped.
+        let terms = vertices.map(|v| {
+            let point = reference::SurfacePoint {
+                position: v.position,
+                normal: v.normal,
+                front_facing: front,
+            };
+            reference::shade_terms(&m, lights, lighting, &point, eye.position)
+                .folded(expect.control, expect.emissive_map, expect.specular_map)
+                .clamped()
+        });
+        // Flat: lit at the provoking vertex (put first, as the reference's
+        // flat shading takes the first).
+        let flat = reference::flat_color(
             &m,
             lights,
             lighting,
-            &vertices,
+            &expect.provoking.provoking_first(vertices),
             eye.position,
             front,
+            texels,
         );
-        let flat =
-            reference::flat_color(&m, lights, lighting, &vertices, eye.position, front, texels);
         for y in 0..HEIGHT {
             for x in 0..WIDTH {
                 let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
@@ -373,6 +404,7 @@ fn lighting(space: PhongColorSpace, two_sided: bool) -> PhongGlobalLighting {
         two_sided,
         color_space: space,
         viewer: ViewerModel::Local,
+        color_control: ColorControl::AmbientDiffuse,
     }
 }
 
@@ -810,4 +842,354 @@ fn normal_emissive_and_specular_maps_and_alpha_masking_in_every_mode() {
     let frame = r.render().expect("a frame");
     let background = frame.pixel(0, 0);
     assert!(frame.pixels.iter().all(|&p| p == background), "masked out");
+}
+
+#[test]
+fn colour_control_in_every_mode_and_both_colour_spaces() {
+    // GL_LIGHT_MODEL_COLOR_CONTROL: the diffuse texture multiplies the whole
+    // lit colour (single colour) or all but the highlight (separate
+    // specular), with and without emissive and specular maps of their own,
+    // set for the scene or pinned by the material, against the reference
+    // and the CPU renderer.
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let images = |r: &mut HeadlessRenderer, bytes| {
+        r.world_mut()
+            .resource_mut::<Assets<Image>>()
+            .add(texture_of(bytes, TextureFormat::Rgba8UnormSrgb))
+    };
+    let diffuse = images(&mut r, TEXEL_BYTES);
+    let emissive = images(&mut r, EMISSIVE_BYTES);
+    let specular = images(&mut r, SPECULAR_BYTES);
+    let triangles = pyramid();
+    for control in [
+        ColorControl::SingleColor,
+        ColorControl::SeparateSpecularColor,
+    ] {
+        for space in [PhongColorSpace::Linear, PhongColorSpace::Display] {
+            for maps in [false, true] {
+                for mode in ShadingMode::ALL {
+                    // Separate specular from the scene; single colour pinned
+                    // by the material in a scene that says otherwise.
+                    let pinned = control == ColorControl::SingleColor;
+                    reset(
+                        &mut r,
+                        &EYE,
+                        PhongGlobalLighting {
+                            color_control: if pinned {
+                                ColorControl::SeparateSpecularColor
+                            } else {
+                                control
+                            },
+                            ..lighting(space, false)
+                        },
+                        PhongShading {
+                            override_mode: Some(mode),
+                            ..default()
+                        },
+                    );
+                    // A bright material: Gouraud's vertex sums pass 1, where
+                    // clamping them together differs from apart.
+                    let material = PhongMaterial {
+                        emissive: Color::srgb(0.35, 0.3, 0.2),
+                        diffuse_texture: Some(diffuse.clone()),
+                        emissive_texture: maps.then(|| emissive.clone()),
+                        specular_texture: maps.then(|| specular.clone()),
+                        pinned: PinnedShading {
+                            color_control: pinned.then_some(control),
+                            ..default()
+                        },
+                        ..material()
+                    };
+                    spawn(&mut r, mesh_of(&triangles), material.clone());
+                    let frame = r.render().expect("a frame");
+                    let gathered = r.world().resource::<PhongGatheredLights>().clone();
+                    let expect = Expectation {
+                        texels: Some(Texels {
+                            diffuse: working_texel(space),
+                            emissive: if maps {
+                                working(EMISSIVE_BYTES, space)
+                            } else {
+                                Vec3::ONE
+                            },
+                            specular: if maps {
+                                working(SPECULAR_BYTES, space)
+                            } else {
+                                Vec3::ONE
+                            },
+                            occlusion: 1.0,
+                        }),
+                        control,
+                        emissive_map: maps,
+                        specular_map: maps,
+                        ..Expectation::plain(mode)
+                    };
+                    let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
+                    let cpu = crate::parity::against_cpu(&mut r, &frame);
+                    println!(
+                        "{control:?}, {space:?}, maps {maps}, {}: {} pixels, largest error {}/255; CPU: {cpu}",
+                        mode.label(),
+                        errors.pixels,
+                        errors.max
+                    );
+                    assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+                    assert!(
+                        errors.max <= 1,
+                        "{control:?} {space:?} maps {maps} {mode:?}: largest error {}/255",
+                        errors.max
+                    );
+                    assert!(cpu.within_one >= 0.999, "the CPU renderer: {cpu}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_uniform_texture_under_colour_control_is_the_material_times_its_colour() {
+    // A second method: a texture of one colour t, linear space, draws what
+    // the untextured material draws with the colours the rule multiplies
+    // by t: under single colour K_A, K_D, K_S and I_E; under separate
+    // specular K_A, K_D and I_E; under the default K_A and K_D. Phong and
+    // flat shading (Gouraud clamps at the vertex before the texture
+    // multiplies, so there the two differ where a vertex passes 1).
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let texture = r.world_mut().resource_mut::<Assets<Image>>().add(texture());
+    let t = working_texel(PhongColorSpace::Linear);
+    let times = |color: Color| {
+        let l = color.to_linear();
+        Color::LinearRgba(LinearRgba::new(
+            l.red * t.x,
+            l.green * t.y,
+            l.blue * t.z,
+            l.alpha,
+        ))
+    };
+    let triangles = pyramid();
+    let base = PhongMaterial {
+        emissive: Color::srgb(0.35, 0.3, 0.2),
+        ..material()
+    };
+    for control in [
+        ColorControl::AmbientDiffuse,
+        ColorControl::SingleColor,
+        ColorControl::SeparateSpecularColor,
+    ] {
+        for mode in [ShadingMode::Flat, ShadingMode::Phong] {
+            let settings = |r: &mut HeadlessRenderer| {
+                reset(
+                    r,
+                    &EYE,
+                    PhongGlobalLighting {
+                        color_control: control,
+                        ..lighting(PhongColorSpace::Linear, false)
+                    },
+                    PhongShading {
+                        override_mode: Some(mode),
+                        ..default()
+                    },
+                );
+            };
+            settings(&mut r);
+            spawn(
+                &mut r,
+                mesh_of(&triangles),
+                PhongMaterial {
+                    diffuse_texture: Some(texture.clone()),
+                    ..base.clone()
+                },
+            );
+            let textured = r.render().expect("a frame");
+            settings(&mut r);
+            let scaled = PhongMaterial {
+                ambient: times(base.ambient),
+                diffuse: times(base.diffuse),
+                specular: if control == ColorControl::SingleColor {
+                    times(base.specular)
+                } else {
+                    base.specular
+                },
+                emissive: if control == ColorControl::AmbientDiffuse {
+                    base.emissive
+                } else {
+                    times(base.emissive)
+                },
+                ..base.clone()
+            };
+            spawn(&mut r, mesh_of(&triangles), scaled);
+            let by_material = r.render().expect("a frame");
+            let same = textured.compare(&by_material);
+            println!("{control:?}, {}: {same}", mode.label());
+            assert!(same.within_one >= 0.999, "{control:?} {mode:?}: {same}");
+        }
+    }
+}
+
+#[test]
+fn flat_shading_takes_the_first_or_the_last_vertex() {
+    // glProvokingVertex: flat shading lit at each triangle's first vertex
+    // (the GPU's) or its last (OpenGL's), per pixel (the pyramid's bent
+    // normals) and per vertex (face normals, `flat_vertex_normals`), against
+    // the reference lit at that vertex, and the CPU renderer; the two
+    // conventions differ (the point and spot lights and the local viewer
+    // see each vertex from its own place).
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    for per_vertex in [false, true] {
+        let triangles = if per_vertex {
+            with_face_normals()
+        } else {
+            pyramid()
+        };
+        let mut frames = Vec::new();
+        for provoking in [ProvokingVertex::First, ProvokingVertex::Last] {
+            reset(
+                &mut r,
+                &EYE,
+                lighting(PhongColorSpace::Linear, false),
+                PhongShading {
+                    override_mode: Some(ShadingMode::Flat),
+                    provoking_vertex: provoking,
+                    ..default()
+                },
+            );
+            let material = PhongMaterial {
+                flat_vertex_normals: per_vertex,
+                ..material()
+            };
+            spawn(&mut r, mesh_of(&triangles), material.clone());
+            let frame = r.render().expect("a frame");
+            let gathered = r.world().resource::<PhongGatheredLights>().clone();
+            let expect = Expectation {
+                provoking,
+                ..Expectation::plain(ShadingMode::Flat)
+            };
+            let errors = compare(&frame, &gathered, &material, &EYE, &triangles, expect);
+            let cpu = crate::parity::against_cpu(&mut r, &frame);
+            println!(
+                "flat, {} vertex, per vertex {per_vertex}: {} pixels, largest error {}/255; CPU: {cpu}",
+                provoking.label(),
+                errors.pixels,
+                errors.max
+            );
+            assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+            assert!(
+                errors.max <= 1,
+                "{provoking:?}, per vertex {per_vertex}: largest error {}/255",
+                errors.max
+            );
+            assert!(cpu.within_one >= 0.999, "the CPU renderer: {cpu}");
+            frames.push(frame);
+        }
+        let same = frames[0].compare(&frames[1]);
+        assert!(
+            same.within_one < 0.9,
+            "the first and the last vertex light the faces alike: {same}"
+        );
+    }
+}
+
+#[test]
+fn the_last_provoking_vertex_draws_a_rotated_copy_and_gives_the_mesh_back() {
+    // The workaround's bookkeeping: under Last a flat entity draws a copy
+    // whose triangles are rotated (indices 0 1 2, 2 1 3 become the vertices
+    // 2 0 1, 3 2 1, without indices), its own mesh kept in
+    // PhongProvokedMesh; Phong shading, then the first vertex, give it its
+    // own mesh back.
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    reset(
+        &mut r,
+        &EYE,
+        lighting(PhongColorSpace::Linear, false),
+        PhongShading {
+            override_mode: Some(ShadingMode::Flat),
+            provoking_vertex: ProvokingVertex::Last,
+            ..default()
+        },
+    );
+    let quad = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(
+        Mesh::ATTRIBUTE_POSITION,
+        vec![
+            [0.0f32, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ],
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, vec![[0.0f32, 0.0, 1.0]; 4])
+    .with_inserted_indices(bevy::mesh::Indices::U32(vec![0, 1, 2, 2, 1, 3]));
+    let entity = spawn(&mut r, quad, material());
+    let own = r.world().get::<Mesh3d>(entity).unwrap().0.clone();
+    r.render().expect("a frame");
+    let drawn = r.world().get::<Mesh3d>(entity).unwrap().0.clone();
+    assert_ne!(drawn.id(), own.id(), "a copy is drawn");
+    let provoked = r
+        .world()
+        .get::<PhongProvokedMesh>(entity)
+        .expect("the own mesh kept");
+    assert_eq!(provoked.original.id(), own.id());
+    let meshes = r.world().resource::<Assets<Mesh>>();
+    let copy = meshes.get(&drawn).unwrap();
+    assert!(copy.indices().is_none());
+    let positions = copy
+        .attribute(Mesh::ATTRIBUTE_POSITION)
+        .and_then(|p| p.as_float3())
+        .unwrap();
+    let corner = [
+        [0.0f32, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+    ];
+    let expected: Vec<[f32; 3]> = [2, 0, 1, 3, 2, 1].map(|i| corner[i]).to_vec();
+    assert_eq!(positions, &expected[..]);
+    // Phong shading: the own mesh back.
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Phong);
+    r.render().expect("a frame");
+    assert_eq!(r.world().get::<Mesh3d>(entity).unwrap().0.id(), own.id());
+    assert!(r.world().get::<PhongProvokedMesh>(entity).is_none());
+    // Flat again, then the first vertex: the copy, then the own mesh.
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Flat);
+    r.render().expect("a frame");
+    assert_ne!(r.world().get::<Mesh3d>(entity).unwrap().0.id(), own.id());
+    r.world_mut()
+        .resource_mut::<PhongShading>()
+        .provoking_vertex = ProvokingVertex::First;
+    r.render().expect("a frame");
+    assert_eq!(r.world().get::<Mesh3d>(entity).unwrap().0.id(), own.id());
+    // Morph targets follow their vertices: one triangle, two targets of
+    // displacements 10 t + v (target t, vertex v), rotated to the vertices
+    // 2 0 1: target 0 reads 2 0 1, target 1 reads 12 10 11.
+    let mut morphed = Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    )
+    .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, vec![[0.0f32; 3]; 3]);
+    let displacement = |d: f32| bevy::mesh::morph::MorphAttributes {
+        position: Vec3::splat(d),
+        ..default()
+    };
+    morphed.set_morph_targets([0.0, 1.0, 2.0, 10.0, 11.0, 12.0].map(displacement).to_vec());
+    let rotated = with_provoking_vertex_first(&morphed, ProvokingVertex::Last).unwrap();
+    let read: Vec<f32> = rotated
+        .get_morph_targets()
+        .unwrap()
+        .iter()
+        .map(|m| m.position.x)
+        .collect();
+    assert_eq!(read, [2.0, 0.0, 1.0, 12.0, 10.0, 11.0]);
+    // A line list cannot be rotated: it is left as it is.
+    let lines = Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
+        .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, vec![[0.0f32; 3]; 2]);
+    assert!(with_provoking_vertex_first(&lines, ProvokingVertex::Last).is_err());
 }

@@ -333,6 +333,7 @@ mod walk {
                     color_indices: Default::default(),
                     viewer: None,
                     interpolation: None,
+                    color_control: bevy_phong::ColorControl::AmbientDiffuse,
                     vertex_colors: true,
                     uv_transform: bevy::math::Affine2::IDENTITY,
                     metallic_roughness: None,
@@ -349,6 +350,7 @@ mod walk {
                 ..Default::default()
             },
             interpolation: PhongInterpolation::ScreenLinear,
+            provoking_vertex: bevy_phong::ProvokingVertex::First,
             display_space: true,
             clear: [0, 0, 0, 255],
             fog: None,

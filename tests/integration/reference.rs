@@ -808,3 +808,58 @@ fn fog_by_hand() {
         1e-6,
     );
 }
+
+// E = 0.1, A = 0.2, D = 0.3, S = 0.5 (grey); T = 0.5, no other map.
+fn control_terms() -> ShadedTerms {
+    ShadedTerms {
+        ambient_diffuse: Vec3::splat(0.5),
+        ambient: Vec3::splat(0.2),
+        emissive: Vec3::splat(0.1),
+        specular: Vec3::splat(0.5),
+    }
+}
+
+fn controlled_colour(control: ColorControl) -> f32 {
+    let t = Vec3::splat(0.5);
+    control_terms()
+        .combine(control.texels(Texels::diffuse(t), t))
+        .x
+}
+
+#[test]
+fn colour_control_each_rule_multiplies_its_terms_by_the_texture() {
+    // AmbientDiffuse: 0.1 + 0.5 (0.2 + 0.3) + 0.5 = 0.85.
+    assert!((controlled_colour(ColorControl::AmbientDiffuse) - 0.85).abs() < 1e-6);
+    // SingleColor: 0.5 (0.1 + 0.2 + 0.3 + 0.5) = 0.55.
+    assert!((controlled_colour(ColorControl::SingleColor) - 0.55).abs() < 1e-6);
+    // SeparateSpecularColor: 0.5 (0.1 + 0.2 + 0.3) + 0.5 = 0.8.
+    assert!((controlled_colour(ColorControl::SeparateSpecularColor) - 0.8).abs() < 1e-6);
+}
+
+#[test]
+fn colour_control_folding_moves_the_textured_terms_into_one_clamp() {
+    // Single colour, no other map: 0.5 + 0.1 + 0.5 = 1.1 in one part.
+    let f = control_terms().folded(ColorControl::SingleColor, false, false);
+    assert_eq!(f.ambient_diffuse, Vec3::splat(1.1));
+    assert_eq!((f.emissive, f.specular), (Vec3::ZERO, Vec3::ZERO));
+    // Clamped at the vertex, then T = 0.5: 0.5 (OpenGL's
+    // T clamp(E + A + D + S)); apart it would be 0.5 (0.5 + 0.1 + 0.5).
+    let t = Vec3::splat(0.5);
+    let c = f
+        .clamped()
+        .combine(ColorControl::SingleColor.texels(Texels::diffuse(t), t));
+    assert!((c.x - 0.5).abs() < 1e-6);
+    // A specular map keeps the specular part apart.
+    let f = control_terms().folded(ColorControl::SingleColor, false, true);
+    assert_eq!(f.ambient_diffuse, Vec3::splat(0.6));
+    assert_eq!(f.specular, Vec3::splat(0.5));
+    // Separate specular: the emission joins, the highlight stays.
+    let f = control_terms().folded(ColorControl::SeparateSpecularColor, false, false);
+    assert_eq!(f.ambient_diffuse, Vec3::splat(0.6));
+    assert_eq!(f.specular, Vec3::splat(0.5));
+    // The default folds nothing.
+    assert_eq!(
+        control_terms().folded(ColorControl::AmbientDiffuse, false, false),
+        control_terms()
+    );
+}

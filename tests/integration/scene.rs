@@ -216,8 +216,10 @@ fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
         materials: {
             "far": (pinned: (viewer: Some(Infinite))),
             "both": (pinned: (viewer: Some(Local), interpolation: Some(Perspective))),
+            "single": (pinned: (color_control: Some(SingleColor))),
             "plain": (),
         },
+        lighting: (color_control: SeparateSpecularColor),
     )"#;
     let scene = PhongScene::from_ron(text).unwrap();
     let far = scene.materials["far"].to_material_values();
@@ -229,7 +231,25 @@ fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
         PinnedShading {
             viewer: Some(ViewerModel::Local),
             interpolation: Some(PhongInterpolation::Perspective),
+            color_control: None,
         }
+    );
+    // The colour control: the scene's, and a material's own.
+    assert_eq!(
+        scene.lighting.color_control,
+        ColorControl::SeparateSpecularColor
+    );
+    let single = scene.materials["single"].to_material_values();
+    assert_eq!(single.pinned.color_control, Some(ColorControl::SingleColor));
+    let in_scene =
+        bevy_phong::PhongSceneKey::default().with_color_control(scene.lighting.color_control);
+    assert_eq!(
+        single.key().in_scene(in_scene).color_control(),
+        ColorControl::SingleColor
+    );
+    assert_eq!(
+        both.key().in_scene(in_scene).color_control(),
+        ColorControl::SeparateSpecularColor
     );
     assert!(scene.materials["plain"].material.pinned.is_none());
     // The pipeline key: the pinned interpolation wins over the scene's
@@ -244,7 +264,8 @@ fn a_material_pins_the_viewer_and_interpolation_and_writes_them_back() {
     // Written back: the pinned settings are there, a plain material writes
     // none.
     let written = scene.to_ron().unwrap();
-    assert_eq!(written.matches("pinned").count(), 2, "{written}");
+    assert_eq!(written.matches("pinned").count(), 3, "{written}");
+    assert!(written.contains("SeparateSpecularColor"), "{written}");
     let again = PhongScene::from_ron(&written).unwrap();
     assert_eq!(again.materials, scene.materials);
 }
@@ -614,8 +635,8 @@ fn files_of_older_versions_keep_loading() {
         .filter(|path| path.to_string_lossy().ends_with(".phong.ron"))
         .collect();
     files.sort();
-    // The first room, its BOM copy, and six every_field versions.
-    assert_eq!(files.len(), 8, "{files:?}");
+    // The first room, its BOM copy, and seven every_field versions.
+    assert_eq!(files.len(), 9, "{files:?}");
     let mut rooms = Vec::new();
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
@@ -1204,6 +1225,7 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
         pinned: PinnedShading {
             viewer: Some(ViewerModel::Infinite),
             interpolation: Some(PhongInterpolation::Perspective),
+            color_control: Some(ColorControl::SingleColor),
         },
     };
     assert_ne!(material, PhongMaterial::default());

@@ -30,9 +30,9 @@ use bevy::{
     winit::WinitPlugin,
 };
 use bevy_phong::{
-    ColorMode, DebugView, PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH, PhongBlend,
-    PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin, PhongSceneKey, PhongShading,
-    PinnedShading, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
+    ColorControl, ColorMode, DebugView, PHONG_FRAGMENT_SHADER_PATH, PHONG_VERTEX_SHADER_PATH,
+    PhongBlend, PhongInterpolation, PhongMaterial, PhongMaterialKey, PhongPlugin, PhongSceneKey,
+    PhongShading, PinnedShading, ShadingMode, SpecularModel, VertexColorMode, ViewerModel,
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
         self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
@@ -342,6 +342,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                 interpolation,
                 color_mode,
                 debug_view,
+                ..default()
             },
             true,
         )
@@ -452,7 +453,7 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         own_shading: shading,
                         pinned: PinnedShading {
                             viewer: Some(viewer),
-                            interpolation: None,
+                            ..default()
                         },
                         scene: scene(PhongInterpolation::Perspective, color_mode, debug_view),
                         ..key_with_maps(all_maps)
@@ -519,6 +520,62 @@ fn all_keys() -> Vec<PhongMaterialKey> {
                         .with_shadows(shadows),
                         ..key_with_maps(all_maps)
                     });
+                }
+            }
+        }
+    }
+    // The colour control (PHONG_COLOR_SINGLE, PHONG_COLOR_SEPARATE_SPECULAR,
+    // and the vertex modes' PHONG_FOLD_EMISSIVE, PHONG_FOLD_SPECULAR): each
+    // rule in each shading mode, the diffuse texture alone, with emissive and
+    // specular maps, with an occlusion map (its ambient part sent apart),
+    // with every map and every map but the metallic-roughness texture (flat
+    // per vertex), with and without shadows; pinned by the material for
+    // single colour, the scene's for separate specular.
+    for control in [
+        ColorControl::SingleColor,
+        ColorControl::SeparateSpecularColor,
+    ] {
+        for (emissive, specular, occlusion, all) in [
+            (false, false, false, false),
+            (true, true, false, false),
+            (false, false, true, false),
+            (true, true, true, true),
+        ] {
+            for metallic_roughness in [false, true] {
+                if metallic_roughness && !all {
+                    continue;
+                }
+                for shading in ShadingMode::ALL {
+                    for shadows in [false, true] {
+                        let pinned = control == ColorControl::SingleColor;
+                        let scene = scene(
+                            PhongInterpolation::ScreenLinear,
+                            ColorMode::Rgba,
+                            DebugView::Off,
+                        )
+                        .with_shadows(shadows)
+                        .with_color_control(if pinned {
+                            ColorControl::AmbientDiffuse
+                        } else {
+                            control
+                        });
+                        keys.push(PhongMaterialKey {
+                            specular_model: SpecularModel::Phong,
+                            double_sided: true,
+                            own_shading: shading,
+                            textured: true,
+                            emissive_textured: emissive,
+                            specular_textured: specular,
+                            occlusion_textured: occlusion,
+                            metallic_roughness_textured: metallic_roughness,
+                            pinned: PinnedShading {
+                                color_control: pinned.then_some(control),
+                                ..default()
+                            },
+                            scene,
+                            ..key_with_maps(all)
+                        });
+                    }
                 }
             }
         }

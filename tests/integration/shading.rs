@@ -506,6 +506,7 @@ fn the_scene_settings_resolve_into_the_key() {
         pinned: PinnedShading {
             interpolation: Some(PhongInterpolation::ScreenLinear),
             viewer: Some(ViewerModel::Local),
+            color_control: None,
         },
         ..default()
     };
@@ -518,6 +519,7 @@ fn the_scene_settings_resolve_into_the_key() {
             interpolation: PhongInterpolation::Perspective,
             color_mode: ColorMode::Index,
             debug_view: DebugView::Off,
+            provoking_vertex: ProvokingVertex::Last,
         },
         true,
     );

@@ -5,7 +5,8 @@
 
 use bevy::prelude::*;
 use bevy_phong::{
-    PhongColorSpace, PhongMaterial, PhongShading, ShadingMode, VertexColorMode, scene::PhongScene,
+    PhongColorSpace, PhongMaterial, PhongShading, ProvokingVertex, ShadingMode, VertexColorMode,
+    scene::PhongScene,
 };
 use bevy_phong_scanline::headless::Frame;
 
@@ -262,4 +263,38 @@ fn a_uniform_colour_material_draws_the_material_of_that_colour() {
             before.restore(r.world_mut());
         }
     }
+}
+
+#[test]
+fn flat_vertex_colours_come_from_the_provoking_vertex() {
+    // Flat shading takes a face's vertex colour from its first vertex or,
+    // under OpenGL's convention, its last: the room with varying colours in
+    // both, GPU against CPU, and the two pictures differ.
+    let Some(mut r) = crate::parity::renderer_of_size(WIDTH, HEIGHT) else {
+        return;
+    };
+    let scene = room(PhongColorSpace::Linear);
+    let (_, camera) = crate::raster::spawn_with_camera(&mut r, &scene, WIDTH, HEIGHT);
+    color_every_mesh(r.world_mut(), varying_color);
+    r.world_mut().resource_mut::<PhongShading>().override_mode = Some(ShadingMode::Flat);
+    let mut frames = Vec::new();
+    for provoking in [ProvokingVertex::First, ProvokingVertex::Last] {
+        r.world_mut()
+            .resource_mut::<PhongShading>()
+            .provoking_vertex = provoking;
+        let (gpu, cpu) = render_both(&mut r, camera, WIDTH, HEIGHT);
+        assert_gpu_matches_cpu(
+            &gpu,
+            &cpu,
+            "vertex_colors",
+            &format!("flat_{}", provoking.label()),
+        );
+        frames.push(gpu);
+    }
+    let same = frames[0].compare(&frames[1]);
+    println!("flat vertex colours, first against last vertex: {same}");
+    assert!(
+        same.within_one < 0.8,
+        "the vertex changes the colours: {same}"
+    );
 }

@@ -43,8 +43,8 @@ use bevy::color::Srgba;
 use bevy::math::{Affine2, Mat3, Mat4, Vec2, Vec3, Vec4, Vec4Swizzles};
 
 use bevy_phong::reference::{
-    Light, Lighting, PhongInterpolation, ShadedTerms, ShadingMode, SurfaceMaterial, SurfacePoint,
-    Texels, VertexColorMode, Viewer, ViewerModel,
+    ColorControl, Light, Lighting, PhongInterpolation, ProvokingVertex, ShadedTerms, ShadingMode,
+    SurfaceMaterial, SurfacePoint, Texels, VertexColorMode, Viewer, ViewerModel,
     color_index::{ColorIndices, color_index, palette_color},
     debug::{DebugView, debug_color},
     explain::{Explanation, Rgb, explain_shadowed},
@@ -155,6 +155,9 @@ pub struct RasterMaterial {
     /// The interpolation this material pins; `None`: the scene's
     /// ([`RasterScene::interpolation`]).
     pub interpolation: Option<PhongInterpolation>,
+    /// What the diffuse texture multiplies (the material's pinned rule or
+    /// the scene's, [`bevy_phong::PhongGlobalLighting::color_control`]).
+    pub color_control: ColorControl,
     /// The mesh's vertex colours are used where it has them (RGBA mode, the
     /// picture); `false`: they are ignored.
     pub vertex_colors: bool,
@@ -251,6 +254,10 @@ pub struct RasterScene {
     /// Screen-linear (the slides) or perspective-correct interpolation of
     /// Gouraud colours and Phong normals.
     pub interpolation: PhongInterpolation,
+    /// Which vertex of a triangle flat shading takes its values from
+    /// (position, normal per vertex, vertex colour): OpenGL's last, or the
+    /// GPU's first.
+    pub provoking_vertex: ProvokingVertex,
     /// Whether the equation works on display values (output `round(255 I)`)
     /// or linear ones (output `round(255 srgb(I))`).
     pub display_space: bool,
@@ -652,6 +659,13 @@ impl VertexAttributes {
         let mesh = &scene.meshes[object.mesh];
         let index = |k: usize| mesh.indices.get(3 * t + k).map(|&i| i as usize);
         let ids = [index(0)?, index(1)?, index(2)?];
+        // Flat shading takes the provoking vertex's values: put it first
+        // (the same triangle and winding).
+        let ids = if object.material.shading == ShadingMode::Flat {
+            scene.provoking_vertex.provoking_first(ids)
+        } else {
+            ids
+        };
         if ids.iter().any(|&i| i >= mesh.positions.len()) {
             return None;
         }
@@ -841,7 +855,18 @@ impl<'a> Gouraud<'a> {
         // With an occlusion map the ambient part is clamped apart
         // and sent apart (the map scales it per pixel).
         let occluded = self.textured && self.m.occlusion_texture.is_some();
+        // The colour control's terms the texture multiplies (and no map of
+        // their own) are clamped with the ambient and diffuse part.
+        let folded = |t: ShadedTerms| match self.m.texture {
+            Some(_) => t.folded(
+                self.m.color_control,
+                self.m.emissive_texture.is_some(),
+                self.m.specular_texture.is_some(),
+            ),
+            None => t,
+        };
         let clamped = |t: ShadedTerms| {
+            let t = folded(t);
             if occluded {
                 t.clamped_apart()
             } else {
@@ -1314,6 +1339,11 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
             bevy_phong::reference::occlusion_factor(t.x, m.occlusion_strength)
         }),
     };
+    // The colour control: the texture's own texel (without the vertex
+    // colour) also multiplies the terms its rule gives it.
+    let texels = m
+        .color_control
+        .texels(texels, working(diffuse.map_or(Vec3::ONE, |d| d.xyz())));
     let here = scene.material_at(
         object,
         uv,

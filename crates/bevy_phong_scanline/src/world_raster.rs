@@ -28,8 +28,8 @@ use bevy::{
 };
 
 use bevy_phong::{
-    ColorIndexPalette, ColorMode, PhongColorSpace, PhongGatheredLights, PhongMaterial,
-    PhongShading,
+    ColorControl, ColorIndexPalette, ColorMode, PhongColorSpace, PhongGatheredLights,
+    PhongGlobalLighting, PhongMaterial, PhongProvokedMesh, PhongShading,
     reference::{
         self,
         fog::Fog,
@@ -78,6 +78,9 @@ pub fn scene_from_world(
     let space = gathered.color_space();
     let shading = *world.resource::<PhongShading>();
     let interpolation = shading.interpolation;
+    let scene_color_control = world
+        .get_resource::<PhongGlobalLighting>()
+        .map_or(ColorControl::default(), |l| l.color_control);
     // Colour-index mode: the palette as the shader sees it.
     let palette = (shading.color_mode == ColorMode::Index).then(|| {
         world
@@ -101,6 +104,7 @@ pub fn scene_from_world(
         Option<&RenderLayers>,
         Has<NotShadowReceiver>,
         Option<&MeshMorphWeights>,
+        Option<&PhongProvokedMesh>,
     )>();
     let occluders = if gathered.casts_shadows() {
         occluders(world, &camera_layers)?
@@ -114,6 +118,7 @@ pub fn scene_from_world(
         lights: gathered.lights().to_vec(),
         lighting: *gathered.lighting(),
         interpolation,
+        provoking_vertex: shading.provoking_vertex,
         display_space: space == PhongColorSpace::Display,
         clear,
         fog: raster_fog(world, camera_entity, space),
@@ -129,15 +134,29 @@ pub fn scene_from_world(
     let images = world.resource::<Assets<Image>>();
     let materials = world.resource::<Assets<PhongMaterial>>();
     let bindposes = world.resource::<Assets<SkinnedMeshInverseBindposes>>();
-    for (entity, mesh, material, transform, visibility, skin, layers, not_receiver, morph) in
-        drawn.iter(world)
+    for (
+        entity,
+        mesh,
+        material,
+        transform,
+        visibility,
+        skin,
+        layers,
+        not_receiver,
+        morph,
+        provoked,
+    ) in drawn.iter(world)
     {
+        // The entity's own mesh, not the rotated copy the GPU draws under
+        // OpenGL's last provoking vertex: the renderer takes the last
+        // vertex itself (`RasterScene::provoking_vertex`).
+        let mesh = provoked.map_or(&mesh.0, |p| &p.original);
         if visibility.is_some_and(|v| !v.get())
             || !camera_layers.intersects(layers.unwrap_or(&RenderLayers::default()))
         {
             continue;
         }
-        let (Some(data), Some(material)) = (meshes.get(&mesh.0), materials.get(&material.0)) else {
+        let (Some(data), Some(material)) = (meshes.get(mesh), materials.get(&material.0)) else {
             continue;
         };
         let mut texture = |handle: &Option<Handle<Image>>| {
@@ -171,6 +190,7 @@ pub fn scene_from_world(
             color_indices: material.sanitized_color_indices(&mut Sanitizer::new()),
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
+            color_control: material.pinned.color_control_or(scene_color_control),
             vertex_colors: !material.ignore_vertex_colors,
             vertex_color_mode: material.vertex_color_mode,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),

@@ -152,6 +152,9 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     metal_texel = textureSample(metallic_roughness_texture, metallic_roughness_sampler, in.uv.xy).rgb;
 #endif
 #endif
+    // The diffuse texture's own texel, which the colour control multiplies
+    // the emissive and specular terms by (`reference::ColorControl`).
+    let texture_texel = diffuse_texel;
     // The vertex colour times the diffuse texel (glTF's base colour times
     // COLOR_0), in the per-fragment modes; the vertex-lighting modes have it
     // in their colours already (and in the shadow slots' reflectivities).
@@ -227,6 +230,10 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     terms.emissive = vertex_part(shading::emissive_term(shading::reflectivities(vec3(1.0))));
 #endif
+#ifdef PHONG_FOLD_EMISSIVE
+    // (Or nothing, where the vertex added it to the diffuse part.)
+    terms.emissive = vec3(0.0);
+#endif
 #else
     terms.ambient_diffuse = side.color;
     terms.ambient = vec3(0.0);
@@ -239,8 +246,8 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let color = shading::combine(
         terms,
         shading::working_texel(diffuse_texel),
-        shading::working_texel(emissive_texel),
-        shading::working_texel(specular_texel),
+        shading::working_texel(emissive_texel) * shading::emission_texture_factor(texture_texel),
+        shading::working_texel(specular_texel) * shading::specular_texture_factor(texture_texel),
         occlusion,
     );
 #else ifdef PHONG_SHADOW_SLOTS
@@ -293,7 +300,7 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     let reflectivities = material_reflectivities;
 #endif
     let color = shading::shade(
-        reflectivities,
+        shading::color_controlled(reflectivities, texture_texel),
         position,
         normal,
         is_front,

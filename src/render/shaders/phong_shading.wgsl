@@ -64,6 +64,38 @@ fn reflectivities_mapped(
     return r;
 }
 
+// What the colour control (`reference::ColorControl`) multiplies the
+// emissive term by besides its own map: the diffuse texture's texel
+// `texture` (as sampled) under single colour and separate specular, else 1.
+fn emission_texture_factor(texture: vec3<f32>) -> vec3<f32> {
+#ifdef PHONG_COLOR_SINGLE
+    return working_texel(texture);
+#else ifdef PHONG_COLOR_SEPARATE_SPECULAR
+    return working_texel(texture);
+#else
+    return vec3(1.0);
+#endif
+}
+
+// The same for the specular term: the texel under single colour, else 1.
+fn specular_texture_factor(texture: vec3<f32>) -> vec3<f32> {
+#ifdef PHONG_COLOR_SINGLE
+    return working_texel(texture);
+#else
+    return vec3(1.0);
+#endif
+}
+
+// The reflectivities `r` (their maps applied) with the colour control's
+// diffuse texel `texture` also multiplying I_E and K_S where the rule says
+// so: the per-fragment modes' `ColorControl::texels`.
+fn color_controlled(r_in: Reflectivities, texture: vec3<f32>) -> Reflectivities {
+    var r = r_in;
+    r.emissive *= emission_texture_factor(texture);
+    r.specular *= specular_texture_factor(texture);
+    return r;
+}
+
 // What the vertex colour `color` multiplies K_A and K_D by
 // (`reference::VertexColorMode::tint`): itself, unless it replaces a colour
 // of the material (OpenGL's colour material).

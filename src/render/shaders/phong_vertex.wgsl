@@ -276,18 +276,30 @@ fn side_of(lit: shading::SplitTerms) -> FaceSide {
     var side: FaceSide;
     side.slot_diffuse = lit.diffuse;
     side.slot_specular = lit.specular;
+    // The colour control's terms that the diffuse texture multiplies and no
+    // map of their own join the ambient and diffuse part, to be clamped
+    // with it (`reference::ShadedTerms::folded`).
+    var terms = lit.terms;
+#ifdef PHONG_FOLD_EMISSIVE
+    terms.ambient_diffuse += terms.emissive;
+    terms.emissive = vec3(0.0);
+#endif
+#ifdef PHONG_FOLD_SPECULAR
+    terms.ambient_diffuse += terms.specular;
+    terms.specular = vec3(0.0);
+#endif
 #ifdef PHONG_VERTEX_AMBIENT
     // With an occlusion map: the diffuse and ambient parts apart
     // (`reference::ShadedTerms::clamped_apart`), the ambient one where the
     // emissive one goes otherwise.
-    side.color = vertex_part(lit.terms.ambient_diffuse - lit.terms.ambient);
-    side.emissive = vertex_part(lit.terms.ambient);
-    side.specular = vertex_part(lit.terms.specular);
+    side.color = vertex_part(terms.ambient_diffuse - terms.ambient);
+    side.emissive = vertex_part(terms.ambient);
+    side.specular = vertex_part(terms.specular);
 #else ifdef PHONG_VERTEX_PARTS
     // Textured: the parts the maps multiply, apart (see `vertex_part`).
-    side.color = vertex_part(lit.terms.ambient_diffuse);
-    side.emissive = vertex_part(lit.terms.emissive);
-    side.specular = vertex_part(lit.terms.specular);
+    side.color = vertex_part(terms.ambient_diffuse);
+    side.emissive = vertex_part(terms.emissive);
+    side.specular = vertex_part(terms.specular);
 #else
     side.color = shading::combine(lit.terms, vec3(1.0), vec3(1.0), vec3(1.0), 1.0);
 #endif
