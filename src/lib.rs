@@ -76,8 +76,8 @@ pub use light::{
 };
 pub use material::{
     BLEND_SHADOW_CUTOFF, DEFAULT_SHININESS, PHONG_FRAGMENT_SHADER_PATH, PHONG_PREPASS_SHADER_PATH,
-    PHONG_VERTEX_SHADER_PATH, PhongBlend, PhongMaterial, PhongMaterialKey, PhongMetallicRoughness,
-    PhongProvokedMesh, PhongSceneKey, with_provoking_vertex_first,
+    PHONG_VERTEX_SHADER_PATH, PhongBackMaterial, PhongBlend, PhongMaterial, PhongMaterialKey,
+    PhongMetallicRoughness, PhongProvokedMesh, PhongSceneKey, with_provoking_vertex_first,
 };
 pub use palette::{ColorIndexPalette, GREY_RAMP_LEN, PALETTE_CAPACITY, SCENE_RAMP_STEPS};
 // The model's modes are the equation's (`reference`), named here for apps.
@@ -97,10 +97,10 @@ pub use toggles::{LightingToggle, LightingToggles};
 pub mod prelude {
     pub use crate::{
         Attenuation, ColorControl, ColorIndexPalette, ColorMode, DebugView, LightingToggle,
-        LightingToggles, PhongAction, PhongColorSpace, PhongDirectionalLight, PhongGlobalLighting,
-        PhongInterpolation, PhongKeyBindings, PhongLightingPlugin, PhongMaterial, PhongPlugin,
-        PhongPointLight, PhongShading, PhongSpotLight, PhongSystems, PinnedShading,
-        ProvokingVertex, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
+        LightingToggles, PhongAction, PhongBackMaterial, PhongColorSpace, PhongDirectionalLight,
+        PhongGlobalLighting, PhongInterpolation, PhongKeyBindings, PhongLightingPlugin,
+        PhongMaterial, PhongPlugin, PhongPointLight, PhongShading, PhongSpotLight, PhongSystems,
+        PinnedShading, ProvokingVertex, RangeFalloff, ShadingMode, SpecularModel, ViewerModel,
         scene::{PhongScene, PhongSceneRoot},
     };
 }

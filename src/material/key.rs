@@ -239,6 +239,10 @@ pub struct PhongMaterialKey {
     pub vertex_color_mode: VertexColorMode,
     /// The scene-wide settings the material keeps its own value of.
     pub pinned: PinnedShading,
+    /// The material has a back material ([`PhongMaterial::back`]): under
+    /// two-sided lighting its back faces are lit with it
+    /// (`PHONG_BACK_MATERIAL`, see [`back_material`](Self::back_material)).
+    pub back_material: bool,
     /// The scene's settings, as the render world resolved them.
     pub scene: PhongSceneKey,
 }
@@ -261,6 +265,13 @@ impl PhongMaterialKey {
     /// with it.
     pub fn two_sided(&self) -> bool {
         self.double_sided && self.scene.two_sided
+    }
+
+    /// Whether back faces are lit with the back material
+    /// (`PHONG_BACK_MATERIAL`): two-sided lighting on a material that has
+    /// one.
+    pub fn back_material(&self) -> bool {
+        self.two_sided() && self.back_material
     }
 
     /// Screen-linear or perspective-correct (`PHONG_INTERPOLATE_PERSPECTIVE`),
@@ -391,6 +402,7 @@ impl PhongMaterialKey {
         }
         for (on, def) in [
             (self.two_sided(), "PHONG_TWO_SIDED"),
+            (self.back_material(), "PHONG_BACK_MATERIAL"),
             (self.scene.display_space, "PHONG_DISPLAY_SPACE"),
             (self.textured, "PHONG_DIFFUSE_TEXTURE"),
             (self.normal_mapped, "PHONG_NORMAL_MAP"),

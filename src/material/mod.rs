@@ -1,6 +1,7 @@
 //! [`PhongMaterial`]: the surface reflectivities `K_A, K_D, K_S, n` and `I_E`,
 //! its pipeline key, and the checks the plugin runs on it.
 
+mod back;
 pub(crate) mod checks;
 mod key;
 mod metallic_roughness;
@@ -8,6 +9,7 @@ mod palette_ramp;
 mod provoking_vertex;
 pub(crate) mod validate;
 
+pub use back::PhongBackMaterial;
 pub use key::{PhongMaterialKey, PhongSceneKey};
 pub(crate) use key::{
     UnresolvedPhongMaterials, collect_unresolved_phong_materials, extract_phong_scene_key,
@@ -236,6 +238,12 @@ pub struct PhongMaterial {
     /// model, the interpolation); default: none, the scene's everywhere.
     #[serde(skip_serializing_if = "PinnedShading::is_none")]
     pub pinned: PinnedShading,
+    /// OpenGL's back material (`glMaterial(GL_BACK, …)`): the colours of the
+    /// back faces of a [`double_sided`](Self::double_sided) material under
+    /// two-sided lighting. `None` (the default): both faces are lit with
+    /// this material's own, as OpenGL's `GL_FRONT_AND_BACK`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub back: Option<PhongBackMaterial>,
 }
 
 impl Default for PhongMaterial {
@@ -264,6 +272,7 @@ impl Default for PhongMaterial {
             vertex_color_mode: VertexColorMode::Multiply,
             uv_transform: Affine2::IDENTITY,
             pinned: PinnedShading::default(),
+            back: None,
         }
     }
 }
@@ -379,6 +388,7 @@ impl PhongMaterial {
             vertex_colors: !self.ignore_vertex_colors,
             vertex_color_mode: self.vertex_color_mode,
             pinned: self.pinned,
+            back_material: self.back.is_some(),
             scene: PhongSceneKey::default(),
         }
     }
@@ -390,8 +400,18 @@ impl PhongMaterial {
         let mut s = Sanitizer::new();
         let linear = self.to_reference(PhongColorSpace::Linear, &mut s);
         let display = self.to_reference(PhongColorSpace::Display, &mut s);
-        GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
-            .with_color_indices(self.sanitized_color_indices(&mut s))
+        let indices = self.sanitized_color_indices(&mut s);
+        let mut uniform =
+            GpuPhongMaterial::new(&linear, &display, self.alpha(), self.sanitized_cutoff())
+                .with_color_indices(indices);
+        if let Some(back) = &self.back {
+            uniform = uniform.with_back(
+                &back.to_reference(PhongColorSpace::Linear, self.specular_model, &mut s),
+                &back.to_reference(PhongColorSpace::Display, self.specular_model, &mut s),
+                back.sanitized_color_indices(indices, &mut s),
+            );
+        }
+        uniform
             .with_uv_transform(self.sanitized_uv_transform(&mut s))
             .with_occlusion_strength(self.sanitized_occlusion_strength(&mut s))
             .with_metallic_roughness(

@@ -31,7 +31,11 @@ pub fn warn_invalid_phong_materials(
                 };
                 let mut s = Sanitizer::new();
                 material.to_reference(PhongColorSpace::Linear, &mut s);
-                material.sanitized_color_indices(&mut s);
+                let indices = material.sanitized_color_indices(&mut s);
+                if let Some(back) = &material.back {
+                    back.to_reference(PhongColorSpace::Linear, material.specular_model, &mut s);
+                    back.sanitized_color_indices(indices, &mut s);
+                }
                 material.sanitized_uv_transform(&mut s);
                 material.sanitized_occlusion_strength(&mut s);
                 if let Some(mr) = &material.metallic_roughness {

@@ -269,6 +269,28 @@ pub struct GpuPhongMaterial {
     pub roughness: f32,
     /// `K_A = ambient_factor × K_D`.
     pub ambient_factor: f32,
+    /// The back material's `K_A`, linear (with `PHONG_BACK_MATERIAL`,
+    /// [`PhongMaterial::back`](crate::PhongMaterial::back); the front's
+    /// without one).
+    pub back_linear_ambient: Vec3,
+    /// The back's `n`.
+    pub back_shininess: f32,
+    /// The back's `K_D`, linear.
+    pub back_linear_diffuse: Vec3,
+    /// The back's `K_S`, linear.
+    pub back_linear_specular: Vec3,
+    /// The back's `I_E`, linear.
+    pub back_linear_emissive: Vec3,
+    /// The back's `K_A`, display values.
+    pub back_display_ambient: Vec3,
+    /// The back's `K_D`, display values.
+    pub back_display_diffuse: Vec3,
+    /// The back's `K_S`, display values.
+    pub back_display_specular: Vec3,
+    /// The back's `I_E`, display values.
+    pub back_display_emissive: Vec3,
+    /// The back's colour indices.
+    pub back_color_indices: Vec3,
 }
 
 impl GpuPhongMaterial {
@@ -300,7 +322,38 @@ impl GpuPhongMaterial {
             dielectric_reflectance: Vec3::ZERO,
             roughness: 0.0,
             ambient_factor: 0.0,
+            back_linear_ambient: linear.ambient,
+            back_shininess: linear.shininess,
+            back_linear_diffuse: linear.diffuse,
+            back_linear_specular: linear.specular,
+            back_linear_emissive: linear.emissive,
+            back_display_ambient: display.ambient,
+            back_display_diffuse: display.diffuse,
+            back_display_specular: display.specular,
+            back_display_emissive: display.emissive,
+            back_color_indices: indices_vec3(reference::color_index::ColorIndices::default()),
         }
+    }
+
+    /// The same with the back material given in both spaces and its colour
+    /// indices (without one the back fields are the front's).
+    pub fn with_back(
+        mut self,
+        linear: &reference::SurfaceMaterial,
+        display: &reference::SurfaceMaterial,
+        indices: reference::color_index::ColorIndices,
+    ) -> Self {
+        self.back_linear_ambient = linear.ambient;
+        self.back_shininess = linear.shininess;
+        self.back_linear_diffuse = linear.diffuse;
+        self.back_linear_specular = linear.specular;
+        self.back_linear_emissive = linear.emissive;
+        self.back_display_ambient = display.ambient;
+        self.back_display_diffuse = display.diffuse;
+        self.back_display_specular = display.specular;
+        self.back_display_emissive = display.emissive;
+        self.back_color_indices = indices_vec3(indices);
+        self
     }
 
     /// The same with the metallic-roughness parameters `parameters` (none:
@@ -334,6 +387,7 @@ impl GpuPhongMaterial {
     /// The same with the colour indices `indices`.
     pub fn with_color_indices(mut self, indices: reference::color_index::ColorIndices) -> Self {
         self.color_indices = indices_vec3(indices);
+        self.back_color_indices = self.color_indices;
         self
     }
 }

@@ -27,7 +27,7 @@ use bevy_phong::{
     PhongGatheredLights, PhongProvokedMesh,
     prelude::*,
     reference::sanitize::Sanitizer,
-    reference::{self, ShadedTerms, Texels, TriangleVertex},
+    reference::{self, ShadedTerms, Texels, TriangleVertex, color_index::ColorIndices},
     with_provoking_vertex_first,
 };
 use bevy_phong_scanline::headless::{Frame, HeadlessRenderer};
@@ -1192,4 +1192,203 @@ fn the_last_provoking_vertex_draws_a_rotated_copy_and_gives_the_mesh_back() {
     let lines = Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, vec![[0.0f32; 3]; 2]);
     assert!(with_provoking_vertex_first(&lines, ProvokingVertex::Last).is_err());
+}
+
+/// A quad of side 0.8 centred at `centre` in the plane z = `centre.z`,
+/// wound counter-clockwise seen from +z (`ccw`) or clockwise; its normals
+/// along its front face.
+fn quad_at(centre: Vec3, ccw: bool) -> Vec<Triangle> {
+    let h = 0.4;
+    let [a, b, c, d] = [
+        centre + Vec3::new(-h, -h, 0.0),
+        centre + Vec3::new(h, -h, 0.0),
+        centre + Vec3::new(h, h, 0.0),
+        centre + Vec3::new(-h, h, 0.0),
+    ];
+    let normal = if ccw { Vec3::Z } else { -Vec3::Z };
+    let triangles = if ccw {
+        [[a, b, c], [a, c, d]]
+    } else {
+        [[a, c, b], [a, d, c]]
+    };
+    triangles
+        .into_iter()
+        .map(|positions| Triangle {
+            positions,
+            normals: [normal; 3],
+        })
+        .collect()
+}
+
+#[test]
+fn back_materials_colour_the_back_faces_of_four_quads_in_every_mode() {
+    // glMaterial(GL_BACK): four double-sided quads facing the camera, wound
+    // counter-clockwise (their front seen), clockwise (their back seen),
+    // and the same two turned away (the camera at -z). Only emission, so
+    // the colours are known by hand: the front material emits red, the back
+    // blue; K_A = K_D = K_S = 0. Two-sided lighting: a quad whose front is
+    // seen is (255, 0, 0), one whose back is seen (0, 0, 255); one-sided,
+    // or without a back material: all (255, 0, 0). Colour-index mode, where
+    // a_m = d_m = s_m makes the index a_m whatever the light: front 10,
+    // back 200, the default grey palette's entries, bytes 10 and 200.
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let black = Color::BLACK;
+    let front = PhongMaterial {
+        ambient: black,
+        diffuse: black,
+        specular: black,
+        emissive: Color::srgb(1.0, 0.0, 0.0),
+        double_sided: true,
+        color_indices: ColorIndices::new(10.0, 10.0, 10.0),
+        back: Some(PhongBackMaterial {
+            ambient: black,
+            diffuse: black,
+            specular: black,
+            emissive: Color::srgb(0.0, 0.0, 1.0),
+            color_indices: Some(ColorIndices::new(200.0, 200.0, 200.0)),
+            ..default()
+        }),
+        ..default()
+    };
+    let centres = [-1.5f32, -0.5, 0.5, 1.5].map(|x| Vec3::new(x, 0.0, 0.0));
+    // (centre, counter-clockwise from +z): seen from +z, the first shows
+    // its front, the second its back.
+    let quads = [
+        (centres[0], true),
+        (centres[1], false),
+        (centres[2], true),
+        (centres[3], false),
+    ];
+    for (eye_z, seen_front) in [
+        (4.0f32, [true, false, true, false]),
+        (-4.0, [false, true, false, true]),
+    ] {
+        let eye = Eye {
+            position: Vec3::new(0.0, 0.0, eye_z),
+            target: Vec3::ZERO,
+        };
+        for color_mode in [ColorMode::Rgba, ColorMode::Index] {
+            for mode in ShadingMode::ALL {
+                for (two_sided, with_back) in [(true, true), (false, true), (true, false)] {
+                    reset(
+                        &mut r,
+                        &eye,
+                        lighting(PhongColorSpace::Linear, two_sided),
+                        PhongShading {
+                            override_mode: Some(mode),
+                            color_mode,
+                            ..default()
+                        },
+                    );
+                    let material = PhongMaterial {
+                        back: front.back.filter(|_| with_back),
+                        ..front.clone()
+                    };
+                    for &(centre, ccw) in &quads {
+                        spawn(&mut r, mesh_of(&quad_at(centre, ccw)), material.clone());
+                    }
+                    let frame = r.render().expect("a frame");
+                    for (k, &(centre, _)) in quads.iter().enumerate() {
+                        let (p, _) = project(&eye, centre);
+                        let back = two_sided && with_back && !seen_front[k];
+                        let expected = match (color_mode, back) {
+                            (ColorMode::Rgba, false) => [255, 0, 0],
+                            (ColorMode::Rgba, true) => [0, 0, 255],
+                            (ColorMode::Index, false) => [10, 10, 10],
+                            (ColorMode::Index, true) => [200, 200, 200],
+                        };
+                        let seen = frame.pixel(p.x as u32, p.y as u32);
+                        assert_eq!(
+                            seen[..3],
+                            expected,
+                            "quad {k} seen from z = {eye_z}, {color_mode:?}, {mode:?}, two-sided {two_sided}, back material {with_back}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn back_materials_light_back_faces_as_the_reference_in_every_mode() {
+    // The pyramid seen from behind, two-sided lighting, its back faces lit
+    // with a back material of other colours and shininess (and the texture
+    // multiplying both faces), in both colour spaces and every mode, against
+    // the reference lit with the back material and the reversed normal, and
+    // the CPU renderer.
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let texture = r.world_mut().resource_mut::<Assets<Image>>().add(texture());
+    let behind = Eye {
+        position: Vec3::new(0.2, -0.3, -4.0),
+        target: Vec3::ZERO,
+    };
+    let back = PhongBackMaterial {
+        ambient: Color::srgb(0.2, 0.3, 0.6),
+        diffuse: Color::srgb(0.25, 0.45, 0.85),
+        specular: Color::srgb(0.9, 0.7, 0.3),
+        shininess: 5.0,
+        emissive: Color::srgb(0.02, 0.06, 0.03),
+        color_indices: None,
+    };
+    let triangles = pyramid();
+    for space in [PhongColorSpace::Linear, PhongColorSpace::Display] {
+        for textured in [false, true] {
+            for mode in ShadingMode::ALL {
+                reset(
+                    &mut r,
+                    &behind,
+                    lighting(space, true),
+                    PhongShading {
+                        override_mode: Some(mode),
+                        ..default()
+                    },
+                );
+                let material = PhongMaterial {
+                    double_sided: true,
+                    diffuse_texture: textured.then(|| texture.clone()),
+                    back: Some(back),
+                    ..material()
+                };
+                spawn(&mut r, mesh_of(&triangles), material.clone());
+                let frame = r.render().expect("a frame");
+                let gathered = r.world().resource::<PhongGatheredLights>().clone();
+                // What the reference lights the back faces with: the back
+                // material's colours, the front's specular model.
+                let as_lit = PhongMaterial {
+                    ambient: back.ambient,
+                    diffuse: back.diffuse,
+                    specular: back.specular,
+                    shininess: back.shininess,
+                    emissive: back.emissive,
+                    back: None,
+                    ..material.clone()
+                };
+                let expect = Expectation {
+                    front_facing: false,
+                    texels: textured.then(|| Texels::diffuse(working_texel(space))),
+                    ..Expectation::plain(mode)
+                };
+                let errors = compare(&frame, &gathered, &as_lit, &behind, &triangles, expect);
+                let cpu = crate::parity::against_cpu(&mut r, &frame);
+                println!(
+                    "back material, {space:?}, textured {textured}, {}: {} pixels, largest error {}/255; CPU: {cpu}",
+                    mode.label(),
+                    errors.pixels,
+                    errors.max
+                );
+                assert!(errors.pixels > 1000, "{} pixels compared", errors.pixels);
+                assert!(
+                    errors.max <= 1,
+                    "back material {space:?} textured {textured} {mode:?}: largest error {}/255",
+                    errors.max
+                );
+                assert!(cpu.within_one >= 0.999, "the CPU renderer: {cpu}");
+            }
+        }
+    }
 }

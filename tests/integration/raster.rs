@@ -106,6 +106,18 @@ fn gpu_and_cpu_agree_on_every_committed_scene() {
             "color_index",
             include_str!("../../assets/scenes/color_index.phong.ron"),
         ),
+        (
+            "color_control",
+            include_str!("../../assets/scenes/color_control.phong.ron"),
+        ),
+        (
+            "back_material",
+            include_str!("../../assets/scenes/back_material.phong.ron"),
+        ),
+        (
+            "flat_last_vertex",
+            include_str!("../../assets/scenes/flat_last_vertex.phong.ron"),
+        ),
     ]
     .into_iter()
     .chain(crate::exercises::EXERCISES)
@@ -334,6 +346,7 @@ mod walk {
                     viewer: None,
                     interpolation: None,
                     color_control: bevy_phong::ColorControl::AmbientDiffuse,
+                    back: None,
                     vertex_colors: true,
                     uv_transform: bevy::math::Affine2::IDENTITY,
                     metallic_roughness: None,

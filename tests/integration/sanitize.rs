@@ -6,7 +6,7 @@ use bevy_phong::{
     PhongColorSpace, PhongDirectionalLight, PhongMaterial, PhongPointLight, PhongSpotLight,
     prelude::Attenuation,
     reference::sanitize::Sanitizer,
-    reference::{self, LightKind},
+    reference::{self, LightKind, SpecularModel},
 };
 
 const SPACE: PhongColorSpace = PhongColorSpace::Linear;
@@ -105,6 +105,40 @@ fn bad_shininess_becomes_the_default() {
         ..default()
     };
     assert_eq!(m.to_reference(SPACE, &mut s).shininess, 0.0);
+    assert!(s.is_clean());
+}
+
+#[test]
+fn a_bad_back_material_becomes_the_defaults_naming_the_back() {
+    // A NaN shininess and a negative colour index of the back: the
+    // defaults (32; index 0 for a_m), each problem naming the back's field;
+    // no back indices: the front's.
+    let back = bevy_phong::PhongBackMaterial {
+        shininess: f32::NAN,
+        color_indices: Some(bevy_phong::reference::color_index::ColorIndices::new(
+            -4.0, 5.0, 6.0,
+        )),
+        ..default()
+    };
+    let mut s = Sanitizer::new();
+    let r = back.to_reference(SPACE, SpecularModel::Blinn, &mut s);
+    assert_eq!(r.shininess, 32.0);
+    assert_eq!(r.specular_model, SpecularModel::Blinn);
+    let front = bevy_phong::reference::color_index::ColorIndices::new(1.0, 2.0, 3.0);
+    let indices = back.sanitized_color_indices(front, &mut s);
+    assert_eq!(
+        (indices.ambient, indices.diffuse, indices.specular),
+        (0.0, 5.0, 6.0)
+    );
+    assert_eq!(s.problems().len(), 2, "{:?}", s.problems());
+    assert!(
+        s.problems().iter().all(|p| p.contains("back.")),
+        "{:?}",
+        s.problems()
+    );
+    let mut s = Sanitizer::new();
+    let none = bevy_phong::PhongBackMaterial::default();
+    assert_eq!(none.sanitized_color_indices(front, &mut s), front);
     assert!(s.is_clean());
 }
 

@@ -635,8 +635,8 @@ fn files_of_older_versions_keep_loading() {
         .filter(|path| path.to_string_lossy().ends_with(".phong.ron"))
         .collect();
     files.sort();
-    // The first room, its BOM copy, and seven every_field versions.
-    assert_eq!(files.len(), 9, "{files:?}");
+    // The first room, its BOM copy, and eight every_field versions.
+    assert_eq!(files.len(), 10, "{files:?}");
     let mut rooms = Vec::new();
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap();
@@ -1083,6 +1083,18 @@ fn every_committed_scene_is_written_back_as_it_was_read() {
             "color_index",
             include_str!("../../assets/scenes/color_index.phong.ron"),
         ),
+        (
+            "color_control",
+            include_str!("../../assets/scenes/color_control.phong.ron"),
+        ),
+        (
+            "back_material",
+            include_str!("../../assets/scenes/back_material.phong.ron"),
+        ),
+        (
+            "flat_last_vertex",
+            include_str!("../../assets/scenes/flat_last_vertex.phong.ron"),
+        ),
     ]
     .into_iter()
     .chain(crate::exercises::EXERCISES)
@@ -1227,6 +1239,18 @@ fn a_material_crosses_a_file_and_back_with_every_value() {
             interpolation: Some(PhongInterpolation::Perspective),
             color_control: Some(ColorControl::SingleColor),
         },
+        back: Some(PhongBackMaterial {
+            ambient: Color::srgb(0.1, 0.2, 0.3),
+            diffuse: Color::srgb(0.4, 0.5, 0.6),
+            specular: Color::srgb(0.7, 0.8, 0.9),
+            shininess: 7.5,
+            emissive: Color::srgb(0.05, 0.0, 0.1),
+            color_indices: Some(ColorIndices {
+                ambient: 30.0,
+                diffuse: 40.0,
+                specular: 50.0,
+            }),
+        }),
     };
     assert_ne!(material, PhongMaterial::default());
     let mut file = SceneMaterial::from(&material);
@@ -1306,4 +1330,44 @@ fn a_file_takes_every_alpha_mode_and_a_cutoff_only_for_a_mask() {
         }
         other => panic!("expected the contradiction to be refused, got {other:?}"),
     }
+}
+
+#[test]
+fn a_material_reads_its_back_material_and_writes_it_back() {
+    // glMaterial(GL_BACK) in a file: the back's own fields, the others at
+    // their defaults (the front's), written back as read; an unknown field
+    // in it is an error.
+    let text = r#"(
+        materials: {
+            "two_faced": (diffuse: (0.9, 0.1, 0.1), double_sided: true,
+                          back: Some(diffuse: (0.1, 0.2, 0.9), shininess: 4.0)),
+            "plain": (),
+        },
+        lighting: (two_sided: true),
+    )"#;
+    let scene = PhongScene::from_ron(text).unwrap();
+    let m = scene.materials["two_faced"].to_material_values();
+    let back = m.back.expect("a back material");
+    assert_eq!(back.diffuse, Color::srgb(0.1, 0.2, 0.9));
+    assert_eq!(back.shininess, 4.0);
+    assert_eq!(back.ambient, PhongBackMaterial::default().ambient);
+    assert_eq!(back.color_indices, None);
+    assert!(
+        m.key()
+            .in_scene(bevy_phong::PhongSceneKey::new(default(), true))
+            .back_material()
+    );
+    // One-sided lighting: no back material in the pipeline.
+    assert!(!m.key().back_material());
+    assert_eq!(scene.materials["plain"].to_material_values().back, None);
+    let written = scene.to_ron().unwrap();
+    assert_eq!(written.matches("back:").count(), 1, "{written}");
+    assert_eq!(
+        PhongScene::from_ron(&written).unwrap().materials,
+        scene.materials
+    );
+    let problem = PhongScene::from_ron(r#"(materials: { "m": (back: Some(colour: (1, 0, 0))) })"#)
+        .unwrap_err()
+        .to_string();
+    assert!(problem.contains("colour"), "{problem}");
 }

@@ -580,6 +580,37 @@ fn all_keys() -> Vec<PhongMaterialKey> {
             }
         }
     }
+    // A back material (PHONG_BACK_MATERIAL, two-sided double-sided keys):
+    // each shading mode, with no map, every map and every map but the
+    // metallic-roughness texture (flat per vertex), in RGBA, colour-index
+    // mode and a debug view, with and without shadows.
+    for all_maps in [false, true] {
+        for metallic_roughness in [false, true] {
+            if metallic_roughness && !all_maps {
+                continue;
+            }
+            for shading in ShadingMode::ALL {
+                for (color_mode, debug_view) in [
+                    (ColorMode::Rgba, DebugView::Off),
+                    (ColorMode::Index, DebugView::Off),
+                    (ColorMode::Rgba, DebugView::Specular),
+                ] {
+                    for shadows in [false, true] {
+                        keys.push(PhongMaterialKey {
+                            specular_model: SpecularModel::Phong,
+                            double_sided: true,
+                            own_shading: shading,
+                            back_material: true,
+                            metallic_roughness_textured: metallic_roughness,
+                            scene: scene(PhongInterpolation::ScreenLinear, color_mode, debug_view)
+                                .with_shadows(shadows),
+                            ..key_with_maps(all_maps)
+                        });
+                    }
+                }
+            }
+        }
+    }
     // Each way of blending, on the double-sided keys with every map in RGBA
     // and the picture, screen-linear, each mode (not masked: a material has
     // one alpha mode; the blending is the fragment stage's last line, which
@@ -1100,6 +1131,16 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
         dielectric_reflectance: Vec3::new(95.0, 96.0, 97.0),
         roughness: 98.0,
         ambient_factor: 99.0,
+        back_linear_ambient: Vec3::new(100.0, 101.0, 102.0),
+        back_shininess: 103.0,
+        back_linear_diffuse: Vec3::new(104.0, 105.0, 106.0),
+        back_linear_specular: Vec3::new(107.0, 108.0, 109.0),
+        back_linear_emissive: Vec3::new(110.0, 111.0, 112.0),
+        back_display_ambient: Vec3::new(113.0, 114.0, 115.0),
+        back_display_diffuse: Vec3::new(116.0, 117.0, 118.0),
+        back_display_specular: Vec3::new(119.0, 120.0, 121.0),
+        back_display_emissive: Vec3::new(122.0, 123.0, 124.0),
+        back_color_indices: Vec3::new(125.0, 126.0, 127.0),
     };
     let mut buffer = UniformBuffer::new(Vec::<u8>::new());
     buffer.write(&material).unwrap();
@@ -1129,6 +1170,16 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("dielectric_reflectance", f(&[95.0, 96.0, 97.0])),
             ("roughness", f(&[98.0])),
             ("ambient_factor", f(&[99.0])),
+            ("back_linear_ambient", f(&[100.0, 101.0, 102.0])),
+            ("back_shininess", f(&[103.0])),
+            ("back_linear_diffuse", f(&[104.0, 105.0, 106.0])),
+            ("back_linear_specular", f(&[107.0, 108.0, 109.0])),
+            ("back_linear_emissive", f(&[110.0, 111.0, 112.0])),
+            ("back_display_ambient", f(&[113.0, 114.0, 115.0])),
+            ("back_display_diffuse", f(&[116.0, 117.0, 118.0])),
+            ("back_display_specular", f(&[119.0, 120.0, 121.0])),
+            ("back_display_emissive", f(&[122.0, 123.0, 124.0])),
+            ("back_color_indices", f(&[125.0, 126.0, 127.0])),
         ],
     );
     let (_, span) = wgsl_layout(&module, "PhongMaterial");

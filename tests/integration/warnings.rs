@@ -176,6 +176,18 @@ fn a_bad_material_warns_once_per_change() {
         app.update();
         app.update();
         assert_eq!(warnings.count(), 3);
+        // A back material with a negative shininess: one more.
+        app.world_mut()
+            .resource_mut::<Assets<PhongMaterial>>()
+            .get_mut(&bad)
+            .unwrap()
+            .back = Some(bevy_phong::PhongBackMaterial {
+            shininess: -1.0,
+            ..default()
+        });
+        app.update();
+        app.update();
+        assert_eq!(warnings.count(), 4);
     });
 }
 

@@ -158,6 +158,10 @@ pub struct RasterMaterial {
     /// What the diffuse texture multiplies (the material's pinned rule or
     /// the scene's, [`bevy_phong::PhongGlobalLighting::color_control`]).
     pub color_control: ColorControl,
+    /// The back material ([`bevy_phong::PhongMaterial::back`]): the back
+    /// faces' reflectivities (working space) and colour indices under
+    /// two-sided lighting; `None`: the front's.
+    pub back: Option<(SurfaceMaterial, ColorIndices)>,
     /// The mesh's vertex colours are used where it has them (RGBA mode, the
     /// picture); `false`: they are ignored.
     pub vertex_colors: bool,
@@ -173,6 +177,25 @@ pub struct RasterMaterial {
     /// taken from [`material`](Self::material); `None`: they are
     /// `material`'s.
     pub metallic_roughness: Option<RasterMetallicRoughness>,
+}
+
+impl RasterMaterial {
+    /// The material a face is lit with: on a back face under two-sided
+    /// lighting (`two_sided`) with a back material, the back's
+    /// reflectivities and colour indices (without metallic-roughness
+    /// parameters, which work out the front's only); else itself.
+    pub fn for_face(&self, front_facing: bool, two_sided: bool) -> RasterMaterial {
+        match self.back {
+            Some((material, color_indices)) if !front_facing && two_sided => RasterMaterial {
+                material,
+                color_indices,
+                metallic_roughness: None,
+                back: None,
+                ..*self
+            },
+            _ => *self,
+        }
+    }
 }
 
 /// A metallic-roughness material's parameters and its texture, as
@@ -353,17 +376,21 @@ impl RasterScene {
     /// where there is none or it is not used): a metallic-roughness
     /// material's reflectivities at its texel (the diffuse texel times the
     /// vertex colour's tint in a metal's `F0`), and the vertex colour where
-    /// its colour-material mode puts it. What the per-pixel modes shade
-    /// with, a Gouraud vertex (its texels at the vertex's UV) and the
-    /// vertex-lit modes' shadow slots (at the pixel's).
+    /// its colour-material mode puts it; on a back face under two-sided
+    /// lighting, the back material's ([`RasterMaterial::for_face`]). What
+    /// the per-pixel modes shade with, a Gouraud vertex (its texels at the
+    /// vertex's UV) and the vertex-lit modes' shadow slots (at the pixel's).
     fn material_at(
         &self,
         object: &RasterObject,
         uv: Vec2,
         diffuse: Vec3,
         color: Vec3,
+        front_facing: bool,
     ) -> RasterMaterial {
-        let m = &object.material;
+        let m = &object
+            .material
+            .for_face(front_facing, self.lighting.two_sided);
         let base_texel = diffuse * m.vertex_color_mode.tint(color);
         let mut here = self.at_texel(m, &self.meshes[object.mesh], uv, base_texel);
         // OpenGL's colour material: the vertex colour one of the colours.
@@ -412,6 +439,7 @@ impl RasterScene {
         texels: Texels,
         site: Option<(Vec3, Vec3)>,
     ) -> Vec3 {
+        let m = &m.for_face(point.front_facing, self.lighting.two_sided);
         let viewer = self.viewer_of(m);
         let mut shadowed = Vec::new();
         let lights = match site {
@@ -598,6 +626,7 @@ fn vertex_stage(
             ShadingMode::Gouraud if scene.palette.is_some() => {
                 // Colour-index mode: the lit index of each face, in `x`.
                 let index = |front: bool| {
+                    let m = m.for_face(front, scene.lighting.two_sided);
                     color_index(
                         &m.material,
                         m.color_indices,
@@ -833,10 +862,13 @@ impl<'a> Gouraud<'a> {
             }
             _ => Vec3::ONE,
         };
-        let material = &self
-            .scene
-            .material_at(self.object, uv, diffuse, color.xyz())
-            .material;
+        let material_of = |front: bool| {
+            self.scene
+                .material_at(self.object, uv, diffuse, color.xyz(), front)
+                .material
+        };
+        let material = &material_of(true);
+        let back_material = &material_of(false);
         // The back face only differs with two-sided lighting.
         let tint = self
             .scene
@@ -848,7 +880,7 @@ impl<'a> Gouraud<'a> {
         };
         let front = tinted(self.terms(material, position, normal, true));
         let back = if self.scene.lighting.two_sided {
-            tinted(self.terms(material, position, normal, false))
+            tinted(self.terms(back_material, position, normal, false))
         } else {
             front
         };
@@ -896,7 +928,7 @@ impl<'a> Gouraud<'a> {
         if !self.slots.is_empty() {
             let front = self.factors(material, position, normal, true);
             let back = if self.scene.lighting.two_sided {
-                self.factors(material, position, normal, false)
+                self.factors(back_material, position, normal, false)
             } else {
                 front
             };
@@ -1024,7 +1056,9 @@ fn setup(scene: &RasterScene) -> Vec<ScreenTriangle> {
                 if !front_facing && !object.material.double_sided {
                     continue;
                 }
-                let m = &object.material;
+                let m = &object
+                    .material
+                    .for_face(front_facing, scene.lighting.two_sided);
                 let constant = m.shading == ShadingMode::Flat
                     && m.metallic_roughness.is_none()
                     && !(has_maps(m) || m.alpha_cutoff.is_some() || scene.shadows_on(object));
@@ -1349,6 +1383,7 @@ fn fragment_color(scene: &RasterScene, tri: &ScreenTriangle, f: &Fragment) -> Op
         uv,
         diffuse.map_or(Vec3::ONE, |d| d.xyz()),
         vertex_color.xyz(),
+        tri.front_facing,
     );
     let front = tri.front_facing;
     // Where shadow rays start: this pixel's point, off its face.
@@ -1688,6 +1723,7 @@ pub fn trace(scene: &RasterScene, x: u32, y: u32) -> Option<PixelTrace> {
         uv,
         diffuse,
         fragment_vertex_color(scene, tri, &f).xyz(),
+        tri.front_facing,
     );
     let site = scene
         .shadows_on(object)

@@ -191,6 +191,14 @@ pub fn scene_from_world(
             viewer: material.pinned.viewer,
             interpolation: material.pinned.interpolation,
             color_control: material.pinned.color_control_or(scene_color_control),
+            back: material.back.as_ref().map(|back| {
+                let mut s = Sanitizer::new();
+                let indices = material.sanitized_color_indices(&mut s);
+                (
+                    back.to_reference(space, material.specular_model, &mut s),
+                    back.sanitized_color_indices(indices, &mut s),
+                )
+            }),
             vertex_colors: !material.ignore_vertex_colors,
             vertex_color_mode: material.vertex_color_mode,
             uv_transform: material.sanitized_uv_transform(&mut Sanitizer::new()),

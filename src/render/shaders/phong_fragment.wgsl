@@ -201,7 +201,13 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     let slot_texel = vec3(1.0);
 #endif
-    let slot_reflectivities = shading::vertex_lighting_reflectivities(slot_texel, diffuse_texel, slot_color);
+    var slot_reflectivities = shading::vertex_lighting_reflectivities(slot_texel, diffuse_texel, slot_color);
+#ifdef PHONG_BACK_MATERIAL
+    // A back face: the back material's.
+    if !is_front {
+        slot_reflectivities = shading::vertex_lighting_back_reflectivities(slot_color);
+    }
+#endif
     let slots = shading::slot_terms(slot_reflectivities, side.slot_diffuse, side.slot_specular, &site);
 #endif
 #ifdef PHONG_DEBUG_VIEW
@@ -229,6 +235,16 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
     ));
 #else
     terms.emissive = vertex_part(shading::emissive_term(shading::reflectivities(vec3(1.0))));
+#endif
+#ifdef PHONG_BACK_MATERIAL
+    // (The back material's on a back face.)
+    if !is_front {
+#ifdef PHONG_VERTEX_COLORS
+        terms.emissive = vertex_part(shading::emissive_term(shading::vertex_lighting_back_reflectivities(vertex_color.rgb)));
+#else
+        terms.emissive = vertex_part(shading::emissive_term(shading::vertex_lighting_back_reflectivities(vec3(1.0))));
+#endif
+    }
 #endif
 #ifdef PHONG_FOLD_EMISSIVE
     // (Or nothing, where the vertex added it to the diffuse part.)
@@ -291,13 +307,17 @@ fn fragment(in: PhongVertexOutput, @builtin(front_facing) is_front: bool) -> @lo
 #else
     let material_reflectivities = shading::reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
 #endif
+    // A back face under two-sided lighting: the back material's, if any.
+    let face_reflectivities = shading::face_reflectivities(
+        material_reflectivities, is_front, diffuse_texel, emissive_texel, specular_texel,
+    );
     // OpenGL's colour material: the vertex colour one of the colours.
 #ifdef PHONG_VERTEX_COLORS
     let reflectivities = shading::with_vertex_color(
-        material_reflectivities, vertex_color.rgb, diffuse_texel, emissive_texel, specular_texel,
+        face_reflectivities, vertex_color.rgb, diffuse_texel, emissive_texel, specular_texel,
     );
 #else
-    let reflectivities = material_reflectivities;
+    let reflectivities = face_reflectivities;
 #endif
     let color = shading::shade(
         shading::color_controlled(reflectivities, texture_texel),

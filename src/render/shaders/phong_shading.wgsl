@@ -64,6 +64,68 @@ fn reflectivities_mapped(
     return r;
 }
 
+// The back material's reflectivities with every map's texel (as
+// `reflectivities_mapped`), `PhongMaterial::back`.
+fn back_reflectivities_mapped(
+    diffuse_texel: vec3<f32>,
+    emissive_texel: vec3<f32>,
+    specular_texel: vec3<f32>,
+) -> Reflectivities {
+    var r: Reflectivities;
+    let t = working_texel(diffuse_texel);
+    let e = working_texel(emissive_texel);
+    let s = working_texel(specular_texel);
+    if display_space() {
+        r.ambient = material.back_display_ambient * t;
+        r.diffuse = material.back_display_diffuse * t;
+        r.specular = material.back_display_specular * s;
+        r.emissive = material.back_display_emissive * e;
+    } else {
+        r.ambient = material.back_linear_ambient * t;
+        r.diffuse = material.back_linear_diffuse * t;
+        r.specular = material.back_linear_specular * s;
+        r.emissive = material.back_linear_emissive * e;
+    }
+    r.shininess = material.back_shininess;
+    return r;
+}
+
+// The reflectivities a face is lit with: `front_r` (the front material's,
+// maps applied), or on a back face with a back material
+// (PHONG_BACK_MATERIAL) the back's with the same texels.
+fn face_reflectivities(
+    front_r: Reflectivities,
+    front_facing: bool,
+    diffuse_texel: vec3<f32>,
+    emissive_texel: vec3<f32>,
+    specular_texel: vec3<f32>,
+) -> Reflectivities {
+#ifdef PHONG_BACK_MATERIAL
+    if !front_facing {
+        return back_reflectivities_mapped(diffuse_texel, emissive_texel, specular_texel);
+    }
+#endif
+    return front_r;
+}
+
+// The shininess and colour indices a face's colour index uses: the front
+// material's, or on a back face with a back material the back's.
+fn face_shininess(front_facing: bool) -> f32 {
+#ifdef PHONG_BACK_MATERIAL
+    return select(material.back_shininess, material.shininess, front_facing);
+#else
+    return material.shininess;
+#endif
+}
+
+fn face_color_indices(front_facing: bool) -> vec3<f32> {
+#ifdef PHONG_BACK_MATERIAL
+    return select(material.back_color_indices, material.color_indices, front_facing);
+#else
+    return material.color_indices;
+#endif
+}
+
 // What the colour control (`reference::ColorControl`) multiplies the
 // emissive term by besides its own map: the diffuse texture's texel
 // `texture` (as sampled) under single colour and separate specular, else 1.
@@ -162,6 +224,19 @@ fn vertex_lighting_reflectivities(
     return with_vertex_color(material_r, vertex_color, vec3(1.0), vec3(1.0), vec3(1.0));
 #else
     return material_r;
+#endif
+}
+
+// The back material's reflectivities in the vertex-lighting modes (as
+// `vertex_lighting_reflectivities`): its own colours (a metallic-roughness
+// texture works out the front's only), the vertex colour tinting K_A and
+// K_D or replacing a colour as on the front.
+fn vertex_lighting_back_reflectivities(vertex_color: vec3<f32>) -> Reflectivities {
+#ifdef PHONG_VERTEX_COLORS
+    let r = back_reflectivities_mapped(vertex_color_tint(vertex_color), vec3(1.0), vec3(1.0));
+    return with_vertex_color(r, vertex_color, vec3(1.0), vec3(1.0), vec3(1.0));
+#else
+    return back_reflectivities_mapped(vec3(1.0), vec3(1.0), vec3(1.0));
 #endif
 }
 
@@ -341,7 +416,7 @@ fn light_sums(
 ) -> SplitSums {
     // One walk for one side: `light_sums_sides` with `both` false, which
     // leaves the back's sums out (a constant the shader compiler folds).
-    return light_sums_sides(position, n, n, v, shininess, site, split, false).front;
+    return light_sums_sides(position, n, n, v, vec2(shininess), site, split, false).front;
 }
 
 // The sums before any light: I_AL.
@@ -371,7 +446,8 @@ fn light_sums_sides(
     n_front: vec3<f32>,
     n_back: vec3<f32>,
     v: vec3<f32>,
-    shininess: f32,
+    // The front's shininess, the back's.
+    shininess: vec2<f32>,
     site: ptr<function, ShadowSite>,
     split: bool,
     both: bool,
@@ -404,14 +480,14 @@ fn add_to_sides(
     n_front: vec3<f32>,
     n_back: vec3<f32>,
     v: vec3<f32>,
-    shininess: f32,
+    shininess: vec2<f32>,
     site: ptr<function, ShadowSite>,
     split: bool,
     both: bool,
 ) {
-    add_light(front, light, arrival, n_front, v, shininess, site, split);
+    add_light(front, light, arrival, n_front, v, shininess.x, site, split);
     if both {
-        add_light(back, light, arrival, n_back, v, shininess, site, split);
+        add_light(back, light, arrival, n_back, v, shininess.y, site, split);
     }
 }
 
@@ -493,6 +569,7 @@ struct BothSides {
 
 fn shade_terms_both_sides(
     r: Reflectivities,
+    r_back: Reflectivities,
     position: vec3<f32>,
     normal: vec3<f32>,
     viewer: vec4<f32>,
@@ -502,8 +579,9 @@ fn shade_terms_both_sides(
     let v = view_vector(viewer, position, normal);
     let n_front = shading_normal(normal, v, true);
     let n_back = shading_normal(normal, v, false);
-    let both = light_sums_sides(position, n_front, n_back, v, r.shininess, site, split, true);
-    return BothSides(split_terms(r, both.front), split_terms(r, both.back));
+    let shininess = vec2(r.shininess, r_back.shininess);
+    let both = light_sums_sides(position, n_front, n_back, v, shininess, site, split, true);
+    return BothSides(split_terms(r, both.front), split_terms(r_back, both.back));
 }
 
 // The light in shadow slot `slot` (0 to 3), plus one; 0 for an empty slot.
@@ -757,10 +835,10 @@ fn color_index(
 ) -> f32 {
     let v = view_vector(viewer, position, normal);
     let n = shading_normal(normal, v, front_facing);
-    let sums = light_sums(position, n, v, material.shininess, site, false).sums;
+    let sums = light_sums(position, n, v, face_shininess(front_facing), site, false).sums;
     let d = select(0.0, dot(sums.diffuse, LUMINANCE_WEIGHTS), has_flag(FLAG_DIFFUSE));
     let s = min(select(0.0, dot(sums.specular, LUMINANCE_WEIGHTS), has_flag(FLAG_SPECULAR)), 1.0);
-    let c = material.color_indices;
+    let c = face_color_indices(front_facing);
     return min(c.x + d * (1.0 - s) * (c.y - c.x) + s * (c.z - c.x), c.z);
 }
 
@@ -847,7 +925,7 @@ fn debug_color(
         let d = dot(n, arrival.l);
         if d > 0.0 {
             n_dot_l += d;
-            specular += specular_factor(n, arrival.l, v, material.shininess);
+            specular += specular_factor(n, arrival.l, v, face_shininess(front_facing));
         }
     }
     if DEBUG_VIEW == DEBUG_N_DOT_L {

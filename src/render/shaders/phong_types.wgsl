@@ -150,6 +150,18 @@ struct PhongMaterial {
     dielectric_reflectance: vec3<f32>,
     roughness: f32,
     ambient_factor: f32,
+    // The back material (PHONG_BACK_MATERIAL, `PhongMaterial::back`): the
+    // back faces' colours under two-sided lighting.
+    back_linear_ambient: vec3<f32>,
+    back_shininess: f32,
+    back_linear_diffuse: vec3<f32>,
+    back_linear_specular: vec3<f32>,
+    back_linear_emissive: vec3<f32>,
+    back_display_ambient: vec3<f32>,
+    back_display_diffuse: vec3<f32>,
+    back_display_specular: vec3<f32>,
+    back_display_emissive: vec3<f32>,
+    back_color_indices: vec3<f32>,
 }
 
 // The palette of colour-index mode (`ColorIndexPalette`), in the working

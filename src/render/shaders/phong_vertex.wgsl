@@ -182,7 +182,12 @@ fn vertex(
         let split = false;
 #endif
 #ifdef PHONG_TWO_SIDED
-        let sides = lit_sides(r, world_position.xyz, world_normal, viewer, split);
+#ifdef PHONG_BACK_MATERIAL
+        let r_back = shading::vertex_lighting_back_reflectivities(color);
+#else
+        let r_back = r;
+#endif
+        let sides = lit_sides(r, r_back, world_position.xyz, world_normal, viewer, split);
         front = sides.front;
         back = sides.back;
 #else
@@ -259,14 +264,16 @@ struct Sides {
     back: FaceSide,
 }
 
-fn lit_sides(r: Reflectivities, p: vec3<f32>, normal: vec3<f32>, viewer: vec4<f32>, split: bool) -> Sides {
+// `r_back`: the back face's reflectivities (the back material's, or the
+// front's).
+fn lit_sides(r: Reflectivities, r_back: Reflectivities, p: vec3<f32>, normal: vec3<f32>, viewer: vec4<f32>, split: bool) -> Sides {
 #ifdef PHONG_DEBUG_VIEW
-    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r, p, normal, false, viewer, split));
+    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r_back, p, normal, false, viewer, split));
 #else ifdef PHONG_COLOR_INDEX
-    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r, p, normal, false, viewer, split));
+    return Sides(lit_side(r, p, normal, true, viewer, split), lit_side(r_back, p, normal, false, viewer, split));
 #else
     var site = no_shadows();
-    let both = shading::shade_terms_both_sides(r, p, normal, viewer, &site, split);
+    let both = shading::shade_terms_both_sides(r, r_back, p, normal, viewer, &site, split);
     return Sides(side_of(both.front), side_of(both.back));
 #endif
 }
