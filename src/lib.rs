@@ -386,11 +386,11 @@ impl PhongPlugin {
         let (lights, words) =
             render::initial_buffers(app.world().resource::<PhongGatheredLights>());
         let palette = render::shared_buffer(
-            render::palette_bytes(&render::palette_buffer(
+            render::palette_buffer(
                 app.world().resource::<ColorIndexPalette>(),
                 app.world().resource::<PhongGlobalLighting>().color_space,
                 &mut reference::sanitize::Sanitizer::new(),
-            )),
+            ),
             0,
         );
         let mut buffers = app.world_mut().resource_mut::<Assets<ShaderBuffer>>();

@@ -18,9 +18,11 @@ pub const UNIFORM_GRID_WORDS: usize = 4096;
 /// lists.
 pub const UNIFORM_GRID_CELLS: u32 = 768;
 
-/// Palette entries the uniform path holds: the count and 1023 entries of 16
-/// bytes are 16 KiB.
-pub const UNIFORM_PALETTE_CAPACITY: usize = 1023;
+/// Palette entries the uniform path holds: each entry is its colour's four
+/// display bytes (what the picture shows of it), four entries to a 16-byte
+/// vector, so the count's 16 bytes and 4092 entries are 16 KiB, WebGL2's
+/// guaranteed block (the storage path keeps 4096 entries as floats).
+pub const UNIFORM_PALETTE_CAPACITY: usize = 4092;
 
 /// How many lights cast shadows at once: the fragment stage looks up each
 /// one's shadow map once (kind by kind, through the header's caster table)

@@ -15,7 +15,7 @@ use crate::{
 
 /// How many entries the GPU palette holds (OpenGL's 12-bit colour indices;
 /// [`UNIFORM_PALETTE_CAPACITY`],
-/// 1023, with the `uniform_buffers` feature); entries past it are left out
+/// 4092 packed entries, with the `uniform_buffers` feature); entries past it are left out
 /// with a warning.
 pub const PALETTE_CAPACITY: usize = if UNIFORM_BUFFERS {
     UNIFORM_PALETTE_CAPACITY

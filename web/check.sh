@@ -13,7 +13,8 @@
 # 13 000 000 bytes gzipped (what a visitor downloads), serves it on a free
 # loopback port and runs web/test/room.mjs in Debian's Chromium (apt-get
 # install chromium): the picture must settle and change when keys 2 and 5,
-# then H, are pressed, and no error may reach the console. WebGPU runs in a
+# then H, then I are pressed, no error may reach the console and the
+# palette must hold every material's colour ramp. WebGPU runs in a
 # headed Chromium: on the X display in DISPLAY, or on an Xvfb of its own
 # (apt-get install xvfb) when DISPLAY is unset. The screenshots go to
 # target/web/BACKEND-check/ (WEB_CHECK_OUT to choose); the page is opened at

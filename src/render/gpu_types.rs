@@ -211,8 +211,8 @@ pub fn shader_constant_defs() -> Vec<ShaderDefVal> {
         uint("PHONG_UNIFORM_MAX_LIGHTS", UNIFORM_MAX_LIGHTS as u32),
         uint("PHONG_UNIFORM_GRID_VEC4S", UNIFORM_GRID_WORDS as u32 / 4),
         uint(
-            "PHONG_UNIFORM_PALETTE_CAPACITY",
-            UNIFORM_PALETTE_CAPACITY as u32,
+            "PHONG_UNIFORM_PALETTE_VEC4S",
+            UNIFORM_PALETTE_CAPACITY as u32 / 4,
         ),
     ];
     if UNIFORM_BUFFERS {
@@ -540,4 +540,44 @@ impl GpuPhongPalette {
             colors: entries,
         }
     }
+}
+
+/// The palette as the uniform path's shader reads it (`uniform_buffers`,
+/// WebGL2): each entry its colour's display bytes `round(255 c)` (the
+/// sRGB encoding of a linear colour) in one word, red in the low byte, four
+/// entries to a vector; the shader decodes the bytes into the working
+/// space. A colour on screen is its display bytes, so an entry drawn as it
+/// is writes the same bytes as the storage path's floats (fog, which mixes
+/// in the working space, may move one by 1/255).
+#[derive(ShaderType, Debug, Clone, PartialEq, Default)]
+pub struct GpuPhongPackedPalette {
+    /// How many entries are in use.
+    pub count: u32,
+    /// The entries, four to a vector, [`UNIFORM_PALETTE_CAPACITY`] in all.
+    #[shader(size(runtime))]
+    pub words: Vec<UVec4>,
+}
+
+impl GpuPhongPackedPalette {
+    /// The buffer's contents for `colors` in the working colour space
+    /// (`display_space`: display values, else linear; those past the
+    /// capacity are left out).
+    pub fn new(colors: &[Vec3], display_space: bool) -> Self {
+        let count = colors.len().min(UNIFORM_PALETTE_CAPACITY);
+        let mut words = vec![UVec4::ZERO; UNIFORM_PALETTE_CAPACITY / 4];
+        for (i, c) in colors[..count].iter().enumerate() {
+            words[i / 4][i % 4] = packed_entry(*c, display_space);
+        }
+        Self {
+            count: count as u32,
+            words,
+        }
+    }
+}
+
+/// One entry's word: the colour's display bytes, red in the low byte, an
+/// opaque alpha in the high one.
+pub fn packed_entry(color: Vec3, display_space: bool) -> u32 {
+    let byte = |i: f32| u32::from(reference::output_byte(i.clamp(0.0, 1.0), display_space));
+    byte(color.x) | byte(color.y) << 8 | byte(color.z) << 16 | 0xff << 24
 }

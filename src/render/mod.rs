@@ -33,7 +33,7 @@ pub(crate) use gpu_types::{
 };
 pub(crate) use palette::{
     PendingPaletteUpload, PhongPaletteUpload, extract_phong_palette_upload, palette_buffer,
-    palette_bytes, upload_phong_palette, write_phong_palette_upload,
+    upload_phong_palette, write_phong_palette_upload,
 };
 pub(crate) use shadow_sources::{
     ShadowSources, extract_shadow_sources, tag_directional_stand_ins, write_shadow_words,

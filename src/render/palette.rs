@@ -8,27 +8,41 @@ use bevy::{
     },
 };
 
-use super::gpu_types::GpuPhongPalette;
+use super::gpu_types::{GpuPhongPackedPalette, GpuPhongPalette};
 use crate::{
+    limits::UNIFORM_BUFFERS,
     palette::ColorIndexPalette,
     reference::sanitize::Sanitizer,
     render::PHONG_PALETTE_BUFFER,
     settings::{PhongColorSpace, PhongGlobalLighting},
 };
 
-/// The palette buffer's contents for `palette` in `space`, with the problems
-/// of its entries in `s`.
+/// The palette buffer's bytes for `palette` in `space`, in the WGSL layout
+/// of `PhongPalette` (the storage path's floats, [`GpuPhongPalette`], or
+/// the uniform path's packed bytes, [`GpuPhongPackedPalette`]), with the
+/// problems of its entries in `s`.
 pub(crate) fn palette_buffer(
     palette: &ColorIndexPalette,
     space: PhongColorSpace,
     s: &mut Sanitizer,
-) -> GpuPhongPalette {
-    GpuPhongPalette::new(&palette.working_colors(space, s))
+) -> Vec<u8> {
+    let colors = palette.working_colors(space, s);
+    let mut writer = encase::StorageBuffer::new(Vec::new());
+    let written = if UNIFORM_BUFFERS {
+        writer.write(&GpuPhongPackedPalette::new(
+            &colors,
+            space == PhongColorSpace::Display,
+        ))
+    } else {
+        writer.write(&GpuPhongPalette::new(&colors))
+    };
+    written.expect("a Vec<u8> grows to whatever is written");
+    writer.into_inner()
 }
 
 /// What the render world writes over the shared palette buffer when the
 /// palette or the colour space changes: the whole buffer (it keeps its
-/// size, [`GpuPhongPalette`]'s), in the WGSL layout of `PhongPalette`.
+/// size), in the WGSL layout of `PhongPalette` ([`palette_buffer`]).
 #[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
 #[reflect(Resource, Debug, Clone, Default, PartialEq)]
 pub struct PhongPaletteUpload {
@@ -54,21 +68,12 @@ pub fn upload_phong_palette(
         return;
     }
     let mut s = Sanitizer::new();
-    let contents = palette_buffer(&palette, space, &mut s);
+    let bytes = palette_buffer(&palette, space, &mut s);
     if palette.is_changed() && !s.is_clean() {
         s.warn("ColorIndexPalette");
     }
-    upload.bytes = palette_bytes(&contents);
+    upload.bytes = bytes;
     *uploaded = Some(space);
-}
-
-/// `palette` as the buffer holds it.
-pub(crate) fn palette_bytes(palette: &GpuPhongPalette) -> Vec<u8> {
-    let mut writer = encase::StorageBuffer::new(Vec::new());
-    writer
-        .write(palette)
-        .expect("a Vec<u8> grows to whatever is written");
-    writer.into_inner()
 }
 
 /// The render world's copy of [`PhongPaletteUpload`], while it still has to
@@ -103,7 +108,7 @@ pub(crate) fn write_phong_palette_upload(
     let Some(palette) = buffers.get(&PHONG_PALETTE_BUFFER) else {
         return;
     };
-    // The same size by construction (`GpuPhongPalette::new`).
+    // The same size by construction (`palette_buffer`).
     if pending.bytes.len() as u64 <= palette.buffer.size() {
         queue.write_buffer(&palette.buffer, 0, &pending.bytes);
     }

@@ -19,9 +19,10 @@ pub mod gpu {
     pub use crate::render::{
         gather::PhongLightUpload,
         gpu_types::{
-            CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial, GpuPhongPalette,
-            KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT, LIGHT_BYTES, LIGHT_SHADOW_OFFSET,
-            LIGHTS_HEADER_BYTES, debug_view_id, flags, shader_constant_defs, shadow_word,
+            CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
+            GpuPhongPackedPalette, GpuPhongPalette, KIND_DIRECTIONAL, KIND_POINT, KIND_SPOT,
+            LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES, debug_view_id, flags,
+            packed_entry, shader_constant_defs, shadow_word,
         },
         light_grid::{CELL_WORDS, LightGrid, LightGridLimits},
         palette::PhongPaletteUpload,

@@ -380,9 +380,9 @@ fn a_scene_file_gives_ramps_to_materials_without_indices() {
         "(0, 0, 0),".repeat(PALETTE_CAPACITY + 1)
     );
     let error = PhongScene::from_ron(&long).unwrap_err().to_string();
-    // 4096 + 1 entries; 1023 + 1 in the uniform buffer of `uniform_buffers`.
+    // 4096 + 1 entries; 4092 + 1 in the uniform buffer of `uniform_buffers`.
     let entries = if bevy_phong::render::UNIFORM_BUFFERS {
-        1024
+        4093
     } else {
         4097
     };
@@ -390,4 +390,28 @@ fn a_scene_file_gives_ramps_to_materials_without_indices() {
         error.contains(&format!("palette has {entries} entries")),
         "{error}"
     );
+}
+
+#[test]
+fn the_rooms_colour_index_picture_has_every_ramp_and_is_the_cpu_renderers() {
+    // The room's 28 materials each get a ramp of 49 entries after the 256
+    // greys: 256 + 28 * 49 = 1628 entries, which fit both paths' palettes
+    // (4096 floats; the uniform path's, WebGL2's, 4092 packed entries). In
+    // colour-index mode the GPU draws what the CPU renderer draws: with
+    // `uniform_buffers` (CI runs this module so), the web page's palette.
+    let mut scene =
+        PhongScene::from_ron(include_str!("../../assets/scenes/room.phong.ron")).unwrap();
+    let (palette, ramps) = scene.palette();
+    assert_eq!(scene.materials.len(), 28);
+    assert_eq!(ramps.len(), 28, "every material has its ramp");
+    assert_eq!(palette.colors.len(), 256 + 28 * 49);
+    assert!(palette.colors.len() <= PALETTE_CAPACITY);
+    scene.shading.color_mode = ColorMode::Index;
+    // Without shadows: their edges are `shadows.rs`'s.
+    scene.toggles.shadows = false;
+    let Some(mut r) = crate::parity::renderer_of_size(320, 180) else {
+        return;
+    };
+    let (gpu, cpu) = crate::raster::both_of(&mut r, &scene, 320, 180);
+    crate::common::assert_gpu_matches_cpu(&gpu, &cpu, "color_index", "room_index");
 }

@@ -497,6 +497,43 @@ fn cases() -> Vec<Case> {
         c.toggles = t;
         cases.push(c);
     }
+    // glLight's GL_AMBIENT, GL_DIFFUSE and GL_SPECULAR each of its own
+    // colour, for every kind: a red diffuse and a blue highlight from the
+    // bulb, a green ambient from the sun, and the lamp's three apart.
+    let mut c = case("each light's own ambient, diffuse and specular colours");
+    c.lights = vec![
+        (
+            LightSpec::Point(PhongPointLight {
+                attenuation: Attenuation::new(1.0, 0.2, 0.1),
+                ambient_color: Color::srgb(0.05, 0.0, 0.0),
+                diffuse_color: Some(Color::srgb(0.9, 0.1, 0.1)),
+                specular_color: Some(Color::srgb(0.1, 0.2, 1.0)),
+                ..default()
+            }),
+            Transform::from_xyz(-1.0, 1.5, -0.5),
+        ),
+        (
+            LightSpec::Directional(PhongDirectionalLight {
+                intensity: 0.5,
+                ambient_color: Color::srgb(0.0, 0.15, 0.0),
+                specular_color: Some(Color::srgb(1.0, 1.0, 0.0)),
+                ..default()
+            }),
+            Transform::default().looking_to(Vec3::new(0.3, -1.0, -0.4), Vec3::Y),
+        ),
+        (
+            LightSpec::Spot(PhongSpotLight {
+                attenuation: Attenuation::new(1.0, 0.1, 0.05),
+                cutoff_angle: 35f32.to_radians(),
+                ambient_color: Color::srgb(0.0, 0.0, 0.2),
+                diffuse_color: Some(Color::srgb(0.2, 0.8, 0.3)),
+                specular_color: Some(Color::srgb(0.9, 0.0, 0.9)),
+                ..default()
+            }),
+            Transform::from_xyz(0.5, 2.0, -1.0).looking_to(Vec3::new(-0.2, -1.0, 0.1), Vec3::X),
+        ),
+    ];
+    cases.push(c);
     let mut c = case("specular only (Blinn)");
     c.lights = all();
     c.toggles = only_terms(false, false, true, false);

@@ -1392,3 +1392,104 @@ fn back_materials_light_back_faces_as_the_reference_in_every_mode() {
         }
     }
 }
+
+#[test]
+fn a_non_uniformly_scaled_mesh_is_lit_with_its_normals_transformed_and_normalized() {
+    // OpenGL's GL_NORMALIZE: the pyramid scaled by (1.6, 0.5, 1.2) and
+    // turned, in every mode, against the reference of the same triangles in
+    // world space, each normal through the inverse transpose of the model
+    // matrix and made unit again (without it the scale would brighten or
+    // darken every term: lengths 0.5 to 2).
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    let transform = Transform::from_xyz(0.1, -0.1, 0.0)
+        .with_rotation(Quat::from_rotation_z(0.4))
+        .with_scale(Vec3::new(1.6, 0.5, 1.2));
+    let model = transform.to_matrix();
+    let normal_matrix = bevy::math::Mat3::from_mat4(model).inverse().transpose();
+    let local = pyramid();
+    let world: Vec<Triangle> = local
+        .iter()
+        .map(|t| Triangle {
+            positions: t.positions.map(|p| model.transform_point3(p)),
+            normals: t.normals.map(|n| (normal_matrix * n).normalize()),
+        })
+        .collect();
+    for mode in ShadingMode::ALL {
+        reset(
+            &mut r,
+            &EYE,
+            lighting(PhongColorSpace::Linear, false),
+            PhongShading {
+                override_mode: Some(mode),
+                ..default()
+            },
+        );
+        let e = spawn(&mut r, mesh_of(&local), material());
+        r.world_mut().entity_mut(e).insert(transform);
+        let frame = r.render().expect("a frame");
+        let gathered = r.world().resource::<PhongGatheredLights>().clone();
+        let errors = compare(
+            &frame,
+            &gathered,
+            &material(),
+            &EYE,
+            &world,
+            Expectation::plain(mode),
+        );
+        println!(
+            "scaled (1.6, 0.5, 1.2), {}: {} pixels, largest error {}/255",
+            mode.label(),
+            errors.pixels,
+            errors.max
+        );
+        assert!(errors.pixels > 500, "{} pixels compared", errors.pixels);
+        assert!(
+            errors.max <= 1,
+            "{mode:?}: largest error {}/255",
+            errors.max
+        );
+    }
+}
+
+#[test]
+fn a_hidden_light_lights_nothing_and_a_shown_one_does() {
+    // glDisable(GL_LIGHTi) / glEnable: a bright bulb with Visibility::Hidden
+    // leaves the picture byte for byte as without it; shown, it changes it.
+    let Some(mut r) = renderer() else {
+        return;
+    };
+    reset(
+        &mut r,
+        &EYE,
+        lighting(PhongColorSpace::Linear, false),
+        PhongShading::default(),
+    );
+    spawn(&mut r, mesh_of(&pyramid()), material());
+    let without = r.render().expect("a frame");
+    let bulb = r
+        .world_mut()
+        .spawn((
+            PathEntity,
+            PhongPointLight {
+                color: Color::srgb(0.2, 1.0, 0.3),
+                intensity: 2.0,
+                ..default()
+            },
+            Transform::from_xyz(0.5, 0.5, 2.0),
+            Visibility::Hidden,
+        ))
+        .id();
+    let hidden = r.render().expect("a frame");
+    let same = hidden.compare(&without);
+    assert_eq!(same.max, 0, "a hidden light changes the picture: {same}");
+    r.world_mut().entity_mut(bulb).insert(Visibility::Visible);
+    let shown = r.render().expect("a frame");
+    let changed = shown.compare(&without);
+    // (The pyramid is about a quarter of the frame.)
+    assert!(
+        changed.max > 50 && changed.within_one < 0.9,
+        "the shown light lights the pyramid: {changed}"
+    );
+}

@@ -36,7 +36,8 @@ use bevy_phong::{
     render::SHADER_IMPORT_PATHS,
     tools::gpu::{
         self, CASTER_TABLE_OFFSET, GpuPhongLight, GpuPhongLights, GpuPhongMaterial,
-        GpuPhongPalette, LIGHT_BYTES, LIGHT_SHADOW_OFFSET, LIGHTS_HEADER_BYTES,
+        GpuPhongPackedPalette, GpuPhongPalette, LIGHT_BYTES, LIGHT_SHADOW_OFFSET,
+        LIGHTS_HEADER_BYTES,
     },
 };
 use naga::valid::Capabilities;
@@ -937,7 +938,7 @@ const LAYOUT_ENTRY: &str = r#"
 
 @fragment
 fn fragment() -> @location(0) vec4<f32> {
-    return vec4(lights.lights[0].position + material.linear_ambient + palette.colors[0].rgb, lights.ambient.x);
+    return vec4(lights.lights[0].position + material.linear_ambient + vec3<f32>(palette.colors[0].rgb), lights.ambient.x);
 }
 "#;
 
@@ -1202,6 +1203,54 @@ fn wgsl_structs_have_the_layout_of_the_rust_types() {
             ("colors", f(&[82.0, 83.0, 84.0, 85.0])),
         ],
     );
+    // The uniform path's packed entries at the same place: four words.
+    let packed = GpuPhongPackedPalette {
+        count: 181,
+        words: vec![bevy::math::UVec4::new(1, 2, 3, 4)],
+    };
+    let mut buffer = StorageBuffer::new(Vec::<u8>::new());
+    buffer.write(&packed).unwrap();
+    let bytes = buffer.into_inner();
+    assert_layout(
+        &module,
+        "PhongPalette",
+        &bytes,
+        &[("count", vec![181]), ("colors", vec![1, 2, 3, 4])],
+    );
+}
+
+#[test]
+fn a_packed_palette_entry_is_its_display_bytes() {
+    // Display space, (1, 0.5, 0): bytes 255, round(127.5) = 128, 0 and an
+    // opaque alpha, red lowest: 0xff00_80ff. Linear (1, 0.2, 0): 0.2 is
+    // 1.055 * 0.2^(1/2.4) - 0.055 = 0.48450 encoded, 123.55, byte 124
+    // (0x7c): 0xff00_7cff. Past 1 and below 0: clamped.
+    assert_eq!(
+        gpu::packed_entry(Vec3::new(1.0, 0.5, 0.0), true),
+        0xff00_80ff
+    );
+    assert_eq!(
+        gpu::packed_entry(Vec3::new(1.0, 0.2, 0.0), false),
+        0xff00_7cff
+    );
+    assert_eq!(
+        gpu::packed_entry(Vec3::new(3.0, -1.0, 0.0), true),
+        0xff00_00ff
+    );
+    // Entry 5 of a palette is the second vector's second word.
+    let colors = [
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ZERO,
+        Vec3::ONE,
+    ];
+    let palette = GpuPhongPackedPalette::new(&colors, true);
+    assert_eq!(palette.count, 6);
+    assert_eq!(palette.words.len(), 1023);
+    assert_eq!(palette.words[1].y, 0xffff_ffff);
+    assert_eq!(palette.words[1].x, 0xff00_0000);
 }
 
 #[test]
@@ -1283,11 +1332,12 @@ fn wgsl_constants_are_the_rust_values() {
         ),
         // 10 000 as an f32's bits: 0x461c4000.
         ("PHONG_MAX_SHININESS_BITS", 0x461c_4000),
-        // The uniform path's arrays: 128 lights, 4096 / 4 grid vec4s, 1023
-        // palette entries (16 KiB blocks at most, WebGL2's guarantee).
+        // The uniform path's arrays: 128 lights, 4096 / 4 grid vec4s, 4092 / 4
+        // palette vec4s of four packed entries (16 KiB blocks at most,
+        // WebGL2's guarantee).
         ("PHONG_UNIFORM_MAX_LIGHTS", 128),
         ("PHONG_UNIFORM_GRID_VEC4S", 1024),
-        ("PHONG_UNIFORM_PALETTE_CAPACITY", 1023),
+        ("PHONG_UNIFORM_PALETTE_VEC4S", 1023),
     ] {
         assert_eq!(defs.get(name), Some(&value), "{name}");
     }
@@ -1408,8 +1458,9 @@ fn the_uniform_path_declares_blocks_the_size_of_its_buffers() {
     assert_eq!(bevy_phong::render::UNIFORM_LIGHTS_BYTES, 12_448);
     assert_eq!(block("light_grid"), 16_384);
     assert_eq!(4 * bevy_phong::render::UNIFORM_GRID_WORDS, 16_384);
+    // The count's 16 bytes and 4092 entries of 4 bytes.
     assert_eq!(block("palette"), 16_384);
-    assert_eq!(bevy_phong::render::UNIFORM_PALETTE_CAPACITY, 1023);
+    assert_eq!(bevy_phong::render::UNIFORM_PALETTE_CAPACITY, 4092);
     // No storage buffer of the crate's is left (WebGL2 has none).
     assert!(
         !crate_globals

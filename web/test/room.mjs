@@ -2,8 +2,9 @@
 // headless Chromium (through the DevTools protocol, with Playwright), focuses
 // the canvas (as a click or Tab gives it the keyboard), waits for the picture
 // to settle, presses keys 2 (the point light) and 5 (diffuse), then H
-// (shadows), and fails unless the picture changed each time and nothing
-// reached the console as an error. It also measures the mean interval of
+// (shadows), then I (colour-index lighting), and fails unless the picture
+// changed each time, nothing reached the console as an error and the
+// palette held every material's ramp. It also measures the mean interval of
 // animation frames (the room renders one frame per interval).
 //
 // On the CPU's renderers (SwiftShader) a frame of the room takes seconds, so
@@ -17,7 +18,7 @@
 //   DISPLAY=:99 ROOM_BACKEND=webgpu node web/test/room.mjs URL OUT_DIR
 //   ROOM_VIEWPORT=640x360 node web/test/room.mjs URL OUT_DIR   # default 1280x720
 //
-// Writes OUT_DIR/before.png, OUT_DIR/after.png and OUT_DIR/no_shadows.png.
+// Writes OUT_DIR/before.png, after.png, no_shadows.png and color_index.png.
 import { chromium } from "playwright-core";
 import { mkdirSync, writeFileSync } from "node:fs";
 
@@ -78,6 +79,12 @@ try {
   page.on("console", (m) => {
     if (m.type() === "error" || /%cERROR%c|panicked/.test(m.text())) {
       errors.push(`console: ${m.text().slice(0, 400)}`);
+    }
+    // The palette must hold every material's colour ramp, as the native
+    // room's does (WebGL2's uniform palette once held 1023 entries, and 13
+    // of the room's 28 materials fell back to the grey ramp).
+    if (/palette has no room/.test(m.text())) {
+      errors.push(`palette: ${m.text().slice(0, 400)}`);
     }
   });
   page.on("pageerror", (e) => errors.push(`page: ${e.message}`));
@@ -162,6 +169,18 @@ try {
     failed = true;
   } else {
     console.log("room.mjs: key H changed the picture");
+  }
+
+  // I: colour-index lighting, every material through its own ramp.
+  await page.keyboard.press("i");
+  await page.waitForTimeout(500);
+  const indexed = await settled(120_000);
+  writeFileSync(`${out}/color_index.png`, indexed);
+  if (indexed.equals(unshadowed)) {
+    console.error("room.mjs: FAIL: pressing I did not change the picture");
+    failed = true;
+  } else {
+    console.log("room.mjs: key I changed the picture");
   }
 } catch (e) {
   console.error(`room.mjs: FAIL: ${e.message}`);

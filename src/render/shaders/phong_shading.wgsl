@@ -854,7 +854,18 @@ fn palette_color(index: f32) -> vec3<f32> {
     if rounded > 0.0 {
         entry = u32(min(rounded, f32(count - 1u)));
     }
+#ifdef PHONG_UNIFORM_BUFFERS
+    // The entry's display bytes (`GpuPhongPackedPalette`), decoded into
+    // the working space.
+    let word = palette.colors[entry / 4u][entry % 4u];
+    let display = vec3(f32(word & 0xffu), f32((word >> 8u) & 0xffu), f32((word >> 16u) & 0xffu)) / 255.0;
+    if display_space() {
+        return display;
+    }
+    return srgb_to_linear(display);
+#else
     return palette.colors[entry].rgb;
+#endif
 }
 
 // What to write to an sRGB target so that it stores `round(255 * color)`,

@@ -169,7 +169,9 @@ struct PhongMaterial {
 struct PhongPalette {
     count: u32,
 #ifdef PHONG_UNIFORM_BUFFERS
-    colors: array<vec4<f32>, #{PHONG_UNIFORM_PALETTE_CAPACITY}u>,
+    // Four entries to a vector, each its display bytes, red in the low
+    // byte (`GpuPhongPackedPalette`).
+    colors: array<vec4<u32>, #{PHONG_UNIFORM_PALETTE_VEC4S}u>,
 #else
     colors: array<vec4<f32>>,
 #endif
