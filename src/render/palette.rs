@@ -42,7 +42,7 @@ pub(crate) fn palette_buffer(
 
 /// What the render world writes over the shared palette buffer when the
 /// palette or the colour space changes: the whole buffer (it keeps its
-/// size), in the WGSL layout of `PhongPalette` ([`palette_buffer`]).
+/// size), in the WGSL layout of `PhongPalette` (`palette_buffer`).
 #[derive(Resource, Reflect, Debug, Clone, Default, PartialEq)]
 #[reflect(Resource, Debug, Clone, Default, PartialEq)]
 pub struct PhongPaletteUpload {
