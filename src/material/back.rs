@@ -5,7 +5,7 @@
 use bevy::prelude::*;
 
 use crate::{
-    material::DEFAULT_SHININESS,
+    material::{DEFAULT_SHININESS, PhongMaterial},
     reference::{self, SpecularModel, color_index::ColorIndices, sanitize::Sanitizer},
     settings::PhongColorSpace,
 };
@@ -48,13 +48,16 @@ pub struct PhongBackMaterial {
 }
 
 impl Default for PhongBackMaterial {
+    /// The front material's defaults ([`PhongMaterial::default`]), the
+    /// front's colour indices.
     fn default() -> Self {
+        let front = PhongMaterial::default();
         Self {
-            ambient: Color::srgb(0.8, 0.8, 0.8),
-            diffuse: Color::srgb(0.8, 0.8, 0.8),
-            specular: Color::srgb(0.5, 0.5, 0.5),
-            shininess: DEFAULT_SHININESS,
-            emissive: Color::srgb(0.0, 0.0, 0.0),
+            ambient: front.ambient,
+            diffuse: front.diffuse,
+            specular: front.specular,
+            shininess: front.shininess,
+            emissive: front.emissive,
             color_indices: None,
         }
     }
