@@ -91,36 +91,9 @@ pub(crate) fn both_of_after(
 
 #[test]
 fn gpu_and_cpu_agree_on_every_committed_scene() {
-    for (name, text) in [
-        ("room", include_str!("../../assets/scenes/room.phong.ron")),
-        (
-            "every_field",
-            include_str!("../../assets/scenes/every_field.phong.ron"),
-        ),
-        (
-            "many_lights",
-            include_str!("../../assets/scenes/many_lights.phong.ron"),
-        ),
-        ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
-        (
-            "color_index",
-            include_str!("../../assets/scenes/color_index.phong.ron"),
-        ),
-        (
-            "color_control",
-            include_str!("../../assets/scenes/color_control.phong.ron"),
-        ),
-        (
-            "back_material",
-            include_str!("../../assets/scenes/back_material.phong.ron"),
-        ),
-        (
-            "flat_last_vertex",
-            include_str!("../../assets/scenes/flat_last_vertex.phong.ron"),
-        ),
-    ]
-    .into_iter()
-    .chain(crate::exercises::EXERCISES)
+    for (name, text) in crate::scene::COMMITTED_SCENES
+        .into_iter()
+        .chain(crate::exercises::EXERCISES)
     {
         // Without shadows: where a shadow map and a shadow ray disagree is on
         // shadow edges, which `shadows.rs` leaves out of its comparison.

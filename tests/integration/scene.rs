@@ -1065,39 +1065,44 @@ fn an_optional_colour_is_written_as_some_of_its_channels() {
     );
 }
 
+/// The committed scenes under `assets/scenes/` (the exercises are
+/// `crate::exercises::EXERCISES`), by name: what the tests read and render
+/// each of.
+pub(crate) const COMMITTED_SCENES: [(&str, &str); 8] = [
+    ("room", include_str!("../../assets/scenes/room.phong.ron")),
+    (
+        "every_field",
+        include_str!("../../assets/scenes/every_field.phong.ron"),
+    ),
+    (
+        "many_lights",
+        include_str!("../../assets/scenes/many_lights.phong.ron"),
+    ),
+    ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
+    (
+        "color_index",
+        include_str!("../../assets/scenes/color_index.phong.ron"),
+    ),
+    (
+        "color_control",
+        include_str!("../../assets/scenes/color_control.phong.ron"),
+    ),
+    (
+        "back_material",
+        include_str!("../../assets/scenes/back_material.phong.ron"),
+    ),
+    (
+        "flat_last_vertex",
+        include_str!("../../assets/scenes/flat_last_vertex.phong.ron"),
+    ),
+];
+
 #[test]
 fn every_committed_scene_is_written_back_as_it_was_read() {
     // `to_ron` writes what `from_ron` reads back to the same value.
-    for (name, text) in [
-        ("room", ROOM),
-        (
-            "every_field",
-            include_str!("../../assets/scenes/every_field.phong.ron"),
-        ),
-        (
-            "many_lights",
-            include_str!("../../assets/scenes/many_lights.phong.ron"),
-        ),
-        ("fog", include_str!("../../assets/scenes/fog.phong.ron")),
-        (
-            "color_index",
-            include_str!("../../assets/scenes/color_index.phong.ron"),
-        ),
-        (
-            "color_control",
-            include_str!("../../assets/scenes/color_control.phong.ron"),
-        ),
-        (
-            "back_material",
-            include_str!("../../assets/scenes/back_material.phong.ron"),
-        ),
-        (
-            "flat_last_vertex",
-            include_str!("../../assets/scenes/flat_last_vertex.phong.ron"),
-        ),
-    ]
-    .into_iter()
-    .chain(crate::exercises::EXERCISES)
+    for (name, text) in COMMITTED_SCENES
+        .into_iter()
+        .chain(crate::exercises::EXERCISES)
     {
         let scene = PhongScene::from_ron(text).expect("a committed scene");
         let written = scene.to_ron().expect("it serializes");
